@@ -1,0 +1,12 @@
+"""origami_sim: a reference simulator for the n²-plate rigid origami mechanism.
+
+Layers (data flows one way): :mod:`origami_sim.pattern` (lattice, folding patterns, generic
+crease-pattern description) -> :mod:`origami_sim.kinematics` (pure NumPy: closed form,
+numerical path following, the paper's transform chain, mobility, folding range).
+"""
+
+from origami_sim.errors import OrigamiError
+from origami_sim.pattern import MAX_N, Lattice, lattice, n_from_plates, pattern_count
+
+__all__ = ["MAX_N", "Lattice", "OrigamiError", "lattice", "n_from_plates", "pattern_count"]
+__version__ = "0.1.0"

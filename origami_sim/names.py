@@ -1,0 +1,48 @@
+"""Names for vertices, plates and creases, from one place.
+
+n <= 3 keeps the paper's letters: the nine-plate mechanism (Table 1) is
+
+    row 3:          G
+    row 2:        H   F
+    row 1:      I   J   E
+    row 0:    A   B   C   D
+
+the four-plate one (section 2) has A, B, C on the base line, F and D above them and E on top,
+and the single plate n = 1 is A, B (base) and C (apex). For n >= 4 a vertex is named "r.k":
+row r from the bottom, index k from the left, both from 0. A crease is named by its two vertex
+names joined by "-", a plate by its three vertex names joined by "-" (letters run together for
+n <= 3, as the paper writes "ABI").
+"""
+
+from __future__ import annotations
+
+# Paper letters per lattice size, listed row by row from the bottom, left to right.
+_LETTERS: dict[int, tuple[tuple[str, ...], ...]] = {
+    1: (("A", "B"), ("C",)),
+    2: (("A", "B", "C"), ("F", "D"), ("E",)),
+    3: (("A", "B", "C", "D"), ("I", "J", "E"), ("H", "F"), ("G",)),
+}
+
+
+def vertex_name(n: int, r: int, k: int) -> str:
+    """Name of lattice node (r, k) of the n-lattice."""
+    if n in _LETTERS:
+        return _LETTERS[n][r][k]
+    return f"{r}.{k}"
+
+
+def uses_letters(n: int) -> bool:
+    """Whether the n-lattice keeps the paper's single-letter vertex names."""
+    return n in _LETTERS
+
+
+def crease_name(a: str, b: str) -> str:
+    """Name of the crease joining vertices named ``a`` and ``b``."""
+    return f"{a}-{b}"
+
+
+def plate_name(vertex_names: tuple[str, str, str] | list[str]) -> str:
+    """Name of a plate from its vertex names: "ABI" for letters, "0.0-0.1-1.0" otherwise."""
+    if all(len(v) == 1 for v in vertex_names):
+        return "".join(vertex_names)
+    return "-".join(vertex_names)

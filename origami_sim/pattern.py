@@ -1,0 +1,462 @@
+"""The n²-plate lattice, its folding patterns and the generic crease-pattern description.
+
+The mechanism is cut from an equilateral triangle of side n made of unit triangles. Lattice node
+(r, k) sits in row r = 0..n from the bottom at index k = 0..n-r from the left; flat, it is at
+
+    x = k + r/2 - n/2,   y = r·√3/2,   z = 0,
+
+so the bottom row is centred on x = 0 (for n = 3 this is the paper's Table 1: B = (-0.5, 0, 0)).
+
+Plates:
+  * the n bottom up-triangles (0,k), (0,k+1), (1,k), which stay in the base plane and turn about
+    the pivots (0,k), k = 1..n-1, that consecutive bottom plates share;
+  * every vertical rhombus above them -- a down-triangle of row r together with the up-triangle
+    above it, nodes bottom (r,k+1), left (r+1,k), right (r+1,k+1), top (r+2,k) -- split along its
+    long vertical diagonal bottom-top into two 30-30-120 plates.
+n bottom plates and n(n-1)/2 rhombi make n² plates; each rhombus brings three creases (its
+diagonal and its two lower edges), 3n(n-1)/2 in all.
+
+Folding pattern p in [0, 2^(n-1)): bit r is the mountain (0) / valley (1) assignment of the long
+diagonals of rhombus row r, in the FOLD sign convention seen from +z (valley > 0). Which rhombus
+tent choices leave the flat state at all is a result, not an assumption: see
+:func:`origami_sim.kinematics.branches.count_branches`.
+
+:class:`CreasePattern` and :class:`Mechanism` are the generic description (vertices, triangular
+plates, creases, boundary conditions, driving angles) that the constraint model, the numerical
+path follower and the MJCF builder work on; the lattice is one producer of it.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim import names
+from origami_sim.errors import OrigamiError
+
+#: Largest lattice size the package supports (400 plates).
+MAX_N = 20
+
+#: Flat gap angle at every pivot [rad]; the drive θ decreases from here as the sheet folds.
+THETA_FLAT = math.pi / 3
+
+Drive = Literal["symmetric", "free"]
+DRIVES: tuple[Drive, ...] = ("symmetric", "free")
+
+MOUNTAIN = -1
+VALLEY = 1
+FLAT = 0
+
+
+def check_n(n: object) -> int:
+    """Validate a lattice size n (n² plates) and return it as an int."""
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral):
+        raise OrigamiError(
+            f"lattice size n must be an integer in 1..{MAX_N} (n² plates), got {n!r}"
+        )
+    if not 1 <= int(n) <= MAX_N:
+        raise OrigamiError(f"lattice size n must be in 1..{MAX_N} (n² plates), got {n}")
+    return int(n)
+
+
+def n_from_plates(plates: object) -> int:
+    """Lattice size n for a plate count n² (1, 4, 9, ..., MAX_N²)."""
+    valid = f"a perfect square n² with n in 1..{MAX_N}: 1, 4, 9, 16, ..., {MAX_N**2}"
+    if isinstance(plates, str):
+        try:
+            plates = int(plates.strip())
+        except ValueError:
+            raise OrigamiError(f"plate count must be {valid}; got {plates!r}") from None
+    if isinstance(plates, float) and plates.is_integer():
+        plates = int(plates)
+    if isinstance(plates, bool) or not isinstance(plates, numbers.Integral):
+        raise OrigamiError(f"plate count must be {valid}; got {plates!r}")
+    plates = int(plates)
+    if plates < 1:
+        raise OrigamiError(f"plate count must be {valid}; got {plates}")
+    n = math.isqrt(plates)
+    if n * n != plates:
+        raise OrigamiError(f"plate count must be {valid}; {plates} is not a perfect square")
+    if n > MAX_N:
+        raise OrigamiError(
+            f"plate count must be {valid}; {plates} is over the supported limit of {MAX_N**2}"
+        )
+    return n
+
+
+def pattern_count(n: int) -> int:
+    """Number of folding patterns by eq. (1) of the paper: 2^(n-1)."""
+    return 2 ** (check_n(n) - 1)
+
+
+def check_pattern(n: int, pattern: object) -> int:
+    """Validate a folding-pattern index for the n-lattice and return it."""
+    count = pattern_count(n)
+    if (
+        isinstance(pattern, bool)
+        or not isinstance(pattern, numbers.Integral)
+        or not 0 <= int(pattern) < count
+    ):
+        raise OrigamiError(
+            f"pattern must be an integer in 0..{count - 1} for n = {n} "
+            f"(2^(n-1) = {count} patterns), got {pattern!r}"
+        )
+    return int(pattern)
+
+
+def check_drive(drive: object) -> Drive:
+    """Validate a drive name."""
+    if drive not in DRIVES:
+        raise OrigamiError(f"drive must be one of {', '.join(DRIVES)}; got {drive!r}")
+    return drive  # type: ignore[return-value]
+
+
+# ----------------------------------------------------------------------------------------------
+# Generic description
+# ----------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class CreasePattern:
+    """A flat triangulated sheet: vertices, triangular plates and the creases between them.
+
+    Attributes:
+        vertices: (V, 3) flat positions [plate sides], z = 0.
+        faces: (F, 3) vertex indices of each plate, counter-clockwise seen from +z.
+        vertex_names: V names.
+        face_names: F names.
+
+    Creases are derived: every edge shared by exactly two plates, oriented a -> b so that its
+    first plate lies on the left of a -> b seen from +z.
+    """
+
+    vertices: NDArray[np.float64]
+    faces: NDArray[np.intp]
+    vertex_names: tuple[str, ...]
+    face_names: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.vertices, dtype=float)
+        f = np.asarray(self.faces, dtype=np.intp)
+        if v.ndim != 2 or v.shape[1] != 3 or f.ndim != 2 or f.shape[1] != 3:
+            raise OrigamiError("vertices must be (V, 3) and faces (F, 3)")
+        # Orient every face counter-clockwise seen from +z: the fold-angle sign relies on it.
+        e1 = v[f[:, 1], :2] - v[f[:, 0], :2]
+        e2 = v[f[:, 2], :2] - v[f[:, 0], :2]
+        area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        if np.any(np.abs(area2) < 1e-12):
+            raise OrigamiError("a plate is degenerate (zero area) in the flat sheet")
+        f = np.where((area2 < 0)[:, None], f[:, [0, 2, 1]], f)
+        object.__setattr__(self, "vertices", v)
+        object.__setattr__(self, "faces", f)
+
+    @cached_property
+    def edges(self) -> NDArray[np.intp]:
+        """(E, 2) every plate edge once, as sorted vertex pairs."""
+        e = np.concatenate([self.faces[:, [0, 1]], self.faces[:, [1, 2]], self.faces[:, [2, 0]]])
+        return np.unique(np.sort(e, axis=1), axis=0)
+
+    @cached_property
+    def _crease_table(self) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+        owners: dict[tuple[int, int], list[tuple[int, int]]] = {}
+        for fi, tri in enumerate(self.faces.tolist()):
+            for j in range(3):
+                a, b, c = tri[j], tri[(j + 1) % 3], tri[(j + 2) % 3]
+                owners.setdefault((min(a, b), max(a, b)), []).append((fi, c))
+        creases, faces, opposite = [], [], []
+        for (a, b), own in sorted(owners.items()):
+            if len(own) > 2:
+                raise OrigamiError(f"edge {a}-{b} is shared by more than two plates")
+            if len(own) != 2:
+                continue
+            (f1, c1), (f2, c2) = own
+            # Put the first plate on the left of a -> b: its apex c1 must be left of a -> b.
+            pa, pb, pc = self.vertices[a, :2], self.vertices[b, :2], self.vertices[c1, :2]
+            cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
+            if cross < 0:
+                a, b = b, a
+            creases.append((a, b))
+            faces.append((f1, f2))
+            opposite.append((c1, c2))
+        return (
+            np.array(creases, dtype=np.intp).reshape(-1, 2),
+            np.array(faces, dtype=np.intp).reshape(-1, 2),
+            np.array(opposite, dtype=np.intp).reshape(-1, 2),
+        )
+
+    @property
+    def creases(self) -> NDArray[np.intp]:
+        """(C, 2) crease end vertices a, b; the crease's first plate is left of a -> b."""
+        return self._crease_table[0]
+
+    @property
+    def crease_faces(self) -> NDArray[np.intp]:
+        """(C, 2) the plate left and the plate right of each crease."""
+        return self._crease_table[1]
+
+    @property
+    def crease_opposite(self) -> NDArray[np.intp]:
+        """(C, 2) the apex vertex of the left plate and of the right plate of each crease."""
+        return self._crease_table[2]
+
+    @cached_property
+    def crease_names(self) -> tuple[str, ...]:
+        vn = self.vertex_names
+        return tuple(names.crease_name(vn[a], vn[b]) for a, b in self.creases.tolist())
+
+    @property
+    def n_vertices(self) -> int:
+        return int(self.vertices.shape[0])
+
+    @property
+    def n_faces(self) -> int:
+        return int(self.faces.shape[0])
+
+    @property
+    def n_creases(self) -> int:
+        return int(self.creases.shape[0])
+
+    def crease_index(self, name: str) -> int:
+        """Index of the crease called ``name`` (either vertex order)."""
+        a, _, b = name.partition("-")
+        for i, cn in enumerate(self.crease_names):
+            if cn in (name, names.crease_name(b, a)):
+                return i
+        raise OrigamiError(f"no crease {name!r}; creases are {', '.join(self.crease_names)}")
+
+
+@dataclass(frozen=True)
+class LinearCondition:
+    """A boundary condition Σ coef·x[vertex, axis] = value (axis 0, 1, 2 = x, y, z)."""
+
+    terms: tuple[tuple[int, int, float], ...]
+    value: float
+    label: str
+
+
+@dataclass(frozen=True)
+class AngleDrive:
+    """A driving coordinate: the angle ∠(a, apex, b) between two plate edges [rad]."""
+
+    apex: int
+    a: int
+    b: int
+    name: str
+
+
+@dataclass(frozen=True, eq=False)
+class Mechanism:
+    """A crease pattern with what makes it a mechanism: supports, drives, and the branch.
+
+    Attributes:
+        pattern: the crease pattern.
+        conditions: linear boundary conditions (supports, in-plane constraints, gauge).
+        drives: the driving angles.
+        coupled: if True all driving angles are held equal (one DOF drives them all).
+        mv: (C,) intended mountain (-1) / valley (+1) / flat (0) of each crease, which picks the
+            branch to follow out of the flat state.
+    """
+
+    pattern: CreasePattern
+    conditions: tuple[LinearCondition, ...]
+    drives: tuple[AngleDrive, ...]
+    coupled: bool
+    mv: NDArray[np.int8] = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
+
+
+# ----------------------------------------------------------------------------------------------
+# The n² lattice
+# ----------------------------------------------------------------------------------------------
+
+
+class Lattice:
+    """The n²-plate mechanism's topology and flat geometry.
+
+    Attributes:
+        n: lattice size.
+        nodes: list of (r, k) per vertex index.
+        flat: (V, 3) flat vertex positions [plate sides].
+        plates: (n², 3) vertex indices, counter-clockwise from +z; bottom plates first
+            (plate k is bottom plate k), then for each rhombus its left and right half.
+        rhombi: (R, 4) vertex indices bottom, left, right, top; rows bottom up, left to right.
+        rhombus_row: (R,) row of each rhombus.
+        pivots: (n-1,) vertex index of pivot k+1 = node (0, k+1) between bottom plates k, k+1.
+    """
+
+    def __init__(self, n: int) -> None:
+        self.n = n = check_n(n)
+        self.nodes: list[tuple[int, int]] = [(r, k) for r in range(n + 1) for k in range(n - r + 1)]
+        self._index = {rk: i for i, rk in enumerate(self.nodes)}
+        s3 = math.sqrt(3.0)
+        self.flat = np.array(
+            [[k + r / 2 - n / 2, r * s3 / 2, 0.0] for r, k in self.nodes], dtype=float
+        )
+        self.vertex_names = tuple(names.vertex_name(n, r, k) for r, k in self.nodes)
+        nid = self.node
+        plates = [(nid(0, k), nid(0, k + 1), nid(1, k)) for k in range(n)]
+        rhombi, rows = [], []
+        for r in range(n - 1):
+            for k in range(n - r - 1):
+                b, lft, rgt, top = nid(r, k + 1), nid(r + 1, k), nid(r + 1, k + 1), nid(r + 2, k)
+                rhombi.append((b, lft, rgt, top))
+                rows.append(r)
+                plates.append((b, top, lft))  # left half, counter-clockwise
+                plates.append((b, rgt, top))  # right half
+        self.plates = np.array(plates, dtype=np.intp).reshape(-1, 3)
+        self.rhombi = np.array(rhombi, dtype=np.intp).reshape(-1, 4)
+        self.rhombus_row = np.array(rows, dtype=np.intp)
+        self.pivots = np.array([nid(0, k) for k in range(1, n)], dtype=np.intp)
+        # The plate left-below each rhombus's bottom-left edge: bottom plate k for row 0, else
+        # the right half of rhombus (r-1, k). Its normal orients the rhombus (see forward.py).
+        where = {}
+        i = 0
+        for r in range(n - 1):
+            for k in range(n - r - 1):
+                where[(r, k)] = i
+                i += 1
+        self.rhombus_below_left = np.array(
+            [-1 if r == 0 else where[(r - 1, k)] for r in range(n - 1) for k in range(n - r - 1)],
+            dtype=np.intp,
+        )
+
+    def node(self, r: int, k: int) -> int:
+        """Vertex index of lattice node (r, k)."""
+        return self._index[(r, k)]
+
+    @property
+    def n_rhombi(self) -> int:
+        return int(self.rhombi.shape[0])
+
+    @cached_property
+    def crease_pattern(self) -> CreasePattern:
+        vn = self.vertex_names
+        return CreasePattern(
+            vertices=self.flat,
+            faces=self.plates,
+            vertex_names=vn,
+            face_names=tuple(names.plate_name([vn[i] for i in p]) for p in self.plates),
+        )
+
+    @property
+    def fixed_plate(self) -> int | None:
+        """The bottom plate held still (odd n), or None (even n: the middle pivot is held)."""
+        return (self.n - 1) // 2 if self.n % 2 else None
+
+    def tents(self, pattern: int) -> NDArray[np.int8]:
+        """(R,) diagonal assignment per rhombus for pattern p: -1 mountain, +1 valley."""
+        p = check_pattern(self.n, pattern)
+        bits = (p >> self.rhombus_row) & 1
+        return np.where(bits == 1, VALLEY, MOUNTAIN).astype(np.int8)
+
+    @cached_property
+    def crease_rhombus(self) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:
+        """Per crease of :attr:`crease_pattern`: its rhombus and whether it is the diagonal.
+
+        Every crease is the diagonal or a lower edge of exactly one rhombus (a rhombus's upper
+        edges are the lower edges of the row above, or the sheet's boundary).
+        """
+        where: dict[frozenset[int], tuple[int, bool]] = {}
+        for i, (b, lft, rgt, top) in enumerate(self.rhombi.tolist()):
+            where[frozenset((b, top))] = (i, True)
+            where[frozenset((b, lft))] = (i, False)
+            where[frozenset((b, rgt))] = (i, False)
+        info = [where[frozenset(c)] for c in self.crease_pattern.creases.tolist()]
+        return (
+            np.array([i for i, _ in info], dtype=np.intp),
+            np.array([d for _, d in info], dtype=bool),
+        )
+
+    def mv_assignment(self, pattern: int) -> NDArray[np.int8]:
+        """(C,) mountain (-1) / valley (+1) of every crease of ``pattern``.
+
+        Rule: a rhombus's diagonal takes its row's bit and its two lower edges the opposite
+        sign (the tent: a mountain ridge between two valleys, or the reverse). The closed-form
+        kinematics confirms it for every pattern up to n = 8 (tests/test_pattern.py).
+        """
+        tents = self.tents(pattern)
+        rh, diag = self.crease_rhombus
+        return np.where(diag, tents[rh], -tents[rh]).astype(np.int8)
+
+    def boundary_conditions(self) -> tuple[LinearCondition, ...]:
+        """Supports of the driven lattice: bottom plates in z = 0, one plate or pivot held.
+
+        Odd n: the middle bottom plate is held (x, y of its left base node, y of its right one).
+        Even n: the middle pivot is held (x, y) and the gauge y(0, m-1) = y(0, m+1) fixes the
+        overall rotation symmetrically. For n = 3 these are the paper's eq. (4) except that
+        eq. (4) couples ABI and CDE by y_A = y_D where the symmetric drive here equates the two
+        gap angles (see :meth:`mechanism`).
+        """
+        n, nid, vn = self.n, self.node, self.vertex_names
+        conds: list[LinearCondition] = []
+        if n == 1:
+            a, b = nid(0, 0), nid(0, 1)
+            conds += [
+                LinearCondition(((a, 0, 1.0),), self.flat[a, 0], f"x_{vn[a]}"),
+                LinearCondition(((a, 1, 1.0),), 0.0, f"y_{vn[a]}"),
+                LinearCondition(((b, 1, 1.0),), 0.0, f"y_{vn[b]}"),
+            ]
+        elif n % 2:
+            m = (n - 1) // 2
+            a, b = nid(0, m), nid(0, m + 1)
+            conds += [
+                LinearCondition(((a, 0, 1.0),), self.flat[a, 0], f"x_{vn[a]}"),
+                LinearCondition(((a, 1, 1.0),), 0.0, f"y_{vn[a]}"),
+                LinearCondition(((b, 1, 1.0),), 0.0, f"y_{vn[b]}"),
+            ]
+        else:
+            m = n // 2
+            p, a, b = nid(0, m), nid(0, m - 1), nid(0, m + 1)
+            conds += [
+                LinearCondition(((p, 0, 1.0),), 0.0, f"x_{vn[p]}"),
+                LinearCondition(((p, 1, 1.0),), 0.0, f"y_{vn[p]}"),
+                LinearCondition(((a, 1, 1.0), (b, 1, -1.0)), 0.0, f"y_{vn[a]} - y_{vn[b]}"),
+            ]
+        in_plane = [nid(0, k) for k in range(n + 1)] + [nid(1, k) for k in range(n)]
+        conds += [LinearCondition(((v, 2, 1.0),), 0.0, f"z_{vn[v]}") for v in in_plane]
+        return tuple(conds)
+
+    def drives(self) -> tuple[AngleDrive, ...]:
+        """The n-1 pivot gap angles ∠((1,k-1), (0,k), (1,k)), π/3 flat."""
+        vn = self.vertex_names
+        out = []
+        for k in range(1, self.n):
+            p, a, b = self.node(0, k), self.node(1, k - 1), self.node(1, k)
+            out.append(AngleDrive(p, a, b, f"gap_{vn[p]}"))
+        return tuple(out)
+
+    def mechanism(self, pattern: int, drive: Drive = "symmetric") -> Mechanism:
+        """The lattice as a generic :class:`Mechanism` on the branch of ``pattern``."""
+        return Mechanism(
+            pattern=self.crease_pattern,
+            conditions=self.boundary_conditions(),
+            drives=self.drives(),
+            coupled=check_drive(drive) == "symmetric",
+            mv=self.mv_assignment(pattern),
+        )
+
+
+def lattice(n: int) -> Lattice:
+    """The n-lattice (cached: lattices are immutable)."""
+    return _lattice_cached(check_n(n))
+
+
+_CACHE: dict[int, Lattice] = {}
+
+
+def _lattice_cached(n: int) -> Lattice:
+    if n not in _CACHE:
+        _CACHE[n] = Lattice(n)
+    return _CACHE[n]
+
+
+def pattern_bits(n: int, pattern: int) -> Sequence[int]:
+    """Bits of pattern p, row 0 first (0 = mountain diagonals, 1 = valley)."""
+    p = check_pattern(n, pattern)
+    return [(p >> r) & 1 for r in range(max(n - 1, 0))]
