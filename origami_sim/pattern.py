@@ -313,18 +313,6 @@ class Lattice:
         self.rhombi = np.array(rhombi, dtype=np.intp).reshape(-1, 4)
         self.rhombus_row = np.array(rows, dtype=np.intp)
         self.pivots = np.array([nid(0, k) for k in range(1, n)], dtype=np.intp)
-        # The plate left-below each rhombus's bottom-left edge: bottom plate k for row 0, else
-        # the right half of rhombus (r-1, k). Its normal orients the rhombus (see forward.py).
-        where = {}
-        i = 0
-        for r in range(n - 1):
-            for k in range(n - r - 1):
-                where[(r, k)] = i
-                i += 1
-        self.rhombus_below_left = np.array(
-            [-1 if r == 0 else where[(r - 1, k)] for r in range(n - 1) for k in range(n - r - 1)],
-            dtype=np.intp,
-        )
 
     def node(self, r: int, k: int) -> int:
         """Vertex index of lattice node (r, k)."""

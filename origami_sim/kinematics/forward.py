@@ -13,11 +13,13 @@ The construction is explicit, row by row:
 
        t = M + e·(cos ψ·û + s·sin ψ·n̂),    û = (M - b)/e,  n̂ = unit((r - b) × (l - b)),
 
-   with s = +1 for a mountain diagonal and s = -1 for a valley. n̂ is the rhombus's +z side,
-   oriented by the plate below-left of it (the bottom plate, or the right half of the rhombus
-   below-left): that keeps the branch analytic through a vertex coincidence (two sides l, r
-   passing through each other, where (r - b) × (l - b) flips), the singular point that ends the
-   physical fold (see interference.py). A real solution needs cos ψ <= 1, i.e. |lr| <= 1: where it fails the branch does not exist
+   with s = +1 for a mountain diagonal and s = -1 for a valley; n̂ is the +z side of the
+   triangle (b, r, l) as it was in the flat sheet. It can only flip where that triangle
+   degenerates, which for |bl| = |br| = 1 and |lr| <= 1 means l and r coincide: a vertex
+   coincidence, the singular point where branches cross and the physical fold ends anyway
+   (interference.py). Below such a point this construction stays on the branch whose n̂ follows
+   the triangle, which is not the analytic continuation (the numerical path follower goes
+   through on the analytic one). A real solution needs cos ψ <= 1, i.e. |lr| <= 1: where it fails the branch does not exist
    (the mechanism has locked) and the state is flagged.
 
 Row r+2's nodes are the tops of row r's rhombi, so one pass bottom-up places every node.
@@ -152,31 +154,14 @@ def place_vertices(
     margin = np.zeros((m, lat.n_rhombi))
     side = -np.broadcast_to(np.asarray(tents, dtype=float), (m, lat.n_rhombi))
     for i, (b, lft, rgt, top) in enumerate(lat.rhombi.tolist()):
-        j = lat.rhombus_below_left[i]
-        if j < 0:
-            ref = np.array([0.0, 0.0, 1.0])
-        else:
-            bj, _, rj, tj = lat.rhombi[j]
-            ref = np.cross(X[:, rj] - X[:, bj], X[:, tj] - X[:, bj])
-        _place_top(X, margin, side, ref, i, b, lft, rgt, top)
+        _place_top(X, margin, side, i, b, lft, rgt, top)
     return X, margin
 
 
 def _place_top(
-    X: Array,
-    margin: Array,
-    side: Array,
-    ref: Array,
-    i: int,
-    b: int,
-    lft: int,
-    rgt: int,
-    top: int,
+    X: Array, margin: Array, side: Array, i: int, b: int, lft: int, rgt: int, top: int
 ) -> None:
-    """Place rhombus i's top node in X (in place) and record its sin²ψ in margin[:, i].
-
-    ``ref`` ((m, 3) or (3,)) is the normal that orients n̂.
-    """
+    """Place rhombus i's top node in X (in place) and record its sin²ψ in margin[:, i]."""
     with np.errstate(invalid="ignore", divide="ignore"):
         pb, pl, pr = X[:, b], X[:, lft], X[:, rgt]
         mid = 0.5 * (pl + pr)
@@ -185,8 +170,7 @@ def _place_top(
         e = np.sqrt(e2)
         u = (mid - pb) / e[:, None]
         nrm = np.cross(pr - pb, pl - pb)
-        nrm *= (np.sign(np.einsum("ij,ij->i", nrm, np.broadcast_to(ref, nrm.shape))) /
-                np.linalg.norm(nrm, axis=1))[:, None]
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
         cpsi = 1.5 / e2 - 1.0
         s2 = 1.0 - cpsi * cpsi
         margin[:, i] = np.where(np.isfinite(s2), s2, -np.inf)

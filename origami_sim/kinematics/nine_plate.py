@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from origami_sim.pattern import check_pattern, lattice
+from origami_sim.pattern import LinearCondition, Mechanism, check_pattern, lattice
 
 Array = NDArray[np.float64]
 S3 = math.sqrt(3.0)
@@ -300,3 +300,38 @@ TABLE1_PRINTED: dict[str, tuple[float, float, float]] = {
     "I": (-1.00, 0.87, 0),
     "J": (0, 0.87, 0),
 }
+
+
+def paper_mechanism() -> Mechanism:
+    """The nine-plate mechanism with exactly the paper's boundary conditions, eq. (4).
+
+    x_B = -0.5; y_B = z_B = y_C = z_C = z_J = 0; z_A = z_I = z_D = z_E = 0; y_A - y_D = 0:
+    11 conditions which, with the 18 bar lengths of eq. (2), make the 29×30 Jacobian.
+    """
+    lat = lattice(3)
+    v = {name: i for i, name in enumerate(lat.vertex_names)}
+    X, Y, Z = 0, 1, 2
+
+    def one(name: str, axis: int, value: float = 0.0) -> LinearCondition:
+        return LinearCondition(((v[name], axis, 1.0),), value, f"{'xyz'[axis]}_{name}")
+
+    conds = (
+        one("B", X, -0.5),
+        one("B", Y),
+        one("B", Z),
+        one("C", Y),
+        one("C", Z),
+        one("J", Z),
+        one("A", Z),
+        one("I", Z),
+        one("D", Z),
+        one("E", Z),
+        LinearCondition(((v["A"], Y, 1.0), (v["D"], Y, -1.0)), 0.0, "y_A - y_D"),
+    )
+    return Mechanism(
+        pattern=lat.crease_pattern,
+        conditions=conds,
+        drives=lat.drives(),
+        coupled=False,
+        mv=lat.mv_assignment(0),
+    )
