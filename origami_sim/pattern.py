@@ -115,7 +115,7 @@ def check_drive(drive: object) -> Drive:
     """Validate a drive name."""
     if drive not in DRIVES:
         raise OrigamiError(f"drive must be one of {', '.join(DRIVES)}; got {drive!r}")
-    return drive  # type: ignore[return-value]
+    return "symmetric" if drive == "symmetric" else "free"
 
 
 # ----------------------------------------------------------------------------------------------

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.forward import EXIST_TOL, _place_top, place_vertices
+from origami_sim.kinematics.forward import EXIST_TOL, place_top, place_vertices, place_vertices_soa
 from origami_sim.pattern import THETA_FLAT, check_n, lattice
 
 #: Drive offsets from flat at which candidates are judged [rad].
@@ -64,9 +64,7 @@ def _result(n: int, per_eps: list[NDArray[np.int8]]) -> BranchCount:
     lat = lattice(n)
     tents = np.array(sorted(keys[0]), dtype=np.int8).reshape(len(keys[0]), lat.n_rhombi)
     rows = lat.rhombus_row
-    uniform = all(
-        len(set(t[rows == r].tolist())) <= 1 for t in tents for r in range(max(n - 1, 0))
-    )
+    uniform = all(len(set(t[rows == r].tolist())) <= 1 for t in tents for r in range(max(n - 1, 0)))
     return BranchCount(
         n=n,
         count=len(keys[0]),
@@ -105,27 +103,16 @@ def count_branches(n: int) -> BranchCount:
         gaps = np.full((1, lat.n - 1), THETA_FLAT - eps)
         # The bottom plates from the full construction; every rhombus top is placed again
         # below, in order, before anything reads it.
-        X, _ = place_vertices(lat, gaps, np.zeros(R, np.int8))
+        X, _ = place_vertices_soa(lat, gaps, np.zeros(R, np.int8))  # (V, 3, 1)
         tents = np.zeros((1, 0), dtype=np.int8)
-        for i, (b, lft, rgt, top) in enumerate(lat.rhombi.tolist()):
-            m = X.shape[0]
-            # Margin of rhombus i does not depend on its own tent: test, then branch.
-            margin = np.zeros((m, R))
-            side = np.ones((m, R))
-            _place_top(X, margin, side, i, b, lft, rgt, top)
-            keep = margin[:, i] >= -EXIST_TOL
-            X, tents = X[keep], tents[keep]
-            X = np.concatenate([X, X.copy()])
-            tents = np.concatenate(
-                [
-                    np.c_[tents, np.full((tents.shape[0], 1), -1, np.int8)],
-                    np.c_[tents, np.full((tents.shape[0], 1), 1, np.int8)],
-                ]
-            ).astype(np.int8)
-            m = X.shape[0]
-            margin = np.zeros((m, R))
-            side = np.zeros((m, R))
-            side[:, i] = -tents[:, i]
-            _place_top(X, margin, side, i, b, lft, rgt, top)
+        for b, lft, rgt, top in lat.rhombi.tolist():
+            # A rhombus's margin does not depend on its own tent: test, then branch on it.
+            keep = place_top(X, np.zeros(X.shape[2]), b, lft, rgt, top) >= -EXIST_TOL
+            X, tents = X[:, :, keep], tents[keep]
+            k = tents.shape[0]
+            X = np.concatenate([X, X.copy()], axis=2)
+            col = np.r_[np.full(k, -1, np.int8), np.full(k, 1, np.int8)][:, None]
+            tents = np.concatenate([np.r_[tents, tents], col], axis=1).astype(np.int8)
+            place_top(X, -tents[:, -1].astype(float), b, lft, rgt, top)
         per_eps.append(tents.reshape(tents.shape[0], R))
     return _result(lat.n, per_eps)

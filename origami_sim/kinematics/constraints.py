@@ -162,7 +162,7 @@ def mobility(J: Array, rtol: float = RANK_RTOL) -> Mobility:
         shape=(int(J.shape[0]), int(J.shape[1])),
         null_dim=int(J.shape[1] - rank),
         rank=rank,
-        singular_values=s,
+        singular_values=np.asarray(s, dtype=np.float64),
         rtol=rtol,
     )
 

@@ -123,8 +123,8 @@ class _Problem:
 
 def _solve(J: Array, r: Array) -> Array:
     if J.shape[0] == J.shape[1]:
-        return np.linalg.solve(J, r)
-    return np.linalg.lstsq(J, r, rcond=None)[0]
+        return np.asarray(np.linalg.solve(J, r), dtype=np.float64)
+    return np.asarray(np.linalg.lstsq(J, r, rcond=None)[0], dtype=np.float64)
 
 
 def _newton(
@@ -174,7 +174,7 @@ def follow(
     g1 = np.broadcast_to(np.asarray(target, dtype=float), g0.shape).copy()
     prob = _Problem(mech, g0, g1)
     span = float(np.abs(g1 - g0).max())
-    if span == 0:
+    if span < 1e-12:
         raise OrigamiError("target drive equals the flat state: nothing to follow")
     t = start
     x, iters, ok, res = _newton(prob, _seed(mech, span * start), t, tol, 50)

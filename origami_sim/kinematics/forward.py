@@ -19,8 +19,8 @@ The construction is explicit, row by row:
    coincidence, the singular point where branches cross and the physical fold ends anyway
    (interference.py). Below such a point this construction stays on the branch whose n̂ follows
    the triangle, which is not the analytic continuation (the numerical path follower goes
-   through on the analytic one). A real solution needs cos ψ <= 1, i.e. |lr| <= 1: where it fails the branch does not exist
-   (the mechanism has locked) and the state is flagged.
+   through on the analytic one). A real solution needs cos ψ <= 1, i.e. |lr| <= 1: where it
+   fails the branch does not exist (the mechanism has locked) and the state is flagged.
 
 Row r+2's nodes are the tops of row r's rhombi, so one pass bottom-up places every node.
 Every plate edge keeps its length to rounding (checked in tests to 1e-12).
@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.geometry import dihedral_angles, fold_angles
+from origami_sim.kinematics.geometry import cross0, dihedral_angles, dot0, fold_angles_soa
 from origami_sim.pattern import THETA_FLAT, Drive, Lattice, check_drive, lattice
 
 Array = NDArray[np.float64]
@@ -43,6 +43,8 @@ Array = NDArray[np.float64]
 #: sin²ψ below -EXIST_TOL counts as "no real solution" (a locked branch); above it the
 #: rounding at the flat state (sin²ψ = 0 exactly in theory) is clamped to 0.
 EXIST_TOL = 1e-12
+#: Drive values per chunk in :func:`forward`.
+CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -112,10 +114,8 @@ def _bottom_rotations(lat: Lattice, gaps: Array) -> Array:
     return rho
 
 
-def place_vertices(
-    lat: Lattice, gaps: Array, tents: NDArray[np.int8]
-) -> tuple[Array, Array]:
-    """Vertex positions for pivot gaps and per-rhombus diagonal assignments.
+def place_vertices_soa(lat: Lattice, gaps: Array, tents: NDArray[np.int8]) -> tuple[Array, Array]:
+    """Vertex positions for pivot gaps and per-rhombus diagonal assignments, (V, 3, m) layout.
 
     Args:
         lat: the lattice.
@@ -123,61 +123,61 @@ def place_vertices(
         tents: (R,) or (m, R) diagonal assignment per rhombus, -1 mountain / +1 valley.
 
     Returns:
-        positions (m, V, 3) [plate sides] (NaN-free; clamped where the branch fails) and
-        margin (m, R) sin²ψ per rhombus (< 0 where the rhombus cannot close).
+        positions (V, 3, m) [plate sides] (clamped, not NaN, where the branch fails) and
+        margin (R, m) sin²ψ per rhombus (< 0 where the rhombus cannot close).
     """
     n, m = lat.n, gaps.shape[0]
-    X = np.zeros((m, len(lat.nodes), 3))
-    rho = _bottom_rotations(lat, gaps)
+    X = np.zeros((len(lat.nodes), 3, m))
+    rho = _bottom_rotations(lat, gaps).T  # (n, m)
     cos, sin = np.cos(rho), np.sin(rho)
     s3h = math.sqrt(3.0) / 2
-    # Start from the held node and chain outward along the base.
-    if n % 2:
-        c = (n - 1) // 2
-        start = lat.node(0, c)
-    else:
-        c = n // 2
-        start = lat.node(0, c)
-    X[:, start, :] = lat.flat[start]
-    base_dir = np.stack([cos, sin], axis=-1)  # (m, n, 2) direction of plate k's base
-    apex_off = np.stack([0.5 * cos - s3h * sin, 0.5 * sin + s3h * cos], axis=-1)
-    right = range(c, n)
-    for k in right:
+    # Start from the held node (left node of the middle plate, or the middle pivot) and chain
+    # outward along the base.
+    c = (n - 1) // 2 if n % 2 else n // 2
+    start = lat.node(0, c)
+    X[start] = lat.flat[start][:, None]
+    base = np.stack([cos, sin])  # (2, n, m) direction of plate k's base
+    apex = np.stack([0.5 * cos - s3h * sin, 0.5 * sin + s3h * cos])
+    for k in range(c, n):
         left = lat.node(0, k)
-        X[:, lat.node(0, k + 1), :2] = X[:, left, :2] + base_dir[:, k]
-        X[:, lat.node(1, k), :2] = X[:, left, :2] + apex_off[:, k]
+        X[lat.node(0, k + 1), :2] = X[left, :2] + base[:, k]
+        X[lat.node(1, k), :2] = X[left, :2] + apex[:, k]
     for k in range(c - 1, -1, -1):
-        rnode = lat.node(0, k + 1)
-        X[:, lat.node(0, k), :2] = X[:, rnode, :2] - base_dir[:, k]
-        X[:, lat.node(1, k), :2] = X[:, lat.node(0, k), :2] + apex_off[:, k]
-
-    margin = np.zeros((m, lat.n_rhombi))
-    side = -np.broadcast_to(np.asarray(tents, dtype=float), (m, lat.n_rhombi))
+        left = lat.node(0, k)
+        X[left, :2] = X[lat.node(0, k + 1), :2] - base[:, k]
+        X[lat.node(1, k), :2] = X[left, :2] + apex[:, k]
+    margin = np.zeros((lat.n_rhombi, m))
+    side = -np.broadcast_to(np.asarray(tents, dtype=float), (m, lat.n_rhombi)).T
     for i, (b, lft, rgt, top) in enumerate(lat.rhombi.tolist()):
-        _place_top(X, margin, side, i, b, lft, rgt, top)
+        margin[i] = place_top(X, side[i], b, lft, rgt, top)
     return X, margin
 
 
-def _place_top(
-    X: Array, margin: Array, side: Array, i: int, b: int, lft: int, rgt: int, top: int
-) -> None:
-    """Place rhombus i's top node in X (in place) and record its sin²ψ in margin[:, i]."""
+def place_vertices(lat: Lattice, gaps: Array, tents: NDArray[np.int8]) -> tuple[Array, Array]:
+    """:func:`place_vertices_soa` as positions (m, V, 3) and margin (m, R)."""
+    X, margin = place_vertices_soa(lat, gaps, tents)
+    return np.moveaxis(X, 2, 0), margin.T
+
+
+def place_top(X: Array, side: Array, b: int, lft: int, rgt: int, top: int) -> Array:
+    """Place one rhombus's top node in X (V, 3, m), in place; returns its sin²ψ, (m,).
+
+    ``side`` (m,) is +1 for a mountain diagonal (top on the +n̂ side), -1 for a valley.
+    """
     with np.errstate(invalid="ignore", divide="ignore"):
-        pb, pl, pr = X[:, b], X[:, lft], X[:, rgt]
+        pb, pl, pr = X[b], X[lft], X[rgt]
         mid = 0.5 * (pl + pr)
-        w2 = 0.25 * np.einsum("ij,ij->i", pr - pl, pr - pl)
-        e2 = 1.0 - w2
+        d = pr - pl
+        e2 = 1.0 - 0.25 * dot0(d, d)
         e = np.sqrt(e2)
-        u = (mid - pb) / e[:, None]
-        nrm = np.cross(pr - pb, pl - pb)
-        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+        u = (mid - pb) / e
+        nrm = cross0(pr - pb, pl - pb)
+        nrm /= np.sqrt(dot0(nrm, nrm))
         cpsi = 1.5 / e2 - 1.0
         s2 = 1.0 - cpsi * cpsi
-        margin[:, i] = np.where(np.isfinite(s2), s2, -np.inf)
         spsi = np.sqrt(np.clip(s2, 0.0, None))
-        # A mountain diagonal (-1) puts the top on the +n̂ side.
-        s = (side[:, i] * spsi)[:, None]
-        X[:, top] = mid + e[:, None] * (cpsi[:, None] * u + s * nrm)
+        X[top] = mid + e * (cpsi * u + (side * spsi) * nrm)
+        return np.where(np.isfinite(s2), s2, -np.inf)
 
 
 def forward(
@@ -205,20 +205,33 @@ def forward(
     gaps = gaps_for(lat.n, theta, drive)
     if tents is None:
         tents = lat.tents(pattern)
-    X, margin = place_vertices(lat, gaps, tents)
-    minmargin = margin.min(axis=1) if margin.shape[1] else np.zeros(gaps.shape[0])
-    in_range = np.all((gaps >= 0.0) & (gaps <= THETA_FLAT + 1e-15), axis=1)
-    exists = (minmargin >= -EXIST_TOL) & in_range
-    X = np.where(exists[:, None, None], X, np.nan)
-    fold = fold_angles(lat.crease_pattern, X)
-    # Exactly flat creases can come out as ±π·eps noise; fine for angles, and sign-free.
+    m = gaps.shape[0]
+    tents = np.broadcast_to(np.asarray(tents, dtype=np.int8), (m, lat.n_rhombi))
+    Xs = np.empty((len(lat.nodes), 3, m))
+    minmargin = np.zeros(m)
+    fold = np.empty((lat.crease_pattern.n_creases, m))
+    # Chunks keep the working set in cache: the construction is memory bound, not arithmetic.
+    for s in range(0, m, CHUNK):
+        sl = slice(s, min(s + CHUNK, m))
+        X, margin = place_vertices_soa(lat, gaps[sl], tents[sl])
+        if margin.shape[0]:
+            minmargin[sl] = margin.min(axis=0)
+        ok = (minmargin[sl] >= -EXIST_TOL) & np.all(
+            (gaps[sl] >= 0.0) & (gaps[sl] <= THETA_FLAT + 1e-15), axis=1
+        )
+        if not ok.all():
+            X[:, :, ~ok] = np.nan
+        Xs[:, :, sl] = X
+        fold[:, sl] = fold_angles_soa(lat.crease_pattern, X)
+    exists = ~np.isnan(Xs[0, 0])
+    fold_t = fold.T
     return State(
         gaps=gaps,
-        positions=X,
+        positions=np.moveaxis(Xs, 2, 0),
         exists=exists,
         margin=minmargin,
-        fold=fold,
-        dihedral=dihedral_angles(fold),
+        fold=fold_t,
+        dihedral=dihedral_angles(fold_t),
     )
 
 

@@ -1,7 +1,9 @@
 """Measurements on folded states of a generic crease pattern: fold angles, lengths, angles.
 
 All functions take vertex positions X of shape (..., V, 3) [plate sides] and broadcast over the
-leading axes.
+leading axes. The fold angles are computed component by component on the "structure of arrays"
+layout (V, 3, ...), which keeps every operation on contiguous runs of states: ``*_soa`` take
+that layout directly (the forward kinematics builds it), the others transpose to it.
 """
 
 from __future__ import annotations
@@ -14,12 +16,47 @@ from origami_sim.pattern import AngleDrive, CreasePattern
 Array = NDArray[np.float64]
 
 
+def cross0(a: Array, b: Array) -> Array:
+    """Cross product over axis 0 (the component axis of the (3, ...) layout)."""
+    return np.stack(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+def dot0(a: Array, b: Array) -> Array:
+    """Dot product over axis 0."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def to_soa(X: Array) -> Array:
+    """(..., V, 3) -> (V, 3, ...) contiguous."""
+    return np.ascontiguousarray(np.moveaxis(X, (-2, -1), (0, 1)))
+
+
+def face_normals_soa(pattern: CreasePattern, Xs: Array) -> Array:
+    """(F, 3, ...) unit plate normals, +z in the flat sheet, from Xs (V, 3, ...)."""
+    f = pattern.faces
+    p0 = Xs[f[:, 0]]
+    nrm = cross0(np.moveaxis(Xs[f[:, 1]] - p0, 1, 0), np.moveaxis(Xs[f[:, 2]] - p0, 1, 0))
+    nrm /= np.sqrt(dot0(nrm, nrm))
+    return np.moveaxis(nrm, 0, 1)
+
+
 def face_normals(pattern: CreasePattern, X: Array) -> Array:
     """(..., F, 3) unit normals of the plates, oriented as +z in the flat sheet."""
-    f = pattern.faces
-    p0, p1, p2 = X[..., f[:, 0], :], X[..., f[:, 1], :], X[..., f[:, 2], :]
-    nrm = np.cross(p1 - p0, p2 - p0)
-    return nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)
+    return np.moveaxis(face_normals_soa(pattern, to_soa(X)), (0, 1), (-2, -1))
+
+
+def fold_angles_soa(pattern: CreasePattern, Xs: Array) -> Array:
+    """(C, ...) fold angles from positions in the (V, 3, ...) layout; see :func:`fold_angles`."""
+    n = face_normals_soa(pattern, Xs)
+    cf = pattern.crease_faces
+    n1 = np.moveaxis(n[cf[:, 0]], 1, 0)  # (3, C, ...)
+    n2 = np.moveaxis(n[cf[:, 1]], 1, 0)
+    c = pattern.creases
+    e = np.moveaxis(Xs[c[:, 1]] - Xs[c[:, 0]], 1, 0)
+    # |e| is irrelevant to atan2 only if both arguments carry it: scale cos by |e| too.
+    return np.arctan2(dot0(cross0(n2, n1), e), dot0(n1, n2) * np.sqrt(dot0(e, e)))
 
 
 def fold_angles(pattern: CreasePattern, X: Array) -> Array:
@@ -29,15 +66,7 @@ def fold_angles(pattern: CreasePattern, X: Array) -> Array:
     range (-π, π]. With ê the unit crease direction a -> b and n1, n2 the normals of the plates
     left and right of it, the fold angle is atan2((n2 × n1)·ê, n1·n2).
     """
-    n = face_normals(pattern, X)
-    cf = pattern.crease_faces
-    n1, n2 = n[..., cf[:, 0], :], n[..., cf[:, 1], :]
-    c = pattern.creases
-    e = X[..., c[:, 1], :] - X[..., c[:, 0], :]
-    e = e / np.linalg.norm(e, axis=-1, keepdims=True)
-    sin = np.einsum("...i,...i->...", np.cross(n2, n1), e)
-    cos = np.einsum("...i,...i->...", n1, n2)
-    return np.arctan2(sin, cos)
+    return np.moveaxis(fold_angles_soa(pattern, to_soa(X)), 0, -1)
 
 
 def dihedral_angles(fold: Array) -> Array:

@@ -79,9 +79,7 @@ def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.
     return ~np.any(sep & ok, axis=-1)
 
 
-def _plate_hits(
-    n: int, X: Array, pairs: NDArray[np.intp] | None = None
-) -> NDArray[np.bool_]:
+def _plate_hits(n: int, X: Array, pairs: NDArray[np.intp] | None = None) -> NDArray[np.bool_]:
     """(m, P) which plate pairs (default: all that share no vertex) intersect in X (m, V, 3)."""
     lat = lattice(n)
     pp = _pairs(n)[0] if pairs is None else pairs
@@ -164,8 +162,10 @@ def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> 
         if hits.any():
             k = c0 + int(np.argmax(hits.any(axis=1)))
             # All pairs in the bisection: another pair may touch first inside the bracket.
-            theta_p = float(g[0]) if k == 0 else _bisect(
-                lambda t: bool(_plate_hits(n, positions(t)).any()), g[k - 1], g[k]
+            theta_p = (
+                float(g[0])
+                if k == 0
+                else _bisect(lambda t: bool(_plate_hits(n, positions(t)).any()), g[k - 1], g[k])
             )
             pp = _pairs(n)[0]
             now = _plate_hits(n, positions(theta_p))[0]
@@ -181,15 +181,20 @@ def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> 
         _, vp = _pairs(n)
         vn = lat.vertex_names
         for k, p in sorted(zip(*np.nonzero(low), strict=True)):
-            t_min, d_min = _golden(
-                lambda t, p=p: float(_min_vertex_distance(n, positions(t))[0, p]),
-                float(g[k + 2]),
-                float(g[k]),
-            )
+
+            def dist(t: float, p: int = int(p)) -> float:
+                return float(_min_vertex_distance(n, positions(t))[0, p])
+
+            t_min, d_min = _golden(dist, float(g[k + 2]), float(g[k]))
             if d_min < COINCIDENCE_TOL and (theta_v is None or t_min > theta_v):
                 theta_v, detail_v = t_min, f"{vn[vp[p, 0]]} meets {vn[vp[p, 1]]}"
             if theta_v is not None and g[k] < theta_v:
                 break
+        # The last grid point can be θ = 0 itself, where the gaps close and l = r meet.
+        last = D[-1]
+        if theta_v is None and g[-1] == 0.0 and (last < COINCIDENCE_TOL).any():
+            p = int(np.argmax(last < COINCIDENCE_TOL))
+            theta_v, detail_v = 0.0, f"{vn[vp[p, 0]]} meets {vn[vp[p, 1]]}"
     if theta_p is not None and (theta_v is None or theta_p >= theta_v):
         return FoldingRange(n, pattern, lock, theta_p, "plates", detail_p)
     if theta_v is not None:

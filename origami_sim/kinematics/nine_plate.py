@@ -227,14 +227,16 @@ def build_chain() -> TransformChain:
         fit = transform(alpha, b, 0.0, c)[0]
         residual = max(residual, float(np.abs(fit - rel).max()))
         table[(i, j)] = (alpha, b, c)
-    sigma, local, plates = {}, {}, {}
+    sigma: dict[int, int] = {}
+    local: dict[int, Array] = {}
+    plates: dict[int, tuple[int, int, int]] = {}
     for i, (plate, (o, t)) in FRAMES.items():
-        verts = tuple(idx[ch] for ch in plate)
+        verts = (idx[plate[0]], idx[plate[1]], idx[plate[2]])
         apex = next(v for v in verts if v not in (idx[o], idx[t]))
         loc = np.linalg.solve(frames[i], np.c_[P[list(verts)], np.ones(3)].T).T[:, :3]
         local[i] = loc
         sigma[i] = -1 if loc[verts.index(apex), 1] > 0 else 1
-        plates[i] = verts  # type: ignore[assignment]
+        plates[i] = verts
     local[0] = np.linalg.solve(w0, np.c_[P[[idx["B"], idx["C"], idx["J"]]], np.ones(3)].T).T[:, :3]
     plates[0] = (idx["B"], idx["C"], idx["J"])
     return TransformChain(table, sigma, local, plates, w0, residual)

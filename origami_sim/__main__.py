@@ -1,0 +1,7 @@
+"""``python -m origami_sim`` runs the ``origami-sim`` command."""
+
+import sys
+
+from origami_sim.cli import main
+
+sys.exit(main())

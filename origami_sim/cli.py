@@ -1,0 +1,249 @@
+"""The ``origami-sim`` command.
+
+    origami-sim analyze --plates N [--patterns all|P,P,...] [--json]
+    origami-sim angles  --plates N --pattern P --theta DEG[,DEG...] [--json]
+    origami-sim angles  --plates N --pattern P --drive free --gaps DEG,...[;DEG,...] [--json]
+
+Bad input is one line on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+import numpy as np
+
+from origami_sim.errors import OrigamiError
+from origami_sim.pattern import (
+    DRIVES,
+    check_pattern,
+    lattice,
+    n_from_plates,
+    pattern_count,
+)
+
+PROG = "origami-sim"
+#: analyze lists every pattern's folding range up to this many patterns unless asked for all.
+DEFAULT_RANGE_PATTERNS = 32
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        # One line, exit 2 (argparse would print the usage block first).
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _degrees_list(text: str, what: str) -> list[float]:
+    try:
+        vals = [float(v) for v in text.split(",") if v.strip() != ""]
+    except ValueError:
+        raise OrigamiError(f"{what} must be comma-separated degrees, got {text!r}") from None
+    if not vals:
+        raise OrigamiError(f"{what} needs at least one value in degrees")
+    for v in vals:
+        if not (math.isfinite(v) and 0.0 <= v <= 60.0):
+            raise OrigamiError(f"{what} values must be in [0, 60] degrees, got {v:g}")
+    return vals
+
+
+def _patterns(text: str | None, n: int) -> list[int] | None:
+    count = pattern_count(n)
+    if text is None:
+        return None if count <= DEFAULT_RANGE_PATTERNS else list(range(DEFAULT_RANGE_PATTERNS))
+    if text == "all":
+        return None
+    out = []
+    for tok in text.split(","):
+        try:
+            out.append(check_pattern(n, int(tok)))
+        except ValueError:
+            raise OrigamiError(
+                f"--patterns takes 'all' or comma-separated integers in 0..{count - 1}, "
+                f"got {text!r}"
+            ) from None
+    return out
+
+
+def _fmt(x: float | None, nd: int = 2) -> str:
+    return "-" if x is None else f"{x:.{nd}f}"
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    from origami_sim.analysis import analyze
+
+    n = n_from_plates(args.plates)
+    pats = _patterns(args.patterns, n)
+    res = analyze(n, pats)
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    d = res["dof"]
+    sh = res["jacobian_shapes"]
+    print(
+        f"{n * n}-plate mechanism (n = {n}): {res['vertices']} vertices, "
+        f"{res['creases']} creases, {res['rhombi']} rhombi"
+    )
+    print(
+        "\nDegrees of freedom (null-space dimension of the constraint Jacobian, "
+        f"rank tolerance {res['rank_rtol']:g}·σ_max):"
+    )
+    print(f"  {'drive':<10} {'Jacobian':>10} {'flat':>6} {'folded':>7}")
+    for drive in DRIVES:
+        shape = "x".join(str(v) for v in sh[drive]["folded"])
+        print(f"  {drive:<10} {shape:>10} {d[drive]['flat']:>6} {d[drive]['folded']:>7}")
+    if "paper_jacobian" in res:
+        pj = res["paper_jacobian"]
+        print(
+            f"\nPaper's Jacobian (eq. 2-4): {pj['shape'][0]}x{pj['shape'][1]}, null space "
+            f"{pj['null_dim_folded']} folded (θ = {pj['folded_theta_deg']:g}°), "
+            f"{pj['null_dim_flat']} flat"
+        )
+    p = res["patterns"]
+    print(
+        f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']}; enumerated "
+        f"{p['enumerated']} of {p['candidates']} tent choices "
+        f"({'one diagonal sign per row' if p['row_uniform'] else 'not row-uniform'})"
+    )
+    print("\nFolding range under the symmetric drive (θ going down from 60°):")
+    print(f"  {'pattern':>7} {'lock':>8} {'interference':>13}  what")
+    for r in res["ranges"]:
+        print(
+            f"  {r['pattern']:>7} {_fmt(r['lock_deg']):>8} "
+            f"{_fmt(r['interference_deg']):>13}  {r['detail'] or ''}"
+        )
+    if pats is not None and len(pats) < pattern_count(n):
+        print(f"  ({len(pats)} of {pattern_count(n)} patterns; --patterns all for every one)")
+    return 0
+
+
+def _state_json(lat: Any, st: Any, i: int, theta_deg: float | None) -> dict[str, Any]:
+    cp = lat.crease_pattern
+    exists = bool(st.exists[i])
+    out: dict[str, Any] = {
+        "theta_deg": theta_deg,
+        "gaps_deg": [math.degrees(g) for g in st.gaps[i]],
+        "exists": exists,
+    }
+    if exists:
+        out["vertices"] = {
+            name: [float(c) for c in st.positions[i, v]] for v, name in enumerate(cp.vertex_names)
+        }
+        out["creases"] = {
+            name: {
+                "fold_angle_deg": math.degrees(float(st.fold[i, c])),
+                "dihedral_deg": math.degrees(float(st.dihedral[i, c])),
+            }
+            for c, name in enumerate(cp.crease_names)
+        }
+    else:
+        out["vertices"] = None
+        out["creases"] = None
+    return out
+
+
+def cmd_angles(args: argparse.Namespace) -> int:
+    from origami_sim.kinematics.forward import forward
+
+    n = n_from_plates(args.plates)
+    pattern = check_pattern(n, args.pattern)
+    lat = lattice(n)
+    if args.drive == "symmetric":
+        if args.gaps is not None:
+            raise OrigamiError("--gaps is for --drive free; the symmetric drive takes --theta")
+        if args.theta is None:
+            raise OrigamiError("--theta DEG[,DEG...] is required with the symmetric drive")
+        thetas = _degrees_list(args.theta, "--theta")
+        st = forward(n, pattern, np.radians(thetas))
+        labels: list[float | None] = list(thetas)
+    else:
+        if args.gaps is None:
+            raise OrigamiError(f"--drive free needs --gaps with {n - 1} value(s) per state")
+        states = [_degrees_list(s, "--gaps") for s in args.gaps.split(";")]
+        for s in states:
+            if len(s) != n - 1:
+                raise OrigamiError(
+                    f"--gaps needs {n - 1} value(s) per state for n = {n} (one per pivot), "
+                    f"got {len(s)}"
+                )
+        st = forward(n, pattern, np.radians(np.array(states).reshape(len(states), n - 1)), "free")
+        labels = [None] * len(states)
+    res = {
+        "n": n,
+        "pattern": pattern,
+        "drive": args.drive,
+        "states": [_state_json(lat, st, i, t) for i, t in enumerate(labels)],
+    }
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    for s in res["states"]:
+        head = (
+            f"θ = {s['theta_deg']:g}°"
+            if s["theta_deg"] is not None
+            else "gaps = " + ", ".join(f"{g:g}°" for g in s["gaps_deg"])
+        )
+        if not s["exists"]:
+            print(f"{head}: the branch of pattern {pattern} does not exist here (locked)")
+            continue
+        print(f"{head}:")
+        print(f"  {'vertex':<7} {'x':>9} {'y':>9} {'z':>9}")
+        for name, (x, y, z) in s["vertices"].items():
+            print(f"  {name:<7} {x:>9.5f} {y:>9.5f} {z:>9.5f}")
+        print(f"  {'crease':<9} {'fold [deg]':>11} {'dihedral [deg]':>15}")
+        for name, c in s["creases"].items():
+            print(f"  {name:<9} {c['fold_angle_deg']:>11.4f} {c['dihedral_deg']:>15.4f}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(
+        prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
+    )
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    a = sub.add_parser("analyze", help="DOF, folding patterns and folding ranges")
+    a.add_argument("--plates", required=True, help="plate count n² (1, 4, 9, ..., 400)")
+    a.add_argument(
+        "--patterns",
+        default=None,
+        help=f"patterns whose folding range to list: 'all' or P,P,... "
+        f"(default: all up to {DEFAULT_RANGE_PATTERNS} patterns, else the first "
+        f"{DEFAULT_RANGE_PATTERNS})",
+    )
+    a.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    a.set_defaults(func=cmd_analyze)
+    g = sub.add_parser("angles", help="vertex positions and fold angles at given drive values")
+    g.add_argument("--plates", required=True, help="plate count n² (1, 4, 9, ..., 400)")
+    g.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
+    g.add_argument(
+        "--theta",
+        default=None,
+        help="symmetric drive angles θ, DEG[,DEG...] in [0, 60] (60 = flat)",
+    )
+    g.add_argument("--drive", choices=DRIVES, default="symmetric")
+    g.add_argument(
+        "--gaps",
+        default=None,
+        help="free drive: n-1 pivot gaps DEG,... per state, states separated by ';'",
+    )
+    g.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    g.set_defaults(func=cmd_angles)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except OrigamiError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""The origami-sim command: analyze and angles, JSON shapes, bad input."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from origami_sim.cli import main
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_analyze_json_nine_plate(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "analyze", "--plates", "9", "--json")
+    assert code == 0
+    res = json.loads(out)
+    assert res["n"] == 3 and res["plates"] == 9 and res["creases"] == 9
+    assert res["dof"] == {"symmetric": {"flat": 3, "folded": 1}, "free": {"flat": 3, "folded": 2}}
+    assert res["patterns"]["formula"] == res["patterns"]["enumerated"] == 4
+    assert [r["pattern"] for r in res["ranges"]] == [0, 1, 2, 3]
+    for r in res["ranges"]:
+        assert r["lock_deg"] is None
+        assert r["interference_deg"] == pytest.approx(
+            math.degrees(2 * math.atan(1 / (3 * math.sqrt(3)))), abs=1e-6
+        )
+    assert res["paper_jacobian"] == {
+        "shape": [29, 30],
+        "null_dim_folded": 1,
+        "null_dim_flat": 3,
+        "folded_theta_deg": 40.0,
+        "rank_rtol": 1e-9,
+    }
+
+
+def test_analyze_text(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "analyze", "--plates", "16")
+    assert code == 0
+    assert "enumerated 8 of 64" in out and "symmetric" in out
+
+
+def test_analyze_large_n_lists_some_ranges(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "analyze", "--plates", "64", "--patterns", "0,5", "--json")
+    res = json.loads(out)
+    assert code == 0 and [r["pattern"] for r in res["ranges"]] == [0, 5]
+    assert res["dof"]["free"]["folded"] == 7 and "paper_jacobian" not in res
+
+
+def test_angles_json(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(
+        capsys, "angles", "--plates", "9", "--pattern", "2", "--theta", "40,10", "--json"
+    )
+    assert code == 0
+    res = json.loads(out)
+    assert res["n"] == 3 and res["pattern"] == 2 and len(res["states"]) == 2
+    s = res["states"][0]
+    assert s["theta_deg"] == 40 and s["exists"]
+    assert set(s["vertices"]) == set("ABCDEFGHIJ")
+    assert s["vertices"]["B"] == [-0.5, 0.0, 0.0]
+    assert set(s["creases"]) == {"B-I", "J-B", "B-H", "C-J", "E-C", "C-F", "J-H", "F-J", "J-G"}
+    c = s["creases"]["J-G"]
+    assert c["dihedral_deg"] == pytest.approx(180 - abs(c["fold_angle_deg"]))
+    assert c["fold_angle_deg"] > 0  # pattern 2: row 1 valley
+
+
+def test_angles_locked_state(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "angles", "--plates", "16", "--theta", "5", "--json")
+    s = json.loads(out)["states"][0]
+    assert code == 0 and s["exists"] is False and s["vertices"] is None
+
+
+def test_angles_free_drive(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(
+        capsys,
+        "angles",
+        "--plates",
+        "16",
+        "--drive",
+        "free",
+        "--gaps",
+        "55,52,56;58,59,57",
+        "--json",
+    )
+    res = json.loads(out)
+    assert code == 0 and len(res["states"]) == 2
+    assert res["states"][0]["gaps_deg"] == pytest.approx([55, 52, 56])
+    assert set(res["states"][0]["vertices"]) >= {"0.0", "4.0"}
+    assert "0.1-1.0" in res["states"][0]["creases"] or "1.0-0.1" in res["states"][0]["creases"]
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["analyze", "--plates", "0"], "perfect square"),
+        (["analyze", "--plates", "-4"], "perfect square"),
+        (["analyze", "--plates", "8"], "not a perfect square"),
+        (["analyze", "--plates", "2.5"], "perfect square"),
+        (["analyze", "--plates", "abc"], "perfect square"),
+        (["analyze", "--plates", "441"], "supported limit of 400"),
+        (["analyze", "--plates", "9", "--patterns", "7"], "0..3"),
+        (["angles", "--plates", "9", "--pattern", "4", "--theta", "30"], "0..3"),
+        (["angles", "--plates", "9", "--theta", "61"], "[0, 60]"),
+        (["angles", "--plates", "9", "--theta", "x"], "comma-separated"),
+        (["angles", "--plates", "9"], "--theta"),
+        (["angles", "--plates", "16", "--drive", "free", "--gaps", "40,40"], "3 value(s)"),
+        (["angles", "--plates", "9", "--gaps", "40,40"], "--drive free"),
+    ],
+)
+def test_bad_input(capsys: pytest.CaptureFixture[str], args: list[str], needle: str) -> None:
+    code, out, err = run(capsys, *args)
+    assert code == 2 and out == ""
+    assert needle in err and err.count("\n") == 1 and err.startswith("origami-sim: error:")
+
+
+def test_argparse_errors_are_one_line() -> None:
+    """Unknown choices and missing arguments also exit 2 with one line, no traceback."""
+    for args in (["angles", "--plates", "9", "--drive", "sideways", "--theta", "3"], ["bogus"]):
+        p = subprocess.run(
+            [sys.executable, "-m", "origami_sim", *args],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert p.returncode == 2 and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr
+        assert "symmetric" in p.stderr or "analyze" in p.stderr
