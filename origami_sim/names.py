@@ -46,3 +46,58 @@ def plate_name(vertex_names: tuple[str, str, str] | list[str]) -> str:
     if all(len(v) == 1 for v in vertex_names):
         return "".join(vertex_names)
     return "-".join(vertex_names)
+
+
+# -- MuJoCo element names ----------------------------------------------------------------------
+# Every body, joint, equality, actuator, sensor and camera name the builder writes comes from
+# here, so the simulation, the envs and the tests look them up the same way.
+
+CAMERAS = ("overview", "top", "side")
+HOME_KEY = "home"
+
+
+def body(plate: str) -> str:
+    """Body of a plate."""
+    return f"plate_{plate}"
+
+
+def mesh(plate: str) -> str:
+    return f"mesh_{plate}"
+
+
+def crease_joint(crease: str) -> str:
+    """Hinge joint of a crease on the spanning tree."""
+    return f"crease_{crease}"
+
+
+def pivot_joint(vertex: str) -> str:
+    """In-plane hinge of a pivot; its coordinate is the gap angle [rad]."""
+    return f"pivot_{vertex}"
+
+
+def gauge_joint(vertex: str) -> str:
+    """Hinge that hangs the plate left of a held pivot from the world (even n)."""
+    return f"gauge_{vertex}"
+
+
+def loop_equality(crease: str, vertex: str) -> str:
+    """Connect equality closing a loop at one end of a crease off the tree."""
+    return f"loop_{crease}_{vertex}"
+
+
+def coupling_equality(vertex: str) -> str:
+    """Joint equality holding a pivot's gap equal to the driving one (symmetric drive)."""
+    return f"couple_{vertex}"
+
+
+def gauge_equality(vertex: str) -> str:
+    return f"gauge_{vertex}"
+
+
+def actuator(vertex: str | None = None) -> str:
+    """Position actuator on the driving angle (symmetric: one, "drive")."""
+    return "drive" if vertex is None else f"drive_{vertex}"
+
+
+def sensor(joint: str) -> str:
+    return f"q_{joint}"

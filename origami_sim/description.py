@@ -1,0 +1,118 @@
+"""What the MJCF builder needs to know about a mechanism, independent of the n² lattice.
+
+A :class:`ModelDescription` is plain data (pure NumPy, no mujoco): the crease pattern, which
+plate is welded to the world, the in-plane pivots (hinges about the plane normal at a vertex
+between two plates), which pivot hangs from the world when no plate is held, the driven pivots
+and their coupling, the M/V assignment, and a folded "home" state that closes every loop. The
+n²-plate mechanism is one producer (:func:`from_lattice`); crease patterns read from FOLD files
+can be another.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.interference import folding_range
+from origami_sim.pattern import THETA_FLAT, CreasePattern, Drive, check_drive, lattice
+
+Array = NDArray[np.float64]
+
+#: Home state: this far folded from flat [rad] (or less, if the range is shorter).
+HOME_FOLD = math.radians(2.0)
+
+
+@dataclass(frozen=True)
+class Pivot:
+    """An in-plane hinge about +z at ``vertex`` between plates ``left`` and ``right``.
+
+    Its coordinate is the gap angle ∠(a, vertex, b) between the left plate's edge to ``a`` and
+    the right plate's edge to ``b`` (``flat_gap`` in the flat sheet); closing the gap turns the
+    right plate counter-clockwise relative to the left one by flat_gap - gap.
+    """
+
+    vertex: int
+    left: int
+    right: int
+    a: int
+    b: int
+    flat_gap: float
+    name: str
+
+
+@dataclass(frozen=True, eq=False)
+class ModelDescription:
+    """Everything the MJCF builder needs.
+
+    Attributes:
+        pattern: vertices, plates and creases (flat, plate sides).
+        fixed_plate: plate welded to the world, or None (then ``root_pivot`` hangs from it).
+        pivots: in-plane hinges.
+        root_pivot: index into ``pivots`` of the pivot held in the world when no plate is.
+        driven: indices into ``pivots`` of the actuated pivots.
+        coupled: True: one actuator on ``driven[0]``, every other pivot equal to it
+            (symmetric drive); False: one actuator per driven pivot.
+        mv: (C,) mountain (-1) / valley (+1) assignment.
+        home_positions: (V, 3) a folded state on the branch that closes every loop.
+        home_gaps: (P,) pivot gaps at home [rad].
+        gap_range: (lo, hi) range of the driving angle [rad].
+        label: human name of the mechanism.
+    """
+
+    pattern: CreasePattern
+    fixed_plate: int | None
+    pivots: tuple[Pivot, ...]
+    root_pivot: int | None
+    driven: tuple[int, ...]
+    coupled: bool
+    mv: NDArray[np.int8]
+    home_positions: Array
+    home_gaps: Array
+    gap_range: tuple[float, float]
+    label: str
+
+
+def from_lattice(
+    n: int, pattern: int = 0, drive: Drive = "symmetric", home_fold: float = HOME_FOLD
+) -> ModelDescription:
+    """The n²-plate mechanism on the branch of ``pattern``, ready for the MJCF builder."""
+    lat = lattice(n)
+    drive = check_drive(drive)
+    cp = lat.crease_pattern
+    pivots = tuple(
+        Pivot(
+            vertex=int(lat.pivots[k - 1]),
+            left=k - 1,
+            right=k,
+            a=lat.node(1, k - 1),
+            b=lat.node(1, k),
+            flat_gap=THETA_FLAT,
+            name=lat.vertex_names[int(lat.pivots[k - 1])],
+        )
+        for k in range(1, n)
+    )
+    rng = folding_range(n, pattern) if n > 1 else None
+    end = rng.end if rng is not None else 0.0
+    fold = min(home_fold, 0.25 * (THETA_FLAT - end)) if n > 1 else 0.0
+    theta = THETA_FLAT - fold
+    state = forward(n, pattern, theta)
+    if not state.exists[0]:  # pragma: no cover - the range check above prevents it
+        raise OrigamiError(f"no home state for n = {n}, pattern {pattern}")
+    return ModelDescription(
+        pattern=cp,
+        fixed_plate=lat.fixed_plate,
+        pivots=pivots,
+        root_pivot=None if n % 2 else n // 2 - 1,
+        driven=(0,) if drive == "symmetric" else tuple(range(n - 1)),
+        coupled=drive == "symmetric",
+        mv=lat.mv_assignment(pattern),
+        home_positions=state.positions[0],
+        home_gaps=state.gaps[0],
+        gap_range=(end, THETA_FLAT),
+        label=f"{n * n}-plate mechanism, pattern {pattern}, {drive} drive",
+    )

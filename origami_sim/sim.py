@@ -1,0 +1,433 @@
+"""Fold a mechanism in MuJoCo under a driving schedule and measure it against the kinematics.
+
+:func:`simulate` starts from the model's ``home`` keyframe, moves the drive target along a
+quasi-static ramp to ``theta_end`` and, every ``sample_every`` steps, measures from the body
+poses alone (not from joint coordinates):
+
+* every crease's fold angle, tree hinges and loop-closing creases alike, from the two plates'
+  normals and the crease direction (the FOLD convention of the kinematics);
+* the pivot gaps actually reached (the driving angles);
+* the loop-closure gap: the largest distance between two plates' copies of one vertex.
+
+It stops at the target, at the first plate-plate contact ("contact", θ reported), when the
+drive stalls behind its target ("lock"), or on divergence (a MuJoCo warning or a non-finite
+state: "diverged"). The cross-check evaluates the closed-form kinematics at the drive angles
+actually reached and reports the largest |fold-angle error| per crease.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim import names
+from origami_sim.compare import distance_to_branch, error_at_gaps
+from origami_sim.description import ModelDescription, from_lattice
+from origami_sim.errors import OrigamiError
+from origami_sim.mjcf import Layout, Physical, compile_model
+from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_n, check_pattern
+
+Array = NDArray[np.float64]
+StopReason = Literal["target", "contact", "lock", "diverged"]
+
+#: The drive "stalls" (lock) when it lags its target by more than this [rad] while moving
+#: slower than LOCK_SPEED times the ramp rate, for LOCK_TIME [s]. (A servo following a ramp
+#: lags too, but keeps moving.)
+LOCK_LAG = math.radians(1.0)
+LOCK_SPEED = 0.1
+LOCK_TIME = 0.1
+#: After the ramp, hold until the drive is this close to its target [rad] ...
+SETTLE_TOL = math.radians(0.05)
+#: ... for at most this long [s]; then the drive is stuck short of its target ("lock").
+SETTLE_MAX = 1.0
+#: A sample farther than this from the closed form at its own gaps is off the branch [rad].
+BRANCH_TOL = math.radians(2.0)
+
+
+@dataclass(frozen=True)
+class Measured:
+    """Measurements at k samples.
+
+    Attributes:
+        time: (k,) [s].
+        ctrl: (k, U) actuator targets [rad].
+        gaps: (k, P) pivot gaps from the body poses [rad].
+        fold: (k, C) fold angles from the body poses [rad].
+        loop_gap: (k,) largest vertex mismatch between plates [plate sides].
+        ncontact: (k,) plate-plate contacts.
+    """
+
+    time: Array
+    ctrl: Array
+    gaps: Array
+    fold: Array
+    loop_gap: Array
+    ncontact: NDArray[np.int_]
+
+
+@dataclass
+class SimResult:
+    """A simulated fold, measured and cross-checked.
+
+    ``analytic`` holds the closed-form fold angles at the measured gaps, ``error`` the wrapped
+    difference; ``max_error_per_crease`` the largest |error| per crease [rad] over the run.
+    """
+
+    n: int
+    pattern: int
+    drive: Drive
+    theta_start: float
+    theta_end: float
+    theta_target: float
+    stop_reason: StopReason
+    stop_detail: str
+    contact_theta: float | None
+    contact_plates: tuple[str, str] | None
+    measured: Measured
+    analytic: Array
+    error: Array
+    max_error_per_crease: Array
+    max_loop_gap: float
+    max_branch_distance: float
+    steps: int
+    wall_s: float
+    sim_time: float
+    crease_names: tuple[str, ...]
+    xml: str = field(repr=False, default="")
+
+    @property
+    def max_fold_angle_error(self) -> float:
+        return float(self.max_error_per_crease.max()) if self.max_error_per_crease.size else 0.0
+
+    def summary(self) -> dict[str, object]:
+        """The ``origami-sim simulate --json`` object."""
+        deg = math.degrees
+        return {
+            "n": self.n,
+            "plates": self.n * self.n,
+            "pattern": self.pattern,
+            "drive": self.drive,
+            "theta_start_deg": deg(self.theta_start),
+            "theta_end_deg": deg(self.theta_end),
+            "theta_target_deg": deg(self.theta_target),
+            "stop_reason": self.stop_reason,
+            "stop_detail": self.stop_detail,
+            "contact_theta_deg": None if self.contact_theta is None else deg(self.contact_theta),
+            "contact_plates": None if self.contact_plates is None else list(self.contact_plates),
+            "max_fold_angle_error_deg": deg(self.max_fold_angle_error),
+            "max_fold_angle_error_per_crease_deg": {
+                c: deg(float(e))
+                for c, e in zip(self.crease_names, self.max_error_per_crease, strict=True)
+            },
+            "max_loop_gap": self.max_loop_gap,
+            "max_branch_distance_deg": math.degrees(self.max_branch_distance),
+            "steps": self.steps,
+            "sim_time_s": self.sim_time,
+            "wall_s": self.wall_s,
+            "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
+        }
+
+
+class Probe:
+    """Reads the measured quantities of :class:`Measured` from an MjData, by body poses."""
+
+    def __init__(
+        self, model: mujoco.MjModel, desc: ModelDescription, layout: Layout, side: float
+    ) -> None:
+        self.desc, self.layout, self.side = desc, layout, side
+        self.body_ids = np.array([model.body(b).id for b in layout.bodies])
+        cp = desc.pattern
+        self.cf = cp.crease_faces
+        # Crease ends (a, b) as corner indices within the left plate.
+        faces = cp.faces
+        self.corner = np.array(
+            [
+                [list(faces[f1]).index(a), list(faces[f1]).index(b)]
+                for (a, b), (f1, _) in zip(cp.creases, cp.crease_faces, strict=True)
+            ],
+            dtype=np.intp,
+        ).reshape(-1, 2)
+        # Each vertex's copies: (plate, corner) pairs.
+        copies: list[list[tuple[int, int]]] = [[] for _ in range(cp.n_vertices)]
+        for f, tri in enumerate(faces.tolist()):
+            for j, v in enumerate(tri):
+                copies[v].append((f, j))
+        pairs = [(c[0], c[i]) for c in copies for i in range(1, len(c))]
+        self.copy_a = np.array([p[0] for p in pairs], dtype=np.intp).reshape(-1, 2)
+        self.copy_b = np.array([p[1] for p in pairs], dtype=np.intp).reshape(-1, 2)
+        piv = desc.pivots
+
+        def corner_of(f: int, v: int) -> int:
+            return list(faces[f]).index(v)
+
+        self.piv = np.array(
+            [
+                [
+                    p.left,
+                    corner_of(p.left, p.vertex),
+                    corner_of(p.left, p.a),
+                    p.right,
+                    corner_of(p.right, p.vertex),
+                    corner_of(p.right, p.b),
+                ]
+                for p in piv
+            ],
+            dtype=np.intp,
+        ).reshape(-1, 6)
+
+    def vertices(self, xpos: Array, xmat: Array) -> Array:
+        """(..., F, 3, 3) every plate's corners in the world, in plate sides."""
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        loc = self.layout.local_vertices  # (F, 3, 3)
+        return (xpos[..., None, :] + np.einsum("...ij,...vj->...vi", R, loc)) / self.side
+
+    def measure(self, xpos: Array, xmat: Array) -> tuple[Array, Array, Array]:
+        """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)."""
+        P = self.vertices(xpos, xmat)
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        normal = R[..., :, 2]  # body z = plate normal (frames are world-parallel when flat)
+        n1, n2 = normal[..., self.cf[:, 0], :], normal[..., self.cf[:, 1], :]
+        left = P[..., self.cf[:, 0], :, :]
+        ia = self.corner[:, 0]
+        ib = self.corner[:, 1]
+        c = np.arange(len(ia))
+        e = left[..., c, ib, :] - left[..., c, ia, :]
+        sin = np.einsum("...i,...i->...", np.cross(n2, n1), e)
+        cos = np.einsum("...i,...i->...", n1, n2) * np.linalg.norm(e, axis=-1)
+        fold = np.arctan2(sin, cos)
+        pv = self.piv
+        apex_l = P[..., pv[:, 0], pv[:, 1], :]
+        u = P[..., pv[:, 0], pv[:, 2], :] - apex_l
+        v = P[..., pv[:, 3], pv[:, 5], :] - P[..., pv[:, 3], pv[:, 4], :]
+        gaps = np.arctan2(
+            np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("...i,...i->...", u, v)
+        )
+        if self.copy_a.size:
+            d = (
+                P[..., self.copy_a[:, 0], self.copy_a[:, 1], :]
+                - P[..., self.copy_b[:, 0], self.copy_b[:, 1], :]
+            )
+            loop = np.linalg.norm(d, axis=-1).max(axis=-1)
+        else:
+            loop = np.zeros(P.shape[:-3])
+        return fold, gaps, loop
+
+
+_WARNINGS = [
+    (int(getattr(mujoco.mjtWarning, w)), w)
+    for w in dir(mujoco.mjtWarning)
+    if w.startswith("mjWARN_")
+]
+
+
+def _off_branch(probe: Probe, n: int, pattern: int, data: mujoco.MjData) -> str | None:
+    """Why the current state is no longer on the pattern's branch, or None if it is."""
+    fold, gaps, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
+    theta = math.degrees(float(gaps.mean()))
+    dist = distance_to_branch(n, pattern, gaps, fold)
+    if not np.isfinite(dist):
+        return f"the branch ends at θ ≈ {theta:.2f}° (no closed-form state near the gaps reached)"
+    if dist > BRANCH_TOL:
+        return (
+            f"the mechanism left its branch at θ ≈ {theta:.2f}° (fold angles "
+            f"{math.degrees(dist):.1f}° from any state of it, loop gap {float(loop):.1e})"
+        )
+    return None
+
+
+def _warnings(d: mujoco.MjData) -> str | None:
+    """The first MuJoCo warning raised so far, by name, or None."""
+    for i, name in _WARNINGS:
+        if d.warning[i].number > 0:
+            return f"MuJoCo warning {name}"
+    return None
+
+
+def simulate(
+    n: int,
+    pattern: int = 0,
+    drive: Drive = "symmetric",
+    *,
+    theta_end: float | None = None,
+    gaps_end: Array | None = None,
+    rate: float = math.radians(30.0),
+    duration: float | None = None,
+    settle: float = 0.1,
+    phys: Physical | None = None,
+    sample_dt: float = 0.005,
+    stop_on_contact: bool = True,
+    seed: int = 0,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+) -> SimResult:
+    """Fold the n²-plate mechanism from home towards ``theta_end`` and cross-check it.
+
+    Args:
+        n, pattern, drive: the mechanism.
+        theta_end: target drive angle [rad] (symmetric; default the pattern's range end).
+        gaps_end: (n-1,) target gaps [rad] for the free drive (default all ``theta_end``).
+        rate: ramp speed of the drive target [rad/s] (quasi-static by default).
+        duration: ramp time [s] (overrides ``rate``).
+        settle: time held at the target at the end [s].
+        phys: physical parameters.
+        sample_dt: measure (and check the branch) every this much simulated time [s].
+        stop_on_contact: stop at the first plate-plate contact.
+        seed: unused by the deterministic ramp; recorded for reproducibility of noisy variants.
+        on_sample: called with (model, data) at each sample (rendering hooks in here).
+    """
+    n = check_n(n)
+    pattern = check_pattern(n, pattern)
+    drive = check_drive(drive)
+    if n < 2:
+        raise OrigamiError("a single plate (n = 1) has no drive to simulate; use n >= 2")
+    phys = phys or Physical()
+    desc = from_lattice(n, pattern, drive)
+    lo = desc.gap_range[0]
+    if theta_end is None:
+        theta_end = lo
+    if not (0.0 <= theta_end <= THETA_FLAT):
+        raise OrigamiError(f"theta_end must be in [0, 60] degrees, got {math.degrees(theta_end):g}")
+    spec, model, layout = compile_model(desc, phys)
+    # The servo must be able to command the requested end even below the range (a lock test).
+    for a in layout.actuators:
+        model.actuator(a).ctrlrange[0] = min(model.actuator(a).ctrlrange[0], theta_end)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    mujoco.mj_forward(model, data)
+    probe = Probe(model, desc, layout, phys.side)
+    start = np.array(data.ctrl, dtype=float)
+    if drive == "symmetric":
+        goal = np.full(model.nu, theta_end)
+    else:
+        goal = np.full(model.nu, theta_end) if gaps_end is None else np.asarray(gaps_end, float)
+        if goal.shape != (model.nu,):
+            raise OrigamiError(f"gaps_end needs {model.nu} values for n = {n}, got {goal.shape}")
+    span = float(np.abs(goal - start).max())
+    ramp = duration if duration is not None else max(span / rate, 10 * phys.timestep)
+    nsteps = math.ceil((ramp + settle) / phys.timestep)
+    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
+    act_qadr = model.jnt_qposadr[act_jnt]
+    act_vadr = model.jnt_dofadr[act_jnt]
+    ramp_rate = span / ramp if ramp > 0 else 0.0
+
+    ts, ctrls, xposs, xmats, ncons = [], [], [], [], []
+    stop: StopReason = "target"
+    detail = "reached the target"
+    contact_theta: float | None = None
+    contact_plates: tuple[str, str] | None = None
+    lag_since: float | None = None
+    geom_body = model.geom_bodyid
+    plate_of_body = {int(b): i for i, b in enumerate(probe.body_ids)}
+    face_names = desc.pattern.face_names
+    t0 = time.perf_counter()
+    step = 0
+
+    def record() -> None:
+        ts.append(data.time)
+        ctrls.append(data.ctrl.copy())
+        xposs.append(data.xpos[probe.body_ids].copy())
+        xmats.append(data.xmat[probe.body_ids].copy())
+        ncons.append(data.ncon)
+        if on_sample is not None:
+            on_sample(model, data)
+
+    record()
+    max_steps = nsteps + math.ceil(SETTLE_MAX / phys.timestep)
+    sample_every = max(1, round(sample_dt / phys.timestep))
+    step = 0
+    while step < max_steps:
+        step += 1
+        s = min(data.time / ramp, 1.0) if ramp > 0 else 1.0
+        data.ctrl[:] = start + (goal - start) * s
+        mujoco.mj_step(model, data)
+        bad = _warnings(data)
+        if bad is not None or not np.isfinite(data.qpos).all():
+            stop, detail = "diverged", bad or "non-finite state"
+            break
+        if data.ncon and stop_on_contact:
+            c = data.contact[0]
+            b1, b2 = (plate_of_body[int(geom_body[g])] for g in c.geom)
+            contact_plates = (face_names[b1], face_names[b2])
+            record()
+            contact_theta = float(np.mean(data.qpos[act_qadr]))
+            stop, detail = "contact", f"plates {contact_plates[0]} and {contact_plates[1]} touch"
+            break
+        lag = float(np.abs(data.ctrl - data.qpos[act_qadr]).max())
+        speed = float(np.abs(data.qvel[act_vadr]).max())
+        if lag > LOCK_LAG and speed < LOCK_SPEED * ramp_rate:
+            lag_since = data.time if lag_since is None else lag_since
+            if data.time - lag_since > LOCK_TIME:
+                record()
+                stop, detail = (
+                    "lock",
+                    f"the drive stalls {math.degrees(lag):.2f}° behind its target",
+                )
+                break
+        else:
+            lag_since = None
+        if step % sample_every == 0:
+            record()
+            off = _off_branch(probe, n, pattern, data)
+            if off is not None:
+                stop, detail = "lock", off
+                break
+        if step >= nsteps and lag < SETTLE_TOL:
+            break
+    else:
+        record()
+        stop, detail = (
+            "lock",
+            (
+                f"the drive did not reach its target: {math.degrees(lag):.2f}° short after "
+                f"{SETTLE_MAX:g} s more"
+            ),
+        )
+    if stop == "target" and step % sample_every:
+        record()
+    wall = time.perf_counter() - t0
+
+    xpos, xmat = np.array(xposs), np.array(xmats)
+    fold, gaps, loop = probe.measure(xpos, xmat)
+    meas = Measured(
+        time=np.array(ts),
+        ctrl=np.array(ctrls),
+        gaps=gaps,
+        fold=fold,
+        loop_gap=loop,
+        ncontact=np.array(ncons),
+    )
+    analytic, err = error_at_gaps(n, pattern, meas.gaps, meas.fold)
+    ok = np.isfinite(analytic).all(axis=1)
+    per_crease = np.abs(err[ok]).max(axis=0) if ok.any() else np.full(fold.shape[1], np.nan)
+    # Distance to the branch at up to 50 samples spread over the run (it costs n FK calls).
+    picks = np.unique(np.linspace(0, len(ts) - 1, min(len(ts), 50)).astype(int))
+    branch = max(distance_to_branch(n, pattern, gaps[k], fold[k]) for k in picks)
+    return SimResult(
+        n=n,
+        pattern=pattern,
+        drive=drive,
+        theta_start=float(start.mean()),
+        theta_end=float(gaps[-1].mean()),
+        theta_target=float(goal.mean()),
+        stop_reason=stop,
+        stop_detail=detail,
+        contact_theta=contact_theta,
+        contact_plates=contact_plates,
+        measured=meas,
+        analytic=analytic,
+        error=err,
+        max_error_per_crease=per_crease,
+        max_loop_gap=float(loop.max()),
+        max_branch_distance=float(branch),
+        steps=step,
+        wall_s=wall,
+        sim_time=float(data.time),
+        crease_names=desc.pattern.crease_names,
+        xml=spec.to_xml(),
+    )
