@@ -200,6 +200,60 @@ def cmd_angles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _physical(args: argparse.Namespace) -> Any:
+    from origami_sim.mjcf import Physical
+
+    return Physical(
+        side=args.side,
+        thickness=args.thickness,
+        density=args.density,
+        timestep=args.timestep,
+        gravity=not args.no_gravity,
+    )
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    n = n_from_plates(args.plates)
+    pattern = check_pattern(n, args.pattern)
+    phys = _physical(args)  # validates the physical options before anything is built
+    theta_end = None
+    if args.theta_end is not None:
+        theta_end = math.radians(_degrees_list(args.theta_end, "--theta-end")[0])
+    from origami_sim.sim import CROSS_CHECK_TOL, simulate
+
+    res = simulate(n, pattern, args.drive, theta_end=theta_end, phys=phys)
+    summary = res.summary()
+    ok = res.stop_reason != "diverged" and res.max_fold_angle_error <= CROSS_CHECK_TOL
+    summary["cross_check_tol_deg"] = math.degrees(CROSS_CHECK_TOL)
+    summary["cross_check_passed"] = bool(ok)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{n * n}-plate mechanism, pattern {pattern}, {args.drive} drive")
+        print(
+            f"  folded θ {summary['theta_start_deg']:.2f}° -> {summary['theta_end_deg']:.2f}° "
+            f"(target {summary['theta_target_deg']:.2f}°): {res.stop_reason}, "
+            f"{res.stop_detail}"
+        )
+        print(
+            f"  max |fold-angle error| vs closed form: "
+            f"{summary['max_fold_angle_error_deg']:.4f}° (tolerance "
+            f"{summary['cross_check_tol_deg']:g}°: {'pass' if ok else 'FAIL'}); distance to "
+            f"the branch {summary['max_branch_distance_deg']:.4f}°"
+        )
+        print(
+            f"  max loop gap {res.max_loop_gap:.2e} plate sides; {res.steps} steps in "
+            f"{res.wall_s:.2f} s ({summary['steps_per_s']:.0f} steps/s, "
+            f"{res.sim_time / res.wall_s:.2f}x real time)"
+        )
+        per = summary["max_fold_angle_error_per_crease_deg"]
+        worst = sorted(per.items(), key=lambda kv: -kv[1])[:5]
+        print("  worst creases: " + ", ".join(f"{c} {e:.4f}°" for c, e in worst))
+    if res.stop_reason == "diverged":
+        print(f"{PROG}: the simulation diverged: {res.stop_detail}", file=sys.stderr)
+    return 0 if ok else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
@@ -232,6 +286,30 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--json", action="store_true", help="one JSON object on stdout")
     g.set_defaults(func=cmd_angles)
+    s = sub.add_parser("simulate", help="fold in MuJoCo and cross-check against the kinematics")
+    s.add_argument("--plates", required=True, help="plate count n² (4, 9, ..., 400)")
+    s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
+    s.add_argument("--drive", choices=DRIVES, default="symmetric")
+    s.add_argument(
+        "--theta-end",
+        default=None,
+        help="target drive angle [deg] in [0, 60] "
+        "(default: the pattern's folding-range end; stops at first contact)",
+    )
+    s.add_argument("--side", type=float, default=0.1, help="plate side [m] (default 0.1)")
+    s.add_argument(
+        "--thickness", type=float, default=0.002, help="plate thickness [m] (default 0.002)"
+    )
+    s.add_argument(
+        "--density", type=float, default=700.0, help="plate density [kg/m³] (default 700)"
+    )
+    s.add_argument(
+        "--timestep", type=float, default=0.00025, help="MuJoCo timestep [s] (default 0.00025)"
+    )
+    s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
+    s.add_argument("--no-video", action="store_true", help="do not render (no video yet)")
+    s.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    s.set_defaults(func=cmd_simulate)
     return p
 
 

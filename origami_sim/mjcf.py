@@ -161,7 +161,8 @@ def _spanning_tree(desc: ModelDescription) -> tuple[list[int], list[tuple[str, i
 
 def _prism(tri: Array, t: float) -> tuple[Array, NDArray[np.intp]]:
     """A triangular prism of thickness t centred on the triangle's plane (z)."""
-    v = np.vstack([[*tri, 0, 0, t / 2], tri - [0, 0, t / 2]])
+    half = np.array([0.0, 0.0, t / 2])
+    v = np.vstack([tri + half, tri - half])
     faces = np.array(
         [[0, 1, 2], [3, 5, 4], [0, 3, 4], [0, 4, 1], [1, 4, 5], [1, 5, 2], [2, 5, 3], [2, 3, 0]]
     )
@@ -222,6 +223,7 @@ def build_spec(
     pivot_joints = [names.pivot_joint(vn[pv.vertex]) for pv in desc.pivots]
     gauge_name: str | None = None
     local = np.zeros((cp.n_faces, 3, 3))
+    meshes: dict[bytes, str] = {}  # plates of one shape share a mesh
     order = sorted(range(cp.n_faces), key=lambda f: _depth(parent, f))
     for f in order:
         pbody = spec.worldbody if parent[f] == -1 else bodies[parent[f]]
@@ -230,15 +232,18 @@ def build_spec(
         bodies[f] = b
         tri = V[cp.faces[f]] - cen[f]
         local[f] = tri
-        verts, faces = _prism(tri, phys.thickness)
-        spec.add_mesh(
-            name=names.mesh(plate_names[f]),
-            uservert=verts.ravel().tolist(),
-            userface=faces.ravel().tolist(),
-        )
+        key = np.round(tri, 12).tobytes()
+        if key not in meshes:
+            meshes[key] = names.mesh(str(len(meshes)))
+            verts, faces = _prism(tri, phys.thickness)
+            spec.add_mesh(
+                name=meshes[key],
+                uservert=verts.ravel().tolist(),
+                userface=faces.ravel().tolist(),
+            )
         b.add_geom(
             type=mujoco.mjtGeom.mjGEOM_MESH,
-            meshname=names.mesh(plate_names[f]),
+            meshname=meshes[key],
             density=phys.density,
             material="card_base" if f in n_bottom else "card",
             name=f"geom_{plate_names[f]}",

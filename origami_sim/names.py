@@ -61,8 +61,9 @@ def body(plate: str) -> str:
     return f"plate_{plate}"
 
 
-def mesh(plate: str) -> str:
-    return f"mesh_{plate}"
+def mesh(shape: str) -> str:
+    """Mesh of one plate shape (plates of equal shape and orientation share it)."""
+    return f"plate_mesh_{shape}"
 
 
 def crease_joint(crease: str) -> str:

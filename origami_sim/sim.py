@@ -45,8 +45,15 @@ LOCK_SPEED = 0.1
 LOCK_TIME = 0.1
 #: After the ramp, hold until the drive is this close to its target [rad] ...
 SETTLE_TOL = math.radians(0.05)
-#: ... for at most this long [s]; then the drive is stuck short of its target ("lock").
+#: ... or until it rests (slower than this [rad/s]) within LOCK_LAG of it, the servo's own
+#: steady offset under load, for at most SETTLE_MAX [s]; else it is stuck ("lock").
+SETTLE_SPEED = 1e-3
 SETTLE_MAX = 1.0
+#: Loops more open than this [plate sides] have come apart: the simulation diverged.
+LOOP_DIVERGED = 0.05
+#: The cross-check passes if every crease stays within this of the closed form [rad] (the CI
+#: floor; the defaults reach ~0.01° for n <= 5, see scripts/benchmark.py).
+CROSS_CHECK_TOL = math.radians(0.1)
 #: A sample farther than this from the closed form at its own gaps is off the branch [rad].
 BRANCH_TOL = math.radians(2.0)
 
@@ -227,9 +234,8 @@ _WARNINGS = [
 ]
 
 
-def _off_branch(probe: Probe, n: int, pattern: int, data: mujoco.MjData) -> str | None:
-    """Why the current state is no longer on the pattern's branch, or None if it is."""
-    fold, gaps, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
+def _off_branch(n: int, pattern: int, fold: Array, gaps: Array, loop: float) -> str | None:
+    """Why a measured state is no longer on the pattern's branch, or None if it is."""
     theta = math.degrees(float(gaps.mean()))
     dist = distance_to_branch(n, pattern, gaps, fold)
     if not np.isfinite(dist):
@@ -285,7 +291,7 @@ def simulate(
     pattern = check_pattern(n, pattern)
     drive = check_drive(drive)
     if n < 2:
-        raise OrigamiError("a single plate (n = 1) has no drive to simulate; use n >= 2")
+        raise OrigamiError("a single plate (n = 1) has no drive to simulate; plates must be >= 4")
     phys = phys or Physical()
     desc = from_lattice(n, pattern, drive)
     lo = desc.gap_range[0]
@@ -373,11 +379,20 @@ def simulate(
             lag_since = None
         if step % sample_every == 0:
             record()
-            off = _off_branch(probe, n, pattern, data)
+            fold_now, gaps_now, loop_now = probe.measure(
+                data.xpos[probe.body_ids], data.xmat[probe.body_ids]
+            )
+            if float(loop_now) > LOOP_DIVERGED:
+                stop = "diverged"
+                detail = f"the loops came apart (gap {float(loop_now):.2g} plate sides)"
+                break
+            off = _off_branch(n, pattern, fold_now, gaps_now, float(loop_now))
             if off is not None:
                 stop, detail = "lock", off
                 break
-        if step >= nsteps and lag < SETTLE_TOL:
+        if step >= nsteps and (lag < SETTLE_TOL or (speed < SETTLE_SPEED and lag < LOCK_LAG)):
+            if lag >= SETTLE_TOL:
+                detail = f"reached the target to {math.degrees(lag):.2f}° (servo offset)"
             break
     else:
         record()
