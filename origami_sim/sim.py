@@ -21,7 +21,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -113,7 +113,7 @@ class SimResult:
     def max_fold_angle_error(self) -> float:
         return float(self.max_error_per_crease.max()) if self.max_error_per_crease.size else 0.0
 
-    def summary(self) -> dict[str, object]:
+    def summary(self) -> dict[str, Any]:
         """The ``origami-sim simulate --json`` object."""
         deg = math.degrees
         return {

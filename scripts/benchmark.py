@@ -13,6 +13,7 @@ Every ratio is measured within one run; absolute times depend on the (shared) ma
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import platform
@@ -70,6 +71,93 @@ def bench_kinematics(m: int = 1_000_000, n_path: int = 10, p_path: int = 1) -> d
     }
 
 
+def _steps(model: Any, data: Any, k: int) -> None:
+    import mujoco
+
+    for _ in range(k):
+        mujoco.mj_step(model, data)
+
+
+def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, Any]:
+    """Build+compile time, raw mj_step rate and the cross-check error of a default fold."""
+    import mujoco
+
+    from origami_sim.description import from_lattice
+    from origami_sim.mjcf import Physical, compile_model
+    from origami_sim.sim import simulate
+
+    # Pattern per size: 0 where it folds far; for n >= 10 (pattern 0 locks near flat) the one
+    # of a sample with the lowest lock, found by tests of forward kinematics (see the note).
+    patterns = {2: 0, 3: 0, 5: 7, 10: 3, 15: 2916, 20: 441991}
+    rows = []
+    for n in sizes:
+        p = patterns.get(n, 0)
+        desc = from_lattice(n, p)
+        t_build = best_of(functools.partial(compile_model, desc), 3)
+        _, model, _ = compile_model(desc)
+        data = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+        k = max(200, int(20000 / n**2))
+        t_step = best_of(functools.partial(_steps, model, data, k), 3) / k
+        r = simulate(n, p)
+        rows.append(
+            {
+                "n": n,
+                "plates": n * n,
+                "pattern": p,
+                "build_compile_s": t_build,
+                "steps_per_s": 1 / t_step,
+                "stop_reason": r.stop_reason,
+                "theta_end_deg": math.degrees(r.theta_end),
+                "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
+                "max_branch_distance_deg": math.degrees(r.max_branch_distance),
+                "max_loop_gap": r.max_loop_gap,
+                "fold_wall_s": r.wall_s,
+            }
+        )
+    # Integrator / timestep trade-off on the nine-plate fold (same run, ratios comparable).
+    trade = []
+    for integ in ("rk4", "implicitfast"):
+        for dt in (0.00025, 0.0005, 0.001):
+            r = simulate(3, 0, phys=Physical(integrator=integ, timestep=dt))
+            trade.append(
+                {
+                    "integrator": integ,
+                    "timestep": dt,
+                    "stop_reason": r.stop_reason,
+                    "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
+                    "max_loop_gap": r.max_loop_gap,
+                    "steps_per_s": r.steps / r.wall_s,
+                }
+            )
+    # Interference: MuJoCo's first contact against the zero-thickness geometry.
+    contact = []
+    for n, p, t in [(3, q, 0.002) for q in range(4)] + [
+        (3, 0, 0.0005),
+        (5, 3, 0.002),
+        (5, 5, 0.002),
+        (7, 1, 0.002),
+    ]:
+        r = simulate(n, p, phys=Physical(thickness=t))
+        rng = folding_range(n, p)
+        contact.append(
+            {
+                "n": n,
+                "pattern": p,
+                "thickness_m": t,
+                "contact_theta_deg": None
+                if r.contact_theta is None
+                else math.degrees(r.contact_theta),
+                "interference_deg": None
+                if rng.interference is None
+                else math.degrees(rng.interference),
+                "what_touches": r.contact_plates,
+                "geometry": rng.detail,
+            }
+        )
+    return {"sizes": rows, "integrators": trade, "contact": contact}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
@@ -82,6 +170,7 @@ def main() -> None:
             "numpy": np.__version__,
         },
         "kinematics": bench_kinematics(args.configs),
+        "mujoco": bench_mujoco(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -108,6 +197,36 @@ def main() -> None:
         f"{p['max_fold_diff_vs_closed_form_rad']:.1e} rad; path / closed form = "
         f"{p['ratio_path_over_closed_form']:.0f}x"
     )
+
+    mj = res["mujoco"]
+    print("\nMuJoCo (default physics: RK4, dt = 0.25 ms)")
+    print(
+        f"  {'n':>3} {'plates':>6} {'pattern':>7} {'build+compile':>13} {'steps/s':>9} "
+        f"{'stop':>8} {'θ end':>7} {'max err':>9} {'branch':>9} {'loop gap':>9} {'fold s':>7}"
+    )
+    for r in mj["sizes"]:
+        print(
+            f"  {r['n']:>3} {r['plates']:>6} {r['pattern']:>7} {r['build_compile_s']:>12.3f}s "
+            f"{r['steps_per_s']:>9.0f} {r['stop_reason']:>8} {r['theta_end_deg']:>6.2f}° "
+            f"{r['max_fold_angle_error_deg']:>8.4f}° {r['max_branch_distance_deg']:>8.4f}° "
+            f"{r['max_loop_gap']:>9.1e} {r['fold_wall_s']:>7.2f}"
+        )
+    print("\n  nine-plate fold, integrator and timestep:")
+    for r in mj["integrators"]:
+        print(
+            f"    {r['integrator']:>12} dt {r['timestep'] * 1e3:.2f} ms: max err "
+            f"{r['max_fold_angle_error_deg']:.4f}°, loop gap {r['max_loop_gap']:.1e}, "
+            f"{r['steps_per_s']:.0f} steps/s ({r['stop_reason']})"
+        )
+    print("\n  first contact in MuJoCo vs geometric interference (zero thickness):")
+    for r in mj["contact"]:
+        c, g = r["contact_theta_deg"], r["interference_deg"]
+        cs = "-" if c is None else f"{c:.2f}°"
+        gs = "-" if g is None else f"{g:.2f}°"
+        print(
+            f"    n = {r['n']}, pattern {r['pattern']}, {r['thickness_m'] * 1e3:.1f} mm: "
+            f"contact {cs}, geometry {gs} ({r['geometry']}); touching: {r['what_touches']}"
+        )
 
 
 if __name__ == "__main__":
