@@ -13,6 +13,7 @@
   </visual>
 
   <asset>
+    <texture type="skybox" colorspace="auto" name="sky" builtin="gradient" rgb1="0.93 0.95 0.98" rgb2="0.55 0.62 0.72" width="256" height="1536"/>
     <material name="card_base" rgba="0.85 0.72 0.52 1"/>
     <material name="card" rgba="0.93 0.89 0.8 1"/>
     <mesh name="plate_mesh_0" vertex="-0.05 -0.0288675 0.001 0.05 -0.0288675 0.001 0 0.057735 0.001 -0.05 -0.0288675 -0.001 0.05 -0.0288675 -0.001 0 0.057735 -0.001" face="0 1 2 3 5 4 0 3 4 0 4 1 1 4 5 1 5 2 2 5 3 2 3 0"/>

@@ -14,6 +14,7 @@ import json
 import math
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 import numpy as np
@@ -200,58 +201,76 @@ def cmd_angles(args: argparse.Namespace) -> int:
     return 0
 
 
-def _physical(args: argparse.Namespace) -> Any:
-    from origami_sim.mjcf import Physical
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from origami_sim.render import VideoSettings, choose_gl_backend
 
-    return Physical(
+    choose_gl_backend()  # before mujoco is imported: headless EGL, else OSMesa
+    from origami_sim.job import JobOptions, run_job
+
+    n = n_from_plates(args.plates)
+    theta_end = None
+    if args.theta_end is not None:
+        vals = _degrees_list(args.theta_end, "--theta-end")
+        if len(vals) != 1:
+            raise OrigamiError("--theta-end takes one angle in degrees")
+        theta_end = math.radians(vals[0])
+    opt = JobOptions(
+        n=n,
+        pattern=check_pattern(n, args.pattern),
+        drive=args.drive,
+        theta_end=theta_end,
+        duration=args.duration,
+        seed=args.seed,
         side=args.side,
         thickness=args.thickness,
         density=args.density,
         timestep=args.timestep,
         gravity=not args.no_gravity,
+        out=None if args.out is None else Path(args.out),
+        video=not args.no_video,
+        video_settings=VideoSettings(args.width, args.height, args.fps, args.camera),
+        quiet=args.quiet,
+        json=args.json,
     )
+    code, _ = run_job(opt)
+    return code
 
 
-def cmd_simulate(args: argparse.Namespace) -> int:
-    n = n_from_plates(args.plates)
-    pattern = check_pattern(n, args.pattern)
-    phys = _physical(args)  # validates the physical options before anything is built
-    theta_end = None
-    if args.theta_end is not None:
-        theta_end = math.radians(_degrees_list(args.theta_end, "--theta-end")[0])
-    from origami_sim.sim import CROSS_CHECK_TOL, simulate
-
-    res = simulate(n, pattern, args.drive, theta_end=theta_end, phys=phys)
-    summary = res.summary()
-    ok = res.stop_reason != "diverged" and res.max_fold_angle_error <= CROSS_CHECK_TOL
-    summary["cross_check_tol_deg"] = math.degrees(CROSS_CHECK_TOL)
-    summary["cross_check_passed"] = bool(ok)
-    if args.json:
-        print(json.dumps(summary))
-    else:
-        print(f"{n * n}-plate mechanism, pattern {pattern}, {args.drive} drive")
-        print(
-            f"  folded θ {summary['theta_start_deg']:.2f}° -> {summary['theta_end_deg']:.2f}° "
-            f"(target {summary['theta_target_deg']:.2f}°): {res.stop_reason}, "
-            f"{res.stop_detail}"
-        )
-        print(
-            f"  max |fold-angle error| vs closed form: "
-            f"{summary['max_fold_angle_error_deg']:.4f}° (tolerance "
-            f"{summary['cross_check_tol_deg']:g}°: {'pass' if ok else 'FAIL'}); distance to "
-            f"the branch {summary['max_branch_distance_deg']:.4f}°"
-        )
-        print(
-            f"  max loop gap {res.max_loop_gap:.2e} plate sides; {res.steps} steps in "
-            f"{res.wall_s:.2f} s ({summary['steps_per_s']:.0f} steps/s, "
-            f"{res.sim_time / res.wall_s:.2f}x real time)"
-        )
-        per = summary["max_fold_angle_error_per_crease_deg"]
-        worst = sorted(per.items(), key=lambda kv: -kv[1])[:5]
-        print("  worst creases: " + ", ".join(f"{c} {e:.4f}°" for c, e in worst))
-    if res.stop_reason == "diverged":
-        print(f"{PROG}: the simulation diverged: {res.stop_detail}", file=sys.stderr)
-    return 0 if ok else 1
+def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
+    """The main job's options (shared with scripts/simulate.py)."""
+    s.add_argument("--plates", default="9", help="plate count n² (4, 9, 16, ..., 400)")
+    s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
+    s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")
+    s.add_argument(
+        "--theta-end",
+        default=None,
+        help="target drive angle [deg] in [0, 60] "
+        "(default: the end of the pattern's folding range; stops at first contact)",
+    )
+    s.add_argument(
+        "--duration",
+        type=float,
+        default=4.0,
+        help="ramp time from home to the target [s of simulated time]",
+    )
+    s.add_argument(
+        "--seed", type=int, default=0, help="seed of the initial joint-velocity noise (1e-3 rad/s)"
+    )
+    s.add_argument("--side", type=float, default=0.1, help="plate side [m]")
+    s.add_argument("--thickness", type=float, default=0.002, help="plate thickness [m]")
+    s.add_argument("--density", type=float, default=700.0, help="plate density [kg/m³]")
+    s.add_argument("--timestep", type=float, default=0.00025, help="MuJoCo timestep [s]")
+    s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
+    s.add_argument(
+        "--out", default=None, help="output folder (default runs/<plates>-p<pattern>-<timestamp>)"
+    )
+    s.add_argument("--width", type=int, default=640, help="video width [px]")
+    s.add_argument("--height", type=int, default=480, help="video height [px]")
+    s.add_argument("--fps", type=int, default=30, help="video frame rate")
+    s.add_argument("--camera", default="overview", help="camera: overview, top or side")
+    s.add_argument("--no-video", action="store_true", help="skip rendering (no mp4/gif)")
+    s.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    s.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -286,29 +305,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--json", action="store_true", help="one JSON object on stdout")
     g.set_defaults(func=cmd_angles)
-    s = sub.add_parser("simulate", help="fold in MuJoCo and cross-check against the kinematics")
-    s.add_argument("--plates", required=True, help="plate count n² (4, 9, ..., 400)")
-    s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
-    s.add_argument("--drive", choices=DRIVES, default="symmetric")
-    s.add_argument(
-        "--theta-end",
-        default=None,
-        help="target drive angle [deg] in [0, 60] "
-        "(default: the pattern's folding-range end; stops at first contact)",
+    s = sub.add_parser(
+        "simulate",
+        help="fold in MuJoCo, cross-check against the kinematics, write video, plot, exports",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    s.add_argument("--side", type=float, default=0.1, help="plate side [m] (default 0.1)")
-    s.add_argument(
-        "--thickness", type=float, default=0.002, help="plate thickness [m] (default 0.002)"
-    )
-    s.add_argument(
-        "--density", type=float, default=700.0, help="plate density [kg/m³] (default 700)"
-    )
-    s.add_argument(
-        "--timestep", type=float, default=0.00025, help="MuJoCo timestep [s] (default 0.00025)"
-    )
-    s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
-    s.add_argument("--no-video", action="store_true", help="do not render (no video yet)")
-    s.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    add_simulate_arguments(s)
     s.set_defaults(func=cmd_simulate)
     return p
 

@@ -212,6 +212,15 @@ def build_spec(
     plate_inertia = area * phys.thickness * phys.density * s * s / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
 
+    spec.add_texture(
+        name="sky",
+        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        rgb1=[0.93, 0.95, 0.98],
+        rgb2=[0.55, 0.62, 0.72],
+        width=256,
+        height=256,
+    )
     spec.add_material(name="card_base", rgba=[0.85, 0.72, 0.52, 1])
     spec.add_material(name="card", rgba=[0.93, 0.89, 0.80, 1])
     n_bottom = {pv.left for pv in desc.pivots} | {pv.right for pv in desc.pivots}

@@ -32,7 +32,14 @@ from origami_sim.compare import distance_to_branch, error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
 from origami_sim.mjcf import Layout, Physical, compile_model
-from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_n, check_pattern
+from origami_sim.pattern import (
+    THETA_FLAT,
+    CreasePattern,
+    Drive,
+    check_drive,
+    check_n,
+    check_pattern,
+)
 
 Array = NDArray[np.float64]
 StopReason = Literal["target", "contact", "lock", "diverged"]
@@ -107,6 +114,12 @@ class SimResult:
     wall_s: float
     sim_time: float
     crease_names: tuple[str, ...]
+    pattern_description: CreasePattern = field(repr=False)
+    mv: NDArray[np.int8] = field(repr=False)
+    #: (k, V, 3) vertex positions at every sample [plate sides].
+    vertex_positions: Array = field(repr=False)
+    #: (F, 3, 3) every plate's corners at the end [plate sides].
+    final_plate_vertices: Array = field(repr=False)
     xml: str = field(repr=False, default="")
 
     @property
@@ -195,6 +208,19 @@ class Probe:
         loc = self.layout.local_vertices  # (F, 3, 3)
         return (xpos[..., None, :] + np.einsum("...ij,...vj->...vi", R, loc)) / self.side
 
+    def vertex_positions(self, xpos: Array, xmat: Array) -> Array:
+        """(..., V, 3) vertex positions [plate sides], averaged over the plates that share one."""
+        P = self.vertices(xpos, xmat)
+        faces = self.desc.pattern.faces
+        V = self.desc.pattern.n_vertices
+        out = np.zeros((*P.shape[:-3], V, 3))
+        count = np.zeros(V)
+        for f, tri in enumerate(faces.tolist()):
+            for j, v in enumerate(tri):
+                out[..., v, :] += P[..., f, j, :]
+                count[v] += 1
+        return out / count[:, None]
+
     def measure(self, xpos: Array, xmat: Array) -> tuple[Array, Array, Array]:
         """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)."""
         P = self.vertices(xpos, xmat)
@@ -269,7 +295,8 @@ def simulate(
     phys: Physical | None = None,
     sample_dt: float = 0.005,
     stop_on_contact: bool = True,
-    seed: int = 0,
+    qvel_noise: float = 0.0,
+    rng: np.random.Generator | None = None,
     on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
 ) -> SimResult:
     """Fold the n²-plate mechanism from home towards ``theta_end`` and cross-check it.
@@ -284,7 +311,9 @@ def simulate(
         phys: physical parameters.
         sample_dt: measure (and check the branch) every this much simulated time [s].
         stop_on_contact: stop at the first plate-plate contact.
-        seed: unused by the deterministic ramp; recorded for reproducibility of noisy variants.
+        qvel_noise: std of a Gaussian perturbation of the initial joint velocities [rad/s]
+            (reset noise), drawn from ``rng``; 0 (default) starts exactly at rest.
+        rng: random generator for ``qvel_noise`` (default: seed 0).
         on_sample: called with (model, data) at each sample (rendering hooks in here).
     """
     n = check_n(n)
@@ -305,6 +334,9 @@ def simulate(
         model.actuator(a).ctrlrange[0] = min(model.actuator(a).ctrlrange[0], theta_end)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    if qvel_noise > 0:
+        gen = rng if rng is not None else np.random.default_rng(0)
+        data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
     mujoco.mj_forward(model, data)
     probe = Probe(model, desc, layout, phys.side)
     start = np.array(data.ctrl, dtype=float)
@@ -445,4 +477,8 @@ def simulate(
         sim_time=float(data.time),
         crease_names=desc.pattern.crease_names,
         xml=spec.to_xml(),
+        pattern_description=desc.pattern,
+        mv=desc.mv,
+        vertex_positions=probe.vertex_positions(xpos, xmat),
+        final_plate_vertices=probe.vertices(xpos[-1], xmat[-1]),
     )
