@@ -323,6 +323,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OrigamiError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; nothing was left in the output folder", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -51,6 +51,10 @@ class VideoSettings:
             v = getattr(self, what)
             if isinstance(v, bool) or not isinstance(v, int) or v <= 0:
                 raise OrigamiError(f"--{what} must be a positive integer, got {v!r}")
+        from origami_sim.names import CAMERAS
+
+        if self.camera not in CAMERAS:
+            raise OrigamiError(f"--camera must be one of {', '.join(CAMERAS)}, got {self.camera!r}")
         if self.width > 1280 or self.height > 960:
             raise OrigamiError(
                 f"frame size must be at most 1280x960 (the models' offscreen buffer), got "
@@ -102,10 +106,14 @@ class FrameRecorder:
 
 
 def write_mp4(path: Path, frames: Sequence[Frame], fps: int) -> None:
-    """H.264 MP4 through imageio-ffmpeg."""
-    import imageio.v3 as iio
+    """H.264 MP4 through imageio-ffmpeg (the writer is closed before returning)."""
+    import imageio.v2 as imageio
 
-    iio.imwrite(path, np.stack(frames), fps=fps, macro_block_size=1)
+    with imageio.get_writer(
+        path, format="FFMPEG", mode="I", fps=fps, codec="libx264", macro_block_size=1
+    ) as writer:
+        for f in frames:
+            writer.append_data(f)
 
 
 def write_gif(path: Path, frames: Sequence[Frame], fps: int, max_width: int = 320) -> None:

@@ -14,41 +14,15 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import venv
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-VENV = ROOT / ".venv"
-
-
-def venv_python() -> Path:
-    return VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _bootstrap import ROOT, ensure_env
 
 
 def run(*cmd: str | os.PathLike[str], env: dict[str, str] | None = None) -> int:
     print("+", " ".join(str(c) for c in cmd), flush=True)
     return subprocess.call([str(c) for c in cmd], cwd=ROOT, env=env)
-
-
-def ensure_env() -> Path:
-    py = venv_python()
-    if not py.exists():
-        try:
-            venv.EnvBuilder(with_pip=True).create(VENV)
-        except (subprocess.CalledProcessError, OSError) as e:
-            sys.exit(
-                f"check.py: cannot create {VENV} ({e}); on Debian/Ubuntu install the "
-                "python3-venv package (apt-get install python3-venv)"
-            )
-    stamp = VENV / ".installed"
-    pyproject = ROOT / "pyproject.toml"
-    if not stamp.exists() or stamp.stat().st_mtime < pyproject.stat().st_mtime:
-        if run(py, "-m", "pip", "install", "-q", "--upgrade", "pip") != 0:
-            sys.exit("check.py: pip upgrade failed")
-        if run(py, "-m", "pip", "install", "-q", "-e", ".[test,dev]") != 0:
-            sys.exit("check.py: installing the project failed")
-        stamp.touch()
-    return py
 
 
 def main(argv: list[str]) -> int:

@@ -1,4 +1,9 @@
-"""Shared test settings."""
+"""Shared test settings: headless rendering and hypothesis's profile."""
+
+import os
+
+# Before anything imports mujoco: render offscreen through EGL (Mesa) as the CLI does.
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 from hypothesis import settings
 

@@ -1,0 +1,66 @@
+"""The project's own virtual environment, made on first use (shared by the entry scripts).
+
+Needs only Python >= 3.11 with its ``venv`` module (Debian/Ubuntu: ``python3-venv``).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+VENV = ROOT / ".venv"
+MARK = "ORIGAMI_SIM_BOOTSTRAPPED"
+
+
+def venv_python() -> Path:
+    return VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
+
+
+def _run(*cmd: str | os.PathLike[str], quiet: bool = False) -> int:
+    """Run a command; quiet: show its output only if it fails."""
+    if not quiet:
+        print("+", " ".join(str(c) for c in cmd), file=sys.stderr, flush=True)
+        return subprocess.call([str(c) for c in cmd], cwd=ROOT)
+    p = subprocess.run([str(c) for c in cmd], cwd=ROOT, capture_output=True, text=True, check=False)
+    if p.returncode:
+        sys.stderr.write(p.stdout + p.stderr)
+    return p.returncode
+
+
+def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
+    """Create .venv if needed and install the project with ``extras``; return its python."""
+    if sys.version_info < (3, 11):  # noqa: UP036 - this file may run under any python
+        sys.exit(f"origami_sim needs Python >= 3.11; this is {sys.version.split()[0]}")
+    py = venv_python()
+    if not py.exists():
+        try:
+            venv.EnvBuilder(with_pip=True).create(VENV)
+        except (subprocess.CalledProcessError, OSError) as e:
+            sys.exit(
+                f"cannot create {VENV} ({e}); on Debian/Ubuntu install the python3-venv "
+                "package (apt-get install python3-venv)"
+            )
+    stamp = VENV / f".installed-{extras.replace(',', '-') or 'base'}"
+    pyproject = ROOT / "pyproject.toml"
+    if not stamp.exists() or stamp.stat().st_mtime < pyproject.stat().st_mtime:
+        print(f"origami_sim: installing into {VENV} (first run only) ...", file=sys.stderr)
+        if _run(py, "-m", "pip", "install", "-q", "--upgrade", "pip", quiet=quiet) != 0:
+            sys.exit("pip upgrade failed")
+        target = f".[{extras}]" if extras else "."
+        if _run(py, "-m", "pip", "install", "-q", "-e", target, quiet=quiet) != 0:
+            sys.exit("installing the project failed")
+        stamp.touch()
+    return py
+
+
+def reexec_in_env(script: str, argv: list[str], extras: str = "") -> None:
+    """Re-run ``script`` with the project environment's python (installing it first)."""
+    if os.environ.get(MARK):
+        sys.exit("origami_sim: the project environment still lacks its dependencies")
+    py = ensure_env(extras, quiet=True)
+    os.environ[MARK] = "1"
+    os.execv(str(py), [str(py), script, *argv])
