@@ -106,14 +106,19 @@ class FrameRecorder:
 
 
 def write_mp4(path: Path, frames: Sequence[Frame], fps: int) -> None:
-    """H.264 MP4 through imageio-ffmpeg (the writer is closed before returning)."""
-    import imageio.v2 as imageio
+    """H.264 MP4 through imageio-ffmpeg (its writer closed before returning)."""
+    import imageio_ffmpeg
 
-    with imageio.get_writer(
-        path, format="FFMPEG", mode="I", fps=fps, codec="libx264", macro_block_size=1
-    ) as writer:
+    h, w = frames[0].shape[:2]
+    writer = imageio_ffmpeg.write_frames(
+        str(path), (w, h), fps=fps, codec="libx264", macro_block_size=1
+    )
+    writer.send(None)  # start the encoder
+    try:
         for f in frames:
-            writer.append_data(f)
+            writer.send(np.ascontiguousarray(f))
+    finally:
+        writer.close()
 
 
 def write_gif(path: Path, frames: Sequence[Frame], fps: int, max_width: int = 320) -> None:
