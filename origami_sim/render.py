@@ -121,12 +121,12 @@ def write_mp4(path: Path, frames: Sequence[Frame], fps: int) -> None:
         writer.close()
 
 
-def write_gif(path: Path, frames: Sequence[Frame], fps: int, max_width: int = 320) -> None:
-    """A small looping GIF: downscaled to ``max_width`` and at most ~12 frames per second."""
+def write_gif(path: Path, frames: Sequence[Frame], fps: int, max_width: int = 256) -> None:
+    """A small looping GIF: downscaled to ``max_width`` and at most ~10 frames per second."""
     import imageio.v3 as iio
     from PIL import Image
 
-    step = max(1, round(fps / 12))
+    step = max(1, round(fps / 10))
     small = []
     for f in frames[::step]:
         img = Image.fromarray(f)

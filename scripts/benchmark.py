@@ -158,6 +158,28 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
     return {"sizes": rows, "integrators": trade, "contact": contact}
 
 
+def bench_job() -> dict[str, Any]:
+    """The default main job (nine-plate, with video) end to end, and where the time goes."""
+    import tempfile
+    from pathlib import Path
+
+    from origami_sim.render import choose_gl_backend
+
+    choose_gl_backend()
+    from origami_sim.job import JobOptions, run_job
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        code, summary = run_job(JobOptions(n=3, out=Path(tmp) / "run", quiet=True))
+        wall = time.perf_counter() - t0
+    return {
+        "exit": code,
+        "wall_s": wall,
+        "timing_s": summary["timing_s"],
+        "video": summary["video"],
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
@@ -171,6 +193,7 @@ def main() -> None:
         },
         "kinematics": bench_kinematics(args.configs),
         "mujoco": bench_mujoco(),
+        "job": bench_job(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -227,6 +250,14 @@ def main() -> None:
             f"    n = {r['n']}, pattern {r['pattern']}, {r['thickness_m'] * 1e3:.1f} mm: "
             f"contact {cs}, geometry {gs} ({r['geometry']}); touching: {r['what_touches']}"
         )
+
+    j = res["job"]
+    t = j["timing_s"]
+    print(
+        f"\nDefault job (python scripts/simulate.py --plates 9): {j['wall_s']:.2f} s end to end "
+        f"(target <= 15 s): simulate {t['simulate']:.2f} + render {t['render']:.2f} + encode "
+        f"{t['encode']:.2f} + export {t['export']:.2f} s; {j['video']}"
+    )
 
 
 if __name__ == "__main__":

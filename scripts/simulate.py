@@ -14,16 +14,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 def _ready() -> bool:
-    try:
-        import imageio  # noqa: F401
-        import matplotlib  # noqa: F401
-        import mujoco  # noqa: F401
-        import trimesh  # noqa: F401
+    """Whether this python has what the job needs (found without importing: mujoco must not
+    be imported before the CLI picks its headless GL backend)."""
+    import importlib.util
 
-        import origami_sim  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    need = ("imageio", "matplotlib", "mujoco", "trimesh", "origami_sim")
+    return all(importlib.util.find_spec(m) is not None for m in need)
 
 
 if __name__ == "__main__":
