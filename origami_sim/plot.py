@@ -60,6 +60,7 @@ def fold_angles_figure(
     contact: float | None,
     lock: float | None = None,
     title: str | None = None,
+    numerical: tuple[Array, Array] | None = None,
 ) -> None:
     """Write the figure to ``path`` (PNG).
 
@@ -67,6 +68,7 @@ def fold_angles_figure(
         theta_measured: (k,) drive angle of each sample [rad].
         dihedral_measured: (k, C) measured interior dihedral angles [rad].
         interference, contact, lock: angles to mark [rad] (None: not marked).
+        numerical: optional (θ (j,), dihedral (j, C)) from the path follower, drawn as crosses.
     """
     import matplotlib
 
@@ -92,9 +94,15 @@ def fold_angles_figure(
             ms=3.5,
             mfc="none",
         )
+        if numerical is not None:
+            ax.plot(
+                np.degrees(numerical[0]), np.degrees(numerical[1][:, cs[0]]), "x", color=col, ms=4
+            )
     if len(groups) > 10:
         ax.plot([], [], " ", label=f"... {len(groups) - 10} more curves not drawn")
     ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="measured in MuJoCo")
+    if numerical is not None:
+        ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
     if interference is not None:
         ax.axvline(math.degrees(interference), color="k", ls="--", lw=1)
         ax.text(
