@@ -181,6 +181,9 @@ def bench_job() -> dict[str, Any]:
 
 
 def main() -> None:
+    from origami_sim.render import choose_gl_backend
+
+    choose_gl_backend()  # before anything imports mujoco
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
