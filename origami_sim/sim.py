@@ -393,11 +393,11 @@ def simulate(
             b1, b2 = (plate_of_body[int(geom_body[g])] for g in c.geom)
             contact_plates = (face_names[b1], face_names[b2])
             record()
-            loop_now = float(probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])[2])
-            if loop_now > LOOP_DIVERGED:  # plates flung apart collide: that is no real contact
+            gap_now = float(probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])[2])
+            if gap_now > LOOP_DIVERGED:  # plates flung apart collide: that is no real contact
                 contact_plates = None
                 stop = "diverged"
-                detail = f"the loops came apart (gap {loop_now:.2g} plate sides)"
+                detail = f"the loops came apart (gap {gap_now:.2g} plate sides)"
                 break
             contact_theta = float(np.mean(data.qpos[act_qadr]))
             stop, detail = "contact", f"plates {contact_plates[0]} and {contact_plates[1]} touch"
