@@ -5,8 +5,11 @@ crease-pattern description) -> :mod:`origami_sim.kinematics` (pure NumPy: closed
 numerical path following, the paper's transform chain, mobility, folding range).
 """
 
+from origami_sim.envs import register as _register_envs
 from origami_sim.errors import OrigamiError
 from origami_sim.pattern import MAX_N, Lattice, lattice, n_from_plates, pattern_count
+
+_register_envs()  # OrigamiFold-v0, OrigamiCompact-v0
 
 __all__ = ["MAX_N", "Lattice", "OrigamiError", "lattice", "n_from_plates", "pattern_count"]
 __version__ = "0.1.0"

@@ -221,6 +221,20 @@ class Probe:
                 count[v] += 1
         return out / count[:, None]
 
+    def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
+        """(C,) fold-angle velocities [rad/s] from body poses and MuJoCo's cvel (F, 6).
+
+        A crease folds at the relative angular velocity of its two plates about its axis:
+        (ω_left - ω_right)·ê, with ê the crease direction a -> b.
+        """
+        P = self.vertices(xpos, xmat)
+        w = cvel[:, :3]  # angular velocity, world axes
+        left = P[self.cf[:, 0]]
+        c = np.arange(self.cf.shape[0])
+        e = left[c, self.corner[:, 1]] - left[c, self.corner[:, 0]]
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        return np.einsum("ij,ij->i", w[self.cf[:, 0]] - w[self.cf[:, 1]], e)
+
     def measure(self, xpos: Array, xmat: Array) -> tuple[Array, Array, Array]:
         """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)."""
         P = self.vertices(xpos, xmat)

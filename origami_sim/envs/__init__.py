@@ -1,0 +1,30 @@
+"""Gymnasium environments for folding-control experiments.
+
+Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim:<id>")``:
+
+* ``OrigamiFold-v0`` (:class:`~origami_sim.envs.fold.OrigamiFoldEnv`): fold to a target drive
+  angle and hold it;
+* ``OrigamiCompact-v0`` (:class:`~origami_sim.envs.compact.OrigamiCompactEnv`): with the free
+  drive, fold as compactly as possible without plates touching.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+FOLD_ID = "OrigamiFold-v0"
+COMPACT_ID = "OrigamiCompact-v0"
+
+
+def register() -> None:
+    """Register both environments (idempotent)."""
+    if FOLD_ID not in gym.registry:
+        gym.register(
+            id=FOLD_ID, entry_point="origami_sim.envs.fold:OrigamiFoldEnv", max_episode_steps=300
+        )
+    if COMPACT_ID not in gym.registry:
+        gym.register(
+            id=COMPACT_ID,
+            entry_point="origami_sim.envs.compact:OrigamiCompactEnv",
+            max_episode_steps=500,
+        )

@@ -1,0 +1,202 @@
+"""Shared machinery of the origami environments: model, physics queries, stepping, rendering.
+
+Physics queries live here (dm_control style: ``fold_angles()``, ``gaps()``, ``loop_gap()``,
+``in_contact()``), task logic in the env classes. The MuJoCo model is the one the simulator
+uses (:func:`origami_sim.mjcf.compile_model`), so an env and ``origami-sim simulate`` fold the
+same mechanism.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim import names
+from origami_sim.compare import error_at_gaps
+from origami_sim.description import ModelDescription, from_lattice
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.interference import folding_range
+from origami_sim.mjcf import Physical, compile_model
+from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_pattern, n_from_plates
+from origami_sim.sim import LOOP_DIVERGED, Probe, _warnings
+
+Array = NDArray[np.float64]
+
+RENDER_MODES = ["rgb_array", "depth_array"]
+
+
+class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
+    """Common base of :class:`OrigamiFoldEnv` and :class:`OrigamiCompactEnv` (not registered)."""
+
+    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 100}  # noqa: RUF012
+
+    def __init__(
+        self,
+        plates: int = 9,
+        pattern: int = 0,
+        drive: Drive = "symmetric",
+        frame_skip: int = 40,
+        max_rate: float = math.radians(30.0),
+        reset_noise_scale: float = 1e-3,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera: str = "overview",
+        physical: Physical | None = None,
+    ) -> None:
+        self.n = n_from_plates(plates)
+        if self.n < 2:
+            raise OrigamiError("plates must be >= 4: a single plate has no drive")
+        self.pattern = check_pattern(self.n, pattern)
+        self.drive = check_drive(drive)
+        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
+            raise OrigamiError(f"frame_skip must be a positive integer, got {frame_skip!r}")
+        if not (math.isfinite(max_rate) and max_rate > 0):
+            raise OrigamiError(f"max_rate must be a positive rate [rad/s], got {max_rate!r}")
+        if not (math.isfinite(reset_noise_scale) and reset_noise_scale >= 0):
+            raise OrigamiError(f"reset_noise_scale must be >= 0, got {reset_noise_scale!r}")
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise OrigamiError(
+                f"render_mode must be one of {', '.join(RENDER_MODES)} or None, got {render_mode!r}"
+            )
+        if camera not in names.CAMERAS:
+            raise OrigamiError(f"camera must be one of {', '.join(names.CAMERAS)}, got {camera!r}")
+        self.frame_skip = frame_skip
+        self.max_rate = float(max_rate)
+        self.reset_noise_scale = float(reset_noise_scale)
+        self.render_mode = render_mode
+        self.width, self.height, self.camera = width, height, camera
+        self.desc: ModelDescription = from_lattice(self.n, self.pattern, self.drive)
+        self.phys = physical or Physical()
+        _, self.model, self.layout = compile_model(self.desc, self.phys)
+        self.data = mujoco.MjData(self.model)
+        self.probe = Probe(self.model, self.desc, self.layout, self.phys.side)
+        self._home = self.model.key(names.HOME_KEY).id
+        jnt = self.model.actuator_trnid[:, 0]
+        self._act_qadr = self.model.jnt_qposadr[jnt]
+        self.ctrl_lo = self.model.actuator_ctrlrange[:, 0].copy()
+        self.ctrl_hi = self.model.actuator_ctrlrange[:, 1].copy()
+        self.range = folding_range(self.n, self.pattern)
+        # Gymnasium wants render_fps == round(1/dt) on the instance.
+        self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
+        self._renderer: mujoco.Renderer | None = None
+        self._diverged: str | None = None
+
+    # -- physics queries ------------------------------------------------------------------------
+
+    @property
+    def dt(self) -> float:
+        """Control period [s]: frame_skip MuJoCo steps."""
+        return float(self.model.opt.timestep * self.frame_skip)
+
+    def _poses(self) -> tuple[Array, Array]:
+        ids = self.probe.body_ids
+        return self.data.xpos[ids], self.data.xmat[ids]
+
+    def measure(self) -> tuple[Array, Array, float]:
+        """Fold angles (C,) [rad], pivot gaps (P,) [rad], loop gap [plate sides]."""
+        fold, gaps, loop = self.probe.measure(*self._poses())
+        return fold, gaps, float(loop)
+
+    def fold_rates(self) -> Array:
+        return self.probe.fold_rates(*self._poses(), self.data.cvel[self.probe.body_ids])
+
+    def vertex_positions(self) -> Array:
+        """(V, 3) vertex positions [plate sides]."""
+        return self.probe.vertex_positions(*self._poses())
+
+    def in_contact(self) -> bool:
+        return bool(self.data.ncon > 0)
+
+    def drive_angles(self) -> Array:
+        """Actuated drive angles [rad] (joint coordinates of the driven pivots)."""
+        return np.array(self.data.qpos[self._act_qadr], dtype=np.float64)
+
+    # -- stepping -------------------------------------------------------------------------------
+
+    def _check_action(self, action: Any) -> NDArray[np.float64]:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action must be finite (no NaN or inf), got {a.tolist()}")
+        # Out-of-range actions are clipped to [-1, 1] (documented in the env's manual).
+        return np.clip(a, -1.0, 1.0)
+
+    def _advance(self, action: NDArray[np.float64]) -> None:
+        """Move the drive targets by at most max_rate·dt and step frame_skip times."""
+        ctrl = self.data.ctrl + action * self.max_rate * self.dt
+        self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
+        self._diverged = None
+        for _ in range(self.frame_skip):
+            mujoco.mj_step(self.model, self.data)
+            bad = _warnings(self.data)
+            if bad is not None or not np.isfinite(self.data.qpos).all():
+                self._diverged = bad or "non-finite state"
+                return
+            if self.data.ncon:
+                return  # the task terminates on contact: no need to push on
+
+    def _reset_sim(self) -> None:
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
+        noise = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
+        # Velocities only: perturbing positions would open the loops.
+        self.data.qvel[:] = noise
+        mujoco.mj_forward(self.model, self.data)
+
+    def _common_info(self, fold: Array, gaps: Array, loop: float) -> dict[str, Any]:
+        analytic, err = error_at_gaps(self.n, self.pattern, gaps[None, :], fold[None, :])
+        ok = bool(np.isfinite(analytic).all())
+        return {
+            "drive_angles": gaps.copy(),
+            "fold_angles": fold.copy(),
+            "loop_gap": loop,
+            "contact": self.in_contact(),
+            "analytic_error": float(np.abs(err).max()) if ok else float("nan"),
+            "diverged": self._diverged,
+        }
+
+    def _failure(self, loop: float) -> str | None:
+        if self._diverged is not None:
+            return self._diverged
+        if loop > LOOP_DIVERGED:
+            return f"loops came apart (gap {loop:.2g})"
+        return None
+
+    # -- rendering ------------------------------------------------------------------------------
+
+    def render(self) -> NDArray[Any] | None:
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode=...")
+            return None
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+        r = self._renderer
+        if self.render_mode == "depth_array":
+            r.enable_depth_rendering()
+        r.update_scene(self.data, camera=self.camera)
+        out = r.render().copy()
+        if self.render_mode == "depth_array":
+            r.disable_depth_rendering()
+        return out
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -- helpers --------------------------------------------------------------------------------
+
+    def target_range(self, margin: float = math.radians(2.0)) -> tuple[float, float]:
+        """Drive targets the pattern reaches without interference (θ, [rad])."""
+        lo = self.range.end + margin
+        hi = THETA_FLAT - margin
+        if lo >= hi:
+            lo = hi = 0.5 * (self.range.end + THETA_FLAT)
+        return lo, hi

@@ -1,0 +1,189 @@
+"""OrigamiCompact-v0: fold as compactly as possible without plates touching (free drive)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.mjcf import Physical
+from origami_sim.pattern import THETA_FLAT, Drive
+
+Array = NDArray[np.float64]
+
+
+def hull_area(points: Array) -> float:
+    """Area of the convex hull of 2-D points (Andrew's monotone chain, then the shoelace)."""
+    pts = sorted(set(map(tuple, np.round(points, 12).tolist())))
+    if len(pts) < 3:
+        return 0.0
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while (
+                len(out) >= 2
+                and (
+                    (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                    - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
+                )
+                <= 0
+            ):
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    hull = np.array(lower[:-1] + upper[:-1])
+    x, y = hull[:, 0], hull[:, 1]
+    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+class OrigamiCompactEnv(OrigamiBaseEnv):
+    """
+    ## Description
+    The paper's closing claim as a control problem: folding "curls" the mechanism and makes it
+    "more compact". With the free drive (one servo per pivot, n - 1 in all) the agent folds the
+    n²-plate mechanism so that its footprint (the area of the vertices' convex hull on the base
+    plane) and its height are as small as possible, without any two plates touching.
+
+    ## Action Space
+    `Box(-1, 1, (U,), float32)`, U = n - 1 with the free drive (1 with the symmetric one): each
+    entry moves its pivot's servo target by `action · max_rate · dt` (default 0.3° per step),
+    clipped to the actuator range. Out-of-range actions are clipped; NaN or inf raise
+    `ValueError` and leave the state untouched.
+
+    | Num | Action | Min | Max | Name (MJCF) | Joint | Unit |
+    |-----|--------|-----|-----|-------------|-------|------|
+    | k | change of pivot k's gap target | -1 | 1 | `drive_<pivot>` | `pivot_<pivot>` | rad per max_rate·dt |
+
+    ## Observation Space
+    `Box(float64)` of size 2C + P + 2:
+
+    | Num | Observation | Min | Max | Name (MJCF) | Unit |
+    |-----|-------------|-----|-----|-------------|------|
+    | 0 .. C-1 | fold angle of every crease, from body poses | -π | π | `crease_*` / `loop_*` | rad |
+    | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | same | rad/s |
+    | 2C .. 2C+P-1 | pivot gaps | 0 | π/3 | `pivot_<vertex>` | rad |
+    | 2C+P | footprint / flat footprint | 0 | inf | - | 1 |
+    | 2C+P+1 | height (z extent) / sheet height n·√3/2 | 0 | inf | - | 1 |
+
+    ## Rewards
+    `reward = (1 - footprint/flat footprint) - height_weight · height/(n√3/2)
+    - ctrl_cost_weight · |a|² - contact_penalty · contact` with `height_weight = 0.5`,
+    `ctrl_cost_weight = 0.01`, `contact_penalty = 1`; every term is in `info`.
+
+    ## Starting State
+    The `home` keyframe (2° folded on the pattern's branch) with joint velocities perturbed
+    by N(0, reset_noise_scale²) rad/s.
+
+    ## Episode End
+    Terminates when two plates touch or the simulation diverges; truncated at
+    `max_episode_steps` (500 steps = 5 s by default).
+
+    ## Arguments
+    `gym.make("OrigamiCompact-v0", plates=9, pattern=0, drive="free", frame_skip=40,
+    reset_noise_scale=1e-3, max_rate=0.5236, height_weight=0.5, ctrl_cost_weight=0.01,
+    contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview")`.
+
+    ## Version History
+    * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
+    """
+
+    def __init__(
+        self,
+        plates: int = 9,
+        pattern: int = 0,
+        drive: Drive = "free",
+        frame_skip: int = 40,
+        reset_noise_scale: float = 1e-3,
+        max_rate: float = math.radians(30.0),
+        height_weight: float = 0.5,
+        ctrl_cost_weight: float = 0.01,
+        contact_penalty: float = 1.0,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera: str = "overview",
+        physical: Physical | None = None,
+    ) -> None:
+        super().__init__(
+            plates,
+            pattern,
+            drive,
+            frame_skip,
+            max_rate,
+            reset_noise_scale,
+            render_mode,
+            width,
+            height,
+            camera,
+            physical,
+        )
+        self.height_weight = float(height_weight)
+        self.ctrl_cost_weight = float(ctrl_cost_weight)
+        self.contact_penalty = float(contact_penalty)
+        self.flat_area = hull_area(self.desc.pattern.vertices[:, :2])
+        self.sheet_height = self.n * math.sqrt(3) / 2
+        C = self.desc.pattern.n_creases
+        P = len(self.desc.pivots)
+        lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), [0.0, 0.0]])
+        hi = np.concatenate(
+            [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), [np.inf, np.inf]]
+        )
+        self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
+        self.observation_space = self.obs_box
+
+    def _shape(self) -> tuple[float, float]:
+        X = self.vertex_positions()
+        return hull_area(X[:, :2]) / self.flat_area, float(np.ptp(X[:, 2])) / self.sheet_height
+
+    def _obs(self, fold: Array, gaps: Array, area: float, height: float) -> Array:
+        return np.concatenate(
+            [
+                np.clip(fold, -np.pi, np.pi),
+                self.fold_rates(),
+                np.clip(gaps, 0.0, THETA_FLAT),
+                [area, height],
+            ]
+        ).astype(np.float64)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        super().reset(seed=seed)
+        self._reset_sim()
+        fold, gaps, loop = self.measure()
+        area, height = self._shape()
+        info = self._common_info(fold, gaps, loop)
+        info.update(footprint=area, height=height)
+        return self._obs(fold, gaps, area, height), info
+
+    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        a = self._check_action(action)
+        self._advance(a)
+        fold, gaps, loop = self.measure()
+        failure = self._failure(loop)
+        contact = self.in_contact()
+        area, height = self._shape() if failure is None else (1.0, 0.0)
+        compact = (1.0 - area) - self.height_weight * height
+        ctrl = self.ctrl_cost_weight * float(a @ a)
+        penalty = self.contact_penalty if contact else 0.0
+        reward = compact - ctrl - penalty
+        info = self._common_info(fold, gaps, loop)
+        info.update(
+            footprint=area,
+            height=height,
+            reward_compact=compact,
+            reward_ctrl=-ctrl,
+            reward_contact=-penalty,
+            failure=failure,
+        )
+        obs = self._obs(np.nan_to_num(fold), np.nan_to_num(gaps), area, height)
+        if failure is not None:
+            obs = np.clip(np.nan_to_num(obs), self.obs_box.low, self.obs_box.high)
+        return obs, float(reward), bool(contact or failure is not None), False, info

@@ -1,0 +1,166 @@
+"""OrigamiFold-v0: fold the mechanism to a target drive angle and hold it."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.errors import OrigamiError
+from origami_sim.mjcf import Physical
+from origami_sim.pattern import THETA_FLAT, Drive
+
+Array = NDArray[np.float64]
+
+
+class OrigamiFoldEnv(OrigamiBaseEnv):
+    """
+    ## Description
+    The n²-plate rigid origami mechanism of *A New Rigid Origami Mechanism and Motion Analysis*
+    (default: nine plates), simulated in MuJoCo with its closed loops held by equality
+    constraints. The bottom plates turn in their plane about the pivots; the driving angle θ
+    is the gap at a pivot (60° flat, smaller as it folds). The agent moves the target of the
+    position servo(s) on θ and must fold the sheet to a target angle and hold it there,
+    without any two plates touching.
+
+    ## Action Space
+    `Box(-1, 1, (U,), float32)`: U = 1 (symmetric drive) or n - 1 (free drive). Each entry
+    moves its servo target by `action · max_rate · dt` (default max_rate = 30°/s, dt = 10 ms,
+    so at most 0.3° per step), clipped to the actuator range. Actions outside [-1, 1] are
+    clipped; NaN or inf raise `ValueError` and leave the state untouched.
+
+    | Num | Action | Min | Max | Name (MJCF) | Joint | Unit |
+    |-----|--------|-----|-----|-------------|-------|------|
+    | 0 | change of the drive target θ | -1 | 1 | `drive` (free: `drive_<pivot>`) | `pivot_<pivot>` | rad per max_rate·dt |
+
+    ## Observation Space
+    `Box(float64)` of size 2C + P + 1 (C creases, P = n - 1 pivots; nine plates: 9 + 9 + 2 + 1):
+
+    | Num | Observation | Min | Max | Name (MJCF) | Unit |
+    |-----|-------------|-----|-----|-------------|------|
+    | 0 .. C-1 | fold angle of every crease (FOLD: valley > 0), from body poses | -π | π | `crease_<a>-<b>` / `loop_<a>-<b>_*` | rad |
+    | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | same | rad/s |
+    | 2C .. 2C+P-1 | pivot gap (drive angle) measured from body poses | 0 | π/3 | `pivot_<vertex>` | rad |
+    | 2C+P | target drive angle | 0 | π/3 | - | rad |
+
+    Crease order is `env.unwrapped.desc.pattern.crease_names`.
+
+    ## Rewards
+    `reward = -|θ - θ*| / (π/3) - ctrl_cost_weight · |a|² - contact_penalty · contact`, with θ
+    the mean measured gap, θ* the target, `ctrl_cost_weight = 0.01`, `contact_penalty = 1`.
+    `info` carries every term.
+
+    ## Starting State
+    The model's `home` keyframe (2° folded on the chosen pattern's branch, every loop closed)
+    with joint velocities perturbed by N(0, reset_noise_scale²) rad/s (positions are not
+    perturbed: that would open the loops). The target is drawn uniformly at each reset from
+    the pattern's interference-free range (its folding-range end + 2° up to 58°) unless
+    `target` is given.
+
+    ## Episode End
+    Terminates when two plates touch or the simulation diverges (a MuJoCo warning, a
+    non-finite state, or loops more than 0.05 plate sides open). Truncated at
+    `max_episode_steps` (300 steps = 3 s by default).
+
+    ## Arguments
+    `gym.make("OrigamiFold-v0", plates=9, pattern=0, drive="symmetric", frame_skip=40,
+    target=None, reset_noise_scale=1e-3, max_rate=0.5236, ctrl_cost_weight=0.01,
+    contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview")`.
+    `render_mode`: "rgb_array" or "depth_array" (offscreen). `physical`: an
+    `origami_sim.mjcf.Physical` for plate size, thickness, density and timestep.
+
+    ## Version History
+    * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
+    """
+
+    def __init__(
+        self,
+        plates: int = 9,
+        pattern: int = 0,
+        drive: Drive = "symmetric",
+        frame_skip: int = 40,
+        target: float | None = None,
+        reset_noise_scale: float = 1e-3,
+        max_rate: float = math.radians(30.0),
+        ctrl_cost_weight: float = 0.01,
+        contact_penalty: float = 1.0,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera: str = "overview",
+        physical: Physical | None = None,
+    ) -> None:
+        super().__init__(
+            plates,
+            pattern,
+            drive,
+            frame_skip,
+            max_rate,
+            reset_noise_scale,
+            render_mode,
+            width,
+            height,
+            camera,
+            physical,
+        )
+        if target is not None and not (0.0 <= float(target) <= THETA_FLAT):
+            raise OrigamiError(f"target must be a drive angle in [0, π/3] rad, got {target!r}")
+        self.fixed_target = None if target is None else float(target)
+        self.ctrl_cost_weight = float(ctrl_cost_weight)
+        self.contact_penalty = float(contact_penalty)
+        C = self.desc.pattern.n_creases
+        P = len(self.desc.pivots)
+        lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), [0.0]])
+        hi = np.concatenate(
+            [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), [THETA_FLAT]]
+        )
+        self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
+        self.observation_space = self.obs_box
+        self.target = self.fixed_target if self.fixed_target is not None else THETA_FLAT
+
+    def _obs(self, fold: Array, gaps: Array) -> Array:
+        rates = self.fold_rates()
+        obs = np.concatenate(
+            [np.clip(fold, -np.pi, np.pi), rates, np.clip(gaps, 0.0, THETA_FLAT), [self.target]]
+        )
+        return obs.astype(np.float64)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        super().reset(seed=seed)
+        self._reset_sim()
+        if self.fixed_target is None:
+            lo, hi = self.target_range()
+            self.target = float(self.np_random.uniform(lo, hi))
+        fold, gaps, loop = self.measure()
+        info = self._common_info(fold, gaps, loop)
+        info["target"] = self.target
+        return self._obs(fold, gaps), info
+
+    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        a = self._check_action(action)
+        self._advance(a)
+        fold, gaps, loop = self.measure()
+        contact = self.in_contact()
+        failure = self._failure(loop)
+        track = abs(float(np.mean(gaps)) - self.target) / THETA_FLAT
+        ctrl = self.ctrl_cost_weight * float(a @ a)
+        penalty = self.contact_penalty if contact else 0.0
+        reward = -track - ctrl - penalty
+        info = self._common_info(fold, gaps, loop)
+        info.update(
+            target=self.target,
+            reward_tracking=-track,
+            reward_ctrl=-ctrl,
+            reward_contact=-penalty,
+            failure=failure,
+        )
+        obs = self._obs(np.nan_to_num(fold), np.nan_to_num(gaps))
+        if failure is not None:
+            obs = np.clip(np.nan_to_num(obs), self.obs_box.low, self.obs_box.high)
+        return obs, float(reward), bool(contact or failure is not None), False, info

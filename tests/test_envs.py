@@ -1,0 +1,164 @@
+"""Gymnasium environments: API checks, determinism, vector envs, bad input, info, render."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import origami_sim  # noqa: F401  (registers the envs)
+from origami_sim import OrigamiError
+from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
+from origami_sim.envs.fold import OrigamiFoldEnv
+
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0"]
+# Fold-angle velocities are honestly unbounded; the checker warns about that.
+unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
+
+
+@unbounded
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env(env_id: str) -> None:
+    env = gym.make(env_id)
+    check_env(env.unwrapped)
+    env.close()
+    env = gym.make(f"origami_sim:{env_id}")
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.spec is not None and env.spec.max_episode_steps in (300, 500)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_metadata_matches_dt(env_id: str) -> None:
+    env = gym.make(env_id)
+    assert env.metadata["render_fps"] == round(1 / env.unwrapped.dt)  # type: ignore[attr-defined]
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_seeded_runs_are_bit_identical(env_id: str) -> None:
+    def run() -> list[np.ndarray]:
+        env = gym.make(env_id)
+        obs, _ = env.reset(seed=123)
+        out = [obs]
+        rng = np.random.default_rng(0)
+        for _ in range(15):
+            obs, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape))
+            out.append(obs)
+        env.close()
+        return out
+
+    a, b = run(), run()
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+
+
+@pytest.mark.parametrize("mode", ["sync", "async"])
+def test_vector_envs(mode: str) -> None:
+    envs = gym.make_vec("OrigamiFold-v0", num_envs=2, vectorization_mode=mode)
+    obs, _ = envs.reset(seed=[1, 2])
+    assert obs.shape == (2, 21)
+    for _ in range(5):
+        obs, rew, _term, _trunc, _info = envs.step(envs.action_space.sample())
+    assert rew.shape == (2,) and np.isfinite(obs).all()
+    envs.close()
+
+
+def test_bad_actions() -> None:
+    env = OrigamiFoldEnv()
+    env.reset(seed=0)
+    qpos = env.data.qpos.copy()
+    ctrl = env.data.ctrl.copy()
+    for bad in ([np.nan], [np.inf], [-np.inf]):
+        with pytest.raises(ValueError, match="finite"):
+            env.step(np.array(bad))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3))
+    assert np.array_equal(env.data.qpos, qpos) and np.array_equal(env.data.ctrl, ctrl)
+
+
+def test_out_of_range_actions_are_clipped() -> None:
+    a, b = OrigamiFoldEnv(), OrigamiFoldEnv()
+    oa, _ = a.reset(seed=5)
+    ob, _ = b.reset(seed=5)
+    for _ in range(5):
+        oa, *_ = a.step(np.array([-7.0]))
+        ob, *_ = b.step(np.array([-1.0]))
+    assert np.array_equal(oa, ob)
+
+
+@pytest.mark.parametrize(
+    "kw,needle",
+    [
+        ({"plates": 8}, "perfect square"),
+        ({"plates": 1}, ">= 4"),
+        ({"pattern": 4}, "0..3"),
+        ({"drive": "sideways"}, "symmetric, free"),
+        ({"frame_skip": 0}, "frame_skip"),
+        ({"render_mode": "human"}, "rgb_array"),
+        ({"camera": "front"}, "overview"),
+        ({"target": 2.0}, "target"),
+        ({"reset_noise_scale": -1.0}, "reset_noise_scale"),
+    ],
+)
+def test_bad_arguments(kw: dict[str, object], needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        OrigamiFoldEnv(**kw)  # type: ignore[arg-type]
+
+
+def test_info_and_episode_end_on_contact() -> None:
+    env = gym.make("OrigamiFold-v0", target=math.radians(40))
+    _, info = env.reset(seed=0)
+    for key in ("drive_angles", "fold_angles", "loop_gap", "contact", "analytic_error"):
+        assert key in info
+    assert info["target"] == pytest.approx(math.radians(40))
+    assert info["analytic_error"] < math.radians(0.01)
+    terminated = truncated = False
+    steps = 0
+    while not (terminated or truncated):
+        _obs, _r, terminated, truncated, info = env.step(np.array([-1.0]))
+        steps += 1
+    # Folding at full rate ends in plate contact, before the time limit.
+    assert terminated and info["contact"] and steps < 300
+    assert info["reward_contact"] == -1.0
+    assert info["drive_angles"][0] == pytest.approx(math.radians(22.6), abs=math.radians(1))
+    assert info["analytic_error"] < math.radians(0.1) and info["loop_gap"] < 1e-4
+    env.close()
+
+
+def test_holding_the_target_pays() -> None:
+    """Tracking the target scores better than doing nothing (sanity of the reward's sign)."""
+    env = OrigamiFoldEnv(target=math.radians(45))
+    env.reset(seed=0)
+    still = sum(env.step(np.zeros(1))[1] for _ in range(60))
+    env.reset(seed=0)
+    track = 0.0
+    for _ in range(60):
+        err = float(np.mean(env.measure()[1])) - env.target
+        track += env.step(np.array([np.clip(-err / (env.max_rate * env.dt), -1, 1)]))[1]
+    assert track > still
+
+
+def test_compact_rewards_folding() -> None:
+    env = OrigamiCompactEnv()
+    env.reset(seed=0)
+    r0 = env.step(np.zeros(2))[1]
+    for _ in range(60):
+        *_, info = env.step(-np.ones(2))
+    assert info["footprint"] < 0.9 and env.step(np.zeros(2))[1] > r0
+
+
+def test_hull_area() -> None:
+    sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]], dtype=float)
+    assert hull_area(sq) == pytest.approx(1.0)
+    tri = np.array([[0, 0], [3, 0], [0, 4]], dtype=float)
+    assert hull_area(tri) == pytest.approx(6.0)
+
+
+@pytest.mark.parametrize("mode,shape", [("rgb_array", (96, 128, 3)), ("depth_array", (96, 128))])
+def test_render(mode: str, shape: tuple[int, ...]) -> None:
+    env = OrigamiFoldEnv(render_mode=mode, width=128, height=96)
+    env.reset(seed=0)
+    img = env.render()
+    assert img is not None and img.shape == shape
+    env.close()
