@@ -48,7 +48,9 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         height: int = 480,
         camera: str = "overview",
         physical: Physical | None = None,
+        analytic_info: bool = True,
     ) -> None:
+        self.analytic_info = bool(analytic_info)
         self.n = n_from_plates(plates)
         if self.n < 2:
             raise OrigamiError("plates must be >= 4: a single plate has no drive")
@@ -136,12 +138,13 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self._diverged = None
         for _ in range(self.frame_skip):
             mujoco.mj_step(self.model, self.data)
-            bad = _warnings(self.data)
-            if bad is not None or not np.isfinite(self.data.qpos).all():
-                self._diverged = bad or "non-finite state"
-                return
             if self.data.ncon:
-                return  # the task terminates on contact: no need to push on
+                break  # the task terminates on contact: no need to push on
+        # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
+        # control step sees every one of them.
+        bad = _warnings(self.data)
+        if bad is not None or not np.isfinite(self.data.qpos).all():
+            self._diverged = bad or "non-finite state"
 
     def _reset_sim(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
@@ -151,14 +154,17 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         mujoco.mj_forward(self.model, self.data)
 
     def _common_info(self, fold: Array, gaps: Array, loop: float) -> dict[str, Any]:
-        analytic, err = error_at_gaps(self.n, self.pattern, gaps[None, :], fold[None, :])
-        ok = bool(np.isfinite(analytic).all())
+        error = float("nan")
+        if self.analytic_info:  # closed form at the measured gaps (~0.2 ms for nine plates)
+            analytic, err = error_at_gaps(self.n, self.pattern, gaps[None, :], fold[None, :])
+            if np.isfinite(analytic).all():
+                error = float(np.abs(err).max())
         return {
             "drive_angles": gaps.copy(),
             "fold_angles": fold.copy(),
             "loop_gap": loop,
             "contact": self.in_contact(),
-            "analytic_error": float(np.abs(err).max()) if ok else float("nan"),
+            "analytic_error": error,
             "diverged": self._diverged,
         }
 

@@ -88,7 +88,8 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     ## Arguments
     `gym.make("OrigamiCompact-v0", plates=9, pattern=0, drive="free", frame_skip=40,
     reset_noise_scale=1e-3, max_rate=0.5236, height_weight=0.5, ctrl_cost_weight=0.01,
-    contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview")`.
+    contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview",
+    analytic_info=True)`.
 
     ## Version History
     * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
@@ -110,6 +111,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         height: int = 480,
         camera: str = "overview",
         physical: Physical | None = None,
+        analytic_info: bool = True,
     ) -> None:
         super().__init__(
             plates,
@@ -123,6 +125,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             height,
             camera,
             physical,
+            analytic_info,
         )
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)

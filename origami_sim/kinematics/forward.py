@@ -164,7 +164,7 @@ def place_top(X: Array, side: Array, b: int, lft: int, rgt: int, top: int) -> Ar
 
     ``side`` (m,) is +1 for a mountain diagonal (top on the +n̂ side), -1 for a valley.
     """
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):  # a locked rhombus gives NaN: flagged
         pb, pl, pr = X[b], X[lft], X[rgt]
         mid = 0.5 * (pl + pr)
         d = pr - pl

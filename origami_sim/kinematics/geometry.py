@@ -2,7 +2,7 @@
 
 All functions take vertex positions X of shape (..., V, 3) [plate sides] and broadcast over the
 leading axes. The fold angles are computed component by component on the "structure of arrays"
-layout (V, 3, ...), which keeps every operation on contiguous runs of states: ``*_soa`` take
+layout (V, 3, m), which keeps every operation on contiguous runs of m states: ``*_soa`` take
 that layout directly (the forward kinematics builds it), the others transpose to it.
 """
 
@@ -17,45 +17,50 @@ Array = NDArray[np.float64]
 
 
 def cross0(a: Array, b: Array) -> Array:
-    """Cross product over axis 0 (the component axis of the (3, ...) layout)."""
-    return np.stack(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
+    """Cross product over the component axis -2 of the (..., 3, m) layout."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    a0, a1, a2 = a[..., 0, :], a[..., 1, :], a[..., 2, :]
+    b0, b1, b2 = b[..., 0, :], b[..., 1, :], b[..., 2, :]
+    out[..., 0, :] = a1 * b2 - a2 * b1
+    out[..., 1, :] = a2 * b0 - a0 * b2
+    out[..., 2, :] = a0 * b1 - a1 * b0
+    return out
 
 
 def dot0(a: Array, b: Array) -> Array:
-    """Dot product over axis 0."""
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    """Dot product over the component axis -2."""
+    return a[..., 0, :] * b[..., 0, :] + a[..., 1, :] * b[..., 1, :] + a[..., 2, :] * b[..., 2, :]
 
 
 def to_soa(X: Array) -> Array:
-    """(..., V, 3) -> (V, 3, ...) contiguous."""
-    return np.ascontiguousarray(np.moveaxis(X, (-2, -1), (0, 1)))
+    """(..., V, 3) -> (V, 3, M) contiguous, M = the product of the leading axes."""
+    V = X.shape[-2]
+    return np.ascontiguousarray(np.moveaxis(X.reshape(-1, V, 3), 0, -1))
 
 
 def face_normals_soa(pattern: CreasePattern, Xs: Array) -> Array:
-    """(F, 3, ...) unit plate normals, +z in the flat sheet, from Xs (V, 3, ...)."""
+    """(F, 3, m) unit plate normals, +z in the flat sheet, from Xs (V, 3, m)."""
     f = pattern.faces
     p0 = Xs[f[:, 0]]
-    nrm = cross0(np.moveaxis(Xs[f[:, 1]] - p0, 1, 0), np.moveaxis(Xs[f[:, 2]] - p0, 1, 0))
-    nrm /= np.sqrt(dot0(nrm, nrm))
-    return np.moveaxis(nrm, 0, 1)
+    nrm = cross0(Xs[f[:, 1]] - p0, Xs[f[:, 2]] - p0)
+    nrm /= np.sqrt(dot0(nrm, nrm))[..., None, :]
+    return nrm
 
 
 def face_normals(pattern: CreasePattern, X: Array) -> Array:
     """(..., F, 3) unit normals of the plates, oriented as +z in the flat sheet."""
-    return np.moveaxis(face_normals_soa(pattern, to_soa(X)), (0, 1), (-2, -1))
+    out = np.moveaxis(face_normals_soa(pattern, to_soa(X)), -1, 0)
+    return out.reshape(*X.shape[:-2], pattern.n_faces, 3)
 
 
 def fold_angles_soa(pattern: CreasePattern, Xs: Array) -> Array:
-    """(C, ...) fold angles from positions in the (V, 3, ...) layout; see :func:`fold_angles`."""
+    """(C, m) fold angles from positions in the (V, 3, m) layout; see :func:`fold_angles`."""
     n = face_normals_soa(pattern, Xs)
     cf = pattern.crease_faces
-    n1 = np.moveaxis(n[cf[:, 0]], 1, 0)  # (3, C, ...)
-    n2 = np.moveaxis(n[cf[:, 1]], 1, 0)
+    n1, n2 = n[cf[:, 0]], n[cf[:, 1]]  # (C, 3, m)
     c = pattern.creases
-    e = np.moveaxis(Xs[c[:, 1]] - Xs[c[:, 0]], 1, 0)
-    # |e| is irrelevant to atan2 only if both arguments carry it: scale cos by |e| too.
+    e = Xs[c[:, 1]] - Xs[c[:, 0]]
+    # atan2 is scale-free only if both arguments carry |e|: scale the cosine by |e| too.
     return np.arctan2(dot0(cross0(n2, n1), e), dot0(n1, n2) * np.sqrt(dot0(e, e)))
 
 
@@ -66,7 +71,8 @@ def fold_angles(pattern: CreasePattern, X: Array) -> Array:
     range (-π, π]. With ê the unit crease direction a -> b and n1, n2 the normals of the plates
     left and right of it, the fold angle is atan2((n2 × n1)·ê, n1·n2).
     """
-    return np.moveaxis(fold_angles_soa(pattern, to_soa(X)), 0, -1)
+    out = fold_angles_soa(pattern, to_soa(X)).T
+    return out.reshape(*X.shape[:-2], pattern.n_creases)
 
 
 def dihedral_angles(fold: Array) -> Array:
