@@ -158,6 +158,49 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
     return {"sizes": rows, "integrators": trade, "contact": contact}
 
 
+def _env_steps(env: Any, action: Any, k: int) -> None:
+    for _ in range(k):
+        env.step(action)
+
+
+def bench_envs(k: int = 300) -> dict[str, Any]:
+    """Env steps/s against raw mj_step x frame_skip in the same run; vectorised throughput."""
+    import gymnasium as gym
+
+    from origami_sim.envs.fold import OrigamiFoldEnv
+
+    rows = []
+    for n in (3, 5):
+        for analytic in (True, False):
+            env = OrigamiFoldEnv(plates=n * n, analytic_info=analytic, target=0.9)
+            env.reset(seed=0)
+            t_env = best_of(functools.partial(_env_steps, env, np.zeros(env.model.nu), k), 3)
+            env.reset(seed=0)
+            m, d, fs = env.model, env.data, env.frame_skip
+            t_raw = best_of(functools.partial(_steps, m, d, k * fs), 3)
+            rows.append(
+                {
+                    "n": n,
+                    "analytic_info": analytic,
+                    "env_steps_per_s": k / t_env,
+                    "raw_steps_per_s": k / t_raw,
+                    "overhead": t_env / t_raw - 1,
+                }
+            )
+            env.close()
+    vec = []
+    for mode in ("sync", "async"):
+        envs = gym.make_vec(
+            "OrigamiFold-v0", num_envs=2, vectorization_mode=mode, analytic_info=False
+        )
+        envs.reset(seed=0)
+        acts = np.zeros((2, 1), dtype=np.float32)
+        t = best_of(functools.partial(_env_steps, envs, acts, k // 2), 2)
+        vec.append({"mode": mode, "num_envs": 2, "env_steps_per_s": 2 * (k // 2) / t})
+        envs.close()
+    return {"single": rows, "vector": vec}
+
+
 def bench_job() -> dict[str, Any]:
     """The default main job (nine-plate, with video) end to end, and where the time goes."""
     import tempfile
@@ -197,6 +240,7 @@ def main() -> None:
         "kinematics": bench_kinematics(args.configs),
         "mujoco": bench_mujoco(),
         "job": bench_job(),
+        "envs": bench_envs(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -261,6 +305,17 @@ def main() -> None:
         f"(target <= 15 s): simulate {t['simulate']:.2f} + render {t['render']:.2f} + encode "
         f"{t['encode']:.2f} + export {t['export']:.2f} s; {j['video']}"
     )
+
+    ev = res["envs"]
+    print("\nGymnasium (OrigamiFold-v0, frame_skip 40 = 10 ms control period)")
+    for r in ev["single"]:
+        print(
+            f"  n = {r['n']}, analytic info {'on ' if r['analytic_info'] else 'off'}: "
+            f"{r['env_steps_per_s']:.0f} env steps/s vs raw mj_step x 40 "
+            f"{r['raw_steps_per_s']:.0f}/s: overhead {100 * r['overhead']:.0f}% (target <= 15%)"
+        )
+    for r in ev["vector"]:
+        print(f"  make_vec {r['mode']:>5}, 2 envs: {r['env_steps_per_s']:.0f} env steps/s")
 
 
 if __name__ == "__main__":

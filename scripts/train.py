@@ -1,0 +1,122 @@
+"""PPO (Stable-Baselines3) on OrigamiFold-v0 for a short budget, against random and zero
+policies on the same seeds, and a video of one trained episode.
+
+    pip install -e ".[rl]"      # stable-baselines3 (install a CPU build of torch first)
+    python scripts/train.py [--timesteps 30000] [--episodes 5] [--out runs/train]
+
+Writes <out>/ppo_origami_fold.zip, <out>/eval.json and <out>/trained_episode.mp4.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import gymnasium as gym
+import numpy as np
+
+import origami_sim  # noqa: F401  (registers the envs)
+from origami_sim.render import write_mp4
+
+ENV_ID = "OrigamiFold-v0"
+
+
+def evaluate(policy: Any, seeds: list[int]) -> list[float]:
+    """Undiscounted return of ``policy(obs) -> action`` on one episode per seed."""
+    returns = []
+    env = gym.make(ENV_ID, analytic_info=False)
+    for s in seeds:
+        obs, _ = env.reset(seed=s)
+        total, done = 0.0, False
+        while not done:
+            obs, r, term, trunc, _ = env.step(policy(obs))
+            total += float(r)
+            done = term or trunc
+        returns.append(total)
+    env.close()
+    return returns
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--timesteps", type=int, default=30_000)
+    ap.add_argument("--episodes", type=int, default=5, help="evaluation episodes per policy")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="runs/train")
+    args = ap.parse_args()
+    try:
+        import torch
+        from stable_baselines3 import PPO
+    except ImportError:
+        print(
+            "train.py needs the 'rl' extra: pip install -e '.[rl]' (stable-baselines3, torch)",
+            file=sys.stderr,
+        )
+        return 2
+    torch.set_num_threads(2)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    env = gym.make(ENV_ID, analytic_info=False)
+    model = PPO(
+        "MlpPolicy",
+        env,
+        seed=args.seed,
+        n_steps=1024,
+        batch_size=128,
+        learning_rate=1e-3,
+        gamma=0.98,
+        verbose=0,
+        device="cpu",
+    )
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=args.timesteps)
+    train_s = time.perf_counter() - t0
+    model.save(out / "ppo_origami_fold")
+    env.close()
+
+    seeds = [1000 + k for k in range(args.episodes)]
+    rng = np.random.default_rng(args.seed)
+    nu = 1  # the symmetric drive has one actuator
+    results = {
+        "trained": evaluate(lambda o: model.predict(o, deterministic=True)[0], seeds),
+        "random": evaluate(lambda o: rng.uniform(-1, 1, nu).astype(np.float32), seeds),
+        "zero": evaluate(lambda o: np.zeros(nu, np.float32), seeds),
+    }
+    summary = {
+        "timesteps": args.timesteps,
+        "train_s": train_s,
+        "seeds": seeds,
+        "returns": results,
+        "mean": {k: float(np.mean(v)) for k, v in results.items()},
+    }
+    (out / "eval.json").write_text(json.dumps(summary, indent=1))
+    for k, v in summary["mean"].items():
+        print(f"{k:>8}: mean return {v:8.2f} over {len(seeds)} episodes")
+
+    # One trained episode on video.
+    venv = gym.make(ENV_ID, render_mode="rgb_array", width=480, height=360)
+    obs, _ = venv.reset(seed=seeds[0])
+    frames: list[np.ndarray] = []
+    done = False
+    while not done:
+        img = venv.render()
+        if isinstance(img, np.ndarray):
+            frames.append(img)
+        obs, _, term, trunc, _ = venv.step(model.predict(obs, deterministic=True)[0])
+        done = term or trunc
+    fps = venv.metadata["render_fps"]
+    write_mp4(out / "trained_episode.mp4", frames[::4], max(1, round(fps / 4)))
+    venv.close()
+    print(f"trained in {train_s:.0f} s; wrote {out}/eval.json and {out}/trained_episode.mp4")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
