@@ -31,11 +31,6 @@ def vertex_name(n: int, r: int, k: int) -> str:
     return f"{r}.{k}"
 
 
-def uses_letters(n: int) -> bool:
-    """Whether the n-lattice keeps the paper's single-letter vertex names."""
-    return n in _LETTERS
-
-
 def crease_name(a: str, b: str) -> str:
     """Name of the crease joining vertices named ``a`` and ``b``."""
     return f"{a}-{b}"

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
@@ -430,21 +429,12 @@ class Lattice:
         )
 
 
-def lattice(n: int) -> Lattice:
-    """The n-lattice (cached: lattices are immutable)."""
-    return _lattice_cached(check_n(n))
-
-
 _CACHE: dict[int, Lattice] = {}
 
 
-def _lattice_cached(n: int) -> Lattice:
+def lattice(n: int) -> Lattice:
+    """The n-lattice (cached: lattices are immutable)."""
+    n = check_n(n)
     if n not in _CACHE:
         _CACHE[n] = Lattice(n)
     return _CACHE[n]
-
-
-def pattern_bits(n: int, pattern: int) -> Sequence[int]:
-    """Bits of pattern p, row 0 first (0 = mountain diagonals, 1 = valley)."""
-    p = check_pattern(n, pattern)
-    return [(p >> r) & 1 for r in range(max(n - 1, 0))]
