@@ -439,11 +439,19 @@ def _home_qpos(
 
 
 def compile_model(
-    desc: ModelDescription, phys: Physical | None = None
+    desc: ModelDescription, phys: Physical | None = None, ctrl_min: float | None = None
 ) -> tuple[mujoco.MjSpec, mujoco.MjModel, Layout]:
-    """Build, compile, and add the ``home`` keyframe (qpos and ctrl at the home state)."""
+    """Build, compile, and add the ``home`` keyframe (qpos and ctrl at the home state).
+
+    ``ctrl_min`` [rad] lowers the actuators' range below the mechanism's (to command a drive
+    past a lock and see it stall).
+    """
     phys = phys or Physical()
     spec, layout = build_spec(desc, phys)
+    if ctrl_min is not None:
+        for a in layout.actuators:
+            act = spec.actuator(a)
+            act.ctrlrange = [min(float(act.ctrlrange[0]), ctrl_min), float(act.ctrlrange[1])]
     model = spec.compile()
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
     w = 2 * math.pi * phys.servo_hz

@@ -342,10 +342,8 @@ def simulate(
         theta_end = lo
     if not (0.0 <= theta_end <= THETA_FLAT):
         raise OrigamiError(f"theta_end must be in [0, 60] degrees, got {math.degrees(theta_end):g}")
-    spec, model, layout = compile_model(desc, phys)
     # The servo must be able to command the requested end even below the range (a lock test).
-    for a in layout.actuators:
-        model.actuator(a).ctrlrange[0] = min(model.actuator(a).ctrlrange[0], theta_end)
+    spec, model, layout = compile_model(desc, phys, ctrl_min=theta_end)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
     if qvel_noise > 0:
