@@ -259,7 +259,12 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     s.add_argument("--side", type=float, default=0.1, help="plate side [m]")
     s.add_argument("--thickness", type=float, default=0.002, help="plate thickness [m]")
     s.add_argument("--density", type=float, default=700.0, help="plate density [kg/m³]")
-    s.add_argument("--timestep", type=float, default=0.00025, help="MuJoCo timestep [s]")
+    s.add_argument(
+        "--timestep",
+        type=float,
+        default=None,
+        help="MuJoCo timestep [s] (default: 0.00025 up to 144 plates, 0.0001 above)",
+    )
     s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
     s.add_argument(
         "--out", default=None, help="output folder (default runs/<plates>-p<pattern>-<timestamp>)"

@@ -39,7 +39,7 @@ class JobOptions:
     side: float = 0.1
     thickness: float = 0.002
     density: float = 700.0
-    timestep: float = 0.00025
+    timestep: float | None = None  # None: mjcf.default_timestep
     gravity: bool = True
     out: Path | None = None
     video: bool = True

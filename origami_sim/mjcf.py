@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -35,6 +35,17 @@ from origami_sim.description import ModelDescription
 from origami_sim.errors import OrigamiError
 
 Array = NDArray[np.float64]
+
+
+def default_timestep(plates: int) -> float:
+    """Default MuJoCo step [s] for a sheet of ``plates`` plates.
+
+    0.25 ms up to 144 plates (n = 12); 0.1 ms above: the longer chains of soft loops of a
+    large sheet need the stiffer closure (solref = 2·dt) to stay on their branch near the flat
+    state (measured: n = 20 left its branch 0.2° after home at 0.25 ms and folded to contact
+    at 0.1 ms; scripts/benchmark.py).
+    """
+    return 0.00025 if plates <= 144 else 0.0001
 
 
 #: Largest servo stiffness per joint inertia, in units of 1/dt² (see compile_model).
@@ -51,7 +62,8 @@ class Physical:
     side: float = 0.1
     thickness: float = 0.002
     density: float = 700.0
-    timestep: float = 0.00025
+    #: MuJoCo step [s]; None picks :func:`default_timestep` for the sheet's size.
+    timestep: float | None = None
     gravity: bool = True
     #: Drive servo natural frequency [Hz] and damping ratio, against the inertia the drive
     #: joint sees through the closed loops at home (see :func:`constrained_inertia`).
@@ -64,9 +76,24 @@ class Physical:
     eq_timeconst_steps: float = 2.0
     eq_solimp: tuple[float, float, float, float, float] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
+    def resolve(self, plates: int) -> Physical:
+        """This, with the timestep filled in for a sheet of ``plates`` plates."""
+        if self.timestep is not None:
+            return self
+        return replace(self, timestep=default_timestep(plates))
+
+    @property
+    def dt(self) -> float:
+        """The timestep [s] (resolve() first when it was left to the default)."""
+        if self.timestep is None:
+            raise OrigamiError("timestep not resolved: call Physical.resolve(plates) first")
+        return self.timestep
+
     def __post_init__(self) -> None:
         for what in ("side", "thickness", "density", "timestep"):
             v = getattr(self, what)
+            if what == "timestep" and v is None:
+                continue
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise OrigamiError(f"{what} must be a positive number, got {v!r}")
         if self.thickness >= 0.5 * self.side:
@@ -186,7 +213,7 @@ def build_spec(
     desc: ModelDescription, phys: Physical | None = None
 ) -> tuple[mujoco.MjSpec, Layout]:
     """The model of ``desc`` as an MjSpec, and its :class:`Layout`."""
-    phys = phys or Physical()
+    phys = (phys or Physical()).resolve(desc.pattern.n_faces)
     cp = desc.pattern
     s = phys.side
     V = cp.vertices * s
@@ -197,7 +224,7 @@ def build_spec(
     spec = mujoco.MjSpec()
     spec.modelname = desc.label.replace(" ", "_").replace(",", "")
     spec.compiler.degree = False
-    spec.option.timestep = phys.timestep
+    spec.option.timestep = phys.dt
     spec.option.integrator = _INTEGRATORS[phys.integrator]
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
     spec.visual.global_.offwidth = 1280
@@ -303,7 +330,7 @@ def build_spec(
             tree_creases[idx] = jn
 
     # Loops: every crease off the tree, connected at both ends.
-    solref = [phys.eq_timeconst_steps * phys.timestep, 1.0]
+    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
     loops = []
     for c in range(cp.n_creases):
         if c in tree_creases:
@@ -446,7 +473,7 @@ def compile_model(
     ``ctrl_min`` [rad] lowers the actuators' range below the mechanism's (to command a drive
     past a lock and see it stall).
     """
-    phys = phys or Physical()
+    phys = (phys or Physical()).resolve(desc.pattern.n_faces)
     spec, layout = build_spec(desc, phys)
     if ctrl_min is not None:
         for a in layout.actuators:
@@ -464,7 +491,7 @@ def compile_model(
         # huge; the servo must still not outrun the explicit step on the joint's own inertia.
         # kp <= SERVO_STEP_CAP·I_own/dt², i.e. ω_own·dt <= √SERVO_STEP_CAP.
         own = 1.0 / float(model.actuator(a).acc0[0])
-        inertia = min(inertia, SERVO_STEP_CAP * own / (w * phys.timestep) ** 2)
+        inertia = min(inertia, SERVO_STEP_CAP * own / (w * phys.dt) ** 2)
         act = spec.actuator(a)
         act.set_to_position(kp=w * w * inertia, kv=2 * phys.servo_damping * w * inertia)
     ctrl = np.array([layout.home_qpos[_act_joint(model, a)] for a in layout.actuators])

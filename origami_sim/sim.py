@@ -335,7 +335,7 @@ def simulate(
     drive = check_drive(drive)
     if n < 2:
         raise OrigamiError("a single plate (n = 1) has no drive to simulate; plates must be >= 4")
-    phys = phys or Physical()
+    phys = (phys or Physical()).resolve(n * n)
     desc = from_lattice(n, pattern, drive)
     lo = desc.gap_range[0]
     if theta_end is None:
@@ -359,8 +359,8 @@ def simulate(
         if goal.shape != (model.nu,):
             raise OrigamiError(f"gaps_end needs {model.nu} values for n = {n}, got {goal.shape}")
     span = float(np.abs(goal - start).max())
-    ramp = duration if duration is not None else max(span / rate, 10 * phys.timestep)
-    nsteps = math.ceil((ramp + settle) / phys.timestep)
+    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    nsteps = math.ceil((ramp + settle) / phys.dt)
     act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
     act_qadr = model.jnt_qposadr[act_jnt]
     act_vadr = model.jnt_dofadr[act_jnt]
@@ -388,8 +388,8 @@ def simulate(
             on_sample(model, data)
 
     record()
-    max_steps = nsteps + math.ceil(SETTLE_MAX / phys.timestep)
-    sample_every = max(1, round(sample_dt / phys.timestep))
+    max_steps = nsteps + math.ceil(SETTLE_MAX / phys.dt)
+    sample_every = max(1, round(sample_dt / phys.dt))
     step = 0
     while step < max_steps:
         step += 1

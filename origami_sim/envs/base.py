@@ -74,7 +74,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.render_mode = render_mode
         self.width, self.height, self.camera = width, height, camera
         self.desc: ModelDescription = from_lattice(self.n, self.pattern, self.drive)
-        self.phys = physical or Physical()
+        self.phys = (physical or Physical()).resolve(self.n * self.n)
         _, self.model, self.layout = compile_model(self.desc, self.phys)
         self.data = mujoco.MjData(self.model)
         self.probe = Probe(self.model, self.desc, self.layout, self.phys.side)
