@@ -274,6 +274,16 @@ _WARNINGS = [
 ]
 
 
+def quasi_static_rate(n: int) -> float:
+    """Default ramp speed of the drive [rad/s]: 30°/s up to n = 5, then 30°/s · 5/n.
+
+    A larger sheet is a longer chain of soft loops with lower modes; keeping rate · n fixed
+    keeps the ramp slow against them (measured: n = 20 left its branch at 30°/s and folded to
+    contact at ~7°/s; scripts/benchmark.py).
+    """
+    return math.radians(30.0) * min(1.0, 5.0 / n)
+
+
 def _off_branch(n: int, pattern: int, fold: Array, gaps: Array, loop: float) -> str | None:
     """Why a measured state is no longer on the pattern's branch, or None if it is."""
     theta = math.degrees(float(gaps.mean()))
@@ -303,7 +313,7 @@ def simulate(
     *,
     theta_end: float | None = None,
     gaps_end: Array | None = None,
-    rate: float = math.radians(30.0),
+    rate: float | None = None,
     duration: float | None = None,
     settle: float = 0.1,
     phys: Physical | None = None,
@@ -319,7 +329,7 @@ def simulate(
         n, pattern, drive: the mechanism.
         theta_end: target drive angle [rad] (symmetric; default the pattern's range end).
         gaps_end: (n-1,) target gaps [rad] for the free drive (default all ``theta_end``).
-        rate: ramp speed of the drive target [rad/s] (quasi-static by default).
+        rate: ramp speed of the drive target [rad/s]; default :func:`quasi_static_rate`.
         duration: ramp time [s] (overrides ``rate``).
         settle: time held at the target at the end [s].
         phys: physical parameters.
@@ -359,6 +369,7 @@ def simulate(
         if goal.shape != (model.nu,):
             raise OrigamiError(f"gaps_end needs {model.nu} values for n = {n}, got {goal.shape}")
     span = float(np.abs(goal - start).max())
+    rate = quasi_static_rate(n) if rate is None else rate
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
     nsteps = math.ceil((ramp + settle) / phys.dt)
     act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]

@@ -269,7 +269,7 @@ def main() -> None:
     )
 
     mj = res["mujoco"]
-    print("\nMuJoCo (default physics: RK4, dt = 0.25 ms)")
+    print("\nMuJoCo (default physics: RK4, dt = 0.25 ms; 0.1 ms above 144 plates)")
     print(
         f"  {'n':>3} {'plates':>6} {'pattern':>7} {'build+compile':>13} {'steps/s':>9} "
         f"{'stop':>8} {'θ end':>7} {'max err':>9} {'branch':>9} {'loop gap':>9} {'fold s':>7}"
