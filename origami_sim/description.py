@@ -61,6 +61,7 @@ class ModelDescription:
         home_positions: (V, 3) a folded state on the branch that closes every loop.
         home_gaps: (P,) pivot gaps at home [rad].
         gap_range: (lo, hi) range of the driving angle [rad].
+        lock: drive angle at which the branch locks [rad], if it does (symmetric drive).
         label: human name of the mechanism.
     """
 
@@ -74,6 +75,7 @@ class ModelDescription:
     home_positions: Array
     home_gaps: Array
     gap_range: tuple[float, float]
+    lock: float | None
     label: str
 
 
@@ -114,5 +116,6 @@ def from_lattice(
         home_positions=state.positions[0],
         home_gaps=state.gaps[0],
         gap_range=(end, THETA_FLAT),
+        lock=None if rng is None else rng.lock,
         label=f"{n * n}-plate mechanism, pattern {pattern}, {drive} drive",
     )

@@ -292,11 +292,16 @@ def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
         print(f"origami-sim: the simulation diverged: {res.stop_detail}", file=sys.stderr)
     elif not ok:
         print(
-            f"origami-sim: cross-check failed: {summary['max_fold_angle_error_deg']:.4f}° > "
+            f"origami-sim: cross-check failed: {_num(summary['max_fold_angle_error_deg'])}° > "
             f"{deg(CROSS_CHECK_TOL):g}°",
             file=sys.stderr,
         )
     return (0 if ok else 1), summary
+
+
+def _num(x: float | None, nd: int = 4) -> str:
+    """A number for the report, or "n/a" where there is none (no closed-form state)."""
+    return "n/a" if x is None else f"{x:.{nd}f}"
 
 
 def _report(opt: JobOptions, res: Any, s: dict[str, Any], ok: bool) -> None:
@@ -312,15 +317,14 @@ def _report(opt: JobOptions, res: Any, s: dict[str, Any], ok: bool) -> None:
         )
     )
     print(
-        f"  max |fold-angle error| vs closed form {s['max_fold_angle_error_deg']:.4f}° "
+        f"  max |fold-angle error| vs closed form {_num(s['max_fold_angle_error_deg'])}° "
         f"({'pass' if ok else 'FAIL'}, tolerance {s['cross_check_tol_deg']:g}°); "
         f"max loop gap {s['max_loop_gap']:.1e} plate sides"
     )
     print(f"  {'crease':<12} {'max error [deg]':>16}")
-    for c, e in sorted(s["max_fold_angle_error_per_crease_deg"].items(), key=lambda kv: -kv[1])[
-        :12
-    ]:
-        print(f"  {c:<12} {e:>16.5f}")
+    per = s["max_fold_angle_error_per_crease_deg"]
+    for c, e in sorted(per.items(), key=lambda kv: -(kv[1] if kv[1] is not None else -1))[:12]:
+        print(f"  {c:<12} {_num(e, 5):>16}")
     t = s["timing_s"]
     print(
         f"  {res.steps} steps, {s['sim_time_s']:.2f} s simulated in {res.wall_s:.2f} s "

@@ -58,6 +58,8 @@ SETTLE_SPEED = 1e-3
 SETTLE_MAX = 1.0
 #: Loops more open than this [plate sides] have come apart: the simulation diverged.
 LOOP_DIVERGED = 0.05
+#: Samples closer than this above a lock are left out of the error maximum [rad].
+LOCK_MARGIN = math.radians(0.2)
 #: The cross-check passes if every crease stays within this of the closed form [rad] (the CI
 #: floor; the defaults reach ~0.01° for n <= 5, see scripts/benchmark.py).
 CROSS_CHECK_TOL = math.radians(0.1)
@@ -141,18 +143,23 @@ class SimResult:
             "stop_detail": self.stop_detail,
             "contact_theta_deg": None if self.contact_theta is None else deg(self.contact_theta),
             "contact_plates": None if self.contact_plates is None else list(self.contact_plates),
-            "max_fold_angle_error_deg": deg(self.max_fold_angle_error),
+            "max_fold_angle_error_deg": _finite_or_none(deg(self.max_fold_angle_error)),
             "max_fold_angle_error_per_crease_deg": {
-                c: deg(float(e))
+                c: _finite_or_none(deg(float(e)))
                 for c, e in zip(self.crease_names, self.max_error_per_crease, strict=True)
             },
             "max_loop_gap": self.max_loop_gap,
-            "max_branch_distance_deg": math.degrees(self.max_branch_distance),
+            "max_branch_distance_deg": _finite_or_none(math.degrees(self.max_branch_distance)),
             "steps": self.steps,
             "sim_time_s": self.sim_time,
             "wall_s": self.wall_s,
             "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
         }
+
+
+def _finite_or_none(x: float) -> float | None:
+    """JSON has no NaN or infinity: report those as null."""
+    return x if math.isfinite(x) else None
 
 
 class Probe:
@@ -480,6 +487,12 @@ def simulate(
     )
     analytic, err = error_at_gaps(n, pattern, meas.gaps, meas.fold)
     ok = np.isfinite(analytic).all(axis=1)
+    # At a lock fold angles go as √(θ - lock): within LOCK_MARGIN of it the error at the
+    # measured drive is ill conditioned (0.5° within 0.01°, n = 6), so the maximum leaves
+    # those samples out; they stay in `error` for whoever wants them.
+    lock = desc.lock
+    if lock is not None:
+        ok &= gaps.min(axis=1) > lock + LOCK_MARGIN
     per_crease = np.abs(err[ok]).max(axis=0) if ok.any() else np.full(fold.shape[1], np.nan)
     # Distance to the branch at up to 50 samples spread over the run (it costs n FK calls).
     picks = np.unique(np.linspace(0, len(ts) - 1, min(len(ts), 50)).astype(int))

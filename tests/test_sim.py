@@ -59,7 +59,12 @@ def test_lock_is_detected_not_pushed_through() -> None:
     r = simulate(6, 0, theta_end=math.radians(30))
     assert r.stop_reason == "lock", r.stop_detail
     assert abs(r.theta_end - lock) < math.radians(0.5)
-    assert r.max_fold_angle_error <= FLOOR
+    # At the lock itself fold angles go as √(θ - lock): the error at the measured drive is ill
+    # conditioned there (0.5° within 0.01° of it); 0.2° above the lock the floor holds.
+    theta = r.measured.gaps.mean(axis=1)
+    away = theta > lock + math.radians(0.2)
+    assert away.sum() > 20
+    assert np.nanmax(np.abs(r.error[away])) <= FLOOR
 
 
 def test_divergence_is_reported() -> None:
