@@ -175,6 +175,15 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
             return f"loops came apart (gap {loop:.2g})"
         return None
 
+    @staticmethod
+    def sanitize(obs: Array, box: gym.spaces.Box) -> Array:
+        """A diverged state's observation made finite and in bounds (the episode ends on it).
+
+        (np.nan_to_num is avoided on the hot path: it builds an np.finfo per call, ~0.2 ms.)
+        """
+        obs = np.where(np.isfinite(obs), obs, 0.0)
+        return np.asarray(np.clip(obs, box.low, box.high), dtype=np.float64)
+
     # -- rendering ------------------------------------------------------------------------------
 
     def render(self) -> NDArray[Any] | None:

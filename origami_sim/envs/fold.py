@@ -164,7 +164,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             reward_contact=-penalty,
             failure=failure,
         )
-        obs = self._obs(np.nan_to_num(fold), np.nan_to_num(gaps))
+        obs = self._obs(fold, gaps)
         if failure is not None:
-            obs = np.clip(np.nan_to_num(obs), self.obs_box.low, self.obs_box.high)
+            obs = self.sanitize(obs, self.obs_box)
         return obs, float(reward), bool(contact or failure is not None), False, info
