@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import __version__
+from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.pattern import CreasePattern
 
 Array = NDArray[np.float64]
@@ -73,8 +74,6 @@ def fold_document(
     angle: list[float] = []
     fold_last = None
     if frames:
-        from origami_sim.kinematics.geometry import fold_angles
-
         fold_last = fold_angles(cp, frames[-1])
     for a, b in edges:
         c = crease_of.get(frozenset((a, b)))

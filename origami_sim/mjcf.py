@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from origami_sim import names
 from origami_sim.description import ModelDescription
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.geometry import fold_angles
 
 Array = NDArray[np.float64]
 
@@ -285,8 +286,8 @@ def build_spec(
             name=f"geom_{plate_names[f]}",
         )
         kind, idx = how[f]
-        if kind == "root" and desc.fixed_plate is None:
-            rp = desc.pivots[desc.root_pivot]  # type: ignore[index]
+        if kind == "root" and desc.fixed_plate is None and desc.root_pivot is not None:
+            rp = desc.pivots[desc.root_pivot]
             gauge_name = names.gauge_joint(vn[rp.vertex])
             # Turns the plate by half the held pivot's fold: ref = flat gap / 2, coord = gap / 2.
             b.add_joint(
@@ -454,8 +455,6 @@ def _home_qpos(
     pivot_joints: list[str],
     gauge: str | None,
 ) -> dict[str, float]:
-    from origami_sim.kinematics.geometry import fold_angles
-
     fold = fold_angles(desc.pattern, desc.home_positions)
     q = {jn: float(fold[c]) for c, jn in tree_creases.items()}
     for k, jn in enumerate(pivot_joints):

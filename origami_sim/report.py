@@ -198,25 +198,35 @@ def dof_rows(ns: range = range(2, 9)) -> list[tuple[int, int, int, int, int]]:
     return out
 
 
-def range_rows(ns: range = range(2, 7)) -> list[dict[str, object]]:
-    out: list[dict[str, object]] = []
+@dataclass(frozen=True)
+class RangeRow:
+    """Folding ranges of every pattern of one n: how many lock first, where ranges end."""
+
+    n: int
+    patterns: int
+    lock_first: int
+    end_min: float
+    end_max: float
+    widest: int
+    earliest_lock: float | None
+
+
+def range_rows(ns: range = range(2, 7)) -> list[RangeRow]:
+    out = []
     for n in ns:
         rs = ranges(n)
-        locks = [r.lock for r in rs if r.lock is not None and r.lock >= (r.interference or 0)]
+        locks = [r.lock for r in rs if r.lock is not None and r.lock >= (r.interference or 0.0)]
         ends = [r.end for r in rs]
-        widest = min(rs, key=lambda r: r.end)
         out.append(
-            {
-                "n": n,
-                "patterns": pattern_count(n),
-                "lock_first": sum(
-                    1 for r in rs if r.lock is not None and r.lock >= (r.interference or 0.0)
-                ),
-                "end_min": min(ends),
-                "end_max": max(ends),
-                "widest": widest.pattern,
-                "earliest_lock": max(locks) if locks else None,
-            }
+            RangeRow(
+                n=n,
+                patterns=pattern_count(n),
+                lock_first=len(locks),
+                end_min=min(ends),
+                end_max=max(ends),
+                widest=min(rs, key=lambda r: r.end).pattern,
+                earliest_lock=max(locks) if locks else None,
+            )
         )
     return out
 
@@ -370,11 +380,10 @@ def build_report(figure: Path | None = None) -> str:
         "|---|---|---|---|---|---|",
     ]
     for r in rng:
-        el = r["earliest_lock"]
+        el = "-" if r.earliest_lock is None else _deg(r.earliest_lock)
         lines.append(
-            f"| {r['n']} | {r['patterns']} | {r['lock_first']} | {_deg(r['end_max'])} – "  # type: ignore[arg-type]
-            f"{_deg(r['end_min'])} | {r['widest']} | "  # type: ignore[arg-type]
-            f"{'-' if el is None else _deg(el)} |"  # type: ignore[arg-type]
+            f"| {r.n} | {r.patterns} | {r.lock_first} | {_deg(r.end_max)} – "
+            f"{_deg(r.end_min)} | {r.widest} | {el} |"
         )
     lines += [
         "",
