@@ -88,6 +88,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
         self._renderer: mujoco.Renderer | None = None
+        self.obs_box: Any = None  # the task's observation Box, set by each task
         self._diverged: str | None = None
 
     # -- physics queries ------------------------------------------------------------------------
@@ -174,6 +175,15 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         if loop > LOOP_DIVERGED:
             return f"loops came apart (gap {loop:.2g})"
         return None
+
+    def _finish(
+        self, obs: Array, reward: float, contact: bool, failure: str | None, info: dict[str, Any]
+    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        """The step's return: terminated on contact or failure (then the observation is made
+        finite and in bounds); truncation is left to the TimeLimit wrapper."""
+        if failure is not None:
+            obs = self.sanitize(obs, self.obs_box)
+        return obs, float(reward), bool(contact or failure is not None), False, info
 
     @staticmethod
     def sanitize(obs: Array, box: gym.spaces.Box) -> Array:

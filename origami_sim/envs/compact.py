@@ -114,18 +114,18 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         analytic_info: bool = True,
     ) -> None:
         super().__init__(
-            plates,
-            pattern,
-            drive,
-            frame_skip,
-            max_rate,
-            reset_noise_scale,
-            render_mode,
-            width,
-            height,
-            camera,
-            physical,
-            analytic_info,
+            plates=plates,
+            pattern=pattern,
+            drive=drive,
+            frame_skip=frame_skip,
+            max_rate=max_rate,
+            reset_noise_scale=reset_noise_scale,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+            physical=physical,
+            analytic_info=analytic_info,
         )
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
@@ -186,7 +186,4 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             reward_contact=-penalty,
             failure=failure,
         )
-        obs = self._obs(fold, gaps, area, height)
-        if failure is not None:
-            obs = self.sanitize(obs, self.obs_box)
-        return obs, float(reward), bool(contact or failure is not None), False, info
+        return self._finish(self._obs(fold, gaps, area, height), reward, contact, failure, info)

@@ -98,18 +98,18 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         analytic_info: bool = True,
     ) -> None:
         super().__init__(
-            plates,
-            pattern,
-            drive,
-            frame_skip,
-            max_rate,
-            reset_noise_scale,
-            render_mode,
-            width,
-            height,
-            camera,
-            physical,
-            analytic_info,
+            plates=plates,
+            pattern=pattern,
+            drive=drive,
+            frame_skip=frame_skip,
+            max_rate=max_rate,
+            reset_noise_scale=reset_noise_scale,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+            physical=physical,
+            analytic_info=analytic_info,
         )
         if target is not None and not (0.0 <= float(target) <= THETA_FLAT):
             raise OrigamiError(f"target must be a drive angle in [0, π/3] rad, got {target!r}")
@@ -164,7 +164,4 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             reward_contact=-penalty,
             failure=failure,
         )
-        obs = self._obs(fold, gaps)
-        if failure is not None:
-            obs = self.sanitize(obs, self.obs_box)
-        return obs, float(reward), bool(contact or failure is not None), False, info
+        return self._finish(self._obs(fold, gaps), reward, contact, failure, info)
