@@ -33,22 +33,39 @@ PROG = "origami-sim"
 DEFAULT_RANGE_PATTERNS = 32
 
 
+class _Help(argparse.HelpFormatter):
+    """Adds "(default: X)" to an option's help unless it says its default itself or has none
+    worth saying (None, False)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "default" in text or action.default in (None, False, argparse.SUPPRESS):
+            return text
+        if action.option_strings:
+            return f"{text} (default: %(default)s)"
+        return text
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         # One line, exit 2 (argparse would print the usage block first).
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _degrees_list(text: str, what: str) -> list[float]:
+def _degrees_list(text: str, what: str, hi: float = 60.0) -> list[float]:
+    """Comma-separated degrees in [0, hi]; no empty entries ("50,,40" is refused)."""
+    parts = [v.strip() for v in text.split(",")]
+    if not text.strip() or any(v == "" for v in parts):
+        raise OrigamiError(
+            f"{what} must be comma-separated degrees with no empty entry, got {text!r}"
+        )
     try:
-        vals = [float(v) for v in text.split(",") if v.strip() != ""]
+        vals = [float(v) for v in parts]
     except ValueError:
         raise OrigamiError(f"{what} must be comma-separated degrees, got {text!r}") from None
-    if not vals:
-        raise OrigamiError(f"{what} needs at least one value in degrees")
     for v in vals:
-        if not (math.isfinite(v) and 0.0 <= v <= 60.0):
-            raise OrigamiError(f"{what} values must be in [0, 60] degrees, got {v:g}")
+        if not (math.isfinite(v) and 0.0 <= v <= hi):
+            raise OrigamiError(f"{what} values must be in [0, {hi:g}] degrees, got {v:g}")
     return vals
 
 
@@ -60,13 +77,19 @@ def _patterns(text: str | None, n: int) -> list[int] | None:
         return None
     out = []
     for tok in text.split(","):
+        tok = tok.strip()
         try:
+            if not (tok.isascii() and tok.isdigit()):
+                raise ValueError(tok)
             out.append(check_pattern(n, int(tok)))
         except ValueError:
             raise OrigamiError(
                 f"--patterns takes 'all' or comma-separated integers in 0..{count - 1}, "
                 f"got {text!r}"
             ) from None
+    dup = sorted({p for p in out if out.count(p) > 1})
+    if dup:
+        raise OrigamiError(f"--patterns lists {', '.join(map(str, dup))} more than once")
     return out
 
 
@@ -207,7 +230,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     choose_gl_backend()  # before mujoco is imported: headless EGL, else OSMesa
     from origami_sim.job import JobOptions, run_job
 
-    n = n_from_plates(args.plates)
+    n = n_from_plates(args.plates, min_n=2)
     theta_end = None
     if args.theta_end is not None:
         vals = _degrees_list(args.theta_end, "--theta-end")
@@ -224,6 +247,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         side=args.side,
         thickness=args.thickness,
         density=args.density,
+        bevel=args.bevel,
         timestep=args.timestep,
         gravity=not args.no_gravity,
         out=None if args.out is None else Path(args.out),
@@ -238,14 +262,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     """The main job's options (shared with scripts/simulate.py)."""
-    s.add_argument("--plates", default="9", help="plate count n² (4, 9, 16, ..., 400)")
+    s.add_argument("--plates", default="9", help="plate count n²: 4, 9, 16, ..., 400")
     s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
     s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")
     s.add_argument(
         "--theta-end",
         default=None,
-        help="target drive angle [deg] in [0, 60] "
-        "(default: the end of the pattern's folding range; stops at first contact)",
+        help="target drive angle [deg] in [0, 58] (the run starts at 58°; default: the end "
+        "of the pattern's folding range, where plates meet or it locks)",
     )
     s.add_argument(
         "--duration",
@@ -254,23 +278,40 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         help="ramp time from home to the target [s of simulated time]",
     )
     s.add_argument(
-        "--seed", type=int, default=0, help="seed of the initial joint-velocity noise (1e-3 rad/s)"
+        "--seed",
+        type=int,
+        default=0,
+        help="seed >= 0 of the initial joint-velocity noise (1e-3 rad/s)",
     )
-    s.add_argument("--side", type=float, default=0.1, help="plate side [m]")
-    s.add_argument("--thickness", type=float, default=0.002, help="plate thickness [m]")
-    s.add_argument("--density", type=float, default=700.0, help="plate density [kg/m³]")
+    s.add_argument("--side", type=float, default=0.1, help="plate side [m], 0.001..10")
+    s.add_argument(
+        "--thickness",
+        type=float,
+        default=0.002,
+        help="plate thickness [m], 1e-4..0.2 of the side (with --bevel it sets the fold limit)",
+    )
+    s.add_argument(
+        "--bevel",
+        type=float,
+        default=None,
+        help="bevel width along each crease [m], 0.01..0.2 of the side (default: side / 10); "
+        "creases fold to ±(180° - 2·atan(thickness / 2·bevel))",
+    )
+    s.add_argument("--density", type=float, default=700.0, help="plate density [kg/m³], 1..25000")
     s.add_argument(
         "--timestep",
         type=float,
         default=None,
-        help="MuJoCo timestep [s] (default: 0.00025 up to 144 plates, 0.0001 above)",
+        help="MuJoCo timestep [s], 1e-6..0.01 (default: 0.00025 up to 144 plates, 0.0001 above)",
     )
     s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
     s.add_argument(
-        "--out", default=None, help="output folder (default runs/<plates>-p<pattern>-<timestamp>)"
+        "--out",
+        default=None,
+        help="output folder, new or empty (default: runs/<plates>-p<pattern>-<time>-<id>)",
     )
-    s.add_argument("--width", type=int, default=640, help="video width [px]")
-    s.add_argument("--height", type=int, default=480, help="video height [px]")
+    s.add_argument("--width", type=int, default=640, help="video width [px], even, 16..1280")
+    s.add_argument("--height", type=int, default=480, help="video height [px], even, 16..960")
     s.add_argument("--fps", type=int, default=30, help="video frame rate")
     s.add_argument("--camera", default="overview", help="camera: overview, top or side")
     s.add_argument("--no-video", action="store_true", help="skip rendering (no mp4/gif)")
@@ -302,7 +343,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="symmetric drive angles θ, DEG[,DEG...] in [0, 60] (60 = flat)",
     )
-    g.add_argument("--drive", choices=DRIVES, default="symmetric")
+    g.add_argument(
+        "--drive",
+        choices=DRIVES,
+        default="symmetric",
+        help="symmetric: one angle θ at every pivot (--theta); free: one gap per pivot (--gaps)",
+    )
     g.add_argument(
         "--gaps",
         default=None,
@@ -313,7 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser(
         "simulate",
         help="fold in MuJoCo, cross-check against the kinematics, write video, plot, exports",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=_Help,
     )
     add_simulate_arguments(s)
     s.set_defaults(func=cmd_simulate)
@@ -328,9 +374,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OrigamiError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted; nothing was left in the output folder", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        # SIGTERM/SIGHUP arrive as job.Terminated (a KeyboardInterrupt with the signal number).
+        signum = getattr(e, "signum", 2)
+        name = "SIGINT" if signum == 2 else str(e)
+        print(
+            f"\n{PROG}: interrupted ({name}); nothing was left in the output folder",
+            file=sys.stderr,
+        )
+        return 128 + signum
 
 
 if __name__ == "__main__":  # pragma: no cover

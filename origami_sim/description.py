@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
 from origami_sim.pattern import THETA_FLAT, CreasePattern, Drive, check_drive, lattice
 
 Array = NDArray[np.float64]
@@ -63,6 +63,9 @@ class ModelDescription:
         gap_range: (lo, hi) range of the driving angle [rad].
         lock: drive angle at which the branch locks [rad], if it does (symmetric drive).
         label: human name of the mechanism.
+        fold_limit: largest |fold angle| the plates allow [rad], which ``gap_range`` respects.
+        motion: (k, V, 3) states along the branch from home to the range end [plate sides]
+            (the cameras and the floor are fitted to them).
     """
 
     pattern: CreasePattern
@@ -77,12 +80,22 @@ class ModelDescription:
     gap_range: tuple[float, float]
     lock: float | None
     label: str
+    fold_limit: float = DEFAULT_FOLD_LIMIT
+    motion: Array | None = None
 
 
 def from_lattice(
-    n: int, pattern: int = 0, drive: Drive = "symmetric", home_fold: float = HOME_FOLD
+    n: int,
+    pattern: int = 0,
+    drive: Drive = "symmetric",
+    home_fold: float = HOME_FOLD,
+    fold_limit: float = DEFAULT_FOLD_LIMIT,
 ) -> ModelDescription:
-    """The n²-plate mechanism on the branch of ``pattern``, ready for the MJCF builder."""
+    """The n²-plate mechanism on the branch of ``pattern``, ready for the MJCF builder.
+
+    ``fold_limit`` [rad] is the plates' crease limit (``Physical.fold_limit``): the folding
+    range, and so the drive's range, ends where a crease reaches it.
+    """
     lat = lattice(n)
     drive = check_drive(drive)
     cp = lat.crease_pattern
@@ -98,13 +111,16 @@ def from_lattice(
         )
         for k in range(1, n)
     )
-    rng = folding_range(n, pattern) if n > 1 else None
+    rng = folding_range(n, pattern, fold_limit=fold_limit) if n > 1 else None
     end = rng.end if rng is not None else 0.0
     fold = min(home_fold, 0.25 * (THETA_FLAT - end)) if n > 1 else 0.0
     theta = THETA_FLAT - fold
     state = forward(n, pattern, theta)
     if not state.exists[0]:  # pragma: no cover - the range check above prevents it
         raise OrigamiError(f"no home state for n = {n}, pattern {pattern}")
+    motion = forward(n, pattern, np.linspace(theta, end, 13)).positions if n > 1 else None
+    if motion is not None:
+        motion = motion[np.isfinite(motion).all(axis=(1, 2))]
     return ModelDescription(
         pattern=cp,
         fixed_plate=lat.fixed_plate,
@@ -118,4 +134,6 @@ def from_lattice(
         gap_range=(end, THETA_FLAT),
         lock=None if rng is None else rng.lock,
         label=f"{n * n}-plate mechanism, pattern {pattern}, {drive} drive",
+        fold_limit=fold_limit,
+        motion=motion,
     )

@@ -1,11 +1,20 @@
 """Exports other tools read: angle tables (CSV), FOLD files, and meshes of a folded state.
 
-* CSV: time, drive angle, every crease's measured and analytic fold angle [deg].
+* CSV: time [s], drive θ [deg], then every crease's measured fold angle and its reference
+  (closed-form kinematics at the measured drive angles) [deg], FOLD convention: 0 flat,
+  valley > 0, mountain < 0 (column ``<crease>_fold_measured_deg`` /
+  ``<crease>_fold_reference_deg``), and a ``reference_note`` saying why a row has no reference
+  (past the end of the branch, where the closed form has no state).
 * FOLD (https://github.com/edemaine/fold, spec 1.1): the flat crease pattern with its M/V
-  assignment and fold angles, and ``file_frames`` holding the folding sequence (3D vertex
-  coordinates, each frame inheriting the topology of frame 0). Origami Simulator and the FOLD
-  tools read this layout.
-* Meshes (trimesh): every plate as a thin solid at a folded state, STL and GLB.
+  assignment and fold angles, and ``file_frames`` holding the folding sequence. Each frame
+  inherits the topology of frame 0 and sets everything that changes: its 3D vertex
+  coordinates and its own ``edges_foldAngle`` (a FOLD reader that honours inheritance would
+  otherwise give every frame the key frame's angles). A frame in which a crease has crossed
+  flat against its assignment is listed in ``origami_sim:assignment_violations``.
+* Meshes (trimesh): every plate as a closed solid (bevelled prism, origami_sim.solids) at a
+  folded state. STL: one named solid per plate in one ASCII file (a slicer or CAD tool reads
+  each plate as a closed body; plates touch at their seams, so one merged surface could not
+  be closed). GLB: one named node per plate.
 """
 
 from __future__ import annotations
@@ -13,6 +22,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,8 +32,13 @@ from numpy.typing import NDArray
 from origami_sim import __version__
 from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.pattern import CreasePattern
+from origami_sim.solids import bevelled_edges, plate_solid
 
 Array = NDArray[np.float64]
+
+
+#: Column of the CSV that says why a row has no reference.
+REFERENCE_NOTE = "no closed-form state at these drive angles (past the end of the branch)"
 
 
 def write_angles_csv(
@@ -32,22 +47,36 @@ def write_angles_csv(
     time: Array,
     drive: Array,
     measured: Array,
-    analytic: Array,
+    reference: Array,
 ) -> None:
-    """One row per sample: time [s], drive θ [deg], then measured/analytic fold angle per crease
-    [deg] (FOLD convention: valley > 0)."""
+    """One row per sample (see the module docstring for the columns and convention).
+
+    Args:
+        crease_names: C names, as everywhere else ("J-B").
+        time: (k,) [s]; drive: (k,) θ [rad]; measured, reference: (k, C) fold angles [rad]
+            (reference NaN where the kinematics has no state).
+    """
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(
             ["time_s", "theta_deg"]
-            + [f"{c}_measured_deg" for c in crease_names]
-            + [f"{c}_analytic_deg" for c in crease_names]
+            + [f"{c}_fold_measured_deg" for c in crease_names]
+            + [f"{c}_fold_reference_deg" for c in crease_names]
+            + ["reference_note"]
         )
         for i in range(len(time)):
             row = [f"{time[i]:.6f}", f"{math.degrees(drive[i]):.6f}"]
             row += [f"{math.degrees(v):.6f}" for v in measured[i]]
-            row += ["" if not np.isfinite(v) else f"{math.degrees(v):.6f}" for v in analytic[i]]
+            ok = np.isfinite(reference[i])
+            row += [
+                f"{math.degrees(v):.6f}" if f else "" for v, f in zip(reference[i], ok, strict=True)
+            ]
+            row.append("" if ok.all() else REFERENCE_NOTE)
             w.writerow(row)
+
+
+#: A crease folded less than this [rad] counts as flat (no sign to contradict).
+FLAT_TOL = math.radians(0.01)
 
 
 def fold_document(
@@ -55,37 +84,58 @@ def fold_document(
     mv: NDArray[np.int8],
     frames: list[Array],
     *,
+    times: list[float] | None = None,
     side: float = 1.0,
     title: str = "",
-) -> dict[str, Any]:
+) -> tuple[dict[str, Any], int]:
     """A FOLD 1.1 document: crease pattern (frame 0) and folded frames (3D coordinates).
 
     Args:
         pattern: the crease pattern (flat, plate sides).
         mv: (C,) -1 mountain / +1 valley per crease.
         frames: list of (V, 3) folded vertex positions [plate sides].
+        times: the simulated time of each frame [s] (in its title), optional.
         side: plate side [m]: coordinates are written in metres.
         title: file title.
+
+    Returns:
+        The document and the number of frames with a crease folded against its assignment.
     """
     cp = pattern
     edges = cp.edges.tolist()
     crease_of = {frozenset(e): i for i, e in enumerate(cp.creases.tolist())}
-    assignment: list[str] = []
-    angle: list[float] = []
-    fold_last = None
-    if frames:
-        fold_last = fold_angles(cp, frames[-1])
-    for a, b in edges:
-        c = crease_of.get(frozenset((a, b)))
-        if c is None:
-            assignment.append("B")
-            angle.append(0)
-        else:
-            assignment.append("V" if mv[c] > 0 else "M" if mv[c] < 0 else "F")
-            # FOLD: degrees, valley > 0; the target of the fold is the last frame's angle.
-            angle.append(
-                round(math.degrees(float(fold_last[c])), 6) if fold_last is not None else 0
-            )
+    edge_crease = [crease_of.get(frozenset(e)) for e in edges]
+    assignment = [
+        "B" if c is None else "V" if mv[c] > 0 else "M" if mv[c] < 0 else "F" for c in edge_crease
+    ]
+
+    def edge_angles(fold: Array) -> list[float]:
+        # FOLD: degrees, valley > 0; boundary edges 0.
+        return [0 if c is None else round(math.degrees(float(fold[c])), 6) for c in edge_crease]
+
+    folds = [fold_angles(cp, X) for X in frames]
+    file_frames = []
+    violations = 0
+    for k, (X, fold) in enumerate(zip(frames, folds, strict=True)):
+        against = [
+            e
+            for e, c in enumerate(edge_crease)
+            if c is not None and mv[c] != 0 and fold[c] * mv[c] < -FLAT_TOL
+        ]
+        when = "" if times is None else f" at t = {times[k]:.3f} s"
+        frame: dict[str, Any] = {
+            "frame_title": f"folded state {k}{when}",
+            "frame_classes": ["foldedForm"],
+            "frame_attributes": ["3D"],
+            "frame_parent": 0,
+            "frame_inherit": True,
+            "vertices_coords": [[round(float(c) * side, 9) for c in v] for v in X],
+            "edges_foldAngle": edge_angles(fold),
+        }
+        if against:
+            frame["origami_sim:assignment_violations"] = against
+            violations += 1
+        file_frames.append(frame)
     doc: dict[str, Any] = {
         "file_spec": 1.1,
         "file_creator": f"origami_sim {__version__}",
@@ -100,50 +150,62 @@ def fold_document(
         ],
         "edges_vertices": edges,
         "edges_assignment": assignment,
-        "edges_foldAngle": angle,
+        # The crease pattern's fold angles are the targets: the last frame's.
+        "edges_foldAngle": edge_angles(folds[-1]) if folds else [0] * len(edges),
         "faces_vertices": cp.faces.tolist(),
-        "file_frames": [
-            {
-                "frame_title": f"folded state {k}",
-                "frame_classes": ["foldedForm"],
-                "frame_attributes": ["3D"],
-                "frame_parent": 0,
-                "frame_inherit": True,
-                "vertices_coords": [[round(float(c) * side, 9) for c in v] for v in X],
-            }
-            for k, X in enumerate(frames)
-        ],
+        "file_frames": file_frames,
     }
-    return doc
+    return doc, violations
 
 
 def write_fold(path: Path, doc: dict[str, Any]) -> None:
     path.write_text(json.dumps(doc, indent=1))
 
 
-def plates_mesh(plate_vertices: Array, thickness: float) -> Any:
-    """One trimesh.Trimesh of every plate as a thin prism.
+@dataclass(frozen=True)
+class PlateSolids:
+    """Every plate as a closed solid (a trimesh.Trimesh each), by name."""
+
+    names: tuple[str, ...]
+    meshes: tuple[Any, ...]
+
+    def write_stl(self, path: Path) -> None:
+        """ASCII STL with one ``solid <plate>`` block per plate."""
+        from trimesh.exchange.stl import export_stl_ascii
+
+        parts = []
+        for name, m in zip(self.names, self.meshes, strict=True):
+            text = export_stl_ascii(m)
+            lines = text.splitlines()
+            lines[0], lines[-1] = f"solid {name}", f"endsolid {name}"
+            parts.append("\n".join(lines))
+        path.write_text("\n".join(parts) + "\n")
+
+    def write_glb(self, path: Path) -> None:
+        """glTF binary with one node (and mesh) per plate, named after it."""
+        import trimesh
+
+        scene = trimesh.Scene()
+        for name, m in zip(self.names, self.meshes, strict=True):
+            scene.add_geometry(m, node_name=name, geom_name=name)
+        path.write_bytes(scene.export(file_type="glb"))
+
+
+def plates_solids(
+    pattern: CreasePattern, plate_vertices: Array, thickness: float, bevel: float
+) -> PlateSolids:
+    """The plates at a folded state as closed bevelled solids.
 
     Args:
+        pattern: the crease pattern (which edges are creases, plate names).
         plate_vertices: (F, 3, 3) each plate's corners in the world [m].
-        thickness: plate thickness [m].
+        thickness: plate thickness [m]; bevel: bevel width along creases [m].
     """
     import trimesh
 
-    parts = []
-    for tri in plate_vertices:
-        n = np.cross(tri[1] - tri[0], tri[2] - tri[0])
-        n = n / np.linalg.norm(n) * (thickness / 2)
-        v = np.vstack([tri + n, tri - n])
-        faces = [
-            [0, 1, 2],
-            [3, 5, 4],
-            [0, 3, 4],
-            [0, 4, 1],
-            [1, 4, 5],
-            [1, 5, 2],
-            [2, 5, 3],
-            [2, 3, 0],
-        ]
-        parts.append(trimesh.Trimesh(vertices=v, faces=faces, process=False))
-    return trimesh.util.concatenate(parts)
+    flags = bevelled_edges(pattern)
+    meshes = []
+    for tri, fl in zip(plate_vertices, flags, strict=True):
+        v, f = plate_solid(tri, thickness, bevel, fl)
+        meshes.append(trimesh.Trimesh(vertices=v, faces=f, process=False))
+    return PlateSolids(pattern.face_names, tuple(meshes))

@@ -1,34 +1,70 @@
 """The main job: analyse, simulate, render and export one fold into an output folder.
 
 ``python scripts/simulate.py --plates 9`` and ``origami-sim simulate`` both run
-:func:`run_job`. Everything is written into a hidden sibling folder first and renamed into
-place only when every file is complete, so a failed or interrupted run (Ctrl-C included)
-leaves nothing that looks finished.
+:func:`run_job`. The output folder's contract (:mod:`origami_sim.outdir`): files are written
+into a hidden staging folder beside the target and renamed into place only when every file is
+complete, so bad input, a crash or an interruption (Ctrl-C, SIGTERM, SIGHUP) leaves nothing.
+A run that completes but fails its cross-check or diverges keeps its folder as evidence, marked
+unmistakably: ``summary.json`` has ``"status": "failed"`` with the reasons, a ``FAILED.txt``
+says why, and the exit status is 1.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
+import signal
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from datetime import datetime
 from pathlib import Path
+from types import FrameType
 from typing import Any, TextIO
 
 import numpy as np
 
 from origami_sim.errors import OrigamiError
-from origami_sim.pattern import Drive, check_drive, check_pattern
+from origami_sim.outdir import OutputFolder, default_name
+from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_pattern
 from origami_sim.render import VideoSettings
+
+#: The run starts this folded (description.HOME_FOLD): targets must lie at or below it.
+HOME_THETA = THETA_FLAT - math.radians(2.0)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where the run is so that it cleans up as on Ctrl-C."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+@contextmanager
+def terminate_as_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM and SIGHUP raise :class:`Terminated` (main thread only)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, _frame: FrameType | None) -> None:
+        raise Terminated(signum)
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
 
 
 @dataclass
 class JobOptions:
-    """What a run does (validated by :meth:`check` before anything is built)."""
+    """What a run does (validated by :meth:`check` before anything is built or written)."""
 
     n: int
     pattern: int = 0
@@ -39,6 +75,7 @@ class JobOptions:
     side: float = 0.1
     thickness: float = 0.002
     density: float = 700.0
+    bevel: float | None = None  # [m]; None: side / 10
     timestep: float | None = None  # None: mjcf.default_timestep
     gravity: bool = True
     out: Path | None = None
@@ -48,21 +85,27 @@ class JobOptions:
     json: bool = False
 
     def check(self) -> None:
-        if self.n < 2:
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2:
             raise OrigamiError(
-                "a single plate (n = 1) has no drive to simulate; plates must be >= 4"
+                f"plates must be a perfect square n² with n >= 2 (4, 9, 16, ...), got n = {self.n}"
             )
         check_pattern(self.n, self.pattern)
         check_drive(self.drive)
-        if self.theta_end is not None and not (0 <= self.theta_end <= math.pi / 3 + 1e-12):
+        if self.theta_end is not None and not (
+            math.isfinite(self.theta_end) and 0 <= self.theta_end <= HOME_THETA + 1e-12
+        ):
             raise OrigamiError(
-                f"--theta-end must be in [0, 60] degrees, got {math.degrees(self.theta_end):g}"
+                f"--theta-end must be in [0, {math.degrees(HOME_THETA):g}] degrees (the run "
+                f"starts folded at {math.degrees(HOME_THETA):g}°; nearer flat the sheet is at a "
+                f"bifurcation point), got {math.degrees(self.theta_end):g}"
             )
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise OrigamiError(
                 f"--duration must be a positive number of seconds, got {self.duration}"
             )
-        self.physical()  # validates side, thickness, density, timestep
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise OrigamiError(f"--seed must be an integer >= 0, got {self.seed!r}")
+        self.physical()  # validates side, thickness, density, bevel, timestep
 
     def physical(self) -> Any:
         from origami_sim.mjcf import Physical
@@ -71,6 +114,7 @@ class JobOptions:
             side=self.side,
             thickness=self.thickness,
             density=self.density,
+            bevel=self.bevel,
             timestep=self.timestep,
             gravity=self.gravity,
         )
@@ -78,62 +122,81 @@ class JobOptions:
     def out_dir(self) -> Path:
         if self.out is not None:
             return self.out
-        stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
-        return Path("runs") / f"{self.n * self.n}-p{self.pattern}-{stamp}"
-
-
-def prepare_out(out: Path) -> Path:
-    """Check ``out`` can be written and make the staging folder beside it."""
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise OrigamiError(f"--out {out} already exists and is not an empty folder")
-    parent = out.resolve().parent
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        stage = parent / f".{out.name}.partial-{os.getpid()}"
-        stage.mkdir()
-    except OSError as e:
-        raise OrigamiError(f"--out {out} cannot be written: {e.strerror or e}") from None
-    return stage
+        return Path("runs") / default_name(f"{self.n * self.n}-p{self.pattern}")
 
 
 class Progress:
-    """A one-line progress bar on a stream (drive θ from start to target)."""
+    """Folding progress (drive θ from start to target) on a stream.
+
+    On a terminal: one bar redrawn in place. Elsewhere (a log file, CI): a plain line every
+    10 %. :meth:`done` ends it at 100 % of what ran, on its own line.
+    """
 
     def __init__(self, stream: TextIO | None, start: float, target: float) -> None:
         self.stream, self.start, self.target = stream, start, target
+        self.tty = bool(stream is not None and stream.isatty())
         self.last = -1
+        self.theta, self.t = start, 0.0
+        self.open = False
 
-    def __call__(self, theta: float, t: float) -> None:
-        if self.stream is None:
-            return
+    def _pct(self, theta: float) -> int:
         span = self.start - self.target
         frac = 1.0 if span == 0 else min(max((self.start - theta) / span, 0.0), 1.0)
-        pct = int(frac * 100)
-        if pct == self.last:
+        return int(frac * 100)
+
+    def _line(self, pct: int, theta: float, t: float) -> str:
+        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
+        return f"  folding [{bar}] {pct:3d}%  θ = {math.degrees(theta):6.2f}°  t = {t:5.2f} s"
+
+    def __call__(self, theta: float, t: float) -> None:
+        self.theta, self.t = theta, t
+        if self.stream is None:
+            return
+        pct = self._pct(theta)
+        step = 1 if self.tty else 10
+        if pct // step == self.last // step:
             return
         self.last = pct
-        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
-        self.stream.write(
-            f"\r  folding [{bar}] {pct:3d}%  θ = {math.degrees(theta):6.2f}°  t = {t:5.2f} s"
-        )
+        if self.tty:
+            self.stream.write("\r" + self._line(pct, theta, t))
+            self.open = True
+        else:
+            self.stream.write(self._line(pct, theta, t).rstrip() + "\n")
         self.stream.flush()
 
-    def done(self) -> None:
-        if self.stream is not None:
+    def done(self, note: str = "") -> None:
+        """End the bar at 100 % of what ran (``note``: how it ended)."""
+        if self.stream is None:
+            return
+        text = self._line(100, self.theta, self.t) + (f"  ({note})" if note else "")
+        self.stream.write(("\r" + text + "\n") if self.tty else text + "\n")
+        self.stream.flush()
+        self.open = False
+
+    def interrupted(self) -> None:
+        """Close an open bar line so that what follows starts on its own line."""
+        if self.stream is not None and self.open:
             self.stream.write("\n")
             self.stream.flush()
+            self.open = False
 
 
 def run_job(opt: JobOptions) -> tuple[int, dict[str, Any]]:
     """Run the job; returns (exit status, summary). Raises OrigamiError on bad input."""
     opt.check()
-    out = opt.out_dir()
-    stage = prepare_out(out)
-    try:
-        return _run(opt, out, stage)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
+    with terminate_as_interrupt():
+        folder = OutputFolder.claim(opt.out_dir())
+        try:
+            if folder.swept and not opt.quiet and not opt.json:
+                names = ", ".join(p.name for p in folder.swept)
+                print(f"origami-sim: removed leftovers of dead runs: {names}", file=sys.stderr)
+            code, summary = _run(opt, folder)
+            folder.commit()
+        except BaseException:
+            folder.abort()
+            raise
+    _finish(opt, summary, code)
+    return code, summary
 
 
 def _say(opt: JobOptions, text: str = "") -> None:
@@ -141,19 +204,16 @@ def _say(opt: JobOptions, text: str = "") -> None:
         print(text, flush=True)
 
 
-def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
+def _analysis(opt: JobOptions, phys: Any) -> Any:
+    """Print what the kinematics says of the mechanism; return its folding range."""
     from origami_sim.analysis import dof_table
-    from origami_sim.export import fold_document, plates_mesh, write_angles_csv, write_fold
     from origami_sim.kinematics.branches import count_branches
-    from origami_sim.kinematics.geometry import dihedral_angles
     from origami_sim.kinematics.interference import folding_range
-    from origami_sim.plot import fold_angles_figure
-    from origami_sim.render import FrameRecorder, write_gif, write_mp4
-    from origami_sim.sim import CROSS_CHECK_TOL, simulate
 
     n, p = opt.n, opt.pattern
-    t_all = time.perf_counter()
-    rng = folding_range(n, p)
+    rng = folding_range(n, p, fold_limit=phys.fold_limit)
+    if opt.quiet or opt.json:
+        return rng
     branches = count_branches(n)
     dof = {(d.drive, d.state): d.null_dim for d in dof_table(n, rng.end)}
     deg = math.degrees
@@ -172,12 +232,33 @@ def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
     lock = "none" if rng.lock is None else f"{deg(rng.lock):.2f}°"
     inter = "none" if rng.interference is None else f"{deg(rng.interference):.2f}° ({rng.detail})"
     _say(opt, f"  folding range of pattern {p}: 60° -> lock {lock}, first interference {inter}")
+    _say(
+        opt,
+        f"  plates {opt.thickness * 1e3:g} mm thick, bevelled {phys.bevel_width * 1e3:g} mm: "
+        f"creases fold to ±{deg(phys.fold_limit):.2f}°; the range ends at "
+        f"{deg(rng.end):.2f}° ({rng.end_detail})",
+    )
+    return rng
 
-    recorder = FrameRecorder(opt.video_settings) if opt.video else None
-    progress: Progress | None = None
+
+def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+    from origami_sim.pattern import lattice
+    from origami_sim.render import CreaseLines, FrameRecorder
+    from origami_sim.sim import CROSS_CHECK_TOL, simulate
+
+    t_all = time.perf_counter()
+    phys = opt.physical()
+    rng = _analysis(opt, phys)
+    recorder = None
+    if opt.video:
+        lat = lattice(opt.n)
+        lines = CreaseLines.of(
+            lat.crease_pattern, lat.mv_assignment(opt.pattern), opt.side, opt.thickness
+        )
+        recorder = FrameRecorder(opt.video_settings, creases=lines)
     stream = None if (opt.quiet or opt.json) else sys.stderr
     target = rng.end if opt.theta_end is None else opt.theta_end
-    progress = Progress(stream, math.pi / 3, target)
+    progress = Progress(stream, HOME_THETA, target)
 
     def on_sample(model: Any, data: Any) -> None:
         if recorder is not None:
@@ -185,27 +266,94 @@ def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         progress(float(np.mean(data.qpos[qadr])), float(data.time))
 
-    rng_noise = np.random.default_rng(opt.seed)
-    res = simulate(
-        n,
-        p,
-        opt.drive,
-        theta_end=opt.theta_end,
-        duration=opt.duration,
-        phys=opt.physical(),
-        on_sample=on_sample,
-        qvel_noise=1e-3,
-        rng=rng_noise,
-    )
-    progress.done()
-    t_sim = res.wall_s
-    if recorder is not None:
-        recorder.close()
+    try:
+        res = simulate(
+            opt.n,
+            opt.pattern,
+            opt.drive,
+            theta_end=opt.theta_end,
+            duration=opt.duration,
+            phys=phys,
+            on_sample=on_sample,
+            qvel_noise=1e-3,
+            rng=np.random.default_rng(opt.seed),
+        )
+    except BaseException:
+        progress.interrupted()
+        raise
+    finally:
+        if recorder is not None:
+            recorder.close()
+    progress.done(res.stop_reason)
 
-    # Files.
-    t0 = time.perf_counter()
     summary = res.summary()
-    ok = res.stop_reason != "diverged" and res.max_fold_angle_error <= CROSS_CHECK_TOL
+    failures = []
+    if res.stop_reason == "diverged":
+        failures.append(f"the simulation diverged: {res.stop_detail}")
+    err = summary["max_fold_angle_error_deg"]
+    if err is None or res.max_fold_angle_error > CROSS_CHECK_TOL:
+        failures.append(
+            f"cross-check failed: {_num(err)}° > {math.degrees(CROSS_CHECK_TOL):g}°"
+            if err is not None
+            else "cross-check failed: no closed-form state to compare with"
+        )
+    t0 = time.perf_counter()
+    files, notes = _write_files(opt, res, rng, folder.stage, recorder)
+    t_export = time.perf_counter() - t0 - notes.pop("encode_s", 0.0)
+    deg = math.degrees
+    summary.update(
+        {
+            "status": "failed" if failures else "passed",
+            "failures": failures,
+            "cross_check_tol_deg": deg(CROSS_CHECK_TOL),
+            "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
+            "lock_deg": None if rng.lock is None else deg(rng.lock),
+            "interference_deg": None if rng.interference is None else deg(rng.interference),
+            "crease_limit_deg": None if rng.crease_limit is None else deg(rng.crease_limit),
+            "range_end_reason": rng.end_reason,
+            "video": notes["video"],
+            "seed": opt.seed,
+            "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
+            "timing_s": {
+                "simulate": res.wall_s - (recorder.render_s if recorder else 0.0),
+                "render": recorder.render_s if recorder else 0.0,
+                "encode": notes["encode"],
+                "export": t_export,
+            },
+            "out": str(folder.out),
+            "files": {k: str(folder.out / v) for k, v in files.items()},
+            "assignment_violations": notes["violations"],
+        }
+    )
+    if failures:
+        (folder.stage / "FAILED.txt").write_text(
+            "This run completed but FAILED:\n" + "".join(f"- {f}\n" for f in failures)
+        )
+        summary["files"]["failed"] = str(folder.out / "FAILED.txt")
+    summary["timing_s"]["total"] = time.perf_counter() - t_all
+    _write_json_atomic(folder.stage / "summary.json", summary)
+    summary["_res"] = res
+    return (1 if failures else 0), summary
+
+
+def _write_json_atomic(path: Path, obj: Any) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(obj, indent=1))
+    tmp.replace(path)
+
+
+def _write_files(
+    opt: JobOptions, res: Any, rng: Any, stage: Path, recorder: Any
+) -> tuple[dict[str, str], dict[str, Any]]:
+    """Every output file into ``stage``; returns {key: file name} and notes for the summary.
+
+    A file is listed only if it was written and is not empty.
+    """
+    from origami_sim.export import fold_document, plates_solids, write_angles_csv, write_fold
+    from origami_sim.plot import fold_angles_figure
+    from origami_sim.render import write_gif, write_mp4
+
+    n, p = opt.n, opt.pattern
     meas = res.measured
     files: dict[str, str] = {}
     (stage / "model.xml").write_text(res.xml)
@@ -224,29 +372,36 @@ def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
         n,
         p,
         meas.gaps.mean(axis=1),
-        dihedral_angles(meas.fold),
+        meas.fold,
         interference=rng.interference,
         contact=res.contact_theta,
         lock=rng.lock,
+        crease_limit=rng.crease_limit,
+        fold_limit=res.fold_limit,
     )
     files["plot"] = "fold_angles.png"
     pick = np.unique(np.linspace(0, len(meas.time) - 1, min(len(meas.time), 40)).astype(int))
     verts = res.vertex_positions  # (k, V, 3) plate sides
-    doc = fold_document(
+    doc, violations = fold_document(
         res.pattern_description,
         res.mv,
         [verts[k] for k in pick],
+        times=[float(meas.time[k]) for k in pick],
         side=opt.side,
         title=f"{n * n}-plate mechanism, pattern {p}",
     )
     write_fold(stage / "fold.fold", doc)
     files["fold"] = "fold.fold"
-    mesh = plates_mesh(res.final_plate_vertices * opt.side, opt.thickness)
-    mesh.export(stage / "final.stl")
-    mesh.export(stage / "final.glb")
+    solids = plates_solids(
+        res.pattern_description,
+        res.final_plate_vertices * opt.side,
+        opt.thickness,
+        opt.physical().bevel_width,
+    )
+    solids.write_stl(stage / "final.stl")
+    solids.write_glb(stage / "final.glb")
     files["stl"], files["glb"] = "final.stl", "final.glb"
-    t_export = time.perf_counter() - t0
-    t_encode = 0.0
+    encode = 0.0
     video_note = "video off (--no-video)"
     if recorder is not None:
         if recorder.error is not None:
@@ -256,47 +411,31 @@ def _run(opt: JobOptions, out: Path, stage: Path) -> tuple[int, dict[str, Any]]:
             fps = opt.video_settings.fps
             write_mp4(stage / "fold.mp4", recorder.frames, fps)
             write_gif(stage / "fold.gif", recorder.frames, fps)
-            t_encode = time.perf_counter() - t0
+            encode = time.perf_counter() - t0
             files["video"], files["gif"] = "fold.mp4", "fold.gif"
             video_note = f"{len(recorder.frames)} frames at {fps} fps"
-    summary.update(
-        {
-            "cross_check_tol_deg": deg(CROSS_CHECK_TOL),
-            "cross_check_passed": bool(ok),
-            "lock_deg": None if rng.lock is None else deg(rng.lock),
-            "interference_deg": None if rng.interference is None else deg(rng.interference),
-            "video": video_note,
-            "seed": opt.seed,
-            "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
-            "timing_s": {
-                "simulate": t_sim - (recorder.render_s if recorder else 0.0),
-                "render": recorder.render_s if recorder else 0.0,
-                "encode": t_encode,
-                "export": t_export,
-            },
-            "out": str(out),
-            "files": {k: str(out / v) for k, v in files.items()},
-        }
-    )
-    summary["timing_s"]["total"] = time.perf_counter() - t_all
-    (stage / "summary.json").write_text(json.dumps(summary, indent=1))
-    if out.exists():
-        out.rmdir()  # empty (checked in prepare_out)
-    stage.rename(out)
+    for k, v in list(files.items()):
+        f = stage / v
+        if not f.is_file() or f.stat().st_size == 0:
+            del files[k]
+            video_note += f"; {v} came out empty and is not listed" if k in ("video", "gif") else ""
+    return files, {
+        "video": video_note,
+        "encode": encode,
+        "encode_s": encode,
+        "violations": violations,
+    }
 
+
+def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:
+    """Print the result (after the folder is in place)."""
+    res = summary.pop("_res")
     if opt.json:
         print(json.dumps(summary))
     else:
-        _report(opt, res, summary, ok)
-    if res.stop_reason == "diverged":
-        print(f"origami-sim: the simulation diverged: {res.stop_detail}", file=sys.stderr)
-    elif not ok:
-        print(
-            f"origami-sim: cross-check failed: {_num(summary['max_fold_angle_error_deg'])}° > "
-            f"{deg(CROSS_CHECK_TOL):g}°",
-            file=sys.stderr,
-        )
-    return (0 if ok else 1), summary
+        _report(opt, res, summary)
+    for f in summary["failures"]:
+        print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
 
 
 def _num(x: float | None, nd: int = 4) -> str:
@@ -304,9 +443,14 @@ def _num(x: float | None, nd: int = 4) -> str:
     return "n/a" if x is None else f"{x:.{nd}f}"
 
 
-def _report(opt: JobOptions, res: Any, s: dict[str, Any], ok: bool) -> None:
+#: The crease-error table lists at most this many creases (the largest errors first).
+TABLE_ROWS = 12
+
+
+def _report(opt: JobOptions, res: Any, s: dict[str, Any]) -> None:
     if opt.quiet:
         return
+    ok = s["status"] == "passed"
     print(f"\nResult: {res.stop_reason} — {res.stop_detail}")
     print(
         f"  θ {s['theta_start_deg']:.2f}° -> {s['theta_end_deg']:.2f}°"
@@ -318,13 +462,18 @@ def _report(opt: JobOptions, res: Any, s: dict[str, Any], ok: bool) -> None:
     )
     print(
         f"  max |fold-angle error| vs closed form {_num(s['max_fold_angle_error_deg'])}° "
-        f"({'pass' if ok else 'FAIL'}, tolerance {s['cross_check_tol_deg']:g}°); "
-        f"max loop gap {s['max_loop_gap']:.1e} plate sides"
+        f"({'pass' if s['cross_check_passed'] else 'FAIL'}, tolerance "
+        f"{s['cross_check_tol_deg']:g}°); max loop gap {s['max_loop_gap']:.1e} plate sides"
     )
-    print(f"  {'crease':<12} {'max error [deg]':>16}")
     per = s["max_fold_angle_error_per_crease_deg"]
-    for c, e in sorted(per.items(), key=lambda kv: -(kv[1] if kv[1] is not None else -1))[:12]:
+    rows = sorted(per.items(), key=lambda kv: -(kv[1] if kv[1] is not None else -1))
+    shown = rows[:TABLE_ROWS]
+    cut = "" if len(rows) <= TABLE_ROWS else f" (largest {TABLE_ROWS} of {len(rows)} creases)"
+    print(f"  {'crease':<12} {'max error [deg]':>16}{cut}")
+    for c, e in shown:
         print(f"  {c:<12} {_num(e, 5):>16}")
+    if cut:
+        print(f"  ... {len(rows) - TABLE_ROWS} more in summary.json")
     t = s["timing_s"]
     print(
         f"  {res.steps} steps, {s['sim_time_s']:.2f} s simulated in {res.wall_s:.2f} s "
@@ -333,6 +482,6 @@ def _report(opt: JobOptions, res: Any, s: dict[str, Any], ok: bool) -> None:
         f"{t['export']:.2f}"
     )
     print(f"  video: {s['video']}")
-    print(f"Outputs in {s['out']}/:")
+    print(f"Outputs in {s['out']}/{'' if ok else '  (FAILED: see FAILED.txt)'}:")
     for k, v in s["files"].items():
         print(f"  {k:<6} {v}")

@@ -30,10 +30,12 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import names
+from origami_sim import health, names  # noqa: F401  (health: MuJoCo warnings to logging)
 from origami_sim.description import ModelDescription
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.geometry import fold_angles
+from origami_sim.kinematics.interference import DEFAULT_BEVEL, fold_limit
+from origami_sim.solids import bevelled_edges, plate_halves, plate_solid
 
 Array = NDArray[np.float64]
 
@@ -53,16 +55,37 @@ def default_timestep(plates: int) -> float:
 SERVO_STEP_CAP = 1.0
 
 
+#: Valid ranges of the physical parameters (MuJoCo refuses meshes, masses and inertias far
+#: below these; above them the defaults of the servo and the timestep no longer apply).
+SIDE_RANGE = (1e-3, 10.0)  # [m]
+DENSITY_RANGE = (1.0, 25000.0)  # [kg/m³]: foam .. tungsten
+#: thickness / side
+THICKNESS_RATIO_RANGE = (1e-4, 0.2)
+TIMESTEP_RANGE = (1e-6, 0.01)  # [s]
+
+
+def _number(what: str, v: object, lo: float, hi: float, unit: str) -> float:
+    """``v`` as a float in [lo, hi], or an OrigamiError naming ``what`` and the range."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise OrigamiError(f"{what} must be a number in [{lo:g}, {hi:g}] {unit}, got {v!r}")
+    if not lo <= v <= hi:
+        raise OrigamiError(f"{what} must be in [{lo:g}, {hi:g}] {unit}, got {v:g}")
+    return float(v)
+
+
 @dataclass(frozen=True)
 class Physical:
     """Physical parameters of the model (SI units).
 
-    Defaults look like a card model: 0.1 m plates, 2 mm thick, 700 kg/m³.
+    Defaults look like a card model: 0.1 m plates, 2 mm thick, 700 kg/m³, creases bevelled
+    over 10 mm (so they fold to ±168.58°, :attr:`fold_limit`).
     """
 
     side: float = 0.1
     thickness: float = 0.002
     density: float = 700.0
+    #: Bevel width along each crease [m] (see origami_sim.solids); None: a tenth of the side.
+    bevel: float | None = None
     #: MuJoCo step [s]; None picks :func:`default_timestep` for the sheet's size.
     timestep: float | None = None
     gravity: bool = True
@@ -78,10 +101,13 @@ class Physical:
     eq_solimp: tuple[float, float, float, float, float] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
     def resolve(self, plates: int) -> Physical:
-        """This, with the timestep filled in for a sheet of ``plates`` plates."""
-        if self.timestep is not None:
-            return self
-        return replace(self, timestep=default_timestep(plates))
+        """This, with the timestep (for a sheet of ``plates`` plates) and bevel filled in."""
+        out = self
+        if out.timestep is None:
+            out = replace(out, timestep=default_timestep(plates))
+        if out.bevel is None:
+            out = replace(out, bevel=DEFAULT_BEVEL * out.side)
+        return out
 
     @property
     def dt(self) -> float:
@@ -90,18 +116,31 @@ class Physical:
             raise OrigamiError("timestep not resolved: call Physical.resolve(plates) first")
         return self.timestep
 
+    @property
+    def bevel_width(self) -> float:
+        """The bevel width [m] (a tenth of the side unless set)."""
+        return DEFAULT_BEVEL * self.side if self.bevel is None else self.bevel
+
+    @property
+    def fold_limit(self) -> float:
+        """Largest |fold angle| of a crease [rad]: π - 2·atan(t / 2w)."""
+        return fold_limit(self.thickness, self.bevel_width)
+
     def __post_init__(self) -> None:
-        for what in ("side", "thickness", "density", "timestep"):
-            v = getattr(self, what)
-            if what == "timestep" and v is None:
-                continue
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise OrigamiError(f"{what} must be a positive number, got {v!r}")
-        if self.thickness >= 0.5 * self.side:
-            raise OrigamiError(
-                f"thickness must be below half the plate side ({0.5 * self.side:g} m), "
-                f"got {self.thickness:g} m"
-            )
+        side = _number("side", self.side, *SIDE_RANGE, "m")
+        lo, hi = THICKNESS_RATIO_RANGE
+        _number("thickness", self.thickness, lo * side, hi * side, f"m for a {side:g} m side")
+        _number("density", self.density, *DENSITY_RANGE, "kg/m³")
+        if self.timestep is not None:
+            _number("timestep", self.timestep, *TIMESTEP_RANGE, "s")
+        if self.bevel is not None:
+            # Below the smallest inradius of the lattice's plates (0.232 sides, 30-30-120).
+            _number("bevel", self.bevel, 0.01 * side, 0.2 * side, f"m for a {side:g} m side")
+        if not isinstance(self.gravity, bool):
+            raise OrigamiError(f"gravity must be True or False, got {self.gravity!r}")
+        _number("servo_hz", self.servo_hz, 0.1, 1000.0, "Hz")
+        _number("servo_damping", self.servo_damping, 0.01, 100.0, "(damping ratio)")
+        _number("eq_timeconst_steps", self.eq_timeconst_steps, 2.0, 1000.0, "timesteps")
         if self.integrator not in _INTEGRATORS:
             raise OrigamiError(
                 f"integrator must be one of {', '.join(_INTEGRATORS)}, got {self.integrator!r}"
@@ -187,16 +226,6 @@ def _spanning_tree(desc: ModelDescription) -> tuple[list[int], list[tuple[str, i
     return parent, how, root
 
 
-def _prism(tri: Array, t: float) -> tuple[Array, NDArray[np.intp]]:
-    """A triangular prism of thickness t centred on the triangle's plane (z)."""
-    half = np.array([0.0, 0.0, t / 2])
-    v = np.vstack([tri + half, tri - half])
-    faces = np.array(
-        [[0, 1, 2], [3, 5, 4], [0, 3, 4], [0, 4, 1], [1, 4, 5], [1, 5, 2], [2, 5, 3], [2, 3, 0]]
-    )
-    return v, faces
-
-
 def _look_at(eye: Array, target: Array) -> Array:
     """Quaternion of a camera at ``eye`` looking at ``target`` with world +z up-ish."""
     back = eye - target
@@ -210,57 +239,161 @@ def _look_at(eye: Array, target: Array) -> Array:
     return quat
 
 
+#: Camera field of view [deg] and the frame aspect the cameras are fitted for (640x480).
+FOVY = 40.0
+ASPECT = 4.0 / 3.0
+#: Colours: the sheet's front (+z side in the flat sheet) and back, and the held plate.
+FRONT_RGBA = (0.80, 0.55, 0.30, 1.0)
+BACK_RGBA = (0.32, 0.50, 0.68, 1.0)
+HELD_RGBA = (0.55, 0.55, 0.55, 1.0)
+#: Mountain and valley crease lines in renders (the usual red and blue).
+MOUNTAIN_RGBA = (0.85, 0.10, 0.10, 1.0)
+VALLEY_RGBA = (0.10, 0.25, 0.90, 1.0)
+
+
+def fit_camera(
+    points: Array, direction: Array, fovy: float = FOVY, aspect: float = ASPECT
+) -> Array:
+    """Eye position of a camera looking along ``direction`` that frames every point.
+
+    Iterates on the aim point and the distance until the points' projection is centred in
+    the frame and spans 1/1.08 of its width or height (whichever binds), so the sheet fills
+    most of the frame without leaving it.
+    """
+    fwd = direction / np.linalg.norm(direction)
+    up0 = np.array([0.0, 0.0, 1.0]) if abs(fwd[2]) < 0.99 else np.array([0.0, 1.0, 0.0])
+    right = np.cross(fwd, up0)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, fwd)
+    ty = math.tan(math.radians(fovy) / 2)
+    tx = ty * aspect
+    aim = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    dist = 3.0 * float(np.ptp(points, axis=0).max()) + 1e-9
+    for _ in range(60):
+        eye = aim - fwd * dist
+        rel = points - eye
+        depth = np.maximum(rel @ fwd, 1e-9)
+        u = (rel @ right) / (depth * tx)  # -1..1 across the frame
+        v = (rel @ up) / (depth * ty)
+        umid, vmid = 0.5 * (u.max() + u.min()), 0.5 * (v.max() + v.min())
+        span = max(0.5 * float(np.ptp(u)), 0.5 * float(np.ptp(v)))
+        d = float(np.median(depth))
+        aim = aim + right * (umid * d * tx) + up * (vmid * d * ty)
+        dist *= 0.3 + 0.7 * span * 1.08
+    return np.asarray(aim - fwd * dist, dtype=float)
+
+
 def build_spec(
     desc: ModelDescription, phys: Physical | None = None
 ) -> tuple[mujoco.MjSpec, Layout]:
     """The model of ``desc`` as an MjSpec, and its :class:`Layout`."""
     phys = (phys or Physical()).resolve(desc.pattern.n_faces)
-    cp = desc.pattern
-    s = phys.side
-    V = cp.vertices * s
-    cen = V[cp.faces].mean(axis=1)  # (F, 3)
-    plate_names = cp.face_names
-    vn = cp.vertex_names
-
     spec = mujoco.MjSpec()
     spec.modelname = desc.label.replace(" ", "_").replace(",", "")
     spec.compiler.degree = False
     spec.option.timestep = phys.dt
     spec.option.integrator = _INTEGRATORS[phys.integrator]
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
-    spec.visual.global_.offwidth = 1280
-    spec.visual.global_.offheight = 960
-    spec.stat.extent = float(np.ptp(V[:, :2], axis=0).max())
-    spec.stat.center = [0.0, float(V[:, 1].mean()), 0.0]
-
     parent, how, _root = _spanning_tree(desc)
+    _add_assets(spec)
+    plates = _add_plates(spec, desc, phys, parent, how)
+    loops = _add_loops(spec, desc, phys, plates.tree_creases)
+    act_names = _add_drive(spec, desc, phys, plates)
+    _add_contact_excludes(spec, desc)
+    _add_sensors(spec, [*plates.pivot_joints, *plates.tree_creases.values()], plates.gauge)
+    _add_scene(spec, desc, phys)
+    home = _joint_values(
+        desc,
+        plates.tree_creases,
+        plates.pivot_joints,
+        plates.gauge,
+        desc.home_positions,
+        desc.home_gaps,
+    )
+    layout = Layout(
+        bodies=tuple(names.body(p) for p in desc.pattern.face_names),
+        parent=tuple(parent),
+        tree_creases=plates.tree_creases,
+        loop_creases=tuple(loops),
+        pivot_joints=tuple(plates.pivot_joints),
+        gauge_joint=plates.gauge,
+        actuators=tuple(act_names),
+        local_vertices=plates.local,
+        home_qpos=home,
+    )
+    return spec, layout
+
+
+def _add_assets(spec: mujoco.MjSpec) -> None:
+    """Sky, floor texture and the materials of the sheet's two sides."""
+    spec.add_texture(
+        name="sky",
+        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        rgb1=[0.80, 0.84, 0.90],
+        rgb2=[0.35, 0.40, 0.48],
+        width=256,
+        height=256,
+    )
+    spec.add_texture(
+        name="floor",
+        type=mujoco.mjtTexture.mjTEXTURE_2D,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+        rgb1=[0.62, 0.64, 0.66],
+        rgb2=[0.54, 0.56, 0.58],
+        width=256,
+        height=256,
+    )
+    floor = spec.add_material(name="floor", texrepeat=[8, 8], reflectance=0.0)
+    floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "floor"
+    # Moderate specular and no emission: the shading stays visible on every face.
+    for name, rgba in (("front", FRONT_RGBA), ("back", BACK_RGBA), ("held", HELD_RGBA)):
+        spec.add_material(name=name, rgba=list(rgba), specular=0.1, shininess=0.3)
+
+
+@dataclass
+class _Plates:
+    bodies: dict[int, mujoco.MjsBody]
+    tree_creases: dict[int, str]
+    pivot_joints: list[str]
+    gauge: str | None
+    local: Array
+
+
+def _add_plates(
+    spec: mujoco.MjSpec,
+    desc: ModelDescription,
+    phys: Physical,
+    parent: list[int],
+    how: list[tuple[str, int]],
+) -> _Plates:
+    """One body per plate down the spanning tree, with its hinge, solid and two coloured sides.
+
+    The collision geom is the whole bevelled solid (it carries the mass; hidden, group 3); the
+    front and back halves are visual only, in the two side colours.
+    """
+    cp = desc.pattern
+    s = phys.side
+    V = cp.vertices * s
+    cen = V[cp.faces].mean(axis=1)  # (F, 3)
+    plate_names = cp.face_names
+    vn = cp.vertex_names
+    bevelled = bevelled_edges(cp)
+    held = {desc.fixed_plate} if desc.fixed_plate is not None else set()
     # Hinge damping, critical for a plate flapping at 30 Hz about its crease: it calms the fast
     # modes the soft loops allow, and c·dt/I ≈ 0.4 at 1 ms keeps the explicit RK4 step stable.
     area = math.sqrt(3) / 4 * s * s
     plate_inertia = area * phys.thickness * phys.density * s * s / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
-
-    spec.add_texture(
-        name="sky",
-        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-        rgb1=[0.93, 0.95, 0.98],
-        rgb2=[0.55, 0.62, 0.72],
-        width=256,
-        height=256,
-    )
-    spec.add_material(name="card_base", rgba=[0.85, 0.72, 0.52, 1])
-    spec.add_material(name="card", rgba=[0.93, 0.89, 0.80, 1])
-    n_bottom = {pv.left for pv in desc.pivots} | {pv.right for pv in desc.pivots}
-    if desc.fixed_plate is not None:
-        n_bottom.add(desc.fixed_plate)
+    limit = phys.fold_limit
+    limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
 
     bodies: dict[int, mujoco.MjsBody] = {}
     tree_creases: dict[int, str] = {}
     pivot_joints = [names.pivot_joint(vn[pv.vertex]) for pv in desc.pivots]
     gauge_name: str | None = None
     local = np.zeros((cp.n_faces, 3, 3))
-    meshes: dict[bytes, str] = {}  # plates of one shape share a mesh
+    meshes: dict[bytes, str] = {}  # plates of one shape (and bevels) share their meshes
     order = sorted(range(cp.n_faces), key=lambda f: _depth(parent, f))
     for f in order:
         pbody = spec.worldbody if parent[f] == -1 else bodies[parent[f]]
@@ -269,22 +402,41 @@ def build_spec(
         bodies[f] = b
         tri = V[cp.faces[f]] - cen[f]
         local[f] = tri
-        key = np.round(tri, 12).tobytes()
+        key = np.round(tri, 12).tobytes() + bevelled[f].tobytes()
         if key not in meshes:
-            meshes[key] = names.mesh(str(len(meshes)))
-            verts, faces = _prism(tri, phys.thickness)
+            base = names.mesh(str(len(meshes)))
+            meshes[key] = base
+            verts, faces = plate_solid(tri, phys.thickness, phys.bevel_width, bevelled[f])
             spec.add_mesh(
-                name=meshes[key],
-                uservert=verts.ravel().tolist(),
-                userface=faces.ravel().tolist(),
+                name=base, uservert=verts.ravel().tolist(), userface=faces.ravel().tolist()
             )
+            halves = plate_halves(tri, phys.thickness, phys.bevel_width, bevelled[f])
+            for side_name, (hv, hf) in zip(("front", "back"), halves, strict=True):
+                spec.add_mesh(
+                    name=f"{base}_{side_name}",
+                    uservert=hv.ravel().tolist(),
+                    userface=hf.ravel().tolist(),
+                )
+        mesh = meshes[key]
         b.add_geom(
             type=mujoco.mjtGeom.mjGEOM_MESH,
-            meshname=meshes[key],
+            meshname=mesh,
             density=phys.density,
-            material="card_base" if f in n_bottom else "card",
-            name=f"geom_{plate_names[f]}",
+            group=3,
+            rgba=[0.5, 0.5, 0.5, 0.0],
+            name=names.geom(plate_names[f]),
         )
+        for side_name in ("front", "back"):
+            b.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_MESH,
+                meshname=f"{mesh}_{side_name}",
+                material="held" if f in held else side_name,
+                contype=0,
+                conaffinity=0,
+                density=0.0,
+                group=1,
+                name=names.visual_geom(plate_names[f], side_name),
+            )
         kind, idx = how[f]
         if kind == "root" and desc.fixed_plate is None and desc.root_pivot is not None:
             rp = desc.pivots[desc.root_pivot]
@@ -327,10 +479,23 @@ def build_spec(
                 # About +ê a left child rises (valley > 0); a right child needs -ê.
                 axis=(e if child_is_left else -e).tolist(),
                 damping=damping,
+                # The bevelled plates meet face to face at ±fold_limit (loop creases, which
+                # have no joint, are watched by the simulation instead).
+                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                range=[-limit, limit],
+                solref_limit=limit_solref,
             )
             tree_creases[idx] = jn
+    return _Plates(bodies, tree_creases, pivot_joints, gauge_name, local)
 
-    # Loops: every crease off the tree, connected at both ends.
+
+def _add_loops(
+    spec: mujoco.MjSpec, desc: ModelDescription, phys: Physical, tree_creases: dict[int, str]
+) -> list[int]:
+    """Every crease off the tree closes its loop: a connect equality at each of its ends."""
+    cp = desc.pattern
+    V = cp.vertices * phys.side
+    cen = V[cp.faces].mean(axis=1)
     solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
     loops = []
     for c in range(cp.n_creases):
@@ -340,17 +505,26 @@ def build_spec(
         f1, f2 = (int(x) for x in cp.crease_faces[c])
         for v in cp.creases[c]:
             eq = spec.add_equality(
-                name=names.loop_equality(cp.crease_names[c], vn[v]),
+                name=names.loop_equality(cp.crease_names[c], cp.vertex_names[v]),
                 type=mujoco.mjtEq.mjEQ_CONNECT,
                 objtype=mujoco.mjtObj.mjOBJ_BODY,
-                name1=names.body(plate_names[f1]),
-                name2=names.body(plate_names[f2]),
+                name1=names.body(cp.face_names[f1]),
+                name2=names.body(cp.face_names[f2]),
                 solref=solref,
                 solimp=list(phys.eq_solimp),
             )
             eq.data[0:3] = (V[v] - cen[f1]).tolist()
+    return loops
 
-    # Gauge and drive couplings: y - y0 = a1 (x - x0).
+
+def _add_drive(
+    spec: mujoco.MjSpec, desc: ModelDescription, phys: Physical, plates: _Plates
+) -> list[str]:
+    """Gauge and drive couplings (joint equalities y - y0 = a1 (x - x0)) and the actuators."""
+    vn = desc.pattern.vertex_names
+    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
+    pivot_joints = plates.pivot_joints
+
     def joint_eq(name: str, dep: str, drv: str, a1: float) -> None:
         eq = spec.add_equality(
             name=name,
@@ -363,10 +537,10 @@ def build_spec(
         )
         eq.data[0:5] = [0.0, a1, 0.0, 0.0, 0.0]
 
-    if gauge_name is not None and desc.root_pivot is not None:
+    if plates.gauge is not None and desc.root_pivot is not None:
         rp = desc.pivots[desc.root_pivot]
         joint_eq(
-            names.gauge_equality(vn[rp.vertex]), gauge_name, pivot_joints[desc.root_pivot], 0.5
+            names.gauge_equality(vn[rp.vertex]), plates.gauge, pivot_joints[desc.root_pivot], 0.5
         )
     actuated = list(desc.driven)
     if desc.coupled and desc.pivots:
@@ -388,15 +562,24 @@ def build_spec(
         )
         act.set_to_position(kp=1.0, kv=0.0)  # gains set in compile_model from the inertia
         act_names.append(an)
+    return act_names
 
-    # Contacts: plates sharing a vertex never collide (they meet at seams by construction).
+
+def _add_contact_excludes(spec: mujoco.MjSpec, desc: ModelDescription) -> None:
+    """Plates sharing a vertex never collide (their solids meet at the seams by construction;
+    the simulation checks them from the measured poses instead)."""
+    cp = desc.pattern
     faces = cp.faces
     share = (faces[:, None, :, None] == faces[None, :, None, :]).any(axis=(2, 3))
     for i, j in zip(*np.nonzero(np.triu(share, 1)), strict=True):
-        spec.add_exclude(bodyname1=names.body(plate_names[i]), bodyname2=names.body(plate_names[j]))
+        spec.add_exclude(
+            bodyname1=names.body(cp.face_names[i]), bodyname2=names.body(cp.face_names[j])
+        )
 
-    # Sensors on every hinge.
-    for j in [*pivot_joints, *tree_creases.values(), *([gauge_name] if gauge_name else [])]:
+
+def _add_sensors(spec: mujoco.MjSpec, joints: list[str], gauge: str | None) -> None:
+    """A jointpos sensor on every hinge."""
+    for j in [*joints, *([gauge] if gauge else [])]:
         spec.add_sensor(
             name=names.sensor(j),
             type=mujoco.mjtSensor.mjSENS_JOINTPOS,
@@ -404,41 +587,56 @@ def build_spec(
             objname=j,
         )
 
-    # Cameras and light.
-    width = float(np.ptp(V[:, 0]))
-    height = float(np.ptp(V[:, 1]))
-    target = np.array([0.0, 0.45 * height, 0.0])
-    size = max(width, height)
+
+def _add_scene(spec: mujoco.MjSpec, desc: ModelDescription, phys: Physical) -> None:
+    """Floor (visual only) under the whole motion, a shadow-casting light, fitted cameras."""
+    s = phys.side
+    motion = desc.motion if desc.motion is not None and desc.motion.size else None
+    pts = (desc.pattern.vertices if motion is None else motion.reshape(-1, 3)) * s
+    pts = np.vstack([pts, desc.pattern.vertices * s])  # the flat sheet too
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    size = float(np.ptp(pts, axis=0).max())
+    spec.stat.extent = size
+    spec.stat.center = (0.5 * (lo + hi)).tolist()
+    vis = spec.visual
+    vis.global_.offwidth = 1280
+    vis.global_.offheight = 960
+    vis.global_.fovy = FOVY
+    vis.quality.shadowsize = 2048
+    vis.map.shadowclip = 3.0  # the shadow map covers the floor in view: no acne at its edge
+    vis.headlight.ambient = [0.22, 0.22, 0.22]
+    vis.headlight.diffuse = [0.28, 0.28, 0.28]
+    vis.headlight.specular = [0.0, 0.0, 0.0]
+    floor_z = float(lo[2]) - phys.thickness - 0.15 * size
     wb = spec.worldbody
-    for cam, eye in (
-        ("overview", target + np.array([0.55 * size, -1.25 * size, 0.9 * size])),
-        ("top", target + np.array([0.0, 0.0, 1.9 * size])),
-        ("side", target + np.array([1.8 * size, 0.0, 0.35 * size])),
+    wb.add_geom(
+        name=names.FLOOR,
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[2 * size, 2 * size, 0.1 * size],
+        pos=[float(0.5 * (lo[0] + hi[0])), float(0.5 * (lo[1] + hi[1])), floor_z],
+        material="floor",
+        contype=0,
+        conaffinity=0,
+        group=0,
+    )
+    for cam, direction in (
+        ("overview", np.array([-0.45, 1.0, -0.75])),
+        ("top", np.array([0.0, 1e-3, -1.0])),
+        ("side", np.array([-1.0, 0.0, -0.2])),
     ):
-        wb.add_camera(name=cam, pos=eye.tolist(), quat=_look_at(eye, target).tolist(), fovy=45)
+        eye = fit_camera(pts, direction)
+        target = eye + direction / np.linalg.norm(direction)
+        wb.add_camera(name=cam, pos=eye.tolist(), quat=_look_at(eye, target).tolist(), fovy=FOVY)
     wb.add_light(
         name="sun",
-        pos=[0.0, 0.0, 3 * size],
-        dir=[0.0, 0.3, -1.0],
+        pos=[float(lo[0]) - 0.5 * size, float(lo[1]) - 0.8 * size, float(hi[2]) + 2.0 * size],
+        dir=[0.35, 0.55, -1.0],
         type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-        castshadow=False,
-        diffuse=[0.8, 0.8, 0.8],
+        castshadow=True,
+        diffuse=[0.5, 0.5, 0.5],
+        specular=[0.1, 0.1, 0.1],
+        ambient=[0.1, 0.1, 0.1],
     )
-    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
-
-    home = _home_qpos(desc, tree_creases, pivot_joints, gauge_name)
-    layout = Layout(
-        bodies=tuple(names.body(p) for p in plate_names),
-        parent=tuple(parent),
-        tree_creases=tree_creases,
-        loop_creases=tuple(loops),
-        pivot_joints=tuple(pivot_joints),
-        gauge_joint=gauge_name,
-        actuators=tuple(act_names),
-        local_vertices=local,
-        home_qpos=home,
-    )
-    return spec, layout
 
 
 def _depth(parent: list[int], f: int) -> int:
@@ -449,19 +647,43 @@ def _depth(parent: list[int], f: int) -> int:
     return d
 
 
-def _home_qpos(
+def _joint_values(
     desc: ModelDescription,
     tree_creases: dict[int, str],
-    pivot_joints: list[str],
+    pivot_joints: list[str] | tuple[str, ...],
     gauge: str | None,
+    positions: Array,
+    gaps: Array,
 ) -> dict[str, float]:
-    fold = fold_angles(desc.pattern, desc.home_positions)
+    """{joint: value} of the state with vertex ``positions`` (V, 3) and pivot ``gaps`` (P,)."""
+    fold = fold_angles(desc.pattern, positions)
     q = {jn: float(fold[c]) for c, jn in tree_creases.items()}
     for k, jn in enumerate(pivot_joints):
-        q[jn] = float(desc.home_gaps[k])
+        q[jn] = float(gaps[k])
     if gauge is not None and desc.root_pivot is not None:
-        q[gauge] = float(desc.home_gaps[desc.root_pivot]) / 2
+        q[gauge] = float(gaps[desc.root_pivot]) / 2
     return q
+
+
+def state_qpos(
+    model: mujoco.MjModel, layout: Layout, desc: ModelDescription, positions: Array, gaps: Array
+) -> Array:
+    """(nq,) the model's qpos at a kinematic state (vertex positions (V, 3), gaps (P,))."""
+    q = _joint_values(
+        desc, layout.tree_creases, layout.pivot_joints, layout.gauge_joint, positions, gaps
+    )
+    qpos = model.qpos0.copy()
+    for jn, v in q.items():
+        qpos[model.joint(jn).qposadr[0]] = v
+    return qpos
+
+
+def holding_ctrl(model: mujoco.MjModel, layout: Layout, qpos: Array) -> Array:
+    """(A,) position-servo targets minus joint values that hold the model still at ``qpos``
+    against gravity: holding torque / kp (see :func:`holding_torque`)."""
+    joints = [_act_joint(model, a) for a in layout.actuators]
+    kp = np.array([float(model.actuator(a).gainprm[0]) for a in layout.actuators])
+    return holding_torque(model, qpos, joints) / kp
 
 
 def compile_model(
@@ -469,8 +691,9 @@ def compile_model(
 ) -> tuple[mujoco.MjSpec, mujoco.MjModel, Layout]:
     """Build, compile, and add the ``home`` keyframe (qpos and ctrl at the home state).
 
-    ``ctrl_min`` [rad] lowers the actuators' range below the mechanism's (to command a drive
-    past a lock and see it stall).
+    The home control holds the home pose against gravity (:func:`holding_ctrl`), so a model
+    left at its home control stays there. ``ctrl_min`` [rad] lowers the actuators' range below
+    the mechanism's (to command a drive past a lock and see it stall).
     """
     phys = (phys or Physical()).resolve(desc.pattern.n_faces)
     spec, layout = build_spec(desc, phys)
@@ -478,13 +701,17 @@ def compile_model(
         for a in layout.actuators:
             act = spec.actuator(a)
             act.ctrlrange = [min(float(act.ctrlrange[0]), ctrl_min), float(act.ctrlrange[1])]
-    model = spec.compile()
+    try:
+        model = spec.compile()
+    except ValueError as e:  # pragma: no cover - Physical's ranges keep MuJoCo content
+        raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
     w = 2 * math.pi * phys.servo_hz
     qpos = model.qpos0.copy()
     for jn, v in layout.home_qpos.items():
         qpos[model.joint(jn).qposadr[0]] = v
-    inertias = constrained_inertia(model, qpos, [_act_joint(model, a) for a in layout.actuators])
+    joints = [_act_joint(model, a) for a in layout.actuators]
+    inertias = constrained_inertia(model, qpos, joints)
     for a, inertia in zip(layout.actuators, inertias, strict=True):
         # Near the flat state (large n lock soon after it) the loops make the drive's inertia
         # huge; the servo must still not outrun the explicit step on the joint's own inertia.
@@ -493,10 +720,42 @@ def compile_model(
         inertia = min(inertia, SERVO_STEP_CAP * own / (w * phys.dt) ** 2)
         act = spec.actuator(a)
         act.set_to_position(kp=w * w * inertia, kv=2 * phys.servo_damping * w * inertia)
-    ctrl = np.array([layout.home_qpos[_act_joint(model, a)] for a in layout.actuators])
+    model = spec.compile()
+    ctrl = np.array([layout.home_qpos[j] for j in joints]) + holding_ctrl(model, layout, qpos)
     spec.add_key(name=names.HOME_KEY, qpos=qpos.tolist(), ctrl=ctrl.tolist())
     model = spec.compile()
     return spec, model, layout
+
+
+def _null_space(model: mujoco.MjModel, qpos: Array) -> tuple[mujoco.MjData, Array]:
+    """MjData at ``qpos`` (at rest) and a basis N (nv, k) of the equality Jacobian's null
+    space: the motions the closed loops and couplings allow (the mechanism's DOF)."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    rows = data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    J = _efc_jacobian(model, data)[rows]
+    if not J.shape[0]:
+        return data, np.eye(model.nv)
+    _, sv, vt = np.linalg.svd(J)
+    rank = int(np.sum(sv > 1e-9 * sv[0]))
+    return data, vt[rank:].T
+
+
+def holding_torque(model: mujoco.MjModel, qpos: Array, joints: list[str]) -> Array:
+    """(A,) torques on the actuated ``joints`` that hold the mechanism still at ``qpos``.
+
+    At rest the loops and couplings leave the motions N (:func:`_null_space`); the state is in
+    equilibrium when Nᵀ(E·u - qfrc_bias) = 0, E the actuated dofs' unit columns and qfrc_bias
+    gravity (velocities are zero). Solved for u in the least-squares sense (exact when the
+    actuators span the DOF, as the lattice's do).
+    """
+    data, N = _null_space(model, qpos)
+    dofs = [int(model.joint(j).dofadr[0]) for j in joints]
+    E = np.zeros((model.nv, len(dofs)))
+    E[dofs, range(len(dofs))] = 1.0
+    u, *_ = np.linalg.lstsq(N.T @ E, N.T @ np.asarray(data.qfrc_bias), rcond=None)
+    return np.asarray(u, dtype=float)
 
 
 def constrained_inertia(model: mujoco.MjModel, qpos: Array, joints: list[str]) -> list[float]:
@@ -507,19 +766,9 @@ def constrained_inertia(model: mujoco.MjModel, qpos: Array, joints: list[str]) -
     inertia is the inverse of that. (MuJoCo's actuator_acc0 ignores the loops and is far
     smaller: the whole sheet moves with the drive.)
     """
-    data = mujoco.MjData(model)
-    data.qpos[:] = qpos
-    mujoco.mj_forward(model, data)
+    data, N = _null_space(model, qpos)
     M = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, M)
-    rows = data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
-    J = _efc_jacobian(model, data)[rows]
-    if J.shape[0]:
-        _, sv, vt = np.linalg.svd(J)
-        rank = int(np.sum(sv > 1e-9 * sv[0]))
-        N = vt[rank:].T
-    else:
-        N = np.eye(model.nv)
     Minv = np.linalg.inv(N.T @ M @ N)
     out = []
     for jn in joints:

@@ -49,6 +49,7 @@ def plate_name(vertex_names: tuple[str, str, str] | list[str]) -> str:
 
 CAMERAS = ("overview", "top", "side")
 HOME_KEY = "home"
+FLOOR = "floor"
 
 
 def body(plate: str) -> str:
@@ -59,6 +60,16 @@ def body(plate: str) -> str:
 def mesh(shape: str) -> str:
     """Mesh of one plate shape (plates of equal shape and orientation share it)."""
     return f"plate_mesh_{shape}"
+
+
+def geom(plate: str) -> str:
+    """Collision geom (the whole solid, hidden) of a plate."""
+    return f"geom_{plate}"
+
+
+def visual_geom(plate: str, side: str) -> str:
+    """Visual geom of one side ("front" or "back") of a plate."""
+    return f"visual_{plate}_{side}"
 
 
 def crease_joint(crease: str) -> str:

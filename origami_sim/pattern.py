@@ -65,24 +65,33 @@ def check_n(n: object) -> int:
     return int(n)
 
 
-def n_from_plates(plates: object) -> int:
-    """Lattice size n for a plate count n² (1, 4, 9, ..., MAX_N²)."""
-    valid = f"a perfect square n² with n in 1..{MAX_N}: 1, 4, 9, 16, ..., {MAX_N**2}"
+def n_from_plates(plates: object, min_n: int = 1) -> int:
+    """Lattice size n for a plate count n² (min_n², ..., MAX_N²).
+
+    A string must be plain ASCII digits ("16"; not "1_6", "٩" or "16.0"). ``min_n`` = 2 for
+    what needs a drive (a single plate has none).
+    """
+    squares = ", ".join(str(k * k) for k in range(min_n, min_n + 3))
+    valid = f"a perfect square n² with n in {min_n}..{MAX_N}: {squares}, ..., {MAX_N**2}"
     if isinstance(plates, str):
-        try:
-            plates = int(plates.strip())
-        except ValueError:
-            raise OrigamiError(f"plate count must be {valid}; got {plates!r}") from None
+        text = plates.strip()
+        if not (text.isascii() and text.isdigit()):
+            raise OrigamiError(f"plate count must be {valid}; got {plates!r}")
+        plates = int(text)
     if isinstance(plates, float) and plates.is_integer():
         plates = int(plates)
     if isinstance(plates, bool) or not isinstance(plates, numbers.Integral):
         raise OrigamiError(f"plate count must be {valid}; got {plates!r}")
     plates = int(plates)
-    if plates < 1:
-        raise OrigamiError(f"plate count must be {valid}; got {plates}")
-    n = math.isqrt(plates)
-    if n * n != plates:
+    n = math.isqrt(plates) if plates >= 0 else -1
+    if plates < 1 or n * n != plates:
         raise OrigamiError(f"plate count must be {valid}; {plates} is not a perfect square")
+    if n < min_n:
+        raise OrigamiError(
+            f"plate count must be {valid}; {plates} has no drive to simulate"
+            if min_n == 2
+            else f"plate count must be {valid}; got {plates}"
+        )
     if n > MAX_N:
         raise OrigamiError(
             f"plate count must be {valid}; {plates} is over the supported limit of {MAX_N**2}"

@@ -1,14 +1,19 @@
-"""The paper's Fig. 6 done right: every dihedral angle against the drive θ.
+"""The paper's Fig. 6 done right: every crease's angle against the drive θ.
 
 Analytic lines (closed form on a fine grid) with the simulation's measured values as markers
-over them, the geometric interference angle and the first MuJoCo contact marked. For the
-nine-plate mechanism the curves are labelled θ1..θ9 as in the paper (equal ones share a line).
+over them; the lock, the geometric interference, the crease limit and the first MuJoCo
+contact marked. Two quantities: the signed fold angle (FOLD convention, as in angles.csv and
+fold.fold: 0 flat, valley > 0, mountain < 0; the main job's plot) or the paper's interior
+dihedral angle (180° flat; the paper reproduction). Curves are labelled with the crease names
+used everywhere else ("J-B"); for the nine-plate mechanism also θ1..θ9 as in the paper (equal
+ones share a line).
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,19 +24,24 @@ from origami_sim.pattern import THETA_FLAT, lattice
 Array = NDArray[np.float64]
 
 
-def _groups(n: int, dihedral: Array) -> list[tuple[str, list[int]]]:
-    """Creases whose analytic curves coincide, as (label, crease indices)."""
+def _groups(n: int, curves: Array) -> list[tuple[str, list[int]]]:
+    """Creases whose analytic curves (m, C) coincide, as (label, crease indices)."""
     cp = lattice(n).crease_pattern
     if n == 3:
         from origami_sim.kinematics.nine_plate import THETA_CREASES
 
         idx = [cp.crease_index(c) for c in THETA_CREASES]
-        return [
-            ("θ1 = θ3 = θ4 = θ6 (BJ, BI, CJ, CE)", [idx[0], idx[2], idx[3], idx[5]]),
-            ("θ2 = θ5 (BH, CF)", [idx[1], idx[4]]),
-            ("θ7 = θ8 (JF, JH)", [idx[6], idx[7]]),
-            ("θ9 (JG)", [idx[8]]),
-        ]
+        groups = [("θ1 = θ3 = θ4 = θ6", [0, 2, 3, 5]), ("θ2 = θ5", [1, 4]), ("θ7 = θ8", [6, 7])]
+        groups.append(("θ9", [8]))
+        split: list[tuple[str, list[int]]] = []
+        for label, ks in groups:
+            # Equal dihedral angles can differ in sign (M/V): split those for the fold angle.
+            for sign in (1, -1):
+                cs = [idx[k] for k in ks if np.sign(np.nanmean(curves[:, idx[k]])) in (sign, 0)]
+                if cs:
+                    names = ", ".join(cp.crease_names[c] for c in cs)
+                    split.append((f"{label} ({names})", cs))
+        return split
     out: list[tuple[str, list[int]]] = []
     used: set[int] = set()
     for c in range(cp.n_creases):
@@ -40,11 +50,15 @@ def _groups(n: int, dihedral: Array) -> list[tuple[str, list[int]]]:
         same = [
             d
             for d in range(cp.n_creases)
-            if d not in used and np.nanmax(np.abs(dihedral[:, d] - dihedral[:, c])) < 1e-9
+            if d not in used and np.nanmax(np.abs(curves[:, d] - curves[:, c])) < 1e-9
         ]
         used.update(same)
-        names = [cp.crease_names[d] for d in same]
-        label = names[0] if len(names) == 1 else f"{names[0]} (+{len(names) - 1} equal)"
+        same_names = [cp.crease_names[d] for d in same]
+        label = (
+            same_names[0]
+            if len(same_names) == 1
+            else f"{same_names[0]} (+{len(same_names) - 1} equal)"
+        )
         out.append((label, same))
     return out
 
@@ -54,41 +68,48 @@ def fold_angles_figure(
     n: int,
     pattern: int,
     theta_measured: Array,
-    dihedral_measured: Array,
+    angles_measured: Array,
     *,
     interference: float | None,
     contact: float | None,
     lock: float | None = None,
+    crease_limit: float | None = None,
+    fold_limit: float | None = None,
     title: str | None = None,
     numerical: tuple[Array, Array] | None = None,
+    quantity: Literal["fold", "dihedral"] = "fold",
 ) -> None:
     """Write the figure to ``path`` (PNG).
 
     Args:
         theta_measured: (k,) drive angle of each sample [rad].
-        dihedral_measured: (k, C) measured interior dihedral angles [rad].
-        interference, contact, lock: angles to mark [rad] (None: not marked).
-        numerical: optional (θ (j,), dihedral (j, C)) from the path follower, drawn as crosses.
+        angles_measured: (k, C) measured fold angles (``quantity="fold"``) or interior
+            dihedral angles ("dihedral") [rad].
+        interference, contact, lock, crease_limit: drive angles to mark [rad] (None: not).
+        fold_limit: the plates' fold limit [rad], drawn as ±lines on the fold-angle plot.
+        numerical: optional (θ (j,), angles (j, C)) from the path follower, drawn as crosses.
+        quantity: which angle the y axis shows.
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lo = max(interference or 0.0, lock or 0.0, 0.0)
+    lo = max(interference or 0.0, lock or 0.0, crease_limit or 0.0, 0.0)
     grid = np.linspace(THETA_FLAT, lo, 600)
     st = forward(n, pattern, grid)
-    groups = _groups(n, st.dihedral)
+    curves = st.fold if quantity == "fold" else st.dihedral
+    groups = _groups(n, curves)
     fig, ax = plt.subplots(figsize=(7.5, 5.0), dpi=130)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     k = len(theta_measured)
     pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
     for i, (label, cs) in enumerate(groups[:10]):
         col = colors[i % len(colors)]
-        ax.plot(np.degrees(grid), np.degrees(st.dihedral[:, cs[0]]), color=col, lw=1.6, label=label)
+        ax.plot(np.degrees(grid), np.degrees(curves[:, cs[0]]), color=col, lw=1.6, label=label)
         ax.plot(
             np.degrees(theta_measured[pick]),
-            np.degrees(dihedral_measured[pick][:, cs[0]]),
+            np.degrees(angles_measured[pick][:, cs[0]]),
             "o",
             color=col,
             ms=3.5,
@@ -103,11 +124,15 @@ def fold_angles_figure(
     ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="measured in MuJoCo")
     if numerical is not None:
         ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
+    top = 183 if quantity == "dihedral" else 178
+    # Events below the drawn range (past where the motion ends) are not marked.
+    if interference is not None and interference < lo - math.radians(2):
+        interference = None
     if interference is not None:
         ax.axvline(math.degrees(interference), color="k", ls="--", lw=1)
         ax.text(
             math.degrees(interference),
-            183,
+            top,
             f"interference {math.degrees(interference):.2f}° ",
             rotation=90,
             va="top",
@@ -118,7 +143,7 @@ def fold_angles_figure(
         ax.axvline(math.degrees(contact), color="tab:red", ls=":", lw=1.2)
         ax.text(
             math.degrees(contact),
-            183,
+            top,
             f"first contact {math.degrees(contact):.2f}° ",
             rotation=90,
             va="top",
@@ -128,13 +153,51 @@ def fold_angles_figure(
         )
     if lock is not None:
         ax.axvline(math.degrees(lock), color="tab:purple", ls="-.", lw=1)
+        ax.text(
+            math.degrees(lock),
+            top,
+            f"lock {math.degrees(lock):.2f}° ",
+            rotation=90,
+            va="top",
+            ha="left",
+            fontsize=8,
+            color="tab:purple",
+        )
+    if crease_limit is not None:
+        ax.axvline(math.degrees(crease_limit), color="tab:brown", ls="--", lw=1)
+        ax.text(
+            math.degrees(crease_limit),
+            top,
+            f"crease limit {math.degrees(crease_limit):.2f}° ",
+            rotation=90,
+            va="top",
+            ha="left",
+            fontsize=8,
+            color="tab:brown",
+        )
     ax.set_xlim(60, max(0.0, math.degrees(lo) - 2))
-    ax.set_ylim(0, 185)
     ax.set_xlabel("driving angle θ [deg] (60 = flat)")
-    ax.set_ylabel("interior dihedral angle [deg] (180 = flat)")
-    ax.set_title(title or f"{n * n}-plate mechanism, pattern {pattern}: dihedral angles")
+    if quantity == "dihedral":
+        ax.set_ylim(0, 185)
+        ax.set_ylabel("interior dihedral angle [deg] (180 = flat)")
+        what = "dihedral angles"
+    else:
+        ax.set_ylim(-185, 185)
+        ax.set_ylabel("fold angle [deg] (FOLD: 0 flat, valley > 0, mountain < 0)")
+        what = "fold angles"
+        if fold_limit is not None:
+            for sgn in (1, -1):
+                ax.axhline(sgn * math.degrees(fold_limit), color="tab:brown", ls=":", lw=1)
+            ax.plot(
+                [],
+                [],
+                ":",
+                color="tab:brown",
+                label=f"fold limit ±{math.degrees(fold_limit):.2f}° (plate thickness)",
+            )
+    ax.set_title(title or f"{n * n}-plate mechanism, pattern {pattern}: {what}")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7.5, loc="lower left")
+    ax.legend(fontsize=7, loc="lower left" if quantity == "dihedral" else "center left")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -316,6 +316,7 @@ def build_report(figure: Path | None = None) -> str:
             contact=fig.contact,
             numerical=(fig.theta_num, fig.dihedral_num),
             title="Fig. 6 redone: nine-plate mechanism, pattern 0",
+            quantity="dihedral",
         )
     eq1_ok = all(f == c for _, f, c, _, _ in eq1)
     lines = [

@@ -9,10 +9,16 @@ poses alone (not from joint coordinates):
 * the pivot gaps actually reached (the driving angles);
 * the loop-closure gap: the largest distance between two plates' copies of one vertex.
 
-It stops at the target, at the first plate-plate contact ("contact", θ reported), when the
-drive stalls behind its target ("lock"), or on divergence (a MuJoCo warning or a non-finite
-state: "diverged"). The cross-check evaluates the closed-form kinematics at the drive angles
-actually reached and reports the largest |fold-angle error| per crease.
+It stops (:data:`STOP_REASONS`) at the target ("target"); at the first plate-plate contact
+("contact", θ reported); when the drive stalls behind its target or passes the end of its
+branch ("lock"); when the measured fold angles are no longer those of any state of the
+branch ("left_branch"); when a crease reaches the plates' fold limit ("crease_limit": the
+bevelled plates meet face to face; MuJoCo's joint limits hold the tree creases there, the loop
+creases are watched here); when two plates that share only a vertex intersect away from it
+("self_intersection", which MuJoCo cannot see since their solids touch at the vertex); or on
+divergence ("diverged": a MuJoCo warning, a non-finite state, loops come apart). The
+cross-check evaluates the closed-form kinematics at the drive angles actually reached and
+reports the largest |fold-angle error| per crease.
 """
 
 from __future__ import annotations
@@ -27,13 +33,14 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import names
+from origami_sim import health, names
 from origami_sim.compare import distance_to_branch, error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
-from origami_sim.mjcf import Layout, Physical, compile_model
+from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.interference import VertexPairs, vertex_pair_hits
+from origami_sim.mjcf import Layout, Physical, compile_model, holding_ctrl, state_qpos
 from origami_sim.pattern import (
-    THETA_FLAT,
     CreasePattern,
     Drive,
     check_drive,
@@ -42,7 +49,19 @@ from origami_sim.pattern import (
 )
 
 Array = NDArray[np.float64]
-StopReason = Literal["target", "contact", "lock", "diverged"]
+StopReason = Literal[
+    "target", "contact", "lock", "left_branch", "crease_limit", "self_intersection", "diverged"
+]
+#: Every stop reason, in the order of the module docstring.
+STOP_REASONS: tuple[StopReason, ...] = (
+    "target",
+    "contact",
+    "lock",
+    "left_branch",
+    "crease_limit",
+    "self_intersection",
+    "diverged",
+)
 
 #: The drive "stalls" (lock) when it lags its target by more than this [rad] while moving
 #: slower than LOCK_SPEED times the ramp rate, for LOCK_TIME [s]. (A servo following a ramp
@@ -65,6 +84,13 @@ LOCK_MARGIN = math.radians(0.2)
 CROSS_CHECK_TOL = math.radians(0.1)
 #: A sample farther than this from the closed form at its own gaps is off the branch [rad].
 BRANCH_TOL = math.radians(2.0)
+#: A crease this close to the fold limit [rad] has reached it (the joint limit is soft).
+CREASE_LIMIT_TOL = math.radians(0.05)
+#: The default target stops this far above a lock [rad]: past it the branch does not exist,
+#: and states there would contradict the pattern's assignment.
+LOCK_STOP_MARGIN = math.radians(0.2)
+#: ... and this far past a range end where plates meet, so the run ends at the meeting [rad].
+DEFAULT_OVERSHOOT = math.radians(0.5)
 
 
 @dataclass(frozen=True)
@@ -123,6 +149,9 @@ class SimResult:
     #: (F, 3, 3) every plate's corners at the end [plate sides].
     final_plate_vertices: Array = field(repr=False)
     xml: str = field(repr=False, default="")
+    #: The plates' fold limit [rad] and the pattern's range end under it [rad].
+    fold_limit: float = math.pi
+    range_end: float = 0.0
 
     @property
     def max_fold_angle_error(self) -> float:
@@ -150,6 +179,8 @@ class SimResult:
             },
             "max_loop_gap": self.max_loop_gap,
             "max_branch_distance_deg": _finite_or_none(math.degrees(self.max_branch_distance)),
+            "fold_limit_deg": deg(self.fold_limit),
+            "range_end_deg": deg(self.range_end),
             "steps": self.steps,
             "sim_time_s": self.sim_time,
             "wall_s": self.wall_s,
@@ -194,6 +225,7 @@ class Probe:
         def corner_of(f: int, v: int) -> int:
             return list(faces[f]).index(v)
 
+        self.vertex_pairs = VertexPairs.of(cp)
         self.piv = np.array(
             [
                 [
@@ -242,6 +274,11 @@ class Probe:
         e /= np.linalg.norm(e, axis=1, keepdims=True)
         return np.einsum("ij,ij->i", w[self.cf[:, 0]] - w[self.cf[:, 1]], e)
 
+    def intersecting(self, xpos: Array, xmat: Array) -> list[tuple[int, int]]:
+        """Plate pairs that share only a vertex and intersect away from it (mid-planes)."""
+        hits = vertex_pair_hits(self.vertices(xpos, xmat), self.vertex_pairs)
+        return [tuple(p) for p in self.vertex_pairs.pairs[hits].tolist()]
+
     def measure(self, xpos: Array, xmat: Array) -> tuple[Array, Array, Array]:
         """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)."""
         P = self.vertices(xpos, xmat)
@@ -274,13 +311,6 @@ class Probe:
         return fold, gaps, loop
 
 
-_WARNINGS = [
-    (int(getattr(mujoco.mjtWarning, w)), w)
-    for w in dir(mujoco.mjtWarning)
-    if w.startswith("mjWARN_")
-]
-
-
 def quasi_static_rate(n: int) -> float:
     """Default ramp speed of the drive [rad/s]: 30°/s up to n = 5, then 30°/s · 5/n.
 
@@ -291,26 +321,31 @@ def quasi_static_rate(n: int) -> float:
     return math.radians(30.0) * min(1.0, 5.0 / n)
 
 
-def _off_branch(n: int, pattern: int, fold: Array, gaps: Array, loop: float) -> str | None:
-    """Why a measured state is no longer on the pattern's branch, or None if it is."""
+def _off_branch(
+    n: int, pattern: int, fold: Array, gaps: Array, loop: float
+) -> tuple[StopReason, str] | None:
+    """Why a measured state is no longer on the pattern's branch ("lock": past its end;
+    "left_branch": on another one), or None if it is on it."""
     theta = math.degrees(float(gaps.mean()))
     dist = distance_to_branch(n, pattern, gaps, fold)
     if not np.isfinite(dist):
-        return f"the branch ends at θ ≈ {theta:.2f}° (no closed-form state near the gaps reached)"
+        return "lock", f"the drive passed the end of the branch at θ ≈ {theta:.2f}°"
     if dist > BRANCH_TOL:
-        return (
+        return "left_branch", (
             f"the mechanism left its branch at θ ≈ {theta:.2f}° (fold angles "
             f"{math.degrees(dist):.1f}° from any state of it, loop gap {float(loop):.1e})"
         )
     return None
 
 
-def _warnings(d: mujoco.MjData) -> str | None:
-    """The first MuJoCo warning raised so far, by name, or None."""
-    for i, name in _WARNINGS:
-        if d.warning[i].number > 0:
-            return f"MuJoCo warning {name}"
-    return None
+def _positive(what: str, v: object, allow_zero: bool = False) -> float:
+    """``v`` as a finite float > 0 (>= 0 with allow_zero), else an OrigamiError."""
+    bound = ">= 0" if allow_zero else "> 0"
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    if v < 0 or (v == 0 and not allow_zero):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    return float(v)
 
 
 def simulate(
@@ -334,16 +369,20 @@ def simulate(
 
     Args:
         n, pattern, drive: the mechanism.
-        theta_end: target drive angle [rad] (symmetric; default the pattern's range end).
+        theta_end: target drive angle [rad] in [0, θ_home] (symmetric; default: 0.5° past the
+            pattern's range end, so the run ends where the plates meet, or 0.2° above it where
+            the range ends at a lock). The run starts at
+            home, θ_home = 58° (2° folded): targets nearer the flat state, a bifurcation
+            point, are refused. Below the range end it stops where the motion ends.
         gaps_end: (n-1,) target gaps [rad] for the free drive (default all ``theta_end``).
-        rate: ramp speed of the drive target [rad/s]; default :func:`quasi_static_rate`.
-        duration: ramp time [s] (overrides ``rate``).
-        settle: time held at the target at the end [s].
+        rate: ramp speed of the drive target [rad/s] > 0; default :func:`quasi_static_rate`.
+        duration: ramp time [s] > 0 (overrides ``rate``).
+        settle: time held at the target at the end [s] >= 0.
         phys: physical parameters.
-        sample_dt: measure (and check the branch) every this much simulated time [s].
+        sample_dt: measure (and check the branch) every this much simulated time [s] > 0.
         stop_on_contact: stop at the first plate-plate contact.
         qvel_noise: std of a Gaussian perturbation of the initial joint velocities [rad/s]
-            (reset noise), drawn from ``rng``; 0 (default) starts exactly at rest.
+            (reset noise) >= 0, drawn from ``rng``; 0 (default) starts exactly at rest.
         rng: random generator for ``qvel_noise`` (default: seed 0).
         on_sample: called with (model, data) at each sample (rendering hooks in here).
     """
@@ -352,13 +391,32 @@ def simulate(
     drive = check_drive(drive)
     if n < 2:
         raise OrigamiError("a single plate (n = 1) has no drive to simulate; plates must be >= 4")
+    if rate is not None:
+        rate = _positive("rate", rate)
+    if duration is not None:
+        duration = _positive("duration", duration)
+    settle = _positive("settle", settle, allow_zero=True)
+    sample_dt = _positive("sample_dt", sample_dt)
+    qvel_noise = _positive("qvel_noise", qvel_noise, allow_zero=True)
+    if phys is not None and not isinstance(phys, Physical):
+        raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     phys = (phys or Physical()).resolve(n * n)
-    desc = from_lattice(n, pattern, drive)
-    lo = desc.gap_range[0]
+    desc = from_lattice(n, pattern, drive, fold_limit=phys.fold_limit)
+    lo, _ = desc.gap_range
+    home_theta = float(np.mean(desc.home_gaps))
     if theta_end is None:
-        theta_end = lo
-    if not (0.0 <= theta_end <= THETA_FLAT):
-        raise OrigamiError(f"theta_end must be in [0, 60] degrees, got {math.degrees(theta_end):g}")
+        # Where the range ends at a lock, stop just above it (past it there is no state of the
+        # branch); where plates meet, aim just past the meeting so the run ends at it.
+        at_lock = desc.lock is not None and desc.lock >= lo
+        theta_end = lo + LOCK_STOP_MARGIN if at_lock else max(lo - DEFAULT_OVERSHOOT, 0.0)
+        theta_end = min(theta_end, home_theta)
+    theta_end = float(theta_end)
+    if not (math.isfinite(theta_end) and 0.0 <= theta_end <= home_theta + 1e-12):
+        raise OrigamiError(
+            f"theta_end must be in [0, {math.degrees(home_theta):.2f}] degrees (the run starts "
+            f"folded at {math.degrees(home_theta):.2f}°; nearer flat the sheet is at a "
+            f"bifurcation point), got {math.degrees(theta_end):g}"
+        )
     # The servo must be able to command the requested end even below the range (a lock test).
     spec, model, layout = compile_model(desc, phys, ctrl_min=theta_end)
     data = mujoco.MjData(model)
@@ -368,21 +426,39 @@ def simulate(
         data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
     mujoco.mj_forward(model, data)
     probe = Probe(model, desc, layout, phys.side)
-    start = np.array(data.ctrl, dtype=float)
+    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
+    act_qadr = model.jnt_qposadr[act_jnt]
+    act_vadr = model.jnt_dofadr[act_jnt]
+    # The drive's reference moves from home to the goal; the control adds the home key's
+    # gravity-holding offset, so the servo lags only by what the load changes on the way.
+    start = np.array(data.qpos[act_qadr], dtype=float)
+    hold = np.array(data.ctrl, dtype=float) - start
     if drive == "symmetric":
         goal = np.full(model.nu, theta_end)
     else:
         goal = np.full(model.nu, theta_end) if gaps_end is None else np.asarray(gaps_end, float)
-        if goal.shape != (model.nu,):
-            raise OrigamiError(f"gaps_end needs {model.nu} values for n = {n}, got {goal.shape}")
+        if goal.shape != (model.nu,) or not np.isfinite(goal).all():
+            raise OrigamiError(
+                f"gaps_end needs {model.nu} finite values for n = {n}, got {goal.tolist()}"
+            )
+        if ((goal < 0) | (goal > desc.home_gaps + 1e-12)).any():
+            raise OrigamiError(
+                "gaps_end values must be in [0, home gap] = [0, "
+                f"{math.degrees(float(desc.home_gaps.min())):.2f}] degrees"
+            )
+    # ... and the offset that holds the goal state, where the kinematics has one: the hold
+    # moves between the two along the ramp.
+    hold_goal = hold
+    st_goal = forward(n, pattern, goal[None, :] if drive == "free" else goal[:1], drive)
+    if st_goal.exists[0]:
+        q_goal = state_qpos(model, layout, desc, st_goal.positions[0], st_goal.gaps[0])
+        hold_goal = holding_ctrl(model, layout, q_goal)
     span = float(np.abs(goal - start).max())
     rate = quasi_static_rate(n) if rate is None else rate
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
     nsteps = math.ceil((ramp + settle) / phys.dt)
-    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
-    act_qadr = model.jnt_qposadr[act_jnt]
-    act_vadr = model.jnt_dofadr[act_jnt]
     ramp_rate = span / ramp if ramp > 0 else 0.0
+    limit = phys.fold_limit - CREASE_LIMIT_TOL
 
     ts, ctrls, xposs, xmats, ncons = [], [], [], [], []
     stop: StopReason = "target"
@@ -393,8 +469,8 @@ def simulate(
     geom_body = model.geom_bodyid
     plate_of_body = {int(b): i for i, b in enumerate(probe.body_ids)}
     face_names = desc.pattern.face_names
+    crease_names = desc.pattern.crease_names
     t0 = time.perf_counter()
-    step = 0
 
     def record() -> None:
         ts.append(data.time)
@@ -409,14 +485,16 @@ def simulate(
     max_steps = nsteps + math.ceil(SETTLE_MAX / phys.dt)
     sample_every = max(1, round(sample_dt / phys.dt))
     step = 0
+    lag = 0.0
     while step < max_steps:
         step += 1
         s = min(data.time / ramp, 1.0) if ramp > 0 else 1.0
-        data.ctrl[:] = start + (goal - start) * s
+        ref = start + (goal - start) * s
+        data.ctrl[:] = ref + hold + (hold_goal - hold) * s
         mujoco.mj_step(model, data)
-        bad = _warnings(data)
-        if bad is not None or not np.isfinite(data.qpos).all():
-            stop, detail = "diverged", bad or "non-finite state"
+        bad = health.diverged(data)
+        if bad is not None:
+            stop, detail = "diverged", bad
             break
         if data.ncon and stop_on_contact:
             c = data.contact[0]
@@ -432,7 +510,7 @@ def simulate(
             contact_theta = float(np.mean(data.qpos[act_qadr]))
             stop, detail = "contact", f"plates {contact_plates[0]} and {contact_plates[1]} touch"
             break
-        lag = float(np.abs(data.ctrl - data.qpos[act_qadr]).max())
+        lag = float(np.abs(ref - data.qpos[act_qadr]).max())
         speed = float(np.abs(data.qvel[act_vadr]).max())
         if lag > LOCK_LAG and speed < LOCK_SPEED * ramp_rate:
             lag_since = data.time if lag_since is None else lag_since
@@ -447,16 +525,38 @@ def simulate(
             lag_since = None
         if step % sample_every == 0:
             record()
-            fold_now, gaps_now, loop_now = probe.measure(
-                data.xpos[probe.body_ids], data.xmat[probe.body_ids]
-            )
+            xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
+            fold_now, gaps_now, loop_now = probe.measure(xp, xm)
+            theta_now = math.degrees(float(gaps_now.mean()))
             if float(loop_now) > LOOP_DIVERGED:
                 stop = "diverged"
                 detail = f"the loops came apart (gap {float(loop_now):.2g} plate sides)"
                 break
+            over = np.abs(fold_now) >= limit
+            if over.any():
+                c = int(np.argmax(np.abs(fold_now)))
+                stop, detail = (
+                    "crease_limit",
+                    (
+                        f"crease {crease_names[c]} reached the plates' fold limit "
+                        f"±{math.degrees(phys.fold_limit):.2f}° at θ ≈ {theta_now:.2f}°"
+                    ),
+                )
+                break
+            hit = probe.intersecting(xp, xm)
+            if hit:
+                a_, b_ = hit[0]
+                stop, detail = (
+                    "self_intersection",
+                    (
+                        f"plates {face_names[a_]} and {face_names[b_]}, which share a vertex, "
+                        f"intersect at θ ≈ {theta_now:.2f}°"
+                    ),
+                )
+                break
             off = _off_branch(n, pattern, fold_now, gaps_now, float(loop_now))
             if off is not None:
-                stop, detail = "lock", off
+                stop, detail = off
                 break
         if step >= nsteps and (lag < SETTLE_TOL or (speed < SETTLE_SPEED and lag < LOCK_LAG)):
             if lag >= SETTLE_TOL:
@@ -501,7 +601,7 @@ def simulate(
         n=n,
         pattern=pattern,
         drive=drive,
-        theta_start=float(start.mean()),
+        theta_start=float(gaps[0].mean()),
         theta_end=float(gaps[-1].mean()),
         theta_target=float(goal.mean()),
         stop_reason=stop,
@@ -517,10 +617,12 @@ def simulate(
         steps=step,
         wall_s=wall,
         sim_time=float(data.time),
-        crease_names=desc.pattern.crease_names,
+        crease_names=crease_names,
         xml=spec.to_xml(),
         pattern_description=desc.pattern,
         mv=desc.mv,
         vertex_positions=probe.vertex_positions(xpos, xmat),
         final_plate_vertices=probe.vertices(xpos[-1], xmat[-1]),
+        fold_limit=phys.fold_limit,
+        range_end=lo,
     )

@@ -47,7 +47,16 @@ def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
     stamp = VENV / f".installed-{extras.replace(',', '-') or 'base'}"
     pyproject = ROOT / "pyproject.toml"
     if not stamp.exists() or stamp.stat().st_mtime < pyproject.stat().st_mtime:
-        print(f"origami_sim: installing into {VENV} (first run only) ...", file=sys.stderr)
+        what = (
+            f"origami_sim{f'[{extras}]' if extras else ''} with numpy, mujoco, trimesh, "
+            "gymnasium, imageio and matplotlib"
+        )
+        print(
+            f"origami_sim: first run: installing {what} into {VENV} "
+            "(about 30 s on a fast network; later runs start at once) ...",
+            file=sys.stderr,
+            flush=True,
+        )
         if _run(py, "-m", "pip", "install", "-q", "--upgrade", "pip", quiet=quiet) != 0:
             sys.exit("pip upgrade failed")
         target = f".[{extras}]" if extras else "."
@@ -55,6 +64,24 @@ def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
             sys.exit("installing the project failed")
         stamp.touch()
     return py
+
+
+def has_modules(*modules: str) -> bool:
+    """Whether this python can import ``modules`` (found without importing them: mujoco must
+    not be imported before the CLI picks its headless GL backend)."""
+    import importlib.util
+
+    return all(importlib.util.find_spec(m) is not None for m in modules)
+
+
+def use_project_env(script: str, *modules: str, extras: str = "") -> None:
+    """Re-run ``script`` in the project's environment unless this python has ``modules``.
+
+    Every script the docs name starts with this, so plain ``python3 scripts/X.py`` works from
+    a fresh clone.
+    """
+    if not has_modules("origami_sim", *modules):
+        reexec_in_env(script, sys.argv[1:], extras)
 
 
 def reexec_in_env(script: str, argv: list[str], extras: str = "") -> None:

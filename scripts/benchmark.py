@@ -17,9 +17,16 @@ import functools
 import json
 import math
 import platform
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _bootstrap import use_project_env
+
+use_project_env(__file__, "mujoco", "matplotlib")
 
 import numpy as np
 

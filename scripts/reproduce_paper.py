@@ -12,6 +12,11 @@ import os
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _bootstrap import use_project_env
+
+use_project_env(__file__, "mujoco", "matplotlib")
+
 ROOT = Path(__file__).resolve().parent.parent
 REPORT = ROOT / "docs" / "paper_reproduction.md"
 FIGURE = ROOT / "docs" / "img" / "fig6.png"

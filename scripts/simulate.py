@@ -12,21 +12,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-
-def _ready() -> bool:
-    """Whether this python has what the job needs (found without importing: mujoco must not
-    be imported before the CLI picks its headless GL backend)."""
-    import importlib.util
-
-    need = ("imageio", "matplotlib", "mujoco", "trimesh", "origami_sim")
-    return all(importlib.util.find_spec(m) is not None for m in need)
-
+from _bootstrap import use_project_env
 
 if __name__ == "__main__":
-    if not _ready():
-        from _bootstrap import reexec_in_env
-
-        reexec_in_env(__file__, sys.argv[1:])
+    use_project_env(__file__, "imageio", "matplotlib", "mujoco", "trimesh")
     from origami_sim.cli import main
 
     sys.exit(main(["simulate", *sys.argv[1:]]))

@@ -17,6 +17,11 @@ import time
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _bootstrap import use_project_env
+
+use_project_env(__file__, "mujoco", "stable_baselines3", extras="rl")
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import gymnasium as gym

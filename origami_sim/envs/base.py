@@ -16,14 +16,14 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import names
+from origami_sim import health, names
 from origami_sim.compare import error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.interference import folding_range
 from origami_sim.mjcf import Physical, compile_model
 from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_pattern, n_from_plates
-from origami_sim.sim import LOOP_DIVERGED, Probe, _warnings
+from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
 
 Array = NDArray[np.float64]
 
@@ -73,8 +73,12 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.reset_noise_scale = float(reset_noise_scale)
         self.render_mode = render_mode
         self.width, self.height, self.camera = width, height, camera
-        self.desc: ModelDescription = from_lattice(self.n, self.pattern, self.drive)
+        if physical is not None and not isinstance(physical, Physical):
+            raise OrigamiError(f"physical must be an origami_sim.mjcf.Physical, got {physical!r}")
         self.phys = (physical or Physical()).resolve(self.n * self.n)
+        self.desc: ModelDescription = from_lattice(
+            self.n, self.pattern, self.drive, fold_limit=self.phys.fold_limit
+        )
         _, self.model, self.layout = compile_model(self.desc, self.phys)
         self.data = mujoco.MjData(self.model)
         self.probe = Probe(self.model, self.desc, self.layout, self.phys.side)
@@ -83,7 +87,8 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self._act_qadr = self.model.jnt_qposadr[jnt]
         self.ctrl_lo = self.model.actuator_ctrlrange[:, 0].copy()
         self.ctrl_hi = self.model.actuator_ctrlrange[:, 1].copy()
-        self.range = folding_range(self.n, self.pattern)
+        self.range = folding_range(self.n, self.pattern, fold_limit=self.phys.fold_limit)
+        self._limit = self.phys.fold_limit - CREASE_LIMIT_TOL
         # Gymnasium wants render_fps == round(1/dt) on the instance.
         self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
@@ -114,8 +119,23 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         """(V, 3) vertex positions [plate sides]."""
         return self.probe.vertex_positions(*self._poses())
 
-    def in_contact(self) -> bool:
-        return bool(self.data.ncon > 0)
+    def contact_kind(self, fold: Array | None = None) -> str | None:
+        """How plates touch now, or None: "contact" (MuJoCo contact), "crease_limit" (the
+        bevels of a crease meet face to face), "self_intersection" (plates that share only a
+        vertex intersect away from it: MuJoCo cannot see those)."""
+        if self.data.ncon > 0:
+            return "contact"
+        if fold is None:
+            fold = self.measure()[0]
+        if np.abs(fold).max(initial=0.0) >= self._limit:
+            return "crease_limit"
+        if self.probe.intersecting(*self._poses()):
+            return "self_intersection"
+        return None
+
+    def in_contact(self, fold: Array | None = None) -> bool:
+        """Whether any two plates touch (see :meth:`contact_kind`)."""
+        return self.contact_kind(fold) is not None
 
     def drive_angles(self) -> Array:
         """Actuated drive angles [rad] (joint coordinates of the driven pivots)."""
@@ -143,9 +163,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
                 break  # the task terminates on contact: no need to push on
         # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
         # control step sees every one of them.
-        bad = _warnings(self.data)
-        if bad is not None or not np.isfinite(self.data.qpos).all():
-            self._diverged = bad or "non-finite state"
+        self._diverged = health.diverged(self.data)
 
     def _reset_sim(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
@@ -164,7 +182,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
             "drive_angles": gaps.copy(),
             "fold_angles": fold.copy(),
             "loop_gap": loop,
-            "contact": self.in_contact(),
+            "contact": self.in_contact(fold),
             "analytic_error": error,
             "diverged": self._diverged,
         }

@@ -82,7 +82,9 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     by N(0, reset_noise_scale²) rad/s.
 
     ## Episode End
-    Terminates when two plates touch or the simulation diverges; truncated at
+    Terminates when two plates touch (a MuJoCo contact, a crease whose bevelled plates meet
+    face to face at the fold limit, or plates that share a vertex intersecting; `info`
+    `contact`) or the simulation diverges; truncated at
     `max_episode_steps` (500 steps = 5 s by default).
 
     ## Arguments
@@ -171,7 +173,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         self._advance(a)
         fold, gaps, loop = self.measure()
         failure = self._failure(loop)
-        contact = self.in_contact()
+        contact = self.in_contact(fold)
         area, height = self._shape() if failure is None else (1.0, 0.0)
         compact = (1.0 - area) - self.height_weight * height
         ctrl = self.ctrl_cost_weight * float(a @ a)

@@ -62,7 +62,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     `target` is given.
 
     ## Episode End
-    Terminates when two plates touch or the simulation diverges (a MuJoCo warning, a
+    Terminates when two plates touch (a MuJoCo contact, a crease whose bevelled plates meet
+    face to face at the fold limit, or plates that share a vertex intersecting; `info`
+    `contact`) or the simulation diverges (a MuJoCo warning, a
     non-finite state, or loops more than 0.05 plate sides open). Truncated at
     `max_episode_steps` (300 steps = 3 s by default).
 
@@ -150,7 +152,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         a = self._check_action(action)
         self._advance(a)
         fold, gaps, loop = self.measure()
-        contact = self.in_contact()
+        contact = self.in_contact(fold)
         failure = self._failure(loop)
         track = abs(float(np.mean(gaps)) - self.target) / THETA_FLAT
         ctrl = self.ctrl_cost_weight * float(a @ a)

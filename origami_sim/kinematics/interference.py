@@ -4,8 +4,27 @@ Going down from the flat state (θ = π/3) a branch can end in two ways:
 
 * **lock**: some rhombus can no longer close (its sides l, r end up more than one plate side
   apart, see forward.py): the drive cannot go further on this branch;
-* **interference**: two plates that share no vertex intersect, or two vertices coincide. The
-  rigid kinematics does not see material, so this is where a physical model must stop.
+* **interference**: two plates that share no vertex intersect, two plates that share only a
+  vertex intersect away from it, or two vertices coincide. The rigid kinematics does not see
+  material, so this is where a physical model must stop;
+* **crease limit**: a crease folds further than the plates' thickness allows
+  (:func:`fold_limit`).
+
+Thick plates. The plates are solids of thickness t hinged on their mid-plane. Two plates that
+share a crease and stand at an interior angle φ = π - |ρ| (ρ the fold angle) overlap near the
+crease: a point of one plate's inner face at distance x from the crease lies inside the other
+plate when x·sin φ <= (t/2)(1 + cos φ), i.e. for x <= (t/2)·cot(φ/2); with square plate edges
+they overlap at every fold but flat. Real thick panels that fold on a mid-plane hinge are
+bevelled along the crease (Chen, Peng & You, Science 2015, discuss the alternative: hinges offset
+to the valley-side surface, which changes the kinematics). Here every plate edge along a crease
+is bevelled on both faces over a width w (the plate is a knife edge at the crease and full
+thickness w from it), i.e. at a half-angle β = atan(t / 2w). Two such plates meet face to face
+when φ = 2β, so no crease may pass
+
+    |ρ| <= ρ_max = π - 2·atan(t / 2w)          (:func:`fold_limit`)
+
+and up to it the two plates' solids do not overlap. Defaults (:data:`DEFAULT_THICKNESS`,
+:data:`DEFAULT_BEVEL`: 2 mm card, 10 mm bevels on 0.1 m plates) give ρ_max = 168.58°.
 
 Triangle-triangle intersection uses the separating-axis test with the 17 candidate axes of two
 triangles (both normals, the 9 edge-edge cross products and the 6 in-plane edge normals, which
@@ -28,10 +47,36 @@ from functools import cache
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
-from origami_sim.pattern import THETA_FLAT, lattice
+from origami_sim.pattern import THETA_FLAT, CreasePattern, lattice
 
 Array = NDArray[np.float64]
+
+#: Default plate thickness and crease bevel width [plate sides] (0.1 m plates: 2 mm, 10 mm).
+DEFAULT_THICKNESS = 0.02
+DEFAULT_BEVEL = 0.1
+#: Plates that share only a vertex are tested for intersection with the corner at that vertex
+#: cut off this far along both edges [plate sides]: they always touch at the vertex itself.
+VERTEX_CUT = 0.05
+
+
+def fold_limit(thickness: float, bevel: float) -> float:
+    """Largest |fold angle| [rad] two bevelled plates of ``thickness`` allow: π - 2·atan(t/2w).
+
+    Args:
+        thickness: plate thickness t [any length unit].
+        bevel: bevel width w along each crease [same unit]; see the module docstring.
+    """
+    if not (math.isfinite(thickness) and thickness >= 0):
+        raise OrigamiError(f"thickness must be a number >= 0, got {thickness!r}")
+    if not (math.isfinite(bevel) and bevel > 0):
+        raise OrigamiError(f"bevel width must be a positive number, got {bevel!r}")
+    return math.pi - 2.0 * math.atan(thickness / (2.0 * bevel))
+
+
+#: ρ_max of the default plates [rad].
+DEFAULT_FOLD_LIMIT = fold_limit(DEFAULT_THICKNESS, DEFAULT_BEVEL)
 
 #: Two vertices closer than this [plate sides] coincide.
 COINCIDENCE_TOL = 1e-7
@@ -52,6 +97,66 @@ def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     V = len(lat.nodes)
     vi, vj = np.triu_indices(V, 1)
     return plate_pairs, np.stack([vi, vj], axis=1)
+
+
+@dataclass(frozen=True, eq=False)
+class VertexPairs:
+    """Plate pairs that share exactly one vertex (and no crease).
+
+    Attributes:
+        pairs: (K, 2) plate indices.
+        corners: (K, 2) index (0..2) of the shared vertex within each plate.
+    """
+
+    pairs: NDArray[np.intp]
+    corners: NDArray[np.intp]
+
+    @staticmethod
+    def of(pattern: CreasePattern) -> VertexPairs:
+        f = pattern.faces
+        same = f[:, None, :, None] == f[None, :, None, :]  # (F, F, 3, 3)
+        count = same.sum(axis=(2, 3))
+        i, j = np.nonzero(np.triu(count == 1, 1))
+        ci = same[i, j].any(axis=2).argmax(axis=1)
+        cj = same[i, j].any(axis=1).argmax(axis=1)
+        return VertexPairs(
+            np.stack([i, j], axis=1).astype(np.intp), np.stack([ci, cj], axis=1).astype(np.intp)
+        )
+
+
+def _cut_corner(T: Array, corner: NDArray[np.intp], cut: float) -> Array:
+    """(K, 2, 3, 3) the triangles T (K, 3, 3) with ``corner`` (K,) cut off ``cut`` along both
+    edges, as the two triangles of the remaining quad."""
+    idx = np.arange(T.shape[0])
+    p = T[idx, corner]
+    q, r = T[idx, (corner + 1) % 3], T[idx, (corner + 2) % 3]
+    a = p + cut * (q - p) / np.linalg.norm(q - p, axis=-1, keepdims=True)
+    b = p + cut * (r - p) / np.linalg.norm(r - p, axis=-1, keepdims=True)
+    return np.stack([np.stack([a, q, r], axis=1), np.stack([a, r, b], axis=1)], axis=1)
+
+
+def vertex_pair_hits(P: Array, vp: VertexPairs, cut: float = VERTEX_CUT) -> NDArray[np.bool_]:
+    """(..., K) which plates of ``vp`` intersect away from their shared vertex.
+
+    Args:
+        P: (..., F, 3, 3) every plate's corners [plate sides].
+        vp: the K plate pairs that share one vertex.
+        cut: how much of each plate's corner at the shared vertex is left out [plate sides].
+    """
+    lead = P.shape[:-3]
+    K = vp.pairs.shape[0]
+    if K == 0:
+        return np.zeros((*lead, 0), dtype=bool)
+    Pf = P.reshape(-1, *P.shape[-3:])
+    m = Pf.shape[0]
+    corner = np.tile(vp.corners, (m, 1))  # (m·K, 2)
+    A = _cut_corner(Pf[:, vp.pairs[:, 0]].reshape(-1, 3, 3), corner[:, 0], cut)
+    B = _cut_corner(Pf[:, vp.pairs[:, 1]].reshape(-1, 3, 3), corner[:, 1], cut)
+    # Each of the two triangles of one quad against each of the other's.
+    A4 = np.repeat(A, 2, axis=1)  # (m·K, 4, 3, 3): a0 a0 a1 a1
+    B4 = np.concatenate([B, B], axis=1)  # b0 b1 b0 b1
+    hit = triangles_intersect(A4.reshape(-1, 3, 3), B4.reshape(-1, 3, 3)).reshape(-1, 4)
+    return np.asarray(hit.any(axis=1)).reshape(*lead, K)
 
 
 def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.bool_]:
@@ -79,20 +184,37 @@ def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.
     return ~np.any(sep & ok, axis=-1)
 
 
+@cache
+def _vertex_pairs(n: int) -> VertexPairs:
+    return VertexPairs.of(lattice(n).crease_pattern)
+
+
 def _plate_hits(n: int, X: Array, pairs: NDArray[np.intp] | None = None) -> NDArray[np.bool_]:
-    """(m, P) which plate pairs (default: all that share no vertex) intersect in X (m, V, 3)."""
+    """(m, P + K) which plate pairs intersect in X (m, V, 3): the P pairs that share no vertex
+    (or ``pairs``), then (by default) the K pairs that share one vertex, away from it."""
     lat = lattice(n)
     pp = _pairs(n)[0] if pairs is None else pairs
-    out = np.zeros((X.shape[0], pp.shape[0]), dtype=bool)
-    if pp.size == 0:
-        return out
-    T = X[:, lat.plates]  # (m, F, 3, 3)
-    cen = T.mean(axis=2)
-    # Bounding spheres: circumradius 1/√3 (bottom plates) or 1 (30-30-120 plates); 1 is safe.
-    s, k = np.nonzero(np.linalg.norm(cen[:, pp[:, 0]] - cen[:, pp[:, 1]], axis=-1) <= 2.0 + 1e-9)
-    if s.size:
-        out[s, k] = triangles_intersect(T[s, pp[k, 0]], T[s, pp[k, 1]])
+    vp = _vertex_pairs(n) if pairs is None else VertexPairs(np.zeros((0, 2), np.intp), pp[:0])
+    K = vp.pairs.shape[0]
+    out = np.zeros((X.shape[0], pp.shape[0] + K), dtype=bool)
+    T = X[:, lat.crease_pattern.faces]  # (m, F, 3, 3)
+    if pp.size:
+        cen = T.mean(axis=2)
+        # Bounding spheres: circumradius 1/√3 (bottom plates) or 1 (30-30-120 plates).
+        d = np.linalg.norm(cen[:, pp[:, 0]] - cen[:, pp[:, 1]], axis=-1)
+        s, k = np.nonzero(d <= 2.0 + 1e-9)
+        if s.size:
+            out[s, k] = triangles_intersect(T[s, pp[k, 0]], T[s, pp[k, 1]])
+    if K:
+        out[:, pp.shape[0] :] = vertex_pair_hits(T, vp)
     return out
+
+
+def _hit_names(n: int, hits: NDArray[np.bool_]) -> str:
+    """Names of (up to three) intersecting plate pairs from one row of :func:`_plate_hits`."""
+    names = lattice(n).crease_pattern.face_names
+    allp = np.concatenate([_pairs(n)[0], _vertex_pairs(n).pairs])
+    return ", ".join(f"{names[a]} x {names[b]}" for a, b in allp[hits][:3].tolist())
 
 
 def _min_vertex_distance(n: int, X: Array) -> Array:
@@ -111,6 +233,9 @@ class FoldingRange:
         interference: first θ [rad] of plate-plate intersection or vertex coincidence, or None.
         interference_kind: "plates" | "vertices" | None.
         detail: what met (plate or vertex names).
+        fold_limit: the crease limit ρ_max [rad] the range was computed for (π: none).
+        crease_limit: first θ [rad] at which some crease reaches ±fold_limit, or None.
+        crease_limit_detail: which crease.
     """
 
     n: int
@@ -119,11 +244,40 @@ class FoldingRange:
     interference: float | None
     interference_kind: str | None
     detail: str | None
+    fold_limit: float = math.pi
+    crease_limit: float | None = None
+    crease_limit_detail: str | None = None
 
     @property
     def end(self) -> float:
-        """Lowest θ [rad] the physical fold reaches: the larger of lock and interference."""
-        return max(self.lock or 0.0, self.interference or 0.0)
+        """Lowest θ [rad] the physical fold reaches: the largest of lock, interference and
+        crease limit."""
+        return max(self.lock or 0.0, self.interference or 0.0, self.crease_limit or 0.0)
+
+    @property
+    def end_reason(self) -> str | None:
+        """What ends the range: "lock", "plates", "vertices", "crease limit", or None."""
+        events = [
+            (self.lock, "lock"),
+            (self.interference, self.interference_kind),
+            (self.crease_limit, "crease limit"),
+        ]
+        hit = [(t, r) for t, r in events if t is not None]
+        return max(hit, key=lambda e: e[0])[1] if hit else None
+
+    @property
+    def end_detail(self) -> str:
+        """One line on what ends the range."""
+        reason = self.end_reason
+        if reason is None:
+            return "reaches θ = 0"
+        if reason == "lock":
+            return "the branch locks"
+        if reason == "crease limit":
+            return (
+                f"crease {self.crease_limit_detail} reaches ±{math.degrees(self.fold_limit):.2f}°"
+            )
+        return str(self.detail)
 
 
 def _bisect(pred: Callable[[float], bool], hi_ok: float, lo_bad: float) -> float:
@@ -137,8 +291,33 @@ def _bisect(pred: Callable[[float], bool], hi_ok: float, lo_bad: float) -> float
     return lo_bad
 
 
-def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> FoldingRange:
-    """Lock and first interference of ``pattern``'s branch under the symmetric drive."""
+def folding_range(
+    n: int,
+    pattern: int,
+    step: float = STEP,
+    chunk: int = 24,
+    fold_limit: float = DEFAULT_FOLD_LIMIT,
+) -> FoldingRange:
+    """Lock, first interference and crease limit of ``pattern``'s branch (symmetric drive).
+
+    Args:
+        n, pattern: the mechanism.
+        step: scan grid [rad], > 0.
+        chunk: grid points per vectorised batch.
+        fold_limit: largest |fold angle| the plates allow [rad] (:func:`fold_limit`; π for
+            zero-thickness plates). Cached per argument set.
+    """
+    if not (isinstance(step, (int, float)) and math.isfinite(step) and 0 < step <= 0.1):
+        raise OrigamiError(f"step must be a grid step in (0, 0.1] rad, got {step!r}")
+    if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1:
+        raise OrigamiError(f"chunk must be a positive integer, got {chunk!r}")
+    if not (isinstance(fold_limit, (int, float)) and 0 < fold_limit <= math.pi):
+        raise OrigamiError(f"fold_limit must be in (0, π] rad, got {fold_limit!r}")
+    return _folding_range(n, pattern, float(step), chunk, float(fold_limit))
+
+
+@cache
+def _folding_range(n: int, pattern: int, step: float, chunk: int, limit: float) -> FoldingRange:
     lat = lattice(n)
     grid = np.append(np.arange(THETA_FLAT, 0.0, -step), 0.0)
     st = forward(n, pattern, grid)
@@ -155,6 +334,19 @@ def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> 
     def positions(t: float) -> Array:
         return forward(n, pattern, t).positions
 
+    # Crease limit: first grid point where some |fold| exceeds the limit, refined.
+    theta_c, detail_c = None, None
+    if limit < math.pi:
+        over = np.abs(st.fold[:stop]) > limit
+        if over.any():
+            k = int(np.argmax(over.any(axis=1)))
+
+            def past(t: float) -> bool:
+                return bool((np.abs(forward(n, pattern, t).fold) > limit).any())
+
+            theta_c = float(g[0]) if k == 0 else _bisect(past, float(g[k - 1]), float(g[k]))
+            c = int(np.argmax(np.abs(forward(n, pattern, theta_c).fold[0])))
+            detail_c = lat.crease_pattern.crease_names[c]
     # Plates: scan in chunks from flat and stop at the first hit; refine on the pairs that hit.
     theta_p, detail_p = None, None
     for c0 in range(0, len(g), chunk):
@@ -167,10 +359,7 @@ def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> 
                 if k == 0
                 else _bisect(lambda t: bool(_plate_hits(n, positions(t)).any()), g[k - 1], g[k])
             )
-            pp = _pairs(n)[0]
-            now = _plate_hits(n, positions(theta_p))[0]
-            names = lat.crease_pattern.face_names
-            detail_p = ", ".join(f"{names[a]} x {names[b]}" for a, b in pp[now][:3].tolist())
+            detail_p = _hit_names(n, _plate_hits(n, positions(theta_p))[0])
             stop = k + 1
             break
     # Vertices: local minima of pair distances (above the plate hit) that refine to ~0.
@@ -196,10 +385,12 @@ def folding_range(n: int, pattern: int, step: float = STEP, chunk: int = 24) -> 
             p = int(np.argmax(last < COINCIDENCE_TOL))
             theta_v, detail_v = 0.0, f"{vn[vp[p, 0]]} meets {vn[vp[p, 1]]}"
     if theta_p is not None and (theta_v is None or theta_p >= theta_v):
-        return FoldingRange(n, pattern, lock, theta_p, "plates", detail_p)
-    if theta_v is not None:
-        return FoldingRange(n, pattern, lock, theta_v, "vertices", detail_v)
-    return FoldingRange(n, pattern, lock, None, None, None)
+        inter, kind, detail = theta_p, "plates", detail_p
+    elif theta_v is not None:
+        inter, kind, detail = theta_v, "vertices", detail_v
+    else:
+        inter, kind, detail = None, None, None
+    return FoldingRange(n, pattern, lock, inter, kind, detail, limit, theta_c, detail_c)
 
 
 def _golden(
