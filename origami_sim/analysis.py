@@ -7,7 +7,7 @@ at which to evaluate and shapes the results into plain data (JSON-ready dicts).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -38,7 +38,7 @@ def ranges(n: int, patterns: list[int] | None = None) -> list[FoldingRange]:
         q = mirror(n, p)
         if q in done:
             r = done[q]
-            r = FoldingRange(n, p, r.lock, r.interference, r.interference_kind, r.detail)
+            r = replace(r, pattern=p)
         else:
             r = folding_range(n, p)
         done[p] = r

@@ -9,8 +9,9 @@
   assignment and fold angles, and ``file_frames`` holding the folding sequence. Each frame
   inherits the topology of frame 0 and sets everything that changes: its 3D vertex
   coordinates and its own ``edges_foldAngle`` (a FOLD reader that honours inheritance would
-  otherwise give every frame the key frame's angles). A frame in which a crease has crossed
-  flat against its assignment is listed in ``origami_sim:assignment_violations``.
+  otherwise give every frame the key frame's angles). A frame off the pattern's branch (past
+  a lock, or a crease folded against the kinematics) lists those edges in
+  ``origami_sim:off_branch``.
 * Meshes (trimesh): every plate as a closed solid (bevelled prism, origami_sim.solids) at a
   folded state. STL: one named solid per plate in one ASCII file (a slicer or CAD tool reads
   each plate as a closed body; plates touch at their seams, so one merged surface could not
@@ -84,6 +85,7 @@ def fold_document(
     mv: NDArray[np.int8],
     frames: list[Array],
     *,
+    reference: list[Array] | None = None,
     times: list[float] | None = None,
     side: float = 1.0,
     title: str = "",
@@ -92,36 +94,53 @@ def fold_document(
 
     Args:
         pattern: the crease pattern (flat, plate sides).
-        mv: (C,) -1 mountain / +1 valley per crease.
+        mv: (C,) -1 mountain / +1 valley per crease as the pattern leaves the flat state.
         frames: list of (V, 3) folded vertex positions [plate sides].
+        reference: per frame, the (C,) kinematic fold angles at that frame's drive [rad]
+            (NaN: no state of the branch there), to flag frames that are off the branch.
         times: the simulated time of each frame [s] (in its title), optional.
         side: plate side [m]: coordinates are written in metres.
         title: file title.
 
+    The crease pattern's assignment is the sign of each crease at the last frame (its fold
+    target, ``edges_foldAngle`` of frame 0), which is ``mv`` unless the crease crossed flat
+    along the branch. A frame that is off the branch (no reference state, or a crease folded
+    against the reference's sign) carries ``origami_sim:off_branch`` with those edges.
+
     Returns:
-        The document and the number of frames with a crease folded against its assignment.
+        The document and the number of frames off the branch.
     """
     cp = pattern
     edges = cp.edges.tolist()
     crease_of = {frozenset(e): i for i, e in enumerate(cp.creases.tolist())}
     edge_crease = [crease_of.get(frozenset(e)) for e in edges]
+    folds = [fold_angles(cp, X) for X in frames]
+    final = np.array(mv, dtype=float)
+    if folds:
+        last = folds[-1] if reference is None else reference[-1]
+        last = np.where(np.isfinite(last), last, folds[-1])
+        final = np.where(np.abs(last) > FLAT_TOL, np.sign(last), final)
     assignment = [
-        "B" if c is None else "V" if mv[c] > 0 else "M" if mv[c] < 0 else "F" for c in edge_crease
+        "B" if c is None else "V" if final[c] > 0 else "M" if final[c] < 0 else "F"
+        for c in edge_crease
     ]
 
     def edge_angles(fold: Array) -> list[float]:
         # FOLD: degrees, valley > 0; boundary edges 0.
         return [0 if c is None else round(math.degrees(float(fold[c])), 6) for c in edge_crease]
 
-    folds = [fold_angles(cp, X) for X in frames]
     file_frames = []
-    violations = 0
+    off = 0
     for k, (X, fold) in enumerate(zip(frames, folds, strict=True)):
-        against = [
-            e
-            for e, c in enumerate(edge_crease)
-            if c is not None and mv[c] != 0 and fold[c] * mv[c] < -FLAT_TOL
-        ]
+        against: list[int] = []
+        if reference is not None:
+            ref = reference[k]
+            against = [
+                e
+                for e, c in enumerate(edge_crease)
+                if c is not None
+                and (not np.isfinite(ref[c]) or (abs(ref[c]) > FLAT_TOL and fold[c] * ref[c] < 0))
+            ]
         when = "" if times is None else f" at t = {times[k]:.3f} s"
         frame: dict[str, Any] = {
             "frame_title": f"folded state {k}{when}",
@@ -133,8 +152,8 @@ def fold_document(
             "edges_foldAngle": edge_angles(fold),
         }
         if against:
-            frame["origami_sim:assignment_violations"] = against
-            violations += 1
+            frame["origami_sim:off_branch"] = against
+            off += 1
         file_frames.append(frame)
     doc: dict[str, Any] = {
         "file_spec": 1.1,
@@ -155,7 +174,7 @@ def fold_document(
         "faces_vertices": cp.faces.tolist(),
         "file_frames": file_frames,
     }
-    return doc, violations
+    return doc, off
 
 
 def write_fold(path: Path, doc: dict[str, Any]) -> None:

@@ -322,7 +322,7 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
             },
             "out": str(folder.out),
             "files": {k: str(folder.out / v) for k, v in files.items()},
-            "assignment_violations": notes["violations"],
+            "frames_off_branch": notes["violations"],
         }
     )
     if failures:
@@ -386,6 +386,7 @@ def _write_files(
         res.pattern_description,
         res.mv,
         [verts[k] for k in pick],
+        reference=[res.analytic[k] for k in pick],
         times=[float(meas.time[k]) for k in pick],
         side=opt.side,
         title=f"{n * n}-plate mechanism, pattern {p}",

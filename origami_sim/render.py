@@ -30,13 +30,17 @@ Frame = NDArray[np.uint8]
 
 
 def choose_gl_backend() -> str | None:
-    """Set MUJOCO_GL if unset (egl, else osmesa); return the backend, or None if there is none.
+    """Set MUJOCO_GL if unset and there is no display (egl, else osmesa); return the backend
+    (None: none found, or a display's default GLFW).
 
-    Must run before ``import mujoco``.
+    Must run before ``import mujoco`` (which reads MUJOCO_GL once): ``import origami_sim``
+    runs it first thing.
     """
     chosen = os.environ.get("MUJOCO_GL")
     if chosen:
         return chosen
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        return None  # a desktop: MuJoCo's default (GLFW) works
     for backend, lib in (("egl", "EGL"), ("osmesa", "OSMesa")):
         if ctypes.util.find_library(lib):
             os.environ["MUJOCO_GL"] = backend

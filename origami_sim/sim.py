@@ -481,7 +481,17 @@ def simulate(
         if on_sample is not None:
             on_sample(model, data)
 
+    def _at_limit(fold_now: Array, gaps_now: Array) -> tuple[StopReason, str]:
+        c = int(np.argmax(np.abs(fold_now)))
+        theta_now = math.degrees(float(gaps_now.mean()))
+        return "crease_limit", (
+            f"crease {crease_names[c]} reached the plates' fold limit "
+            f"±{math.degrees(phys.fold_limit):.2f}° at θ ≈ {theta_now:.2f}°"
+        )
+
     record()
+    near_limit = False
+    last_peak = 0.0
     max_steps = nsteps + math.ceil(SETTLE_MAX / phys.dt)
     sample_every = max(1, round(sample_dt / phys.dt))
     step = 0
@@ -523,7 +533,17 @@ def simulate(
                 break
         else:
             lag_since = None
-        if step % sample_every == 0:
+        sample = step % sample_every == 0
+        if not sample and near_limit:
+            # Close to the fold limit: watch the creases every step, so that none passes it
+            # by more than one step's worth (sampling alone allowed a sample's worth).
+            xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
+            fold_now, gaps_now, _ = probe.measure(xp, xm)
+            if float(np.abs(fold_now).max()) >= limit:
+                record()
+                stop, detail = _at_limit(fold_now, gaps_now)
+                break
+        if sample:
             record()
             xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
             fold_now, gaps_now, loop_now = probe.measure(xp, xm)
@@ -532,17 +552,13 @@ def simulate(
                 stop = "diverged"
                 detail = f"the loops came apart (gap {float(loop_now):.2g} plate sides)"
                 break
-            over = np.abs(fold_now) >= limit
-            if over.any():
-                c = int(np.argmax(np.abs(fold_now)))
-                stop, detail = (
-                    "crease_limit",
-                    (
-                        f"crease {crease_names[c]} reached the plates' fold limit "
-                        f"±{math.degrees(phys.fold_limit):.2f}° at θ ≈ {theta_now:.2f}°"
-                    ),
-                )
+            peak = float(np.abs(fold_now).max())
+            if peak >= limit:
+                stop, detail = _at_limit(fold_now, gaps_now)
                 break
+            # Rising towards the limit fast enough to reach it within two samples?
+            near_limit = peak + 2.0 * max(peak - last_peak, 0.0) >= limit
+            last_peak = peak
             hit = probe.intersecting(xp, xm)
             if hit:
                 a_, b_ = hit[0]

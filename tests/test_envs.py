@@ -118,10 +118,15 @@ def test_info_and_episode_end_on_contact() -> None:
     while not (terminated or truncated):
         _obs, _r, terminated, truncated, info = env.step(np.array([-1.0]))
         steps += 1
-    # Folding at full rate ends in plate contact, before the time limit.
+    # Folding at full rate ends where plates meet (for 2 mm plates: crease J-G's bevels meet
+    # face to face at the fold limit, at the end of the range), before the time limit.
     assert terminated and info["contact"] and steps < 300
     assert info["reward_contact"] == -1.0
-    assert info["drive_angles"][0] == pytest.approx(math.radians(22.6), abs=math.radians(1))
+    end = env.unwrapped.range.end
+    assert env.unwrapped.range.end_reason == "crease limit"
+    assert env.unwrapped.contact_kind() == "crease_limit"
+    assert info["drive_angles"][0] == pytest.approx(end, abs=math.radians(0.5))
+    assert np.abs(info["fold_angles"]).max() <= env.unwrapped.phys.fold_limit + 1e-3
     assert info["analytic_error"] < math.radians(0.1) and info["loop_gap"] < 1e-4
     env.close()
 

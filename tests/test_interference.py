@@ -5,9 +5,16 @@ import math
 import numpy as np
 import pytest
 
+from origami_sim import OrigamiError, lattice
 from origami_sim.analysis import mirror, ranges
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range, triangles_intersect
+from origami_sim.kinematics.interference import (
+    VertexPairs,
+    fold_limit,
+    folding_range,
+    triangles_intersect,
+    vertex_pair_hits,
+)
 
 T = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=float)
 
@@ -33,11 +40,64 @@ def test_piercing_and_near_miss() -> None:
 
 
 def test_four_plate_folds_all_the_way() -> None:
-    """No lock, no interference until θ = 0, where the gap closes and F lands on D."""
+    """Zero-thickness plates: no lock, no interference until θ = 0, where the gaps close: the
+    bottom plates ABF and BCD, which share only B, then lie on each other (and F on D)."""
     for p in (0, 1):
-        r = folding_range(2, p)
-        assert r.lock is None
-        assert r.interference == 0.0 and r.detail in ("F meets D", "D meets F")
+        r = folding_range(2, p, fold_limit=math.pi)
+        assert r.lock is None and r.crease_limit is None
+        assert r.interference == 0.0 and r.interference_kind == "plates"
+        assert r.detail is not None and "ABF x BCD" in r.detail
+        assert r.end == 0.0
+        X = forward(2, p, 0.0).positions[0]
+        F, D = lattice(2).vertex_names.index("F"), lattice(2).vertex_names.index("D")
+        assert np.linalg.norm(X[F] - X[D]) < 1e-9
+
+
+def test_fold_limit_formula() -> None:
+    """ρ_max = π - 2·atan(t/2w): bevelled plates meet face to face there (derivation in the
+    module docstring), checked against the cross-section geometry directly."""
+    for t, w in ((0.002, 0.01), (0.0005, 0.02), (0.01, 0.01)):
+        rho = fold_limit(t, w)
+        phi = math.pi - rho  # interior angle at the limit
+        # The upper bevel face of plate 1 rises at β = atan(t/2w) from its mid-plane; plate 2's
+        # lower bevel face lies at φ - β: they coincide exactly when φ = 2β.
+        beta = math.atan2(t / 2, w)
+        assert phi == pytest.approx(2 * beta, abs=1e-12)
+    assert fold_limit(0.0, 0.01) == math.pi
+    with pytest.raises(OrigamiError, match="bevel"):
+        fold_limit(0.002, 0.0)
+
+
+def test_thick_plates_end_the_range_at_the_crease_limit() -> None:
+    """With the default 2 mm / 10 mm bevel plates the four-plate sheet stops where crease B-E
+    reaches ±168.58°, not at θ = 0 (its plates would overlap by most of their volume)."""
+    r = folding_range(2, 0)
+    assert r.end_reason == "crease limit" and r.crease_limit_detail == "B-E"
+    assert r.fold_limit == pytest.approx(math.radians(168.5788), abs=1e-5)
+    at = forward(2, 0, r.crease_limit).fold[0]
+    assert np.abs(at).max() == pytest.approx(r.fold_limit, abs=1e-7)
+    above = forward(2, 0, r.crease_limit + 1e-4).fold[0]
+    assert np.abs(above).max() < r.fold_limit
+    # Thinner plates fold further.
+    thin = folding_range(2, 0, fold_limit=fold_limit(0.0005, 0.01))
+    assert thin.end < r.end
+
+
+def test_vertex_sharing_plates_are_checked_away_from_the_vertex() -> None:
+    """Two triangles sharing a vertex: apart when folded away, hit when one passes through
+    the other, and never flagged for touching at the shared vertex itself."""
+    vp = VertexPairs(np.array([[0, 1]]), np.array([[0, 0]]))
+    a = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 0.8, 0]])
+    b_apart = np.array([[0.0, 0, 0], [-1, 0, 0], [-0.5, -0.8, 0]])  # coplanar, only the vertex
+    assert not vertex_pair_hits(np.stack([a, b_apart]), vp)[0]
+    b_through = np.array([[0.0, 0, 0], [0.6, 0.3, -0.5], [0.6, 0.3, 0.5]])  # pierces a
+    assert vertex_pair_hits(np.stack([a, b_through]), vp)[0]
+    # The lattice's vertex-sharing pairs are found with their shared corners.
+    cp = lattice(3).crease_pattern
+    pairs = VertexPairs.of(cp)
+    for (i, j), (ci, cj) in zip(pairs.pairs, pairs.corners, strict=True):
+        assert cp.faces[i][ci] == cp.faces[j][cj]
+        assert len(set(cp.faces[i]) & set(cp.faces[j])) == 1
 
 
 def test_lock_n4() -> None:
@@ -59,9 +119,19 @@ def test_no_interference_above_the_reported_angle() -> None:
 
 
 def test_mirror_patterns_share_a_range() -> None:
+    """A pattern and its mirror (every M/V flipped) fold alike, upside down: computed
+    independently, both give the same lock, interference and crease limit; ranges() (which
+    computes one of each pair) agrees with the direct computation."""
     got = {r.pattern: r for r in ranges(4)}
     for p in range(8):
         q = mirror(4, p)
-        direct = folding_range(4, p)
-        assert got[p].lock == got[q].lock
-        assert direct.interference == pytest.approx(got[p].interference, abs=1e-8)
+        assert q != p
+        rp, rq = folding_range(4, p), folding_range(4, q)
+        for a, b in ((rp.lock, rq.lock), (rp.interference, rq.interference)):
+            assert (a is None) == (b is None)
+            if a is not None:
+                assert a == pytest.approx(b, abs=1e-8)
+        assert rp.end == pytest.approx(rq.end, abs=1e-8)
+        # The fold angles of the mirror are those of the pattern, negated.
+        assert np.allclose(forward(4, p, 0.8).fold, -forward(4, q, 0.8).fold, atol=1e-12)
+        assert got[p].end == pytest.approx(rp.end, abs=1e-12)

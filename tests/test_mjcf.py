@@ -9,7 +9,7 @@ import pytest
 from origami_sim import OrigamiError, lattice, names
 from origami_sim.description import from_lattice
 from origami_sim.kinematics.forward import forward
-from origami_sim.mjcf import Physical, compile_model
+from origami_sim.mjcf import Physical, compile_model, holding_torque
 from origami_sim.sim import Probe
 
 
@@ -79,7 +79,13 @@ def test_home_keyframe_is_on_the_branch() -> None:
         fold, _, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
         assert loop < 1e-12 and data.ncon == 0
         assert np.array_equal(np.sign(fold), lattice(n).mv_assignment(p))
-        assert np.allclose(data.ctrl, desc.home_gaps[: model.nu])
+        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        assert np.allclose(data.qpos[qadr], desc.home_gaps[: model.nu])
+        # The control holds the pose against gravity: holding torque / kp on top of the gap.
+        kp = model.actuator_gainprm[:, 0]
+        joints = [model.joint(j).name for j in model.actuator_trnid[:, 0]]
+        torque = holding_torque(model, data.qpos.copy(), joints)
+        assert np.allclose(data.ctrl, desc.home_gaps[: model.nu] + torque / kp, atol=1e-12)
 
 
 def test_vertex_sharing_plates_never_collide() -> None:
@@ -95,23 +101,113 @@ def test_vertex_sharing_plates_never_collide() -> None:
             assert (pair in excluded or pair[::-1] in excluded) == shares
 
 
-def test_mass_from_density() -> None:
-    phys = Physical(side=0.2, thickness=0.004, density=500.0)
-    _, model, _ = compile_model(from_lattice(2, 0), phys)
-    plate = math.sqrt(3) / 4 * 0.2**2 * 0.004 * 500.0
-    assert model.body_mass[1:].sum() == pytest.approx(4 * plate, rel=1e-6)
+def _clip(poly: list[np.ndarray], a: np.ndarray, b: np.ndarray, d: float) -> list[np.ndarray]:
+    """Sutherland-Hodgman: keep the part of polygon ``poly`` (2D) at least ``d`` left of the
+    line a -> b."""
+    e = (b - a) / np.linalg.norm(b - a)
+    nrm = np.array([-e[1], e[0]])
+
+    def side(p: np.ndarray) -> float:
+        return float((p - a) @ nrm - d)
+
+    out: list[np.ndarray] = []
+    for i, p in enumerate(poly):
+        q = poly[(i + 1) % len(poly)]
+        sp, sq = side(p), side(q)
+        if sp >= 0:
+            out.append(p)
+        if sp * sq < 0:
+            out.append(p + (q - p) * sp / (sp - sq))
+    return out
+
+
+def _area(poly: list[np.ndarray]) -> float:
+    x = np.array([p[0] for p in poly])
+    y = np.array([p[1] for p in poly])
+    return 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+
+
+def test_mass_from_density_of_the_bevelled_plates() -> None:
+    """Each plate's mass is density x the volume of its bevelled solid, computed here
+    independently: each half is a prismatoid between the mid-plane triangle and the top face
+    (the triangle with its crease edges moved in by w), V = h/6 (A0 + 4 A(w/2) + A(w))."""
+    side, t, w, rho = 0.2, 0.004, 0.02, 500.0
+    phys = Physical(side=side, thickness=t, density=rho, bevel=w)
+    desc = from_lattice(2, 0, fold_limit=phys.fold_limit)
+    _, model, _ = compile_model(desc, phys)
+    cp = desc.pattern
+    creases = {frozenset(c) for c in cp.creases.tolist()}
+    for f, tri in enumerate(cp.faces.tolist()):
+        P = [cp.vertices[v, :2] * side for v in tri]
+
+        def inset(d: float, tri: list[int] = tri, P: list[np.ndarray] = P) -> float:
+            poly = list(P)
+            for i in range(3):
+                if frozenset((tri[i], tri[(i + 1) % 3])) in creases:
+                    poly = _clip(poly, P[i], P[(i + 1) % 3], d)
+            return _area(poly)
+
+        half = (t / 2) / 6 * (inset(0) + 4 * inset(w / 2) + inset(w))
+        body = model.body(names.body(cp.face_names[f])).id
+        # MuJoCo stores mesh vertices in float32: ~1e-7 relative.
+        assert model.body_mass[body] == pytest.approx(2 * half * rho, rel=1e-6)
+    plate = math.sqrt(3) / 4 * side**2 * t * rho
+    assert model.body_mass[1:].sum() < 4 * plate  # the bevels took material away
+
+
+def test_tree_creases_are_limited_to_the_fold_limit() -> None:
+    phys = Physical(thickness=0.004, bevel=0.01)
+    desc = from_lattice(3, 0, fold_limit=phys.fold_limit)
+    _, model, layout = compile_model(desc, phys)
+    assert layout.tree_creases
+    for jn in layout.tree_creases.values():
+        j = model.joint(jn)
+        assert j.limited[0] == 1
+        assert j.range == pytest.approx([-phys.fold_limit, phys.fold_limit], abs=1e-12)
+    assert phys.fold_limit == pytest.approx(math.pi - 2 * math.atan(0.004 / 0.02), abs=1e-12)
+
+
+@pytest.mark.parametrize("n,pattern", [(2, 0), (3, 0), (4, 0), (6, 0)])
+def test_cameras_frame_the_whole_motion(n: int, pattern: int) -> None:
+    """Every vertex of every state of the motion projects inside each camera's frame, and the
+    motion's extent fills most of it (>= 80 % of the width or of the height)."""
+    desc = from_lattice(n, pattern)
+    _, model, _ = compile_model(desc)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    assert desc.motion is not None
+    pts = np.vstack([desc.motion.reshape(-1, 3), desc.pattern.vertices]) * 0.1
+    for cam in names.CAMERAS:
+        c = model.camera(cam).id
+        R = data.cam_xmat[c].reshape(3, 3)  # columns: camera x, y, -view
+        rel = (pts - data.cam_xpos[c]) @ R
+        depth = -rel[:, 2]
+        assert (depth > 0).all()
+        ty = math.tan(math.radians(model.cam_fovy[c]) / 2)
+        u = rel[:, 0] / depth / (ty * 4 / 3)
+        v = rel[:, 1] / depth / ty
+        assert np.abs(u).max() <= 1.0 and np.abs(v).max() <= 1.0, cam
+        assert max(np.ptp(u), np.ptp(v)) >= 1.6, cam
 
 
 @pytest.mark.parametrize(
     "kw,needle",
     [
-        ({"thickness": 0.0}, "thickness"),
-        ({"thickness": -1.0}, "thickness"),
-        ({"density": 0.0}, "density"),
-        ({"side": -0.1}, "side"),
-        ({"timestep": 0.0}, "timestep"),
-        ({"timestep": float("nan")}, "timestep"),
-        ({"thickness": 0.06}, "half the plate side"),
+        ({"thickness": 0.0}, "thickness must be in"),
+        ({"thickness": -1.0}, "thickness must be in"),
+        ({"density": 0.0}, "density must be in"),
+        ({"density": 1e-30}, r"density must be in \[1, 25000\]"),
+        ({"side": -0.1}, "side must be in"),
+        ({"side": 1e-9, "thickness": 1e-12}, r"side must be in \[0.001, 10\] m"),
+        ({"side": 1e-4, "thickness": 1e-6}, "side must be in"),
+        ({"side": True}, "side must be a number"),
+        ({"timestep": 0.0}, "timestep must be in"),
+        ({"timestep": float("nan")}, "timestep must be a number"),
+        ({"thickness": 0.06}, r"thickness must be in \[1e-05, 0.02\] m for a 0.1 m side"),
+        ({"bevel": 0.05}, "bevel must be in"),
+        ({"servo_hz": -1.0}, "servo_hz must be in"),
+        ({"servo_hz": float("nan")}, "servo_hz must be a number"),
+        ({"gravity": 1}, "gravity must be True or False"),
         ({"integrator": "leapfrog"}, "rk4"),
     ],
 )

@@ -2,15 +2,17 @@
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from origami_sim import lattice, pattern_count
+from origami_sim import OrigamiError, lattice, pattern_count
 from origami_sim.cli import main
+from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
 from origami_sim.mjcf import Physical
-from origami_sim.sim import simulate
+from origami_sim.sim import STOP_REASONS, Probe, _off_branch, simulate
 
 FLOOR = math.radians(0.1)  # CI floor; the target is 0.01° (see the benchmark)
 LOOP_FLOOR = 1e-4  # plate sides
@@ -21,27 +23,102 @@ CASES = [(n, p) for n in (2, 3, 4, 5) for p in range(pattern_count(n))]
 @pytest.mark.parametrize("n,pattern", CASES)
 def test_every_pattern_folds_on_its_branch(n: int, pattern: int) -> None:
     r = simulate(n, pattern)
-    assert r.stop_reason in ("contact", "target"), r.stop_detail
+    assert r.stop_reason in ("crease_limit", "target", "contact"), r.stop_detail
     assert r.max_fold_angle_error <= FLOOR
     assert r.max_loop_gap <= LOOP_FLOOR
-    # It folded far: to the contact (or the end of the range for n = 2).
+    # It folded to the end of its physical range (plates meeting: here the crease limit).
     rng = folding_range(n, pattern)
-    assert r.theta_end < math.radians(60) - 0.5 * (math.radians(60) - rng.end)
-    # It starts on the pattern's branch (its M/V signs); the error bound keeps it there.
-    assert np.array_equal(np.sign(r.measured.fold[0]), lattice(n).mv_assignment(pattern))
+    assert abs(r.theta_end - rng.end) < math.radians(0.5), (r.theta_end, rng.end)
+    assert r.range_end == pytest.approx(rng.end, abs=1e-12)
+    # No crease passed the plates' fold limit (beyond the sampling's last step).
+    assert np.abs(r.measured.fold).max() <= r.fold_limit + math.radians(0.05)
+    # It starts with the pattern's M/V signs and stays on its branch: every crease has the
+    # sign of the closed form at the measured gaps (a crease may cross flat along a branch:
+    # n = 5, pattern 7, creases 3.1-4.0 and 4.1-3.1 at θ ≈ 52°).
+    assert (np.sign(r.measured.fold[0]) == lattice(n).mv_assignment(pattern)).all()
+    clear = np.abs(r.analytic) > math.radians(0.5)
+    assert (np.sign(r.measured.fold)[clear] == np.sign(r.analytic)[clear]).all()
 
 
-@pytest.mark.parametrize("pattern", range(4))
-def test_contact_comes_before_the_geometric_interference(pattern: int) -> None:
-    """Plates 2 mm thick touch a little before their zero-thickness mid-planes would."""
-    r = simulate(3, pattern)
-    rng = folding_range(3, pattern)
-    assert r.stop_reason == "contact" and r.contact_theta is not None
-    assert rng.interference is not None
-    assert 0 < r.contact_theta - rng.interference < math.radians(3)
-    thin = simulate(3, pattern, phys=Physical(thickness=0.0005))
-    assert thin.contact_theta is not None
-    assert rng.interference < thin.contact_theta < r.contact_theta
+def test_contact_is_found_where_the_plates_meet() -> None:
+    """n = 10, pattern 1 is a pattern whose plates (not a crease limit) end the range: MuJoCo's
+    first contact comes within 0.01° of the kinematic plate intersection, for thick and thin
+    plates alike (they meet at their bevelled crease edges, which are knife edges)."""
+    rng = folding_range(10, 1)
+    assert rng.end_reason == "plates" and rng.interference is not None
+    for t in (0.002, 0.0005):
+        r = simulate(10, 1, phys=Physical(thickness=t))
+        assert r.stop_reason == "contact" and r.contact_theta is not None, r.stop_detail
+        assert abs(r.contact_theta - rng.interference) < math.radians(0.01)
+        assert r.max_fold_angle_error <= FLOOR
+
+
+def test_crease_limit_stops_the_fold_at_the_range_end() -> None:
+    """2 mm plates: crease J-G meets its limit at 25.99°, long before the zero-thickness
+    range end (F meets H at 21.79°), and the simulation stops there, whatever the target."""
+    r = simulate(3, 0, theta_end=math.radians(10))
+    rng = folding_range(3, 0)
+    assert rng.end_reason == "crease limit" and rng.crease_limit_detail == "J-G"
+    assert r.stop_reason == "crease_limit" and "J-G" in r.stop_detail
+    assert abs(r.theta_end - rng.crease_limit) < math.radians(0.3)
+    assert np.abs(r.measured.fold).max() <= r.fold_limit + math.radians(0.05)
+    thick = simulate(3, 0, phys=Physical(thickness=0.006))
+    assert thick.stop_reason == "crease_limit" and thick.theta_end > r.theta_end
+
+
+def test_target_near_flat_is_reached_or_refused() -> None:
+    """The run starts at 58° (2° folded): targets in [0, 58] are reached on the branch to
+    0.05° (or end where the motion ends); nearer flat is refused up front, naming the range."""
+    for deg in (58.0, 57.5, 50.0):
+        r = simulate(3, 0, theta_end=math.radians(deg))
+        assert r.stop_reason == "target", r.stop_detail
+        assert abs(r.theta_end - math.radians(deg)) < math.radians(0.05)
+        assert (np.sign(r.measured.fold) == lattice(3).mv_assignment(0)).all()  # no crossing
+    for deg in (59.0, 59.9, 60.0):
+        with pytest.raises(OrigamiError, match=r"theta_end must be in \[0, 58.00\] degrees"):
+            simulate(3, 0, theta_end=math.radians(deg))
+
+
+def test_default_target_stops_above_a_lock() -> None:
+    """n = 6 pattern 0 locks at 44.21°: the default run stops 0.2° above it, every sample on
+    the branch with the pattern's signs (past the lock a crease crossed flat before)."""
+    rng = folding_range(6, 0)
+    assert rng.end_reason == "lock" and rng.lock is not None
+    r = simulate(6, 0)
+    assert r.stop_reason == "target", r.stop_detail
+    assert rng.lock < r.theta_end < rng.lock + math.radians(0.3)
+    assert (np.sign(r.measured.fold) == lattice(6).mv_assignment(0)).all()
+    assert r.max_fold_angle_error <= FLOOR
+
+
+def test_leaving_the_branch_is_its_own_stop_reason() -> None:
+    """A state on the mirror branch at the same gaps is "left_branch"; gaps past the lock are
+    "lock"; a state of the branch itself is neither."""
+    gaps = np.full(2, math.radians(40.0))
+    on = forward(3, 0, gaps, "free").fold[0]
+    assert _off_branch(3, 0, on, gaps, 0.0) is None
+    mirror = forward(3, 3, gaps, "free").fold[0]
+    off = _off_branch(3, 0, mirror, gaps, 0.0)
+    assert off is not None and off[0] == "left_branch"
+    past = np.full(5, math.radians(40.0))
+    locked = _off_branch(6, 0, forward(6, 0, np.full(5, 0.8), "free").fold[0], past, 0.0)
+    assert locked is not None and locked[0] == "lock"
+    assert set(STOP_REASONS) >= {"left_branch", "crease_limit", "self_intersection"}
+
+
+def test_self_intersection_stops_the_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    """When plates that share a vertex are found intersecting (here: made to be, after 0.2 s)
+    the run stops with that reason and names them."""
+    real = Probe.intersecting
+    calls = {"n": 0}
+
+    def late(self: Probe, xpos: np.ndarray, xmat: np.ndarray) -> list[tuple[int, int]]:
+        calls["n"] += 1
+        return [(0, 1)] if calls["n"] > 40 else real(self, xpos, xmat)
+
+    monkeypatch.setattr(Probe, "intersecting", late)
+    r = simulate(3, 0)
+    assert r.stop_reason == "self_intersection" and "share a vertex" in r.stop_detail
 
 
 def test_free_drive_with_unequal_gaps() -> None:
@@ -68,13 +145,33 @@ def test_lock_is_detected_not_pushed_through() -> None:
 
 
 def test_divergence_is_reported() -> None:
-    r = simulate(3, 0, phys=Physical(timestep=0.05))
+    r = simulate(3, 0, phys=Physical(timestep=0.01))
     assert r.stop_reason == "diverged"
 
 
-def test_simulate_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
-    code = main(["simulate", "--plates", "9", "--pattern", "1", "--json", "--no-video"])
-    out = json.loads(capsys.readouterr().out)
+@pytest.mark.parametrize(
+    "kw,needle",
+    [
+        ({"settle": -5}, "settle must be a finite number >= 0"),
+        ({"rate": 0}, "rate must be a finite number > 0"),
+        ({"duration": float("nan")}, "duration must be a finite number > 0"),
+        ({"sample_dt": 0.0}, "sample_dt"),
+        ({"qvel_noise": -1.0}, "qvel_noise"),
+        ({"phys": "thick"}, "phys must be a Physical"),
+        ({"theta_end": float("inf")}, "theta_end must be in"),
+    ],
+)
+def test_simulate_validates_its_arguments(kw: dict[str, object], needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        simulate(3, 0, **kw)  # type: ignore[arg-type]
+
+
+def test_simulate_cli_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    code = main(
+        ["simulate", "--plates", "9", "--pattern", "1", "--json", "--no-video", "--out", str(out)]
+    )
+    summary = json.loads(capsys.readouterr().out)
     assert code == 0
     for key in (
         "n",
@@ -89,8 +186,11 @@ def test_simulate_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
         "steps",
         "wall_s",
     ):
-        assert key in out
-    assert out["n"] == 3 and out["stop_reason"] == "contact" and out["cross_check_passed"]
+        assert key in summary
+    out = summary
+    assert out["n"] == 3 and out["stop_reason"] == "crease_limit" and out["cross_check_passed"]
+    assert out["status"] == "passed" and out["stop_reason"] in STOP_REASONS
+    assert list(tmp_path.iterdir()) == [tmp_path / "run"]
 
 
 @pytest.mark.parametrize(
@@ -102,13 +202,28 @@ def test_simulate_cli_json(capsys: pytest.CaptureFixture[str]) -> None:
         (["--plates", "9", "--timestep", "0"], "timestep"),
         (["--plates", "9", "--pattern", "9"], "0..3"),
         (["--plates", "441"], "400"),
-        (["--plates", "1"], "plates must be >= 4"),
+        (["--plates", "1"], "n in 2..20: 4, 9, 16, ..., 400; 1 has no drive"),
         (["--plates", "9", "--theta-end", "70"], "[0, 60]"),
+        (["--plates", "9", "--theta-end", "59"], "[0, 58] degrees"),
+        (["--plates", "1_6"], "perfect square"),
+        (["--plates", "٩"], "perfect square"),
+        (["--plates", "9", "--seed=-1"], "--seed must be an integer >= 0"),
+        (["--plates", "9", "--width", "641", "--height", "481"], "--width must be an even"),
+        (["--plates", "9", "--width", "1", "--height", "1"], "16..1280"),
+        (["--plates", "9", "--density", "1e-30"], "density must be in [1, 25000]"),
+        (["--plates", "9", "--side", "1e-9", "--thickness", "1e-12"], "side must be in"),
+        (["--plates", "9", "--side", "1e-4", "--thickness", "1e-6"], "side must be in"),
     ],
 )
 def test_simulate_bad_input(
-    capsys: pytest.CaptureFixture[str], args: list[str], needle: str
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    args: list[str],
+    needle: str,
 ) -> None:
-    code = main(["simulate", *args])
+    monkeypatch.chdir(tmp_path)
+    code = main(["simulate", *args, "--no-video"])
     err = capsys.readouterr().err
-    assert code == 2 and needle in err and err.count("\n") == 1
+    assert code == 2 and needle in err and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []  # no runs/ or anything else left behind

@@ -93,6 +93,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
         self._renderer: mujoco.Renderer | None = None
+        self._render_error: str | None = None
         self.obs_box: Any = None  # the task's observation Box, set by each task
         self._diverged: str | None = None
 
@@ -218,8 +219,19 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode=...")
             return None
+        if self._render_error is not None:
+            # Never retry a GL context that failed: a second attempt can abort the process.
+            raise RuntimeError(self._render_error)
         if self._renderer is None:
-            self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+            try:
+                self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+            except Exception as e:
+                self._render_error = (
+                    f"offscreen rendering is unavailable ({type(e).__name__}: {e}); on a "
+                    "machine without a display set MUJOCO_GL=egl (or osmesa) before importing "
+                    "mujoco, or import origami_sim first, which does it"
+                )
+                raise RuntimeError(self._render_error) from None
         r = self._renderer
         if self.render_mode == "depth_array":
             r.enable_depth_rendering()
