@@ -5,42 +5,64 @@
 
   <size nkey="1"/>
 
-  <statistic extent="0.2" center="0 0.057735 0"/>
+  <statistic extent="0.2" center="0 0.0866025 0.0431398"/>
 
   <visual>
-    <global offwidth="1280" offheight="960"/>
-    <headlight ambient="0.35 0.35 0.35"/>
+    <global fovy="40" offwidth="1280" offheight="960"/>
+    <quality shadowsize="2048"/>
+    <headlight ambient="0.22 0.22 0.22" diffuse="0.28 0.28 0.28" specular="0 0 0"/>
+    <map shadowclip="3"/>
   </visual>
 
   <asset>
-    <texture type="skybox" colorspace="auto" name="sky" builtin="gradient" rgb1="0.93 0.95 0.98" rgb2="0.55 0.62 0.72" width="256" height="1536"/>
-    <material name="card_base" rgba="0.85 0.72 0.52 1"/>
-    <material name="card" rgba="0.93 0.89 0.8 1"/>
-    <mesh name="plate_mesh_0" vertex="-0.05 -0.0288675 0.001 0.05 -0.0288675 0.001 0 0.057735 0.001 -0.05 -0.0288675 -0.001 0.05 -0.0288675 -0.001 0 0.057735 -0.001" face="0 1 2 3 5 4 0 3 4 0 4 1 1 4 5 1 5 2 2 5 3 2 3 0"/>
-    <mesh name="plate_mesh_1" vertex="-0.05 -0.0288675 0.001 0.05 -0.0288675 0.001 0 0.057735 0.001 -0.05 -0.0288675 -0.001 0.05 -0.0288675 -0.001 0 0.057735 -0.001" face="0 1 2 3 5 4 0 3 4 0 4 1 1 4 5 1 5 2 2 5 3 2 3 0"/>
-    <mesh name="plate_mesh_2" vertex="0.0166667 -0.0866025 0.001 0.0166667 0.0866025 0.001 -0.0333333 0 0.001 0.0166667 -0.0866025 -0.001 0.0166667 0.0866025 -0.001 -0.0333333 0 -0.001" face="0 1 2 3 5 4 0 3 4 0 4 1 1 4 5 1 5 2 2 5 3 2 3 0"/>
-    <mesh name="plate_mesh_3" vertex="-0.0166667 -0.0866025 0.001 0.0333333 0 0.001 -0.0166667 0.0866025 0.001 -0.0166667 -0.0866025 -0.001 0.0333333 0 -0.001 -0.0166667 0.0866025 -0.001" face="0 1 2 3 5 4 0 3 4 0 4 1 1 4 5 1 5 2 2 5 3 2 3 0"/>
+    <texture type="skybox" colorspace="auto" name="sky" builtin="gradient" rgb1="0.8 0.84 0.9" rgb2="0.35 0.4 0.48" width="256" height="1536"/>
+    <texture type="2d" colorspace="auto" name="floor" builtin="checker" rgb1="0.62 0.64 0.66" rgb2="0.54 0.56 0.58" width="256" height="256"/>
+    <material name="floor" texture="floor" texrepeat="8 8"/>
+    <material name="front" specular="0.1" shininess="0.3" rgba="0.8 0.55 0.3 1"/>
+    <material name="back" specular="0.1" shininess="0.3" rgba="0.32 0.5 0.68 1"/>
+    <material name="held" specular="0.1" shininess="0.3" rgba="0.55 0.55 0.55 1"/>
+    <mesh name="plate_mesh_0" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.05 -0.0288675 0.001 0.038453 -0.0288675 0.001 -0.0057735 0.047735 0.001 -0.05 -0.0288675 -0.001 0.038453 -0.0288675 -0.001 -0.0057735 0.047735 -0.001" face="3 4 5 6 8 7 3 1 4 3 0 1 0 7 1 0 6 7 4 2 5 4 1 2 1 8 2 1 7 8 5 0 3 5 2 0 2 6 0 2 8 6"/>
+    <mesh name="plate_mesh_0_front" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.05 -0.0288675 0.001 0.038453 -0.0288675 0.001 -0.0057735 0.047735 0.001" face="3 4 5 0 2 1 3 1 4 3 0 1 4 2 5 4 1 2 5 0 3 5 2 0"/>
+    <mesh name="plate_mesh_0_back" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.05 -0.0288675 -0.001 0.038453 -0.0288675 -0.001 -0.0057735 0.047735 -0.001" face="3 5 4 0 1 2 0 4 1 0 3 4 1 5 2 1 4 5 2 3 0 2 5 3"/>
+    <mesh name="plate_mesh_1" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.038453 -0.0288675 0.001 0.05 -0.0288675 0.001 0.0057735 0.047735 0.001 -0.038453 -0.0288675 -0.001 0.05 -0.0288675 -0.001 0.0057735 0.047735 -0.001" face="3 4 5 6 8 7 3 1 4 3 0 1 0 7 1 0 6 7 4 2 5 4 1 2 1 8 2 1 7 8 5 0 3 5 2 0 2 6 0 2 8 6"/>
+    <mesh name="plate_mesh_1_front" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.038453 -0.0288675 0.001 0.05 -0.0288675 0.001 0.0057735 0.047735 0.001" face="3 4 5 0 2 1 3 1 4 3 0 1 4 2 5 4 1 2 5 0 3 5 2 0"/>
+    <mesh name="plate_mesh_1_back" vertex="-0.05 -0.0288675 0 0.05 -0.0288675 0 0 0.057735 0 -0.038453 -0.0288675 -0.001 0.05 -0.0288675 -0.001 0.0057735 0.047735 -0.001" face="3 5 4 0 1 2 0 4 1 0 3 4 1 5 2 1 4 5 2 3 0 2 5 3"/>
+    <mesh name="plate_mesh_2" vertex="0.0166667 -0.0866025 0 0.0166667 0.0866025 0 -0.0333333 0 0 0.00666667 -0.049282 0.001 0.00666667 0.069282 0.001 -0.0275598 0.01 0.001 0.00666667 -0.049282 -0.001 0.00666667 0.069282 -0.001 -0.0275598 0.01 -0.001" face="3 4 5 6 8 7 3 1 4 3 0 1 0 7 1 0 6 7 4 2 5 4 1 2 1 8 2 1 7 8 5 0 3 5 2 0 2 6 0 2 8 6"/>
+    <mesh name="plate_mesh_2_front" vertex="0.0166667 -0.0866025 0 0.0166667 0.0866025 0 -0.0333333 0 0 0.00666667 -0.049282 0.001 0.00666667 0.069282 0.001 -0.0275598 0.01 0.001" face="3 4 5 0 2 1 3 1 4 3 0 1 4 2 5 4 1 2 5 0 3 5 2 0"/>
+    <mesh name="plate_mesh_2_back" vertex="0.0166667 -0.0866025 0 0.0166667 0.0866025 0 -0.0333333 0 0 0.00666667 -0.049282 -0.001 0.00666667 0.069282 -0.001 -0.0275598 0.01 -0.001" face="3 5 4 0 1 2 0 4 1 0 3 4 1 5 2 1 4 5 2 3 0 2 5 3"/>
+    <mesh name="plate_mesh_3" vertex="-0.0166667 -0.0866025 0 0.0333333 0 0 -0.0166667 0.0866025 0 -0.00666667 -0.049282 0.001 0.0275598 0.01 0.001 -0.00666667 0.069282 0.001 -0.00666667 -0.049282 -0.001 0.0275598 0.01 -0.001 -0.00666667 0.069282 -0.001" face="3 4 5 6 8 7 3 1 4 3 0 1 0 7 1 0 6 7 4 2 5 4 1 2 1 8 2 1 7 8 5 0 3 5 2 0 2 6 0 2 8 6"/>
+    <mesh name="plate_mesh_3_front" vertex="-0.0166667 -0.0866025 0 0.0333333 0 0 -0.0166667 0.0866025 0 -0.00666667 -0.049282 0.001 0.0275598 0.01 0.001 -0.00666667 0.069282 0.001" face="3 4 5 0 2 1 3 1 4 3 0 1 4 2 5 4 1 2 5 0 3 5 2 0"/>
+    <mesh name="plate_mesh_3_back" vertex="-0.0166667 -0.0866025 0 0.0333333 0 0 -0.0166667 0.0866025 0 -0.00666667 -0.049282 -0.001 0.0275598 0.01 -0.001 -0.00666667 0.069282 -0.001" face="3 5 4 0 1 2 0 4 1 0 3 4 1 5 2 1 4 5 2 3 0 2 5 3"/>
   </asset>
 
   <worldbody>
-    <camera name="overview" quat="0.861578 0.464048 0.0975767 0.181166" pos="0.11 -0.172058 0.18"/>
-    <camera name="top" pos="0 0.0779423 0.38"/>
-    <camera name="side" quat="0.545635 0.449758 0.449758 0.545635" pos="0.36 0.0779423 0.07"/>
-    <light name="sun" castshadow="false" pos="0 0 0.6" dir="0 0.287348 -0.957826" diffuse="0.8 0.8 0.8" type="directional"/>
+    <geom name="floor" size="0.4 0.4 0.02" pos="0 0.0866025 -0.032" type="plane" contype="0" conaffinity="0" material="floor"/>
+    <camera name="overview" quat="0.864763 0.456229 0.0979226 0.185608" pos="0.0825677 -0.15107 0.173289" fovy="40"/>
+    <camera name="top" quat="1 0.0005 0 0" pos="0 0.091103 0.271224" fovy="40"/>
+    <camera name="side" quat="0.546835 0.448298 0.448298 0.546835" pos="0.233407 0.0647878 0.0681525" fovy="40"/>
+    <light name="sun" pos="-0.2 -0.16 0.48628" dir="0.293198 0.460739 -0.837708" ambient="0.1 0.1 0.1" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1" type="directional"/>
     <body name="plate_ABF" pos="-0.05 0.0288675 0">
       <joint name="gauge_B" ref="0.523599" damping="0.00190449" pos="0.05 -0.0288675 0"/>
-      <geom name="geom_ABF" quat="1 0 0 0" type="mesh" density="700" material="card_base" mesh="plate_mesh_0"/>
+      <geom name="geom_ABF" quat="1 0 0 0" type="mesh" group="3" rgba="0.5 0.5 0.5 0" density="700" mesh="plate_mesh_0"/>
+      <geom name="visual_ABF_front" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="front" mesh="plate_mesh_0_front"/>
+      <geom name="visual_ABF_back" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="back" mesh="plate_mesh_0_back"/>
       <body name="plate_BCD" pos="0.1 0 0">
         <joint name="pivot_B" range="0 1.0472" ref="1.0472" damping="0.00190449" pos="-0.05 -0.0288675 0" axis="0 0 -1" limited="true"/>
-        <geom name="geom_BCD" quat="1 0 0 0" type="mesh" density="700" material="card_base" mesh="plate_mesh_1"/>
+        <geom name="geom_BCD" quat="1 0 0 0" type="mesh" group="3" rgba="0.5 0.5 0.5 0" density="700" mesh="plate_mesh_1"/>
+        <geom name="visual_BCD_front" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="front" mesh="plate_mesh_1_front"/>
+        <geom name="visual_BCD_back" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="back" mesh="plate_mesh_1_back"/>
         <body name="plate_BDE" pos="-0.0333333 0.057735 0">
-          <joint name="crease_D-B" damping="0.00190449" pos="0.0333333 0 0" axis="0.5 0.866025 0"/>
-          <geom name="geom_BDE" quat="1 0 0 0" type="mesh" density="700" material="card" mesh="plate_mesh_3"/>
+          <joint name="crease_D-B" solreflimit="0.0005" range="-2.94226 2.94226" damping="0.00190449" pos="0.0333333 0 0" axis="0.5 0.866025 0" limited="true"/>
+          <geom name="geom_BDE" quat="1 0 0 0" type="mesh" group="3" rgba="0.5 0.5 0.5 0" density="700" mesh="plate_mesh_3"/>
+          <geom name="visual_BDE_front" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="front" mesh="plate_mesh_3_front"/>
+          <geom name="visual_BDE_back" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="back" mesh="plate_mesh_3_back"/>
         </body>
       </body>
       <body name="plate_BEF" pos="0.0333333 0.057735 0">
-        <joint name="crease_B-F" damping="0.00190449" pos="0.0166667 -0.0866025 0" axis="0.5 -0.866025 0"/>
-        <geom name="geom_BEF" quat="1 0 0 0" type="mesh" density="700" material="card" mesh="plate_mesh_2"/>
+        <joint name="crease_B-F" solreflimit="0.0005" range="-2.94226 2.94226" damping="0.00190449" pos="0.0166667 -0.0866025 0" axis="0.5 -0.866025 0" limited="true"/>
+        <geom name="geom_BEF" quat="1 0 0 0" type="mesh" group="3" rgba="0.5 0.5 0.5 0" density="700" mesh="plate_mesh_2"/>
+        <geom name="visual_BEF_front" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="front" mesh="plate_mesh_2_front"/>
+        <geom name="visual_BEF_back" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="1" density="0" material="back" mesh="plate_mesh_2_back"/>
       </body>
     </body>
   </worldbody>
@@ -61,7 +83,7 @@
   </equality>
 
   <actuator>
-    <general name="drive" joint="pivot_B" ctrlrange="0 1.0472" ctrllimited="true" input="pos" biastype="affine" gainprm="0.982537" biasprm="0 -0.982537 -0.0312751"/>
+    <general name="drive" joint="pivot_B" ctrlrange="0.0995448 1.0472" ctrllimited="true" input="pos" biastype="affine" gainprm="0.671535" biasprm="0 -0.671535 -0.0213756"/>
   </actuator>
 
   <sensor>
@@ -72,6 +94,6 @@
   </sensor>
 
   <keyframe>
-    <key name="home" qpos="0.506145 1.01229 0.283467 0.283467" ctrl="1.01229"/>
+    <key name="home" qpos="0.506145 1.01229 0.283467 0.283467" ctrl="0.997837"/>
   </keyframe>
 </mujoco>

@@ -17,7 +17,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.branches import count_branches
 from origami_sim.kinematics.constraints import RANK_RTOL, constraint_system, mobility
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import FoldingRange, folding_range
+from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, FoldingRange, folding_range
 from origami_sim.kinematics.nine_plate import paper_mechanism
 from origami_sim.pattern import THETA_FLAT, Drive, lattice, pattern_count
 
@@ -29,8 +29,11 @@ def mirror(n: int, pattern: int) -> int:
     return (2 ** (n - 1) - 1) ^ pattern
 
 
-def ranges(n: int, patterns: list[int] | None = None) -> list[FoldingRange]:
-    """Folding ranges for ``patterns`` (default all); mirror pairs are computed once."""
+def ranges(
+    n: int, patterns: list[int] | None = None, fold_limit: float = DEFAULT_FOLD_LIMIT
+) -> list[FoldingRange]:
+    """Folding ranges for ``patterns`` (default all) with the plates' ``fold_limit`` [rad];
+    mirror pairs are computed once."""
     pats = list(range(pattern_count(n))) if patterns is None else patterns
     done: dict[int, FoldingRange] = {}
     out = []
@@ -40,7 +43,7 @@ def ranges(n: int, patterns: list[int] | None = None) -> list[FoldingRange]:
             r = done[q]
             r = replace(r, pattern=p)
         else:
-            r = folding_range(n, p)
+            r = folding_range(n, p, fold_limit=fold_limit)
         done[p] = r
         out.append(r)
     return out
@@ -111,10 +114,16 @@ def _deg(x: float | None) -> float | None:
     return None if x is None else math.degrees(x)
 
 
-def analyze(n: int, patterns: list[int] | None = None) -> dict[str, Any]:
-    """The whole analysis of the n-lattice as a JSON-ready dict (see the CLI's --json)."""
+def analyze(
+    n: int, patterns: list[int] | None = None, fold_limit: float = DEFAULT_FOLD_LIMIT
+) -> dict[str, Any]:
+    """The whole analysis of the n-lattice as a JSON-ready dict (see the CLI's --json).
+
+    ``fold_limit`` [rad]: the plates' crease limit (default: 2 mm plates with 10 mm bevels on
+    0.1 m sides, as ``simulate``), which the folding ranges include.
+    """
     lat = lattice(n)
-    rng = ranges(n, patterns)
+    rng = ranges(n, patterns, fold_limit=fold_limit)
     end0 = next((r.end for r in rng if r.pattern == 0), None)
     dof = dof_table(n, end0)
     table: dict[str, dict[str, int]] = {"symmetric": {}, "free": {}}
@@ -145,10 +154,14 @@ def analyze(n: int, patterns: list[int] | None = None) -> dict[str, Any]:
                 "interference_deg": _deg(r.interference),
                 "interference": r.interference_kind,
                 "detail": r.detail,
+                "crease_limit_deg": _deg(r.crease_limit),
+                "crease_limit_crease": r.crease_limit_detail,
                 "end_deg": math.degrees(r.end),
+                "end_reason": r.end_reason,
             }
             for r in rng
         ],
+        "fold_limit_deg": math.degrees(fold_limit),
     }
     if n == 3:
         out["paper_jacobian"] = paper_jacobian()

@@ -99,10 +99,15 @@ def _fmt(x: float | None, nd: int = 2) -> str:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     from origami_sim.analysis import analyze
+    from origami_sim.kinematics.interference import fold_limit
 
     n = n_from_plates(args.plates)
     pats = _patterns(args.patterns, n)
-    res = analyze(n, pats)
+    # --thickness 0: the paper's zero-thickness rigid origami (no crease limit).
+    ideal = args.thickness == 0
+    phys = _physical(args) if not ideal else None
+    limit = math.pi if phys is None else fold_limit(phys.thickness, phys.bevel_width)
+    res = analyze(n, pats, limit)
     if args.json:
         print(json.dumps(res))
         return 0
@@ -133,12 +138,24 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         f"{p['enumerated']} of {p['candidates']} tent choices "
         f"({'one diagonal sign per row' if p['row_uniform'] else 'not row-uniform'})"
     )
-    print("\nFolding range under the symmetric drive (θ going down from 60°):")
-    print(f"  {'pattern':>7} {'lock':>8} {'interference':>13}  what")
+    plates = (
+        "zero-thickness plates (no crease limit)"
+        if phys is None
+        else f"plates {phys.thickness * 1e3:g} mm thick with {phys.bevel_width * 1e3:g} mm "
+        f"bevels: creases fold to ±{res['fold_limit_deg']:.2f}°"
+    )
+    print(f"\nFolding range under the symmetric drive (θ going down from 60°), {plates}:")
+    print(
+        f"  {'pattern':>7} {'lock':>8} {'interference':>13} {'crease limit':>13} {'end':>8}  what"
+    )
     for r in res["ranges"]:
+        what = r["detail"] or ""
+        if r["end_reason"] == "crease limit":
+            what = f"crease {r['crease_limit_crease']} at its limit"
         print(
             f"  {r['pattern']:>7} {_fmt(r['lock_deg']):>8} "
-            f"{_fmt(r['interference_deg']):>13}  {r['detail'] or ''}"
+            f"{_fmt(r['interference_deg']):>13} {_fmt(r['crease_limit_deg']):>13} "
+            f"{_fmt(r['end_deg']):>8}  {r['end_reason'] or '-'}: {what}"
         )
     if pats is not None and len(pats) < pattern_count(n):
         print(f"  ({len(pats)} of {pattern_count(n)} patterns; --patterns all for every one)")
@@ -224,6 +241,31 @@ def cmd_angles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _physical(args: argparse.Namespace) -> Any:
+    """The plates' Physical from --side, --thickness, --bevel (validated, one-line errors)."""
+    from origami_sim.mjcf import Physical
+
+    return Physical(side=args.side, thickness=args.thickness, bevel=args.bevel)
+
+
+def _add_plate_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--side", type=float, default=0.1, help="plate side [m], 0.001..10")
+    p.add_argument(
+        "--thickness",
+        type=float,
+        default=0.002,
+        help="plate thickness [m], 1e-4..0.2 of the side (with --bevel it sets the fold "
+        "limit; analyze also takes 0: zero-thickness plates)",
+    )
+    p.add_argument(
+        "--bevel",
+        type=float,
+        default=None,
+        help="bevel width along each crease [m], 0.01..0.2 of the side (default: side / 10); "
+        "creases fold to ±(180° - 2·atan(thickness / 2·bevel))",
+    )
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from origami_sim.render import VideoSettings, choose_gl_backend
 
@@ -283,20 +325,7 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         default=0,
         help="seed >= 0 of the initial joint-velocity noise (1e-3 rad/s)",
     )
-    s.add_argument("--side", type=float, default=0.1, help="plate side [m], 0.001..10")
-    s.add_argument(
-        "--thickness",
-        type=float,
-        default=0.002,
-        help="plate thickness [m], 1e-4..0.2 of the side (with --bevel it sets the fold limit)",
-    )
-    s.add_argument(
-        "--bevel",
-        type=float,
-        default=None,
-        help="bevel width along each crease [m], 0.01..0.2 of the side (default: side / 10); "
-        "creases fold to ±(180° - 2·atan(thickness / 2·bevel))",
-    )
+    _add_plate_arguments(s)
     s.add_argument("--density", type=float, default=700.0, help="plate density [kg/m³], 1..25000")
     s.add_argument(
         "--timestep",
@@ -324,7 +353,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    a = sub.add_parser("analyze", help="DOF, folding patterns and folding ranges")
+    a = sub.add_parser(
+        "analyze", help="DOF, folding patterns and folding ranges", formatter_class=_Help
+    )
     a.add_argument("--plates", required=True, help="plate count n² (1, 4, 9, ..., 400)")
     a.add_argument(
         "--patterns",
@@ -333,6 +364,7 @@ def build_parser() -> argparse.ArgumentParser:
         f"(default: all up to {DEFAULT_RANGE_PATTERNS} patterns, else the first "
         f"{DEFAULT_RANGE_PATTERNS})",
     )
+    _add_plate_arguments(a)
     a.add_argument("--json", action="store_true", help="one JSON object on stdout")
     a.set_defaults(func=cmd_analyze)
     g = sub.add_parser("angles", help="vertex positions and fold angles at given drive values")

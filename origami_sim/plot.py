@@ -95,10 +95,14 @@ def fold_angles_figure(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lo = max(interference or 0.0, lock or 0.0, crease_limit or 0.0, 0.0)
-    grid = np.linspace(THETA_FLAT, lo, 600)
+    # Solid down to where the physical motion ends (crease limit included); thin and dashed on
+    # to where zero-thickness plates would stop (lock or interference).
+    ideal = max(interference or 0.0, lock or 0.0, 0.0)
+    lo = max(ideal, crease_limit or 0.0)
+    grid = np.linspace(THETA_FLAT, ideal, 800)
     st = forward(n, pattern, grid)
     curves = st.fold if quantity == "fold" else st.dihedral
+    solid = grid >= lo
     groups = _groups(n, curves)
     fig, ax = plt.subplots(figsize=(7.5, 5.0), dpi=130)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -106,7 +110,21 @@ def fold_angles_figure(
     pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
     for i, (label, cs) in enumerate(groups[:10]):
         col = colors[i % len(colors)]
-        ax.plot(np.degrees(grid), np.degrees(curves[:, cs[0]]), color=col, lw=1.6, label=label)
+        ax.plot(
+            np.degrees(grid[solid]),
+            np.degrees(curves[solid, cs[0]]),
+            color=col,
+            lw=1.6,
+            label=label,
+        )
+        if not solid.all():
+            ax.plot(
+                np.degrees(grid[~solid]),
+                np.degrees(curves[~solid, cs[0]]),
+                color=col,
+                lw=0.8,
+                ls="--",
+            )
         ax.plot(
             np.degrees(theta_measured[pick]),
             np.degrees(angles_measured[pick][:, cs[0]]),
@@ -125,9 +143,6 @@ def fold_angles_figure(
     if numerical is not None:
         ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
     top = 183 if quantity == "dihedral" else 178
-    # Events below the drawn range (past where the motion ends) are not marked.
-    if interference is not None and interference < lo - math.radians(2):
-        interference = None
     if interference is not None:
         ax.axvline(math.degrees(interference), color="k", ls="--", lw=1)
         ax.text(
@@ -175,7 +190,9 @@ def fold_angles_figure(
             fontsize=8,
             color="tab:brown",
         )
-    ax.set_xlim(60, max(0.0, math.degrees(lo) - 2))
+    if not solid.all():
+        ax.plot([], [], "--", color="0.4", lw=0.8, label="zero-thickness plates, beyond the limit")
+    ax.set_xlim(60, max(0.0, math.degrees(ideal) - 2))
     ax.set_xlabel("driving angle θ [deg] (60 = flat)")
     if quantity == "dihedral":
         ax.set_ylim(0, 185)

@@ -20,7 +20,7 @@ from origami_sim.kinematics import nine_plate as npl
 from origami_sim.kinematics.branches import count_branches
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
 from origami_sim.pattern import THETA_FLAT, lattice, pattern_count
 
 Array = NDArray[np.float64]
@@ -211,10 +211,12 @@ class RangeRow:
     earliest_lock: float | None
 
 
-def range_rows(ns: range = range(2, 7)) -> list[RangeRow]:
+def range_rows(ns: range = range(2, 7), fold_limit: float = math.pi) -> list[RangeRow]:
+    """Range statistics per n for plates whose creases fold to ±fold_limit (π: the paper's
+    zero-thickness rigid origami)."""
     out = []
     for n in ns:
-        rs = ranges(n)
+        rs = ranges(n, fold_limit=fold_limit)
         locks = [r.lock for r in rs if r.lock is not None and r.lock >= (r.interference or 0.0)]
         ends = [r.end for r in rs]
         out.append(
@@ -240,6 +242,8 @@ class Fig6Data:
     err_num: float
     err_mj: float
     contact: float | None
+    stop_theta: float
+    stop_detail: str
 
 
 def fig6_data() -> Fig6Data:
@@ -260,6 +264,8 @@ def fig6_data() -> Fig6Data:
         err_num=err_num,
         err_mj=r.max_fold_angle_error,
         contact=r.contact_theta,
+        stop_theta=r.theta_end,
+        stop_detail=r.stop_detail,
     )
 
 
@@ -301,11 +307,13 @@ def build_report(figure: Path | None = None) -> str:
     eq1 = eq1_table()
     dof = dof_rows()
     rng = range_rows()
+    rng_thick = range_rows(fold_limit=DEFAULT_FOLD_LIMIT)
     fig = fig6_data()
     if figure is not None:
         from origami_sim.plot import fold_angles_figure
 
-        fr = folding_range(3, 0)
+        fr = folding_range(3, 0, fold_limit=math.pi)
+        thick = folding_range(3, 0)
         fold_angles_figure(
             figure,
             3,
@@ -314,6 +322,7 @@ def build_report(figure: Path | None = None) -> str:
             fig.dihedral_mj,
             interference=fr.interference,
             contact=fig.contact,
+            crease_limit=thick.crease_limit,
             numerical=(fig.theta_num, fig.dihedral_num),
             title="Fig. 6 redone: nine-plate mechanism, pattern 0",
             quantity="dihedral",
@@ -357,8 +366,9 @@ def build_report(figure: Path | None = None) -> str:
         "",
         "Lines: the closed forms below; crosses: numerical path following on the constraint",
         "equations; circles: MuJoCo (2 mm plates, RK4, gravity). The paper's figure plots the",
-        "curves down to θ = 0; the physical fold ends where F meets H (dashed), and 2 mm plates",
-        f"touch first at {_deg(fig.contact or 0.0)} (dotted).",
+        "curves down to θ = 0; for zero-thickness plates the fold ends where F meets H (dashed).",
+        "Plates 2 mm thick (creases bevelled over 10 mm, fold limit ±168.58°) stop earlier: the",
+        f"simulation ends at θ = {_deg(fig.stop_theta)} ({fig.stop_detail}).",
         DERIVATION,
         "## DOF of the n² family",
         "",
@@ -377,20 +387,23 @@ def build_report(figure: Path | None = None) -> str:
         "## Folding range against n (symmetric drive)",
         "",
         "| n | patterns | branch locks before interfering | range ends between | widest "
-        "pattern | earliest lock |",
-        "|---|---|---|---|---|---|",
+        "pattern | earliest lock | 2 mm plates: range ends between |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for r in rng:
+    for r, t in zip(rng, rng_thick, strict=True):
         el = "-" if r.earliest_lock is None else _deg(r.earliest_lock)
         lines.append(
             f"| {r.n} | {r.patterns} | {r.lock_first} | {_deg(r.end_max)} – "
-            f"{_deg(r.end_min)} | {r.widest} | {el} |"
+            f"{_deg(r.end_min)} | {r.widest} | {el} | {_deg(t.end_max)} – {_deg(t.end_min)} |"
         )
     lines += [
         "",
         "'Range ends' is the larger of lock and first interference (plates that share no vertex",
-        "intersecting, or two vertices meeting). `origami-sim analyze --plates N` lists every",
-        "pattern.",
+        "intersecting, plates that share one intersecting away from it, or two vertices",
+        "meeting), for zero-thickness plates as in the paper. The last column adds the crease",
+        "limit of the default plates (2 mm thick, 10 mm bevels: ±168.58°, derived in",
+        "`origami_sim/kinematics/interference.py`). `origami-sim analyze --plates N` lists",
+        "every pattern.",
         "",
     ]
     return "\n".join(lines)

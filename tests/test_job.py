@@ -2,8 +2,12 @@
 
 import json
 import math
+import os
+import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -15,6 +19,7 @@ import trimesh
 from origami_sim import lattice
 from origami_sim.cli import main
 from origami_sim.job import JobOptions, run_job
+from origami_sim.kinematics.geometry import fold_angles
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -58,21 +63,34 @@ def test_outputs(nine_plate_run: Path) -> None:
         "final.glb",
     }
     s = json.loads((nine_plate_run / "summary.json").read_text())
-    assert s["n"] == 3 and s["stop_reason"] == "contact" and s["cross_check_passed"]
-    assert s["contact_theta_deg"] == pytest.approx(22.6, abs=0.3)
+    assert s["n"] == 3 and s["stop_reason"] == "crease_limit" and s["cross_check_passed"]
+    assert s["status"] == "passed" and s["failures"] == []
+    # 2 mm plates: crease J-G's bevels meet at ±168.58° at θ = 25.99°.
+    assert s["theta_end_deg"] == pytest.approx(s["range_end_deg"], abs=0.3)
+    assert s["range_end_reason"] == "crease limit" and s["frames_off_branch"] == 0
     assert set(s["timing_s"]) >= {"simulate", "render", "encode", "export", "total"}
+    # Every file the summary lists exists and is not empty.
+    for f in s["files"].values():
+        assert Path(f).is_file() and Path(f).stat().st_size > 0
 
 
 def test_angles_csv(nine_plate_run: Path) -> None:
     lines = (nine_plate_run / "angles.csv").read_text().splitlines()
     head = lines[0].split(",")
-    assert head[:2] == ["time_s", "theta_deg"] and len(head) == 2 + 2 * 9
-    assert "J-G_measured_deg" in head and "J-G_analytic_deg" in head
-    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    assert head[:2] == ["time_s", "theta_deg"] and len(head) == 2 + 2 * 9 + 1
+    assert "J-G_fold_measured_deg" in head and "J-G_fold_reference_deg" in head
+    assert head[-1] == "reference_note"
+    # One name per crease: the CSV's are the pattern's, as in the summary and the FOLD file.
+    s = json.loads((nine_plate_run / "summary.json").read_text())
+    names = [h.removesuffix("_fold_measured_deg") for h in head[2:11]]
+    assert names == list(s["max_fold_angle_error_per_crease_deg"])
+    assert names == list(lattice(3).crease_pattern.crease_names)
+    rows = np.array([[float(v) for v in ln.split(",")[:-1]] for ln in lines[1:]])
     assert rows.shape[0] > 50
     meas, ana = rows[:, 2:11], rows[:, 11:]
     assert np.abs(meas - ana).max() < 0.1
-    assert rows[0, 1] == pytest.approx(58.0, abs=0.01) and rows[-1, 1] < 23
+    assert rows[0, 1] == pytest.approx(58.0, abs=0.01) and rows[-1, 1] < 26.5
+    assert all(ln.endswith(",") for ln in lines[1:])  # every row has its reference
 
 
 # imageio-ffmpeg's reader leaves its subprocess's stdin open (a third-party leak in the
@@ -130,11 +148,20 @@ def test_fold_file_is_valid(nine_plate_run: Path) -> None:
 
 
 def test_meshes(nine_plate_run: Path) -> None:
+    """Each plate is a closed solid, named, in both files (STL: one solid per plate)."""
+    names = set(lattice(3).crease_pattern.face_names)
+    text = (nine_plate_run / "final.stl").read_text()
+    assert {ln.split()[1] for ln in text.splitlines() if ln.startswith("solid ")} == names
     stl = trimesh.load(nine_plate_run / "final.stl")
-    assert len(stl.faces) == 9 * 8
+    assert len(stl.geometry) == 9
+    for m in stl.geometry.values():
+        m.merge_vertices()
+        assert m.is_watertight and m.is_winding_consistent and m.volume > 0
     glb = trimesh.load(nine_plate_run / "final.glb")
-    assert sum(len(g.faces) for g in glb.geometry.values()) == 9 * 8
-    assert stl.bounds[1, 2] > 0.05  # folded up: the tent rises above the base
+    assert set(glb.graph.nodes_geometry) == names
+    for m in glb.geometry.values():
+        assert m.is_watertight and m.volume > 0
+    assert glb.bounds[1, 2] > 0.05  # folded up: the tent rises above the base
 
 
 def test_plot_is_an_image(nine_plate_run: Path) -> None:
@@ -153,7 +180,10 @@ def test_plot_is_an_image(nine_plate_run: Path) -> None:
         (["--plates", "441"], "limit of 400"),
         (["--pattern", "4"], "0..3"),
         (["--theta-end", "61"], "[0, 60]"),
+        (["--theta-end", "59"], "[0, 58] degrees"),
         (["--theta-end", "-1"], "[0, 60]"),
+        (["--seed=-1"], "--seed must be an integer >= 0"),
+        (["--width", "641", "--height", "481"], "even number of pixels"),
         (["--fps", "0"], "--fps"),
         (["--width", "-5"], "--width"),
         (["--thickness", "0"], "thickness"),
@@ -169,6 +199,13 @@ def test_bad_input_writes_nothing(
     err = capsys.readouterr().err
     assert code == 2 and needle in err and err.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_input_leaves_no_parent_folders(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code = main(["simulate", "--out", str(tmp_path / "a" / "b" / "run"), "--seed=-1"])
+    assert code == 2 and list(tmp_path.iterdir()) == []
 
 
 def test_unwritable_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -244,3 +281,314 @@ def test_json_summary(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     s = json.loads(capsys.readouterr().out)
     assert code == 0 and s["n"] == 2 and s["files"]["fold"].endswith("fold.fold")
     assert math.isfinite(s["max_fold_angle_error_deg"])
+
+
+# -- FOLD frames read back ---------------------------------------------------------------------
+
+FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
+
+
+def _flatten(doc: dict, i: int) -> dict:  # type: ignore[type-arg]
+    """FOLD frame i (0 = the key frame) with inheritance applied, as the spec defines it."""
+    if i == 0:
+        return {k: v for k, v in doc.items() if k != "file_frames"}
+    fr = doc["file_frames"][i - 1]
+    base = _flatten(doc, fr.get("frame_parent", 0)) if fr.get("frame_inherit") else {}
+    return {**base, **fr}
+
+
+def _frame_errors(doc: dict) -> float:  # type: ignore[type-arg]
+    """Largest |fold angle from a frame's coordinates - its edges_foldAngle| [deg]."""
+    cp = lattice(3).crease_pattern
+    edges = [tuple(e) for e in doc["edges_vertices"]]
+    worst = 0.0
+    for i in range(1, 1 + len(doc["file_frames"])):
+        g = _flatten(doc, i)
+        X = np.array(g["vertices_coords"])
+        fold = np.degrees(fold_angles(cp, X))
+        for c, (a, b) in enumerate(cp.creases.tolist()):
+            e = edges.index((a, b)) if (a, b) in edges else edges.index((b, a))
+            worst = max(worst, abs(fold[c] - g["edges_foldAngle"][e]))
+    return worst
+
+
+def _foldjs(path: Path) -> dict | None:  # type: ignore[type-arg]
+    if shutil.which("node") is None or not (FOLDJS / "node_modules" / "fold").is_dir():
+        return None
+    p = subprocess.run(
+        ["node", str(ROOT / "tests" / "js" / "fold_frames.js"), str(path)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
+    )
+    return json.loads(p.stdout)  # type: ignore[no-any-return]
+
+
+def test_every_fold_frame_carries_its_own_fold_angles(nine_plate_run: Path) -> None:
+    """Read with FOLD inheritance, each frame's edges_foldAngle is the fold of its own
+    coordinates (to the 1e-9 m rounding), in Python and in the FOLD reference library."""
+    doc = json.loads((nine_plate_run / "fold.fold").read_text())
+    assert _frame_errors(doc) < 1e-4
+    js = _foldjs(nine_plate_run / "fold.fold")
+    if js is None:
+        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
+    assert js["frames"] == len(doc["file_frames"]) and js["checked"] == 9 * js["frames"]
+    assert js["max_error_deg"] < 1e-4
+    assert (js["mountain"], js["valley"], js["boundary"]) == (3, 6, 9)
+
+
+def test_the_frame_check_catches_inherited_angles(nine_plate_run: Path, tmp_path: Path) -> None:
+    """Frames without their own edges_foldAngle inherit the key frame's (the final state's):
+    both readers then see errors of tens of degrees."""
+    doc = json.loads((nine_plate_run / "fold.fold").read_text())
+    for fr in doc["file_frames"]:
+        del fr["edges_foldAngle"]
+    assert _frame_errors(doc) > 50
+    bad = tmp_path / "inherited.fold"
+    bad.write_text(json.dumps(doc))
+    js = _foldjs(bad)
+    if js is None:
+        pytest.skip(f"node or the npm package fold is missing ({FOLDJS})")
+    assert js["max_error_deg"] > 50
+
+
+def test_plates_on_a_crease_do_not_overlap(nine_plate_run: Path) -> None:
+    """At the final state (crease J-G at its fold limit) the two solids of every crease share
+    no volume: points sampled in one plate's solid lie outside the other's (to 0.5 %)."""
+    glb = trimesh.load(nine_plate_run / "final.glb")
+    solids = {name: glb.geometry[glb.graph[name][1]] for name in glb.graph.nodes_geometry}
+    cp = lattice(3).crease_pattern
+    rng = np.random.default_rng(0)
+
+    def inside_convex(m: trimesh.Trimesh, pts: np.ndarray) -> np.ndarray:
+        # Convex: inside every face's plane (outward normals); GLB stores float32: 1 µm slack.
+        d = np.einsum("pfk,fk->pf", pts[:, None, :] - m.triangles[None, :, 0, :], m.face_normals)
+        return np.asarray((d <= 1e-6).all(axis=1))
+
+    for f1, f2 in cp.crease_faces.tolist():
+        a, b = solids[cp.face_names[f1]], solids[cp.face_names[f2]]
+        assert inside_convex(a, a.vertices).all() and inside_convex(b, b.vertices).all()
+        lo, hi = a.bounds
+        box = lo + (hi - lo) * rng.random((200000, 3))
+        pts = box[inside_convex(a, box)]
+        assert len(pts) > 1000
+        both = inside_convex(b, pts).mean()
+        assert both < 0.005, (cp.face_names[f1], cp.face_names[f2], both)
+
+
+# -- the output folder's contract -----------------------------------------------------------
+
+
+def _job(*args: str, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "origami_sim", "simulate", "--plates", "4", "--no-video", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=timeout,
+        check=False,
+        env={**os.environ, "MUJOCO_GL": "egl"},
+    )
+
+
+def test_runs_started_together_never_collide(tmp_path: Path) -> None:
+    """Three runs started at once get three folders (one-second stamps are not unique)."""
+    procs = [
+        subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "origami_sim",
+                "simulate",
+                "--plates",
+                "4",
+                "--no-video",
+                "--quiet",
+                "--duration",
+                "0.5",
+                "--seed",
+                str(k),
+            ],
+            cwd=tmp_path,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for k in (1, 2, 3)
+    ]
+    errs = [p.communicate(timeout=120)[1] for p in procs]
+    assert [p.returncode for p in procs] == [0, 0, 0], errs
+    runs = sorted((tmp_path / "runs").iterdir())
+    assert len(runs) == 3 and all((r / "summary.json").is_file() for r in runs)
+    assert not [p for p in (tmp_path / "runs").iterdir() if p.name.startswith(".")]
+
+
+def test_a_target_held_by_another_run_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    first = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "origami_sim",
+            "simulate",
+            "--plates",
+            "4",
+            "--no-video",
+            "--quiet",
+            "--out",
+            str(out),
+            "--duration",
+            "3",
+        ],
+        cwd=tmp_path,
+    )
+    lock = tmp_path / ".run.lock"
+    for _ in range(300):
+        if lock.exists():
+            break
+        time.sleep(0.05)
+    second = _job("--out", str(out), "--quiet", cwd=tmp_path)
+    assert second.returncode == 2 and "being written by another run" in second.stderr
+    assert second.stderr.count("\n") == 1
+    assert first.wait(timeout=120) == 0
+    assert (out / "summary.json").is_file() and not lock.exists()
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
+def test_signals_leave_nothing(tmp_path: Path, sig: signal.Signals) -> None:
+    """SIGTERM and SIGHUP (timeout, CI, docker stop) clean up like Ctrl-C."""
+    out = tmp_path / "deep" / "run"
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "origami_sim",
+            "simulate",
+            "--plates",
+            "9",
+            "--no-video",
+            "--out",
+            str(out),
+            "--duration",
+            "20",
+        ],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+    )
+    for _ in range(600):
+        if any((tmp_path / "deep").glob(".run.partial-*")):
+            break
+        time.sleep(0.05)
+    time.sleep(0.5)
+    p.send_signal(sig)
+    err = p.communicate(timeout=60)[1]
+    assert p.returncode == 128 + int(sig), err
+    assert "interrupted" in err and err.splitlines()[-1].startswith("origami-sim: interrupted")
+    assert list(tmp_path.iterdir()) == []  # not even the parent it made
+
+
+def test_stale_staging_of_dead_runs_is_swept(tmp_path: Path) -> None:
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    pid = int(dead.stdout)
+    stale = tmp_path / f".old.partial-{pid}"
+    stale.mkdir()
+    (stale / "angles.csv").write_text("half")
+    (tmp_path / ".old.lock").write_text(str(pid))
+    r = _job("--out", str(tmp_path / "new"), "--duration", "0.5", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "removed leftovers of dead runs" in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["new"]
+
+
+def test_out_symlink_to_empty_folder(tmp_path: Path) -> None:
+    real = tmp_path / "elsewhere" / "target"
+    real.mkdir(parents=True)
+    (tmp_path / "parent").mkdir()
+    link = tmp_path / "parent" / "link"
+    link.symlink_to(real)
+    r = _job("--out", str(link), "--quiet", "--duration", "0.5", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert link.is_symlink() and (real / "summary.json").is_file()
+    assert sorted(p.name for p in real.parent.iterdir()) == ["target"]
+    assert sorted(p.name for p in (tmp_path / "parent").iterdir()) == ["link"]
+
+
+@pytest.mark.parametrize("case", ["dangling", "file", "full", "unmovable"])
+def test_bad_out_targets_are_refused_before_any_work(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], case: str
+) -> None:
+    out = tmp_path / "out"
+    if case == "dangling":
+        out.symlink_to(tmp_path / "nowhere")
+        needle = "does not exist"
+    elif case == "file":
+        out.write_text("x")
+        needle = "not a folder"
+    elif case == "full":
+        out.mkdir()
+        (out / "keep").write_text("x")
+        needle = "not an empty folder"
+    else:
+        out.mkdir()
+        real_rename = os.rename
+
+        def refuse(a: object, b: object) -> None:
+            if Path(str(a)) == out:
+                raise PermissionError(1, "Operation not permitted")
+            real_rename(a, b)  # type: ignore[arg-type]
+
+        monkeypatch.setattr(os, "rename", refuse)
+        needle = "cannot be replaced"
+    import origami_sim.sim as sim
+
+    def never(*_: object, **__: object) -> None:
+        raise AssertionError("the simulation ran")
+
+    monkeypatch.setattr(sim, "simulate", never)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    code = main(["simulate", "--plates", "4", "--no-video", "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and err.count("\n") == 1, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_failed_cross_check_keeps_marked_evidence(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import origami_sim.sim as sim
+
+    monkeypatch.setattr(sim, "CROSS_CHECK_TOL", 0.0)
+    out = tmp_path / "run"
+    code = main(
+        [
+            "simulate",
+            "--plates",
+            "4",
+            "--no-video",
+            "--quiet",
+            "--out",
+            str(out),
+            "--duration",
+            "0.5",
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 1 and "cross-check failed" in err and "evidence kept" in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and s["failures"] and not s["cross_check_passed"]
+    assert "FAILED" in (out / "FAILED.txt").read_text()
+
+
+def test_progress_is_a_line_log_off_a_terminal(tmp_path: Path) -> None:
+    r = _job("--out", str(tmp_path / "r"), "--duration", "0.5", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "\r" not in r.stderr
+    bars = [ln for ln in r.stderr.splitlines() if "folding [" in ln]
+    assert 3 <= len(bars) <= 12 and "100%" in bars[-1] and "crease_limit" in bars[-1]
