@@ -5,7 +5,28 @@ import os
 # Before anything imports mujoco: render offscreen through EGL (Mesa) as the CLI does.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
 from hypothesis import settings
 
 settings.register_profile("ci", max_examples=60, deadline=None)
 settings.load_profile("ci")
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _tree() -> set[str]:
+    """What lies in the project's top folder and in runs/ (tests write only to tmp_path)."""
+    names = {p.name for p in ROOT.iterdir()}
+    runs = ROOT / "runs"
+    return names | ({f"runs/{p.name}" for p in runs.iterdir()} if runs.is_dir() else set())
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _tests_write_nothing_into_the_tree() -> Iterator[None]:
+    before = _tree()
+    yield
+    new = _tree() - before - {".pytest_cache", ".hypothesis", ".mypy_cache", ".ruff_cache"}
+    assert not new, f"the tests wrote into the project's tree: {sorted(new)}"

@@ -128,3 +128,58 @@ def test_argparse_errors_are_one_line() -> None:
         )
         assert p.returncode == 2 and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr
         assert "symmetric" in p.stderr or "analyze" in p.stderr
+
+
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["angles", "--plates", "9", "--theta", "50,,40"], "no empty entry"),
+        (["angles", "--plates", "9", "--theta", ","], "no empty entry"),
+        (["angles", "--plates", "1_6", "--theta", "50"], "perfect square"),
+        (["angles", "--plates", "٩", "--theta", "50"], "perfect square"),
+        (["analyze", "--plates", "9", "--patterns", "1,1,1"], "more than once"),
+        (["analyze", "--plates", "9", "--patterns", "١"], "comma-separated integers"),
+        (["analyze", "--plates", "9", "--thickness", "-1"], "thickness must be in"),
+    ],
+)
+def test_lenient_input_is_refused(
+    capsys: pytest.CaptureFixture[str], args: list[str], needle: str
+) -> None:
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1, err
+
+
+def test_help_says_each_default_once(capsys: pytest.CaptureFixture[str]) -> None:
+    for cmd in ("simulate", "analyze", "angles"):
+        with pytest.raises(SystemExit):
+            main([cmd, "--help"])
+        text = " ".join(capsys.readouterr().out.split())
+        assert "(default: None)" not in text and "(default: False)" not in text
+        for opt_help in text.split(" --")[1:]:
+            assert opt_help.count("default") <= 1, opt_help
+    with pytest.raises(SystemExit):
+        main(["angles", "--help"])
+    assert "symmetric: one angle" in capsys.readouterr().out  # --drive has help
+
+
+def test_plate_rule_is_one_message(capsys: pytest.CaptureFixture[str]) -> None:
+    """simulate lists the counts it accepts, and the one it refuses is not among them."""
+    assert main(["simulate", "--plates", "10"]) == 2
+    err = capsys.readouterr().err
+    assert "4, 9, 16, ..., 400" in err and " 1, " not in err
+    assert main(["simulate", "--plates", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "4, 9, 16, ..., 400" in err and "1 has no drive" in err
+
+
+def test_analyze_includes_the_crease_limit(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["analyze", "--plates", "9", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    r0 = res["ranges"][0]
+    assert r0["end_reason"] == "crease limit" and r0["crease_limit_crease"] == "J-G"
+    assert r0["end_deg"] == pytest.approx(25.987, abs=1e-3)
+    assert res["fold_limit_deg"] == pytest.approx(168.579, abs=1e-3)
+    assert main(["analyze", "--plates", "9", "--json", "--thickness", "0"]) == 0
+    ideal = json.loads(capsys.readouterr().out)["ranges"][0]
+    assert ideal["end_reason"] == "vertices" and ideal["end_deg"] == pytest.approx(21.787, abs=1e-3)

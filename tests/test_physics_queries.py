@@ -1,0 +1,152 @@
+"""The measured quantities the envs and the cross-check rely on, each against an independent
+route: fold rates by finite differences of fold angles, the distance to the branch against
+states known to be on or off it, the servo's inertia against the acceleration MuJoCo computes,
+and the envs' divergence path."""
+
+import math
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+import pytest
+
+from origami_sim.compare import distance_to_branch
+from origami_sim.description import from_lattice
+from origami_sim.envs.fold import OrigamiFoldEnv
+from origami_sim.kinematics.forward import forward
+from origami_sim.mjcf import Physical, compile_model, constrained_inertia
+from origami_sim.sim import Probe, simulate
+
+
+def _moving(n: int = 3, pattern: int = 0) -> tuple[mujoco.MjModel, mujoco.MjData, Probe]:
+    desc = from_lattice(n, pattern)
+    _, model, layout = compile_model(desc)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    data.ctrl[:] -= 0.3  # pull the drive: everything moves
+    mujoco.mj_step(model, data, nstep=400)
+    return model, data, Probe(model, desc, layout, 0.1)
+
+
+def test_fold_rates_are_the_time_derivative_of_the_fold_angles() -> None:
+    model, data, probe = _moving()
+    ids = probe.body_ids
+
+    def fold() -> np.ndarray:
+        mujoco.mj_kinematics(model, data)
+        return probe.measure(data.xpos[ids], data.xmat[ids])[0]
+
+    mujoco.mj_forward(model, data)
+    rates = probe.fold_rates(data.xpos[ids], data.xmat[ids], data.cvel[ids])
+    assert np.abs(rates).max() > 0.05  # really moving
+    # Central difference of the measured fold angles along qvel.
+    h = 1e-6
+    q0 = data.qpos.copy()
+    mujoco.mj_integratePos(model, data.qpos, data.qvel, h)
+    fp = fold()
+    data.qpos[:] = q0
+    mujoco.mj_integratePos(model, data.qpos, data.qvel, -h)
+    fm = fold()
+    data.qpos[:] = q0
+    fd = (fp - fm) / (2 * h)
+    assert np.abs(rates - fd).max() < 1e-5 * max(1.0, np.abs(fd).max())
+
+
+def test_distance_to_branch_is_zero_on_it_and_large_off_it() -> None:
+    gaps = np.radians([41.0, 43.0])
+    on = forward(3, 0, gaps, "free").fold[0]
+    # On the branch, even when the measured gaps are off by 0.05° (it fits the gaps).
+    assert distance_to_branch(3, 0, gaps + math.radians(0.05), on) < 1e-9
+    # The mirror pattern at the same gaps is far from every state of pattern 0.
+    mirror = forward(3, 3, gaps, "free").fold[0]
+    assert distance_to_branch(3, 0, gaps, mirror) > math.radians(30)
+    # A perturbation of one crease by 1° is seen as ~1° away (not fitted away).
+    bent = on.copy()
+    bent[4] += math.radians(1.0)
+    d = distance_to_branch(3, 0, gaps, bent)
+    assert math.radians(0.3) < d <= math.radians(1.0) + 1e-9
+    # Past the lock there is no state: infinite.
+    assert distance_to_branch(6, 0, np.full(5, math.radians(30)), np.zeros(15)) == math.inf
+
+
+def test_max_branch_distance_of_a_run_is_small() -> None:
+    r = simulate(3, 0, theta_end=math.radians(45))
+    assert 0 <= r.max_branch_distance < math.radians(0.01)
+    assert r.max_branch_distance <= r.max_fold_angle_error + 1e-12
+
+
+def test_constrained_inertia_predicts_the_drive_acceleration() -> None:
+    """A torque τ on the drive joint, loops and couplings held, accelerates it by τ / I; the
+    inertia MuJoCo's constraint solver implies (qacc with and without the torque, at rest, no
+    gravity) must match constrained_inertia."""
+    desc = from_lattice(3, 0)
+    _, model, _ = compile_model(desc, Physical(gravity=False))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    model.actuator_gainprm[:, 0] = 0.0  # no servo force: apply the torque directly
+    model.actuator_biasprm[:, :3] = 0.0
+    jn = model.joint(int(model.actuator_trnid[0, 0])).name
+    dof = int(model.joint(jn).dofadr[0])
+    inertia = constrained_inertia(model, data.qpos.copy(), [jn])[0]
+    data.qvel[:] = 0
+    mujoco.mj_forward(model, data)
+    a0 = float(data.qacc[dof])
+    tau = 1e-4
+    data.qfrc_applied[dof] = tau
+    mujoco.mj_forward(model, data)
+    a1 = float(data.qacc[dof])
+    # Soft constraints let a little more through than hard ones: a few percent.
+    assert (a1 - a0) == pytest.approx(tau / inertia, rel=0.05)
+    # And it is far above the joint's own inertia (the whole sheet moves with the drive).
+    assert inertia > 5.0 / float(model.actuator(0).acc0[0])
+
+
+def test_env_reports_divergence_and_ends_the_episode() -> None:
+    env = OrigamiFoldEnv(physical=Physical(timestep=0.01), frame_skip=4, target=math.radians(40))
+    obs, _ = env.reset(seed=0)
+    ended = False
+    info: dict[str, object] = {}
+    for _ in range(200):
+        obs, _r, term, _trunc, info = env.step(np.array([-1.0]))
+        if term:
+            ended = True
+            break
+    assert ended and info["failure"] is not None
+    assert np.isfinite(obs).all() and env.observation_space.contains(obs)
+    env.close()
+
+
+def test_env_render_headless_out_of_the_box(tmp_path: object) -> None:
+    """Without MUJOCO_GL in the environment, import origami_sim picks EGL itself; a failed GL
+    start is a clean RuntimeError every time, never an abort (it used to be rc 134)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY")}
+    code = (
+        "import gymnasium as gym, origami_sim\n"
+        "e = gym.make('OrigamiFold-v0', render_mode='rgb_array'); e.reset(seed=0)\n"
+        "print(e.render().shape)\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert p.returncode == 0 and "(480, 480, 3)" in p.stdout, p.stderr
+    broken = (
+        "import mujoco\n"  # imported first, without MUJOCO_GL: GLFW, and no display
+        "import gymnasium as gym, origami_sim\n"
+        "e = gym.make('OrigamiFold-v0', render_mode='rgb_array'); e.reset(seed=0)\n"
+        "for _ in range(2):\n"
+        "    try:\n"
+        "        e.render()\n"
+        "    except RuntimeError as err:\n"
+        "        print('clean:', 'MUJOCO_GL=egl' in str(err))\n"
+    )
+    p = subprocess.run([sys.executable, "-c", broken], env=env, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("clean: True") == 2
+
+
+def test_registered_env_takes_physical() -> None:
+    env = gym.make("OrigamiFold-v0", physical=Physical(thickness=0.004))
+    assert env.unwrapped.phys.thickness == 0.004  # type: ignore[attr-defined]
+    env.close()

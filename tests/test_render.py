@@ -1,0 +1,104 @@
+"""What the frames show: shading without clipping, the sheet's two sides, M/V crease lines,
+the caption, and a camera that keeps the sheet in the frame (n = 2, 3, 4, 6)."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from origami_sim import lattice, names
+from origami_sim.description import from_lattice
+from origami_sim.mjcf import BACK_RGBA, FRONT_RGBA, MOUNTAIN_RGBA, VALLEY_RGBA, compile_model
+from origami_sim.render import CreaseLines, FrameRecorder, VideoSettings, caption
+
+W, H = 640, 480
+
+
+def _near(img: np.ndarray, rgba: tuple[float, ...], tol: float = 60) -> np.ndarray:
+    return np.asarray(np.abs(img.astype(float) - 255 * np.array(rgba[:3])).sum(axis=-1) < tol)
+
+
+def _frame_and_sheet(
+    n: int, state: str, lines: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    desc = from_lattice(n, 0)
+    _, model, _ = compile_model(desc)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    if state == "end":  # the last state of the motion: joints from the kinematics
+        from origami_sim.kinematics.forward import forward
+        from origami_sim.mjcf import state_qpos
+
+        st = forward(n, 0, desc.gap_range[0] + 1e-6)
+        _, _, layout = compile_model(desc)
+        data.qpos[:] = state_qpos(model, layout, desc, st.positions[0], st.gaps[0])
+    mujoco.mj_forward(model, data)
+    lat = lattice(n)
+    rec = FrameRecorder(
+        VideoSettings(W, H, 30, "overview"),
+        creases=CreaseLines.of(lat.crease_pattern, lat.mv_assignment(0), 0.1, 0.002)
+        if lines
+        else None,
+    )
+    rec(model, data)
+    rec.close()
+    assert rec.error is None and len(rec.frames) == 1
+    r = mujoco.Renderer(model, H, W)
+    r.enable_segmentation_rendering()
+    r.update_scene(data, camera="overview")
+    seg = r.render()
+    r.close()
+    visual = [i for i in range(model.ngeom) if model.geom(i).name.startswith("visual_")]
+    sheet = np.isin(seg[..., 0], visual) & (seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM))
+    return rec.frames[0], sheet, seg
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 6])
+@pytest.mark.parametrize("state", ["home", "end"])
+def test_frames_are_readable(n: int, state: str) -> None:
+    plain, sheet, _ = _frame_and_sheet(n, state, lines=False)
+    assert sheet.sum() > 0.05 * W * H
+    # Shading visible on the plates: at most 1 % of the sheet's pixels clipped in any
+    # channel, and the faces differ.
+    clipped = (plain.max(axis=-1) >= 250) & sheet
+    assert clipped.sum() <= 0.01 * sheet.sum()
+    assert plain[sheet].std(axis=0).max() > 5
+    img, _, _ = _frame_and_sheet(n, state)
+    assert img.shape == (H, W, 3)
+    # The sheet never touches the frame's border (the camera is fitted to the motion).
+    ys, xs = np.nonzero(sheet)
+    assert ys.min() > 0 and xs.min() > 0 and ys.max() < H - 1 and xs.max() < W - 1
+    # Mountain (red) and valley (blue) creases are drawn (lines are lit: judge by hue).
+    c = img.astype(float)
+    red = (c[..., 0] > 150) & (c[..., 0] > 2.5 * c[..., 1]) & (c[..., 0] > 2.5 * c[..., 2])
+    blue = (c[..., 2] > 150) & (c[..., 2] > 1.8 * c[..., 0]) & (c[..., 2] > 1.3 * c[..., 1])
+    assert red.sum() > 50 and blue.sum() > 50
+    assert MOUNTAIN_RGBA[0] > 2.5 * MOUNTAIN_RGBA[1] and VALLEY_RGBA[2] > 1.8 * VALLEY_RGBA[0]
+    # The caption: a light band in the top-left corner with dark text in it.
+    band = img[4:24, 4:120].astype(float)
+    assert band.mean() > 150 and (band.min(axis=-1) < 80).any()
+
+
+def test_the_sheet_has_two_colours() -> None:
+    """Pattern 0 of n = 6 shows its back (blue) where plates turn over, its front elsewhere."""
+    img, sheet, _ = _frame_and_sheet(6, "end")
+    front = _near(img, FRONT_RGBA, 160) & sheet
+    back = _near(img, BACK_RGBA, 160) & sheet
+    assert front.sum() > 500 and back.sum() > 200
+
+
+def test_caption_writes_theta() -> None:
+    blank = np.zeros((120, 200, 3), np.uint8)
+    out = caption(blank, "θ = 42.00°   t = 1.00 s")
+    assert out.shape == blank.shape and out[:30, :150].mean() > 60
+    assert math.isclose(float(out[60:, :].mean()), 0.0)
+
+
+def test_floor_and_shadow() -> None:
+    desc = from_lattice(3, 0)
+    _, model, _ = compile_model(desc)
+    floor = model.geom(names.FLOOR)
+    assert floor.contype[0] == 0 and floor.conaffinity[0] == 0  # visual only
+    assert floor.pos[2] < desc.motion.reshape(-1, 3)[:, 2].min() * 0.1  # type: ignore[union-attr]
+    assert model.light_castshadow[0] == 1
