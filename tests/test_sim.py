@@ -14,7 +14,8 @@ from origami_sim.kinematics.interference import folding_range
 from origami_sim.mjcf import Physical
 from origami_sim.sim import STOP_REASONS, Probe, _off_branch, simulate
 
-FLOOR = math.radians(0.1)  # CI floor; the target is 0.01° (see the benchmark)
+FLOOR = math.radians(0.1)  # the cross-check's tolerance (sim.CROSS_CHECK_TOL)
+TARGET = math.radians(0.01)  # what every pattern of n = 2..5 reaches (README says so)
 LOOP_FLOOR = 1e-4  # plate sides
 
 CASES = [(n, p) for n in (2, 3, 4, 5) for p in range(pattern_count(n))]
@@ -24,7 +25,7 @@ CASES = [(n, p) for n in (2, 3, 4, 5) for p in range(pattern_count(n))]
 def test_every_pattern_folds_on_its_branch(n: int, pattern: int) -> None:
     r = simulate(n, pattern)
     assert r.stop_reason in ("crease_limit", "target", "contact"), r.stop_detail
-    assert r.max_fold_angle_error <= FLOOR
+    assert r.max_fold_angle_error <= TARGET
     assert r.max_loop_gap <= LOOP_FLOOR
     # It folded to the end of its physical range (plates meeting: here the crease limit).
     rng = folding_range(n, pattern)
