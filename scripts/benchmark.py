@@ -137,29 +137,35 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
                     "steps_per_s": r.steps / r.wall_s,
                 }
             )
-    # Interference: MuJoCo's first contact against the zero-thickness geometry.
+    # Where the motion ends: MuJoCo's stop against the kinematic range with the plates' fold
+    # limit, and against zero-thickness plates.
     contact = []
     for n, p, t in [(3, q, 0.002) for q in range(4)] + [
         (3, 0, 0.0005),
         (5, 3, 0.002),
         (5, 5, 0.002),
-        (7, 1, 0.002),
+        (10, 1, 0.002),
+        (10, 1, 0.0005),
     ]:
-        r = simulate(n, p, phys=Physical(thickness=t))
-        rng = folding_range(n, p)
+        phys = Physical(thickness=t)
+        r = simulate(n, p, phys=phys)
+        rng = folding_range(n, p, fold_limit=phys.fold_limit)
+        ideal = folding_range(n, p, fold_limit=math.pi)
         contact.append(
             {
                 "n": n,
                 "pattern": p,
                 "thickness_m": t,
+                "fold_limit_deg": math.degrees(phys.fold_limit),
+                "stop_reason": r.stop_reason,
+                "stop_theta_deg": math.degrees(r.theta_end),
                 "contact_theta_deg": None
                 if r.contact_theta is None
                 else math.degrees(r.contact_theta),
-                "interference_deg": None
-                if rng.interference is None
-                else math.degrees(rng.interference),
+                "range_end_deg": math.degrees(rng.end),
+                "range_end_reason": rng.end_reason,
+                "zero_thickness_end_deg": math.degrees(ideal.end),
                 "what_touches": r.contact_plates,
-                "geometry": rng.detail,
             }
         )
     return {"sizes": rows, "integrators": trade, "contact": contact}
@@ -295,14 +301,14 @@ def main() -> None:
             f"{r['max_fold_angle_error_deg']:.4f}°, loop gap {r['max_loop_gap']:.1e}, "
             f"{r['steps_per_s']:.0f} steps/s ({r['stop_reason']})"
         )
-    print("\n  first contact in MuJoCo vs geometric interference (zero thickness):")
+    print("\n  where the motion ends: MuJoCo vs the kinematic range (with the fold limit) vs")
+    print("  zero-thickness plates:")
     for r in mj["contact"]:
-        c, g = r["contact_theta_deg"], r["interference_deg"]
-        cs = "-" if c is None else f"{c:.2f}°"
-        gs = "-" if g is None else f"{g:.2f}°"
         print(
-            f"    n = {r['n']}, pattern {r['pattern']}, {r['thickness_m'] * 1e3:.1f} mm: "
-            f"contact {cs}, geometry {gs} ({r['geometry']}); touching: {r['what_touches']}"
+            f"    n = {r['n']}, pattern {r['pattern']}, {r['thickness_m'] * 1e3:.1f} mm "
+            f"(limit ±{r['fold_limit_deg']:.2f}°): MuJoCo {r['stop_reason']} at "
+            f"{r['stop_theta_deg']:.3f}°; range end {r['range_end_deg']:.3f}° "
+            f"({r['range_end_reason']}); zero thickness {r['zero_thickness_end_deg']:.2f}°"
         )
 
     j = res["job"]

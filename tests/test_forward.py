@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from origami_sim import lattice, pattern_count
@@ -39,10 +39,14 @@ def test_free_drive_rigidity(n: int, data: st.DataObject) -> None:
     )
     p = data.draw(st.integers(0, pattern_count(n) - 1))
     s = forward(n, p, gaps, "free")
-    if s.exists[0]:
-        cp = lattice(n).crease_pattern
-        L0 = edge_lengths(cp, cp.vertices)
-        assert np.abs(edge_lengths(cp, s.positions) - L0).max() < 1e-12
+    if not s.exists[0]:
+        # No state there (a lock): said so, with no numbers that could be mistaken for one.
+        assert np.isnan(s.positions[0]).all() and np.isnan(s.fold[0]).all()
+        assert s.margin[0] < 0
+    assume(s.exists[0])  # hypothesis draws again; too many misses fail its health check
+    cp = lattice(n).crease_pattern
+    L0 = edge_lengths(cp, cp.vertices)
+    assert np.abs(edge_lengths(cp, s.positions) - L0).max() < 1e-12
 
 
 def test_vectorised_equals_one_by_one() -> None:

@@ -135,3 +135,19 @@ def test_mirror_patterns_share_a_range() -> None:
         # The fold angles of the mirror are those of the pattern, negated.
         assert np.allclose(forward(4, p, 0.8).fold, -forward(4, q, 0.8).fold, atol=1e-12)
         assert got[p].end == pytest.approx(rp.end, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kw,needle",
+    [
+        ({"step": -1}, "step must be a grid step"),
+        ({"step": 0.0}, "step must be a grid step"),
+        ({"step": float("nan")}, "step must be a grid step"),
+        ({"chunk": 0}, "chunk must be a positive integer"),
+        ({"fold_limit": 0.0}, "fold_limit must be in"),
+        ({"fold_limit": 4.0}, "fold_limit must be in"),
+    ],
+)
+def test_folding_range_validates(kw: dict[str, float], needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        folding_range(3, 0, **kw)  # type: ignore[arg-type]
