@@ -143,52 +143,26 @@ def fold_angles_figure(
     if numerical is not None:
         ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
     top = 183 if quantity == "dihedral" else 178
-    if interference is not None:
-        ax.axvline(math.degrees(interference), color="k", ls="--", lw=1)
+    # Events on the drive axis: (θ, label, colour, line style, text side).
+    events = [
+        (interference, "interference", "k", "--", "left"),
+        (contact, "first contact", "tab:red", ":", "right"),
+        (lock, "lock", "tab:purple", "-.", "left"),
+        (crease_limit, "crease limit", "tab:brown", "--", "left"),
+    ]
+    for at, what, colour, style, side in events:
+        if at is None:
+            continue
+        ax.axvline(math.degrees(at), color=colour, ls=style, lw=1)
         ax.text(
-            math.degrees(interference),
+            math.degrees(at),
             top,
-            f"interference {math.degrees(interference):.2f}° ",
+            f"{what} {math.degrees(at):.2f}° ",
             rotation=90,
             va="top",
-            ha="left",
+            ha=side,
             fontsize=8,
-        )
-    if contact is not None:
-        ax.axvline(math.degrees(contact), color="tab:red", ls=":", lw=1.2)
-        ax.text(
-            math.degrees(contact),
-            top,
-            f"first contact {math.degrees(contact):.2f}° ",
-            rotation=90,
-            va="top",
-            ha="right",
-            fontsize=8,
-            color="tab:red",
-        )
-    if lock is not None:
-        ax.axvline(math.degrees(lock), color="tab:purple", ls="-.", lw=1)
-        ax.text(
-            math.degrees(lock),
-            top,
-            f"lock {math.degrees(lock):.2f}° ",
-            rotation=90,
-            va="top",
-            ha="left",
-            fontsize=8,
-            color="tab:purple",
-        )
-    if crease_limit is not None:
-        ax.axvline(math.degrees(crease_limit), color="tab:brown", ls="--", lw=1)
-        ax.text(
-            math.degrees(crease_limit),
-            top,
-            f"crease limit {math.degrees(crease_limit):.2f}° ",
-            rotation=90,
-            va="top",
-            ha="left",
-            fontsize=8,
-            color="tab:brown",
+            color=colour,
         )
     if not solid.all():
         ax.plot([], [], "--", color="0.4", lw=0.8, label="zero-thickness plates, beyond the limit")
