@@ -40,13 +40,12 @@ def test_piercing_and_near_miss() -> None:
 
 
 def test_four_plate_folds_all_the_way() -> None:
-    """Zero-thickness plates: no lock, no interference until θ = 0, where the gaps close: the
-    bottom plates ABF and BCD, which share only B, then lie on each other (and F on D)."""
+    """Zero-thickness plates: no lock, no interference until θ = 0, where the gaps close and F
+    lands on D (as the plates around them, which share only B, fold onto each other)."""
     for p in (0, 1):
         r = folding_range(2, p, fold_limit=math.pi)
         assert r.lock is None and r.crease_limit is None
-        assert r.interference == 0.0 and r.interference_kind == "plates"
-        assert r.detail is not None and "ABF x BCD" in r.detail
+        assert r.interference == 0.0 and r.detail in ("F meets D", "D meets F")
         assert r.end == 0.0
         X = forward(2, p, 0.0).positions[0]
         F, D = lattice(2).vertex_names.index("F"), lattice(2).vertex_names.index("D")
@@ -112,7 +111,9 @@ def test_no_interference_above_the_reported_angle() -> None:
     from origami_sim.kinematics.interference import _plate_hits
 
     r = folding_range(5, 1)
-    assert r.interference is not None and r.interference_kind == "plates"
+    # 4.0 meets 4.1 as plates 2.1-4.0-3.0 and 2.2-4.1-3.1 touch: one event, named by the
+    # vertices; the plate scan must agree that nothing touches above it.
+    assert r.interference is not None and r.interference_kind == "vertices"
     th = np.linspace(r.interference + 1e-6, math.pi / 3, 400)
     assert not _plate_hits(5, forward(5, 1, th).positions).any()
     assert _plate_hits(5, forward(5, 1, r.interference - 1e-6).positions).any()
@@ -151,3 +152,38 @@ def test_mirror_patterns_share_a_range() -> None:
 def test_folding_range_validates(kw: dict[str, float], needle: str) -> None:
     with pytest.raises(OrigamiError, match=needle):
         folding_range(3, 0, **kw)  # type: ignore[arg-type]
+
+
+def test_vertex_pair_test_agrees_with_the_separating_axis_test() -> None:
+    """The sector criterion against the SAT on the two triangles with 1e-3 of their shared
+    corner cut off, over states of every pattern of n = 2..4 (flat to θ = 0): the same
+    verdict for every pair, with hits among them."""
+    cut = 1e-3
+
+    def quad(T: np.ndarray, c: int) -> list[np.ndarray]:
+        p, q, r = T[c], T[(c + 1) % 3], T[(c + 2) % 3]
+        a = p + cut * (q - p) / np.linalg.norm(q - p)
+        b = p + cut * (r - p) / np.linalg.norm(r - p)
+        return [np.array([a, q, r]), np.array([a, r, b])]
+
+    hits = total = 0
+    for n in (2, 3, 4):
+        cp = lattice(n).crease_pattern
+        vp = VertexPairs.of(cp)
+        for p in range(2 ** (n - 1)):
+            for th in np.linspace(0.0, math.pi / 3, 9):
+                st = forward(n, p, th)
+                if not st.exists[0]:
+                    continue
+                P = st.positions[0][cp.faces]
+                got = vertex_pair_hits(P, vp)
+                for k, ((i, j), (ci, cj)) in enumerate(zip(vp.pairs, vp.corners, strict=True)):
+                    sat = any(
+                        bool(triangles_intersect(x, y))
+                        for x in quad(P[i], int(ci))
+                        for y in quad(P[j], int(cj))
+                    )
+                    assert got[k] == sat, (n, p, th, k)
+                hits += int(got.sum())
+                total += got.size
+    assert hits > 10 and total > 1000

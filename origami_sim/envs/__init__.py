@@ -6,6 +6,9 @@ Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim
   angle and hold it;
 * ``OrigamiCompact-v0`` (:class:`~origami_sim.envs.compact.OrigamiCompactEnv`): with the free
   drive, fold as compactly as possible without plates touching.
+
+Both have a native vector version (:mod:`origami_sim.envs.vector`):
+``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
 """
 
 from __future__ import annotations
@@ -20,11 +23,15 @@ def register() -> None:
     """Register both environments (idempotent)."""
     if FOLD_ID not in gym.registry:
         gym.register(
-            id=FOLD_ID, entry_point="origami_sim.envs.fold:OrigamiFoldEnv", max_episode_steps=300
+            id=FOLD_ID,
+            entry_point="origami_sim.envs.fold:OrigamiFoldEnv",
+            vector_entry_point="origami_sim.envs.vector:make_fold_vector",
+            max_episode_steps=300,
         )
     if COMPACT_ID not in gym.registry:
         gym.register(
             id=COMPACT_ID,
             entry_point="origami_sim.envs.compact:OrigamiCompactEnv",
+            vector_entry_point="origami_sim.envs.vector:make_compact_vector",
             max_episode_steps=500,
         )

@@ -153,10 +153,13 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         # Out-of-range actions are clipped to [-1, 1] (documented in the env's manual).
         return np.clip(a, -1.0, 1.0)
 
-    def _advance(self, action: NDArray[np.float64]) -> None:
-        """Move the drive targets by at most max_rate·dt and step frame_skip times."""
+    def _set_ctrl(self, action: NDArray[np.float64]) -> None:
+        """Move the drive targets by at most max_rate·dt (clipped to the actuator range)."""
         ctrl = self.data.ctrl + action * self.max_rate * self.dt
         self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
+
+    def _physics(self) -> None:
+        """Step frame_skip times (MuJoCo only: safe to run in a thread, mj_step drops the GIL)."""
         self._diverged = None
         for _ in range(self.frame_skip):
             mujoco.mj_step(self.model, self.data)
@@ -166,6 +169,23 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         # control step sees every one of them.
         self._diverged = health.diverged(self.data)
 
+    def _advance(self, action: NDArray[np.float64]) -> None:
+        """Move the drive targets by at most max_rate·dt and step frame_skip times."""
+        self._set_ctrl(action)
+        self._physics()
+
+    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        a = self._check_action(action)
+        self._advance(a)
+        return self._complete(a, self.measure())
+
+    def _complete(
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        """The step's return from the action taken and the state measured after it (the
+        task's part; the vector env measures all its envs at once and calls this)."""
+        raise NotImplementedError
+
     def _reset_sim(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         noise = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
@@ -173,7 +193,9 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.data.qvel[:] = noise
         mujoco.mj_forward(self.model, self.data)
 
-    def _common_info(self, fold: Array, gaps: Array, loop: float) -> dict[str, Any]:
+    def _common_info(
+        self, fold: Array, gaps: Array, loop: float, contact: bool | None = None
+    ) -> dict[str, Any]:
         error = float("nan")
         if self.analytic_info:  # closed form at the measured gaps (~0.2 ms for nine plates)
             analytic, err = error_at_gaps(self.n, self.pattern, gaps[None, :], fold[None, :])
@@ -183,7 +205,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
             "drive_angles": gaps.copy(),
             "fold_angles": fold.copy(),
             "loop_gap": loop,
-            "contact": self.in_contact(fold),
+            "contact": self.in_contact(fold) if contact is None else contact,
             "analytic_error": error,
             "diverged": self._diverged,
         }

@@ -168,10 +168,10 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         info.update(footprint=area, height=height)
         return self._obs(fold, gaps, area, height), info
 
-    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        a = self._check_action(action)
-        self._advance(a)
-        fold, gaps, loop = self.measure()
+    def _complete(
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        fold, gaps, loop = measured
         failure = self._failure(loop)
         contact = self.in_contact(fold)
         area, height = self._shape() if failure is None else (1.0, 0.0)
@@ -179,7 +179,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         ctrl = self.ctrl_cost_weight * float(a @ a)
         penalty = self.contact_penalty if contact else 0.0
         reward = compact - ctrl - penalty
-        info = self._common_info(fold, gaps, loop)
+        info = self._common_info(fold, gaps, loop, contact)
         info.update(
             footprint=area,
             height=height,

@@ -148,17 +148,17 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         info["target"] = self.target
         return self._obs(fold, gaps), info
 
-    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        a = self._check_action(action)
-        self._advance(a)
-        fold, gaps, loop = self.measure()
+    def _complete(
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        fold, gaps, loop = measured
         contact = self.in_contact(fold)
         failure = self._failure(loop)
         track = abs(float(np.mean(gaps)) - self.target) / THETA_FLAT
         ctrl = self.ctrl_cost_weight * float(a @ a)
         penalty = self.contact_penalty if contact else 0.0
         reward = -track - ctrl - penalty
-        info = self._common_info(fold, gaps, loop)
+        info = self._common_info(fold, gaps, loop, contact)
         info.update(
             target=self.target,
             reward_tracking=-track,

@@ -56,9 +56,6 @@ Array = NDArray[np.float64]
 #: Default plate thickness and crease bevel width [plate sides] (0.1 m plates: 2 mm, 10 mm).
 DEFAULT_THICKNESS = 0.02
 DEFAULT_BEVEL = 0.1
-#: Plates that share only a vertex are tested for intersection with the corner at that vertex
-#: cut off this far along both edges [plate sides]: they always touch at the vertex itself.
-VERTEX_CUT = 0.05
 
 
 def fold_limit(thickness: float, bevel: float) -> float:
@@ -124,39 +121,72 @@ class VertexPairs:
         )
 
 
-def _cut_corner(T: Array, corner: NDArray[np.intp], cut: float) -> Array:
-    """(K, 2, 3, 3) the triangles T (K, 3, 3) with ``corner`` (K,) cut off ``cut`` along both
-    edges, as the two triangles of the remaining quad."""
-    idx = np.arange(T.shape[0])
-    p = T[idx, corner]
-    q, r = T[idx, (corner + 1) % 3], T[idx, (corner + 2) % 3]
-    a = p + cut * (q - p) / np.linalg.norm(q - p, axis=-1, keepdims=True)
-    b = p + cut * (r - p) / np.linalg.norm(r - p, axis=-1, keepdims=True)
-    return np.stack([np.stack([a, q, r], axis=1), np.stack([a, r, b], axis=1)], axis=1)
+def _cross(a: Array, b: Array) -> Array:
+    """Cross product over the last axis (explicit components: far faster than np.cross on the
+    small arrays of one state)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
-def vertex_pair_hits(P: Array, vp: VertexPairs, cut: float = VERTEX_CUT) -> NDArray[np.bool_]:
-    """(..., K) which plates of ``vp`` intersect away from their shared vertex.
+def _dot(a: Array, b: Array) -> Array:
+    return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
+
+
+def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np.bool_]:
+    """(..., K) which plates of ``vp`` intersect anywhere but at their shared vertex.
+
+    Two triangles that share a vertex p intersect beyond it exactly when their sectors at p
+    (the cones of directions from p into each triangle) share a direction: their intersection
+    is convex and contains p, so with another point q it holds the whole segment p -> q, whose
+    direction lies in both sectors, and near p each triangle is its sector. Planes that cross
+    meet in the line along nA × nB: the test is whether it (either way) lies in both sectors.
+    Coplanar sectors overlap when a side of one lies strictly inside the other, and touch when
+    they have a side direction in common. Touching counts (within ``tol``, relative).
 
     Args:
         P: (..., F, 3, 3) every plate's corners [plate sides].
         vp: the K plate pairs that share one vertex.
-        cut: how much of each plate's corner at the shared vertex is left out [plate sides].
     """
     lead = P.shape[:-3]
     K = vp.pairs.shape[0]
     if K == 0:
         return np.zeros((*lead, 0), dtype=bool)
-    Pf = P.reshape(-1, *P.shape[-3:])
-    m = Pf.shape[0]
-    corner = np.tile(vp.corners, (m, 1))  # (m·K, 2)
-    A = _cut_corner(Pf[:, vp.pairs[:, 0]].reshape(-1, 3, 3), corner[:, 0], cut)
-    B = _cut_corner(Pf[:, vp.pairs[:, 1]].reshape(-1, 3, 3), corner[:, 1], cut)
-    # Each of the two triangles of one quad against each of the other's.
-    A4 = np.repeat(A, 2, axis=1)  # (m·K, 4, 3, 3): a0 a0 a1 a1
-    B4 = np.concatenate([B, B], axis=1)  # b0 b1 b0 b1
-    hit = triangles_intersect(A4.reshape(-1, 3, 3), B4.reshape(-1, 3, 3)).reshape(-1, 4)
-    return np.asarray(hit.any(axis=1)).reshape(*lead, K)
+    # Corners: the shared one and the two others, for each side of each pair: (K, 2, 3).
+    c = vp.corners[:, :, None] + np.arange(3)  # (K, 2, 3): shared, next, next-next
+    plate = np.broadcast_to(vp.pairs[:, :, None], c.shape)
+    Q = P[..., plate, c % 3, :]  # (..., K, 2, 3, 3)
+    s1 = Q[..., 1, :] - Q[..., 0, :]  # (..., K, 2, 3)
+    s2 = Q[..., 2, :] - Q[..., 0, :]
+    n = _cross(s1, s2)  # (..., K, 2, 3): each sector's normal
+    size = np.sqrt(_dot(n, n))  # |s1||s2| sin(angle)
+    len_s = np.sqrt(np.maximum(_dot(s1, s1), _dot(s2, s2)))
+    L = _cross(n[..., 0, :], n[..., 1, :])[..., None, :]  # (..., K, 1, 3)
+
+    def inside(d: Array, strict: bool) -> NDArray[np.bool_]:
+        # d within each sector s1 -> s2 (angle < π): (..., K, 2).
+        eps = tol * np.sqrt(_dot(d, d)) * size * len_s
+        a = _dot(_cross(s1, d), n)
+        b = _dot(_cross(d, s2), n)
+        return (a > eps) & (b > eps) if strict else (a >= -eps) & (b >= -eps)
+
+    crossing = np.sqrt(_dot(L[..., 0, :], L[..., 0, :])) > 1e-9 * size[..., 0] * size[..., 1]
+    hit_cross = inside(L, False).all(axis=-1) | inside(-L, False).all(axis=-1)
+    # Coplanar: a side of one strictly inside the other sector.
+    other1, other2 = s1[..., ::-1, :], s2[..., ::-1, :]
+    side_in = inside(other1, True) | inside(other2, True)
+
+    def same(x: Array, y: Array) -> NDArray[np.bool_]:  # same direction, not opposite
+        cr = _cross(x, y)
+        return (np.sqrt(_dot(cr, cr)) <= tol * np.sqrt(_dot(x, x) * _dot(y, y))) & (_dot(x, y) > 0)
+
+    # Touching along a common side direction counts too (the plates lie edge to edge).
+    a1, a2, b1, b2 = s1[..., 0, :], s2[..., 0, :], s1[..., 1, :], s2[..., 1, :]
+    touch = same(a1, b1) | same(a1, b2) | same(a2, b1) | same(a2, b2)
+    hit_flat = side_in.any(axis=-1) | touch
+    return np.asarray(np.where(crossing, hit_cross, hit_flat))
 
 
 def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.bool_]:
@@ -384,7 +414,9 @@ def _folding_range(n: int, pattern: int, step: float, chunk: int, limit: float) 
         if theta_v is None and g[-1] == 0.0 and (last < COINCIDENCE_TOL).any():
             p = int(np.argmax(last < COINCIDENCE_TOL))
             theta_v, detail_v = 0.0, f"{vn[vp[p, 0]]} meets {vn[vp[p, 1]]}"
-    if theta_p is not None and (theta_v is None or theta_p >= theta_v):
+    # A tie (to the refinement) is one event: two vertices meeting as their plates close onto
+    # each other (F meets H as BJH and CFJ fold together); it is named by the vertices.
+    if theta_p is not None and (theta_v is None or theta_p > theta_v + 10 * REFINE_TOL):
         inter, kind, detail = theta_p, "plates", detail_p
     elif theta_v is not None:
         inter, kind, detail = theta_v, "vertices", detail_v

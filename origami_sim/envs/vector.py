@@ -1,0 +1,240 @@
+"""Native vector environments: N copies of one task on one compiled model, physics in threads.
+
+``gym.make_vec("OrigamiFold-v0", num_envs=N, vectorization_mode="vector_entry_point")`` (and
+the same for OrigamiCompact-v0) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N
+``MjData``. A step validates and applies the N actions, steps the N physics in a persistent
+pool of native threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the
+envs for the whole control period), measures all N states in one batched NumPy call
+(:meth:`origami_sim.sim.Probe.measure` on stacked body poses), then finishes each env's reward,
+observation and info with the single env's own code, so the task is defined in one place.
+
+Gymnasium 1.x semantics: ``metadata["autoreset_mode"]`` is NEXT_STEP (an env that ended is
+reset by the next ``step``, whose action for it is ignored, returning its first observation,
+reward 0 and no termination); episodes are truncated at ``max_episode_steps`` (the registered
+value, as the TimeLimit wrapper of ``gym.make`` does); ``reset(seed=s)`` seeds env i with
+s + i; ``render()`` returns the first env's frame, or a tuple of all with
+``render_envs="all"``. With the same seeds and actions the trajectories are bit-identical to
+``gym.make_vec(..., vectorization_mode="sync")``: threading changes nothing in the arithmetic
+(tests/test_vector.py).
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import mujoco
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from numpy.typing import NDArray
+
+from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.errors import OrigamiError
+
+Array = NDArray[np.float64]
+
+
+class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
+    """N environments of one task class on one model (see the module docstring).
+
+    Args:
+        env_class: the single-env class (OrigamiFoldEnv or OrigamiCompactEnv).
+        num_envs: N >= 1.
+        max_episode_steps: truncation after this many steps per episode (None: never).
+        threads: worker threads for the physics (default: min(N, CPU count)).
+        render_envs: "first" (default) or "all".
+        **kwargs: the single env's arguments (plates, pattern, physical, ...).
+    """
+
+    metadata: dict[str, Any] = {  # noqa: RUF012
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+        "render_modes": ["rgb_array", "depth_array"],
+    }
+
+    def __init__(
+        self,
+        env_class: type[OrigamiBaseEnv],
+        num_envs: int,
+        max_episode_steps: int | None = None,
+        threads: int | None = None,
+        render_envs: str = "first",
+        **kwargs: Any,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise OrigamiError(f"num_envs must be a positive integer, got {num_envs!r}")
+        if max_episode_steps is not None and (
+            isinstance(max_episode_steps, bool)
+            or not isinstance(max_episode_steps, int)
+            or max_episode_steps < 1
+        ):
+            raise OrigamiError(
+                f"max_episode_steps must be a positive integer or None, got {max_episode_steps!r}"
+            )
+        if render_envs not in ("first", "all"):
+            raise OrigamiError(f"render_envs must be 'first' or 'all', got {render_envs!r}")
+        first = env_class(**kwargs)
+        # One compiled model, N MjData: the other envs are copies of the first that share its
+        # (read-only) model, description and probe and own their data and random generator.
+        self.envs: list[OrigamiBaseEnv] = [first] + [_sibling(first) for _ in range(num_envs - 1)]
+        self.num_envs = num_envs
+        self.max_episode_steps = max_episode_steps
+        self.render_envs = render_envs
+        self.render_mode = first.render_mode
+        self.single_observation_space = first.observation_space
+        self.single_action_space = first.action_space
+        self.observation_space = batch_space(first.observation_space, num_envs)
+        self.action_space = batch_space(first.action_space, num_envs)
+        self.metadata = {**self.metadata, "render_fps": first.metadata["render_fps"]}
+        self.spec = None
+        n_threads = threads if threads is not None else min(num_envs, os.cpu_count() or 1)
+        if isinstance(n_threads, bool) or not isinstance(n_threads, int) or n_threads < 1:
+            raise OrigamiError(f"threads must be a positive integer, got {threads!r}")
+        self._threads = n_threads
+        # Each worker steps a fixed, contiguous slice of the envs.
+        self._slices = [s for s in np.array_split(np.arange(num_envs), n_threads) if s.size]
+        self._pool = ThreadPoolExecutor(max_workers=len(self._slices)) if n_threads > 1 else None
+        self._elapsed = np.zeros(num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(num_envs, dtype=bool)
+        self._body_ids = first.probe.body_ids
+        self._closed = False
+
+    # -- Gymnasium API ------------------------------------------------------------------------
+
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        seeds = _seeds(seed, self.num_envs)
+        obs: list[Array] = []
+        infos: dict[str, Any] = {}
+        for i, (env, s) in enumerate(zip(self.envs, seeds, strict=True)):
+            o, info = env.reset(seed=s, options=options)
+            obs.append(o)
+            infos = self._add_info(infos, info, i)
+        self._elapsed[:] = 0
+        self._autoreset[:] = False
+        return np.stack(obs), infos
+
+    def step(
+        self, actions: Any
+    ) -> tuple[Array, NDArray[Any], NDArray[Any], NDArray[Any], dict[str, Any]]:
+        acts = np.asarray(actions, dtype=np.float64)
+        if acts.shape != self.action_space.shape:
+            raise ValueError(f"actions must have shape {self.action_space.shape}, got {acts.shape}")
+        stepping = ~self._autoreset
+        checked: dict[int, NDArray[np.float64]] = {}
+        for i in np.nonzero(stepping)[0].tolist():
+            checked[i] = self.envs[i]._check_action(acts[i])  # ValueError: nothing changed
+        for i, a in checked.items():
+            self.envs[i]._set_ctrl(a)
+        self._run_physics(stepping)
+        # One batched measurement of every env that stepped.
+        idx: list[int] = np.nonzero(stepping)[0].tolist()
+        measured: dict[int, tuple[Array, Array, float]] = {}
+        if idx:
+            probe = self.envs[0].probe
+            xpos = np.stack([self.envs[i].data.xpos[self._body_ids] for i in idx])
+            xmat = np.stack([self.envs[i].data.xmat[self._body_ids] for i in idx])
+            fold, gaps, loop = probe.measure(xpos, xmat)
+            for k, i in enumerate(idx):
+                measured[i] = (fold[k], gaps[k], float(loop[k]))
+        obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
+        rewards = np.zeros(self.num_envs)
+        terms = np.zeros(self.num_envs, dtype=bool)
+        truncs = np.zeros(self.num_envs, dtype=bool)
+        infos: dict[str, Any] = {}
+        for i, env in enumerate(self.envs):
+            if self._autoreset[i]:
+                o, info = env.reset()
+                self._elapsed[i] = 0
+            else:
+                o, r, term, _, info = env._complete(checked[i], measured[i])
+                self._elapsed[i] += 1
+                rewards[i], terms[i] = r, term
+                truncs[i] = (
+                    self.max_episode_steps is not None
+                    and self._elapsed[i] >= self.max_episode_steps
+                )
+            obs[i] = o
+            infos = self._add_info(infos, info, i)
+        self._autoreset = terms | truncs
+        return obs, rewards, terms, truncs, infos
+
+    def render(self) -> Any:
+        if self.render_envs == "first":
+            return self.envs[0].render()
+        frames = [e.render() for e in self.envs]
+        return tuple(f for f in frames if f is not None)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+        for e in self.envs:
+            e.close()
+
+    # -- physics ------------------------------------------------------------------------------
+
+    def _run_physics(self, mask: NDArray[np.bool_]) -> None:
+        def work(sl: NDArray[np.intp]) -> None:
+            for i in sl:
+                if mask[i]:
+                    self.envs[i]._physics()
+
+        if self._pool is None:
+            work(np.arange(self.num_envs))
+            return
+        for f in [self._pool.submit(work, sl) for sl in self._slices]:
+            f.result()  # re-raises a worker's exception here
+
+
+def first_shape(space: Any) -> tuple[int, ...]:
+    """The shape of a Box space's samples."""
+    return tuple(int(d) for d in space.shape)
+
+
+def _sibling(env: OrigamiBaseEnv) -> OrigamiBaseEnv:
+    """A copy of ``env`` sharing its model, description and probe, with its own MjData."""
+    other = copy.copy(env)
+    other.data = mujoco.MjData(env.model)
+    other._renderer = None
+    other._render_error = None
+    other._np_random = None
+    other._np_random_seed = None
+    other._diverged = None
+    other.metadata = dict(env.metadata)
+    return other
+
+
+def _seeds(seed: int | list[int | None] | None, n: int) -> list[int | None]:
+    if seed is None:
+        return [None] * n
+    if isinstance(seed, int) and not isinstance(seed, bool):
+        return [seed + i for i in range(n)]
+    if not isinstance(seed, list):
+        raise ValueError(f"reset(seed=...) takes an int, a list of {n} seeds or None")
+    seeds = list(seed)
+    if len(seeds) != n:
+        raise ValueError(f"reset(seed=...) needs {n} seeds, got {len(seeds)}")
+    return seeds
+
+
+def make_fold_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
+    """``vector_entry_point`` of OrigamiFold-v0."""
+    from origami_sim.envs.fold import OrigamiFoldEnv
+
+    return OrigamiVectorEnv(OrigamiFoldEnv, num_envs, **kwargs)
+
+
+def make_compact_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
+    """``vector_entry_point`` of OrigamiCompact-v0."""
+    from origami_sim.envs.compact import OrigamiCompactEnv
+
+    return OrigamiVectorEnv(OrigamiCompactEnv, num_envs, **kwargs)
+
+
+__all__ = ["OrigamiVectorEnv", "make_compact_vector", "make_fold_vector"]
