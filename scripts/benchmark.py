@@ -16,6 +16,7 @@ import argparse
 import functools
 import json
 import math
+import os
 import platform
 import sys
 import time
@@ -214,6 +215,53 @@ def bench_envs(k: int = 300) -> dict[str, Any]:
     return {"single": rows, "vector": vec}
 
 
+def bench_vector(sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100) -> dict[str, Any]:
+    """Native vector env (gym.make_vec vector_entry_point) against the single env and raw
+    physics, nine plates, analytic info off: env steps per second (all N envs), in one run."""
+    import gymnasium as gym
+    import mujoco
+
+    env = gym.make("OrigamiFold-v0", analytic_info=False, target=0.8)
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
+    single = k / best_of(functools.partial(_env_steps, env, zero, k), 3)
+    u = env.unwrapped
+    model, data = u.model, mujoco.MjData(u.model)  # type: ignore[attr-defined]
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    fs = u.frame_skip  # type: ignore[attr-defined]
+    raw = k / best_of(functools.partial(_steps, model, data, k * fs), 3)
+    env.close()
+    rows = []
+    for n in sizes:
+        v = gym.make_vec(
+            "OrigamiFold-v0",
+            num_envs=n,
+            vectorization_mode="vector_entry_point",
+            analytic_info=False,
+            target=0.8,
+        )
+        v.reset(seed=0)
+        act = np.zeros(v.action_space.shape or (n, 1), dtype=np.float32)
+        kk = max(10, k // n)
+
+        def run(v: Any = v, act: Any = act, kk: int = kk) -> None:
+            for _ in range(kk):
+                v.step(act)
+
+        rate = n * kk / best_of(run, 3)
+        v.close()
+        rows.append(
+            {
+                "num_envs": n,
+                "env_steps_per_s": rate,
+                "vs_single": rate / single,
+                # Ideal on this machine: raw physics on every core (2 here) in parallel.
+                "overhead_vs_ideal": raw * min(n, os.cpu_count() or 1) / rate - 1,
+            }
+        )
+    return {"single_env_steps_per_s": single, "raw_control_steps_per_s": raw, "rows": rows}
+
+
 def bench_job() -> dict[str, Any]:
     """The default main job (nine-plate, with video) end to end, and where the time goes."""
     import tempfile
@@ -254,6 +302,7 @@ def main() -> None:
         "mujoco": bench_mujoco(),
         "job": bench_job(),
         "envs": bench_envs(),
+        "vector": bench_vector(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -329,6 +378,18 @@ def main() -> None:
         )
     for r in ev["vector"]:
         print(f"  make_vec {r['mode']:>5}, 2 envs: {r['env_steps_per_s']:.0f} env steps/s")
+    vec = res["vector"]
+    print(
+        f"\nNative vector env (make_vec vector_entry_point, nine plates, analytic info off): "
+        f"single env {vec['single_env_steps_per_s']:.0f} steps/s, raw physics "
+        f"{vec['raw_control_steps_per_s']:.0f} control steps/s per core"
+    )
+    for r in vec["rows"]:
+        print(
+            f"  N = {r['num_envs']:>2}: {r['env_steps_per_s']:6.0f} env steps/s = "
+            f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); "
+            f"{100 * r['overhead_vs_ideal']:.0f}% under raw physics on every core"
+        )
 
 
 if __name__ == "__main__":

@@ -177,13 +177,15 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
     def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
         a = self._check_action(action)
         self._advance(a)
-        return self._complete(a, self.measure())
+        fold, gaps, loop = self.measure()
+        return self._complete(a, (fold, gaps, loop, self.in_contact(fold)))
 
     def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
     ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        """The step's return from the action taken and the state measured after it (the
-        task's part; the vector env measures all its envs at once and calls this)."""
+        """The step's return from the action taken and the state measured after it: fold
+        angles, gaps, loop gap and whether plates touch (the task's part; the vector env
+        measures all its envs at once and calls this)."""
         raise NotImplementedError
 
     def _reset_sim(self) -> None:

@@ -169,11 +169,10 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         return self._obs(fold, gaps, area, height), info
 
     def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
     ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        fold, gaps, loop = measured
+        fold, gaps, loop, contact = measured
         failure = self._failure(loop)
-        contact = self.in_contact(fold)
         area, height = self._shape() if failure is None else (1.0, 0.0)
         compact = (1.0 - area) - self.height_weight * height
         ctrl = self.ctrl_cost_weight * float(a @ a)

@@ -149,10 +149,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         return self._obs(fold, gaps), info
 
     def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float]
+        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
     ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        fold, gaps, loop = measured
-        contact = self.in_contact(fold)
+        fold, gaps, loop, contact = measured
         failure = self._failure(loop)
         track = abs(float(np.mean(gaps)) - self.target) / THETA_FLAT
         ctrl = self.ctrl_cost_weight * float(a @ a)

@@ -5,7 +5,8 @@ the same for OrigamiCompact-v0) builds an :class:`OrigamiVectorEnv`: one MuJoCo 
 ``MjData``. A step validates and applies the N actions, steps the N physics in a persistent
 pool of native threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the
 envs for the whole control period), measures all N states in one batched NumPy call
-(:meth:`origami_sim.sim.Probe.measure` on stacked body poses), then finishes each env's reward,
+(:meth:`origami_sim.sim.Probe.measure` on stacked body poses, and the plates' contact test),
+then finishes each env's reward,
 observation and info with the single env's own code, so the task is defined in one place.
 
 Gymnasium 1.x semantics: ``metadata["autoreset_mode"]`` is NEXT_STEP (an env that ended is
@@ -33,6 +34,7 @@ from numpy.typing import NDArray
 
 from origami_sim.envs.base import OrigamiBaseEnv
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.interference import vertex_pair_hits
 
 Array = NDArray[np.float64]
 
@@ -132,14 +134,20 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         self._run_physics(stepping)
         # One batched measurement of every env that stepped.
         idx: list[int] = np.nonzero(stepping)[0].tolist()
-        measured: dict[int, tuple[Array, Array, float]] = {}
+        measured: dict[int, tuple[Array, Array, float, bool]] = {}
         if idx:
-            probe = self.envs[0].probe
+            first = self.envs[0]
+            probe = first.probe
             xpos = np.stack([self.envs[i].data.xpos[self._body_ids] for i in idx])
             xmat = np.stack([self.envs[i].data.xmat[self._body_ids] for i in idx])
             fold, gaps, loop = probe.measure(xpos, xmat)
+            # Whether plates touch, as OrigamiBaseEnv.contact_kind decides it, for all at once.
+            ncon = np.array([self.envs[i].data.ncon for i in idx])
+            at_limit = np.abs(fold).max(axis=1, initial=0.0) >= first._limit
+            crossed = vertex_pair_hits(probe.vertices(xpos, xmat), probe.vertex_pairs)
+            contact = (ncon > 0) | at_limit | crossed.any(axis=1)
             for k, i in enumerate(idx):
-                measured[i] = (fold[k], gaps[k], float(loop[k]))
+                measured[i] = (fold[k], gaps[k], float(loop[k]), bool(contact[k]))
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)
