@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.branches import count_branches
+from origami_sim.kinematics.branches import MAX_ENUMERATED_N, count_branches
 from origami_sim.kinematics.constraints import RANK_RTOL, constraint_system, mobility
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, FoldingRange, folding_range
@@ -61,35 +61,36 @@ class DofState:
     smallest_nonzero: float  # σ_rank / σ_max: how clearly the rank is separated
 
 
-def folded_gaps(n: int, drive: Drive, end: float) -> Array:
-    """A folded state inside the branch's range: halfway from flat to its end; free drive
-    spreads the gaps by ±10 % of the fold so that they are unequal."""
+def folded_gaps(n: int, drive: Drive, end: float, pattern: int = 0) -> Array:
+    """A folded state inside ``pattern``'s range: halfway from flat to its ``end``; the free
+    drive spreads the gaps by ±10 % of the fold so that they are unequal."""
     theta = THETA_FLAT - 0.5 * (THETA_FLAT - end)
     if drive == "symmetric" or n < 3:
         return np.full(max(n - 1, 0), theta)
     spread = 0.1 * (THETA_FLAT - theta)
     for _ in range(20):
         gaps = theta + spread * np.linspace(-1.0, 1.0, n - 1)
-        if forward(n, 0, gaps, "free").exists[0]:
+        if forward(n, pattern, gaps, "free").exists[0]:
             return gaps
         spread /= 2
     raise OrigamiError(f"no folded free-drive state found for n = {n}")  # pragma: no cover
 
 
-def dof_table(n: int, end: float | None = None) -> list[DofState]:
-    """DOF under the symmetric and the free drive, flat and folded (pattern 0's branch)."""
+def dof_table(n: int, end: float | None = None, pattern: int = 0) -> list[DofState]:
+    """DOF under the symmetric and the free drive, flat and folded on ``pattern``'s branch
+    (``end``: that branch's range end, computed when not given)."""
     lat = lattice(n)
     if end is None:
-        end = folding_range(n, 0).end
+        end = folding_range(n, pattern).end
     out = []
     for drive in ("symmetric", "free"):
-        system = constraint_system(lat.mechanism(0, drive))
+        system = constraint_system(lat.mechanism(pattern, drive))
         for state in ("flat", "folded"):
             if state == "flat" or n == 1:
                 gaps = np.full(n - 1, THETA_FLAT)
             else:
-                gaps = folded_gaps(n, drive, end)
-            X = forward(n, 0, gaps, "free").positions[0]
+                gaps = folded_gaps(n, drive, end, pattern)
+            X = forward(n, pattern, gaps, "free").positions[0]
             mob = mobility(system.jacobian(X.ravel()))
             out.append(DofState(drive, state, gaps, mob.shape, mob.null_dim, mob.gap))
     return out
@@ -131,7 +132,7 @@ def analyze(
     for d in dof:
         table[d.drive][d.state] = d.null_dim
         shapes[d.drive][d.state] = list(d.shape)
-    branches = count_branches(n)
+    branches = count_branches(n) if n <= MAX_ENUMERATED_N else None
     out: dict[str, Any] = {
         "n": n,
         "plates": n * n,
@@ -143,9 +144,10 @@ def analyze(
         "rank_rtol": RANK_RTOL,
         "patterns": {
             "formula": 2 ** (n - 1),
-            "enumerated": branches.count,
-            "candidates": branches.candidates,
-            "row_uniform": branches.row_uniform,
+            # None above MAX_ENUMERATED_N: not enumerated (see kinematics.branches).
+            "enumerated": None if branches is None else branches.count,
+            "candidates": 2**lat.n_rhombi,
+            "row_uniform": None if branches is None else branches.row_uniform,
         },
         "ranges": [
             {

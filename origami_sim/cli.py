@@ -133,11 +133,17 @@ def cmd_analyze(args: argparse.Namespace) -> int:
             f"{pj['null_dim_flat']} flat"
         )
     p = res["patterns"]
-    print(
-        f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']}; enumerated "
-        f"{p['enumerated']} of {p['candidates']} tent choices "
-        f"({'one diagonal sign per row' if p['row_uniform'] else 'not row-uniform'})"
-    )
+    if p["enumerated"] is None:
+        print(
+            f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']} (not enumerated above "
+            f"n = 14: verified by enumeration for n <= 14)"
+        )
+    else:
+        print(
+            f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']}; enumerated "
+            f"{p['enumerated']} of {p['candidates']} tent choices "
+            f"({'one diagonal sign per row' if p['row_uniform'] else 'not row-uniform'})"
+        )
     plates = (
         "zero-thickness plates (no crease limit)"
         if phys is None
@@ -348,6 +354,43 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     s.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from origami_sim.outdir import default_name
+    from origami_sim.sweep import PARAMETERS, SweepSpec, parse_values, run_sweep
+
+    spec = SweepSpec(swept={}) if args.config is None else SweepSpec.from_toml(Path(args.config))
+    for name in PARAMETERS:
+        text = getattr(args, name, None)
+        if text is None:
+            continue
+        vals = parse_values(name, text)
+        if name in spec.swept or name in spec.fixed:
+            raise OrigamiError(f"--{name.replace('_', '-')} is given both here and in --config")
+        if len(vals) == 1:
+            spec.fixed[name] = vals[0]
+        else:
+            spec.swept[name] = vals
+    if args.samples is not None:
+        spec.samples = args.samples
+        spec.sample_seed = args.sample_seed
+    out = Path(args.out) if args.out else Path("sweeps") / default_name("sweep")
+    rows = run_sweep(
+        spec,
+        out,
+        jobs=args.jobs,
+        ray=args.ray,
+        resume=args.resume,
+        stream=None if args.quiet else sys.stderr,
+    )
+    bad = [r for r in rows if r["status"] != "passed"]
+    if not args.quiet:
+        print(
+            f"{len(rows)} points: {len(rows) - len(bad)} passed, {len(bad)} failed or invalid; "
+            f"table {out / 'results.csv'}, figure {out / 'summary.png'}"
+        )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
@@ -395,6 +438,31 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_simulate_arguments(s)
     s.set_defaults(func=cmd_simulate)
+    w = sub.add_parser(
+        "sweep",
+        help="many simulate runs over a grid of options: one table, one figure",
+        formatter_class=_Help,
+    )
+    from origami_sim.sweep import PARAMETERS
+
+    for name in PARAMETERS:
+        w.add_argument(
+            f"--{name.replace('_', '-')}",
+            dest=name,
+            default=None,
+            help=f"{name}: V or V1,V2,... or start:stop:count (as simulate's option)",
+        )
+    w.add_argument("--config", default=None, help="TOML file with [sweep] and [fixed] tables")
+    w.add_argument("--samples", type=int, default=None, help="run K random points of the grid")
+    w.add_argument("--sample-seed", type=int, default=0, help="seed of --samples")
+    w.add_argument("--jobs", type=int, default=1, help="local worker processes")
+    w.add_argument(
+        "--ray", default=None, help="run on Ray instead: auto (a running cluster), an address"
+    )
+    w.add_argument("--resume", action="store_true", help="skip points already in --out")
+    w.add_argument("--out", default=None, help="sweep folder (default: sweeps/sweep-<time>-<id>)")
+    w.add_argument("--quiet", action="store_true", help="no progress")
+    w.set_defaults(func=cmd_sweep)
     return p
 
 
@@ -410,10 +478,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         # SIGTERM/SIGHUP arrive as job.Terminated (a KeyboardInterrupt with the signal number).
         signum = getattr(e, "signum", 2)
         name = "SIGINT" if signum == 2 else str(e)
-        print(
-            f"\n{PROG}: interrupted ({name}); nothing was left in the output folder",
-            file=sys.stderr,
+        what = (
+            "finished points are in results.csv; --resume continues"
+            if args.command == "sweep"
+            else "nothing was left in the output folder"
         )
+        print(f"\n{PROG}: interrupted ({name}); {what}", file=sys.stderr)
         return 128 + signum
 
 

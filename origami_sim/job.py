@@ -78,6 +78,9 @@ class JobOptions:
     bevel: float | None = None  # [m]; None: side / 10
     timestep: float | None = None  # None: mjcf.default_timestep
     gravity: bool = True
+    integrator: str = "rk4"
+    servo_hz: float = 10.0
+    servo_damping: float = 1.0
     out: Path | None = None
     video: bool = True
     video_settings: VideoSettings = field(default_factory=VideoSettings)
@@ -117,6 +120,9 @@ class JobOptions:
             bevel=self.bevel,
             timestep=self.timestep,
             gravity=self.gravity,
+            integrator=self.integrator,
+            servo_hz=self.servo_hz,
+            servo_damping=self.servo_damping,
         )
 
     def out_dir(self) -> Path:
@@ -207,15 +213,14 @@ def _say(opt: JobOptions, text: str = "") -> None:
 def _analysis(opt: JobOptions, phys: Any) -> Any:
     """Print what the kinematics says of the mechanism; return its folding range."""
     from origami_sim.analysis import dof_table
-    from origami_sim.kinematics.branches import count_branches
+    from origami_sim.kinematics.branches import MAX_ENUMERATED_N, count_branches
     from origami_sim.kinematics.interference import folding_range
 
     n, p = opt.n, opt.pattern
     rng = folding_range(n, p, fold_limit=phys.fold_limit)
     if opt.quiet or opt.json:
         return rng
-    branches = count_branches(n)
-    dof = {(d.drive, d.state): d.null_dim for d in dof_table(n, rng.end)}
+    dof = {(d.drive, d.state): d.null_dim for d in dof_table(n, rng.end, p)}
     deg = math.degrees
     _say(opt, f"{n * n}-plate rigid origami mechanism, pattern {p}, {opt.drive} drive")
     _say(
@@ -224,11 +229,15 @@ def _analysis(opt: JobOptions, phys: Any) -> Any:
         f"{dof[('symmetric', 'folded')]} folded / {dof[('symmetric', 'flat')]} flat; free "
         f"drive {dof[('free', 'folded')]} folded / {dof[('free', 'flat')]} flat",
     )
-    _say(
-        opt,
-        f"  folding patterns: 2^(n-1) = {branches.formula} by eq. (1), {branches.count} "
-        f"by enumeration of {branches.candidates} tent choices",
-    )
+    if n <= MAX_ENUMERATED_N:
+        branches = count_branches(n)
+        _say(
+            opt,
+            f"  folding patterns: 2^(n-1) = {branches.formula} by eq. (1), {branches.count} "
+            f"by enumeration of {branches.candidates} tent choices",
+        )
+    else:
+        _say(opt, f"  folding patterns: 2^(n-1) = {2 ** (n - 1)} by eq. (1) (not enumerated)")
     lock = "none" if rng.lock is None else f"{deg(rng.lock):.2f}°"
     inter = "none" if rng.interference is None else f"{deg(rng.interference):.2f}° ({rng.detail})"
     _say(opt, f"  folding range of pattern {p}: 60° -> lock {lock}, first interference {inter}")

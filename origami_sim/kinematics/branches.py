@@ -31,6 +31,11 @@ from origami_sim.pattern import THETA_FLAT, check_n, lattice
 EPSILONS = (1e-2, 1e-3, 1e-4)
 #: Exhaustive search cap (2^R candidates).
 MAX_EXHAUSTIVE_RHOMBI = 15
+#: The pruned search is exact up to here. Above, the probe ε no longer sits in the part of
+#: the range where every branch's margins grow like ε (n = 15, 16 disagree across EPSILONS),
+#: and its 2^(n-1) survivors of ~n²/2 vertices each outgrow memory (n = 20: ~3 GB). A
+#: simulation of one pattern never needs the count; analyze reports eq. (1) there unverified.
+MAX_ENUMERATED_N = 14
 
 
 @dataclass(frozen=True)
@@ -95,8 +100,16 @@ def count_branches_exhaustive(n: int) -> BranchCount:
 
 
 def count_branches(n: int) -> BranchCount:
-    """Pruned search: place rhombi in order and drop partial candidates that cannot close."""
-    lat = lattice(check_n(n))
+    """Pruned search: place rhombi in order and drop partial candidates that cannot close.
+
+    For n <= :data:`MAX_ENUMERATED_N`; larger n is refused with the reason.
+    """
+    if check_n(n) > MAX_ENUMERATED_N:
+        raise OrigamiError(
+            f"the branch enumeration is exact for n <= {MAX_ENUMERATED_N}; n = {n} has "
+            f"2^{n - 1} branches by eq. (1), which is not enumerated there"
+        )
+    lat = lattice(n)
     R = lat.n_rhombi
     per_eps = []
     for eps in EPSILONS:

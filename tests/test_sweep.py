@@ -1,0 +1,142 @@
+"""Sweeps: parsing, bad specs, failing points as rows, interruption and resume, and the same
+rows on the local pool and on a local Ray instance."""
+
+import csv
+import importlib.util
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from origami_sim import OrigamiError
+from origami_sim.cli import main
+from origami_sim.sweep import (
+    TIMING_COLUMNS,
+    LocalPool,
+    SweepSpec,
+    parse_values,
+    point_key,
+    run_sweep,
+)
+
+FAST = {"duration": 0.3}
+
+
+def _rows(path: Path) -> list[dict[str, str]]:
+    with (path / "results.csv").open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _comparable(rows: list[dict[str, str]]) -> list[dict[str, str]]:
+    return [{k: v for k, v in r.items() if k not in (*TIMING_COLUMNS, "folder")} for r in rows]
+
+
+def test_values() -> None:
+    assert parse_values("plates", "4,9,16") == [4, 9, 16]
+    assert parse_values("thickness", "0.001:0.003:3") == pytest.approx([0.001, 0.002, 0.003])
+    assert parse_values("seed", "0:3:4") == [0, 1, 2, 3]
+    assert parse_values("gravity", "true,false") == [True, False]
+    assert parse_values("drive", "symmetric,free") == ["symmetric", "free"]
+
+
+@pytest.mark.parametrize(
+    "name,text,needle",
+    [
+        ("plates", "4,,9", "comma-separated"),
+        ("plates", "x", "integers"),
+        ("thickness", "1:2", "start:stop:count"),
+        ("thickness", "a:b:3", "not numbers"),
+        ("thickness", "0:1:0", "count >= 1"),
+        ("thickness", "nan", "finite"),
+        ("plates", "4,4", "more than once"),
+        ("colour", "red", "cannot sweep"),
+        ("drive", "a:b:2", "start:stop:count"),
+    ],
+)
+def test_bad_values(name: str, text: str, needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        parse_values(name, text)
+
+
+def test_bad_specs_are_one_line_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for args, needle in (
+        (["--plates", "4"], "nothing to sweep"),
+        (["--plates", "4,9", "--jobs", "0"], "--jobs"),
+        (["--plates", "4,,9"], "comma-separated"),
+        (["--config", str(tmp_path / "missing.toml")], "cannot read"),
+    ):
+        code = main(["sweep", "--out", str(tmp_path / "s"), "--quiet", *args])
+        err = capsys.readouterr().err
+        assert code == 2 and needle in err and err.count("\n") == 1, err
+
+
+def test_toml_config(tmp_path: Path) -> None:
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(
+        'samples = 3\n[sweep]\nplates = [4, 9]\nthickness = "0.001:0.002:2"\n'
+        "[fixed]\nduration = 0.3\n"
+    )
+    spec = SweepSpec.from_toml(cfg)
+    pts = spec.points()
+    assert len(pts) == 3 and all(p["duration"] == 0.3 for p in pts)
+    cfg.write_text("[sweep]\nplates = [4, 9]\n[extra]\n")
+    with pytest.raises(OrigamiError, match="unknown table"):
+        SweepSpec.from_toml(cfg)
+
+
+def test_a_failing_point_is_a_row_and_the_sweep_goes_on(tmp_path: Path) -> None:
+    """Pattern 2 does not exist for 4 plates: that point is an 'invalid' row with the reason;
+    the other points run."""
+    spec = SweepSpec({"plates": [4, 9], "pattern": [0, 2]}, FAST)
+    rows = run_sweep(spec, tmp_path / "s", jobs=2, stream=None)
+    by = {(int(r["plates"]), int(r["pattern"])): r for r in rows}
+    assert by[(4, 2)]["status"] == "invalid" and "0..1" in by[(4, 2)]["reason"]
+    assert all(by[k]["status"] == "passed" for k in ((4, 0), (9, 0), (9, 2)))
+    assert (tmp_path / "s" / "summary.png").is_file()
+    table = _rows(tmp_path / "s")
+    assert [r["key"] for r in table] == [point_key(i, p) for i, p in enumerate(spec.points())]
+    for r in table:
+        if r["status"] == "passed":
+            assert (Path(r["folder"]) / "summary.json").is_file()
+
+
+class _Interrupting(LocalPool):
+    """The local pool, interrupted (as by Ctrl-C) after the first finished point."""
+
+    def run(self, todo: list[tuple[int, dict[str, Any], str]]):  # type: ignore[no-untyped-def]
+        for k, item in enumerate(super().run(todo)):
+            if k == 1:
+                raise KeyboardInterrupt
+            yield item
+
+
+def test_interrupt_keeps_finished_rows_and_resume_does_the_rest(tmp_path: Path) -> None:
+    spec = SweepSpec({"plates": [4, 9], "seed": [0, 1]}, FAST)
+    out = tmp_path / "s"
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, stream=None, engine_factory=lambda: _Interrupting(1))
+    first = _rows(out)
+    assert len(first) == 1 and first[0]["status"] == "passed"
+    assert (Path(first[0]["folder"]) / "summary.json").is_file()
+    with pytest.raises(OrigamiError, match="--resume"):
+        run_sweep(spec, out, stream=None)
+    rows = run_sweep(spec, out, resume=True, stream=None)
+    assert len(rows) == 4 and all(r["status"] == "passed" for r in rows)
+    again = _rows(out)
+    # The finished point was not run again: its row (wall time included) is unchanged.
+    assert [r for r in again if r["key"] == first[0]["key"]] == first
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed")
+def test_local_pool_and_ray_give_the_same_rows(tmp_path: Path) -> None:
+    import ray
+
+    spec = SweepSpec({"plates": [4, 9], "thickness": [0.001, 0.003]}, FAST)
+    local = run_sweep(spec, tmp_path / "local", jobs=2, stream=None)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        remote = run_sweep(spec, tmp_path / "ray", ray="auto", stream=None)
+    finally:
+        ray.shutdown()
+    assert all(r["status"] == "passed" for r in local + remote)
+    assert _comparable(_rows(tmp_path / "local")) == _comparable(_rows(tmp_path / "ray"))
