@@ -5,8 +5,8 @@
 
 Creates ``.venv`` beside the project (or reuses it), installs the package with its ``test``,
 ``dev`` and ``cluster`` extras, then runs ``ruff check``, ``ruff format --check``, ``mypy``
-and ``pytest``. Exits non-zero if any of them fails. Needs only Python >= 3.11 with its ``venv`` module (on
-Debian and Ubuntu: the ``python3-venv`` package).
+and ``pytest``. Exits non-zero if any of them fails. Needs only Python >= 3.11 with its
+``venv`` module (on Debian and Ubuntu: the ``python3-venv`` package).
 """
 
 from __future__ import annotations
