@@ -29,8 +29,11 @@ from origami_sim.pattern import (
 )
 
 PROG = "origami-sim"
-#: analyze lists every pattern's folding range up to this many patterns unless asked for all.
+#: analyze lists every pattern's folding range up to this many patterns unless asked for all;
+#: above n = LARGE_N only the first LARGE_N_PATTERNS (a range costs ~5 s at n = 20).
 DEFAULT_RANGE_PATTERNS = 32
+LARGE_N = 10
+LARGE_N_PATTERNS = 4
 
 
 class _Help(argparse.HelpFormatter):
@@ -72,7 +75,8 @@ def _degrees_list(text: str, what: str, hi: float = 60.0) -> list[float]:
 def _patterns(text: str | None, n: int) -> list[int] | None:
     count = pattern_count(n)
     if text is None:
-        return None if count <= DEFAULT_RANGE_PATTERNS else list(range(DEFAULT_RANGE_PATTERNS))
+        k = DEFAULT_RANGE_PATTERNS if n <= LARGE_N else LARGE_N_PATTERNS
+        return None if count <= k else list(range(k))
     if text == "all":
         return None
     out = []
@@ -403,9 +407,9 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument(
         "--patterns",
         default=None,
-        help=f"patterns whose folding range to list: 'all' or P,P,... "
-        f"(default: all up to {DEFAULT_RANGE_PATTERNS} patterns, else the first "
-        f"{DEFAULT_RANGE_PATTERNS})",
+        help=f"patterns whose folding range to list: 'all' or P,P,... (default: all up to "
+        f"{DEFAULT_RANGE_PATTERNS} patterns, else the first {DEFAULT_RANGE_PATTERNS}; above "
+        f"n = {LARGE_N} the first {LARGE_N_PATTERNS})",
     )
     _add_plate_arguments(a)
     a.add_argument("--json", action="store_true", help="one JSON object on stdout")
