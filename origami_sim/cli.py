@@ -162,6 +162,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         what = r["detail"] or ""
         if r["end_reason"] == "crease limit":
             what = f"crease {r['crease_limit_crease']} at its limit"
+        elif r["end_reason"] == "lock":
+            what = "the branch locks"
         print(
             f"  {r['pattern']:>7} {_fmt(r['lock_deg']):>8} "
             f"{_fmt(r['interference_deg']):>13} {_fmt(r['crease_limit_deg']):>13} "
