@@ -449,8 +449,11 @@ def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:
 
 
 def _num(x: float | None, nd: int = 4) -> str:
-    """A number for the report, or "n/a" where there is none (no closed-form state)."""
-    return "n/a" if x is None else f"{x:.{nd}f}"
+    """A number for the report, or "n/a" where there is none (no closed-form state); small
+    ones in scientific notation (rather than a row of zeros)."""
+    if x is None:
+        return "n/a"
+    return f"{x:.{nd}f}" if x == 0 or abs(x) >= 10 ** (1 - nd) else f"{x:.2e}"
 
 
 #: The crease-error table lists at most this many creases (the largest errors first).
