@@ -388,7 +388,7 @@ def main() -> None:
         print(
             f"  N = {r['num_envs']:>2}: {r['env_steps_per_s']:6.0f} env steps/s = "
             f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); "
-            f"{100 * r['overhead_vs_ideal']:.0f}% under raw physics on every core"
+            f"raw physics on every core would be {100 * r['overhead_vs_ideal']:.0f}% faster"
         )
 
 
