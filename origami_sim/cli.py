@@ -397,6 +397,39 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    import time
+
+    from origami_sim.render import choose_gl_backend
+
+    choose_gl_backend()
+    from origami_sim.viewer import Viewer
+
+    if not (isinstance(args.port, int) and 1 <= args.port <= 65535):
+        raise OrigamiError(f"--port must be in 1..65535, got {args.port}")
+    if args.run is not None:
+        n, pattern, pb = Viewer.run_playback(Path(args.run))
+    else:
+        n, pattern, pb = n_from_plates(args.plates, min_n=2), args.pattern, None
+        check_pattern(n, pattern)
+    try:
+        viewer = Viewer(n, pattern, host=args.host, port=args.port)
+    except OSError as e:
+        raise OrigamiError(f"cannot serve on {args.host}:{args.port}: {e.strerror or e}") from None
+    if pb is not None:
+        viewer.load_playback(pb)
+    print(f"origami-sim view: {viewer.url}  (Ctrl-C to stop)", flush=True)
+    if args.open:
+        import webbrowser
+
+        webbrowser.open(viewer.url)
+    try:
+        while True:
+            time.sleep(1.0)
+    finally:
+        viewer.stop()
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
@@ -469,6 +502,16 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, help="sweep folder (default: sweeps/sweep-<time>-<id>)")
     w.add_argument("--quiet", action="store_true", help="no progress")
     w.set_defaults(func=cmd_sweep)
+    v = sub.add_parser(
+        "view", help="live web viewer: move the drive, play a simulation", formatter_class=_Help
+    )
+    v.add_argument("run", nargs="?", default=None, help="a run folder of simulate to play")
+    v.add_argument("--plates", default="9", help="plate count n²: 4, 9, 16, ..., 400")
+    v.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
+    v.add_argument("--host", default="127.0.0.1", help="address to serve on")
+    v.add_argument("--port", type=int, default=8080, help="port to serve on")
+    v.add_argument("--open", action="store_true", help="open a browser on the page")
+    v.set_defaults(func=cmd_view)
     return p
 
 

@@ -4,7 +4,7 @@
     python3 scripts/check.py -- -k cli  # extra arguments go to pytest
 
 Creates ``.venv`` beside the project (or reuses it), installs the package with its ``test``,
-``dev`` and ``cluster`` extras, then runs ``ruff check``, ``ruff format --check``, ``mypy``
+``dev``, ``cluster`` and ``viewer`` extras, then runs ``ruff check``, ``ruff format --check``, ``mypy``
 and ``pytest``. Exits non-zero if any of them fails. Needs only Python >= 3.11 with its
 ``venv`` module (on Debian and Ubuntu: the ``python3-venv`` package).
 """
@@ -26,7 +26,8 @@ def run(*cmd: str | os.PathLike[str], env: dict[str, str] | None = None) -> int:
 
 
 def main(argv: list[str]) -> int:
-    py = ensure_env("test,dev,cluster")  # cluster: Ray, for the sweep engine's test
+    # cluster: Ray, for the sweep engine's test; viewer: viser, for the browser test.
+    py = ensure_env("test,dev,cluster,viewer")
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", "egl")  # headless rendering (Mesa's EGL)
     steps: list[tuple[str | os.PathLike[str], ...]] = [

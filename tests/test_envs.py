@@ -20,9 +20,19 @@ unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 @unbounded
 @pytest.mark.parametrize("env_id", IDS)
 def test_check_env(env_id: str) -> None:
+    """Gymnasium's checker; its render pass makes an env per listed mode, and "human" needs a
+    display (its headless error is tested in test_physics_queries): check the offscreen modes
+    the same way by hand."""
+    from gymnasium.utils.passive_env_checker import env_render_passive_checker
+
     env = gym.make(env_id)
-    check_env(env.unwrapped)
+    check_env(env.unwrapped, skip_render_check=True)
     env.close()
+    for mode in ("rgb_array", "depth_array"):
+        e = gym.make(env_id, render_mode=mode, width=64, height=48)
+        e.reset(seed=0)
+        env_render_passive_checker(e.unwrapped)
+        e.close()
     env = gym.make(f"origami_sim:{env_id}")
     check_env(env.unwrapped, skip_render_check=True)
     assert env.spec is not None and env.spec.max_episode_steps in (300, 500)
@@ -95,7 +105,7 @@ def test_out_of_range_actions_are_clipped() -> None:
         ({"pattern": 4}, "0..3"),
         ({"drive": "sideways"}, "symmetric, free"),
         ({"frame_skip": 0}, "frame_skip"),
-        ({"render_mode": "human"}, "rgb_array"),
+        ({"render_mode": "ascii"}, "human, rgb_array, depth_array"),
         ({"camera": "front"}, "overview"),
         ({"target": 2.0}, "target"),
         ({"reset_noise_scale": -1.0}, "reset_noise_scale"),

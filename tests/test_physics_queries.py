@@ -150,3 +150,14 @@ def test_registered_env_takes_physical() -> None:
     env = gym.make("OrigamiFold-v0", physical=Physical(thickness=0.004))
     assert env.unwrapped.phys.thickness == 0.004  # type: ignore[attr-defined]
     env.close()
+
+
+def test_human_render_without_a_display_says_what_to_use(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = gym.make("OrigamiFold-v0", render_mode="human")
+    assert "human" in env.metadata["render_modes"]
+    env.reset(seed=0)
+    with pytest.raises(RuntimeError, match="rgb_array.*origami-sim view"):
+        env.render()
+    env.close()

@@ -27,7 +27,13 @@ from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
 
 Array = NDArray[np.float64]
 
-RENDER_MODES = ["rgb_array", "depth_array"]
+RENDER_MODES = ["human", "rgb_array", "depth_array"]
+#: What "human" needs: a display for MuJoCo's passive viewer (GLFW).
+HEADLESS_HUMAN = (
+    "render_mode='human' opens MuJoCo's viewer window and needs a display (DISPLAY or "
+    "WAYLAND_DISPLAY); here there is none: use render_mode='rgb_array' for frames, or "
+    "'origami-sim view' for a live web viewer you can open over SSH"
+)
 
 
 class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
@@ -94,6 +100,7 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
         self._renderer: mujoco.Renderer | None = None
         self._render_error: str | None = None
+        self._human: Any = None
         self.obs_box: Any = None  # the task's observation Box, set by each task
         self._diverged: str | None = None
 
@@ -243,6 +250,9 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode=...")
             return None
+        if self.render_mode == "human":
+            self._render_human()
+            return None
         if self._render_error is not None:
             # Never retry a GL context that failed: a second attempt can abort the process.
             raise RuntimeError(self._render_error)
@@ -265,7 +275,22 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
             r.disable_depth_rendering()
         return out
 
+    def _render_human(self) -> None:
+        """MuJoCo's passive viewer on this env's model and data, synced at each call."""
+        import os
+
+        if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            raise RuntimeError(HEADLESS_HUMAN)
+        if self._human is None:
+            import mujoco.viewer
+
+            self._human = mujoco.viewer.launch_passive(self.model, self.data)
+        self._human.sync()
+
     def close(self) -> None:
+        if getattr(self, "_human", None) is not None:
+            self._human.close()
+            self._human = None
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None

@@ -72,7 +72,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     `gym.make("OrigamiFold-v0", plates=9, pattern=0, drive="symmetric", frame_skip=40,
     target=None, reset_noise_scale=1e-3, max_rate=0.5236, ctrl_cost_weight=0.01,
     contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview")`.
-    `render_mode`: "rgb_array" or "depth_array" (offscreen). `physical`: an
+    `render_mode`: "rgb_array" or "depth_array" (offscreen), or "human" (MuJoCo's viewer
+    window; it needs a display, and without one `render()` raises a RuntimeError that names
+    "rgb_array" and `origami-sim view`, the web viewer). `physical`: an
     `origami_sim.mjcf.Physical` for plate size, thickness, density and timestep.
     `analytic_info=False` skips the closed-form check in `info` (NaN there; ~0.2 ms a step
     saved for nine plates).

@@ -1,0 +1,406 @@
+"""A live web viewer (viser): move the drive and watch the sheet fold; play simulated runs.
+
+``origami-sim view --plates N [--pattern P]`` (or ``view RUN_FOLDER``) serves a page and prints
+its URL (``--host``, ``--port``; a browser only with ``--open``), so it also works through an
+SSH port forward. ``pip install -e ".[viewer]"`` brings viser.
+
+Scene: every plate is a rigid solid (the bevelled plate of origami_sim.solids) whose front and
+back halves have the sheet's two colours, the held plate grey; mountain creases red, valley
+creases blue; a floor grid. Moving the drive sets each plate's pose from the kinematic state
+(the closed form of the lattice, :func:`origami_sim.kinematics.forward.forward`), clamped to
+the pattern's folding range; the panel shows DOF, the range and its end, and every crease's fold
+angle. "Simulate" runs MuJoCo in the background and plays the measured fold with play/pause, a
+time slider and the error against the closed form. A run folder opens in that playback mode
+(its ``fold.fold`` frames). "Export" writes the current state as FOLD and a PNG of the view.
+
+A plate's pose comes from three of its vertices: with (p0, p1, p2) its flat corners and
+(q0, q1, q2) the state's, R = [e1 e2 e3](q) [e1 e2 e3](p)ᵀ (e1 along the first edge, e3 the
+normal), t = q_c - R p_c; exact for rigid plates.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
+from origami_sim.pattern import THETA_FLAT, check_pattern, lattice, pattern_count
+from origami_sim.solids import bevelled_edges, plate_halves
+
+Array = NDArray[np.float64]
+
+FRONT = (204, 140, 76)
+BACK = (82, 128, 173)
+HELD = (140, 140, 140)
+MOUNTAIN = (217, 26, 26)
+VALLEY = (26, 64, 230)
+#: Thickness and bevel of the drawn plates [plate sides] (the default card model's).
+THICKNESS, BEVEL = 0.02, 0.1
+
+
+def _frames(tri: Array) -> Array:
+    """(..., 3, 3) orthonormal frames (columns e1, e2, e3) of triangles (..., 3, 3)."""
+    e1 = tri[..., 1, :] - tri[..., 0, :]
+    e1 = e1 / np.linalg.norm(e1, axis=-1, keepdims=True)
+    e3 = np.cross(tri[..., 1, :] - tri[..., 0, :], tri[..., 2, :] - tri[..., 0, :])
+    e3 = e3 / np.linalg.norm(e3, axis=-1, keepdims=True)
+    e2 = np.cross(e3, e1)
+    return np.stack([e1, e2, e3], axis=-1)
+
+
+def plate_poses(flat: Array, folded: Array) -> tuple[Array, Array]:
+    """Rotation (F, 3, 3) and translation (F, 3) taking each flat plate (F, 3, 3) to its
+    folded corners (F, 3, 3): folded ≈ R @ flat + t (see the module docstring)."""
+    R = _frames(folded) @ np.swapaxes(_frames(flat), -1, -2)
+    t = folded.mean(axis=1) - np.einsum("fij,fj->fi", R, flat.mean(axis=1))
+    return R, t
+
+
+def _quat(R: Array) -> Array:
+    """(F, 4) unit quaternions (w, x, y, z) of rotations (F, 3, 3)."""
+    out = np.empty((R.shape[0], 4))
+    for i, m in enumerate(R):
+        tr = m[0, 0] + m[1, 1] + m[2, 2]
+        if tr > 0:
+            s = 2.0 * math.sqrt(tr + 1.0)
+            q = [
+                0.25 * s,
+                (m[2, 1] - m[1, 2]) / s,
+                (m[0, 2] - m[2, 0]) / s,
+                (m[1, 0] - m[0, 1]) / s,
+            ]
+        else:
+            k = int(np.argmax(np.diag(m)))
+            j, h = (k + 1) % 3, (k + 2) % 3
+            s = 2.0 * math.sqrt(1.0 + m[k, k] - m[j, j] - m[h, h])
+            v = [0.0, 0.0, 0.0]
+            v[k] = 0.25 * s
+            v[j] = (m[j, k] + m[k, j]) / s
+            v[h] = (m[h, k] + m[k, h]) / s
+            q = [(m[h, j] - m[j, h]) / s, *v]
+        qa = np.array(q)
+        out[i] = qa / np.linalg.norm(qa)
+    return out
+
+
+def quat_to_matrix(q: Array) -> Array:
+    """(F, 3, 3) rotation matrices of unit quaternions (F, 4) (w, x, y, z)."""
+    w, x, y, z = (q[:, i] for i in range(4))
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )
+
+
+@dataclass
+class Playback:
+    """A folding sequence to play: times [s] and vertex positions (k, V, 3) [plate sides]."""
+
+    times: Array
+    positions: Array
+    error_deg: Array | None = None  # per frame: max |measured - closed form|
+    label: str = ""
+
+
+@dataclass
+class ViewerState:
+    """What the server shows now (tests read it)."""
+
+    n: int
+    pattern: int
+    theta: float
+    positions: Array
+    mode: str = "kinematics"  # or "playback"
+    frame: int = 0
+    playback: Playback | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class Viewer:
+    """The viser scene and panel for the n²-plate mechanism (see the module docstring)."""
+
+    def __init__(self, n: int, pattern: int = 0, host: str = "127.0.0.1", port: int = 8080) -> None:
+        try:
+            import viser
+        except ImportError:
+            raise OrigamiError(
+                "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
+            ) from None
+        if n < 2:
+            raise OrigamiError("plates must be >= 4 to view a fold (a single plate has no drive)")
+        self.viser = viser
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.lock = threading.RLock()
+        self._playing = False
+        self._set_mechanism(n, check_pattern(n, pattern), first=True)
+
+    # -- mechanism and scene --------------------------------------------------------------
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.server.get_host()}:{self.server.get_port()}"
+
+    def _set_mechanism(self, n: int, pattern: int, first: bool = False) -> None:
+        with self.lock:
+            self.lat = lattice(n)
+            cp = self.lat.crease_pattern
+            self.range = folding_range(n, pattern, fold_limit=DEFAULT_FOLD_LIMIT)
+            self.flat = cp.vertices[cp.faces]  # (F, 3, 3)
+            self.state_pattern = pattern
+            self.mv = self.lat.mv_assignment(pattern)
+            theta = max(THETA_FLAT - math.radians(10), self.range.end)
+            self.state = ViewerState(n, pattern, theta, forward(n, pattern, theta).positions[0])
+            self._build_scene()
+            if first:
+                self._build_gui()
+            self.set_theta(theta)
+
+    def _build_scene(self) -> None:
+        sc = self.server.scene
+        sc.reset()
+        cp = self.lat.crease_pattern
+        size = float(np.ptp(cp.vertices[:, :2], axis=0).max())
+        sc.add_grid("/floor", width=2 * size, height=2 * size, position=(0.0, size / 3, -0.3))
+        sc.set_up_direction("+z")
+        # A camera that frames the whole motion (as the MJCF's overview camera does).
+        motion = forward(self.lat.n, self.state_pattern, np.linspace(THETA_FLAT, self.range.end, 9))
+        pts = motion.positions[np.isfinite(motion.positions).all(axis=(1, 2))].reshape(-1, 3)
+        from origami_sim.mjcf import fit_camera
+
+        cam = self.server.initial_camera
+        direction = np.array([-0.45, 1.0, -0.75])
+        eye = fit_camera(pts, direction, fovy=50.0, aspect=1.4)
+        cam.position = tuple(eye)
+        cam.look_at = tuple(0.5 * (pts.min(axis=0) + pts.max(axis=0)))
+        bev = bevelled_edges(cp)
+        held = self.lat.fixed_plate
+        self.plates = []
+        for f, name in enumerate(cp.face_names):
+            tri = self.flat[f]
+            c = tri.mean(axis=0)
+            (fv, ff), (bv, bf) = plate_halves(tri - c, THICKNESS, BEVEL, bev[f])
+            node = sc.add_frame(f"/sheet/{name}", show_axes=False)
+            sc.add_mesh_simple(
+                f"/sheet/{name}/front", fv, ff, color=HELD if f == held else FRONT, side="double"
+            )
+            sc.add_mesh_simple(
+                f"/sheet/{name}/back", bv, bf, color=HELD if f == held else BACK, side="double"
+            )
+            self.plates.append(node)
+        self._local_centres = self.flat.mean(axis=1)
+        self.creases: Any = None
+
+    def _build_gui(self) -> None:
+        gui = self.server.gui
+        n, p = self.state.n, self.state.pattern
+        self.info = gui.add_markdown("")
+        self.pattern_menu = gui.add_dropdown(
+            "pattern",
+            tuple(str(k) for k in range(min(pattern_count(n), 256))),
+            initial_value=str(p),
+        )
+        self.slider = gui.add_slider(
+            "θ [deg]",
+            min=round(math.degrees(self.range.end), 2),
+            max=60.0,
+            step=0.01,
+            initial_value=round(math.degrees(self.state.theta), 2),
+        )
+        self.sim_button = gui.add_button("Simulate (MuJoCo)")
+        self.play = gui.add_checkbox("play", initial_value=False)
+        self.scrub = gui.add_slider("frame", min=0, max=1, step=1, initial_value=0, disabled=True)
+        self.export_button = gui.add_button("Export FOLD + PNG")
+        self.angles = gui.add_markdown("")
+
+        @self.slider.on_update
+        def _(_: Any) -> None:
+            self.set_theta(math.radians(float(self.slider.value)))
+
+        @self.pattern_menu.on_update
+        def _(_: Any) -> None:
+            self._set_mechanism(self.state.n, int(self.pattern_menu.value))
+            self.slider.min = round(math.degrees(self.range.end), 2)
+
+        @self.sim_button.on_click
+        def _(_: Any) -> None:
+            threading.Thread(target=self.simulate, daemon=True).start()
+
+        @self.scrub.on_update
+        def _(_: Any) -> None:
+            if self.state.playback is not None:
+                self.show_frame(int(self.scrub.value))
+
+        @self.play.on_update
+        def _(_: Any) -> None:
+            if self.play.value and not self._playing:
+                threading.Thread(target=self._play, daemon=True).start()
+
+        @self.export_button.on_click
+        def _(event: Any) -> None:
+            self.export(Path("exports"), event.client)
+
+    # -- state updates ----------------------------------------------------------------------
+
+    def set_theta(self, theta: float) -> None:
+        """Show the kinematic state at drive θ [rad], clamped to the pattern's range."""
+        with self.lock:
+            theta = min(max(theta, self.range.end), THETA_FLAT)
+            st = forward(self.state.n, self.state.pattern, theta)
+            if not st.exists[0]:  # pragma: no cover - the clamp keeps it inside the range
+                return
+            self.state.theta = theta
+            self.state.mode = "kinematics"
+            self._show(st.positions[0])
+            self._readout(st.fold[0])
+
+    def _show(self, X: Array) -> None:
+        """Pose every plate for vertex positions X (V, 3) and redraw the crease lines."""
+        cp = self.lat.crease_pattern
+        R, t = plate_poses(self.flat, X[cp.faces])
+        q = _quat(R)
+        # Each plate node sits at its flat centroid c: world = R (x + c) + t = R x + (R c + t).
+        pos = np.einsum("fij,fj->fi", R, self._local_centres) + t
+        with self.server.atomic():
+            for node, qi, pi in zip(self.plates, q, pos, strict=True):
+                node.wxyz = tuple(qi)
+                node.position = tuple(pi)
+            seg = X[cp.creases]  # (C, 2, 3)
+            colours = np.array([MOUNTAIN if m < 0 else VALLEY for m in self.mv], dtype=np.uint8)
+            self.creases = self.server.scene.add_line_segments(
+                "/creases", seg, np.repeat(colours[:, None, :], 2, axis=1), thickness=0.008
+            )
+        self.state.positions = X.copy()
+
+    def scene_vertices(self) -> Array:
+        """(F, 3, 3) every plate's corners as the scene holds them (from the nodes' poses)."""
+        q = np.array([n.wxyz for n in self.plates], dtype=float)
+        pos = np.array([n.position for n in self.plates], dtype=float)
+        R = quat_to_matrix(q)
+        local = self.flat - self._local_centres[:, None, :]
+        return np.asarray(np.einsum("fij,fvj->fvi", R, local) + pos[:, None, :])
+
+    def _readout(self, fold: Array | None) -> None:
+        r = self.range
+        head = (
+            f"**{self.state.n**2}-plate mechanism, pattern {self.state.pattern}**  \n"
+            f"DOF: 1 (symmetric drive, folded), {self.lat.n_rhombi} at flat (singular)  \n"
+            f"range: 60° → {math.degrees(r.end):.2f}° ({r.end_reason}: {r.end_detail})  \n"
+            f"θ = {math.degrees(self.state.theta):.2f}°"
+        )
+        if self.state.mode == "playback" and self.state.playback is not None:
+            pb = self.state.playback
+            k = self.state.frame
+            err = "" if pb.error_deg is None else f", error {pb.error_deg[k]:.2e}°"
+            head += f"  \nplayback {pb.label}: t = {pb.times[k]:.3f} s{err}"
+        self.info.content = head
+        if fold is not None:
+            names = self.lat.crease_pattern.crease_names
+            rows = "\n".join(
+                f"| {c} | {math.degrees(float(a)):8.3f} |" for c, a in zip(names, fold, strict=True)
+            )
+            self.angles.content = "| crease | fold [deg] |\n|---|---|\n" + rows
+
+    # -- playback -----------------------------------------------------------------------------
+
+    def load_playback(self, pb: Playback) -> None:
+        with self.lock:
+            self.state.playback = pb
+            self.scrub.max = max(1, len(pb.times) - 1)
+            self.scrub.disabled = False
+            self.show_frame(0)
+
+    def show_frame(self, k: int) -> None:
+        with self.lock:
+            pb = self.state.playback
+            if pb is None:
+                return
+            k = int(min(max(k, 0), len(pb.times) - 1))
+            self.state.mode, self.state.frame = "playback", k
+            X = pb.positions[k]
+            self._show(X)
+            from origami_sim.kinematics.geometry import fold_angles
+
+            self._readout(fold_angles(self.lat.crease_pattern, X))
+
+    def _play(self) -> None:
+        self._playing = True
+        try:
+            while self.play.value and self.state.playback is not None:
+                k = (self.state.frame + 1) % len(self.state.playback.times)
+                self.scrub.value = k  # type: ignore[misc]
+                self.show_frame(k)
+                time.sleep(1 / 30)
+        finally:
+            self._playing = False
+
+    def simulate(self) -> Playback:
+        """Run MuJoCo on the current pattern (no video) and switch to playing it."""
+        from origami_sim.sim import simulate
+
+        r = simulate(self.state.n, self.state.pattern)
+        err = np.degrees(np.nanmax(np.abs(r.error), axis=1))
+        pb = Playback(r.measured.time, r.vertex_positions, err, "MuJoCo")
+        self.load_playback(pb)
+        return pb
+
+    @staticmethod
+    def run_playback(folder: Path) -> tuple[int, int, Playback]:
+        """(n, pattern, playback) of a run folder (its summary.json and fold.fold frames)."""
+        try:
+            s = json.loads((folder / "summary.json").read_text())
+            doc = json.loads((folder / "fold.fold").read_text())
+        except (OSError, ValueError) as e:
+            raise OrigamiError(
+                f"{folder} is not a run folder of origami-sim simulate ({e})"
+            ) from None
+        side = float(doc.get("origami_sim:side", 0.0)) or _side(doc)
+        frames = doc.get("file_frames", [])
+        X = np.array([f["vertices_coords"] for f in frames], dtype=float) / side
+        times = []
+        for k, f in enumerate(frames):
+            title = str(f.get("frame_title", ""))
+            times.append(float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else k)
+        return int(s["n"]), int(s["pattern"]), Playback(np.array(times), X, None, folder.name)
+
+    def export(self, folder: Path, client: Any | None = None) -> tuple[Path, Path | None]:
+        """Write the current state as FOLD (and a PNG of the client's view, if one is given)."""
+        from origami_sim.export import fold_document, write_fold
+
+        folder.mkdir(parents=True, exist_ok=True)
+        stem = f"{self.state.n**2}-p{self.state.pattern}-{math.degrees(self.state.theta):.2f}"
+        doc, _ = fold_document(self.lat.crease_pattern, self.mv, [self.state.positions], title=stem)
+        fold_path = folder / f"{stem}.fold"
+        write_fold(fold_path, doc)
+        png = None
+        if client is not None:
+            import imageio.v3 as iio
+
+            img = client.get_render(height=720, width=960)
+            png = folder / f"{stem}.png"
+            iio.imwrite(png, img)
+        return fold_path, png
+
+    def stop(self) -> None:
+        self.play.value = False  # type: ignore[misc]
+        self.server.stop()
+
+
+def _side(doc: dict[str, Any]) -> float:
+    """The plate side [m] of a FOLD file we wrote: its first crease pattern edge's length."""
+    P = np.array(doc["vertices_coords"], dtype=float)
+    lengths = [float(np.linalg.norm(P[a] - P[b])) for a, b in doc["edges_vertices"]]
+    return min(lengths) if lengths else 1.0

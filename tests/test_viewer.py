@@ -1,0 +1,166 @@
+"""The live viewer, in a real headless browser (Debian's chromium through playwright): the page
+connects and draws the sheet; the page's own θ control moves the server's state and the
+scene's plates to the kinematics at the new drive (to 1e-9); a run folder plays."""
+
+import importlib.util
+import math
+import shutil
+import socket
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from origami_sim.kinematics.forward import forward
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+MISSING = [m for m in ("viser", "playwright") if importlib.util.find_spec(m) is None]
+pytestmark = pytest.mark.skipif(
+    bool(MISSING) or CHROMIUM is None,
+    reason=f"no browser test: missing {', '.join(MISSING) or 'chromium'} "
+    "(.ci/run installs viser, playwright and Debian's chromium)",
+)
+#: As the machine notes give them: without the background-networking flags chromium's
+#: connections are refused here; software WebGL through SwiftShader.
+ARGS = [
+    "--headless=new",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture
+def viewer() -> Iterator[object]:
+    from origami_sim.viewer import Viewer
+
+    v = Viewer(3, 0, port=_free_port())
+    yield v
+    v.stop()
+
+
+@pytest.fixture
+def page(viewer: object) -> Iterator[object]:
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        # The machine's default locale makes viser's client throw "Invalid language tag".
+        ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
+        pg = ctx.new_page()
+        pg.goto(viewer.url)  # type: ignore[attr-defined]
+        pg.get_by_text("Connected").wait_for(timeout=30000)
+        pg.get_by_text("9-plate mechanism, pattern 0").wait_for(timeout=30000)
+        yield pg
+        browser.close()
+
+
+def _wait(pred, timeout: float = 20.0) -> bool:  # type: ignore[no-untyped-def]
+    end = time.time() + timeout
+    while time.time() < end:
+        if pred():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _sheet_pixels(png: bytes) -> int:
+    import io
+
+    import imageio.v3 as iio
+
+    from origami_sim.viewer import FRONT
+
+    img = iio.imread(io.BytesIO(png)).astype(float)[..., :3]
+    # Lit plates: hue of the front colour (orange), far from the white/grey background.
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    orange = (r > 120) & (r > g + 25) & (g > b + 15)
+    assert FRONT[0] > FRONT[1] > FRONT[2]
+    return int(orange.sum())
+
+
+def test_page_draws_the_sheet_and_the_slider_drives_it(viewer: object, page: object) -> None:
+    v, pg = viewer, page
+    pg.wait_for_timeout(1500)  # type: ignore[attr-defined]
+    before = pg.screenshot()  # type: ignore[attr-defined]
+    assert _sheet_pixels(before) > 3000
+    # The θ control's number box shows the current drive; type a new one as a user would.
+    box = pg.locator("input[type=text]").first  # type: ignore[attr-defined]
+    assert float(box.input_value()) == pytest.approx(math.degrees(v.state.theta), abs=0.01)  # type: ignore[attr-defined]
+    box.fill("40")
+    box.press("Enter")
+    assert _wait(lambda: abs(math.degrees(v.state.theta) - 40.0) < 1e-9)  # type: ignore[attr-defined]
+    cp = v.lat.crease_pattern  # type: ignore[attr-defined]
+    X = forward(3, 0, math.radians(40.0)).positions[0]
+    assert np.abs(v.scene_vertices() - X[cp.faces]).max() < 1e-9  # type: ignore[attr-defined]
+    assert np.abs(v.state.positions - X).max() < 1e-12  # type: ignore[attr-defined]
+    pg.get_by_text("θ = 40.00°").wait_for(timeout=10000)  # type: ignore[attr-defined]
+    after = pg.screenshot()  # type: ignore[attr-defined]
+    assert _sheet_pixels(after) > 3000 and after != before
+    # Clamped to the pattern's range: below its end the sheet stops at the end.
+    box.fill("10")
+    box.press("Enter")
+    assert _wait(lambda: abs(v.state.theta - v.range.end) < 1e-9)  # type: ignore[attr-defined]
+
+
+def test_a_run_folder_plays(tmp_path: Path) -> None:
+    from origami_sim.cli import main
+    from origami_sim.viewer import Viewer
+
+    run = tmp_path / "run"
+    assert (
+        main(
+            [
+                "simulate",
+                "--plates",
+                "4",
+                "--no-video",
+                "--quiet",
+                "--out",
+                str(run),
+                "--duration",
+                "0.5",
+            ]
+        )
+        == 0
+    )
+    n, pattern, pb = Viewer.run_playback(run)
+    assert (n, pattern) == (2, 0) and len(pb.times) > 5
+    v = Viewer(n, pattern, port=_free_port())
+    try:
+        v.load_playback(pb)
+        assert v.state.mode == "playback"
+        cp = v.lat.crease_pattern
+        last = len(pb.times) - 1
+        v.show_frame(last)
+        # The scene shows the frame's vertices (FOLD coordinates rounded to 1e-9 m).
+        assert np.abs(v.scene_vertices() - pb.positions[last][cp.faces]).max() < 1e-6
+        v.play.value = True  # type: ignore[misc]
+        start = v.state.frame
+        assert _wait(lambda: v.state.frame != start, 10.0)
+        v.play.value = False  # type: ignore[misc]
+    finally:
+        v.stop()
+
+
+def test_export_writes_a_fold_file(viewer: object, tmp_path: Path) -> None:
+    import json
+
+    fold, png = viewer.export(tmp_path)  # type: ignore[attr-defined]
+    doc = json.loads(fold.read_text())
+    assert png is None and len(doc["file_frames"]) == 1
+    assert len(doc["file_frames"][0]["edges_foldAngle"]) == len(doc["edges_vertices"])
