@@ -4,9 +4,9 @@
     python3 scripts/check.py -- -k cli  # extra arguments go to pytest
 
 Creates ``.venv`` beside the project (or reuses it), installs the package with its ``test``,
-``dev``, ``cluster`` and ``viewer`` extras, then runs ``ruff check``, ``ruff format --check``, ``mypy``
-and ``pytest``. Exits non-zero if any of them fails. Needs only Python >= 3.11 with its
-``venv`` module (on Debian and Ubuntu: the ``python3-venv`` package).
+``dev``, ``cluster`` and ``viewer`` extras, then runs ``ruff check``, ``ruff format
+--check``, ``mypy`` and ``pytest``. Exits non-zero if any of them fails. Needs only Python
+>= 3.11 with its ``venv`` module (on Debian and Ubuntu: the ``python3-venv`` package).
 """
 
 from __future__ import annotations

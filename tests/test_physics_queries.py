@@ -158,6 +158,6 @@ def test_human_render_without_a_display_says_what_to_use(monkeypatch: pytest.Mon
     env = gym.make("OrigamiFold-v0", render_mode="human")
     assert "human" in env.metadata["render_modes"]
     env.reset(seed=0)
-    with pytest.raises(RuntimeError, match="rgb_array.*origami-sim view"):
+    with pytest.raises(RuntimeError, match=r"rgb_array.*origami-sim view"):
         env.render()
     env.close()
