@@ -202,7 +202,18 @@ class Viewer:
             )
             self.plates.append(node)
         self._local_centres = self.flat.mean(axis=1)
-        self.creases: Any = None
+        # Each crease line rides on the plate left of it, in that plate's frame: moving the
+        # drive then only moves the plates (no geometry is sent again).
+        for c, (a, b) in enumerate(cp.creases.tolist()):
+            f = int(cp.crease_faces[c, 0])
+            seg = (cp.vertices[[a, b]] - self._local_centres[f])[None, :, :]
+            colour = np.array([MOUNTAIN if self.mv[c] < 0 else VALLEY], dtype=np.uint8)
+            sc.add_line_segments(
+                f"/sheet/{cp.face_names[f]}/crease_{cp.crease_names[c]}",
+                seg,
+                np.repeat(colour[:, None, :], 2, axis=1),
+                thickness=0.008,
+            )
 
     def _build_gui(self) -> None:
         gui = self.server.gui
@@ -220,6 +231,17 @@ class Viewer:
             step=0.01,
             initial_value=round(math.degrees(self.state.theta), 2),
         )
+        with gui.add_folder("free drive: one gap per pivot", expand_by_default=False):
+            self.gap_sliders = [
+                gui.add_slider(
+                    f"gap {k + 1} [deg]",
+                    min=0.0,
+                    max=60.0,
+                    step=0.01,
+                    initial_value=round(math.degrees(self.state.theta), 2),
+                )
+                for k in range(n - 1)
+            ]
         self.sim_button = gui.add_button("Simulate (MuJoCo)")
         self.play = gui.add_checkbox("play", initial_value=False)
         self.scrub = gui.add_slider("frame", min=0, max=1, step=1, initial_value=0, disabled=True)
@@ -229,6 +251,12 @@ class Viewer:
         @self.slider.on_update
         def _(_: Any) -> None:
             self.set_theta(math.radians(float(self.slider.value)))
+
+        for gs in self.gap_sliders:
+
+            @gs.on_update
+            def _(_: Any) -> None:
+                self.set_gaps(np.radians([float(g.value) for g in self.gap_sliders]))
 
         @self.pattern_menu.on_update
         def _(_: Any) -> None:
@@ -266,9 +294,28 @@ class Viewer:
             self.state.mode = "kinematics"
             self._show(st.positions[0])
             self._readout(st.fold[0])
+            shown = round(math.degrees(theta), 2)
+            if hasattr(self, "slider") and abs(float(self.slider.value) - shown) > 0.005:
+                self.slider.value = shown  # type: ignore[misc]
+
+    def set_gaps(self, gaps: Array) -> bool:
+        """Show the free-drive state at pivot gaps (n-1,) [rad]; False (and a note) where the
+        pattern's branch has no state there."""
+        with self.lock:
+            gaps = np.clip(np.asarray(gaps, dtype=float), 0.0, THETA_FLAT)
+            st = forward(self.state.n, self.state.pattern, gaps[None, :], "free")
+            if not st.exists[0]:
+                self.info.content += "  \n*no state of this branch at these gaps (locked)*"
+                return False
+            self.state.theta = float(gaps.mean())
+            self.state.mode = "kinematics"
+            self.state.extra["gaps"] = gaps
+            self._show(st.positions[0])
+            self._readout(st.fold[0])
+            return True
 
     def _show(self, X: Array) -> None:
-        """Pose every plate for vertex positions X (V, 3) and redraw the crease lines."""
+        """Pose every plate (and so its crease lines) for vertex positions X (V, 3)."""
         cp = self.lat.crease_pattern
         R, t = plate_poses(self.flat, X[cp.faces])
         q = _quat(R)
@@ -278,11 +325,6 @@ class Viewer:
             for node, qi, pi in zip(self.plates, q, pos, strict=True):
                 node.wxyz = tuple(qi)
                 node.position = tuple(pi)
-            seg = X[cp.creases]  # (C, 2, 3)
-            colours = np.array([MOUNTAIN if m < 0 else VALLEY for m in self.mv], dtype=np.uint8)
-            self.creases = self.server.scene.add_line_segments(
-                "/creases", seg, np.repeat(colours[:, None, :], 2, axis=1), thickness=0.008
-            )
         self.state.positions = X.copy()
 
     def scene_vertices(self) -> Array:

@@ -262,6 +262,82 @@ def bench_vector(sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100) -> dic
     return {"single_env_steps_per_s": single, "raw_control_steps_per_s": raw, "rows": rows}
 
 
+def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, Any]:
+    """Slider-to-scene latency of origami-sim view in headless chromium: from typing a new θ
+    into the page's own control (Enter) to the page showing the state at it (the readout is
+    updated in the same server callback, after the plates' poses are sent)."""
+    import shutil
+    import socket
+
+    chromium = shutil.which("chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+
+        from origami_sim.viewer import Viewer
+    except ImportError as e:
+        return {"skipped": f"missing {e.name}"}
+    if chromium is None:
+        return {"skipped": "no chromium"}
+    args = [
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+    ]
+    rows = []
+    for n in sizes:
+        with socket.socket() as sk:
+            sk.bind(("127.0.0.1", 0))
+            port = int(sk.getsockname()[1])
+        v = Viewer(n, 0, port=port)
+        lat = []
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=chromium, args=args)
+            page = browser.new_context(
+                locale="en-US", viewport={"width": 960, "height": 640}
+            ).new_page()
+            page.goto(v.url)
+            page.get_by_text("Connected").wait_for(timeout=30000)
+            # Timed in the page: from the Enter keydown to the DOM showing the new state
+            # (polled every 5 ms in the page).
+            page.evaluate(
+                "window.addEventListener('keydown', e => {"
+                " if (e.key === 'Enter') window.__t0 = performance.now(); }, true)"
+            )
+            box = page.locator("input[type=text]").first
+            lo = math.degrees(v.range.end) + 0.5
+            for k in range(moves):
+                deg = round(lo + (59.0 - lo) * ((k * 7) % moves) / moves, 2)
+                box.fill(f"{deg}")
+                box.press("Enter")
+                h = page.wait_for_function(
+                    "w => document.body.innerText.includes(w) ? performance.now() - window.__t0"
+                    " : false",
+                    arg=f"θ = {deg:.2f}°",
+                    polling=5,
+                    timeout=30000,
+                )
+                lat.append(float(h.json_value()) / 1e3)
+            browser.close()
+        v.stop()
+        lat_ms = np.array(lat[1:]) * 1e3
+        rows.append(
+            {
+                "n": n,
+                "plates": n * n,
+                "median_ms": float(np.median(lat_ms)),
+                "max_ms": float(lat_ms.max()),
+            }
+        )
+    return {"rows": rows}
+
+
 def bench_job() -> dict[str, Any]:
     """The default main job (nine-plate, with video) end to end, and where the time goes."""
     import tempfile
@@ -303,6 +379,7 @@ def main() -> None:
         "job": bench_job(),
         "envs": bench_envs(),
         "vector": bench_vector(),
+        "viewer": bench_viewer(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -378,6 +455,15 @@ def main() -> None:
         )
     for r in ev["vector"]:
         print(f"  make_vec {r['mode']:>5}, 2 envs: {r['env_steps_per_s']:.0f} env steps/s")
+    vw = res["viewer"]
+    print("\nViewer (origami-sim view in headless chromium): slider-to-scene latency")
+    if "skipped" in vw:
+        print(f"  skipped: {vw['skipped']}")
+    for r in vw.get("rows", []):
+        print(
+            f"  n = {r['n']} ({r['plates']} plates): median {r['median_ms']:.0f} ms, max "
+            f"{r['max_ms']:.0f} ms (target <= 100 ms for n = 3)"
+        )
     vec = res["vector"]
     print(
         f"\nNative vector env (make_vec vector_entry_point, nine plates, analytic info off): "

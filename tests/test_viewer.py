@@ -164,3 +164,20 @@ def test_export_writes_a_fold_file(viewer: object, tmp_path: Path) -> None:
     doc = json.loads(fold.read_text())
     assert png is None and len(doc["file_frames"]) == 1
     assert len(doc["file_frames"][0]["edges_foldAngle"]) == len(doc["edges_vertices"])
+
+
+def test_free_drive_gaps(viewer: object) -> None:
+    gaps = np.radians([45.0, 52.0])
+    assert viewer.set_gaps(gaps)  # type: ignore[attr-defined]
+    X = forward(3, 0, gaps[None, :], "free").positions[0]
+    cp = viewer.lat.crease_pattern  # type: ignore[attr-defined]
+    assert np.abs(viewer.scene_vertices() - X[cp.faces]).max() < 1e-9  # type: ignore[attr-defined]
+    from origami_sim.viewer import Viewer
+
+    six = Viewer(6, 0, port=_free_port())
+    try:  # n = 6, pattern 0 locks at 44.21°: no state at 30°, and the scene stays as it was
+        shown = six.scene_vertices().copy()
+        assert not six.set_gaps(np.radians([30.0] * 5))
+        assert np.array_equal(six.scene_vertices(), shown)
+    finally:
+        six.stop()
