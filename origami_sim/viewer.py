@@ -146,6 +146,7 @@ class Viewer:
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.lock = threading.RLock()
         self._playing = False
+        self._syncing = False
         self._set_mechanism(n, check_pattern(n, pattern), first=True)
 
     # -- mechanism and scene --------------------------------------------------------------
@@ -250,7 +251,8 @@ class Viewer:
 
         @self.slider.on_update
         def _(_: Any) -> None:
-            self.set_theta(math.radians(float(self.slider.value)))
+            if not self._syncing:
+                self.set_theta(math.radians(float(self.slider.value)))
 
         for gs in self.gap_sliders:
 
@@ -296,7 +298,11 @@ class Viewer:
             self._readout(st.fold[0])
             shown = round(math.degrees(theta), 2)
             if hasattr(self, "slider") and abs(float(self.slider.value) - shown) > 0.005:
-                self.slider.value = shown  # type: ignore[misc]
+                self._syncing = True  # the slider's own callback must not move the state
+                try:
+                    self.slider.value = shown  # type: ignore[misc]
+                finally:
+                    self._syncing = False
 
     def set_gaps(self, gaps: Array) -> bool:
         """Show the free-drive state at pivot gaps (n-1,) [rad]; False (and a note) where the
