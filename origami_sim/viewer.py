@@ -44,6 +44,21 @@ BACK = (82, 128, 173)
 HELD = (140, 140, 140)
 MOUNTAIN = (217, 26, 26)
 VALLEY = (26, 64, 230)
+#: Flags for a headless Chromium on these machines (the viewer's test and benchmark): without
+#: the background-networking flags its connections are refused here; software WebGL through
+#: SwiftShader.
+HEADLESS_CHROMIUM_ARGS = (
+    "--headless=new",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+)
 #: Thickness and bevel of the drawn plates [plate sides] (the default card model's).
 THICKNESS, BEVEL = 0.02, 0.1
 

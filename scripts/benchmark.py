@@ -273,23 +273,12 @@ def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, 
     try:
         from playwright.sync_api import sync_playwright
 
-        from origami_sim.viewer import Viewer
+        from origami_sim.viewer import HEADLESS_CHROMIUM_ARGS, Viewer
     except ImportError as e:
         return {"skipped": f"missing {e.name}"}
     if chromium is None:
         return {"skipped": "no chromium"}
-    args = [
-        "--headless=new",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader",
-    ]
+    args = list(HEADLESS_CHROMIUM_ARGS)
     rows = []
     for n in sizes:
         with socket.socket() as sk:

@@ -22,20 +22,6 @@ pytestmark = pytest.mark.skipif(
     reason=f"no browser test: missing {', '.join(MISSING) or 'chromium'} "
     "(.ci/run installs viser, playwright and Debian's chromium)",
 )
-#: As the machine notes give them: without the background-networking flags chromium's
-#: connections are refused here; software WebGL through SwiftShader.
-ARGS = [
-    "--headless=new",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-]
 
 
 def _free_port() -> int:
@@ -58,7 +44,9 @@ def page(viewer: object) -> Iterator[object]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        from origami_sim.viewer import HEADLESS_CHROMIUM_ARGS
+
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
         # The machine's default locale makes viser's client throw "Invalid language tag".
         ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
         pg = ctx.new_page()
