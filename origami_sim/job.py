@@ -308,7 +308,7 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         )
     t0 = time.perf_counter()
     files, notes = _write_files(opt, res, rng, folder.stage, recorder)
-    t_export = time.perf_counter() - t0 - notes.pop("encode_s", 0.0)
+    t_export = time.perf_counter() - t0 - notes["encode"]
     deg = math.degrees
     summary.update(
         {
@@ -432,7 +432,6 @@ def _write_files(
     return files, {
         "video": video_note,
         "encode": encode,
-        "encode_s": encode,
         "violations": violations,
     }
 

@@ -20,7 +20,7 @@ from origami_sim import health, names
 from origami_sim.compare import error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.interference import folding_range, vertex_pair_hits
 from origami_sim.mjcf import Physical, compile_model
 from origami_sim.pattern import THETA_FLAT, Drive, check_drive, check_pattern, n_from_plates
 from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
@@ -34,6 +34,27 @@ HEADLESS_HUMAN = (
     "WAYLAND_DISPLAY); here there is none: use render_mode='rgb_array' for frames, or "
     "'origami-sim view' for a live web viewer you can open over SSH"
 )
+
+
+def contact_kinds(
+    ncon: NDArray[np.int_], fold: Array, plates: Array, env: OrigamiBaseEnv
+) -> list[str | None]:
+    """How plates touch in m states, or None per state: "contact" (a MuJoCo contact),
+    "crease_limit" (the bevels of a crease meet face to face), "self_intersection" (plates
+    that share only a vertex intersect away from it: MuJoCo cannot see those).
+
+    Args:
+        ncon: (m,) MuJoCo contact counts; fold: (m, C) fold angles [rad];
+        plates: (m, F, 3, 3) plate corners [plate sides]; env: whose limit and pairs apply.
+    """
+    at_limit = np.abs(fold).max(axis=1, initial=0.0) >= env._limit
+    crossed = np.asarray(vertex_pair_hits(plates, env.probe.vertex_pairs)).any(axis=1)
+    return [
+        "contact" if c > 0 else "crease_limit" if lim else "self_intersection" if x else None
+        for c, lim, x in zip(
+            ncon.tolist(), list(at_limit.tolist()), list(crossed.tolist()), strict=True
+        )
+    ]
 
 
 class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
@@ -128,18 +149,12 @@ class OrigamiBaseEnv(gym.Env[NDArray[np.float64], NDArray[np.float32]]):
         return self.probe.vertex_positions(*self._poses())
 
     def contact_kind(self, fold: Array | None = None) -> str | None:
-        """How plates touch now, or None: "contact" (MuJoCo contact), "crease_limit" (the
-        bevels of a crease meet face to face), "self_intersection" (plates that share only a
-        vertex intersect away from it: MuJoCo cannot see those)."""
-        if self.data.ncon > 0:
-            return "contact"
+        """How plates touch now, or None (see :func:`contact_kinds`)."""
         if fold is None:
             fold = self.measure()[0]
-        if np.abs(fold).max(initial=0.0) >= self._limit:
-            return "crease_limit"
-        if self.probe.intersecting(*self._poses()):
-            return "self_intersection"
-        return None
+        xpos, xmat = self._poses()
+        P = self.probe.vertices(xpos, xmat)[None]
+        return contact_kinds(np.array([self.data.ncon]), fold[None], P, self)[0]
 
     def in_contact(self, fold: Array | None = None) -> bool:
         """Whether any two plates touch (see :meth:`contact_kind`)."""

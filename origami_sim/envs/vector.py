@@ -32,9 +32,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.envs.base import OrigamiBaseEnv, contact_kinds
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.interference import vertex_pair_hits
 
 Array = NDArray[np.float64]
 
@@ -141,13 +140,11 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
             xpos = np.stack([self.envs[i].data.xpos[self._body_ids] for i in idx])
             xmat = np.stack([self.envs[i].data.xmat[self._body_ids] for i in idx])
             fold, gaps, loop = probe.measure(xpos, xmat)
-            # Whether plates touch, as OrigamiBaseEnv.contact_kind decides it, for all at once.
+            # Whether plates touch, as the single env decides it, for all at once.
             ncon = np.array([self.envs[i].data.ncon for i in idx])
-            at_limit = np.abs(fold).max(axis=1, initial=0.0) >= first._limit
-            crossed = vertex_pair_hits(probe.vertices(xpos, xmat), probe.vertex_pairs)
-            contact = (ncon > 0) | at_limit | crossed.any(axis=1)
+            kinds = contact_kinds(ncon, fold, probe.vertices(xpos, xmat), first)
             for k, i in enumerate(idx):
-                measured[i] = (fold[k], gaps[k], float(loop[k]), bool(contact[k]))
+                measured[i] = (fold[k], gaps[k], float(loop[k]), kinds[k] is not None)
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)
