@@ -47,13 +47,13 @@ def contact_kinds(
         ncon: (m,) MuJoCo contact counts; fold: (m, C) fold angles [rad];
         plates: (m, F, 3, 3) plate corners [plate sides]; env: whose limit and pairs apply.
     """
-    at_limit = np.abs(fold).max(axis=1, initial=0.0) >= env._limit
-    crossed = np.asarray(vertex_pair_hits(plates, env.probe.vertex_pairs)).any(axis=1)
+    at_limit: NDArray[np.bool_] = np.asarray(np.abs(fold).max(axis=1, initial=0.0) >= env._limit)
+    crossed: NDArray[np.bool_] = np.asarray(
+        vertex_pair_hits(plates, env.probe.vertex_pairs).any(axis=1)
+    )
     return [
         "contact" if c > 0 else "crease_limit" if lim else "self_intersection" if x else None
-        for c, lim, x in zip(
-            ncon.tolist(), list(at_limit.tolist()), list(crossed.tolist()), strict=True
-        )
+        for c, lim, x in zip(ncon.tolist(), at_limit.tolist(), crossed.tolist(), strict=True)
     ]
 
 
