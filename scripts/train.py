@@ -2,7 +2,7 @@
 policies on the same seeds, and a video of one trained episode.
 
     pip install -e ".[rl]"      # stable-baselines3 (install a CPU build of torch first)
-    python scripts/train.py [--timesteps 30000] [--episodes 5] [--out runs/train]
+    python scripts/train.py [--timesteps 30000] [--episodes 5] [--envs N] [--out runs/train]
 
 Writes <out>/ppo_origami_fold.zip, <out>/eval.json and <out>/trained_episode.mp4.
 """
@@ -54,6 +54,9 @@ def main() -> int:
     ap.add_argument("--timesteps", type=int, default=30_000)
     ap.add_argument("--episodes", type=int, default=5, help="evaluation episodes per policy")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument(
+        "--envs", type=int, default=1, help="parallel envs (> 1: the native vector env)"
+    )
     ap.add_argument("--out", default="runs/train")
     args = ap.parse_args()
     try:
@@ -68,12 +71,20 @@ def main() -> int:
     torch.set_num_threads(2)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    env = gym.make(ENV_ID, analytic_info=False)
+    if args.envs < 1:
+        print(f"train.py: --envs must be >= 1, got {args.envs}", file=sys.stderr)
+        return 2
+    if args.envs > 1:
+        from origami_sim.envs.sb3 import sb3_vec_env
+
+        env: Any = sb3_vec_env(ENV_ID, args.envs, seed=args.seed, analytic_info=False)
+    else:
+        env = gym.make(ENV_ID, analytic_info=False)
     model = PPO(
         "MlpPolicy",
         env,
         seed=args.seed,
-        n_steps=1024,
+        n_steps=max(64, 1024 // args.envs),
         batch_size=128,
         learning_rate=1e-3,
         gamma=0.98,
