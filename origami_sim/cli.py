@@ -397,6 +397,52 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_pattern(args: argparse.Namespace) -> int:
+    from origami_sim.generators import miura, single_vertex
+    from origami_sim.sheet import read_fold
+
+    if args.kind == "check":
+        if args.file is None:
+            raise OrigamiError("pattern check needs a FOLD file: origami-sim pattern check FILE")
+        sheet = read_fold(Path(args.file), frame=args.frame, component=args.component)
+    elif args.kind == "miura":
+        sheet = miura(args.cols, args.rows, args.angle, args.a, args.b)
+    else:
+        sectors = _degrees_list(args.sectors or "", "--sectors", hi=180.0)
+        sheet = single_vertex(sectors, args.assign)
+    counts = {a: sheet.assignment.count(a) for a in "BMVFUC" if a in sheet.assignment}
+    sides = sorted({len(f) for f in sheet.faces})
+    summary = {
+        "title": sheet.title,
+        "vertices": len(sheet.vertices),
+        "edges": len(sheet.edges),
+        "faces": len(sheet.faces),
+        "face_sides": sides,
+        "plates": len(sheet.plates()),
+        "assignments": counts,
+    }
+    if args.output is not None:
+        out = Path(args.output)
+        if out.exists() and out.is_dir():
+            raise OrigamiError(f"-o {out} is a folder; give a file name ending in .fold")
+        try:
+            sheet.write(out)
+        except OSError as e:
+            raise OrigamiError(f"-o {out} cannot be written: {e.strerror or e}") from None
+        summary["file"] = str(out)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(
+            f"{sheet.title or 'crease pattern'}: {summary['vertices']} vertices, "
+            f"{summary['edges']} edges, {summary['faces']} faces ({'/'.join(map(str, sides))}"
+            f"-gons) = {summary['plates']} rigid plates; assignments "
+            + ", ".join(f"{k} {v}" for k, v in counts.items())
+            + (f"; wrote {summary['file']}" if "file" in summary else "")
+        )
+    return 0
+
+
 def cmd_view(args: argparse.Namespace) -> int:
     import time
 
@@ -502,6 +548,25 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, help="sweep folder (default: sweeps/sweep-<time>-<id>)")
     w.add_argument("--quiet", action="store_true", help="no progress")
     w.set_defaults(func=cmd_sweep)
+    t = sub.add_parser(
+        "pattern",
+        help="crease patterns: generate (miura, vertex) to FOLD, or check a FOLD file",
+        formatter_class=_Help,
+    )
+    t.add_argument("kind", choices=("miura", "vertex", "check"), help="what to do")
+    t.add_argument("file", nargs="?", default=None, help="check: the FOLD file to read")
+    t.add_argument("-o", "--output", default=None, help="write the pattern to this .fold file")
+    t.add_argument("--cols", type=int, default=4, help="miura: cells along the straight lines")
+    t.add_argument("--rows", type=int, default=4, help="miura: cells along the zigzags")
+    t.add_argument("--angle", type=float, default=60.0, help="miura: sector angle [deg]")
+    t.add_argument("--a", type=float, default=1.0, help="miura: cell side along the rows")
+    t.add_argument("--b", type=float, default=1.0, help="miura: cell side along the zigzags")
+    t.add_argument("--sectors", default=None, help="vertex: sector angles DEG,... (sum 360)")
+    t.add_argument("--assign", default=None, help="vertex: one of M/V/U per crease, e.g. MMMV")
+    t.add_argument("--frame", type=int, default=0, help="check: the file frame to read")
+    t.add_argument("--component", type=int, default=None, help="check: which piece of a sheet")
+    t.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    t.set_defaults(func=cmd_pattern)
     v = sub.add_parser(
         "view", help="live web viewer: move the drive, play a simulation", formatter_class=_Help
     )

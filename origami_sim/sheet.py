@@ -1,0 +1,458 @@
+"""Crease patterns of any shape: a flat sheet of polygonal faces, read from and written to FOLD.
+
+A :class:`Sheet` is the generic crease pattern that FOLD files and the parametric generators
+produce: flat vertex coordinates, edges with their FOLD assignment (B boundary, M mountain,
+V valley, F flat facet edge, U unassigned, C cut) and optional target fold angle, and polygonal
+faces (counter-clockwise, any number of sides, convex or not). A polygonal face is one rigid
+plate; faces joined by an F edge act as one plate too (:meth:`Sheet.plates`).
+
+:func:`read_fold` reads FOLD 1.1 / 1.2 files as tools write them, not only as the spec
+idealises them, and refuses what is not a crease pattern with one line that names the element
+and the fix:
+
+* coordinates 2D or 3D; a flat sheet in any plane (Origami Simulator writes the x-z plane with
+  ~1e-5 noise) is projected onto its plane; one that is not planar is a folded form, refused;
+* ``frame_classes`` are not trusted: the coordinates decide; ``file_frames`` are read with
+  FOLD inheritance, frame 0 by default;
+* ``faces_vertices`` used when present (checked), else built from the planar graph;
+* NaN/inf coordinates, coincident vertices, zero-length or duplicate edges, unknown
+  assignments, faces that are not simple or that overlap, edges that no face uses, an edge
+  with more than two faces, a sheet in several pieces (``component`` picks one) are errors.
+
+This module is pure NumPy (no mujoco): it is the pattern layer of the design.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.errors import OrigamiError
+
+Array = NDArray[np.float64]
+
+ASSIGNMENTS = ("B", "M", "V", "F", "U", "C")
+#: A sheet deviating from its best-fit plane by more than this fraction of its size is folded.
+PLANAR_TOL = 1e-3
+#: Vertices closer than this fraction of the sheet's size coincide.
+COINCIDENT_TOL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class Sheet:
+    """A flat crease pattern of polygonal faces.
+
+    Attributes:
+        vertices: (V, 2) flat coordinates [the file's unit].
+        edges: (E, 2) vertex indices.
+        assignment: E FOLD assignments (B, M, V, F, U, C).
+        fold_angle: (E,) target fold angles [deg], FOLD sign (valley > 0); NaN where none.
+        faces: F vertex cycles, counter-clockwise.
+        edge_names: E names (the file's, else "e<index>").
+        title: the file's title.
+    """
+
+    vertices: Array
+    edges: NDArray[np.intp]
+    assignment: tuple[str, ...]
+    fold_angle: Array
+    faces: tuple[tuple[int, ...], ...]
+    edge_names: tuple[str, ...]
+    title: str = ""
+
+    @property
+    def creases(self) -> NDArray[np.intp]:
+        """Indices of the edges that fold (M, V, U)."""
+        return np.array([i for i, a in enumerate(self.assignment) if a in "MVU"], dtype=np.intp)
+
+    def plates(self) -> list[list[int]]:
+        """Groups of faces that move as one rigid plate (joined by F edges)."""
+        parent = list(range(len(self.faces)))
+
+        def find(a: int) -> int:
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = parent[a]
+            return a
+
+        owners = _edge_faces(self.faces)
+        for e, (a, b) in enumerate(self.edges.tolist()):
+            fs = owners.get((min(a, b), max(a, b)), [])
+            if self.assignment[e] == "F" and len(fs) == 2:
+                parent[find(fs[0])] = find(fs[1])
+        groups: dict[int, list[int]] = {}
+        for f in range(len(self.faces)):
+            groups.setdefault(find(f), []).append(f)
+        return list(groups.values())
+
+    def to_fold(self, title: str | None = None) -> dict[str, Any]:
+        """The sheet as a FOLD 1.1 crease pattern (2D coordinates)."""
+        doc: dict[str, Any] = {
+            "file_spec": 1.1,
+            "file_creator": "origami_sim",
+            "file_title": self.title if title is None else title,
+            "file_classes": ["singleModel"],
+            "frame_classes": ["creasePattern"],
+            "frame_attributes": ["2D"],
+            "vertices_coords": [[float(x), float(y)] for x, y in self.vertices],
+            "edges_vertices": self.edges.tolist(),
+            "edges_assignment": list(self.assignment),
+            "faces_vertices": [list(f) for f in self.faces],
+        }
+        if np.isfinite(self.fold_angle).any():
+            doc["edges_foldAngle"] = [
+                None if not math.isfinite(a) else float(a) for a in self.fold_angle
+            ]
+        return doc
+
+    def write(self, path: Path) -> None:
+        """Write :meth:`to_fold` to ``path`` (atomically)."""
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_text(json.dumps(self.to_fold(), indent=1))
+        tmp.replace(path)
+
+
+def _edge_faces(faces: tuple[tuple[int, ...], ...]) -> dict[tuple[int, int], list[int]]:
+    owners: dict[tuple[int, int], list[int]] = {}
+    for f, cyc in enumerate(faces):
+        for i, a in enumerate(cyc):
+            b = cyc[(i + 1) % len(cyc)]
+            owners.setdefault((min(a, b), max(a, b)), []).append(f)
+    return owners
+
+
+def _area(P: Array) -> float:
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(x @ np.roll(y, -1) - y @ np.roll(x, -1))
+
+
+def _segments_cross(p: Array, q: Array, r: Array, s: Array) -> bool:
+    """Whether segments pq and rs cross at a point interior to both."""
+
+    def orient(a: Array, b: Array, c: Array) -> float:
+        return float((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+
+    d1, d2 = orient(r, s, p), orient(r, s, q)
+    d3, d4 = orient(p, q, r), orient(p, q, s)
+    return d1 * d2 < 0 and d3 * d4 < 0
+
+
+def _flatten_frame(doc: dict[str, Any], frame: int) -> dict[str, Any]:
+    """FOLD frame ``frame`` (0: the file's own) with inheritance applied."""
+    frames = doc.get("file_frames") or []
+    if frame == 0:
+        return {k: v for k, v in doc.items() if k != "file_frames"}
+    if not 1 <= frame <= len(frames):
+        raise OrigamiError(
+            f"frame {frame} does not exist: the file has frames 0..{len(frames)} (0 = its own)"
+        )
+    fr = frames[frame - 1]
+    base = _flatten_frame(doc, int(fr.get("frame_parent", 0))) if fr.get("frame_inherit") else {}
+    return {**base, **fr}
+
+
+def _to_plane(X: Array, what: str) -> Array:
+    """(V, 2) coordinates of a flat sheet given in 2D or 3D (any plane), or an error."""
+    if X.shape[1] == 2:
+        return X
+    c = X.mean(axis=0)
+    vt = np.linalg.svd(X - c)[2]
+    size = float(np.ptp(X, axis=0).max())
+    off = np.abs((X - c) @ vt[2]).max() if X.shape[0] >= 3 else 0.0
+    if size > 0 and off > PLANAR_TOL * size:
+        raise OrigamiError(
+            f"{what} is not flat: its vertices stand up to {off:.3g} ({off / size:.1%} of its "
+            "size) off a plane; give the crease pattern, not a folded form"
+        )
+    e1, e2 = vt[0], vt[1]
+    # Keep the file's orientation where the sheet lies in a coordinate plane (x-y, x-z).
+    n = np.cross(e1, e2)
+    if n @ np.array([0.0, 0.0, 1.0]) < 0 and abs(n[2]) > 0.5:
+        e2 = -e2
+    if abs(n[1]) > 0.5:  # the x-z plane (Origami Simulator): x and -z as seen from +y
+        e1, e2 = np.array([1.0, 0, 0]), np.array([0, 0, -1.0])
+    return np.stack([(X - c) @ e1, (X - c) @ e2], axis=1)
+
+
+def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet:
+    """The crease pattern of a FOLD file (see the module docstring)."""
+    what = str(path)
+    try:
+        text = Path(path).read_text()
+    except OSError as err:
+        raise OrigamiError(f"cannot read {what}: {err.strerror or err}") from None
+    try:
+        doc = json.loads(text)
+    except ValueError:
+        raise OrigamiError(f"{what} is not JSON, so not a FOLD file") from None
+    if not isinstance(doc, dict):
+        raise OrigamiError(f"{what} is not a FOLD file (its JSON is not an object)")
+    g = _flatten_frame(doc, frame)
+    if "vertices_coords" not in g or "edges_vertices" not in g:
+        raise OrigamiError(
+            f"{what} is not a FOLD crease pattern: it needs vertices_coords and edges_vertices"
+        )
+    try:
+        X = np.array(g["vertices_coords"], dtype=float)
+        E = np.array(g["edges_vertices"], dtype=np.intp)
+    except (TypeError, ValueError):
+        raise OrigamiError(
+            f"{what}: vertices_coords and edges_vertices must be number lists"
+        ) from None
+    if X.ndim != 2 or X.shape[1] not in (2, 3) or X.shape[0] < 3:
+        raise OrigamiError(f"{what}: vertices_coords must be 3 or more points of 2 or 3 numbers")
+    if E.ndim != 2 or E.shape[1] != 2:
+        raise OrigamiError(f"{what}: edges_vertices must be pairs of vertex indices")
+    bad = np.nonzero(~np.isfinite(X).all(axis=1))[0]
+    if bad.size:
+        raise OrigamiError(f"{what}: vertex {int(bad[0])} has a NaN or infinite coordinate")
+    if (E < 0).any() or (E >= len(X)).any():
+        raise OrigamiError(f"{what}: an edge names a vertex outside 0..{len(X) - 1}")
+    P = _to_plane(X, what)
+    size = float(np.ptp(P, axis=0).max())
+    # Coincident vertices.
+    order = np.lexsort((P[:, 1], P[:, 0]))
+    for i, j in itertools.pairwise(order.tolist()):
+        if np.linalg.norm(P[i] - P[j]) <= COINCIDENT_TOL * size:
+            raise OrigamiError(f"{what}: vertices {int(i)} and {int(j)} coincide; merge them")
+    seen: dict[tuple[int, int], int] = {}
+    for e, (a, b) in enumerate(E.tolist()):
+        if a == b or np.linalg.norm(P[a] - P[b]) <= COINCIDENT_TOL * size:
+            raise OrigamiError(f"{what}: edge {e} ({a}-{b}) has zero length; remove it")
+        key = (min(a, b), max(a, b))
+        if key in seen:
+            raise OrigamiError(f"{what}: edges {seen[key]} and {e} join the same vertices")
+        seen[key] = e
+    asg = list(g.get("edges_assignment") or ["U"] * len(E))
+    if len(asg) != len(E):
+        raise OrigamiError(f"{what}: edges_assignment has {len(asg)} entries for {len(E)} edges")
+    for e, a in enumerate(asg):
+        if str(a).upper() not in ASSIGNMENTS:
+            raise OrigamiError(
+                f"{what}: edge {e} has assignment {a!r}; valid: {', '.join(ASSIGNMENTS)}"
+            )
+    asg = [str(a).upper() for a in asg]
+    ang = g.get("edges_foldAngle")
+    fold = np.full(len(E), np.nan)
+    if ang is not None:
+        if len(ang) != len(E):
+            raise OrigamiError(f"{what}: edges_foldAngle has {len(ang)} entries for {len(E)} edges")
+        fold = np.array([np.nan if v is None else float(v) for v in ang])
+    names_field = next((k for k in g if k.endswith(":edges_name") or k == "edges_name"), None)
+    named = g.get(names_field) if names_field is not None else None
+    edge_names = (
+        tuple(str(v) for v in named)
+        if isinstance(named, list) and len(named) == len(E)
+        else tuple(f"e{i}" for i in range(len(E)))
+    )
+    if g.get("faces_vertices"):
+        faces = [tuple(int(v) for v in f) for f in g["faces_vertices"]]
+    else:
+        faces = _faces_from_graph(P, E, asg)
+    faces = _check_faces(what, P, E, asg, faces)
+    sheet = Sheet(P, E, tuple(asg), fold, tuple(faces), edge_names, str(g.get("file_title", "")))
+    return _one_component(what, sheet, component)
+
+
+def _faces_from_graph(P: Array, E: NDArray[np.intp], asg: list[str]) -> list[tuple[int, ...]]:
+    """The bounded faces of the planar graph (every edge but cuts' other side): each directed
+    edge u -> v continues along the next edge clockwise around v; the outer face (negative
+    area) is dropped."""
+    nbrs: dict[int, list[int]] = {}
+    for a, b in E.tolist():
+        nbrs.setdefault(a, []).append(b)
+        nbrs.setdefault(b, []).append(a)
+    for v, ns in nbrs.items():
+        centre = P[v]
+        ns.sort(key=lambda w: math.atan2(P[w, 1] - centre[1], P[w, 0] - centre[0]))
+    used: set[tuple[int, int]] = set()
+    faces = []
+    for a, b in E.tolist():
+        for u, v in ((a, b), (b, a)):
+            if (u, v) in used:
+                continue
+            cyc = [u]
+            cur, nxt = u, v
+            while (cur, nxt) not in used:
+                used.add((cur, nxt))
+                cyc.append(nxt)
+                ns = nbrs[nxt]
+                k = ns.index(cur)
+                cur, nxt = nxt, ns[(k - 1) % len(ns)]  # the next edge clockwise: a left turn
+            cyc = cyc[:-1]
+            if len(cyc) >= 3 and _area(P[cyc]) > 0:
+                faces.append(tuple(cyc))
+    return faces
+
+
+def _check_faces(
+    what: str,
+    P: Array,
+    E: NDArray[np.intp],
+    asg: list[str],
+    faces: list[tuple[int, ...]],
+) -> list[tuple[int, ...]]:
+    edge_set = {(min(a, b), max(a, b)) for a, b in E.tolist()}
+    out = []
+    for f, cyc in enumerate(faces):
+        if len(cyc) < 3 or len(set(cyc)) != len(cyc):
+            raise OrigamiError(f"{what}: face {f} is not a simple polygon (repeated vertices)")
+        if any(v < 0 or v >= len(P) for v in cyc):
+            raise OrigamiError(f"{what}: face {f} names a vertex outside 0..{len(P) - 1}")
+        for i, a in enumerate(cyc):
+            b = cyc[(i + 1) % len(cyc)]
+            if (min(a, b), max(a, b)) not in edge_set:
+                raise OrigamiError(f"{what}: face {f} uses {a}-{b}, which is not an edge")
+        Q = P[list(cyc)]
+        k = len(cyc)
+        for i in range(k):
+            for j in range(i + 2, k):
+                if i == 0 and j == k - 1:
+                    continue
+                if _segments_cross(Q[i], Q[(i + 1) % k], Q[j], Q[(j + 1) % k]):
+                    raise OrigamiError(f"{what}: face {f} is not simple: its sides cross")
+        area = _area(Q)
+        if abs(area) < 1e-15:
+            raise OrigamiError(f"{what}: face {f} has zero area")
+        out.append(cyc if area > 0 else tuple(reversed(cyc)))
+    owners = _edge_faces(tuple(out))
+    for e, (a, b) in enumerate(E.tolist()):
+        n = len(owners.get((min(a, b), max(a, b)), []))
+        if n == 0:
+            raise OrigamiError(f"{what}: edge {e} ({a}-{b}) is used by no face; remove it")
+        if n > 2:
+            raise OrigamiError(f"{what}: edge {e} ({a}-{b}) is shared by {n} faces (at most 2)")
+        if n == 2 and asg[e] == "B":
+            raise OrigamiError(f"{what}: edge {e} is a boundary (B) between two faces")
+    _check_no_overlap(what, P, out, owners)
+    return out
+
+
+def _directed(cyc: tuple[int, ...]) -> set[tuple[int, int]]:
+    return {(a, cyc[(i + 1) % len(cyc)]) for i, a in enumerate(cyc)}
+
+
+def _inside(pt: Array, Q: Array) -> bool:
+    """Whether ``pt`` lies strictly inside polygon Q (even-odd rule, away from its sides)."""
+    x, y = float(pt[0]), float(pt[1])
+    inside = False
+    k = len(Q)
+    for i in range(k):
+        (x1, y1), (x2, y2) = Q[i], Q[(i + 1) % k]
+        if (y1 > y) != (y2 > y):
+            xc = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+            if xc > x:
+                inside = not inside
+    return inside
+
+
+def _check_no_overlap(
+    what: str, P: Array, faces: list[tuple[int, ...]], owners: dict[tuple[int, int], list[int]]
+) -> None:
+    """Faces of a flat crease pattern tile the sheet: two faces on one edge lie on its two
+    sides (they traverse it in opposite directions), and no two faces' interiors meet."""
+    directed = [_directed(c) for c in faces]
+    for (a, b), fs in owners.items():
+        if len(fs) == 2 and ((a, b) in directed[fs[0]]) == ((a, b) in directed[fs[1]]):
+            raise OrigamiError(
+                f"{what}: faces {fs[0]} and {fs[1]} lie on the same side of edge {a}-{b} (they "
+                "overlap); give a crease pattern, not a layered folded form"
+            )
+    boxes = np.array([[*P[list(c)].min(axis=0), *P[list(c)].max(axis=0)] for c in faces])
+    span = float(np.ptp(P, axis=0).max())
+    eps = 1e-9 * span
+    for i in range(len(faces)):
+        lo = boxes[i, :2]
+        hi = boxes[i, 2:]
+        near = np.nonzero(
+            (boxes[i + 1 :, 0] < hi[0] - eps)
+            & (boxes[i + 1 :, 2] > lo[0] + eps)
+            & (boxes[i + 1 :, 1] < hi[1] - eps)
+            & (boxes[i + 1 :, 3] > lo[1] + eps)
+        )[0]
+        Qi = P[list(faces[i])]
+        for j in (i + 1 + near).tolist():
+            Qj = P[list(faces[j])]
+            shared = set(faces[i]) & set(faces[j])
+            # A vertex of one strictly inside the other, or two sides crossing: their
+            # interiors meet.
+            hit = any(_inside(P[v], Qi) for v in faces[j] if v not in shared) or any(
+                _inside(P[v], Qj) for v in faces[i] if v not in shared
+            )
+            if not hit:
+                ki, kj = len(Qi), len(Qj)
+                hit = any(
+                    _segments_cross(Qi[a], Qi[(a + 1) % ki], Qj[b], Qj[(b + 1) % kj])
+                    for a in range(ki)
+                    for b in range(kj)
+                )
+            if not hit and len(shared) == len(faces[i]) == len(faces[j]):
+                hit = True  # the same polygon twice
+            if hit:
+                raise OrigamiError(
+                    f"{what}: faces {i} and {j} overlap; give a crease pattern, not a layered "
+                    "folded form"
+                )
+
+
+def _one_component(what: str, sheet: Sheet, component: int | None) -> Sheet:
+    """The sheet, refusing several pieces unless ``component`` picks one."""
+    faces = sheet.faces
+    parent = list(range(len(faces)))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    owners = _edge_faces(faces)
+    cut = {
+        (min(a, b), max(a, b))
+        for e, (a, b) in enumerate(sheet.edges.tolist())
+        if sheet.assignment[e] == "C"
+    }
+    for key, fs in owners.items():
+        if len(fs) == 2 and key not in cut:
+            parent[find(fs[0])] = find(fs[1])
+    comps: dict[int, list[int]] = {}
+    for f in range(len(faces)):
+        comps.setdefault(find(f), []).append(f)
+    pieces = sorted(comps.values(), key=lambda c: min(c))
+    if len(pieces) == 1:
+        if component not in (None, 0):
+            raise OrigamiError(f"{what} has one component; --component must be 0, got {component}")
+        return sheet
+    if component is None:
+        raise OrigamiError(
+            f"{what} is not connected: {len(pieces)} pieces; pick one with --component "
+            f"0..{len(pieces) - 1}"
+        )
+    if not 0 <= component < len(pieces):
+        raise OrigamiError(f"--component must be in 0..{len(pieces) - 1}, got {component}")
+    keep = pieces[component]
+    verts = sorted({v for f in keep for v in faces[f]})
+    remap = {v: i for i, v in enumerate(verts)}
+    used_edges = [
+        e
+        for e, (a, b) in enumerate(sheet.edges.tolist())
+        if a in remap
+        and b in remap
+        and (min(a, b), max(a, b)) in _edge_faces(tuple(faces[f] for f in keep))
+    ]
+    return Sheet(
+        sheet.vertices[verts],
+        np.array([[remap[a], remap[b]] for a, b in sheet.edges[used_edges].tolist()], np.intp),
+        tuple(sheet.assignment[e] for e in used_edges),
+        sheet.fold_angle[used_edges],
+        tuple(tuple(remap[v] for v in faces[f]) for f in keep),
+        tuple(sheet.edge_names[e] for e in used_edges),
+        sheet.title,
+    )

@@ -1,0 +1,217 @@
+"""FOLD crease patterns in: reading files as tools write them, refusing what is not a crease
+pattern with one line, and the generators' round trip (read back by npm fold too)."""
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from origami_sim import OrigamiError
+from origami_sim.cli import main
+from origami_sim.generators import miura, single_vertex
+from origami_sim.sheet import Sheet, read_fold
+
+FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
+
+
+def _write(tmp: Path, doc: Any, name: str = "x.fold") -> Path:
+    p = tmp / name
+    p.write_text(doc if isinstance(doc, str) else json.dumps(doc))
+    return p
+
+
+def _square(split: str = "F") -> dict[str, Any]:
+    """A unit square split along a diagonal (assignment ``split``)."""
+    return {
+        "vertices_coords": [[0, 0], [1, 0], [1, 1], [0, 1]],
+        "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]],
+        "edges_assignment": ["B", "B", "B", "B", split],
+        "faces_vertices": [[0, 1, 2], [0, 2, 3]],
+    }
+
+
+def _cycles(faces: tuple[tuple[int, ...], ...]) -> list[tuple[int, ...]]:
+    """Faces as cycles starting at their smallest vertex, sorted (order-free comparison)."""
+    out = []
+    for f in faces:
+        k = f.index(min(f))
+        out.append(f[k:] + f[:k])
+    return sorted(out)
+
+
+def _same(a: Sheet, b: Sheet) -> None:
+    assert np.allclose(a.vertices, b.vertices) and np.array_equal(a.edges, b.edges)
+    assert a.assignment == b.assignment and _cycles(a.faces) == _cycles(b.faces)
+
+
+@pytest.mark.parametrize(
+    "sheet",
+    [miura(4, 3, 70.0), miura(2, 5, 45.0, 1.5, 0.7), single_vertex([100, 80, 100, 80], "MMMV")],
+    ids=["miura4x3", "miura2x5", "vertex4"],
+)
+def test_generators_round_trip(sheet: Sheet, tmp_path: Path) -> None:
+    path = tmp_path / "p.fold"
+    sheet.write(path)
+    _same(read_fold(path), sheet)
+    # Without faces_vertices the reader builds the same faces from the planar graph.
+    doc = json.loads(path.read_text())
+    del doc["faces_vertices"]
+    _same(read_fold(_write(tmp_path, doc, "nofaces.fold")), sheet)
+    if shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir():
+        js = (
+            "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
+            f"'{path}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
+            "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
+            "F.convert.edges_vertices_to_faces_vertices_edges(g);"
+            "console.log(JSON.stringify([g.faces_vertices.length,"
+            "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
+        )
+        out = subprocess.run(
+            ["node", "-e", js],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
+        )
+        faces, m, v = json.loads(out.stdout)
+        assert faces == len(sheet.faces)
+        assert (m, v) == (sheet.assignment.count("M"), sheet.assignment.count("V"))
+
+
+def test_miura_is_maekawa_at_every_interior_vertex() -> None:
+    s = miura(5, 4)
+    deg: dict[int, list[str]] = {}
+    for (a, b), asg in zip(s.edges.tolist(), s.assignment, strict=True):
+        for v in (a, b):
+            deg.setdefault(v, []).append(asg)
+    interior = [v for v, asgs in deg.items() if "B" not in asgs]
+    assert len(interior) == 4 * 3
+    for v in interior:
+        assert abs(deg[v].count("M") - deg[v].count("V")) == 2
+    assert len(s.plates()) == 20 and all(len(f) == 4 for f in s.faces)
+
+
+def test_origami_simulator_export_in_the_xz_plane(tmp_path: Path) -> None:
+    """3D coordinates in the x-z plane with ~1e-5 noise and frame_classes foldedForm: read
+    as the flat crease pattern it is."""
+    rng = np.random.default_rng(0)
+    doc = _square("V")
+    doc["vertices_coords"] = [
+        [x, -8e-6 + 1e-5 * rng.standard_normal(), -y] for x, y in doc["vertices_coords"]
+    ]
+    doc["frame_classes"] = ["foldedForm"]
+    doc["edges_foldAngle"] = [None, None, None, None, 90]
+    s = read_fold(_write(tmp_path, doc))
+    assert np.allclose(
+        np.abs(s.vertices - s.vertices[0]), [[0, 0], [1, 0], [1, 1], [0, 1]], atol=1e-4
+    )
+    assert s.fold_angle[4] == 90 and np.isnan(s.fold_angle[:4]).all()
+    assert s.creases.tolist() == [4]
+
+
+def test_f_edges_make_one_plate_and_frames_inherit(tmp_path: Path) -> None:
+    assert len(read_fold(_write(tmp_path, _square("F"))).plates()) == 1
+    assert len(read_fold(_write(tmp_path, _square("M"))).plates()) == 2
+    doc = _square("M")
+    doc["file_frames"] = [
+        {"frame_inherit": True, "frame_parent": 0, "edges_assignment": ["B", "B", "B", "B", "V"]}
+    ]
+    assert read_fold(_write(tmp_path, doc), frame=1).assignment[4] == "V"
+    with pytest.raises(OrigamiError, match="frame 2 does not exist"):
+        read_fold(_write(tmp_path, doc), frame=2)
+
+
+def _bad_cases() -> list[tuple[str, Any, str]]:
+    def sq(**over: Any) -> dict[str, Any]:
+        return {**_square("M"), **over}
+
+    folded = sq(vertices_coords=[[0, 0, 0], [1, 0, 0], [1, 1, 0.5], [0, 1, 0]])
+    two = {
+        "vertices_coords": [[0, 0], [1, 0], [0, 1], [3, 0], [4, 0], [3, 1]],
+        "edges_vertices": [[0, 1], [1, 2], [2, 0], [3, 4], [4, 5], [5, 3]],
+        "edges_assignment": ["B"] * 6,
+    }
+    return [
+        ("not json", "{oops", "not JSON"),
+        ("not fold", {"hello": 1}, "needs vertices_coords and edges_vertices"),
+        ("folded", folded, "not flat"),
+        ("nan", sq(vertices_coords=[[0, 0], [1, 0], [float("nan"), 1], [0, 1]]), "NaN"),
+        ("coincident", sq(vertices_coords=[[0, 0], [1, 0], [1, 0], [0, 1]]), "coincide"),
+        ("zero edge", sq(edges_vertices=[[0, 1], [1, 2], [2, 3], [3, 3], [0, 2]]), "zero length"),
+        (
+            "duplicate edge",
+            sq(edges_vertices=[[0, 1], [1, 2], [2, 3], [3, 0], [1, 0]]),
+            "join the same vertices",
+        ),
+        ("assignment", sq(edges_assignment=["B", "B", "B", "B", "X"]), "valid: B, M, V, F, U, C"),
+        (
+            "unused edge",
+            {
+                **sq(),
+                "vertices_coords": [[0, 0], [1, 0], [1, 1], [0, 1], [5, 5]],
+                "edges_vertices": [[0, 1], [1, 2], [2, 3], [3, 0], [0, 2], [2, 4]],
+                "edges_assignment": ["B"] * 4 + ["M", "B"],
+            },
+            "used by no face",
+        ),
+        ("three faces", sq(faces_vertices=[[0, 1, 2], [0, 2, 3], [2, 0, 1]]), "faces"),
+        ("not simple", sq(faces_vertices=[[0, 2, 1, 3]]), "not"),
+        (
+            "same side",
+            {
+                "vertices_coords": [[0, 0], [1, 0], [1, 1], [0.6, 0.2]],
+                "edges_vertices": [[0, 1], [1, 2], [2, 0], [2, 3], [3, 0]],
+                "edges_assignment": ["B", "B", "M", "B", "B"],
+                "faces_vertices": [[0, 1, 2], [0, 2, 3]],
+            },
+            "overlap",
+        ),
+        ("pieces", two, "not connected: 2 pieces"),
+        (
+            "layers",
+            {
+                **two,
+                "vertices_coords": [[0, 0], [1, 0], [0, 1], [0.2, 0.2], [1.2, 0.2], [0.2, 1.2]],
+            },
+            "faces 0 and 1 overlap",
+        ),
+    ]
+
+
+@pytest.mark.parametrize("name,doc,needle", _bad_cases(), ids=[c[0] for c in _bad_cases()])
+def test_bad_files_are_one_line_errors(
+    name: str, doc: Any, needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _write(tmp_path, doc)
+    with pytest.raises(OrigamiError, match=needle):
+        read_fold(path)
+    assert main(["pattern", "check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert needle.split(":")[0] in err and err.count("\n") == 1
+
+
+def test_component_picks_a_piece(tmp_path: Path) -> None:
+    doc = _bad_cases()[-1][1]
+    s = read_fold(_write(tmp_path, doc), component=1)
+    assert len(s.vertices) == 3 and len(s.faces) == 1 and s.vertices[:, 0].min() == 3
+
+
+def test_pattern_cli_writes_and_checks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "miura.fold"
+    assert main(["pattern", "miura", "--cols", "3", "--rows", "2", "-o", str(out), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["faces"] == 6 and s["plates"] == 6 and s["face_sides"] == [4] and out.is_file()
+    for args, needle in (
+        (["pattern", "miura", "--angle", "95"], "(0, 90)"),
+        (["pattern", "vertex", "--sectors", "90,90,90"], "add up to 360"),
+        (["pattern", "vertex", "--sectors", "90,90,90,90", "--assign", "MMQ"], "--assign"),
+        (["pattern", "check"], "needs a FOLD file"),
+    ):
+        assert main(args) == 2
+        err = capsys.readouterr().err
+        assert needle in err and err.count("\n") == 1, err
