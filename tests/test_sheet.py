@@ -196,7 +196,7 @@ def test_bad_files_are_one_line_errors(
 
 
 def test_component_picks_a_piece(tmp_path: Path) -> None:
-    doc = _bad_cases()[-1][1]
+    doc = next(d for name, d, _ in _bad_cases() if name == "pieces")
     s = read_fold(_write(tmp_path, doc), component=1)
     assert len(s.vertices) == 3 and len(s.faces) == 1 and s.vertices[:, 0].min() == 3
 
