@@ -380,9 +380,23 @@ def test_plates_on_a_crease_do_not_overlap(nine_plate_run: Path) -> None:
 # -- the output folder's contract -----------------------------------------------------------
 
 
+def _cmd(*args: str, plates: str = "4") -> list[str]:
+    """The simulate command line, run as a user would (a separate process)."""
+    return [
+        sys.executable,
+        "-m",
+        "origami_sim",
+        "simulate",
+        "--plates",
+        plates,
+        "--no-video",
+        *args,
+    ]
+
+
 def _job(*args: str, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "origami_sim", "simulate", "--plates", "4", "--no-video", *args],
+        _cmd(*args),
         capture_output=True,
         text=True,
         cwd=cwd,
@@ -396,20 +410,7 @@ def test_runs_started_together_never_collide(tmp_path: Path) -> None:
     """Three runs started at once get three folders (one-second stamps are not unique)."""
     procs = [
         subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "origami_sim",
-                "simulate",
-                "--plates",
-                "4",
-                "--no-video",
-                "--quiet",
-                "--duration",
-                "0.5",
-                "--seed",
-                str(k),
-            ],
+            _cmd("--quiet", "--duration", "0.5", "--seed", str(k)),
             cwd=tmp_path,
             stderr=subprocess.PIPE,
             text=True,
@@ -426,20 +427,7 @@ def test_runs_started_together_never_collide(tmp_path: Path) -> None:
 def test_a_target_held_by_another_run_is_refused(tmp_path: Path) -> None:
     out = tmp_path / "run"
     first = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "origami_sim",
-            "simulate",
-            "--plates",
-            "4",
-            "--no-video",
-            "--quiet",
-            "--out",
-            str(out),
-            "--duration",
-            "3",
-        ],
+        _cmd("--quiet", "--out", str(out), "--duration", "3"),
         cwd=tmp_path,
     )
     lock = tmp_path / ".run.lock"
@@ -459,19 +447,7 @@ def test_signals_leave_nothing(tmp_path: Path, sig: signal.Signals) -> None:
     """SIGTERM and SIGHUP (timeout, CI, docker stop) clean up like Ctrl-C."""
     out = tmp_path / "deep" / "run"
     p = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "origami_sim",
-            "simulate",
-            "--plates",
-            "9",
-            "--no-video",
-            "--out",
-            str(out),
-            "--duration",
-            "20",
-        ],
+        _cmd("--out", str(out), "--duration", "20", plates="9"),
         cwd=tmp_path,
         stderr=subprocess.PIPE,
         stdout=subprocess.DEVNULL,
