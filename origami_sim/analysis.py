@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.branches import MAX_ENUMERATED_N, count_branches
+from origami_sim.kinematics.branches import ENUMERATE_IN_ANALYSIS, count_branches, prove_branches
 from origami_sim.kinematics.constraints import RANK_RTOL, constraint_system, mobility
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, FoldingRange, folding_range
@@ -132,7 +132,9 @@ def analyze(
     for d in dof:
         table[d.drive][d.state] = d.null_dim
         shapes[d.drive][d.state] = list(d.shape)
-    branches = count_branches(n) if n <= MAX_ENUMERATED_N else None
+    proof = prove_branches(n)
+    # The ε-probe enumeration, an independent route, where it is quick.
+    branches = count_branches(n) if n <= ENUMERATE_IN_ANALYSIS else None
     out: dict[str, Any] = {
         "n": n,
         "plates": n * n,
@@ -144,10 +146,15 @@ def analyze(
         "rank_rtol": RANK_RTOL,
         "patterns": {
             "formula": 2 ** (n - 1),
-            # None above MAX_ENUMERATED_N: not enumerated (see kinematics.branches).
+            # Branches leaving the flat state, by the first-order proof (every n).
+            "count": proof.count,
+            "proved": proof.proved,
+            "method": "first-order analysis of every tent choice",
+            "proof_detail": proof.detail,
+            # By the ε-probe enumeration, n <= ENUMERATE_IN_ANALYSIS only (else None).
             "enumerated": None if branches is None else branches.count,
             "candidates": 2**lat.n_rhombi,
-            "row_uniform": None if branches is None else branches.row_uniform,
+            "row_uniform": proof.row_uniform,
         },
         "ranges": [
             {

@@ -243,17 +243,17 @@ def cmd_analyze(args: argparse.Namespace) -> int:
             f"{pj['null_dim_flat']} flat"
         )
     p = res["patterns"]
-    if p["enumerated"] is None:
-        print(
-            f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']} (not enumerated above "
-            f"n = 14: verified by enumeration for n <= 14)"
+    tents = f"2^{p['candidates'].bit_length() - 1} tent choices"
+    if p["proved"]:
+        line = (
+            f"{p['count']} branches leave the flat state, proved by first-order analysis of "
+            f"all {tents} (one diagonal sign per row)"
         )
     else:
-        print(
-            f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']}; enumerated "
-            f"{p['enumerated']} of {p['candidates']} tent choices "
-            f"({'one diagonal sign per row' if p['row_uniform'] else 'not row-uniform'})"
-        )
+        line = f"the first-order proof does not close: {p['proof_detail']}"
+    if p["enumerated"] is not None:
+        line += f"; enumerated at finite ε: {p['enumerated']}"
+    print(f"\nFolding patterns: eq. (1) 2^(n-1) = {p['formula']}; {line}")
     plates = (
         "zero-thickness plates (no crease limit)"
         if phys is None

@@ -222,7 +222,7 @@ def _say(opt: JobOptions, text: str = "") -> None:
 def _analysis(opt: JobOptions, phys: Any) -> Any:
     """Print what the kinematics says of the mechanism; return its folding range."""
     from origami_sim.analysis import dof_table
-    from origami_sim.kinematics.branches import MAX_ENUMERATED_N, count_branches
+    from origami_sim.kinematics.branches import patterns_line, prove_branches
     from origami_sim.kinematics.interference import folding_range
 
     n, p = opt.n, opt.pattern
@@ -238,15 +238,7 @@ def _analysis(opt: JobOptions, phys: Any) -> Any:
         f"{dof[('symmetric', 'folded')]} folded / {dof[('symmetric', 'flat')]} flat; free "
         f"drive {dof[('free', 'folded')]} folded / {dof[('free', 'flat')]} flat",
     )
-    if n <= MAX_ENUMERATED_N:
-        branches = count_branches(n)
-        _say(
-            opt,
-            f"  folding patterns: 2^(n-1) = {branches.formula} by eq. (1), {branches.count} "
-            f"by enumeration of {branches.candidates} tent choices",
-        )
-    else:
-        _say(opt, f"  folding patterns: 2^(n-1) = {2 ** (n - 1)} by eq. (1) (not enumerated)")
+    _say(opt, "  folding patterns: " + patterns_line(prove_branches(n)))
     lock = "none" if rng.lock is None else f"{deg(rng.lock):.2f}°"
     inter = "none" if rng.interference is None else f"{deg(rng.interference):.2f}° ({rng.detail})"
     _say(opt, f"  folding range of pattern {p}: 60° -> lock {lock}, first interference {inter}")

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from origami_sim.analysis import dof_table, paper_jacobian, ranges
 from origami_sim.kinematics import nine_plate as npl
-from origami_sim.kinematics.branches import count_branches
+from origami_sim.kinematics.branches import count_branches, prove_branches
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
@@ -182,6 +182,12 @@ def eq1_table(ns: range = range(2, 11)) -> list[tuple[int, int, int, int, bool]]
     return rows
 
 
+def eq1_proof_table(ns: range = range(2, 21)) -> list[tuple[int, int, int, bool, int]]:
+    """(n, 2^(n-1), branches proved, proved, margins checked) per n, by the first-order
+    proof (kinematics.branches.prove_branches)."""
+    return [(p.n, p.formula, p.count, p.proved, p.checks) for p in (prove_branches(n) for n in ns)]
+
+
 def dof_rows(ns: range = range(2, 9)) -> list[tuple[int, int, int, int, int]]:
     out = []
     for n in ns:
@@ -328,6 +334,8 @@ def build_report(figure: Path | None = None) -> str:
             quantity="dihedral",
         )
     eq1_ok = all(f == c for _, f, c, _, _ in eq1)
+    proof = eq1_proof_table()
+    proof_ok = all(ok and f == c for _, f, c, ok, _ in proof)
     lines = [
         "# Paper reproduction: *A New Rigid Origami Mechanism and Motion Analysis*",
         "",
@@ -343,7 +351,9 @@ def build_report(figure: Path | None = None) -> str:
     lines += [
         f"| Eq. (1): m = 2^(n-1) folding patterns | n = 2..10 | branches leaving the flat "
         f"state by pruned exhaustive search: "
-        f"{', '.join(str(c) for _, _, c, _, _ in eq1)} | {'holds' if eq1_ok else 'fails'} |",
+        f"{', '.join(str(c) for _, _, c, _, _ in eq1)}; by the first-order proof, "
+        f"2^(n-1) for n = 2..{proof[-1][0]} | "
+        f"{'holds' if eq1_ok and proof_ok else 'fails'} |",
         f"| Fig. 6: dihedral angles vs θ | pattern 1 (the four patterns share these interior "
         f"angles) | closed form vs numerical "
         f"path following {_small(fig.err_num, 6)}, vs MuJoCo {_small(fig.err_mj)} (max over "
@@ -358,6 +368,19 @@ def build_report(figure: Path | None = None) -> str:
         "|---|---|---|---|---|",
     ]
     lines += [f"| {n} | {f} | {c} | {k} | {'yes' if u else 'no'} |" for n, f, c, k, u in eq1]
+    lines += [
+        "",
+        "The probe stops being exact at n = 15 (some branches lock within 0.6° of flat, so",
+        "ε = 1e-2 is past their end). The first-order proof (`kinematics.branches`) decides",
+        "every candidate from the leading term of its margins, sin²ψ = ε·q + O(ε²): every",
+        "row-uniform choice has q > 0 at every rhombus, and a mismatch between neighbours of a",
+        "row (rows below uniform) gives q < 0 at the rhombus resting on them, so nothing else",
+        "leaves flat.",
+        "",
+        "| n | 2^(n-1) | branches proved | proof closes | margins checked |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| {n} | {f} | {c} | {'yes' if ok else 'no'} | {k} |" for n, f, c, ok, k in proof]
     lines += [
         "",
         "## Fig. 6 redone",

@@ -22,7 +22,8 @@ def test_analyze_json_nine_plate(capsys: pytest.CaptureFixture[str]) -> None:
     res = json.loads(out)
     assert res["n"] == 3 and res["plates"] == 9 and res["creases"] == 9
     assert res["dof"] == {"symmetric": {"flat": 3, "folded": 1}, "free": {"flat": 3, "folded": 2}}
-    assert res["patterns"]["formula"] == res["patterns"]["enumerated"] == 4
+    pat = res["patterns"]
+    assert pat["formula"] == pat["count"] == pat["enumerated"] == 4 and pat["proved"]
     assert [r["pattern"] for r in res["ranges"]] == [0, 1, 2, 3]
     for r in res["ranges"]:
         assert r["lock_deg"] is None
@@ -41,7 +42,8 @@ def test_analyze_json_nine_plate(capsys: pytest.CaptureFixture[str]) -> None:
 def test_analyze_text(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "analyze", "--plates", "16")
     assert code == 0
-    assert "enumerated 8 of 64" in out and "symmetric" in out
+    assert "8 branches leave the flat state, proved" in out and "symmetric" in out
+    assert "2^6 tent choices" in out and "enumerated at finite ε: 8" in out
 
 
 def test_analyze_large_n_lists_some_ranges(capsys: pytest.CaptureFixture[str]) -> None:

@@ -92,7 +92,7 @@ def gaps_for(n: int, theta: ArrayLike, drive: Drive = "symmetric") -> Array:
     return g
 
 
-def _bottom_rotations(lat: Lattice, gaps: Array) -> Array:
+def bottom_rotations(lat: Lattice, gaps: Array) -> Array:
     """(m, n) in-plane rotation ρ_k of each bottom plate [rad]."""
     n, m = lat.n, gaps.shape[0]
     delta = THETA_FLAT - gaps  # (m, n-1): δ at pivot k+1 between plates k and k+1
@@ -128,7 +128,7 @@ def place_vertices_soa(lat: Lattice, gaps: Array, tents: NDArray[np.int8]) -> tu
     """
     n, m = lat.n, gaps.shape[0]
     X = np.zeros((len(lat.nodes), 3, m))
-    rho = _bottom_rotations(lat, gaps).T  # (n, m)
+    rho = bottom_rotations(lat, gaps).T  # (n, m)
     cos, sin = np.cos(rho), np.sin(rho)
     s3h = math.sqrt(3.0) / 2
     # Start from the held node (left node of the middle plate, or the middle pivot) and chain
