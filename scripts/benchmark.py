@@ -342,6 +342,66 @@ def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, 
     return {"rows": rows}
 
 
+def _peak_rss(cmd: list[str], cwd: str) -> dict[str, Any]:
+    """Run ``cmd``; its wall time [s], exit status and peak resident memory [MB] (wait4)."""
+    import subprocess
+
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    err = proc.stderr.read().decode(errors="replace").strip() if proc.stderr else ""
+    return {
+        "cmd": " ".join(cmd[1:]),
+        "exit": os.waitstatus_to_exitcode(status),
+        "wall_s": wall,
+        "peak_rss_mb": usage.ru_maxrss / 1024,  # Linux: kilobytes
+        "stderr_tail": err.splitlines()[-1] if err else "",
+    }
+
+
+def bench_memory(plates: int = 400) -> dict[str, Any]:
+    """Peak resident memory of analyze, simulate and env construction at n = 20, each in its
+    own process (target <= 1 GB each; analyze <= 30 s)."""
+    import tempfile
+
+    py = sys.executable
+    env_code = (
+        "import gymnasium as gym, numpy as np, origami_sim; "
+        f"e = gym.make('OrigamiFold-v0', plates={plates}); e.reset(seed=0); "
+        "[e.step(e.action_space.sample()) for _ in range(10)]; e.close()"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = [
+            _peak_rss([py, "-m", "origami_sim", "analyze", "--plates", str(plates), "--json"], tmp),
+            _peak_rss(
+                [
+                    py,
+                    "-m",
+                    "origami_sim",
+                    "simulate",
+                    "--plates",
+                    str(plates),
+                    "--no-video",
+                    "--quiet",
+                    "--out",
+                    os.path.join(tmp, "run"),
+                ],
+                tmp,
+            ),
+            _peak_rss([py, "-c", env_code], tmp),
+        ]
+    rows[-1]["cmd"] = f"gym.make('OrigamiFold-v0', plates={plates}), reset, 10 steps"
+    return {"plates": plates, "target_mb": 1024, "rows": rows}
+
+
+def print_memory(mem: dict[str, Any]) -> None:
+    print(f"\nMemory at {mem['plates']} plates (peak resident, own process; target <= 1 GB):")
+    for r in mem["rows"]:
+        note = "" if r["exit"] == 0 else f"  [exit {r['exit']}: {r['stderr_tail'][:90]}]"
+        print(f"  {r['peak_rss_mb']:7.0f} MB {r['wall_s']:7.1f} s  {r['cmd']}{note}")
+
+
 def bench_job() -> dict[str, Any]:
     """The default main job (nine-plate, with video) end to end, and where the time goes."""
     import tempfile
@@ -549,11 +609,17 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "viewer"),
+        choices=("patterns", "viewer", "memory"),
         default=None,
         help="run one section only (patterns: any crease pattern)",
     )
     args = ap.parse_args()
+    if args.only == "memory":
+        mem = bench_memory()
+        print(json.dumps(mem, indent=2) if args.json else "", end="")
+        if not args.json:
+            print_memory(mem)
+        return
     if args.only == "viewer":
         vw = bench_viewer()
         print(json.dumps(vw, indent=2))
@@ -577,6 +643,7 @@ def main() -> None:
         "vector": bench_vector(),
         "viewer": bench_viewer(),
         "patterns": bench_patterns(),
+        "memory": bench_memory(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -675,6 +742,7 @@ def main() -> None:
             f"raw physics on every core would be {100 * r['overhead_vs_ideal']:.0f}% faster"
         )
     print_patterns(res["patterns"])
+    print_memory(res["memory"])
 
 
 if __name__ == "__main__":
