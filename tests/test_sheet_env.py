@@ -77,16 +77,43 @@ def test_sheet_env_errors(miura_file: Path) -> None:
     with pytest.raises(ValueError, match="shape"):
         env.step(np.zeros(3, dtype=np.float32))
     env.close()
-    with pytest.raises(OrigamiError, match="native vector env takes the n² lattice"):
-        gym.make_vec(
-            "OrigamiFold-v0",
-            num_envs=2,
-            vectorization_mode="vector_entry_point",
-            fold=str(miura_file),
-        )
     venv = gym.make_vec(
         "OrigamiFold-v0", num_envs=2, vectorization_mode="sync", fold=str(miura_file)
     )
     obs, _ = venv.reset(seed=0)
     assert obs.shape[0] == 2
     venv.close()
+
+
+def test_native_vector_env_on_a_crease_pattern(miura_file: Path) -> None:
+    """gym.make_vec(vector_entry_point, fold=...) holds N sheet envs on one model, and equals
+    the sync vector env bit for bit (same seeds and actions) through the time limit and the
+    next-step autoreset; the reference in info too."""
+    from origami_sim.envs.vector import OrigamiVectorEnv
+
+    kw = {"fold": str(miura_file), "max_episode_steps": 40}
+    native = gym.make_vec(
+        "OrigamiFold-v0", num_envs=3, vectorization_mode="vector_entry_point", **kw
+    )
+    sync = gym.make_vec("OrigamiFold-v0", num_envs=3, vectorization_mode="sync", **kw)
+    assert isinstance(native.unwrapped, OrigamiVectorEnv)
+    assert len({id(e.model) for e in native.unwrapped.envs}) == 1  # type: ignore[attr-defined]
+    assert native.single_observation_space == sync.single_observation_space
+    a_obs, _ = native.reset(seed=3)
+    b_obs, _ = sync.reset(seed=3)
+    assert np.array_equal(a_obs, b_obs)
+    rng = np.random.default_rng(0)
+    truncated = 0
+    for _ in range(85):
+        act = rng.uniform(-1, 1, native.action_space.shape).astype(np.float32)
+        a, b = native.step(act), sync.step(act)
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert np.array_equal(x, y)
+        ra, rb = a[4]["reference_error"], b[4]["reference_error"]
+        assert np.array_equal(ra, rb, equal_nan=True)
+        truncated += int(a[3].sum())
+    assert truncated == 6  # each env truncated at step 40 and 81, reset after each
+    with pytest.raises(ValueError, match="finite"):
+        native.step(np.full(native.action_space.shape, np.nan, dtype=np.float32))
+    native.close()
+    sync.close()

@@ -268,6 +268,21 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         fold, gaps, loop = self.measure()
         return self._complete(a, (fold, gaps, loop, self.in_contact(fold)))
 
+    @staticmethod
+    def measure_batch(envs: list[OrigamiBaseEnv]) -> list[tuple[Array, Array, float, bool]]:
+        """What :meth:`step` measures, for envs of one model in one batched NumPy call (the
+        native vector env's hook): per env fold angles, gaps, loop gap, whether plates touch."""
+        if not envs:
+            return []
+        first = envs[0]
+        ids = first.probe.body_ids
+        xpos = np.stack([e.data.xpos[ids] for e in envs])
+        xmat = np.stack([e.data.xmat[ids] for e in envs])
+        fold, gaps, loop = first.probe.measure(xpos, xmat)
+        ncon = np.array([e.data.ncon for e in envs])
+        kinds = contact_kinds(ncon, fold, first.probe.vertices(xpos, xmat), first)
+        return [(fold[k], gaps[k], float(loop[k]), kinds[k] is not None) for k in range(len(envs))]
+
     def _complete(
         self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
     ) -> tuple[Array, float, bool, bool, dict[str, Any]]:

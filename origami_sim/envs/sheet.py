@@ -152,6 +152,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         self._render_error = None
         self._human = None
         self._last_ref: Array | None = None
+        self._diverged: str | None = None
         self._limit = phys.fold_limit - CREASE_LIMIT_TOL
 
     @property
@@ -232,24 +233,54 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
             lo, hi = self.desc.home_t, 0.98 * self.mech.path.end_t
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
         self._last_ref = self.desc.home_fold
+        self._diverged = None
         fold, loop = self.probe.measure(*self._poses())
         return self._obs(fold), self._info(fold, loop, None)
 
-    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+    # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
+
+    def _check_action(self, action: Any) -> NDArray[np.float64]:
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
         if not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
-        a = np.clip(a, -1.0, 1.0)
+        return np.clip(a, -1.0, 1.0)
+
+    def _set_ctrl(self, a: NDArray[np.float64]) -> None:
         ctrl = self.data.ctrl + a * self.max_rate * self.dt
         self.data.ctrl[:] = np.clip(ctrl, -np.pi, np.pi)
+
+    def _physics(self) -> None:
+        """frame_skip MuJoCo steps (safe in a thread: mj_step drops the GIL)."""
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
-        bad = health.diverged(self.data)
+        self._diverged = health.diverged(self.data)
+
+    def _measure(self) -> tuple[Array, float, str | None, str | None]:
+        """Fold angles (C,), loop gap, failure (or None) and contact kind (or None)."""
         fold, loop = self.probe.measure(*self._poses())
+        bad = self._diverged
         if bad is None and loop > LOOP_DIVERGED:
             bad = f"the loops came apart (gap {loop:.2g} plate sides)"
         contact = None if bad is not None else self.contact_kind(fold)
+        return fold, float(loop), bad, contact
+
+    @staticmethod
+    def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> list[Any]:
+        """Each env's :meth:`_measure` (the vector env's hook; the lattice batches its own)."""
+        return [e._measure() for e in envs]
+
+    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        a = self._check_action(action)
+        self._set_ctrl(a)
+        self._physics()
+        return self._complete(a, self._measure())
+
+    def _complete(
+        self, a: NDArray[np.float64], measured: tuple[Array, float, str | None, str | None]
+    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        """The step's return from the action and the state measured after it."""
+        fold, loop, bad, contact = measured
         track = float(np.abs(fold[self.D] - self._targets()).mean()) / np.pi
         ctrl_cost = self.ctrl_cost_weight * float(a @ a)
         penalty = self.contact_penalty if contact else 0.0

@@ -1,11 +1,12 @@
 """Native vector environments: N copies of one task on one compiled model, physics in threads.
 
 ``gym.make_vec("OrigamiFold-v0", num_envs=N, vectorization_mode="vector_entry_point")`` (and
-the same for OrigamiCompact-v0) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N
-``MjData``. A step validates and applies the N actions, steps the N physics in a persistent
+the same for OrigamiCompact-v0, and OrigamiFold-v0 with ``fold=``/``sheet=`` for any crease
+pattern) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N ``MjData``. A step validates and applies the N actions, steps the N physics in a persistent
 pool of native threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the
 envs for the whole control period), measures all N states in one batched NumPy call
-(:meth:`origami_sim.sim.Probe.measure` on stacked body poses, and the plates' contact test),
+(the task's ``measure_batch``: for the lattice :meth:`origami_sim.sim.Probe.measure` on stacked
+body poses and the plates' contact test; a crease pattern measures env by env),
 then finishes each env's reward,
 observation and info with the single env's own code, so the task is defined in one place.
 
@@ -24,7 +25,7 @@ from __future__ import annotations
 import copy
 import os
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import mujoco
 import numpy as np
@@ -32,17 +33,23 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv, contact_kinds
+from origami_sim.envs.base import OrigamiBaseEnv
 from origami_sim.errors import OrigamiError
 
+if TYPE_CHECKING:
+    from origami_sim.envs.sheet import OrigamiSheetFoldEnv
+
 Array = NDArray[np.float64]
+#: A single env the vector env can hold: the lattice's tasks or a crease pattern's.
+TaskEnv: TypeAlias = "OrigamiBaseEnv | OrigamiSheetFoldEnv"
 
 
 class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
     """N environments of one task class on one model (see the module docstring).
 
     Args:
-        env_class: the single-env class (OrigamiFoldEnv or OrigamiCompactEnv).
+        env_class: the single-env class (OrigamiFoldEnv, OrigamiCompactEnv or
+            OrigamiSheetFoldEnv).
         num_envs: N >= 1.
         max_episode_steps: truncation after this many steps per episode (None: never).
         threads: worker threads for the physics (default: min(N, CPU count)).
@@ -57,7 +64,7 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
 
     def __init__(
         self,
-        env_class: type[OrigamiBaseEnv],
+        env_class: type[TaskEnv],
         num_envs: int,
         max_episode_steps: int | None = None,
         threads: int | None = None,
@@ -79,7 +86,7 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         first = env_class(**kwargs)
         # One compiled model, N MjData: the other envs are copies of the first that share its
         # (read-only) model, description and probe and own their data and random generator.
-        self.envs: list[OrigamiBaseEnv] = [first] + [_sibling(first) for _ in range(num_envs - 1)]
+        self.envs: list[TaskEnv] = [first] + [_sibling(first) for _ in range(num_envs - 1)]
         self.num_envs = num_envs
         self.max_episode_steps = max_episode_steps
         self.render_envs = render_envs
@@ -99,7 +106,6 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         self._pool = ThreadPoolExecutor(max_workers=len(self._slices)) if n_threads > 1 else None
         self._elapsed = np.zeros(num_envs, dtype=np.int64)
         self._autoreset = np.zeros(num_envs, dtype=bool)
-        self._body_ids = first.probe.body_ids
         self._closed = False
 
     # -- Gymnasium API ------------------------------------------------------------------------
@@ -131,20 +137,11 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         for i, a in checked.items():
             self.envs[i]._set_ctrl(a)
         self._run_physics(stepping)
-        # One batched measurement of every env that stepped.
+        # One (batched, where the task can) measurement of every env that stepped.
         idx: list[int] = np.nonzero(stepping)[0].tolist()
-        measured: dict[int, tuple[Array, Array, float, bool]] = {}
-        if idx:
-            first = self.envs[0]
-            probe = first.probe
-            xpos = np.stack([self.envs[i].data.xpos[self._body_ids] for i in idx])
-            xmat = np.stack([self.envs[i].data.xmat[self._body_ids] for i in idx])
-            fold, gaps, loop = probe.measure(xpos, xmat)
-            # Whether plates touch, as the single env decides it, for all at once.
-            ncon = np.array([self.envs[i].data.ncon for i in idx])
-            kinds = contact_kinds(ncon, fold, probe.vertices(xpos, xmat), first)
-            for k, i in enumerate(idx):
-                measured[i] = (fold[k], gaps[k], float(loop[k]), kinds[k] is not None)
+        measure_batch: Any = type(self.envs[0]).measure_batch  # every env is of one class
+        batch = measure_batch([self.envs[i] for i in idx])
+        measured = dict(zip(idx, batch, strict=True))
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)
@@ -202,7 +199,7 @@ def first_shape(space: Any) -> tuple[int, ...]:
     return tuple(int(d) for d in space.shape)
 
 
-def _sibling(env: OrigamiBaseEnv) -> OrigamiBaseEnv:
+def _sibling(env: TaskEnv) -> TaskEnv:
     """A copy of ``env`` sharing its model, description and probe, with its own MjData."""
     other = copy.copy(env)
     other.data = mujoco.MjData(env.model)
@@ -233,11 +230,9 @@ def make_fold_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
     from origami_sim.envs.fold import OrigamiFoldEnv
 
     if "fold" in kwargs or "sheet" in kwargs:
-        raise OrigamiError(
-            "the native vector env takes the n² lattice only so far; for a crease pattern use "
-            'gym.make_vec(..., vectorization_mode="sync") or "async"'
-        )
+        from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 
+        return OrigamiVectorEnv(OrigamiSheetFoldEnv, num_envs, **kwargs)
     return OrigamiVectorEnv(OrigamiFoldEnv, num_envs, **kwargs)
 
 
