@@ -332,6 +332,18 @@ def _off_branch(
     theta = math.degrees(float(gaps.mean()))
     dist = distance_to_branch(n, pattern, gaps, fold)
     if not np.isfinite(dist):
+        if forward(n, pattern, np.array([gaps.mean()])).exists[0]:
+            # Not a lock: the symmetric drive at the same mean has a state. Near flat on a
+            # large lattice the branch exists only in a sliver around the symmetric drive
+            # (n = 20, θ = 59.95°: margins move by ~1 per 1e-6 rad of one gap), and the
+            # servos' spread puts the measured gaps outside it, so the closed form cannot
+            # be compared here.
+            spread = float(gaps.max() - gaps.min())
+            return "left_branch", (
+                f"the measured pivot gaps (mean θ ≈ {theta:.2f}°, spread {spread:.1e} rad) "
+                "have no state on the branch though their mean is inside its range: the "
+                "closed form is too ill conditioned here to cross-check (large n near flat)"
+            )
         return "lock", f"the drive passed the end of the branch at θ ≈ {theta:.2f}°"
     if dist > BRANCH_TOL:
         return "left_branch", (
@@ -383,7 +395,10 @@ def _theta_end(desc: ModelDescription, theta_end: float | None) -> float:
     home_theta = float(np.mean(desc.home_gaps))
     if theta_end is None:
         at_lock = desc.lock is not None and desc.lock >= lo
-        theta_end = lo + LOCK_STOP_MARGIN if at_lock else max(lo - DEFAULT_OVERSHOOT, 0.0)
+        # Where the whole motion is shorter than a few margins (large n locking near flat), a
+        # quarter of what is left, so the run still moves.
+        margin = min(LOCK_STOP_MARGIN, 0.25 * max(home_theta - lo, 0.0))
+        theta_end = lo + margin if at_lock else max(lo - DEFAULT_OVERSHOOT, 0.0)
         theta_end = min(theta_end, home_theta)
     theta_end = float(theta_end)
     if not (math.isfinite(theta_end) and 0.0 <= theta_end <= home_theta + 1e-12):

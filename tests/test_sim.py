@@ -228,3 +228,13 @@ def test_simulate_bad_input(
     err = capsys.readouterr().err
     assert code == 2 and needle in err and err.count("\n") == 1, err
     assert list(tmp_path.iterdir()) == []  # no runs/ or anything else left behind
+
+
+def test_n20_near_flat_says_why_it_cannot_be_cross_checked() -> None:
+    """n = 20, pattern 0 moves only 0.14° (home 59.95°, lock 59.81°): the default target lies
+    inside that motion, and the free closed form at the servos' slightly spread gaps has no
+    state although their mean does. That is reported as such (not as a lock) and fails."""
+    r = simulate(20, 0)
+    lock = folding_range(20, 0, fold_limit=Physical().fold_limit).lock
+    assert lock is not None and lock < r.theta_target < r.theta_start
+    assert r.stop_reason == "left_branch" and "ill conditioned" in r.stop_detail
