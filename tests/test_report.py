@@ -17,8 +17,8 @@ def test_report_headlines() -> None:
     text = (ROOT / "docs" / "paper_reproduction.md").read_text()
     assert "| Eq. (1): m = 2^(n-1) folding patterns | n = 2..10 |" in text
     assert (
-        "2, 4, 8, 16, 32, 64, 128, 256, 512; by the first-order proof, 2^(n-1) for n = 2..20 | holds |"
-        in text
+        "2, 4, 8, 16, 32, 64, 128, 256, 512; by the first-order proof, "
+        "2^(n-1) for n = 2..20 | holds |" in text
     )
     assert "29×30; null space 1 folded" in text
     assert "F meets H at θ = 21.79°" in text
