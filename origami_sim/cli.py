@@ -677,7 +677,9 @@ def cmd_view(args: argparse.Namespace) -> int:
         from origami_sim.viewer import SheetViewer
 
         spec = parse_drive_creases(args.drive_crease) if args.drive_crease else None
-        make: Any = functools.partial(SheetViewer, sheet, spec, host=args.host, port=args.port)
+        make: Any = functools.partial(
+            SheetViewer, sheet, spec, host=args.host, port=args.port, fast_render=args.fast_render
+        )
         pb = None
     else:
         if args.run is not None:
@@ -685,7 +687,9 @@ def cmd_view(args: argparse.Namespace) -> int:
         else:
             n, pattern, pb = n_from_plates(args.plates, min_n=2), args.pattern, None
             check_pattern(n, pattern)
-        make = functools.partial(Viewer, n, pattern, host=args.host, port=args.port)
+        make = functools.partial(
+            Viewer, n, pattern, host=args.host, port=args.port, fast_render=args.fast_render
+        )
     try:
         viewer = make()
     except OSError as e:
@@ -813,6 +817,11 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--host", default="127.0.0.1", help="address to serve on")
     v.add_argument("--port", type=int, default=8080, help="port to serve on")
     v.add_argument("--open", action="store_true", help="open a browser on the page")
+    v.add_argument(
+        "--fast-render",
+        action="store_true",
+        help="no shadows or reflections (for a browser without GPU; also a checkbox on the page)",
+    )
     v.set_defaults(func=cmd_view)
     return p
 

@@ -151,14 +151,33 @@ class _PlaybackControls:
     server: Any
     state: Any
     _playing: bool
+    fast_render: bool = False
+
+    def _apply_lighting(self) -> None:
+        """Shadows and environment reflections, or neither (``fast_render``): in software
+        WebGL they cost more than half of each frame (benchmark: slider latency at n = 3 is
+        about 2x lower without them)."""
+        sc = self.server.scene
+        sc.configure_default_lights(enabled=True, cast_shadow=not self.fast_render)
+        sc.configure_environment_map(None if self.fast_render else "warehouse")
 
     def _playback_widgets(self, gui: Any) -> None:
+        self.fast_box = gui.add_checkbox(
+            "fast rendering",
+            initial_value=self.fast_render,
+            hint="no shadows or reflections: for a browser without GPU (software WebGL)",
+        )
         self.sim_button = gui.add_button("Simulate (MuJoCo)")
         self.play = gui.add_checkbox("play", initial_value=False)
         self.scrub = gui.add_slider("frame", min=0, max=1, step=1, initial_value=0, disabled=True)
         self.export_button = gui.add_button("Export FOLD + PNG")
 
     def _wire_playback(self) -> None:
+        @self.fast_box.on_update
+        def _(_: Any) -> None:
+            self.fast_render = bool(self.fast_box.value)
+            self._apply_lighting()
+
         @self.sim_button.on_click
         def _(_: Any) -> None:
             threading.Thread(target=self.simulate, daemon=True).start()
@@ -209,7 +228,14 @@ class _PlaybackControls:
 class Viewer(_PlaybackControls):
     """The viser scene and panel for the n²-plate mechanism (see the module docstring)."""
 
-    def __init__(self, n: int, pattern: int = 0, host: str = "127.0.0.1", port: int = 8080) -> None:
+    def __init__(
+        self,
+        n: int,
+        pattern: int = 0,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        fast_render: bool = False,
+    ) -> None:
         try:
             import viser
         except ImportError:
@@ -219,6 +245,7 @@ class Viewer(_PlaybackControls):
         if n < 2:
             raise OrigamiError("plates must be >= 4 to view a fold (a single plate has no drive)")
         self.viser = viser
+        self.fast_render = bool(fast_render)
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.lock = threading.RLock()
         self._playing = False
@@ -253,6 +280,7 @@ class Viewer(_PlaybackControls):
         size = float(np.ptp(cp.vertices[:, :2], axis=0).max())
         sc.add_grid("/floor", width=2 * size, height=2 * size, position=(0.0, size / 3, -0.3))
         sc.set_up_direction("+z")
+        self._apply_lighting()
         # A camera that frames the whole motion (as the MJCF's overview camera does).
         motion = forward(self.lat.n, self.state_pattern, np.linspace(THETA_FLAT, self.range.end, 9))
         pts = motion.positions[np.isfinite(motion.positions).all(axis=(1, 2))].reshape(-1, 3)
@@ -525,6 +553,7 @@ class SheetViewer(_PlaybackControls):
         drive_creases: dict[str, float] | None = None,
         host: str = "127.0.0.1",
         port: int = 8080,
+        fast_render: bool = False,
     ) -> None:
         try:
             import viser
@@ -540,6 +569,7 @@ class SheetViewer(_PlaybackControls):
         X = rs.vertices3
         lengths = np.linalg.norm(X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]], axis=1)
         self.unit = float(np.median(lengths))  # file units per plate side
+        self.fast_render = bool(fast_render)
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
         self.lock = threading.RLock()
         self._playing = False
@@ -561,6 +591,7 @@ class SheetViewer(_PlaybackControls):
         sc = self.server.scene
         sc.reset()
         sc.set_up_direction("+z")
+        self._apply_lighting()
         rs = self.mech.rigid
         X = rs.vertices3 / self.unit
         size = float(np.ptp(X[:, :2], axis=0).max())

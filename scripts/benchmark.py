@@ -284,12 +284,16 @@ def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, 
     args = list(HEADLESS_CHROMIUM_ARGS)
     rows = []
     cases: list[Any] = [*sizes, "miura 20x20"]
-    for n in cases:
+    for n, fast in [(n, f) for n in cases for f in (False, True)]:
         with socket.socket() as sk:
             sk.bind(("127.0.0.1", 0))
             port = int(sk.getsockname()[1])
         sheet = isinstance(n, str)
-        v: Any = SheetViewer(miura(20, 20), port=port) if sheet else Viewer(n, 0, port=port)
+        v: Any = (
+            SheetViewer(miura(20, 20), port=port, fast_render=fast)
+            if sheet
+            else Viewer(n, 0, port=port, fast_render=fast)
+        )
         lat = []
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=chromium, args=args)
@@ -335,6 +339,7 @@ def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, 
             {
                 "n": n,
                 "plates": v.mech.rigid.n_plates if sheet else n * n,
+                "fast_render": fast,
                 "median_ms": float(np.median(lat_ms)),
                 "max_ms": float(lat_ms.max()),
             }
@@ -726,8 +731,8 @@ def main() -> None:
     for r in vw.get("rows", []):
         print(
             f"  {r['n'] if isinstance(r['n'], str) else 'n = ' + str(r['n'])} ({r['plates']} "
-            f"plates): median {r['median_ms']:.0f} ms, max "
-            f"{r['max_ms']:.0f} ms (target <= 100 ms for n = 3)"
+            f"plates, {'fast rendering' if r['fast_render'] else 'shadows + reflections'}): "
+            f"median {r['median_ms']:.0f} ms, max {r['max_ms']:.0f} ms (target <= 100 ms for n = 3)"
         )
     vec = res["vector"]
     print(

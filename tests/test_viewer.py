@@ -215,3 +215,16 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
         assert back.assignment == v.sheet.assignment
     finally:
         v.stop()
+
+
+def test_fast_rendering_checkbox(viewer: object, page: object) -> None:
+    """The page's "fast rendering" checkbox switches shadows and reflections off on the
+    server (what the slider latency benchmark measures), and the sheet is still drawn."""
+    v, pg = viewer, page
+    assert v.fast_render is False  # type: ignore[attr-defined]
+    pg.get_by_text("fast rendering").click()  # type: ignore[attr-defined]
+    assert _wait(lambda: v.fast_render is True)  # type: ignore[attr-defined]
+    pg.wait_for_timeout(1000)  # type: ignore[attr-defined]
+    assert _sheet_pixels(pg.screenshot()) > 3000  # type: ignore[attr-defined]
+    pg.get_by_text("fast rendering").click()  # type: ignore[attr-defined]
+    assert _wait(lambda: v.fast_render is False)  # type: ignore[attr-defined]
