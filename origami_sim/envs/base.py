@@ -57,6 +57,21 @@ def contact_kinds(
     ]
 
 
+def checked_action(
+    action: Any, shape: tuple[int, ...] | None, *, flatten: bool = False
+) -> NDArray[np.float64]:
+    """``action`` as float64 of ``shape`` (after ``reshape(-1)`` with ``flatten``), finite,
+    clipped to [-1, 1] (documented in the envs' manuals); else a ValueError naming why."""
+    a = np.asarray(action, dtype=np.float64)
+    if flatten:
+        a = a.reshape(-1)
+    if a.shape != shape:
+        raise ValueError(f"action must have shape {shape}, got {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"action must be finite (no NaN or inf), got {a.tolist()}")
+    return np.clip(a, -1.0, 1.0)
+
+
 class MujocoRendering:
     """render() and close() of an env with ``model``, ``data``, ``render_mode``, ``width``,
     ``height`` and ``camera``: offscreen "rgb_array" / "depth_array" through mujoco.Renderer
@@ -233,13 +248,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
     # -- stepping -------------------------------------------------------------------------------
 
     def _check_action(self, action: Any) -> NDArray[np.float64]:
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action must be finite (no NaN or inf), got {a.tolist()}")
-        # Out-of-range actions are clipped to [-1, 1] (documented in the env's manual).
-        return np.clip(a, -1.0, 1.0)
+        return checked_action(action, self.action_space.shape)
 
     def _set_ctrl(self, action: NDArray[np.float64]) -> None:
         """Move the drive targets by at most max_rate·dt (clipped to the actuator range)."""

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 
 from origami_sim import health, names
 from origami_sim.description import from_sheet
-from origami_sim.envs.base import RENDER_MODES, MujocoRendering
+from origami_sim.envs.base import RENDER_MODES, MujocoRendering, checked_action
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
 from origami_sim.mjcf import Physical, compile_model
@@ -240,12 +240,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
 
     def _check_action(self, action: Any) -> NDArray[np.float64]:
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action must be finite, got {a.tolist()}")
-        return np.clip(a, -1.0, 1.0)
+        return checked_action(action, self.action_space.shape, flatten=True)
 
     def _set_ctrl(self, a: NDArray[np.float64]) -> None:
         ctrl = self.data.ctrl + a * self.max_rate * self.dt
