@@ -72,7 +72,7 @@ def test_proof_agrees_with_the_enumeration(n: int) -> None:
     assert proof.count == proof.formula == 2 ** (n - 1)
     if n <= 10:
         assert count_branches(n).count == proof.count
-    # Every row-uniform choice closes at first order; its first mismatch does not.
+    # Every row-uniform choice closes at first order, by the per-candidate recursion too.
     lat = lattice(n)
     q = first_order_margins(n, np.array([lat.tents(p) for p in range(2 ** (n - 1))]))
     assert (q > 0).all()

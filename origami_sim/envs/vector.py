@@ -2,12 +2,12 @@
 
 ``gym.make_vec("OrigamiFold-v0", num_envs=N, vectorization_mode="vector_entry_point")`` (and
 the same for OrigamiCompact-v0, and OrigamiFold-v0 with ``fold=``/``sheet=`` for any crease
-pattern) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N ``MjData``. A step validates and applies the N actions, steps the N physics in a persistent
-pool of native threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the
-envs for the whole control period), measures all N states in one batched NumPy call
-(the task's ``measure_batch``: for the lattice :meth:`origami_sim.sim.Probe.measure` on stacked
-body poses and the plates' contact test; a crease pattern measures env by env),
-then finishes each env's reward,
+pattern) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N ``MjData``. A step
+validates and applies the N actions, steps the N physics in a persistent pool of native
+threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the envs for the
+whole control period), measures the N states through the task's ``measure_batch`` (the
+lattice: :meth:`origami_sim.sim.Probe.measure` on stacked body poses and the plates' contact
+test, in one NumPy call; a crease pattern: env by env), then finishes each env's reward,
 observation and info with the single env's own code, so the task is defined in one place.
 
 Gymnasium 1.x semantics: ``metadata["autoreset_mode"]`` is NEXT_STEP (an env that ended is

@@ -227,9 +227,15 @@ def _bottom_first_order(lat: Lattice) -> Array:
     return x1
 
 
+def _flat_rhombus(lat: Lattice, r: int, k: int = 0) -> Array:
+    """(4, 2) flat positions of b, l, r, top of rhombus k of row r (all rhombi are alike)."""
+    nodes = [lat.node(r, k + 1), lat.node(r + 1, k), lat.node(r + 1, k + 1), lat.node(r + 2, k)]
+    return np.asarray(lat.flat[nodes, :2])
+
+
 def _rhombus_first_order(
     x0: Array, x1: dict[str, Array], h: dict[str, Array]
-) -> tuple[Array, Array, dict[str, Array]]:
+) -> tuple[Array, Array, Array]:
     """Leading margin coefficient of rhombi from their b, l, r nodes.
 
     Args:
@@ -238,8 +244,8 @@ def _rhombus_first_order(
         h: "b", "l", "r" -> (...) height per √ε.
 
     Returns:
-        q (...) margin per ε, its decidedness \\|w\\| / size of w's terms (...), and the pieces
-        :func:`_top_first_order` needs.
+        q (...) margin per ε, its decidedness \\|w\\| / size of w's terms (...), and w (...)
+        with \\|lr\\|² = 1 + ε·w (which :func:`_top_first_order` needs).
     """
     _, l0, r0, _ = x0
     d0 = r0 - l0
@@ -250,7 +256,7 @@ def _rhombus_first_order(
     size = np.abs(lin) + dh * dh
     with np.errstate(invalid="ignore", divide="ignore"):
         decided = np.where(size > 0, np.abs(w) / size, 0.0)
-    return -4.0 * w / 3.0, decided, {"w": w}
+    return -4.0 * w / 3.0, decided, w
 
 
 def _top_first_order(
@@ -278,11 +284,11 @@ def _top_first_order(
 def prove_branches(n: int) -> BranchProof:
     """Eq. (1) for the n-lattice by the first-order analysis of :class:`BranchProof`.
 
-    Work and memory grow as 2^(n-1) times the row length (n = 20: a few seconds, ~100 MB).
+    Work and memory grow as 2^(n-1) times the row length (n = 20: 0.5 s, 170 MB peak
+    resident for the whole process).
     """
     lat = lattice(check_n(n))
     n = lat.n
-    x0 = lat.flat[:, :2]
     x1v = _bottom_first_order(lat)
     # Per prefix (row-uniform choice of the rows below): in-plane motion and height of every
     # node of the two levels the current row reads (level r: its b's; level r+1: l's and r's).
@@ -301,8 +307,8 @@ def prove_branches(n: int) -> BranchProof:
         xin = {"b": X1[r][:, ks + 1], "l": X1[r + 1][:, ks], "r": X1[r + 1][:, ks + 1]}
         hin = {"b": H[r][:, ks + 1], "l": H[r + 1][:, ks], "r": H[r + 1][:, ks + 1]}
         # Every rhombus has the same flat shape: the row's first stands for all.
-        f0 = x0[[lat.node(r, 1), lat.node(r + 1, 0), lat.node(r + 1, 1), lat.node(r + 2, 0)]]
-        q, dec, aux = _rhombus_first_order(f0, xin, hin)
+        f0 = _flat_rhombus(lat, r)
+        q, dec, w = _rhombus_first_order(f0, xin, hin)
         checks += q.size
         min_dec = min(min_dec, float(dec.min()))
         bad = (q <= 0) | (dec <= DECIDED_RTOL)
@@ -312,7 +318,7 @@ def prove_branches(n: int) -> BranchProof:
         tops = {}
         for sgn in (-1, 1):  # tent: -1 mountain, +1 valley; side = -tent
             side = np.full(q.shape, -float(sgn))
-            tops[sgn] = _top_first_order(f0, xin, hin, q, aux["w"], side)
+            tops[sgn] = _top_first_order(f0, xin, hin, q, w, side)
         # (2) a mismatch at k, k+1 of row r: the rhombus of row r+1 on them must not close.
         if r <= n - 3:
             kk = np.arange(K - 1)
@@ -320,15 +326,7 @@ def prove_branches(n: int) -> BranchProof:
                 t_left, t_right = tops[sgn], tops[-sgn]
                 xm = {"b": X1[r + 1][:, kk + 1], "l": t_left[0][:, kk], "r": t_right[0][:, kk + 1]}
                 hm = {"b": H[r + 1][:, kk + 1], "l": t_left[1][:, kk], "r": t_right[1][:, kk + 1]}
-                fm = np.array(
-                    [
-                        x0[lat.node(r + 1, 1)],
-                        x0[lat.node(r + 2, 0)],
-                        x0[lat.node(r + 2, 1)],
-                        x0[lat.node(r + 3, 0)],
-                    ]
-                )
-                qm, decm, _ = _rhombus_first_order(fm, xm, hm)
+                qm, decm, _ = _rhombus_first_order(_flat_rhombus(lat, r + 1), xm, hm)
                 checks += qm.size
                 min_dec = min(min_dec, float(decm.min()))
                 badm = (qm >= 0) | (decm <= DECIDED_RTOL)
@@ -379,9 +377,9 @@ def first_order_margins(n: int, tents: NDArray[np.int8]) -> Array:
         b, lft, rgt, top = quad
         xin = {"b": X1[:, b], "l": X1[:, lft], "r": X1[:, rgt]}
         hin = {"b": H[:, b], "l": H[:, lft], "r": H[:, rgt]}
-        q[:, i], _, aux = _rhombus_first_order(x0[quad], xin, hin)
+        q[:, i], _, w = _rhombus_first_order(x0[quad], xin, hin)
         X1[:, top], H[:, top] = _top_first_order(
-            x0[quad], xin, hin, q[:, i], aux["w"], -t[:, i].astype(float)
+            x0[quad], xin, hin, q[:, i], w, -t[:, i].astype(float)
         )
     return q
 
