@@ -259,7 +259,43 @@ def bench_vector(sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100) -> dic
                 "overhead_vs_ideal": raw * min(n, os.cpu_count() or 1) / rate - 1,
             }
         )
-    return {"single_env_steps_per_s": single, "raw_control_steps_per_s": raw, "rows": rows}
+    return {
+        "single_env_steps_per_s": single,
+        "raw_control_steps_per_s": raw,
+        "rows": rows,
+        "sheet": bench_sheet_vector(k=k),
+    }
+
+
+def bench_sheet_vector(sizes: tuple[int, ...] = (2, 4, 8), k: int = 100) -> dict[str, Any]:
+    """The native vector env on a crease pattern (a 3 x 3 Miura-ori, analytic info off)
+    against its single env, env steps per second, in one run."""
+    import gymnasium as gym
+
+    from origami_sim.generators import miura
+
+    sheet = miura(3, 3)
+    env = gym.make("OrigamiFold-v0", sheet=sheet, analytic_info=False)
+    env.reset(seed=0)
+    zero = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
+    single = k / best_of(functools.partial(_env_steps, env, zero, k), 3)
+    env.close()
+    rows = []
+    for n in sizes:
+        v = gym.make_vec(
+            "OrigamiFold-v0",
+            num_envs=n,
+            vectorization_mode="vector_entry_point",
+            sheet=sheet,
+            analytic_info=False,
+        )
+        v.reset(seed=0)
+        act = np.zeros(v.action_space.shape or (n, 1), dtype=np.float32)
+        kk = max(10, k // n)
+        rate = n * kk / best_of(functools.partial(_env_steps, v, act, kk), 3)
+        v.close()
+        rows.append({"num_envs": n, "env_steps_per_s": rate, "vs_single": rate / single})
+    return {"pattern": "miura 3x3", "single_env_steps_per_s": single, "rows": rows}
 
 
 def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, Any]:
@@ -398,6 +434,17 @@ def bench_memory(plates: int = 400) -> dict[str, Any]:
         ]
     rows[-1]["cmd"] = f"gym.make('OrigamiFold-v0', plates={plates}), reset, 10 steps"
     return {"plates": plates, "target_mb": 1024, "rows": rows}
+
+
+def print_sheet_vector(sv: dict[str, Any]) -> None:
+    print(
+        f"  crease pattern ({sv['pattern']}): single env {sv['single_env_steps_per_s']:.0f} "
+        "steps/s; "
+        + ", ".join(
+            f"N = {r['num_envs']}: {r['env_steps_per_s']:.0f} ({r['vs_single']:.2f}x)"
+            for r in sv["rows"]
+        )
+    )
 
 
 def print_memory(mem: dict[str, Any]) -> None:
@@ -614,11 +661,19 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "viewer", "memory"),
+        choices=("patterns", "viewer", "memory", "vector"),
         default=None,
         help="run one section only (patterns: any crease pattern)",
     )
     args = ap.parse_args()
+    if args.only == "vector":
+        vec = bench_vector()
+        print(json.dumps(vec, indent=2) if args.json else "", end="")
+        if not args.json:
+            for r in vec["rows"]:
+                print(f"  N = {r['num_envs']:>2}: {r['vs_single']:.2f}x the single env")
+            print_sheet_vector(vec["sheet"])
+        return
     if args.only == "memory":
         mem = bench_memory()
         print(json.dumps(mem, indent=2) if args.json else "", end="")
@@ -746,6 +801,7 @@ def main() -> None:
             f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); "
             f"raw physics on every core would be {100 * r['overhead_vs_ideal']:.0f}% faster"
         )
+    print_sheet_vector(vec["sheet"])
     print_patterns(res["patterns"])
     print_memory(res["memory"])
 
