@@ -19,6 +19,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from origami_sim import names
 from origami_sim.errors import OrigamiError
 from origami_sim.trilattice import DRIVES, check_pattern, lattice, n_from_plates, pattern_count
 
@@ -479,6 +480,9 @@ def _run_options(args: argparse.Namespace) -> dict[str, Any]:
         "bevel": args.bevel,
         "timestep": args.timestep,
         "gravity": not args.no_gravity,
+        "integrator": args.integrator,
+        "servo_hz": args.servo_hz,
+        "servo_damping": args.servo_damping,
         "out": None if args.out is None else Path(args.out),
         "video": not args.no_video,
         "video_settings": VideoSettings(args.width, args.height, args.fps, args.camera),
@@ -561,6 +565,19 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         help="MuJoCo timestep [s], 1e-6..0.01 (default: 0.00025 up to 144 plates, 0.0001 above)",
     )
     s.add_argument("--no-gravity", action="store_true", help="switch gravity off")
+    s.add_argument(
+        "--integrator",
+        choices=names.INTEGRATORS,
+        default="rk4",
+        help="MuJoCo integrator (RK4 keeps the loops tightest; implicitfast is ~3x faster per "
+        "step but left its branch at n = 5: see the README)",
+    )
+    s.add_argument(
+        "--servo-hz", type=float, default=10.0, help="drive servo natural frequency [Hz], 0.1..1000"
+    )
+    s.add_argument(
+        "--servo-damping", type=float, default=1.0, help="drive servo damping ratio, 0.01..100"
+    )
     s.add_argument(
         "--out",
         default=None,

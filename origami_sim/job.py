@@ -62,16 +62,11 @@ def terminate_as_interrupt() -> Iterator[None]:
             signal.signal(s, h)
 
 
-@dataclass
-class JobOptions:
-    """What a run does (validated by :meth:`check` before anything is built or written)."""
+@dataclass(kw_only=True)
+class PhysicalOptions:
+    """The physical settings every run takes (lattice or crease pattern), as
+    :class:`origami_sim.mjcf.Physical` validates them."""
 
-    n: int
-    pattern: int = 0
-    drive: Drive = "symmetric"
-    theta_end: float | None = None  # [rad]
-    duration: float = 4.0  # ramp [s of simulated time]
-    seed: int = 0
     side: float = 0.1
     thickness: float = 0.002
     density: float = 700.0
@@ -81,6 +76,33 @@ class JobOptions:
     integrator: str = "rk4"
     servo_hz: float = 10.0
     servo_damping: float = 1.0
+
+    def physical(self) -> Any:
+        from origami_sim.mjcf import Physical
+
+        return Physical(
+            side=self.side,
+            thickness=self.thickness,
+            density=self.density,
+            bevel=self.bevel,
+            timestep=self.timestep,
+            gravity=self.gravity,
+            integrator=self.integrator,
+            servo_hz=self.servo_hz,
+            servo_damping=self.servo_damping,
+        )
+
+
+@dataclass
+class JobOptions(PhysicalOptions):
+    """What a run does (validated by :meth:`check` before anything is built or written)."""
+
+    n: int
+    pattern: int = 0
+    drive: Drive = "symmetric"
+    theta_end: float | None = None  # [rad]
+    duration: float = 4.0  # ramp [s of simulated time]
+    seed: int = 0
     out: Path | None = None
     video: bool = True
     video_settings: VideoSettings = field(default_factory=VideoSettings)
@@ -109,21 +131,6 @@ class JobOptions:
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise OrigamiError(f"--seed must be an integer >= 0, got {self.seed!r}")
         self.physical()  # validates side, thickness, density, bevel, timestep
-
-    def physical(self) -> Any:
-        from origami_sim.mjcf import Physical
-
-        return Physical(
-            side=self.side,
-            thickness=self.thickness,
-            density=self.density,
-            bevel=self.bevel,
-            timestep=self.timestep,
-            gravity=self.gravity,
-            integrator=self.integrator,
-            servo_hz=self.servo_hz,
-            servo_damping=self.servo_damping,
-        )
 
     def out_dir(self) -> Path:
         if self.out is not None:

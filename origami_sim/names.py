@@ -48,6 +48,8 @@ def plate_name(vertex_names: tuple[str, str, str] | list[str]) -> str:
 # here, so the simulation, the envs and the tests look them up the same way.
 
 CAMERAS = ("overview", "top", "side")
+#: MuJoCo integrators a run may use (mjcf maps them to mjtIntegrator).
+INTEGRATORS = ("rk4", "implicitfast", "implicit", "euler")
 HOME_KEY = "home"
 FLOOR = "floor"
 

@@ -23,6 +23,7 @@ import numpy as np
 
 from origami_sim.errors import OrigamiError
 from origami_sim.job import (
+    PhysicalOptions,
     Progress,
     _num,
     _write_json_atomic,
@@ -35,37 +36,19 @@ from origami_sim.sheet import Sheet
 
 
 @dataclass
-class SheetJobOptions:
+class SheetJobOptions(PhysicalOptions):
     """What a crease-pattern run does (validated before anything is built or written)."""
 
     sheet: Sheet
     drive_creases: dict[str, float] | None = None  # {name: target [rad]}
     fold_end: float | None = None  # fold parameter to reach (default: the motion's end)
     duration: float | None = None  # ramp [s]; None: quasi-static rate
-    side: float = 0.1
-    thickness: float = 0.002
-    density: float = 700.0
-    bevel: float | None = None
-    timestep: float | None = None
-    gravity: bool = True
     out: Path | None = None
     video: bool = True
     video_settings: VideoSettings = field(default_factory=VideoSettings)
     quiet: bool = False
     json: bool = False
     name: str = "sheet"
-
-    def physical(self) -> Any:
-        from origami_sim.mjcf import Physical
-
-        return Physical(
-            side=self.side,
-            thickness=self.thickness,
-            density=self.density,
-            bevel=self.bevel,
-            timestep=self.timestep,
-            gravity=self.gravity,
-        )
 
     def out_dir(self) -> Path:
         return self.out if self.out is not None else Path("runs") / default_name(self.name)

@@ -217,7 +217,7 @@ class SweepSpec:
 
 
 #: What a crease-pattern point takes besides its pattern (the lattice's pattern, drive,
-#: theta_end, plates and servo options do not apply).
+#: theta_end and plates do not apply).
 SHEET_PARAMETERS = (
     "duration",
     "side",
@@ -225,6 +225,9 @@ SHEET_PARAMETERS = (
     "density",
     "bevel",
     "timestep",
+    "integrator",
+    "servo_hz",
+    "servo_damping",
     "gravity",
     "video",
     "seed",

@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -214,3 +215,22 @@ def test_a_closed_pipe_is_not_a_traceback() -> None:
         err = p.stderr.read().decode()
         p.wait(timeout=120)
     assert "Traceback" not in err and "BrokenPipeError" not in err
+
+
+def test_simulate_takes_integrator_and_servo_options(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """--integrator, --servo-hz and --servo-damping reach the model (sweeps vary them too)."""
+    import mujoco
+
+    out = tmp_path / "run"
+    args = ["simulate", "--plates", "4", "--no-video", "--quiet", "--duration", "0.5"]
+    code, _, _ = run(
+        capsys, *args, "--integrator", "implicitfast", "--servo-hz", "20", "--out", str(out)
+    )
+    assert code in (0, 1)  # the fold ran (its cross-check is not what this tests)
+    model = mujoco.MjModel.from_xml_path(str(out / "model.xml"))
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    code, _, err = run(capsys, *args, "--servo-damping", "0", "--out", str(tmp_path / "bad"))
+    assert code == 2 and "servo_damping must be in [0.01, 100]" in err
+    assert not (tmp_path / "bad").exists()

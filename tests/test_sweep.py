@@ -161,3 +161,28 @@ def test_a_sweep_point_may_be_a_fold_file(tmp_path: Path) -> None:
     assert bad["status"] == "invalid" and "pattern do not apply" in bad["reason"]
     with pytest.raises(OrigamiError, match="no such file"):
         parse_values("fold", str(tmp_path / "missing.fold"))
+
+
+def test_a_crease_pattern_point_takes_the_physics_options(tmp_path: Path) -> None:
+    """Integrator and servo settings apply to a crease pattern as to the lattice: the point's
+    own model carries them."""
+    import mujoco
+
+    from origami_sim.generators import miura
+    from origami_sim.sweep import run_point
+
+    a = tmp_path / "a.fold"
+    miura(2, 2).write(a)
+    rows = {}
+    for hz in (5.0, 20.0):
+        folder = tmp_path / f"hz{hz:g}"
+        rows[hz] = run_point(
+            {"fold": str(a), "integrator": "implicitfast", "servo_hz": hz}, str(folder)
+        )
+        assert rows[hz]["status"] == "passed", rows[hz]["reason"]
+        model = mujoco.MjModel.from_xml_path(str(folder / "model.xml"))
+        assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        rows[hz]["kp"] = float(model.actuator_gainprm[0, 0])
+    # kp = (2π f)² · inertia: four times the frequency, sixteen times the stiffness (to the
+    # 7 significant digits model.xml keeps).
+    assert rows[20.0]["kp"] == pytest.approx(16 * rows[5.0]["kp"], rel=1e-5)
