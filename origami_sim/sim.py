@@ -42,6 +42,7 @@ from origami_sim.compare import distance_to_branch, error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.geometry import cross, dot
 from origami_sim.kinematics.interference import VertexPairs, vertex_pair_hits
 from origami_sim.mjcf import Layout, Physical, compile_model, holding_ctrl, state_qpos
 from origami_sim.pattern import CreasePattern
@@ -215,6 +216,11 @@ class Probe:
             ],
             dtype=np.intp,
         ).reshape(-1, 2)
+        # Unit crease directions a -> b in their left plate's body frame (fold_rates).
+        local = layout.local_vertices[self.cf[:, 0]]  # (C, 3, 3)
+        c = np.arange(self.cf.shape[0])
+        d = local[c, self.corner[:, 1]] - local[c, self.corner[:, 0]]
+        self._crease_dir = d / np.linalg.norm(d, axis=1, keepdims=True)
         # Each vertex's copies: (plate, corner) pairs.
         copies: list[list[tuple[int, int]]] = [[] for _ in range(cp.n_vertices)]
         for f, tri in enumerate(faces.tolist()):
@@ -248,7 +254,7 @@ class Probe:
         """(..., F, 3, 3) every plate's corners in the world, in plate sides."""
         R = xmat.reshape(*xmat.shape[:-1], 3, 3)
         loc = self.layout.local_vertices  # (F, 3, 3)
-        return (xpos[..., None, :] + np.einsum("...ij,...vj->...vi", R, loc)) / self.side
+        return (xpos[..., None, :] + loc @ np.swapaxes(R, -1, -2)) / self.side
 
     def vertex_positions(self, xpos: Array, xmat: Array) -> Array:
         """(..., V, 3) vertex positions [plate sides], averaged over the plates that share one."""
@@ -269,22 +275,22 @@ class Probe:
         A crease folds at the relative angular velocity of its two plates about its axis:
         (ω_left - ω_right)·ê, with ê the crease direction a -> b.
         """
-        P = self.vertices(xpos, xmat)
         w = cvel[:, :3]  # angular velocity, world axes
-        left = P[self.cf[:, 0]]
-        c = np.arange(self.cf.shape[0])
-        e = left[c, self.corner[:, 1]] - left[c, self.corner[:, 0]]
-        e /= np.linalg.norm(e, axis=1, keepdims=True)
-        return np.einsum("ij,ij->i", w[self.cf[:, 0]] - w[self.cf[:, 1]], e)
+        R = xmat[self.cf[:, 0]].reshape(-1, 3, 3)  # the left plates' orientations
+        e = (R @ self._crease_dir[:, :, None])[:, :, 0]  # unit crease directions, world axes
+        return dot(w[self.cf[:, 0]] - w[self.cf[:, 1]], e)
 
     def intersecting(self, xpos: Array, xmat: Array) -> list[tuple[int, int]]:
         """Plate pairs that share only a vertex and intersect away from it (mid-planes)."""
         hits = vertex_pair_hits(self.vertices(xpos, xmat), self.vertex_pairs)
         return [tuple(p) for p in self.vertex_pairs.pairs[hits].tolist()]
 
-    def measure(self, xpos: Array, xmat: Array) -> tuple[Array, Array, Array]:
-        """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)."""
-        P = self.vertices(xpos, xmat)
+    def measure(
+        self, xpos: Array, xmat: Array, plates: Array | None = None
+    ) -> tuple[Array, Array, Array]:
+        """Fold angles (..., C), gaps (..., P), loop gap (...) from body poses (..., F, 3|9)
+        (and their :meth:`vertices`, where the caller has them already)."""
+        P = self.vertices(xpos, xmat) if plates is None else plates
         R = xmat.reshape(*xmat.shape[:-1], 3, 3)
         normal = R[..., :, 2]  # body z = plate normal (frames are world-parallel when flat)
         n1, n2 = normal[..., self.cf[:, 0], :], normal[..., self.cf[:, 1], :]
@@ -293,22 +299,22 @@ class Probe:
         ib = self.corner[:, 1]
         c = np.arange(len(ia))
         e = left[..., c, ib, :] - left[..., c, ia, :]
-        sin = np.einsum("...i,...i->...", np.cross(n2, n1), e)
-        cos = np.einsum("...i,...i->...", n1, n2) * np.linalg.norm(e, axis=-1)
+        # Explicit components (geometry.cross, dot): this runs on every env step.
+        sin = dot(cross(n2, n1), e)
+        cos = dot(n1, n2) * np.sqrt(dot(e, e))
         fold = np.arctan2(sin, cos)
         pv = self.piv
         apex_l = P[..., pv[:, 0], pv[:, 1], :]
         u = P[..., pv[:, 0], pv[:, 2], :] - apex_l
         v = P[..., pv[:, 3], pv[:, 5], :] - P[..., pv[:, 3], pv[:, 4], :]
-        gaps = np.arctan2(
-            np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("...i,...i->...", u, v)
-        )
+        uv = cross(u, v)
+        gaps = np.arctan2(np.sqrt(dot(uv, uv)), dot(u, v))
         if self.copy_a.size:
             d = (
                 P[..., self.copy_a[:, 0], self.copy_a[:, 1], :]
                 - P[..., self.copy_b[:, 0], self.copy_b[:, 1], :]
             )
-            loop = np.linalg.norm(d, axis=-1).max(axis=-1)
+            loop = np.sqrt(dot(d, d)).max(axis=-1)
         else:
             loop = np.zeros(P.shape[:-3])
         return fold, gaps, loop

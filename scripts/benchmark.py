@@ -215,23 +215,31 @@ def bench_envs(k: int = 300) -> dict[str, Any]:
     return {"single": rows, "vector": vec}
 
 
-def bench_vector(sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100) -> dict[str, Any]:
+def bench_vector(
+    sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100, rounds: int = 9
+) -> dict[str, Any]:
     """Native vector env (gym.make_vec vector_entry_point) against the single env and raw
-    physics, nine plates, analytic info off: env steps per second (all N envs), in one run."""
+    physics, nine plates, analytic info off: env steps per second (all N envs), in one run.
+
+    This VM's speed drifts by tens of percent within a minute, so for each N the single env,
+    the vector env and the vector env's physics alone (its thread pool stepping MuJoCo, no
+    Python task code: the ceiling of any vector env on this machine) are timed in ``rounds``
+    interleaved rounds and each keeps its best: a ratio compares runs seconds apart.
+    """
     import gymnasium as gym
     import mujoco
 
     env = gym.make("OrigamiFold-v0", analytic_info=False, target=0.8)
     env.reset(seed=0)
     zero = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
-    single = k / best_of(functools.partial(_env_steps, env, zero, k), 3)
     u = env.unwrapped
     model, data = u.model, mujoco.MjData(u.model)  # type: ignore[attr-defined]
     mujoco.mj_resetDataKeyframe(model, data, 0)
     fs = u.frame_skip  # type: ignore[attr-defined]
-    raw = k / best_of(functools.partial(_steps, model, data, k * fs), 3)
-    env.close()
+    single_fn = functools.partial(_env_steps, env, zero, k)
+    raw_fn = functools.partial(_steps, model, data, k * fs)
     rows = []
+    singles, raws = [], []
     for n in sizes:
         v = gym.make_vec(
             "OrigamiFold-v0",
@@ -243,25 +251,45 @@ def bench_vector(sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100) -> dic
         v.reset(seed=0)
         act = np.zeros(v.action_space.shape or (n, 1), dtype=np.float32)
         kk = max(10, k // n)
+        everyone = np.ones(n, dtype=bool)
+        vec_fn = functools.partial(_env_steps, v, act, kk)
 
-        def run(v: Any = v, act: Any = act, kk: int = kk) -> None:
+        def pool_fn(v: Any = v, kk: int = kk, everyone: Any = everyone) -> None:
             for _ in range(kk):
-                v.step(act)
+                v.unwrapped._run_physics(everyone)
 
-        rate = n * kk / best_of(run, 3)
+        best = {"single": math.inf, "raw": math.inf, "vector": math.inf, "pool": math.inf}
+        for _ in range(rounds):
+            for name, fn in (
+                ("single", single_fn),
+                ("raw", raw_fn),
+                ("vector", vec_fn),
+                ("pool", pool_fn),
+            ):
+                best[name] = min(best[name], best_of(fn, 1))
         v.close()
+        single, raw = k / best["single"], k / best["raw"]
+        rate, pool = n * kk / best["vector"], n * kk / best["pool"]
+        singles.append(single)
+        raws.append(raw)
         rows.append(
             {
                 "num_envs": n,
                 "env_steps_per_s": rate,
+                "single_env_steps_per_s": single,
                 "vs_single": rate / single,
+                "physics_steps_per_s": pool,
+                # The ceiling here: the same threads stepping the same N physics, no task code.
+                "physics_vs_single_physics": pool / raw,
+                "overhead_vs_physics": pool / rate - 1,
                 # Ideal on this machine: raw physics on every core (2 here) in parallel.
                 "overhead_vs_ideal": raw * min(n, os.cpu_count() or 1) / rate - 1,
             }
         )
+    env.close()
     return {
-        "single_env_steps_per_s": single,
-        "raw_control_steps_per_s": raw,
+        "single_env_steps_per_s": max(singles),
+        "raw_control_steps_per_s": max(raws),
         "rows": rows,
         "sheet": bench_sheet_vector(k=k),
     }
@@ -434,6 +462,22 @@ def bench_memory(plates: int = 400) -> dict[str, Any]:
         ]
     rows[-1]["cmd"] = f"gym.make('OrigamiFold-v0', plates={plates}), reset, 10 steps"
     return {"plates": plates, "target_mb": 1024, "rows": rows}
+
+
+def print_vector(vec: dict[str, Any]) -> None:
+    print(
+        f"\nNative vector env (make_vec vector_entry_point, nine plates, analytic info off): "
+        f"single env {vec['single_env_steps_per_s']:.0f} steps/s, raw physics "
+        f"{vec['raw_control_steps_per_s']:.0f} control steps/s per core"
+    )
+    for r in vec["rows"]:
+        print(
+            f"  N = {r['num_envs']:>2}: {r['env_steps_per_s']:6.0f} env steps/s = "
+            f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); its physics "
+            f"alone {r['physics_vs_single_physics']:.2f}x one env's, "
+            f"{100 * r['overhead_vs_physics']:.0f}% faster than the env (target <= 15%)"
+        )
+    print_sheet_vector(vec["sheet"])
 
 
 def print_sheet_vector(sv: dict[str, Any]) -> None:
@@ -670,9 +714,7 @@ def main() -> None:
         vec = bench_vector()
         print(json.dumps(vec, indent=2) if args.json else "", end="")
         if not args.json:
-            for r in vec["rows"]:
-                print(f"  N = {r['num_envs']:>2}: {r['vs_single']:.2f}x the single env")
-            print_sheet_vector(vec["sheet"])
+            print_vector(vec)
         return
     if args.only == "memory":
         mem = bench_memory()
@@ -789,19 +831,7 @@ def main() -> None:
             f"plates, {'fast rendering' if r['fast_render'] else 'shadows + reflections'}): "
             f"median {r['median_ms']:.0f} ms, max {r['max_ms']:.0f} ms (target <= 100 ms for n = 3)"
         )
-    vec = res["vector"]
-    print(
-        f"\nNative vector env (make_vec vector_entry_point, nine plates, analytic info off): "
-        f"single env {vec['single_env_steps_per_s']:.0f} steps/s, raw physics "
-        f"{vec['raw_control_steps_per_s']:.0f} control steps/s per core"
-    )
-    for r in vec["rows"]:
-        print(
-            f"  N = {r['num_envs']:>2}: {r['env_steps_per_s']:6.0f} env steps/s = "
-            f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); "
-            f"raw physics on every core would be {100 * r['overhead_vs_ideal']:.0f}% faster"
-        )
-    print_sheet_vector(vec["sheet"])
+    print_vector(res["vector"])
     print_patterns(res["patterns"])
     print_memory(res["memory"])
 

@@ -7,6 +7,7 @@ import pytest
 
 from origami_sim import OrigamiError, lattice
 from origami_sim.analysis import mirror, ranges
+from origami_sim.kinematics import geometry
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import (
     VertexPairs,
@@ -187,3 +188,11 @@ def test_vertex_pair_test_agrees_with_the_separating_axis_test() -> None:
                 hits += int(got.sum())
                 total += got.size
     assert hits > 10 and total > 1000
+
+
+def test_cross_and_dot_are_numpys_arithmetic() -> None:
+    """The per-step helpers give np.cross's and the component sum's bits, broadcasting."""
+    rng = np.random.default_rng(3)
+    a, b = rng.standard_normal((4, 1, 5, 3)), rng.standard_normal((6, 1, 3))
+    assert np.array_equal(geometry.cross(a, b), np.cross(a, b))
+    assert np.array_equal(geometry.dot(a, b), (a * b).sum(axis=-1))

@@ -287,9 +287,10 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         ids = first.probe.body_ids
         xpos = np.stack([e.data.xpos[ids] for e in envs])
         xmat = np.stack([e.data.xmat[ids] for e in envs])
-        fold, gaps, loop = first.probe.measure(xpos, xmat)
+        plates = first.probe.vertices(xpos, xmat)
+        fold, gaps, loop = first.probe.measure(xpos, xmat, plates)
         ncon = np.array([e.data.ncon for e in envs])
-        kinds = contact_kinds(ncon, fold, first.probe.vertices(xpos, xmat), first)
+        kinds = contact_kinds(ncon, fold, plates, first)
         return [(fold[k], gaps[k], float(loop[k]), kinds[k] is not None) for k in range(len(envs))]
 
     def _complete(

@@ -52,7 +52,8 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
             OrigamiSheetFoldEnv).
         num_envs: N >= 1.
         max_episode_steps: truncation after this many steps per episode (None: never).
-        threads: worker threads for the physics (default: min(N, CPU count)).
+        threads: threads stepping the physics, the calling one included (default: min(N, CPU
+            count)).
         render_envs: "first" (default) or "all".
         **kwargs: the single env's arguments (plates, pattern, physical, ...).
     """
@@ -103,7 +104,10 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         self._threads = n_threads
         # Each worker steps a fixed, contiguous slice of the envs.
         self._slices = [s for s in np.array_split(np.arange(num_envs), n_threads) if s.size]
-        self._pool = ThreadPoolExecutor(max_workers=len(self._slices)) if n_threads > 1 else None
+        # The calling thread steps one slice (see _run_physics): the pool holds the others.
+        self._pool = (
+            ThreadPoolExecutor(max_workers=len(self._slices) - 1) if len(self._slices) > 1 else None
+        )
         self._elapsed = np.zeros(num_envs, dtype=np.int64)
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._closed = False
@@ -190,8 +194,14 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         if self._pool is None:
             work(np.arange(self.num_envs))
             return
-        for f in [self._pool.submit(work, sl) for sl in self._slices]:
-            f.result()  # re-raises a worker's exception here
+        # The calling thread steps the last slice itself: one thread hand-off less per step,
+        # and it comes back to the measurement with its caches warm.
+        futures = [self._pool.submit(work, sl) for sl in self._slices[:-1]]
+        try:
+            work(self._slices[-1])
+        finally:
+            for f in futures:
+                f.result()  # re-raises a worker's exception here
 
 
 def first_shape(space: Any) -> tuple[int, ...]:

@@ -16,6 +16,23 @@ from origami_sim.pattern import AngleDrive, CreasePattern
 Array = NDArray[np.float64]
 
 
+#: Component orders of a cross product: (a × b)_i = a_{i+1} b_{i+2} - a_{i+2} b_{i+1}.
+_NEXT = np.array([1, 2, 0])
+_NEXT2 = np.array([2, 0, 1])
+
+
+def cross(a: Array, b: Array) -> Array:
+    """Cross product over the last axis, broadcasting. Seven NumPy calls, the arithmetic of
+    np.cross (so the same bits) at a fraction of its cost on the small arrays of one state:
+    what a per-step measurement wants."""
+    return np.asarray(a[..., _NEXT] * b[..., _NEXT2] - a[..., _NEXT2] * b[..., _NEXT])
+
+
+def dot(a: Array, b: Array) -> Array:
+    """Dot product over the last axis, broadcasting (summed in component order)."""
+    return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
+
+
 def cross0(a: Array, b: Array) -> Array:
     """Cross product over the component axis -2 of the (..., 3, m) layout."""
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))

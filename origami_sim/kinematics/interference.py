@@ -49,6 +49,7 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.geometry import cross, dot
 from origami_sim.pattern import CreasePattern
 from origami_sim.trilattice import THETA_FLAT, lattice
 
@@ -122,20 +123,6 @@ class VertexPairs:
         )
 
 
-def _cross(a: Array, b: Array) -> Array:
-    """Cross product over the last axis (explicit components: far faster than np.cross on the
-    small arrays of one state)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
-
-
-def _dot(a: Array, b: Array) -> Array:
-    return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
-
-
 def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np.bool_]:
     """(..., K) which plates of ``vp`` intersect anywhere but at their shared vertex.
 
@@ -146,6 +133,11 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     meet in the line along nA × nB: the test is whether it (either way) lies in both sectors.
     Coplanar sectors overlap when a side of one lies strictly inside the other, and touch when
     they have a side direction in common. Touching counts (within ``tol``, relative).
+
+    A direction d lies in the sector s1 -> s2 (normal n = s1 × s2, angle < π) when
+    (s1 × d)·n = d·(n × s1) and (d × s2)·n = d·(s2 × n) are both >= 0, so every sector test
+    is one product of the candidate directions with the two "inward" vectors n × s1, s2 × n:
+    the whole test is a few dozen NumPy calls whatever the batch (it runs on every env step).
 
     Args:
         P: (..., F, 3, 3) every plate's corners [plate sides].
@@ -159,35 +151,36 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     c = vp.corners[:, :, None] + np.arange(3)  # (K, 2, 3): shared, next, next-next
     plate = np.broadcast_to(vp.pairs[:, :, None], c.shape)
     Q = P[..., plate, c % 3, :]  # (..., K, 2, 3, 3)
-    s1 = Q[..., 1, :] - Q[..., 0, :]  # (..., K, 2, 3)
-    s2 = Q[..., 2, :] - Q[..., 0, :]
-    n = _cross(s1, s2)  # (..., K, 2, 3): each sector's normal
-    size = np.sqrt(_dot(n, n))  # |s1||s2| sin(angle)
-    len_s = np.sqrt(np.maximum(_dot(s1, s1), _dot(s2, s2)))
-    L = _cross(n[..., 0, :], n[..., 1, :])[..., None, :]  # (..., K, 1, 3)
-
-    def inside(d: Array, strict: bool) -> NDArray[np.bool_]:
-        # d within each sector s1 -> s2 (angle < π): (..., K, 2).
-        eps = tol * np.sqrt(_dot(d, d)) * size * len_s
-        a = _dot(_cross(s1, d), n)
-        b = _dot(_cross(d, s2), n)
-        return (a > eps) & (b > eps) if strict else (a >= -eps) & (b >= -eps)
-
-    crossing = np.sqrt(_dot(L[..., 0, :], L[..., 0, :])) > 1e-9 * size[..., 0] * size[..., 1]
-    hit_cross = inside(L, False).all(axis=-1) | inside(-L, False).all(axis=-1)
-    # Coplanar: a side of one strictly inside the other sector.
-    other1, other2 = s1[..., ::-1, :], s2[..., ::-1, :]
-    side_in = inside(other1, True) | inside(other2, True)
-
-    def same(x: Array, y: Array) -> NDArray[np.bool_]:  # same direction, not opposite
-        cr = _cross(x, y)
-        return (np.sqrt(_dot(cr, cr)) <= tol * np.sqrt(_dot(x, x) * _dot(y, y))) & (_dot(x, y) > 0)
-
-    # Touching along a common side direction counts too (the plates lie edge to edge).
-    a1, a2, b1, b2 = s1[..., 0, :], s2[..., 0, :], s1[..., 1, :], s2[..., 1, :]
-    touch = same(a1, b1) | same(a1, b2) | same(a2, b1) | same(a2, b2)
-    hit_flat = side_in.any(axis=-1) | touch
-    return np.asarray(np.where(crossing, hit_cross, hit_flat))
+    S = Q[..., 1:, :] - Q[..., :1, :]  # (..., K, 2 sectors, 2 sides s1 s2, 3)
+    s1, s2 = S[..., 0, :], S[..., 1, :]
+    n = cross(s1, s2)  # (..., K, 2, 3): each sector's normal
+    size = np.sqrt(dot(n, n))  # |s1||s2| sin(angle)
+    len2 = dot(S, S)  # (..., K, 2, 2)
+    len_s = np.sqrt(len2.max(axis=-1))
+    L = cross(n[..., 0, :], n[..., 1, :])  # (..., K, 3): where the two planes meet
+    # Candidate directions per sector: L, and the other sector's two sides.
+    D = np.concatenate(
+        [np.broadcast_to(L[..., None, None, :], (*L.shape[:-1], 2, 1, 3)), S[..., ::-1, :, :]],
+        axis=-2,
+    )  # (..., K, 2, 3, 3)
+    U = cross(np.stack([n, s2], axis=-2), np.stack([s1, n], axis=-2))  # n × s1, s2 × n
+    ab = D @ np.swapaxes(U, -1, -2)  # (..., K, 2 sectors, 3 directions, 2 tests)
+    eps = (tol * np.sqrt(dot(D, D)) * (size * len_s)[..., None])[..., None]
+    # The planes cross: L or -L in both sectors (non-strict: touching counts).
+    L_in = ab[..., 0, :]  # (..., K, 2, 2)
+    e0 = eps[..., 0, :]
+    hit_cross = (L_in >= -e0).all(axis=(-2, -1)) | (L_in <= e0).all(axis=(-2, -1))
+    crossing = np.sqrt(dot(L, L)) > 1e-9 * size[..., 0] * size[..., 1]
+    # Coplanar: a side of one strictly inside the other sector ...
+    side_in = (ab[..., 1:, :] > eps[..., 1:, :]).all(axis=-1).any(axis=(-2, -1))
+    # ... or touching along a common side direction (the plates lie edge to edge).
+    x, y = S[..., 0, :, None, :], S[..., 1, None, :, :]  # (..., K, 2, 1, 3), (..., K, 1, 2, 3)
+    cr = cross(x, y)
+    same = (dot(cr, cr) <= tol * tol * len2[..., 0, :, None] * len2[..., 1, None, :]) & (
+        dot(x, y) > 0
+    )
+    touch = same.any(axis=(-2, -1))
+    return np.asarray(np.where(crossing, hit_cross, side_in | touch))
 
 
 def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.bool_]:
