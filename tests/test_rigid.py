@@ -268,6 +268,37 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
         assert np.abs(got - exact).max() <= 1e-9
 
 
+def test_dof_of_a_large_lattice_near_flat_is_n_minus_1(tmp_path: Path) -> None:
+    """The n = 20 lattice read back as FOLD, 1° from flat: 19 DOF, though its smallest
+    non-null singular values (3e-7 and 7e-7 of the largest) are below what the eigenvalues
+    of JᵀJ resolve (the Gram route alone counted 21)."""
+    from origami_sim.export import fold_document, write_fold
+    from origami_sim.kinematics.forward import forward
+    from origami_sim.trilattice import lattice
+
+    n, pattern = 20, 441991
+    lat = lattice(n)
+    cp = lat.crease_pattern
+    st = forward(n, pattern, np.array([math.radians(59.0)]))
+    doc, _ = fold_document(
+        cp,
+        lat.mv_assignment(pattern),
+        list(st.positions),
+        base_faces=tuple(range(n)),
+        held_face=n // 2 - 1,
+    )
+    write_fold(tmp_path / "lattice.fold", doc)
+    rs = rigid.rigid_sheet(read_fold(tmp_path / "lattice.fold"))
+    gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
+    exact = np.zeros(rs.n_creases)
+    exact[[gen[frozenset(e)] for e in cp.creases.tolist()]] = st.fold[0]
+    assert rigid.closure_error(rs, exact) < 1e-12
+    sv = np.linalg.svd(rigid.closure(rs, exact)[1].toarray(), compute_uv=False)
+    assert sv[-n] < 1e-6 * sv[0]  # the case the Gram route cannot call
+    assert rigid.dof(rs, exact) == n - 1
+    assert rigid.null_space(rs, exact).shape == (rs.n_creases, n - 1)
+
+
 def test_a_straight_sector_only_folds_along_its_line() -> None:
     """A degree-4 vertex with a 180° sector (two collinear creases and two on one side) folds
     only along the line: the other two creases stay flat. This is why the flat waterbomb

@@ -74,9 +74,13 @@ Array = NDArray[np.float64]
 RANK_RTOL = 1e-9
 #: ... and through the eigenvalues of JᵀJ (dense route): σ_i counts towards the rank if
 #: σ_i > GRAM_RTOL·σ_max, i.e. λ_i > GRAM_RTOL²·λ_max (JᵀJ squares the conditioning, so the
-#: tolerance sits above its rounding, ~1e-16·λ_max; the smallest non-null σ of the patterns
-#: here are above ~1e-4·σ_max, the null ones at ~1e-8 of it or below).
+#: tolerance sits above its rounding, ~1e-16·λ_max; the smallest non-null σ of most patterns
+#: here are above ~1e-4·σ_max, the null ones at ~1e-8 of it or below; large lattices near flat
+#: have non-null σ below 1e-6·σ_max, which GRAM_FLOOR hands to the SVD).
 GRAM_RTOL = 1e-6
+#: Below this fraction of λ_max an eigenvalue of JᵀJ is rounding (σ null); between it and
+#: GRAM_RTOL² the Gram route cannot tell, and the SVD decides (:func:`_null_dense`).
+GRAM_FLOOR = 1e-15
 #: Fold scale of the branch seed [rad] (geometric mean of the assigned |fold angles|).
 SEED_EPS = 1e-2
 #: A seed crease smaller than this fraction of the largest stays flat: not a fold of its sign.
@@ -752,8 +756,7 @@ def null_space(rs: RigidSheet, rho: Array, rtol: float = RANK_RTOL) -> Array:
     if J.shape[0] == 0:
         return np.eye(C)
     if C <= DENSE_LIMIT:
-        w, V = _gram_eig(J)
-        return np.asarray(V[:, w <= (GRAM_RTOL**2) * max(float(w[-1]), 1e-300)])
+        return _null_dense(J, rtol)
     # Large sheets: the smallest eigenpairs of JᵀJ (its eigenvalues are σ², hence rtol²).
     A = (J.T @ J).tocsc()
     scale = float(spla.norm(A, 1))
@@ -774,15 +777,25 @@ def dof(rs: RigidSheet, rho: Array) -> int:
     _, J = closure(rs, rho)
     if J.shape[0] == 0:
         return C
-    w = np.linalg.eigvalsh((J.T @ J).toarray())
-    return int((w <= (GRAM_RTOL**2) * max(float(w[-1]), 1e-300)).sum())
+    return int(_null_dense(J, RANK_RTOL).shape[1])
 
 
-def _gram_eig(J: sp.csr_matrix) -> tuple[Array, Array]:
-    """Eigenvalues (ascending) and vectors of JᵀJ (C x C, dense): σ² and the right singular
-    vectors, at a fraction of the SVD's cost."""
+def _null_dense(J: sp.csr_matrix, rtol: float) -> Array:
+    """(C, d) orthonormal null space of J, dense: through the eigenpairs of JᵀJ (σ² and the
+    right singular vectors, at a third of the SVD's cost) where they decide it, else through
+    the SVD itself. JᵀJ resolves σ only down to ~1e-8·σ_max (its rounding is ~1e-16·λ_max), so
+    an eigenvalue between that floor and GRAM_RTOL² of the largest is one the Gram route
+    cannot call: there the singular values decide, at ``rtol``. (Measured: the n = 20 lattice
+    read back as FOLD, 59° from flat, has its n - 1 = 19 null σ at ~1e-17·σ_max and the next
+    at 3e-7 and 7e-7 of it: the Gram route alone counted 21.)"""
     w, V = np.linalg.eigh((J.T @ J).toarray())
-    return w, V
+    lam = max(float(w[-1]), 1e-300)
+    null = w <= (GRAM_RTOL**2) * lam
+    if not (null & (w > GRAM_FLOOR * lam)).any():
+        return np.asarray(V[:, null])
+    _, sv, Vt = np.linalg.svd(J.toarray())
+    rank = int((sv > rtol * sv[0]).sum())
+    return np.asarray(Vt[rank:].T)
 
 
 # ----------------------------------------------------------------------------------------------
