@@ -11,6 +11,15 @@ Two measures, both in radians:
   ones (Gauss-Newton on the gaps), i.e. how far the measured state is from any state of the
   branch. It stays small where the first one is ill conditioned, and grows when the mechanism
   really leaves its branch.
+* **error within the measurement's uncertainty** (:func:`error_within_uncertainty`, what the
+  simulation's cross-check reports): the first, except where the closed form at gaps no
+  farther from the measured ones than the measurement's own inconsistency fits better. The
+  gaps are read from plate edges whose endpoints disagree between plates by up to the loop
+  gap (one plate side long: an angle uncertain by up to twice that), so closed forms within
+  that box are as much "at the measured drive" as the one at its centre. Where the map is
+  well conditioned this changes nothing; near flat on a large lattice it separates the
+  physics' error (3e-4°, n = 9..12 without gravity) from the drive's conditioning (0.2..1° at
+  the box's centre). The shift used is reported, so is the error at the centre.
 """
 
 from __future__ import annotations
@@ -37,20 +46,24 @@ def error_at_gaps(n: int, pattern: int, gaps: Array, fold: Array) -> tuple[Array
     return st.fold, wrap(fold - st.fold)
 
 
-def distance_to_branch(
+def fit_gaps(
     n: int, pattern: int, gaps: Array, fold: Array, iterations: int = 4, h: float = 1e-7
-) -> float:
-    """Max |fold - closed form| [rad] after fitting the gaps (P,) to the measured fold (C,)."""
+) -> tuple[Array, float]:
+    """The gaps (P,) near ``gaps`` whose closed form fits the measured fold (C,) best
+    (Gauss-Newton from ``gaps``), and that fit's max |error| [rad]; (gaps, inf) where the
+    branch has no state at the measured gaps."""
     g = np.array(gaps, dtype=float)
     P = g.size
-    best = np.inf
+    best, best_g = np.inf, g.copy()
     for _ in range(iterations):
         probes = np.vstack([g, g + h * np.eye(P)])
         st = forward(n, pattern, probes, "free")
         if not st.exists.all():
-            return float(best if np.isfinite(best) else np.inf)
+            return best_g, float(best)
         r = wrap(fold - st.fold[0])
-        best = min(best, float(np.abs(r).max()))
+        e = float(np.abs(r).max())
+        if e < best:
+            best, best_g = e, g.copy()
         J = (st.fold[1:] - st.fold[0]).T / h  # (C, P)
         step = np.linalg.lstsq(J, r, rcond=None)[0]
         g = g + step
@@ -58,5 +71,41 @@ def distance_to_branch(
             break
     st = forward(n, pattern, g, "free")
     if st.exists[0]:
-        best = min(best, float(np.abs(wrap(fold - st.fold[0])).max()))
-    return best
+        e = float(np.abs(wrap(fold - st.fold[0])).max())
+        if e < best:
+            best, best_g = e, g
+    return best_g, float(best)
+
+
+def distance_to_branch(
+    n: int, pattern: int, gaps: Array, fold: Array, iterations: int = 4, h: float = 1e-7
+) -> float:
+    """Max |fold - closed form| [rad] after fitting the gaps (P,) to the measured fold (C,)."""
+    return fit_gaps(n, pattern, gaps, fold, iterations, h)[1]
+
+
+#: A gap is an angle between two plate edges one plate side long whose ends are known to the
+#: loop gap: its uncertainty, in loop gaps [rad per plate side].
+GAP_UNCERTAINTY = 2.0
+
+
+def error_within_uncertainty(
+    n: int, pattern: int, gaps: Array, fold: Array, loop: Array, refit_above: float
+) -> tuple[Array, Array, Array]:
+    """Closed-form fold angles (k, C), the wrapped error (k, C) and the gap shift used (k,)
+    [rad]: at the measured gaps (k, P), except in the samples whose error there exceeds
+    ``refit_above`` [rad] (or that have no state there), where the best-fitting gaps no
+    farther than GAP_UNCERTAINTY x the sample's loop gap (k,) [plate sides] from the measured
+    ones are used if they fit better (module docstring)."""
+    analytic, err = error_at_gaps(n, pattern, gaps, fold)
+    shift = np.zeros(len(gaps))
+    worst = np.where(np.isfinite(err).all(axis=1), np.abs(err).max(axis=1, initial=0.0), np.inf)
+    for i in np.nonzero(worst > refit_above)[0].tolist():
+        g, e = fit_gaps(n, pattern, gaps[i], fold[i])
+        d = float(np.abs(g - gaps[i]).max(initial=0.0))
+        if e < worst[i] and d <= GAP_UNCERTAINTY * float(loop[i]):
+            st = forward(n, pattern, g, "free")
+            analytic[i] = st.fold[0]
+            err[i] = wrap(fold[i] - st.fold[0])
+            shift[i] = d
+    return analytic, err, shift

@@ -496,6 +496,13 @@ def _report(opt: JobOptions, res: Any, s: dict[str, Any]) -> None:
         f"({'pass' if s['cross_check_passed'] else 'FAIL'}, tolerance "
         f"{s['cross_check_tol_deg']:g}°); max loop gap {s['max_loop_gap']:.1e} plate sides"
     )
+    if s.get("max_gap_shift_rad"):
+        # The drive's own conditioning, kept apart from the physics' error (origami_sim.compare).
+        print(
+            f"  (closed form at gaps within the measurement's uncertainty, 2 x the loop gap, "
+            f"shifted up to {s['max_gap_shift_rad']:.1e} rad; at the measured gaps themselves "
+            f"{_num(s['max_fold_angle_error_at_measured_gaps_deg'])}°)"
+        )
     per = s["max_fold_angle_error_per_crease_deg"]
     rows = sorted(per.items(), key=lambda kv: -(kv[1] if kv[1] is not None else -1))
     shown = rows[:TABLE_ROWS]

@@ -17,8 +17,10 @@ bevelled plates meet face to face; MuJoCo's joint limits hold the tree creases t
 creases are watched here); when two plates that share only a vertex intersect away from it
 ("self_intersection", which MuJoCo cannot see since their solids touch at the vertex); or on
 divergence ("diverged": a MuJoCo warning, a non-finite state, loops come apart). The
-cross-check evaluates the closed-form kinematics at the drive angles actually reached and
-reports the largest |fold-angle error| per crease.
+cross-check evaluates the closed-form kinematics at the drive angles actually reached (or,
+where that is ill conditioned, at the best-fitting drive within the measurement's own
+uncertainty of them: :func:`origami_sim.compare.error_within_uncertainty`) and reports the
+largest |fold-angle error| per crease.
 
 The loop and its stop policy are :func:`origami_sim.stepping.fold_loop`, shared with the
 simulation of any crease pattern (:mod:`origami_sim.sheet_sim`); this module gives it the
@@ -38,7 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import names
-from origami_sim.compare import distance_to_branch, error_at_gaps
+from origami_sim.compare import distance_to_branch, error_at_gaps, error_within_uncertainty
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
@@ -90,6 +92,8 @@ LOCK_MARGIN = math.radians(0.2)
 CROSS_CHECK_TOL = math.radians(0.1)
 #: A sample farther than this from the closed form at its own gaps is off the branch [rad].
 BRANCH_TOL = math.radians(2.0)
+#: The step along the ramp over which :func:`gravity_stiffness` differentiates the hold [rad].
+GRAVITY_PROBE_STEP = math.radians(0.01)
 #: The default target stops this far above a lock [rad]: past it the branch does not exist,
 #: and states there would contradict the pattern's assignment.
 LOCK_STOP_MARGIN = math.radians(0.2)
@@ -156,6 +160,13 @@ class SimResult:
     #: The plates' fold limit [rad] and the pattern's range end under it [rad].
     fold_limit: float = math.pi
     range_end: float = 0.0
+    #: The largest shift of the gaps the cross-check used [rad] (within the measurement's own
+    #: uncertainty; see origami_sim.compare), and the largest error at the measured gaps
+    #: themselves [rad].
+    max_gap_shift: float = 0.0
+    max_error_at_measured_gaps: float = 0.0
+    #: :func:`gravity_stiffness` at home (NaN without gravity): the hold is unstable >= 1.
+    gravity_stiffness: float = float("nan")
 
     @property
     def max_fold_angle_error(self) -> float:
@@ -181,6 +192,11 @@ class SimResult:
                 c: _finite_or_none(deg(float(e)))
                 for c, e in zip(self.crease_names, self.max_error_per_crease, strict=True)
             },
+            "max_fold_angle_error_at_measured_gaps_deg": _finite_or_none(
+                deg(self.max_error_at_measured_gaps)
+            ),
+            "max_gap_shift_rad": self.max_gap_shift,
+            "gravity_to_servo_stiffness": _finite_or_none(self.gravity_stiffness),
             "max_loop_gap": self.max_loop_gap,
             "max_branch_distance_deg": _finite_or_none(math.degrees(self.max_branch_distance)),
             "fold_limit_deg": deg(self.fold_limit),
@@ -435,12 +451,70 @@ def _goal(
     return goal
 
 
+def gravity_stiffness(
+    model: mujoco.MjModel,
+    layout: Layout,
+    desc: ModelDescription,
+    n: int,
+    pattern: int,
+    drive: Drive,
+    start: Array,
+    goal: Array,
+    hold: Array,
+) -> float:
+    """How much faster the sheet's weight loads the drive than the servos resist, at home:
+    max over the actuators of -d(hold)/dq along the ramp's first step (dimensionless).
+
+    The servo holds q against gravity with the offset h(q) = τ(q)/kp. A small move δ off
+    the hold changes the servo's torque by -kp·δ and the weight's by kp·h'(q)·δ... so the
+    hold is stable only if -h'(q) < 1. Near flat on a large lattice the plates' heights go
+    as √(π/3 - θ), the weight's torque on θ grows steeply towards flat, and kp is capped by
+    the timestep (SERVO_STEP_CAP): there -h' reaches 2 (n = 10, pattern 0) to 13 (n = 12)
+    and the sheet falls flat or stalls (tests/test_sim.py). NaN where no step is possible.
+    """
+    u = goal - start
+    span = float(np.abs(u).max(initial=0.0))
+    if span <= 0:
+        return float("nan")
+    home = float(np.mean(desc.home_gaps))
+    lo = float(desc.gap_range[0])
+    step = min(GRAVITY_PROBE_STEP, 0.05 * max(home - lo, 0.0), span)
+    if step <= 0:
+        return float("nan")
+    q = start + u * (step / span)
+    st = forward(n, pattern, q[None, :] if drive == "free" else q[:1], drive)
+    if not st.exists[0]:
+        return float("nan")
+    h = holding_ctrl(model, layout, state_qpos(model, layout, desc, st.positions[0], st.gaps[0]))
+    moved = np.abs(q - start) > 0.5 * step
+    if not moved.any():
+        return float("nan")
+    return float(np.max(-(h - hold)[moved] / (q - start)[moved]))
+
+
+def _unstable_hold(detail: str, stiff: float, home: float, now: float) -> str:
+    """The stop's sentence where gravity out-stiffs the servo at home (gravity_stiffness >= 1):
+    why, and what to change."""
+    deg = math.degrees
+    if now > home:  # it went back towards flat, against the drive
+        detail = f"the sheet fell back towards flat (θ {deg(home):.2f}° -> {deg(now):.2f}°)"
+    return (
+        f"{detail}; under gravity the hold near home is unstable: the sheet's weight loads "
+        f"the drive {stiff:.1f}x faster per radian than the servo's stiffness resists (the "
+        "servo is capped by the timestep): try --no-gravity, lighter plates or a pattern "
+        "that starts farther from flat"
+    )
+
+
 def _cross_check(
-    n: int, pattern: int, desc: ModelDescription, gaps: Array, fold: Array
-) -> tuple[Array, Array, Array, float]:
-    """The closed form at the measured gaps (k, C), the error (k, C), its largest |value| per
-    crease (C,) and the largest distance to the branch [rad]."""
-    analytic, err = error_at_gaps(n, pattern, gaps, fold)
+    n: int, pattern: int, desc: ModelDescription, gaps: Array, fold: Array, loop: Array
+) -> tuple[Array, Array, Array, float, float, float]:
+    """The closed form at the measured gaps, within their uncertainty (k, C), the error (k,
+    C), its largest |value| per crease (C,), the largest distance to the branch, the largest
+    gap shift used and the largest error at the measured gaps themselves [rad]."""
+    analytic, err, shift = error_within_uncertainty(
+        n, pattern, gaps, fold, loop, refit_above=0.1 * CROSS_CHECK_TOL
+    )
     ok = np.isfinite(analytic).all(axis=1)
     # At a lock fold angles go as √(θ - lock): within LOCK_MARGIN of it the error at the
     # measured drive is ill conditioned (0.5° within 0.01°, n = 6), so the maximum leaves
@@ -448,11 +522,13 @@ def _cross_check(
     if desc.lock is not None:
         ok &= gaps.min(axis=1) > desc.lock + LOCK_MARGIN
     per_crease = np.abs(err[ok]).max(axis=0) if ok.any() else np.full(fold.shape[1], np.nan)
+    _, at_measured = error_at_gaps(n, pattern, gaps[ok], fold[ok])
+    centre = float(np.abs(at_measured).max()) if ok.any() and at_measured.size else float("nan")
     # Distance to the branch at up to 50 samples spread over the run (it costs n FK calls).
     k = len(gaps)
     picks = np.unique(np.linspace(0, k - 1, min(k, 50)).astype(int))
     branch = max(distance_to_branch(n, pattern, gaps[i], fold[i]) for i in picks)
-    return analytic, err, per_crease, float(branch)
+    return analytic, err, per_crease, float(branch), float(shift[ok].max(initial=0.0)), centre
 
 
 def simulate(
@@ -534,6 +610,11 @@ def simulate(
     if st_goal.exists[0]:
         q_goal = state_qpos(model, layout, desc, st_goal.positions[0], st_goal.gaps[0])
         hold_goal = holding_ctrl(model, layout, q_goal)
+    stiff = (
+        gravity_stiffness(model, layout, desc, n, pattern, drive, start, goal, hold)
+        if phys.gravity
+        else float("nan")
+    )
     span = float(np.abs(goal - start).max())
     rate = quasi_static_rate(n) if rate is None else rate
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
@@ -576,6 +657,8 @@ def simulate(
 
     xpos, xmat = np.array(xposs), np.array(xmats)
     fold, gaps, loop = probe.measure(xpos, xmat)
+    if stiff >= 1.0 and stop in ("lock", "left_branch"):
+        detail = _unstable_hold(detail, stiff, float(gaps[0].mean()), float(gaps[-1].mean()))
     meas = Measured(
         time=np.array(ts),
         ctrl=np.array(ctrls),
@@ -584,7 +667,9 @@ def simulate(
         loop_gap=loop,
         ncontact=np.array(ncons),
     )
-    analytic, err, per_crease, branch = _cross_check(n, pattern, desc, gaps, fold)
+    analytic, err, per_crease, branch, shift, centre = _cross_check(
+        n, pattern, desc, gaps, fold, loop
+    )
     return SimResult(
         n=n,
         pattern=pattern,
@@ -613,4 +698,7 @@ def simulate(
         final_plate_vertices=probe.vertices(xpos[-1], xmat[-1]),
         fold_limit=phys.fold_limit,
         range_end=lo,
+        max_gap_shift=shift,
+        max_error_at_measured_gaps=centre,
+        gravity_stiffness=stiff,
     )

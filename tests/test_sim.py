@@ -238,3 +238,49 @@ def test_n20_near_flat_says_why_it_cannot_be_cross_checked() -> None:
     lock = folding_range(20, 0, fold_limit=Physical().fold_limit).lock
     assert lock is not None and lock < r.theta_target < r.theta_start
     assert r.stop_reason == "left_branch" and "ill conditioned" in r.stop_detail
+
+
+def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
+    """Near flat on n = 10 a 1e-6 rad gap error moves the closed form by 0.16°: the state of
+    the branch at gaps g, measured with gaps g + δ (|δ| <= 1e-6), matches the closed form
+    within a box of twice a loop gap of 1e-6 (the fitted shift stays inside it), and not
+    within a box of 2e-7, where the error at the measured gaps stands."""
+    from origami_sim.compare import GAP_UNCERTAINTY, error_at_gaps, error_within_uncertainty
+
+    n = 10
+    st = forward(n, 0, np.array([math.radians(59.5)]))
+    g, fold = st.gaps[0], st.fold[0]
+    meas = g + np.random.default_rng(1).uniform(-1e-6, 1e-6, g.size)
+    _, centre = error_at_gaps(n, 0, meas[None], fold[None])
+    assert np.abs(centre).max() > math.radians(0.1)
+    _, err, shift = error_within_uncertainty(n, 0, meas[None], fold[None], np.array([1e-6]), 0.0)
+    assert np.abs(err).max() < math.radians(1e-6)
+    assert 0 < shift[0] <= GAP_UNCERTAINTY * 1e-6
+    _, err, shift = error_within_uncertainty(n, 0, meas[None], fold[None], np.array([1e-7]), 0.0)
+    assert np.array_equal(err, centre) and shift[0] == 0
+
+
+def test_n9_default_fold_passes_the_cross_check_within_the_drive_uncertainty() -> None:
+    """The 81-plate default fold: off by ~0.3° at the measured gaps (the drive's conditioning
+    near flat), within 0.1° at gaps no farther than twice the loop gap from them."""
+    r = simulate(9)
+    assert r.stop_reason == "target"
+    assert r.max_fold_angle_error < math.radians(0.1)
+    assert r.max_error_at_measured_gaps > math.radians(0.1)
+    assert 0 < r.max_gap_shift <= 2 * r.max_loop_gap
+
+
+def test_gravity_out_stiffing_the_servo_is_named() -> None:
+    """n = 10, pattern 0, under gravity: near flat the weight's torque on the drive grows
+    2.2x faster than the (timestep-capped) servo resists, the hold is unstable and the drive
+    stalls; the stop says why and what to change. n = 9 (0.77x) holds and folds; without
+    gravity there is nothing to compare."""
+    r = simulate(10)
+    assert r.stop_reason in ("lock", "left_branch")
+    assert r.gravity_stiffness > 1.5
+    assert "unstable" in r.stop_detail and "--no-gravity" in r.stop_detail
+    assert r.summary()["gravity_to_servo_stiffness"] == pytest.approx(r.gravity_stiffness)
+    assert 0.3 < simulate(9).gravity_stiffness < 1.0
+    free = simulate(10, phys=Physical(gravity=False), theta_end=math.radians(59.4))
+    assert math.isnan(free.gravity_stiffness)
+    assert free.summary()["gravity_to_servo_stiffness"] is None
