@@ -496,7 +496,7 @@ def _unstable_hold(detail: str, stiff: float, home: float, now: float) -> str:
     """The stop's sentence where gravity out-stiffs the servo at home (gravity_stiffness >= 1):
     why, and what to change."""
     deg = math.degrees
-    if now > home:  # it went back towards flat, against the drive
+    if now > home + math.radians(0.01):  # it went back towards flat, against the drive
         detail = f"the sheet fell back towards flat (θ {deg(home):.2f}° -> {deg(now):.2f}°)"
     return (
         f"{detail}; under gravity the hold near home is unstable: the sheet's weight loads "

@@ -429,6 +429,92 @@ def _peak_rss(cmd: list[str], cwd: str) -> dict[str, Any]:
     }
 
 
+#: MuJoCo options tried at n = 20 (bench_large): label, integrator, timestep [s] (None: the
+#: default), and mjOption fields set on the compiled model.
+LARGE_OPTIONS: list[tuple[str, str, float | None, dict[str, Any]]] = [
+    ("rk4 (default), Newton, sparse", "rk4", None, {}),
+    ("implicitfast", "implicitfast", None, {}),
+    ("implicit", "implicit", None, {}),
+    ("euler", "euler", None, {}),
+    ("implicitfast, CG solver", "implicitfast", None, {"solver": 1}),
+    ("implicitfast, dense Jacobian", "implicitfast", None, {"jacobian": 0}),
+    (
+        "implicitfast, tolerance 1e-12, 1000 iterations",
+        "implicitfast",
+        None,
+        {"tolerance": 1e-12, "iterations": 1000},
+    ),
+    ("implicitfast, dt 0.05 ms", "implicitfast", 5e-5, {}),
+    ("rk4, dt 0.05 ms", "rk4", 5e-5, {}),
+]
+
+
+def bench_large(n: int = 20, pattern: int = 441991, end_deg: float = 58.55) -> dict[str, Any]:
+    """MuJoCo at n = 20 under each of LARGE_OPTIONS, in one run: raw mj_step rate, the fold
+    loop's rate (sampling and branch checks included), and the fold's errors (within the
+    drive's uncertainty, at the measured gaps, distance to the branch) and loop gap, on the
+    pattern's fold from home (59.04°) to ``end_deg``.
+
+    The solver options are set on the model simulate compiles (this script swaps
+    origami_sim.sim.compile_model for the run; nothing else changes)."""
+    import mujoco
+
+    import origami_sim.sim as sim_mod
+    from origami_sim.description import from_lattice
+    from origami_sim.mjcf import Physical, compile_model
+
+    rows = []
+    desc = from_lattice(n, pattern)
+    for label, integ, dt, opt in LARGE_OPTIONS:
+        phys = Physical(integrator=integ, timestep=dt)
+
+        def compiled(*a: Any, _opt: dict[str, Any] = opt, **k: Any) -> Any:
+            spec, model, layout = compile_model(*a, **k)
+            for key, value in _opt.items():
+                setattr(model.opt, key, value)
+            return spec, model, layout
+
+        _, model, _ = compiled(desc, phys)
+        data = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+        raw = 150 / best_of(functools.partial(_steps, model, data, 150), 3)
+        sim_mod.compile_model = compiled
+        try:
+            r = sim_mod.simulate(n, pattern, theta_end=math.radians(end_deg), phys=phys)
+        finally:
+            sim_mod.compile_model = compile_model
+        rows.append(
+            {
+                "option": label,
+                "raw_steps_per_s": raw,
+                "loop_steps_per_s": r.steps / r.wall_s,
+                "stop_reason": r.stop_reason,
+                "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
+                "error_at_measured_gaps_deg": math.degrees(r.max_error_at_measured_gaps),
+                "max_branch_distance_deg": math.degrees(r.max_branch_distance),
+                "max_loop_gap": r.max_loop_gap,
+            }
+        )
+    return {"n": n, "pattern": pattern, "end_deg": end_deg, "rows": rows}
+
+
+def print_large(lg: dict[str, Any]) -> None:
+    print(
+        f"\nMuJoCo at n = {lg['n']} (pattern {lg['pattern']}, home -> {lg['end_deg']}°), "
+        "target >= 500 steps/s within 0.1°:"
+    )
+    print(
+        f"  {'option':<48} {'raw/s':>6} {'loop/s':>6} {'error':>8} {'@gaps':>8} "
+        f"{'branch':>8} {'loop gap':>9}"
+    )
+    for r in lg["rows"]:
+        print(
+            f"  {r['option']:<48} {r['raw_steps_per_s']:6.0f} {r['loop_steps_per_s']:6.0f} "
+            f"{r['max_fold_angle_error_deg']:7.3f}° {r['error_at_measured_gaps_deg']:7.3f}° "
+            f"{r['max_branch_distance_deg']:7.3f}° {r['max_loop_gap']:9.1e}"
+        )
+
+
 def bench_memory(plates: int = 400) -> dict[str, Any]:
     """Peak resident memory of analyze, simulate and env construction at n = 20, each in its
     own process (target <= 1 GB each; analyze <= 30 s)."""
@@ -705,7 +791,7 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "viewer", "memory", "vector"),
+        choices=("patterns", "viewer", "memory", "vector", "large"),
         default=None,
         help="run one section only (patterns: any crease pattern)",
     )
@@ -715,6 +801,12 @@ def main() -> None:
         print(json.dumps(vec, indent=2) if args.json else "", end="")
         if not args.json:
             print_vector(vec)
+        return
+    if args.only == "large":
+        lg = bench_large()
+        print(json.dumps(lg, indent=2) if args.json else "", end="")
+        if not args.json:
+            print_large(lg)
         return
     if args.only == "memory":
         mem = bench_memory()
@@ -743,6 +835,7 @@ def main() -> None:
         "job": bench_job(),
         "envs": bench_envs(),
         "vector": bench_vector(),
+        "large": bench_large(),
         "viewer": bench_viewer(),
         "patterns": bench_patterns(),
         "memory": bench_memory(),
@@ -834,6 +927,7 @@ def main() -> None:
     print_vector(res["vector"])
     print_patterns(res["patterns"])
     print_memory(res["memory"])
+    print_large(res["large"])
 
 
 if __name__ == "__main__":

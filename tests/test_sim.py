@@ -238,6 +238,7 @@ def test_n20_near_flat_says_why_it_cannot_be_cross_checked() -> None:
     lock = folding_range(20, 0, fold_limit=Physical().fold_limit).lock
     assert lock is not None and lock < r.theta_target < r.theta_start
     assert r.stop_reason == "left_branch" and "ill conditioned" in r.stop_detail
+    assert "unstable" in r.stop_detail  # and gravity out-stiffs the servo there (~250x)
 
 
 def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
