@@ -568,9 +568,9 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     s.add_argument(
         "--integrator",
         choices=names.INTEGRATORS,
-        default="rk4",
-        help="MuJoCo integrator (RK4 keeps the loops tightest; implicitfast is ~3x faster per "
-        "step but left its branch at n = 5: see the README)",
+        default=None,
+        help="MuJoCo integrator (default: rk4 up to 144 plates, euler above, as fast and as "
+        "tight there; implicitfast left its branch at n = 5: see the README)",
     )
     s.add_argument(
         "--servo-hz", type=float, default=10.0, help="drive servo natural frequency [Hz], 0.1..1000"

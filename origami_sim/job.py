@@ -73,7 +73,7 @@ class PhysicalOptions:
     bevel: float | None = None  # [m]; None: side / 10
     timestep: float | None = None  # None: mjcf.default_timestep
     gravity: bool = True
-    integrator: str = "rk4"
+    integrator: str | None = None  # None: mjcf.default_integrator
     servo_hz: float = 10.0
     servo_damping: float = 1.0
 

@@ -48,6 +48,20 @@ from origami_sim.solids import (
 Array = NDArray[np.float64]
 
 
+def default_integrator(plates: int) -> str:
+    """Default MuJoCo integrator for a sheet of ``plates`` plates.
+
+    RK4 up to 144 plates: it keeps the soft loop constraints tightest at the 0.25 ms step
+    (nine plates: loop gap 2e-8 against 1.5e-6 for Euler and 9e-6 for implicitfast). Above,
+    at the 0.1 ms step, MuJoCo's semi-implicit Euler closes the loops as tightly as RK4 and
+    folds to the same fold angles at about 3x its speed (measured on the default far folds:
+    n = 15 pattern 2916: 0.011° both, loop gap 2.2e-7 both, 1161 against 365 steps/s; n = 20
+    pattern 441991: the same errors, 494 against 150 steps/s; scripts/benchmark.py --only
+    large), where implicitfast opens the loops 30x wider.
+    """
+    return "rk4" if plates <= 144 else "euler"
+
+
 def default_timestep(plates: int) -> float:
     """Default MuJoCo step [s] for a sheet of ``plates`` plates.
 
@@ -101,18 +115,21 @@ class Physical:
     #: joint sees through the closed loops at home (see :func:`constrained_inertia`).
     servo_hz: float = 10.0
     servo_damping: float = 1.0
-    #: RK4 keeps the soft loop constraints ~1000x tighter than implicitfast at equal timestep
-    #: (measured: nine-plate loop gap 1.7e-6 vs 6.5e-4 plate sides; scripts/benchmark.py).
-    integrator: str = "rk4"
+    #: MuJoCo integrator (names.INTEGRATORS); None picks :func:`default_integrator` for the
+    #: sheet's size (RK4 up to 144 plates, semi-implicit Euler above).
+    integrator: str | None = None
     #: Equality softness: solref time constant in timesteps (MuJoCo clamps below 2).
     eq_timeconst_steps: float = 2.0
     eq_solimp: tuple[float, float, float, float, float] = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
     def resolve(self, plates: int) -> Physical:
-        """This, with the timestep (for a sheet of ``plates`` plates) and bevel filled in."""
+        """This, with the timestep and integrator (for a sheet of ``plates`` plates) and the
+        bevel filled in."""
         out = self
         if out.timestep is None:
             out = replace(out, timestep=default_timestep(plates))
+        if out.integrator is None:
+            out = replace(out, integrator=default_integrator(plates))
         if out.bevel is None:
             out = replace(out, bevel=DEFAULT_BEVEL * out.side)
         return out
@@ -123,6 +140,13 @@ class Physical:
         if self.timestep is None:
             raise OrigamiError("timestep not resolved: call Physical.resolve(plates) first")
         return self.timestep
+
+    @property
+    def mj_integrator(self) -> mujoco.mjtIntegrator:
+        """MuJoCo's integrator (resolve() first when it was left to the default)."""
+        if self.integrator is None:
+            raise OrigamiError("integrator not resolved: call Physical.resolve(plates) first")
+        return _INTEGRATORS[self.integrator]
 
     @property
     def bevel_width(self) -> float:
@@ -149,7 +173,7 @@ class Physical:
         _number("servo_hz", self.servo_hz, 0.1, 1000.0, "Hz")
         _number("servo_damping", self.servo_damping, 0.01, 100.0, "(damping ratio)")
         _number("eq_timeconst_steps", self.eq_timeconst_steps, 2.0, 1000.0, "timesteps")
-        if self.integrator not in _INTEGRATORS:
+        if self.integrator is not None and self.integrator not in _INTEGRATORS:
             raise OrigamiError(
                 f"integrator must be one of {', '.join(_INTEGRATORS)}, got {self.integrator!r}"
             )
@@ -297,7 +321,7 @@ def build_spec(
     spec.modelname = desc.label.replace(" ", "_").replace(",", "")
     spec.compiler.degree = False
     spec.option.timestep = phys.dt
-    spec.option.integrator = _INTEGRATORS[phys.integrator]
+    spec.option.integrator = phys.mj_integrator
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
     parent, how, _root = _spanning_tree(desc)
     _add_assets(spec)
@@ -1060,7 +1084,7 @@ def build_sheet_spec(
     spec.modelname = "".join(ch if ch.isalnum() else "_" for ch in desc.label)[:60] or "sheet"
     spec.compiler.degree = False
     spec.option.timestep = phys.dt
-    spec.option.integrator = _INTEGRATORS[phys.integrator]
+    spec.option.integrator = phys.mj_integrator
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
     _add_assets(spec)
     s = phys.side

@@ -352,6 +352,12 @@ def _off_branch(
     """Why a measured state is no longer on the pattern's branch ("lock": past its end;
     "left_branch": on another one), or None if it is on it."""
     theta = math.degrees(float(gaps.mean()))
+    # The closed form at the measured gaps bounds the distance from above: within BRANCH_TOL
+    # the state is on the branch, and the fit (P + 1 FK calls per iteration: ~40 ms at n = 20,
+    # run at every sample) is only needed past it.
+    _, at_gaps = error_at_gaps(n, pattern, gaps[None, :], fold[None, :])
+    if np.isfinite(at_gaps).all() and float(np.abs(at_gaps).max(initial=0.0)) <= BRANCH_TOL:
+        return None
     dist = distance_to_branch(n, pattern, gaps, fold)
     if not np.isfinite(dist):
         if forward(n, pattern, np.array([gaps.mean()])).exists[0]:

@@ -432,10 +432,10 @@ def _peak_rss(cmd: list[str], cwd: str) -> dict[str, Any]:
 #: MuJoCo options tried at n = 20 (bench_large): label, integrator, timestep [s] (None: the
 #: default), and mjOption fields set on the compiled model.
 LARGE_OPTIONS: list[tuple[str, str, float | None, dict[str, Any]]] = [
-    ("rk4 (default), Newton, sparse", "rk4", None, {}),
+    ("euler (the default above 144 plates), Newton, sparse", "euler", None, {}),
+    ("rk4 (the default up to 144 plates)", "rk4", None, {}),
     ("implicitfast", "implicitfast", None, {}),
     ("implicit", "implicit", None, {}),
-    ("euler", "euler", None, {}),
     ("implicitfast, CG solver", "implicitfast", None, {"solver": 1}),
     ("implicitfast, dense Jacobian", "implicitfast", None, {"jacobian": 0}),
     (
@@ -504,14 +504,15 @@ def print_large(lg: dict[str, Any]) -> None:
         "target >= 500 steps/s within 0.1°:"
     )
     print(
-        f"  {'option':<48} {'raw/s':>6} {'loop/s':>6} {'error':>8} {'@gaps':>8} "
+        f"  {'option':<54} {'raw/s':>6} {'loop/s':>6} {'stop':<12} {'error':>8} {'@gaps':>8} "
         f"{'branch':>8} {'loop gap':>9}"
     )
     for r in lg["rows"]:
         print(
-            f"  {r['option']:<48} {r['raw_steps_per_s']:6.0f} {r['loop_steps_per_s']:6.0f} "
-            f"{r['max_fold_angle_error_deg']:7.3f}° {r['error_at_measured_gaps_deg']:7.3f}° "
-            f"{r['max_branch_distance_deg']:7.3f}° {r['max_loop_gap']:9.1e}"
+            f"  {r['option']:<54} {r['raw_steps_per_s']:6.0f} {r['loop_steps_per_s']:6.0f} "
+            f"{r['stop_reason']:<12} {r['max_fold_angle_error_deg']:7.3f}° "
+            f"{r['error_at_measured_gaps_deg']:7.3f}° {r['max_branch_distance_deg']:7.3f}° "
+            f"{r['max_loop_gap']:9.1e}"
         )
 
 

@@ -214,3 +214,17 @@ def test_cameras_frame_the_whole_motion(n: int, pattern: int) -> None:
 def test_bad_physical(kw: dict[str, object], needle: str) -> None:
     with pytest.raises(OrigamiError, match=needle):
         Physical(**kw)  # type: ignore[arg-type]
+
+
+def test_integrator_defaults_by_sheet_size() -> None:
+    """RK4 up to 144 plates, semi-implicit Euler above (with the 0.1 ms step: as tight and
+    ~3x faster, see mjcf.default_integrator); a chosen one is kept; the model carries it."""
+    assert Physical().resolve(144).integrator == "rk4"
+    assert Physical().resolve(145).integrator == "euler"
+    assert Physical(integrator="implicitfast").resolve(400).integrator == "implicitfast"
+    with pytest.raises(OrigamiError, match="not resolved"):
+        _ = Physical().mj_integrator
+    _, model, _ = compile_model(from_lattice(13, 0))
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    _, model, _ = compile_model(from_lattice(3, 0))
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
