@@ -714,6 +714,13 @@ def cmd_view(args: argparse.Namespace) -> int:
     if pb is not None:
         viewer.load_playback(pb)
     print(f"origami-sim view: {viewer.url}  (Ctrl-C to stop)", flush=True)
+    if not args.fast_render:
+        # Shadows and reflections cost ~2/3 of a frame in software WebGL (benchmark.py).
+        print(
+            "  a browser without a GPU (the page says 'Software WebGL rendering detected') "
+            "moves faster with 'fast rendering' ticked, or --fast-render",
+            flush=True,
+        )
     if args.open:
         import webbrowser
 
