@@ -799,7 +799,9 @@ def _null_space(model: mujoco.MjModel, qpos: Array) -> tuple[mujoco.MjData, Arra
     if not J.shape[0]:
         return data, np.eye(model.nv)
     _, sv, vt = np.linalg.svd(J)
-    rank = int(np.sum(sv > max(1e-9 * sv[0], 1e-12)))  # rows all ~0: constraints on the axis
+    # Relative 1e-12: the null σ come out at ~1e-16 of the largest, the smallest non-null ones
+    # of the n = 20 lattice near flat at 3e-10 of it (1e-9 took two of those for motions).
+    rank = int(np.sum(sv > max(1e-12 * sv[0], 1e-14)))  # rows all ~0: constraints on the axis
     return data, vt[rank:].T
 
 

@@ -471,12 +471,14 @@ def gravity_stiffness(
     """How much faster the sheet's weight loads the drive than the servos resist, at home:
     max over the actuators of -d(hold)/dq along the ramp's first step (dimensionless).
 
-    The servo holds q against gravity with the offset h(q) = τ(q)/kp. A small move δ off
-    the hold changes the servo's torque by -kp·δ and the weight's by kp·h'(q)·δ... so the
-    hold is stable only if -h'(q) < 1. Near flat on a large lattice the plates' heights go
-    as √(π/3 - θ), the weight's torque on θ grows steeply towards flat, and kp is capped by
-    the timestep (SERVO_STEP_CAP): there -h' reaches 2 (n = 10, pattern 0) to 13 (n = 12)
-    and the sheet falls flat or stalls (tests/test_sim.py). NaN where no step is possible.
+    The servo holds q against gravity with the offset h(q) = τ(q)/kp (τ the torque the
+    weight needs there). A small move δ from the hold leaves the servo's torque kp·(h - δ)
+    against the kp·(h + h'·δ) the weight then needs: the net restoring torque is
+    -kp·(1 + h')·δ, so the hold is stable only if -h'(q) < 1. Near flat on a large lattice
+    the plates' heights go as √(π/3 - θ), the weight's torque on θ grows steeply towards
+    flat, and kp is capped by the timestep (SERVO_STEP_CAP): there -h' reaches 2 (n = 10,
+    pattern 0) to 13 (n = 12) and the sheet falls flat or stalls (tests/test_sim.py). NaN
+    where no step is possible.
     """
     u = goal - start
     span = float(np.abs(u).max(initial=0.0))
