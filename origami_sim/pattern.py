@@ -9,6 +9,7 @@ plates, read from FOLD or generated, are :class:`origami_sim.sheet.Sheet`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -162,6 +163,10 @@ class Mechanism:
         coupled: if True all driving angles are held equal (one DOF drives them all).
         mv: (C,) intended mountain (-1) / valley (+1) / flat (0) of each crease, which picks the
             branch to follow out of the flat state.
+        near_flat: where the mechanism knows its branch to first order near flat: δ [rad] ->
+            (V, 3) the state with every driving angle δ below its flat value (the lattice's,
+            from its tents: kinematics.branches.near_flat_state); None: the path follower
+            starts from a height field fitted to ``mv``.
     """
 
     pattern: CreasePattern
@@ -169,3 +174,4 @@ class Mechanism:
     drives: tuple[AngleDrive, ...]
     coupled: bool
     mv: NDArray[np.int8] = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
+    near_flat: Callable[[float], NDArray[np.float64]] | None = None

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Literal
 
 import numpy as np
@@ -276,13 +276,17 @@ class Lattice:
         return tuple(out)
 
     def mechanism(self, pattern: int, drive: Drive = "symmetric") -> Mechanism:
-        """The lattice as a generic :class:`Mechanism` on the branch of ``pattern``."""
+        """The lattice as a generic :class:`Mechanism` on the branch of ``pattern`` (with its
+        first-order state near flat, which the path follower starts from)."""
+        from origami_sim.kinematics.branches import near_flat_state  # it imports this module
+
         return Mechanism(
             pattern=self.crease_pattern,
             conditions=self.boundary_conditions(),
             drives=self.drives(),
             coupled=check_drive(drive) == "symmetric",
             mv=self.mv_assignment(pattern),
+            near_flat=partial(near_flat_state, self.n, check_pattern(self.n, pattern)),
         )
 
 

@@ -3,7 +3,7 @@
 Kinematics (issue: kinematics core):
 * closed-form forward kinematics throughput, nine-plate configurations per second, vectorised
   (target >= 1e6/s), both the general construction and the nine-plate closed forms;
-* numerical path following for n = 10 over its whole physical range (target < 1 s);
+* numerical path following for n = 10 and 20 over their whole physical range (target < 1 s);
 * their ratio at equal accuracy: the closed form evaluated at the path's own drive values,
   checked to agree to <= 1e-9 rad.
 
@@ -49,33 +49,41 @@ def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
     return best
 
 
-def bench_kinematics(m: int = 1_000_000, n_path: int = 10, p_path: int = 1) -> dict[str, Any]:
+def bench_kinematics(
+    m: int = 1_000_000, paths: tuple[tuple[int, int], ...] = ((10, 1), (20, 441991))
+) -> dict[str, Any]:
     theta = np.linspace(0.4, THETA_FLAT - 1e-6, m)
     t_fk = best_of(lambda: forward(3, 0, theta), 3)
     t_cf = best_of(lambda: closed_form(0, theta), 3)
-    end = folding_range(n_path, p_path).end
-    mech = lattice(n_path).mechanism(p_path)
-    path = follow(mech, end)
-    t_path = best_of(lambda: follow(mech, end), 3)
-    drives = path.drives
-    t_fk_same = best_of(lambda: forward(n_path, p_path, drives, "free"), 5)
-    st = forward(n_path, p_path, drives, "free")
-    err = float(np.abs(np.angle(np.exp(1j * (st.fold - path.fold)))).max())
     return {
         "nine_plate_forward_configs_per_s": m / t_fk,
         "nine_plate_closed_form_configs_per_s": m / t_cf,
-        "path": {
-            "n": n_path,
-            "pattern": p_path,
-            "range_end_deg": math.degrees(end),
-            "reached_deg": math.degrees(float(drives[:, 0].min())),
-            "points": int(drives.shape[0]),
-            "newton_iterations": path.newton_iterations,
-            "wall_s": t_path,
-            "max_fold_diff_vs_closed_form_rad": err,
-            "closed_form_same_points_s": t_fk_same,
-            "ratio_path_over_closed_form": t_path / t_fk_same,
-        },
+        "paths": [_bench_path(n, p) for n, p in paths],
+    }
+
+
+def _bench_path(n: int, p: int) -> dict[str, Any]:
+    """Numerical path following over the pattern's whole physical range, against the closed
+    form at the same drives."""
+    end = folding_range(n, p).end
+    mech = lattice(n).mechanism(p)
+    path = follow(mech, end)
+    t_path = best_of(lambda: follow(mech, end), 3)
+    drives = path.drives
+    t_fk_same = best_of(lambda: forward(n, p, drives, "free"), 5)
+    st = forward(n, p, drives, "free")
+    err = float(np.abs(np.angle(np.exp(1j * (st.fold - path.fold)))).max())
+    return {
+        "n": n,
+        "pattern": p,
+        "range_end_deg": math.degrees(end),
+        "reached_deg": math.degrees(float(drives[:, 0].min())),
+        "points": int(drives.shape[0]),
+        "newton_iterations": path.newton_iterations,
+        "wall_s": t_path,
+        "max_fold_diff_vs_closed_form_rad": err,
+        "closed_form_same_points_s": t_fk_same,
+        "ratio_path_over_closed_form": t_path / t_fk_same,
     }
 
 
@@ -845,7 +853,6 @@ def main() -> None:
         print(json.dumps(res, indent=2))
         return
     k = res["kinematics"]
-    p = k["path"]
     print("Kinematics")
     print(
         f"  closed-form FK, nine-plate, vectorised: {k['nine_plate_forward_configs_per_s']:.3g}"
@@ -855,17 +862,19 @@ def main() -> None:
         f"  nine-plate closed forms (angles only):  "
         f"{k['nine_plate_closed_form_configs_per_s']:.3g} configs/s"
     )
-    print(
-        f"  path following n = {p['n']}, pattern {p['pattern']}, flat -> "
-        f"{p['reached_deg']:.2f}° (range end {p['range_end_deg']:.2f}°): {p['wall_s']:.3f} s, "
-        f"{p['points']} points, {p['newton_iterations']} Newton iterations (target < 1 s)"
-    )
-    print(
-        f"  closed form at the same {p['points']} drive values: "
-        f"{p['closed_form_same_points_s'] * 1e3:.2f} ms; max |Δ fold| "
-        f"{p['max_fold_diff_vs_closed_form_rad']:.1e} rad; path / closed form = "
-        f"{p['ratio_path_over_closed_form']:.0f}x"
-    )
+    for p in k["paths"]:
+        print(
+            f"  path following n = {p['n']}, pattern {p['pattern']}, flat -> "
+            f"{p['reached_deg']:.2f}° (range end {p['range_end_deg']:.2f}°): "
+            f"{p['wall_s']:.3f} s, {p['points']} points, {p['newton_iterations']} Newton "
+            "iterations (target < 1 s)"
+        )
+        print(
+            f"    closed form at the same {p['points']} drive values: "
+            f"{p['closed_form_same_points_s'] * 1e3:.2f} ms; max |Δ fold| "
+            f"{p['max_fold_diff_vs_closed_form_rad']:.1e} rad; path / closed form = "
+            f"{p['ratio_path_over_closed_form']:.0f}x"
+        )
 
     mj = res["mujoco"]
     print("\nMuJoCo (default physics: RK4, dt = 0.25 ms; 0.1 ms above 144 plates)")

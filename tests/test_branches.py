@@ -1,5 +1,7 @@
 """Eq. (1): branches leaving the flat state, by exhaustive and pruned search and by proof."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -8,9 +10,10 @@ from origami_sim.kinematics.branches import (
     count_branches,
     count_branches_exhaustive,
     first_order_margins,
+    near_flat_state,
     prove_branches,
 )
-from origami_sim.kinematics.forward import place_vertices
+from origami_sim.kinematics.forward import forward, place_vertices
 from origami_sim.trilattice import THETA_FLAT
 
 
@@ -105,3 +108,15 @@ def test_a_mismatch_fails_above_it() -> None:
     assert above and all(q[i] < 0 for i in above)
     _, margin = place_vertices(lat, np.full((1, n - 1), THETA_FLAT - 1e-6), t[None])
     assert all(margin[0, i] < 0 for i in above)
+
+
+@pytest.mark.parametrize(("n", "pattern"), [(5, 3), (20, 441991)])
+def test_near_flat_state_is_the_closed_form_to_first_order(n: int, pattern: int) -> None:
+    """The first-order expansion (flat + δ·X1 + √δ·H, from the tents alone) against the closed
+    form at θ = π/3 - δ: the difference falls as δ^1.5 (x8 per quartering of δ)."""
+    devs = []
+    for d in (1e-4, 2.5e-5, 6.25e-6):
+        st = forward(n, pattern, np.array([math.pi / 3 - d]))
+        devs.append(float(np.abs(st.positions[0] - near_flat_state(n, pattern, d)).max()))
+    assert devs[0] / devs[1] == pytest.approx(8.0, rel=0.02)
+    assert devs[1] / devs[2] == pytest.approx(8.0, rel=0.02)

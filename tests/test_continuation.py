@@ -65,3 +65,24 @@ def test_every_pattern_starts_on_its_branch() -> None:
 def test_target_at_flat_is_an_error() -> None:
     with pytest.raises(OrigamiError, match="nothing to follow"):
         follow(lattice(3).mechanism(0), np.pi / 3)
+
+
+@pytest.mark.parametrize(("n", "p", "target_deg"), [(15, 2916, 54.5), (20, 441991, 56.5)])
+def test_path_following_on_large_lattices(n: int, p: int, target_deg: float) -> None:
+    """From the lattice's first-order state near flat (a height field fitted to the signs
+    made Newton diverge here), the follower reaches a drive deep in the range of a far-folding
+    pattern and stays on the closed form; the benchmark times it (n = 20: ~0.3 s)."""
+    target = np.radians(target_deg)
+    path = follow(lattice(n).mechanism(p), target)
+    assert path.stop_reason == "target"
+    assert abs(path.drives[-1, 0] - target) < 1e-12
+    assert _compare(n, p, path.drives, path.fold, target) <= 1e-7
+    assert path.residual.max() < 1e-12
+
+
+def test_a_near_flat_large_branch_starts_despite_a_singular_jacobian() -> None:
+    """n = 20 pattern 1 spans 0.23° from flat: at the start Newton steps wander by 1e-7 along
+    the near-singular directions at a 1e-13 residual; the state is accepted as it is."""
+    path = follow(lattice(20).mechanism(1), np.radians(59.8))
+    assert path.residual.max() < 1e-12
+    assert _compare(20, 1, path.drives, path.fold, np.radians(59.8)) <= np.radians(0.01)

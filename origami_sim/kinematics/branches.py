@@ -359,16 +359,11 @@ def prove_branches(n: int) -> BranchProof:
     )
 
 
-def first_order_margins(n: int, tents: NDArray[np.int8]) -> Array:
-    """(m, R) leading margin coefficient q (sin²ψ = ε·q + O(ε²)) of every rhombus for m tent
-    choices (m, R), placing rhombi in order as :func:`forward.place_vertices_soa`; a rhombus
-    with q < 0 is placed flat (sin ψ = 0), as the construction clamps it.
-
-    The check of :func:`prove_branches` against finite ε (tests) and for any one choice.
-    """
-    lat = lattice(check_n(n))
-    t = np.atleast_2d(np.asarray(tents, dtype=np.int8))
-    m = t.shape[0]
+def _first_order(lat: Lattice, tents: NDArray[np.int8]) -> tuple[Array, Array, Array]:
+    """Margins q (m, R), in-plane motion per ε X1 (m, V, 2) and height per √ε H (m, V) of
+    every node for m tent choices (m, R): the rhombi placed in order as
+    :func:`forward.place_vertices_soa` does, a rhombus with q < 0 placed flat (sin ψ = 0)."""
+    m = tents.shape[0]
     x0 = lat.flat[:, :2]
     X1 = np.broadcast_to(_bottom_first_order(lat), (m, len(lat.nodes), 2)).copy()
     H = np.zeros((m, len(lat.nodes)))
@@ -379,9 +374,34 @@ def first_order_margins(n: int, tents: NDArray[np.int8]) -> Array:
         hin = {"b": H[:, b], "l": H[:, lft], "r": H[:, rgt]}
         q[:, i], _, w = _rhombus_first_order(x0[quad], xin, hin)
         X1[:, top], H[:, top] = _top_first_order(
-            x0[quad], xin, hin, q[:, i], w, -t[:, i].astype(float)
+            x0[quad], xin, hin, q[:, i], w, -tents[:, i].astype(float)
         )
-    return q
+    return q, X1, H
+
+
+def first_order_margins(n: int, tents: NDArray[np.int8]) -> Array:
+    """(m, R) leading margin coefficient q (sin²ψ = ε·q + O(ε²)) of every rhombus for m tent
+    choices (m, R), placing rhombi in order as :func:`forward.place_vertices_soa`; a rhombus
+    with q < 0 is placed flat (sin ψ = 0), as the construction clamps it.
+
+    The check of :func:`prove_branches` against finite ε (tests) and for any one choice.
+    """
+    lat = lattice(check_n(n))
+    return _first_order(lat, np.atleast_2d(np.asarray(tents, dtype=np.int8)))[0]
+
+
+def near_flat_state(n: int, pattern: int, delta: float) -> Array:
+    """(V, 3) the pattern's state at the symmetric drive θ = π/3 - ``delta`` [rad] to first
+    order: the flat sheet moved in plane by δ·X1 and lifted by √δ·H (the expansion of
+    :func:`first_order_margins`, from the tents alone: no closed form). Off the exact state
+    by O(δ^1.5) (n = 20: 1e-4 plate sides at δ = 7e-6), close enough for Newton to converge
+    in a few steps where a height field fitted to the signs alone does not (n >= 15)."""
+    lat = lattice(check_n(n))
+    _, X1, H = _first_order(lat, lat.tents(pattern)[None, :])
+    X = np.array(lat.flat, dtype=float)
+    X[:, :2] += delta * X1[0]
+    X[:, 2] += math.sqrt(max(delta, 0.0)) * H[0]
+    return X
 
 
 def patterns_line(proof: BranchProof) -> str:

@@ -9,18 +9,21 @@ angles are moved along a straight line from the flat state towards a target,
 and the configuration x(t) solves F(x, t) = [rigidity; boundary conditions; drive(x) - g(t)] = 0.
 
 * Start: the flat sheet is a bifurcation point (all branches meet there and the Jacobian is
-  rank deficient), so the path cannot start on it. The seed is the flat sheet lifted out of
-  plane by a small height field whose linearised fold angles best match the requested M/V
-  assignment (least squares), at a drive a little off flat; Gauss-Newton pulls it onto the
-  constraint manifold and the signs of the resulting fold angles must match the assignment,
-  else the start fails loudly.
+  rank deficient), so the path cannot start on it. The seed, at a drive a little off flat, is
+  the mechanism's own first-order state where it has one (``Mechanism.near_flat``: the
+  lattice's, from its tents, kinematics.branches), else the flat sheet lifted out of plane by
+  a small height field whose linearised fold angles best match the requested M/V assignment
+  (least squares). Gauss-Newton pulls it onto the constraint manifold and the signs of the
+  resulting fold angles must match the assignment, else the start fails loudly. (The fitted
+  height field is too crude for large lattices: Newton from it diverges for most patterns of
+  n = 15 and every one tried at n = 20; from the first-order state it converges in 3-4 steps.)
 * Then predictor-corrector: the tangent dx/dt = J⁻¹ ∂g/∂t predicts, Newton corrects to
   ``tol``; the step grows after easy corrections and halves after failed ones. The path ends
   at the target, or where the step falls below ``min_step``: a lock (the drive cannot go
   further) or a singular configuration (a vertex coincidence where branches cross).
 
-The closed forms are not used anywhere here: the M/V assignment is the only input about the
-branch.
+The closed forms are not used anywhere here: the M/V assignment (and, for the lattice, the
+first-order expansion its tents give) is the only input about the branch.
 """
 
 from __future__ import annotations
@@ -29,10 +32,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.constraints import constraint_system, drive_gradients
+from origami_sim.kinematics.constraints import constraint_system
 from origami_sim.kinematics.geometry import drive_angles, fold_angles
 from origami_sim.pattern import Mechanism
 
@@ -103,17 +108,60 @@ def _seed(mech: Mechanism, eps: float) -> Array:
 
 
 class _Problem:
+    """F(x, t) = [bars; boundary conditions; drives - g(t)] and its sparse Jacobian (a bar
+    touches 6 coordinates, a drive 9: at n = 20 the 693 x 693 Jacobian is 0.8% full, and a
+    sparse LU solves it ~10x faster than the dense one)."""
+
     def __init__(self, mech: Mechanism, g0: Array, g1: Array) -> None:
         self.mech = mech
         self.system = constraint_system(mech, couple=False)
         self.g0, self.g1 = g0, g1
+        e = mech.pattern.edges
+        ax = np.arange(3)
+        self._e = e
+        n_bars = len(e)
+        A, _ = self.system._cond_matrix()
+        cond = sp.coo_matrix(A)
+        self._cond = (cond.row + n_bars, cond.col, cond.data)
+        self._bar_rows = np.repeat(np.arange(n_bars), 6)
+        self._bar_cols = np.concatenate([3 * e[:, 1:2] + ax, 3 * e[:, 0:1] + ax], axis=1).ravel()
+        dr = mech.drives
+        self._apex = np.array([d.apex for d in dr], dtype=np.intp)
+        self._a = np.array([d.a for d in dr], dtype=np.intp)
+        self._b = np.array([d.b for d in dr], dtype=np.intp)
+        first = self.system.n_equations
+        self._drive_rows = np.repeat(np.arange(first, first + len(dr)), 9)
+        self._drive_cols = np.concatenate(
+            [3 * self._a[:, None] + ax, 3 * self._b[:, None] + ax, 3 * self._apex[:, None] + ax],
+            axis=1,
+        ).ravel()
+        self._shape = (first + len(dr), self.system.n_vars)
 
     def F(self, x: Array, t: float) -> Array:
         g = drive_angles(self.mech.drives, x.reshape(-1, 3))
         return np.concatenate([self.system.residual(x), g - (self.g0 + t * (self.g1 - self.g0))])
 
-    def J(self, x: Array) -> Array:
-        return np.vstack([self.system.jacobian(x), drive_gradients(self.mech, x)])
+    def J(self, x: Array) -> sp.csc_matrix:
+        """∂F/∂x, sparse: the rows of ConstraintSystem.jacobian and drive_gradients."""
+        X = x.reshape(-1, 3)
+        d = X[self._e[:, 1]] - X[self._e[:, 0]]
+        bars = np.concatenate([2 * d, -2 * d], axis=1).ravel()
+        # ∂γ/∂u = -(v̂ - cos γ·û)/(|u| sin γ) and alike for v (drive_gradients).
+        u, v = X[self._a] - X[self._apex], X[self._b] - X[self._apex]
+        nu = np.linalg.norm(u, axis=1, keepdims=True)
+        nv = np.linalg.norm(v, axis=1, keepdims=True)
+        uh, vh = u / nu, v / nv
+        c = np.sum(uh * vh, axis=1, keepdims=True)
+        sn = np.linalg.norm(np.cross(uh, vh), axis=1, keepdims=True)
+        if not (sn > 0).all():  # a driving angle at 0 or π: no gradient (the step fails)
+            raise np.linalg.LinAlgError("a driving angle is at 0 or π")
+        gu = -(vh - c * uh) / (nu * sn)
+        gv = -(uh - c * vh) / (nv * sn)
+        drives = np.concatenate([gu, gv, -(gu + gv)], axis=1).ravel()
+        rows = np.concatenate([self._bar_rows, self._cond[0], self._drive_rows])
+        cols = np.concatenate([self._bar_cols, self._cond[1], self._drive_cols])
+        vals = np.concatenate([bars, self._cond[2], drives])
+        return sp.csc_matrix((vals, (rows, cols)), shape=self._shape)
 
     def dFdt(self) -> Array:
         out = np.zeros(self.system.n_equations + len(self.mech.drives))
@@ -121,10 +169,13 @@ class _Problem:
         return out
 
 
-def _solve(J: Array, r: Array) -> Array:
+def _solve(J: sp.csc_matrix, r: Array) -> Array:
     if J.shape[0] == J.shape[1]:
-        return np.asarray(np.linalg.solve(J, r), dtype=np.float64)
-    return np.asarray(np.linalg.lstsq(J, r, rcond=None)[0], dtype=np.float64)
+        try:
+            return np.asarray(spla.splu(J).solve(r), dtype=np.float64)
+        except RuntimeError as e:  # "Factor is exactly singular"
+            raise np.linalg.LinAlgError(str(e)) from None
+    return np.asarray(np.linalg.lstsq(J.toarray(), r, rcond=None)[0], dtype=np.float64)
 
 
 def _newton(
@@ -136,12 +187,16 @@ def _newton(
         res = float(np.abs(F).max())
         if not np.isfinite(res):
             return x, it, False, res
+        if res < tol:
+            # On the manifold. Near flat on a large lattice the Jacobian is nearly singular and
+            # a further step only wanders along it (n = 20: 1e-7 steps at a 1e-13 residual).
+            return x, it, True, res
         try:
             dx = _solve(prob.J(x), -F)
         except np.linalg.LinAlgError:
             return x, it, False, res
         x = x + dx
-        if float(np.abs(dx).max()) < tol or res < tol:
+        if float(np.abs(dx).max()) < tol:
             res = float(np.abs(prob.F(x, t)).max())
             return x, it, res < 10 * tol, res
     return x, max_iter, False, res
@@ -177,7 +232,13 @@ def follow(
     if span < 1e-12:
         raise OrigamiError("target drive equals the flat state: nothing to follow")
     t = start
-    x, iters, ok, res = _newton(prob, _seed(mech, span * start), t, tol, 50)
+    equal = bool(np.allclose(g0 - g1, span, rtol=0.0, atol=1e-12 * max(span, 1.0)))
+    x0 = (
+        np.asarray(mech.near_flat(span * start), dtype=float).ravel()
+        if mech.near_flat is not None and equal  # its state is for equal driving angles
+        else _seed(mech, span * start)
+    )
+    x, iters, ok, res = _newton(prob, x0, t, tol, 50)
     fold = fold_angles(cp, x.reshape(-1, 3))
     assigned = mech.mv != 0
     if not ok or np.any(np.sign(fold[assigned]) != mech.mv[assigned]):
