@@ -805,33 +805,21 @@ def main() -> None:
         help="run one section only (patterns: any crease pattern)",
     )
     args = ap.parse_args()
-    if args.only == "vector":
-        vec = bench_vector()
-        print(json.dumps(vec, indent=2) if args.json else "", end="")
-        if not args.json:
-            print_vector(vec)
-        return
-    if args.only == "large":
-        lg = bench_large()
-        print(json.dumps(lg, indent=2) if args.json else "", end="")
-        if not args.json:
-            print_large(lg)
-        return
-    if args.only == "memory":
-        mem = bench_memory()
-        print(json.dumps(mem, indent=2) if args.json else "", end="")
-        if not args.json:
-            print_memory(mem)
-        return
-    if args.only == "viewer":
-        vw = bench_viewer()
-        print(json.dumps(vw, indent=2))
-        return
-    if args.only == "patterns":
-        pt = bench_patterns()
-        print(json.dumps(pt, indent=2) if args.json else "", end="")
-        if not args.json:
-            print_patterns(pt)
+    if args.only is not None:
+        # One section: its measurement and its printout (the viewer's is its JSON).
+        sections: dict[str, tuple[Callable[[], dict[str, Any]], Any]] = {
+            "vector": (bench_vector, print_vector),
+            "large": (bench_large, print_large),
+            "memory": (bench_memory, print_memory),
+            "patterns": (bench_patterns, print_patterns),
+            "viewer": (bench_viewer, None),
+        }
+        run, show = sections[args.only]
+        out = run()
+        if args.json or show is None:
+            print(json.dumps(out, indent=2))
+        else:
+            show(out)
         return
     res = {
         "machine": {
