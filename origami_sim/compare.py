@@ -91,9 +91,10 @@ GAP_UNCERTAINTY = 2.0
 
 def error_within_uncertainty(
     n: int, pattern: int, gaps: Array, fold: Array, loop: Array, refit_above: float
-) -> tuple[Array, Array, Array]:
-    """Closed-form fold angles (k, C), the wrapped error (k, C) and the gap shift used (k,)
-    [rad]: at the measured gaps (k, P), except in the samples whose error there exceeds
+) -> tuple[Array, Array, Array, Array]:
+    """Closed-form fold angles (k, C), the wrapped error (k, C), the gap shift used (k,) and
+    the largest |error| at the measured gaps themselves (k,; inf where the branch has no state
+    there) [rad]: at the measured gaps (k, P), except in the samples whose error there exceeds
     ``refit_above`` [rad] (or that have no state there), where the best-fitting gaps no
     farther than GAP_UNCERTAINTY x the sample's loop gap (k,) [plate sides] from the measured
     ones are used if they fit better (module docstring)."""
@@ -108,4 +109,4 @@ def error_within_uncertainty(
             analytic[i] = st.fold[0]
             err[i] = wrap(fold[i] - st.fold[0])
             shift[i] = d
-    return analytic, err, shift
+    return analytic, err, shift, worst

@@ -520,7 +520,7 @@ def _cross_check(
     """The closed form at the measured gaps, within their uncertainty (k, C), the error (k,
     C), its largest |value| per crease (C,), the largest distance to the branch, the largest
     gap shift used and the largest error at the measured gaps themselves [rad]."""
-    analytic, err, shift = error_within_uncertainty(
+    analytic, err, shift, at_measured = error_within_uncertainty(
         n, pattern, gaps, fold, loop, refit_above=0.1 * CROSS_CHECK_TOL
     )
     ok = np.isfinite(analytic).all(axis=1)
@@ -530,8 +530,7 @@ def _cross_check(
     if desc.lock is not None:
         ok &= gaps.min(axis=1) > desc.lock + LOCK_MARGIN
     per_crease = np.abs(err[ok]).max(axis=0) if ok.any() else np.full(fold.shape[1], np.nan)
-    _, at_measured = error_at_gaps(n, pattern, gaps[ok], fold[ok])
-    centre = float(np.abs(at_measured).max()) if ok.any() and at_measured.size else float("nan")
+    centre = float(at_measured[ok].max()) if ok.any() else float("nan")
     # Distance to the branch at up to 50 samples spread over the run (it costs n FK calls).
     k = len(gaps)
     picks = np.unique(np.linspace(0, k - 1, min(k, 50)).astype(int))

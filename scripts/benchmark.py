@@ -227,17 +227,30 @@ def bench_vector(
     sizes: tuple[int, ...] = (1, 2, 4, 8, 32), k: int = 100, rounds: int = 9
 ) -> dict[str, Any]:
     """Native vector env (gym.make_vec vector_entry_point) against the single env and raw
-    physics, nine plates, analytic info off: env steps per second (all N envs), in one run.
+    physics, nine plates, analytic info off: env steps per second (all N envs), in one run;
+    and the same on a crease pattern (a 3 x 3 Miura-ori) at N = 2, 4, 8."""
+    from origami_sim.generators import miura
 
-    This VM's speed drifts by tens of percent within a minute, so for each N the single env,
-    the vector env and the vector env's physics alone (its thread pool stepping MuJoCo, no
-    Python task code: the ceiling of any vector env on this machine) are timed in ``rounds``
-    interleaved rounds and each keeps its best: a ratio compares runs seconds apart.
+    out = _vector_rows({"analytic_info": False, "target": 0.8}, sizes, k, rounds)
+    sheet = _vector_rows({"sheet": miura(3, 3), "analytic_info": False}, (2, 4, 8), k, rounds)
+    return {**out, "sheet": {"pattern": "miura 3x3", **sheet}}
+
+
+def _vector_rows(
+    kwargs: dict[str, Any], sizes: tuple[int, ...], k: int, rounds: int
+) -> dict[str, Any]:
+    """OrigamiFold-v0 with ``kwargs``: the single env, raw mj_step, the vector env and the
+    vector env's physics alone at each N.
+
+    This VM's speed drifts by tens of percent within a minute, so for each N the four are
+    timed in ``rounds`` interleaved rounds and each keeps its best: a ratio compares runs
+    seconds apart. The vector env's physics alone (its thread pool stepping MuJoCo, no Python
+    task code) is the ceiling of any vector env on this machine.
     """
     import gymnasium as gym
     import mujoco
 
-    env = gym.make("OrigamiFold-v0", analytic_info=False, target=0.8)
+    env = gym.make("OrigamiFold-v0", **kwargs)
     env.reset(seed=0)
     zero = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
     u = env.unwrapped
@@ -250,11 +263,7 @@ def bench_vector(
     singles, raws = [], []
     for n in sizes:
         v = gym.make_vec(
-            "OrigamiFold-v0",
-            num_envs=n,
-            vectorization_mode="vector_entry_point",
-            analytic_info=False,
-            target=0.8,
+            "OrigamiFold-v0", num_envs=n, vectorization_mode="vector_entry_point", **kwargs
         )
         v.reset(seed=0)
         act = np.zeros(v.action_space.shape or (n, 1), dtype=np.float32)
@@ -299,39 +308,7 @@ def bench_vector(
         "single_env_steps_per_s": max(singles),
         "raw_control_steps_per_s": max(raws),
         "rows": rows,
-        "sheet": bench_sheet_vector(k=k),
     }
-
-
-def bench_sheet_vector(sizes: tuple[int, ...] = (2, 4, 8), k: int = 100) -> dict[str, Any]:
-    """The native vector env on a crease pattern (a 3 x 3 Miura-ori, analytic info off)
-    against its single env, env steps per second, in one run."""
-    import gymnasium as gym
-
-    from origami_sim.generators import miura
-
-    sheet = miura(3, 3)
-    env = gym.make("OrigamiFold-v0", sheet=sheet, analytic_info=False)
-    env.reset(seed=0)
-    zero = np.zeros(env.action_space.shape or (1,), dtype=np.float32)
-    single = k / best_of(functools.partial(_env_steps, env, zero, k), 3)
-    env.close()
-    rows = []
-    for n in sizes:
-        v = gym.make_vec(
-            "OrigamiFold-v0",
-            num_envs=n,
-            vectorization_mode="vector_entry_point",
-            sheet=sheet,
-            analytic_info=False,
-        )
-        v.reset(seed=0)
-        act = np.zeros(v.action_space.shape or (n, 1), dtype=np.float32)
-        kk = max(10, k // n)
-        rate = n * kk / best_of(functools.partial(_env_steps, v, act, kk), 3)
-        v.close()
-        rows.append({"num_envs": n, "env_steps_per_s": rate, "vs_single": rate / single})
-    return {"pattern": "miura 3x3", "single_env_steps_per_s": single, "rows": rows}
 
 
 def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, Any]:
@@ -580,7 +557,8 @@ def print_sheet_vector(sv: dict[str, Any]) -> None:
         f"  crease pattern ({sv['pattern']}): single env {sv['single_env_steps_per_s']:.0f} "
         "steps/s; "
         + ", ".join(
-            f"N = {r['num_envs']}: {r['env_steps_per_s']:.0f} ({r['vs_single']:.2f}x)"
+            f"N = {r['num_envs']}: {r['env_steps_per_s']:.0f} ({r['vs_single']:.2f}x; "
+            f"physics alone {r['physics_vs_single_physics']:.2f}x)"
             for r in sv["rows"]
         )
     )

@@ -254,11 +254,14 @@ def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
     meas = g + np.random.default_rng(1).uniform(-1e-6, 1e-6, g.size)
     _, centre = error_at_gaps(n, 0, meas[None], fold[None])
     assert np.abs(centre).max() > math.radians(0.1)
-    _, err, shift = error_within_uncertainty(n, 0, meas[None], fold[None], np.array([1e-6]), 0.0)
+    _, err, shift, _ = error_within_uncertainty(n, 0, meas[None], fold[None], np.array([1e-6]), 0.0)
     assert np.abs(err).max() < math.radians(1e-6)
     assert 0 < shift[0] <= GAP_UNCERTAINTY * 1e-6
-    _, err, shift = error_within_uncertainty(n, 0, meas[None], fold[None], np.array([1e-7]), 0.0)
+    _, err, shift, at = error_within_uncertainty(
+        n, 0, meas[None], fold[None], np.array([1e-7]), 0.0
+    )
     assert np.array_equal(err, centre) and shift[0] == 0
+    assert at[0] == np.abs(centre).max()
 
 
 def test_n9_default_fold_passes_the_cross_check_within_the_drive_uncertainty() -> None:

@@ -95,25 +95,36 @@ class ConstraintSystem:
         return np.concatenate(parts)
 
 
-def drive_gradients(mech: Mechanism, x: Array) -> Array:
-    """(D, 3V) gradient of every driving angle ∠(a, apex, b) with respect to x.
+def drive_gradient_blocks(mech: Mechanism, x: Array) -> tuple[Array, Array]:
+    """(D, 3) gradients ∂γ/∂a and ∂γ/∂b of every driving angle γ = ∠(a, apex, b); the apex's
+    is -(∂γ/∂a + ∂γ/∂b).
 
-    With u = a - apex, v = b - apex and γ the angle: ∂γ/∂u = -(v̂ - cos γ·û)/(|u| sin γ), the
-    same with u and v swapped for ∂γ/∂v, and ∂γ/∂apex = -(∂γ/∂u + ∂γ/∂v).
+    With u = a - apex, v = b - apex: ∂γ/∂u = -(v̂ - cos γ·û)/(|u| sin γ), the same with u and
+    v swapped for ∂γ/∂v. Raises LinAlgError where a driving angle is at 0 or π (no gradient).
     """
     X = x.reshape(-1, 3)
+    apex = np.array([d.apex for d in mech.drives], dtype=np.intp)
+    u = X[[d.a for d in mech.drives]] - X[apex]
+    v = X[[d.b for d in mech.drives]] - X[apex]
+    nu = np.linalg.norm(u, axis=1, keepdims=True)
+    nv = np.linalg.norm(v, axis=1, keepdims=True)
+    uh, vh = u / nu, v / nv
+    c = np.sum(uh * vh, axis=1, keepdims=True)
+    sn = np.linalg.norm(np.cross(uh, vh), axis=1, keepdims=True)
+    if not (sn > 0).all():
+        raise np.linalg.LinAlgError("a driving angle is at 0 or π: it has no gradient")
+    return -(vh - c * uh) / (nu * sn), -(uh - c * vh) / (nv * sn)
+
+
+def drive_gradients(mech: Mechanism, x: Array) -> Array:
+    """(D, 3V) gradient of every driving angle ∠(a, apex, b) with respect to x
+    (:func:`drive_gradient_blocks`, placed)."""
+    gu, gv = drive_gradient_blocks(mech, x)
     G = np.zeros((len(mech.drives), x.size))
     for r, dr in enumerate(mech.drives):
-        u, v = X[dr.a] - X[dr.apex], X[dr.b] - X[dr.apex]
-        nu, nv = np.linalg.norm(u), np.linalg.norm(v)
-        uh, vh = u / nu, v / nv
-        c = float(uh @ vh)
-        s = float(np.linalg.norm(np.cross(uh, vh)))
-        gu = -(vh - c * uh) / (nu * s)
-        gv = -(uh - c * vh) / (nv * s)
-        G[r, 3 * dr.a : 3 * dr.a + 3] += gu
-        G[r, 3 * dr.b : 3 * dr.b + 3] += gv
-        G[r, 3 * dr.apex : 3 * dr.apex + 3] -= gu + gv
+        G[r, 3 * dr.a : 3 * dr.a + 3] += gu[r]
+        G[r, 3 * dr.b : 3 * dr.b + 3] += gv[r]
+        G[r, 3 * dr.apex : 3 * dr.apex + 3] -= gu[r] + gv[r]
     return G
 
 

@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.constraints import constraint_system
+from origami_sim.kinematics.constraints import constraint_system, drive_gradient_blocks
 from origami_sim.kinematics.geometry import drive_angles, fold_angles
 from origami_sim.pattern import Mechanism
 
@@ -126,15 +126,10 @@ class _Problem:
         self._bar_rows = np.repeat(np.arange(n_bars), 6)
         self._bar_cols = np.concatenate([3 * e[:, 1:2] + ax, 3 * e[:, 0:1] + ax], axis=1).ravel()
         dr = mech.drives
-        self._apex = np.array([d.apex for d in dr], dtype=np.intp)
-        self._a = np.array([d.a for d in dr], dtype=np.intp)
-        self._b = np.array([d.b for d in dr], dtype=np.intp)
         first = self.system.n_equations
         self._drive_rows = np.repeat(np.arange(first, first + len(dr)), 9)
-        self._drive_cols = np.concatenate(
-            [3 * self._a[:, None] + ax, 3 * self._b[:, None] + ax, 3 * self._apex[:, None] + ax],
-            axis=1,
-        ).ravel()
+        ends = [np.array([getattr(d, k) for d in dr], dtype=np.intp) for k in ("a", "b", "apex")]
+        self._drive_cols = np.concatenate([3 * v[:, None] + ax for v in ends], axis=1).ravel()
         self._shape = (first + len(dr), self.system.n_vars)
 
     def F(self, x: Array, t: float) -> Array:
@@ -142,21 +137,11 @@ class _Problem:
         return np.concatenate([self.system.residual(x), g - (self.g0 + t * (self.g1 - self.g0))])
 
     def J(self, x: Array) -> sp.csc_matrix:
-        """∂F/∂x, sparse: the rows of ConstraintSystem.jacobian and drive_gradients."""
+        """∂F/∂x, sparse: the rows of ConstraintSystem.jacobian and constraints.drive_gradients."""
         X = x.reshape(-1, 3)
         d = X[self._e[:, 1]] - X[self._e[:, 0]]
         bars = np.concatenate([2 * d, -2 * d], axis=1).ravel()
-        # ∂γ/∂u = -(v̂ - cos γ·û)/(|u| sin γ) and alike for v (drive_gradients).
-        u, v = X[self._a] - X[self._apex], X[self._b] - X[self._apex]
-        nu = np.linalg.norm(u, axis=1, keepdims=True)
-        nv = np.linalg.norm(v, axis=1, keepdims=True)
-        uh, vh = u / nu, v / nv
-        c = np.sum(uh * vh, axis=1, keepdims=True)
-        sn = np.linalg.norm(np.cross(uh, vh), axis=1, keepdims=True)
-        if not (sn > 0).all():  # a driving angle at 0 or π: no gradient (the step fails)
-            raise np.linalg.LinAlgError("a driving angle is at 0 or π")
-        gu = -(vh - c * uh) / (nu * sn)
-        gv = -(uh - c * vh) / (nv * sn)
+        gu, gv = drive_gradient_blocks(self.mech, x)  # LinAlgError at 0 or π: the step fails
         drives = np.concatenate([gu, gv, -(gu + gv)], axis=1).ravel()
         rows = np.concatenate([self._bar_rows, self._cond[0], self._drive_rows])
         cols = np.concatenate([self._bar_cols, self._cond[1], self._drive_cols])
