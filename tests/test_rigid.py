@@ -225,13 +225,19 @@ def test_envs_register_when_gymnasium_is_imported_after() -> None:
     assert out.stdout.strip() == "True True"
 
 
-@pytest.mark.parametrize(("n", "pattern"), [(2, 0), (3, 0), (3, 1), (4, 2), (5, 5)])
+@pytest.mark.parametrize(
+    ("n", "pattern"), [(2, 0), (3, 0), (3, 1), (4, 2), (5, 5), (5, 7), (15, 2916)]
+)
 def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     n: int, pattern: int, tmp_path: Path
 ) -> None:
     """The n² lattice written as FOLD (with its base plates, origami_sim:base_faces) and read
     back as a generic crease pattern: the same DOF as the lattice's free drive (n - 1), and at
-    its own driving creases the generic kinematics gives the closed form's fold angles."""
+    its own driving creases the generic kinematics gives the closed form's fold angles.
+
+    n = 15 (315 creases, 14 DOF) is found only from the file's folded state (no local solve
+    from flat finds its branch: :func:`rigid._descend`); n = 5 pattern 7 has two creases
+    that cross flat along the lattice's own motion, and a motion of the file's signs."""
     from origami_sim.export import fold_document, write_fold
     from origami_sim.kinematics.forward import forward
     from origami_sim.kinematics.interference import folding_range
@@ -258,6 +264,10 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     to_gen = np.array([gen[frozenset(e)] for e in cp.creases.tolist()])
     assert rigid.dof(rs, seed.fold) == n - 1
     drive = rigid.default_drive(rs, seed)
+    path = rigid.follow(rs, drive, seed)
+    assert path.end_reason == "target"
+    # The file's fold angles are written to 1e-6° or so: the branch reaches its state.
+    assert np.abs(path.fold[-1] - rs.target).max() < math.radians(1e-4)
     for k in range(len(thetas)):
         exact = np.zeros(rs.n_creases)
         exact[to_gen] = st.fold[k]
@@ -266,6 +276,36 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
         got = rigid.reference_at(rs, drive, exact[drive.creases], seed.fold)
         assert got is not None
         assert np.abs(got - exact).max() <= 1e-9
+
+
+def test_descent_from_a_folded_state_names_creases_that_cross_flat(tmp_path: Path) -> None:
+    """n = 20 pattern 441991: 28 of its creases change sign 0.8° from flat along the lattice's
+    motion, so the FOLD file's assignment (its folded state's signs) is not the motion's. The
+    file's folded state closes; followed back along the default drive, creases cross flat,
+    and find_branch's refusal says so (checked here on the descent itself: the whole search
+    takes over a minute)."""
+    from origami_sim.export import fold_document, write_fold
+    from origami_sim.kinematics.forward import forward
+    from origami_sim.trilattice import lattice
+
+    n, pattern = 20, 441991
+    lat = lattice(n)
+    st = forward(n, pattern, np.radians([59.5, 57.0]))
+    assert (np.sign(st.fold[-1]) != lat.mv_assignment(pattern)).sum() == 28
+    doc, _ = fold_document(
+        lat.crease_pattern,
+        lat.mv_assignment(pattern),
+        list(st.positions),
+        base_faces=tuple(range(n)),
+        held_face=n // 2 - 1,
+    )
+    write_fold(tmp_path / "lattice.fold", doc)
+    rs = rigid.rigid_sheet(read_fold(tmp_path / "lattice.fold"))
+    known = rigid._known_fold(rs)
+    assert known is not None
+    got = rigid._descend(rs, known, rigid.SEED_EPS)
+    assert got.seed is None and got.closes
+    assert got.why is not None and "cross flat on the way" in got.why
 
 
 def test_dof_of_a_large_lattice_near_flat_is_n_minus_1(tmp_path: Path) -> None:

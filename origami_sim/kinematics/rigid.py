@@ -31,7 +31,11 @@ hole and are refused (:func:`rigid_sheet` says so).
   assigned |ρ_i| fixed at ε. A pattern is *rigidly foldable with its assignment* when a
   solution exists with every assigned crease folded (|ρ_i| > 1e-3 of the mean); otherwise
   :class:`NotRigidlyFoldable` names the crease that would have to stay flat or the vertex
-  that cannot close.
+  that cannot close. Where no local solve from flat finds the branch (large sheets mix fold
+  angles of order δ and √δ near flat: the n = 15 lattice) and the file gives a folded state
+  (``edges_foldAngle`` of every assigned crease, of its sign) that closes, the seed is
+  reached from that state instead, down the drive's straight line towards flat
+  (:func:`_descend`); where a crease crosses flat on that way, the refusal says so.
 * Driving: DOF driving creases D (the user's, or the pivot creases of the null space at the
   seed, preferring creases with target angles) move linearly in the fold parameter t,
   ρ_D(t) = t·ρ*_D, towards their targets ρ*_D (the file's ``edges_foldAngle``, else the seed's
@@ -928,28 +932,25 @@ def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 3
     return None
 
 
-def find_branch(
-    rs: RigidSheet,
-    ray: tuple[NDArray[np.intp], Array] | None = None,
-    eps: float = SEED_EPS,
-    tries: int = 12,
-    start: Array | None = None,
-) -> Seed:
-    """A folded state near flat on the branch of the assignment (module docstring).
+def _seed_weights(rs: RigidSheet, eps: float) -> Array:
+    """Row weights of the closure residual at fold scale ε: 1/ε in the plane, 1/ε² about
+    the local normal (those rows are second order near flat), 1/ε for the base rows."""
+    Vi = rs.loop_crease.shape[0]
+    w = np.tile([1 / eps, 1 / eps, 1 / eps**2], Vi)
+    return np.concatenate([w, np.full(3 * len(rs.base_plates), 1 / eps)])
 
-    ``ray`` = (creases D, directions ρ*_D): also require ρ_D ∝ ρ*_D (a positive multiple), so
-    that the drive's straight line from flat passes through the seed.
 
-    Raises:
-        NotRigidlyFoldable: no such state (naming the crease or vertex that prevents it).
-    """
+def _seed_system(
+    rs: RigidSheet, eps: float, pin: int, ray: tuple[NDArray[np.intp], Array] | None = None
+) -> tuple[Callable[[Array], tuple[Array, Array]], Callable[[Array], tuple[Array, sp.csr_matrix]]]:
+    """The seed's least-squares problem at scale ε (module docstring): ρ(u) with its
+    derivative, and the weighted residual with its Jacobian in u, the scale set by ``pin``
+    (u_pin = 0: |ρ_pin| = ε; an unassigned pin: ρ_pin = ε) and, with ``ray`` = (D, ρ*_D),
+    ρ_D = ε·exp(λ)·ρ*_D/|ρ*_D| (λ = u[C])."""
     C = rs.n_creases
     signed = rs.mv != 0
     m = np.where(signed, rs.mv, 1).astype(float)
-    Vi = rs.loop_crease.shape[0]
-    # Rows about the local normal (index 2 of each vertex) are second order near flat.
-    w = np.tile([1 / eps, 1 / eps, 1 / eps**2], Vi)
-    w = np.concatenate([w, np.full(3 * len(rs.base_plates), 1 / eps)])  # base rows: 1st order
+    w = _seed_weights(rs, eps)
 
     def rho_of(u: Array) -> tuple[Array, Array]:
         x = u[:C]
@@ -980,6 +981,120 @@ def find_branch(
             J = sp.hstack([J, sp.csr_matrix(col[:, None])]).tocsr()
         return np.concatenate(res), J
 
+    return rho_of, fun
+
+
+def _known_fold(rs: RigidSheet) -> Array | None:
+    """The file's own folded state, if it gives one: its target fold angles, when every
+    assigned crease has one of its sign (unassigned creases without one start flat)."""
+    signed = rs.mv != 0
+    tgt = rs.target
+    if not np.isfinite(tgt[signed]).all() or not (np.sign(tgt[signed]) == rs.mv[signed]).all():
+        return None
+    return np.where(np.isfinite(tgt), tgt, 0.0)
+
+
+@dataclass(frozen=True)
+class Descent:
+    """What :func:`_descend` found going from a folded state towards flat.
+
+    Attributes:
+        seed: (C,) the seed reached, or None.
+        why: why not, a phrase (None with a seed, or where the folded state does not close).
+        closes: whether the folded state closes (exactly, once its followers are solved).
+    """
+
+    seed: Array | None
+    why: str | None
+    closes: bool
+
+
+def _descend(
+    rs: RigidSheet,
+    known: Array,
+    eps: float,
+    ray: tuple[NDArray[np.intp], Array] | None = None,
+    max_points: int = 400,
+) -> Descent:
+    """A seed reached from a folded state: down the drive's straight line towards flat.
+
+    The driving creases D (the ray's, else DOF pivot creases of the null space at ``known``,
+    preferring creases with targets) are held at t·ρ*_D (ρ*_D: the ray's directions, else
+    ``known``'s own) while the others close the vertices (the path follower's Gauss-Newton);
+    t falls from ``known``'s own value on the line until the state is a seed
+    (:func:`_signs_ok` at scale ε). Every state on the way is exact, so the seed is on the
+    branch that ``known`` is on, and on the drive's line. No seed where ``known`` does not
+    close with D held, or where the line locks or a crease crosses flat before the seed's
+    scale (then the file's assignment is its folded state's, not that of the way there).
+
+    This is what makes large sheets with a folded state in their file tractable: near flat
+    their branch mixes fold angles of order δ and √δ (the n = 15 lattice: 315 creases, 14
+    DOF), and no local solve from flat finds it there.
+    """
+    if ray is not None:
+        D, dirs = ray
+    else:
+        N = null_space(rs, known)
+        if N.shape[1] == 0:
+            return Descent(None, None, False)
+        D = np.array(sorted(_pivots(N, np.isfinite(rs.target))), dtype=np.intp)
+        dirs = known[D]
+    if not np.abs(dirs).max(initial=0.0) > 0:
+        return Descent(None, None, False)
+    fol = _Follower(rs, SheetDrive(D, dirs, "file"))
+    t = float(dirs @ known[D]) / float(dirs @ dirs)
+    x = fol.solve(known, t * dirs, iters=20) if t > 0 else None
+    if x is None:
+        return Descent(None, None, False)
+    signed = rs.mv != 0
+    h = 0.05 * t
+    for _ in range(max_points):
+        if _signs_ok(rs, x, eps):
+            return Descent(x, None, True)
+        if np.abs(x).max() <= eps:
+            return Descent(None, "it reaches flat with a crease left flat", True)
+        wrong = np.nonzero((np.sign(x) != rs.mv) & signed)[0]
+        if wrong.size:
+            c = int(wrong[0])
+            return Descent(
+                None,
+                f"{wrong.size} crease(s) cross flat on the way, first {rs.names[c]} "
+                f"({'M' if rs.mv[c] < 0 else 'V'}) at {100 * t:.0f}% of the drive",
+                True,
+            )
+        got = fol.tangent(x)
+        if got is None:
+            return Descent(None, "the drive locks on the way", True)
+        tn = max(t - h, 0.5 * t)
+        y = fol.solve(x + (tn - t) * got[0], tn * dirs)
+        if y is None:
+            h /= 2
+            if h < 1e-9 * t:
+                return Descent(None, "the drive locks on the way", True)
+            continue
+        t, x = tn, y
+        h *= 1.5
+    return Descent(None, "it does not reach flat", True)
+
+
+def find_branch(
+    rs: RigidSheet,
+    ray: tuple[NDArray[np.intp], Array] | None = None,
+    eps: float = SEED_EPS,
+    tries: int = 12,
+    start: Array | None = None,
+) -> Seed:
+    """A folded state near flat on the branch of the assignment (module docstring).
+
+    ``ray`` = (creases D, directions ρ*_D): also require ρ_D ∝ ρ*_D (a positive multiple), so
+    that the drive's straight line from flat passes through the seed.
+
+    Raises:
+        NotRigidlyFoldable: no such state (naming the crease or vertex that prevents it).
+    """
+    C = rs.n_creases
+    signed = rs.mv != 0
+    m = np.where(signed, rs.mv, 1).astype(float)
     # The scale is set on one crease (a sparse row: a dense one would fill the normal
     # equations in). First the crease nearest the sheet's centre (assigned ones first) and the
     # plain start u = 0: enough for 1-DOF tessellations, whose seed is isolated once scaled.
@@ -994,6 +1109,7 @@ def find_branch(
         u0[pin] = 0.0 if signed[pin] else 1.0
         if ray is not None:
             u0[C] = 0.0
+        rho_of, fun = _seed_system(rs, eps, pin, ray)
         u, _cost = _lm(fun, u0, lambda u: closure_error(rs, rho_of(u)[0]) < CLOSE_TOL, iters)
         rho, _ = rho_of(u)
         err = closure_error(rs, rho)
@@ -1017,6 +1133,11 @@ def find_branch(
     got = attempt(plain, iters=60)
     if got is not None:
         return got
+    # Then from the file's own folded state, if it closes: down the drive's line to flat.
+    known = _known_fold(rs)
+    descent = _descend(rs, known, eps, ray) if known is not None else None
+    if descent is not None and descent.seed is not None:
+        return Seed(descent.seed, closure_error(rs, descent.seed))
     # Then, where dense linear algebra is affordable, the fastest crease of the first-order
     # motion nearest the signs as the scale (so no other crease leaves the seed's scale), and
     # a walk on the solution set into the signs' orthant (:func:`_orthant_walk`).
@@ -1026,7 +1147,7 @@ def find_branch(
         if np.abs(d).max() > 0:
             pin = int(np.argmax(np.where(signed, np.abs(d), -1.0)))
             if ray is None:
-                walked = _orthant_walk(rs, eps, pin, w)
+                walked = _orthant_walk(rs, eps, pin, _seed_weights(rs, eps))
                 if walked is not None:
                     return Seed(walked, closure_error(rs, walked))
             d = d / abs(d[pin])
@@ -1054,6 +1175,13 @@ def find_branch(
         R, _ = _loops(rs, rho)
         v = int(np.argmax(np.linalg.norm(R - np.eye(3), axis=(1, 2))))
         why = f"vertex {int(rs.interior[v])} cannot close with its creases' signs"
+    if descent is not None and descent.closes and descent.why is not None:
+        # The file's folded state is rigid: the assignment is its signs, not the motion's.
+        why += (
+            f"; the file's folded state (edges_foldAngle) is rigid, but followed back "
+            f"towards flat along the drive {descent.why}: the M/V assignment describes the "
+            "folded state, not the motion to it"
+        )
     raise NotRigidlyFoldable(
         f"not rigidly foldable with this M/V assignment: no rigid motion out of the flat "
         f"state folds every M and V crease with its sign ({why})"
