@@ -77,6 +77,10 @@ def default_timestep(plates: int) -> float:
 SERVO_STEP_CAP = 1.0
 
 
+#: A base carrier's mass as a fraction of a plate's (it only has to make the carrier's planar
+#: joints non-singular; it adds that much inertia to the base plate's in-plane motion).
+CARRIER_MASS_FRACTION = 0.01
+
 #: Valid ranges of the physical parameters (MuJoCo refuses meshes, masses and inertias far
 #: below these; above them the defaults of the servo and the timestep no longer apply).
 SIDE_RANGE = (1e-3, 10.0)  # [m]
@@ -197,7 +201,8 @@ class Layout:
         gauge_joint: name of the gauge hinge, if any.
         actuators: actuator names, in ctrl order.
         local_vertices: (F, 3, 3) each plate's vertices in its body frame [m].
-        home_qpos: {joint name: value} at home.
+        home_qpos: {joint name: value} at home (the tree's hinges; carriers follow from them,
+            :func:`sheet_qpos`).
     """
 
     bodies: tuple[str, ...]
@@ -759,9 +764,12 @@ def compile_model(
         raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
     w = 2 * math.pi * phys.servo_hz
-    qpos = model.qpos0.copy()
-    for jn, v in layout.home_qpos.items():
-        qpos[model.joint(jn).qposadr[0]] = v
+    if isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout):
+        qpos = sheet_qpos(model, layout, desc.home_fold)  # base carriers too
+    else:
+        qpos = model.qpos0.copy()
+        for jn, v in layout.home_qpos.items():
+            qpos[model.joint(jn).qposadr[0]] = v
     joints = [_act_joint(model, a) for a in layout.actuators]
     basis = (
         sheet_basis(model, layout, desc, desc.home_fold)
@@ -899,7 +907,8 @@ class SheetLayout:
         actuators: actuator names, in ctrl order.
         centres: (P, 3) each body's origin in the flat sheet [plate sides] (body frames are
             world-parallel when flat, so a plate's pose is x = xmat·(x_flat - centre) + xpos).
-        home_qpos: {joint name: value} at home.
+        home_qpos: {joint name: value} at home (the tree's hinges; carriers follow from them,
+            :func:`sheet_qpos`).
     """
 
     bodies: tuple[str, ...]
@@ -910,6 +919,9 @@ class SheetLayout:
     actuators: tuple[str, ...]
     centres: Array
     home_qpos: dict[str, float] = field(default_factory=dict)
+    #: Plates held in the base plane through a carrier (origami_sim:base_faces, the held
+    #: plate excepted): plate -> its carrier's joint names (slide x, slide y, turn z).
+    carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
 
 
 def plate_name(p: int) -> str:
@@ -1038,6 +1050,59 @@ def _sheet_loops(
     return loops
 
 
+def _sheet_bases(
+    spec: mujoco.MjSpec,
+    desc: SheetDescription,
+    phys: Physical,
+    centres: Array,
+    plate_mass: float,
+    plate_inertia: float,
+) -> dict[int, tuple[str, str, str]]:
+    """Hold every base plate in the base plane, free to slide and turn in it (the kinematics'
+    base rows, :func:`origami_sim.kinematics.rigid._base_rows`): a carrier body on the world
+    with two slides and a turn about z, and the plate welded to it (6 rows against the
+    carrier's 3 DOF: the plate's tilt and height). MuJoCo has no planar equality of its own.
+    The carrier sits where the plate's body frame is in the flat sheet, so the weld's relative
+    pose (from qpos0) is the identity."""
+    rs = desc.mechanism.rigid
+    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
+    mass = CARRIER_MASS_FRACTION * plate_mass
+    inertia = max(CARRIER_MASS_FRACTION * plate_inertia, 1e-12)
+    out: dict[int, tuple[str, str, str]] = {}
+    for p in rs.base_plates.tolist():
+        plate = plate_name(p)
+        carrier = spec.worldbody.add_body(name=names.base_carrier(plate), pos=centres[p].tolist())
+        carrier.mass = mass
+        carrier.inertia = [inertia, inertia, inertia]
+        carrier.explicitinertial = True
+        joints = (
+            names.base_joint(plate, "x"),
+            names.base_joint(plate, "y"),
+            names.base_joint(plate, "rz"),
+        )
+        for jn, kind, axis in zip(
+            joints,
+            (mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE),
+            ([1, 0, 0], [0, 1, 0], [0, 0, 1]),
+            strict=True,
+        ):
+            carrier.add_joint(name=jn, type=kind, axis=axis)
+        eq = spec.add_equality(
+            name=names.base_equality(plate),
+            type=mujoco.mjtEq.mjEQ_WELD,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            name1=names.base_carrier(plate),
+            name2=names.body(plate),
+            solref=solref,
+            solimp=list(phys.eq_solimp),
+        )
+        # Anchor at the carrier's origin, relative pose from qpos0 (zero quaternion), full
+        # torque.
+        eq.data[:] = [0.0] * 10 + [1.0] + [0.0] * (len(eq.data) - 11)
+        out[p] = joints
+    return out
+
+
 def _sheet_drive(
     spec: mujoco.MjSpec, desc: SheetDescription, tree_creases: dict[int, str]
 ) -> tuple[tuple[int, ...], list[str]]:
@@ -1136,6 +1201,9 @@ def build_sheet_spec(
         )
         tree_creases[c] = jn
     loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
+    carriers = _sheet_bases(
+        spec, desc, phys, centres, float(area * phys.thickness * phys.density), float(plate_inertia)
+    )
     driving, acts = _sheet_drive(spec, desc, tree_creases)
     _sheet_excludes(spec, desc)
     _add_sensors(spec, list(tree_creases.values()), None)
@@ -1150,15 +1218,30 @@ def build_sheet_spec(
         actuators=tuple(acts),
         centres=centres / s,
         home_qpos=home,
+        carriers=carriers,
     )
     return spec, layout
 
 
 def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
-    """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]."""
+    """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, and each
+    base carrier where its plate is (the plate's in-plane offset and turn from the flat
+    sheet, read from the tree's forward kinematics)."""
     qpos = model.qpos0.copy()
     for c, jn in layout.tree_creases.items():
         qpos[model.joint(jn).qposadr[0]] = float(fold[c])
+    if layout.carriers:
+        data = mujoco.MjData(model)
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(model, data)
+        for p, joints in layout.carriers.items():
+            b = model.body(layout.bodies[p]).id
+            R = data.xmat[b].reshape(3, 3)
+            origin = model.body(names.base_carrier(plate_name(p))).id
+            move = data.xpos[b] - model.body_pos[origin]
+            values = (float(move[0]), float(move[1]), math.atan2(R[1, 0], R[0, 0]))
+            for jn, v in zip(joints, values, strict=True):
+                qpos[model.joint(jn).qposadr[0]] = v
     return qpos
 
 
@@ -1174,4 +1257,19 @@ def sheet_basis(
     N = np.zeros((model.nv, T.shape[1]))
     for c, jn in layout.tree_creases.items():
         N[int(model.joint(jn).dofadr[0])] = T[c]
+    if layout.carriers:
+        # Each carrier moves with its plate: the plate body's in-plane velocity at its origin
+        # (where the carrier's is) and its turn rate, from the tree's Jacobian.
+        data = mujoco.MjData(model)
+        data.qpos[:] = sheet_qpos(model, layout, fold)
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        jacp = np.zeros((3, model.nv))
+        jacr = np.zeros((3, model.nv))
+        for p, joints in layout.carriers.items():
+            b = model.body(layout.bodies[p]).id
+            mujoco.mj_jac(model, data, jacp, jacr, data.xpos[b], b)
+            rows = (jacp[0] @ N, jacp[1] @ N, jacr[2] @ N)
+            for jn, row in zip(joints, rows, strict=True):
+                N[int(model.joint(jn).dofadr[0])] = row
     return N

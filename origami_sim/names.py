@@ -103,6 +103,22 @@ def gauge_equality(vertex: str) -> str:
     return f"gauge_{vertex}"
 
 
+def base_carrier(plate: str) -> str:
+    """Body that carries a base plate in the base plane (a crease pattern's
+    ``origami_sim:base_faces``): it slides and turns in the plane, the plate welded to it."""
+    return f"base_{plate}"
+
+
+def base_joint(plate: str, axis: str) -> str:
+    """One of a base carrier's planar joints: axis "x", "y" (slides) or "rz" (turn)."""
+    return f"base_{plate}_{axis}"
+
+
+def base_equality(plate: str) -> str:
+    """Weld of a base plate to its carrier."""
+    return f"base_{plate}"
+
+
 def actuator(vertex: str | None = None) -> str:
     """Position actuator on the driving angle (symmetric: one, "drive")."""
     return "drive" if vertex is None else f"drive_{vertex}"

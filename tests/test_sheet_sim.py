@@ -64,6 +64,55 @@ def test_multi_dof_vertex_in_mujoco_matches_the_path_follower() -> None:
     assert np.abs(res.fold[-1][D] - 0.6 * mech.drive.targets).max() < math.radians(0.1)
 
 
+def _lattice_fold_file(n: int, pattern: int, path: Path) -> Path:
+    """The n² lattice written as FOLD with its base plates (origami_sim:base_faces)."""
+    from origami_sim.export import fold_document, write_fold
+    from origami_sim.kinematics.forward import forward
+    from origami_sim.kinematics.interference import folding_range
+    from origami_sim.trilattice import lattice
+
+    lat = lattice(n)
+    end = folding_range(n, pattern).end
+    st = forward(n, pattern, np.linspace(math.radians(58.0), end + math.radians(1.0), 4))
+    doc, _ = fold_document(
+        lat.crease_pattern,
+        lat.mv_assignment(pattern),
+        list(st.positions),
+        base_faces=tuple(range(n)),
+        held_face=n // 2 if n % 2 else n // 2 - 1,
+    )
+    write_fold(path, doc)
+    return path
+
+
+@pytest.mark.parametrize(("n", "pattern"), [(4, 2), (6, 7)])
+def test_base_plates_are_held_in_their_plane_in_mujoco(
+    n: int, pattern: int, tmp_path: Path
+) -> None:
+    """A file's base plates (the lattice's bottom row) slide and turn in the base plane in
+    MuJoCo as in the kinematics: the model's loops and supports leave exactly the sheet's
+    DOF (without the carriers they left the flat state's 3(n - 1) more: the sheet sagged off
+    its branch within 60 steps), and the model follows the branch."""
+    from origami_sim.mjcf import _null_space
+
+    sheet = read_fold(_lattice_fold_file(n, pattern, tmp_path / "lattice.fold"))
+    assert len(sheet.base_faces) == n
+    phys = Physical(gravity=False)
+    mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
+    desc = from_sheet(mech)
+    _, model, layout = compile_model(desc, phys)
+    assert len(layout.carriers) == n - 1  # the held plate is one of the base plates
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    _, N = _null_space(model, data.qpos.copy())
+    assert N.shape[1] == mech.dof()["folded"] == n - 1
+    mujoco.mj_forward(model, data)
+    assert np.abs(data.efc_pos[: data.ne]).max() < 1e-9  # home closes every weld and loop
+    res = simulate_sheet(mech, phys=phys, t_end=0.3)
+    assert res.stop_reason == "target"
+    assert res.max_fold_angle_error < math.radians(TARGET_DEG)
+
+
 def test_sheet_model_holds_home_under_gravity_for_10_s() -> None:
     mech = SheetMechanism.build(miura(2, 3, angle=50.0))
     desc = from_sheet(mech)
