@@ -42,7 +42,7 @@ from origami_sim.mjcf import (
     sheet_basis,
     sheet_qpos,
 )
-from origami_sim.sim import BRANCH_TOL
+from origami_sim.sim import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
 from origami_sim.stepping import Ramp, Sample, StopReason, fold_loop
 
 Array = NDArray[np.float64]
@@ -126,6 +126,8 @@ class SheetSimResult:
     xml: str = field(repr=False, default="")
     poses_R: Array = field(repr=False, default_factory=lambda: np.zeros((0, 0, 3, 3)))
     poses_t: Array = field(repr=False, default_factory=lambda: np.zeros((0, 0, 3)))
+    #: :func:`sheet_gravity_stiffness` at home (NaN without gravity): unstable >= 1.
+    gravity_stiffness: float = float("nan")
 
     @property
     def error(self) -> Array:
@@ -176,6 +178,7 @@ class SheetSimResult:
             "sim_time_s": self.sim_time,
             "wall_s": self.wall_s,
             "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
+            "gravity_to_servo_stiffness": fin(self.gravity_stiffness),
         }
 
 
@@ -235,6 +238,46 @@ class _SheetWatch:
 
     def where(self, s: Sample) -> str:
         return f"{self.crease_names[int(self.D[0])]} = {math.degrees(float(s.drive[0])):.2f}°"
+
+
+def sheet_gravity_stiffness(
+    model: mujoco.MjModel,
+    layout: SheetLayout,
+    desc: SheetDescription,
+    start: Array,
+    hold: Array,
+) -> float:
+    """How much faster the sheet's weight loads its driving creases than their servos resist,
+    at home (dimensionless; the hold is unstable >= 1). NaN where the branch has no state a
+    probe step away.
+
+    Servo i pushes kp_i·(q*_i + h_i - q_i), h the offset holding the home state against the
+    weight; a small move δ of the driving creases leaves the restoring torques
+    -diag(kp)·(I + H)·δ with H = ∂h/∂q, the hold's Jacobian (its columns from the branch's
+    states one GRAVITY_PROBE_STEP along each driving crease). diag(kp)·H is the weight's
+    stiffness, symmetric, so the hold is stable exactly when every eigenvalue of -H is below 1:
+    the largest is returned. (With several drives the unstable motion need not be the
+    ramp's: the n = 5 lattice read back from FOLD raises two driving creases and lowers two.)
+    """
+    mech = desc.mechanism
+    D = mech.drive.creases
+    home = desc.home_fold
+    A = len(D)
+    H = np.zeros((A, A))
+    for i in range(A):
+        for step in (GRAVITY_PROBE_STEP, -GRAVITY_PROBE_STEP):
+            v = home[D].copy()
+            v[i] += step
+            st = mech.reference(v, home)
+            if st is not None:
+                break
+        else:
+            return float("nan")
+        h = holding_ctrl(
+            model, layout, sheet_qpos(model, layout, st), sheet_basis(model, layout, desc, st)
+        )
+        H[:, i] = (h - hold) / step
+    return float(np.linalg.eigvals(-H).real.max())
 
 
 def _positive(what: str, v: object, allow_zero: bool = False) -> float:
@@ -326,6 +369,7 @@ def simulate_sheet(
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
     watch = _SheetWatch(mech, probe, desc.home_fold)
     plate_names = watch.plate_names
+    stiff = sheet_gravity_stiffness(model, layout, desc, start, hold) if phys.gravity else math.nan
 
     ts: list[float] = []
     folds: list[Array] = []
@@ -366,6 +410,19 @@ def simulate_sheet(
         stop_on_contact=stop_on_contact,
     )
     stop, detail, step = end.stop, end.detail, end.steps
+    if stiff >= 1.0 and stop in ("lock", "left_branch"):
+        D = mech.drive.creases
+        back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
+        fell = None
+        if back.any():
+            c = int(D[np.argmax(back)])
+            fell = (
+                f"{rs.names[c]} {math.degrees(folds[0][c]):.2f}° -> "
+                f"{math.degrees(folds[-1][c]):.2f}°"
+            )
+        detail = unstable_hold(
+            detail, stiff, fell, "--no-gravity or lighter plates (--density, --thickness)"
+        )
     contact_plates = (
         None
         if end.contact_plates is None
@@ -397,4 +454,5 @@ def simulate_sheet(
         xml=spec.to_xml(),
         poses_R=np.array(Rs),
         poses_t=np.array(tvecs),
+        gravity_stiffness=stiff,
     )

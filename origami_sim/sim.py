@@ -504,13 +504,27 @@ def _unstable_hold(detail: str, stiff: float, home: float, now: float) -> str:
     """The stop's sentence where gravity out-stiffs the servo at home (gravity_stiffness >= 1):
     why, and what to change."""
     deg = math.degrees
+    fell = None
     if now > home + math.radians(0.01):  # it went back towards flat, against the drive
-        detail = f"the sheet fell back towards flat (θ {deg(home):.2f}° -> {deg(now):.2f}°)"
+        fell = f"θ {deg(home):.2f}° -> {deg(now):.2f}°"
+    return unstable_hold(detail, stiff, fell)
+
+
+def unstable_hold(
+    detail: str,
+    stiff: float,
+    fell_back: str | None,
+    remedies: str = "--no-gravity, lighter plates or a pattern that starts farther from flat",
+) -> str:
+    """The stop's sentence where gravity out-stiffs the servos at home (a gravity stiffness
+    >= 1): why, and what to change; ``fell_back``: how the drive went back towards flat, if it
+    did ("θ 58.00° -> 59.90°")."""
+    if fell_back is not None:
+        detail = f"the sheet fell back towards flat ({fell_back})"
     return (
         f"{detail}; under gravity the hold near home is unstable: the sheet's weight loads "
         f"the drive {stiff:.1f}x faster per radian than the servo's stiffness resists (the "
-        "servo is capped by the timestep): try --no-gravity, lighter plates or a pattern "
-        "that starts farther from flat"
+        f"servo is capped by the timestep): try {remedies}"
     )
 
 

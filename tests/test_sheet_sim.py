@@ -113,6 +113,38 @@ def test_base_plates_are_held_in_their_plane_in_mujoco(
     assert res.max_fold_angle_error < math.radians(TARGET_DEG)
 
 
+def test_unstable_gravity_hold_of_a_multi_drive_sheet_is_found_and_named(tmp_path: Path) -> None:
+    """The n = 5 lattice read back from FOLD, under gravity: its home (2° folded) is an
+    unstable equilibrium of the four crease servos (two driving creases rise while two fall,
+    not the ramp's direction). The hold's Jacobian says so (largest eigenvalue of -∂h/∂q
+    above 1), the run falls back towards flat, and its stop says why and what to change;
+    without gravity the same file follows its branch."""
+    sheet = read_fold(_lattice_fold_file(5, 5, tmp_path / "lattice.fold"))
+    phys = Physical()
+    mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
+    res = simulate_sheet(mech, phys=phys, t_end=0.3)
+    assert res.gravity_stiffness > 1.5
+    assert res.stop_reason == "left_branch"
+    assert "fell back towards flat" in res.stop_detail
+    assert "--no-gravity" in res.stop_detail
+    assert res.summary()["gravity_to_servo_stiffness"] == res.gravity_stiffness
+    calm = simulate_sheet(mech, phys=Physical(gravity=False), t_end=0.3)
+    assert calm.stop_reason == "target"
+    assert calm.max_fold_angle_error < math.radians(TARGET_DEG)
+    assert math.isnan(calm.gravity_stiffness)
+    # A sheet that holds (the 3 x 3 Miura-ori): below 1.
+    miura_mech = SheetMechanism.build(miura(3, 3), fold_limit=phys.fold_limit)
+    desc = from_sheet(miura_mech)
+    _, model, layout = compile_model(desc, phys)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    from origami_sim.sheet_sim import sheet_gravity_stiffness
+
+    adr = [model.jnt_qposadr[model.actuator(a).trnid[0]] for a in layout.actuators]
+    start = data.qpos[adr].copy()
+    assert sheet_gravity_stiffness(model, layout, desc, start, data.ctrl - start) < 1.0
+
+
 def test_sheet_model_holds_home_under_gravity_for_10_s() -> None:
     mech = SheetMechanism.build(miura(2, 3, angle=50.0))
     desc = from_sheet(mech)
