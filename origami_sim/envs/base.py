@@ -256,12 +256,12 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
 
     def _physics(self) -> None:
-        """Step frame_skip times (MuJoCo only: safe to run in a thread, mj_step drops the GIL)."""
-        self._diverged = None
-        for _ in range(self.frame_skip):
-            mujoco.mj_step(self.model, self.data)
-            if self.data.ncon:
-                break  # the task terminates on contact: no need to push on
+        """Step frame_skip times (MuJoCo only: safe to run in a thread, mj_step drops the GIL).
+
+        One call of frame_skip steps, as Gymnasium's MuJoCo envs step: a Python loop of single
+        steps (to stop at the first contact) cost the vector env a fifth of its physics time
+        in GIL hand-offs. A step that makes contact ends the episode either way."""
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
         # control step sees every one of them.
         self._diverged = health.diverged(self.data)

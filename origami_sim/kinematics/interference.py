@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -110,6 +110,14 @@ class VertexPairs:
     pairs: NDArray[np.intp]
     corners: NDArray[np.intp]
 
+    @cached_property
+    def gather(self) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """(K, 2, 3) plate and corner indices of each side's corners, the shared one first
+        (the sector test's gather, built once)."""
+        c = self.corners[:, :, None] + np.arange(3)
+        plate = np.broadcast_to(self.pairs[:, :, None], c.shape).copy()
+        return plate, c % 3
+
     @staticmethod
     def of(pattern: CreasePattern) -> VertexPairs:
         f = pattern.faces
@@ -147,10 +155,8 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     K = vp.pairs.shape[0]
     if K == 0:
         return np.zeros((*lead, 0), dtype=bool)
-    # Corners: the shared one and the two others, for each side of each pair: (K, 2, 3).
-    c = vp.corners[:, :, None] + np.arange(3)  # (K, 2, 3): shared, next, next-next
-    plate = np.broadcast_to(vp.pairs[:, :, None], c.shape)
-    Q = P[..., plate, c % 3, :]  # (..., K, 2, 3, 3)
+    plate, corner = vp.gather
+    Q = P[..., plate, corner, :]  # (..., K, 2, 3, 3): shared corner, next, next-next
     S = Q[..., 1:, :] - Q[..., :1, :]  # (..., K, 2 sectors, 2 sides s1 s2, 3)
     s1, s2 = S[..., 0, :], S[..., 1, :]
     n = cross(s1, s2)  # (..., K, 2, 3): each sector's normal
@@ -169,18 +175,20 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     # The planes cross: L or -L in both sectors (non-strict: touching counts).
     L_in = ab[..., 0, :]  # (..., K, 2, 2)
     e0 = eps[..., 0, :]
-    hit_cross = (L_in >= -e0).all(axis=(-2, -1)) | (L_in <= e0).all(axis=(-2, -1))
-    crossing = np.sqrt(dot(L, L)) > 1e-9 * size[..., 0] * size[..., 1]
-    # Coplanar: a side of one strictly inside the other sector ...
-    side_in = (ab[..., 1:, :] > eps[..., 1:, :]).all(axis=-1).any(axis=(-2, -1))
-    # ... or touching along a common side direction (the plates lie edge to edge).
-    x, y = S[..., 0, :, None, :], S[..., 1, None, :, :]  # (..., K, 2, 1, 3), (..., K, 1, 2, 3)
-    cr = cross(x, y)
-    same = (dot(cr, cr) <= tol * tol * len2[..., 0, :, None] * len2[..., 1, None, :]) & (
-        dot(x, y) > 0
-    )
-    touch = same.any(axis=(-2, -1))
-    return np.asarray(np.where(crossing, hit_cross, side_in | touch))
+    hit = (L_in >= -e0).all(axis=(-2, -1)) | (L_in <= e0).all(axis=(-2, -1))
+    coplanar = ~(np.sqrt(dot(L, L)) > 1e-9 * size[..., 0] * size[..., 1])
+    if coplanar.any():  # rare away from flat: only those pairs (this runs on every env step)
+        ab_c, eps_c, S_c, len2_c = ab[coplanar], eps[coplanar], S[coplanar], len2[coplanar]
+        # Coplanar: a side of one strictly inside the other sector ...
+        side_in = (ab_c[:, :, 1:, :] > eps_c[:, :, 1:, :]).all(axis=-1).any(axis=(-2, -1))
+        # ... or touching along a common side direction (the plates lie edge to edge).
+        x, y = S_c[:, 0, :, None, :], S_c[:, 1, None, :, :]  # (m, 2, 1, 3), (m, 1, 2, 3)
+        cr = cross(x, y)
+        same = (dot(cr, cr) <= tol * tol * len2_c[:, 0, :, None] * len2_c[:, 1, None, :]) & (
+            dot(x, y) > 0
+        )
+        hit[coplanar] = side_in | same.any(axis=(-2, -1))
+    return np.asarray(hit)
 
 
 def triangles_intersect(T1: Array, T2: Array, tol: float = 1e-12) -> NDArray[np.bool_]:
