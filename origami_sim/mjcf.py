@@ -77,9 +77,13 @@ def default_timestep(plates: int) -> float:
 SERVO_STEP_CAP = 1.0
 
 
-#: A base carrier's mass as a fraction of a plate's (it only has to make the carrier's planar
-#: joints non-singular; it adds that much inertia to the base plate's in-plane motion).
-CARRIER_MASS_FRACTION = 0.01
+#: A base carrier's mass as a fraction of a plate's. MuJoCo's soft weld is only as stiff as the
+#: lighter body lets it be (the constraint's regularisation scales with its inverse mass): at
+#: 1% the n = 5 lattice read back from FOLD drifted at rest 10x faster than at 30% (|qacc| 538
+#: against 56 rad/s²), and at 100% the n = 6 one stalled short of its target. The carrier adds
+#: that much inertia to the base plate's in-plane motion, which a quasi-static fold does not
+#: feel.
+CARRIER_MASS_FRACTION = 0.3
 
 #: Valid ranges of the physical parameters (MuJoCo refuses meshes, masses and inertias far
 #: below these; above them the defaults of the servo and the timestep no longer apply).
