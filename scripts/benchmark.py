@@ -734,7 +734,75 @@ def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
             }
         )
     out["mujoco"] = rows
+    out["lattice_fold"] = [_bench_lattice_fold(n, p) for n, p in ((4, 2), (6, 7), (15, 2916))]
     return out
+
+
+def _bench_lattice_fold(n: int, pattern: int) -> dict[str, Any]:
+    """The n² lattice written as FOLD (base plates included) and read back as a generic crease
+    pattern: analyse (branch, drive, path), the path's largest difference from the closed form
+    at the file's own frames, and (up to 36 plates) MuJoCo without gravity against the path
+    follower."""
+    import tempfile
+
+    from origami_sim.export import fold_document, write_fold
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.mjcf import Physical
+    from origami_sim.sheet import read_fold
+    from origami_sim.sheet_sim import simulate_sheet
+
+    lat = lattice(n)
+    end = folding_range(n, pattern).end
+    thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
+    st = forward(n, pattern, thetas)
+    doc, _ = fold_document(
+        lat.crease_pattern,
+        lat.mv_assignment(pattern),
+        list(st.positions),
+        base_faces=tuple(range(n)),
+        held_face=n // 2 if n % 2 else n // 2 - 1,
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "lattice.fold"
+        write_fold(f, doc)
+        sheet = read_fold(f)
+    t0 = time.perf_counter()
+    mech = SheetMechanism.build(sheet)
+    t_build = time.perf_counter() - t0
+    rs = mech.rigid
+    gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
+    to_gen = np.array([gen[frozenset(e)] for e in lat.crease_pattern.creases.tolist()])
+    diff = 0.0
+    compared = 0
+    for k in range(len(thetas)):
+        exact = np.zeros(rs.n_creases)
+        exact[to_gen] = st.fold[k]
+        signed = rs.mv != 0
+        if (np.sign(exact[signed]) != rs.mv[signed]).any():
+            continue  # a frame where creases have crossed flat: not on the file's-signs branch
+        got = mech.reference(exact[mech.drive.creases])  # from the nearest path point
+        diff = max(diff, float(np.abs(got - exact).max()) if got is not None else math.inf)
+        compared += 1
+    row: dict[str, Any] = {
+        "n": n,
+        "pattern": pattern,
+        "creases": rs.n_creases,
+        "dof": mech.dof()["folded"],
+        "analyse_s": t_build,
+        "end_reason": mech.path.end_reason,
+        "max_diff_vs_closed_form_rad": diff,
+        "frames_compared": f"{compared}/{len(thetas)}",
+    }
+    if n * n <= 36:
+        phys = Physical(gravity=False)
+        mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
+        res = simulate_sheet(mech, phys=phys)
+        row.update(
+            mujoco_stop=res.stop_reason,
+            mujoco_max_error_deg=math.degrees(res.max_fold_angle_error),
+            mujoco_loop_gap=float(res.loop_gap.max()),
+        )
+    return row
 
 
 def print_patterns(pt: dict[str, Any]) -> None:
@@ -767,6 +835,20 @@ def print_patterns(pt: dict[str, Any]) -> None:
             f"max err {r['max_fold_angle_error_deg']:.2e}°, loop gap {r['max_loop_gap']:.1e} "
             f"({r['stop_reason']})"
         )
+    print("  the n² lattice written as FOLD and read back as a crease pattern:")
+    for r in pt["lattice_fold"]:
+        line = (
+            f"    n = {r['n']:>2}, pattern {r['pattern']}: {r['creases']} creases, "
+            f"{r['dof']} DOF, analyse {r['analyse_s']:.2f} s ({r['end_reason']}); path vs "
+            f"closed form at the file's frames of its signs ({r['frames_compared']}) "
+            f"{r['max_diff_vs_closed_form_rad']:.1e} rad"
+        )
+        if "mujoco_stop" in r:
+            line += (
+                f"; MuJoCo (no gravity) {r['mujoco_max_error_deg']:.2e}° from the path follower, "
+                f"loop gap {r['mujoco_loop_gap']:.1e} ({r['mujoco_stop']})"
+            )
+        print(line)
 
 
 def main() -> None:
