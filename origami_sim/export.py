@@ -189,6 +189,34 @@ def fold_document(
     return doc, off
 
 
+def lattice_supports(n: int) -> dict[str, Any]:
+    """How the n² lattice is held, as :func:`fold_document` writes it: the bottom plates stay
+    in the base plane, free to turn about the pivots (``base_faces``), and the middle one (left
+    of the middle for even n) is the plate welded to the world (``held_face``)."""
+    return {"base_faces": tuple(range(n)), "held_face": n // 2 if n % 2 else n // 2 - 1}
+
+
+def lattice_fold_document(n: int, pattern: int, thetas: Array) -> dict[str, Any]:
+    """The n² lattice's FOLD document with its kinematic states at drive angles ``thetas``
+    [rad] (the closed form, symmetric drive; every one must exist) as its frames: what
+    ``origami-sim simulate`` writes, without the simulation."""
+    from origami_sim.kinematics.forward import forward
+    from origami_sim.trilattice import lattice
+
+    st = forward(n, pattern, np.asarray(thetas, dtype=float))
+    if not st.exists.all():
+        raise ValueError(f"no state of pattern {pattern} at some of the drive angles {thetas}")
+    lat = lattice(n)
+    doc, _ = fold_document(
+        lat.crease_pattern,
+        lat.mv_assignment(pattern),
+        list(st.positions),
+        title=f"{n * n}-plate mechanism, pattern {pattern}",
+        **lattice_supports(n),
+    )
+    return doc
+
+
 def write_fold(path: Path, doc: dict[str, Any]) -> None:
     path.write_text(json.dumps(doc, indent=1))
 

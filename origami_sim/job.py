@@ -366,7 +366,13 @@ def _write_files(
 
     A file is listed only if it was written and is not empty.
     """
-    from origami_sim.export import fold_document, plates_solids, write_angles_csv, write_fold
+    from origami_sim.export import (
+        fold_document,
+        lattice_supports,
+        plates_solids,
+        write_angles_csv,
+        write_fold,
+    )
     from origami_sim.plot import fold_angles_figure
 
     n, p = opt.n, opt.pattern
@@ -406,9 +412,7 @@ def _write_files(
         times=[float(meas.time[k]) for k in pick],
         side=opt.side,
         title=f"{n * n}-plate mechanism, pattern {p}",
-        # The bottom plates stay in the base plane, free to turn about the pivots.
-        base_faces=tuple(range(n)),
-        held_face=n // 2 if n % 2 else n // 2 - 1,
+        **lattice_supports(n),
     )
     write_fold(stage / "fold.fold", doc)
     files["fold"] = "fold.fold"

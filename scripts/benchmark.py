@@ -745,7 +745,7 @@ def _bench_lattice_fold(n: int, pattern: int) -> dict[str, Any]:
     follower."""
     import tempfile
 
-    from origami_sim.export import fold_document, write_fold
+    from origami_sim.export import lattice_fold_document, write_fold
     from origami_sim.folding import SheetMechanism
     from origami_sim.mjcf import Physical
     from origami_sim.sheet import read_fold
@@ -755,16 +755,9 @@ def _bench_lattice_fold(n: int, pattern: int) -> dict[str, Any]:
     end = folding_range(n, pattern).end
     thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
     st = forward(n, pattern, thetas)
-    doc, _ = fold_document(
-        lat.crease_pattern,
-        lat.mv_assignment(pattern),
-        list(st.positions),
-        base_faces=tuple(range(n)),
-        held_face=n // 2 if n % 2 else n // 2 - 1,
-    )
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "lattice.fold"
-        write_fold(f, doc)
+        write_fold(f, lattice_fold_document(n, pattern, thetas))
         sheet = read_fold(f)
     t0 = time.perf_counter()
     mech = SheetMechanism.build(sheet)

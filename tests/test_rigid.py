@@ -225,6 +225,15 @@ def test_envs_register_when_gymnasium_is_imported_after() -> None:
     assert out.stdout.strip() == "True True"
 
 
+def _write_lattice_fold(n: int, pattern: int, thetas: np.ndarray, folder: Path) -> Path:
+    """The n² lattice's FOLD export at drive angles ``thetas`` (its base plates included)."""
+    from origami_sim.export import lattice_fold_document, write_fold
+
+    f = folder / "lattice.fold"
+    write_fold(f, lattice_fold_document(n, pattern, thetas))
+    return f
+
+
 @pytest.mark.parametrize(
     ("n", "pattern"), [(2, 0), (3, 0), (3, 1), (4, 2), (5, 5), (5, 7), (15, 2916)]
 )
@@ -238,26 +247,15 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     n = 15 (315 creases, 14 DOF) is found only from the file's folded state (no local solve
     from flat finds its branch: :func:`rigid._descend`); n = 5 pattern 7 has two creases
     that cross flat along the lattice's own motion, and a motion of the file's signs."""
-    from origami_sim.export import fold_document, write_fold
     from origami_sim.kinematics.forward import forward
     from origami_sim.kinematics.interference import folding_range
     from origami_sim.trilattice import lattice
 
-    lat = lattice(n)
-    cp = lat.crease_pattern
+    cp = lattice(n).crease_pattern
     end = folding_range(n, pattern).end
     thetas = np.linspace(math.radians(58.0), end + 0.3 * (math.radians(58.0) - end), 4)
     st = forward(n, pattern, thetas)
-    doc, _ = fold_document(
-        cp,
-        lat.mv_assignment(pattern),
-        list(st.positions),
-        base_faces=tuple(range(n)),
-        held_face=n // 2 if n % 2 else n // 2 - 1,
-    )
-    f = tmp_path / "lattice.fold"
-    write_fold(f, doc)
-    sheet = read_fold(f)
+    sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
     rs = rigid.rigid_sheet(sheet)
     seed = rigid.find_branch(rs)
     gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
@@ -284,23 +282,14 @@ def test_descent_from_a_folded_state_names_creases_that_cross_flat(tmp_path: Pat
     file's folded state closes; followed back along the default drive, creases cross flat,
     and find_branch's refusal says so (checked here on the descent itself: the whole search
     takes over a minute)."""
-    from origami_sim.export import fold_document, write_fold
     from origami_sim.kinematics.forward import forward
     from origami_sim.trilattice import lattice
 
     n, pattern = 20, 441991
-    lat = lattice(n)
-    st = forward(n, pattern, np.radians([59.5, 57.0]))
-    assert (np.sign(st.fold[-1]) != lat.mv_assignment(pattern)).sum() == 28
-    doc, _ = fold_document(
-        lat.crease_pattern,
-        lat.mv_assignment(pattern),
-        list(st.positions),
-        base_faces=tuple(range(n)),
-        held_face=n // 2 - 1,
-    )
-    write_fold(tmp_path / "lattice.fold", doc)
-    rs = rigid.rigid_sheet(read_fold(tmp_path / "lattice.fold"))
+    thetas = np.radians([59.5, 57.0])
+    st = forward(n, pattern, thetas)
+    assert (np.sign(st.fold[-1]) != lattice(n).mv_assignment(pattern)).sum() == 28
+    rs = rigid.rigid_sheet(read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path)))
     known = rigid._known_fold(rs)
     assert known is not None
     got = rigid._descend(rs, known, rigid.SEED_EPS)
@@ -312,23 +301,14 @@ def test_dof_of_a_large_lattice_near_flat_is_n_minus_1(tmp_path: Path) -> None:
     """The n = 20 lattice read back as FOLD, 1° from flat: 19 DOF, though its smallest
     non-null singular values (3e-7 and 7e-7 of the largest) are below what the eigenvalues
     of JᵀJ resolve (the Gram route alone counted 21)."""
-    from origami_sim.export import fold_document, write_fold
     from origami_sim.kinematics.forward import forward
     from origami_sim.trilattice import lattice
 
     n, pattern = 20, 441991
-    lat = lattice(n)
-    cp = lat.crease_pattern
-    st = forward(n, pattern, np.array([math.radians(59.0)]))
-    doc, _ = fold_document(
-        cp,
-        lat.mv_assignment(pattern),
-        list(st.positions),
-        base_faces=tuple(range(n)),
-        held_face=n // 2 - 1,
-    )
-    write_fold(tmp_path / "lattice.fold", doc)
-    rs = rigid.rigid_sheet(read_fold(tmp_path / "lattice.fold"))
+    cp = lattice(n).crease_pattern
+    thetas = np.array([math.radians(59.0)])
+    st = forward(n, pattern, thetas)
+    rs = rigid.rigid_sheet(read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path)))
     gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
     exact = np.zeros(rs.n_creases)
     exact[[gen[frozenset(e)] for e in cp.creases.tolist()]] = st.fold[0]

@@ -65,23 +65,14 @@ def test_multi_dof_vertex_in_mujoco_matches_the_path_follower() -> None:
 
 
 def _lattice_fold_file(n: int, pattern: int, path: Path) -> Path:
-    """The n² lattice written as FOLD with its base plates (origami_sim:base_faces)."""
-    from origami_sim.export import fold_document, write_fold
-    from origami_sim.kinematics.forward import forward
+    """The n² lattice written as FOLD with its base plates (origami_sim:base_faces), from 58°
+    to 1° past its range end."""
+    from origami_sim.export import lattice_fold_document, write_fold
     from origami_sim.kinematics.interference import folding_range
-    from origami_sim.trilattice import lattice
 
-    lat = lattice(n)
     end = folding_range(n, pattern).end
-    st = forward(n, pattern, np.linspace(math.radians(58.0), end + math.radians(1.0), 4))
-    doc, _ = fold_document(
-        lat.crease_pattern,
-        lat.mv_assignment(pattern),
-        list(st.positions),
-        base_faces=tuple(range(n)),
-        held_face=n // 2 if n % 2 else n // 2 - 1,
-    )
-    write_fold(path, doc)
+    thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
+    write_fold(path, lattice_fold_document(n, pattern, thetas))
     return path
 
 
