@@ -205,8 +205,7 @@ class Layout:
         gauge_joint: name of the gauge hinge, if any.
         actuators: actuator names, in ctrl order.
         local_vertices: (F, 3, 3) each plate's vertices in its body frame [m].
-        home_qpos: {joint name: value} at home (the tree's hinges; carriers follow from them,
-            :func:`sheet_qpos`).
+        home_qpos: {joint name: value} at home.
     """
 
     bodies: tuple[str, ...]
