@@ -88,10 +88,10 @@ def _bench_path(n: int, p: int) -> dict[str, Any]:
 
 
 def _steps(model: Any, data: Any, k: int) -> None:
+    """k raw MuJoCo steps in one call (no Python between them: the rawest rate)."""
     import mujoco
 
-    for _ in range(k):
-        mujoco.mj_step(model, data)
+    mujoco.mj_step(model, data, nstep=k)
 
 
 def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, Any]:
