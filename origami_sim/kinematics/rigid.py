@@ -462,34 +462,67 @@ def residual(rs: RigidSheet, rho: Array) -> Array:
     return r
 
 
+def _base_terms(rs: RigidSheet) -> dict[str, NDArray[Any]]:
+    """What :func:`_base_rows` needs of the sheet, flattened over every (base plate, crease on
+    its tree path) pair and built once: the pair's base-plate row, crease, parent plate, the
+    crease's axis (signed for the child's side) and its first end, in the flat sheet."""
+    got = rs._cache.get("base_terms")
+    if isinstance(got, dict):
+        return got
+    X = rs.vertices3
+    idx, cs, pars, axes, ends = [], [], [], [], []
+    for i, chain in enumerate(rs.base_paths):
+        for c in chain.tolist():
+            child = _child_of(rs, c)
+            e = X[rs.crease_ends[c, 1]] - X[rs.crease_ends[c, 0]]
+            e = e / np.linalg.norm(e)
+            idx.append(i)
+            cs.append(c)
+            pars.append(int(rs.parent[child]))
+            axes.append(e if rs.left[child] else -e)
+            ends.append(X[rs.crease_ends[c, 0]])
+    k = np.array(idx, dtype=np.intp)
+    terms: dict[str, NDArray[Any]] = {
+        "pair_row": k,
+        "crease": np.array(cs, dtype=np.intp),
+        "parent": np.array(pars, dtype=np.intp),
+        "axis": np.array(axes, dtype=float).reshape(-1, 3),
+        "end": np.array(ends, dtype=float).reshape(-1, 3),
+        "first_vertex": np.array(
+            [rs.plate_vertices(p)[0] for p in rs.base_plates.tolist()], dtype=np.intp
+        ),
+        # Each pair fills its crease's column in the plate's three rows.
+        "rows": (3 * k[:, None] + np.arange(3)).T.ravel(),
+        "cols": np.tile(np.array(cs, dtype=np.intp), 3),
+    }
+    rs._cache["base_terms"] = terms
+    return terms
+
+
 def _base_rows(rs: RigidSheet, rho: Array) -> tuple[Array, sp.csr_matrix]:
     """Rows holding the base plates in the root's plane: for each, the tilt of its normal
     (R_p[0, 2], R_p[1, 2]) and the height of its first vertex [file units], with their
     Jacobian: every crease c on the plate's tree path turns it about its world axis ω_c
-    through a_c, so ∂R_p/∂ρ_c = [ω_c]× R_p and ∂x/∂ρ_c = ω_c × (x - a_c)."""
+    through a_c, so ∂R_p/∂ρ_c = [ω_c]× R_p and ∂x/∂ρ_c = ω_c × (x - a_c). (Vectorised over
+    every plate and crease: the closure of a large lattice's FOLD export calls it at every
+    solve.)"""
     R, t = plate_poses(rs, rho)
-    X = rs.vertices3
-    rows, cols, vals, res = [], [], [], []
-    for i, (p, chain) in enumerate(zip(rs.base_plates.tolist(), rs.base_paths, strict=True)):
-        Rp = R[p]
-        v = rs.plate_vertices(p)[0]
-        x = Rp @ X[v] + t[p]
-        res += [Rp[0, 2], Rp[1, 2], x[2]]
-        for c in chain.tolist():
-            child = _child_of(rs, c)
-            par = int(rs.parent[child])
-            e = X[rs.crease_ends[c, 1]] - X[rs.crease_ends[c, 0]]
-            e = e / np.linalg.norm(e)
-            w = R[par] @ (e if rs.left[child] else -e)
-            a = R[par] @ X[rs.crease_ends[c, 0]] + t[par]
-            dx = np.cross(w, x - a)
-            d02 = w[1] * Rp[2, 2] - w[2] * Rp[1, 2]
-            d12 = w[2] * Rp[0, 2] - w[0] * Rp[2, 2]
-            rows += [3 * i, 3 * i + 1, 3 * i + 2]
-            cols += [c, c, c]
-            vals += [d02, d12, dx[2]]
-    J = sp.csr_matrix((vals, (rows, cols)), shape=(3 * len(rs.base_plates), rs.n_creases))
-    return np.array(res), J
+    T = _base_terms(rs)
+    bp = rs.base_plates
+    Rb = R[bp]  # (B, 3, 3)
+    x = np.einsum("bij,bj->bi", Rb, rs.vertices3[T["first_vertex"]]) + t[bp]  # (B, 3)
+    res = np.stack([Rb[:, 0, 2], Rb[:, 1, 2], x[:, 2]], axis=1).ravel()
+    k, par = T["pair_row"], T["parent"]
+    Rpar = R[par]
+    w = np.einsum("mij,mj->mi", Rpar, T["axis"])  # (M, 3) crease axes, world
+    d = x[k] - (np.einsum("mij,mj->mi", Rpar, T["end"]) + t[par])  # x - a
+    Rk = Rb[k]
+    d02 = w[:, 1] * Rk[:, 2, 2] - w[:, 2] * Rk[:, 1, 2]
+    d12 = w[:, 2] * Rk[:, 0, 2] - w[:, 0] * Rk[:, 2, 2]
+    dz = w[:, 0] * d[:, 1] - w[:, 1] * d[:, 0]  # (ω × (x - a))_z
+    vals = np.concatenate([d02, d12, dz])
+    J = sp.csr_matrix((vals, (T["rows"], T["cols"])), shape=(3 * len(bp), rs.n_creases))
+    return res, J
 
 
 def _child_of(rs: RigidSheet, c: int) -> int:
