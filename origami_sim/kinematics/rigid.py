@@ -949,7 +949,8 @@ def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 3
         peak = float(np.abs(x).max())
         short = np.where(signed, np.maximum(margin * peak - m * x, 0.0), 0.0)  # > 0: wrong
         _, A = system(x)
-        _, sv, vt = np.linalg.svd(A)
+        # Only Vᵀ is needed: the full U of a tall A (rows >= columns) costs most of the SVD.
+        _, sv, vt = np.linalg.svd(A, full_matrices=A.shape[0] < A.shape[1])
         rank = int((sv > RANK_RTOL * sv[0]).sum())
         T = vt[rank:].T  # tangent of the solution set (scale fixed by the pin)
         if T.shape[1] == 0:
