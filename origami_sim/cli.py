@@ -190,6 +190,8 @@ def _analyze_sheet(args: argparse.Namespace, sheet: Any) -> int:
         )
         + " at fold parameter 1"
     )
+    if dr.get("note"):
+        print(f"  ({dr['note']})")
     print(
         f"Range: ends at fold parameter {rg['end_fold']:.4f} ({rg['end_reason']}: "
         f"{rg['end_detail']}); largest fold angle there {rg['max_fold_angle_deg']:.2f}°"

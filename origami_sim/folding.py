@@ -89,7 +89,23 @@ class SheetMechanism:
             if drive_creases is None
             else kin.user_drive(rs, seed, drive_creases)
         )
-        path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
+        try:
+            path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
+        except kin.NotRigidlyFoldable:
+            if drive.source != "file":
+                raise
+            # The seed folds every crease with its sign, but no state near flat lies on the
+            # straight line of driving creases to the file's targets with those signs (a
+            # multi-DOF sheet whose motion to its folded state curves in the driving creases:
+            # the n = 6 lattice, patterns 13 and 18). Follow the branch's own direction.
+            drive = kin.branch_drive(
+                seed,
+                drive.creases,
+                "the file's targets (edges_foldAngle) lie off every straight line of driving "
+                "creases from flat that keeps each crease's sign; the drive follows the "
+                "branch's own direction instead, which need not reach the file's state",
+            )
+            path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
         return cls(sheet, rs, path.seed, drive, path, fold_limit)
 
     @property
@@ -157,6 +173,7 @@ class SheetMechanism:
                 "creases": list(self.driving_names),
                 "targets_deg": [math.degrees(float(v)) for v in self.drive.targets],
                 "source": self.drive.source,
+                "note": self.drive.note or None,
             },
             "range": {
                 "end_reason": p.end_reason,

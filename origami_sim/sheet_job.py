@@ -110,6 +110,8 @@ def _run(
         )
         + f"; the motion ends at fold {mech.path.end_t:.4f} ({mech.path.end_detail})",
     )
+    if mech.drive.note:
+        _say(opt, f"  ({mech.drive.note})")
     recorder = _recorder(opt, mech, phys)
     stream = None if (opt.quiet or opt.json) else sys.stderr
     progress = Progress(stream, 0.0, mech.path.end_t, what="fold", degrees=False)

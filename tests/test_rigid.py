@@ -276,6 +276,35 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
         assert np.abs(got - exact).max() <= 1e-9
 
 
+def test_a_drive_off_the_files_targets_where_no_straight_drive_reaches_them(
+    tmp_path: Path,
+) -> None:
+    """n = 6 pattern 13: the seed folds every crease with its sign, but no state near flat
+    lies on a straight line of driving creases to the file's targets with those signs (the
+    line from the file's state crosses flat), so following the file's drive is refused. The
+    mechanism is then driven along the branch's own direction, and says why."""
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.kinematics.interference import folding_range
+
+    n, pattern = 6, 13
+    end = folding_range(n, pattern).end
+    thetas = np.linspace(math.radians(58.0), end + 0.3 * (math.radians(58.0) - end), 4)
+    sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
+    rs = rigid.rigid_sheet(sheet)
+    seed = rigid.find_branch(rs)
+    assert rigid._signs_ok(rs, seed.fold, rigid.SEED_EPS)
+    file_drive = rigid.default_drive(rs, seed)
+    assert file_drive.source == "file" and len(file_drive.creases) == n - 1
+    with pytest.raises(rigid.NotRigidlyFoldable, match="cross flat on the way"):
+        rigid.follow(rs, file_drive, seed)
+    mech = SheetMechanism.build(sheet)
+    assert mech.drive.source == "branch" and "edges_foldAngle" in mech.drive.note
+    assert mech.summary()["drive"]["note"] == mech.drive.note
+    assert np.array_equal(mech.drive.creases, file_drive.creases)
+    assert max(rigid.closure_error(rs, x) for x in mech.path.fold) < 1e-9
+    assert mech.path.t[-1] > 0.5  # it folds well away from flat
+
+
 def test_descent_from_a_folded_state_names_creases_that_cross_flat(tmp_path: Path) -> None:
     """n = 20 pattern 441991: 28 of its creases change sign 0.8° from flat along the lattice's
     motion, so the FOLD file's assignment (its folded state's signs) is not the motion's. The

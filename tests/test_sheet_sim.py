@@ -106,20 +106,21 @@ def test_base_plates_are_held_in_their_plane_in_mujoco(
 
 def test_unstable_gravity_hold_of_a_multi_drive_sheet_is_found_and_named(tmp_path: Path) -> None:
     """The n = 5 lattice read back from FOLD, under gravity: its home (2° folded) is an
-    unstable equilibrium of the four crease servos (two driving creases rise while two fall,
-    not the ramp's direction). The hold's Jacobian says so (largest eigenvalue of -∂h/∂q
-    above 1), the run falls back towards flat, and its stop says why and what to change;
-    without gravity the same file follows its branch."""
+    unstable equilibrium of the four crease servos (the unstable motion need not be the
+    ramp's). The hold's Jacobian says so (largest eigenvalue of -∂h/∂q above 1), a 1 s hold
+    at home falls back towards flat, and its stop says why and what to change; without
+    gravity the same hold stays."""
     sheet = read_fold(_lattice_fold_file(5, 5, tmp_path / "lattice.fold"))
     phys = Physical()
     mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
-    res = simulate_sheet(mech, phys=phys, t_end=0.3)
-    assert res.gravity_stiffness > 1.5
+    home_t = from_sheet(mech).home_t
+    res = simulate_sheet(mech, phys=phys, t_end=home_t, settle=1.0)  # hold at home for 1 s
+    assert res.gravity_stiffness > 1.0
     assert res.stop_reason == "left_branch"
     assert "fell back towards flat" in res.stop_detail
     assert "--no-gravity" in res.stop_detail
     assert res.summary()["gravity_to_servo_stiffness"] == res.gravity_stiffness
-    calm = simulate_sheet(mech, phys=Physical(gravity=False), t_end=0.3)
+    calm = simulate_sheet(mech, phys=Physical(gravity=False), t_end=home_t, settle=1.0)
     assert calm.stop_reason == "target"
     assert calm.max_fold_angle_error < math.radians(TARGET_DEG)
     assert math.isnan(calm.gravity_stiffness)

@@ -1001,9 +1001,11 @@ def _seed_system(
         blocks.append(sp.csr_matrix(([1.0], ([0], [pin])), shape=(1, C)))
         if ray is not None:
             D, dirs = ray
-            lam = u[C]
+            # The ray's scale exp(λ), clipped as the creases' own are (a wild LM step must
+            # not overflow).
+            lam = math.exp(float(np.clip(u[C], -50, 50)))
             dn = dirs / np.linalg.norm(dirs)
-            res.append((rho[D] - eps * math.exp(lam) * dn) / eps)
+            res.append((rho[D] - eps * lam * dn) / eps)
             Jr = sp.csr_matrix((drho[D] / eps, (np.arange(len(D)), D)), shape=(len(D), C))
             blocks.append(Jr)
         J = sp.vstack(blocks).tocsr()
@@ -1011,7 +1013,7 @@ def _seed_system(
             D, dirs = ray
             dn = dirs / np.linalg.norm(dirs)
             col = np.zeros(J.shape[0])
-            col[-len(D) :] = -math.exp(u[C]) * dn
+            col[-len(D) :] = -math.exp(float(np.clip(u[C], -50, 50))) * dn
             J = sp.hstack([J, sp.csr_matrix(col[:, None])]).tocsr()
         return np.concatenate(res), J
 
@@ -1236,11 +1238,13 @@ class SheetDrive:
         targets: (d,) target fold angles [rad].
         source: "file" (edges_foldAngle), "user" (--drive-crease) or "branch" (the seed's
             direction, the largest reaching 180°).
+        note: why this drive, where it is not the documented default (else "").
     """
 
     creases: NDArray[np.intp]
     targets: Array
     source: str
+    note: str = ""
 
 
 def _pivots(N: Array, prefer: NDArray[np.bool_]) -> list[int]:
@@ -1272,9 +1276,14 @@ def default_drive(rs: RigidSheet, seed: Seed) -> SheetDrive:
     D = np.array(sorted(_pivots(N, has_t if has_t.any() else moving)), dtype=np.intp)
     if has_t[D].all():
         return SheetDrive(D, rs.target[D], "file")
-    # Along the seed's direction, the largest driving crease reaching 180° at t = 1.
+    return branch_drive(seed, D)
+
+
+def branch_drive(seed: Seed, D: NDArray[np.intp], note: str = "") -> SheetDrive:
+    """Driving creases D along the seed's own direction, the largest reaching 180° at t = 1
+    (the seed is on this drive's line by construction)."""
     scale = math.pi / float(np.abs(seed.fold[D]).max())
-    return SheetDrive(D, seed.fold[D] * scale, "branch")
+    return SheetDrive(D, seed.fold[D] * scale, "branch", note)
 
 
 def user_drive(rs: RigidSheet, seed: Seed, spec: dict[str, float]) -> SheetDrive:
@@ -1441,12 +1450,8 @@ def follow(
     nz = ~zero
     ratios = seed.fold[D[nz]] / tgt[nz]
     held_flat = bool(np.all(np.abs(seed.fold[D[zero]]) <= 1e-12))
-    if (
-        len(D) > 1
-        or ratios[0] <= 0
-        or not held_flat
-        or not np.allclose(ratios, ratios[0], rtol=1e-9)
-    ):
+    # A seed already on the drive's line (a branch drive is built from it) starts as it is.
+    if ratios[0] <= 0 or not held_flat or not np.allclose(ratios, ratios[0], rtol=1e-9):
         seed = find_branch(rs, ray=(D, tgt), start=seed.fold)
         ratios = seed.fold[D[nz]] / tgt[nz]
         if (ratios <= 0).any():
