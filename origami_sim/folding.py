@@ -101,9 +101,9 @@ class SheetMechanism:
             drive = kin.branch_drive(
                 seed,
                 drive.creases,
-                "the file's targets (edges_foldAngle) lie off every straight line of driving "
-                "creases from flat that keeps each crease's sign; the drive follows the "
-                "branch's own direction instead, which need not reach the file's state",
+                "no state near flat on the driving creases' straight line to the file's "
+                "targets (edges_foldAngle) folds every crease with its sign; the drive follows "
+                "the branch's own direction instead, which need not reach the file's state",
             )
             path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
         return cls(sheet, rs, path.seed, drive, path, fold_limit)
