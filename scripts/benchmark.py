@@ -798,6 +798,53 @@ def _bench_lattice_fold(n: int, pattern: int) -> dict[str, Any]:
     return row
 
 
+def bench_fold_sweep(sizes: tuple[int, ...] = (6, 7)) -> dict[str, Any]:
+    """Every pattern of the n² lattice written as FOLD (its kinematic states from 58° to past
+    its range end) and read back as a crease pattern: which the FOLD route analyses (branch,
+    drive, path) and which it refuses, and whether the pattern's creases cross flat along
+    the lattice's own motion (then the file's assignment, its folded state's signs, is not the
+    motion's)."""
+    import tempfile
+
+    from origami_sim.export import lattice_fold_document, write_fold
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.kinematics.rigid import NotRigidlyFoldable
+    from origami_sim.sheet import read_fold
+
+    out = []
+    for n in sizes:
+        lat = lattice(n)
+        rows: dict[str, list[int]] = {}
+        for p in range(2 ** (n - 1)):
+            end = folding_range(n, p).end
+            thetas = np.linspace(math.radians(58.0), end + 0.3 * (math.radians(58.0) - end), 4)
+            st = forward(n, p, thetas)
+            crosses = bool((np.sign(st.fold[-1]) != lat.mv_assignment(p)).any())
+            with tempfile.TemporaryDirectory() as tmp:
+                f = Path(tmp) / "lattice.fold"
+                write_fold(f, lattice_fold_document(n, p, thetas))
+                sheet = read_fold(f)
+            try:
+                mech = SheetMechanism.build(sheet)
+                key = f"analysed, drive from the {mech.drive.source}"
+            except NotRigidlyFoldable:
+                key = "refused"
+            key += ", creases cross flat" if crosses else ""
+            rows.setdefault(key, []).append(p)
+        out.append({"n": n, "patterns": 2 ** (n - 1), "outcomes": rows})
+    return {"sizes": out}
+
+
+def print_fold_sweep(res: dict[str, Any]) -> None:
+    print("\nThe n² lattice's FOLD export of every pattern, read back as a crease pattern")
+    for r in res["sizes"]:
+        done = sum(len(v) for k, v in r["outcomes"].items() if k.startswith("analysed"))
+        print(f"  n = {r['n']}: {done} of {r['patterns']} analysed")
+        for k, v in sorted(r["outcomes"].items()):
+            shown = ", ".join(str(p) for p in v[:12]) + (", ..." if len(v) > 12 else "")
+            print(f"    {k}: {len(v)} ({shown})")
+
+
 def print_patterns(pt: dict[str, Any]) -> None:
     b, m, tr = pt["miura_big"], pt["miura_mid"], pt["triangulated"]
     print("\nAny crease pattern (rigid-folding kinematics, sparse Jacobian, SuperLU)")
@@ -853,9 +900,10 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "viewer", "memory", "vector", "large"),
+        choices=("patterns", "foldsweep", "viewer", "memory", "vector", "large"),
         default=None,
-        help="run one section only (patterns: any crease pattern)",
+        help="run one section only (patterns: any crease pattern; foldsweep: every lattice "
+        "pattern read back from FOLD)",
     )
     args = ap.parse_args()
     if args.only is not None:
@@ -865,6 +913,7 @@ def main() -> None:
             "large": (bench_large, print_large),
             "memory": (bench_memory, print_memory),
             "patterns": (bench_patterns, print_patterns),
+            "foldsweep": (bench_fold_sweep, print_fold_sweep),
             "viewer": (bench_viewer, None),
         }
         run, show = sections[args.only]
