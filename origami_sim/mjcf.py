@@ -1230,22 +1230,37 @@ def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array
     """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, and each
     base carrier where its plate is (the plate's in-plane offset and turn from the flat
     sheet, read from the tree's forward kinematics)."""
+    if not layout.carriers:
+        return _tree_qpos(model, layout, fold)
+    return _sheet_state(model, layout, fold)[0]
+
+
+def _tree_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
+    """qpos0 with the tree's hinges at fold angles ``fold``."""
     qpos = model.qpos0.copy()
     for c, jn in layout.tree_creases.items():
         qpos[model.joint(jn).qposadr[0]] = float(fold[c])
-    if layout.carriers:
-        data = mujoco.MjData(model)
-        data.qpos[:] = qpos
-        mujoco.mj_kinematics(model, data)
-        for p, joints in layout.carriers.items():
-            b = model.body(layout.bodies[p]).id
-            R = data.xmat[b].reshape(3, 3)
-            origin = model.body(names.base_carrier(plate_name(p))).id
-            move = data.xpos[b] - model.body_pos[origin]
-            values = (float(move[0]), float(move[1]), math.atan2(R[1, 0], R[0, 0]))
-            for jn, v in zip(joints, values, strict=True):
-                qpos[model.joint(jn).qposadr[0]] = v
     return qpos
+
+
+def _sheet_state(
+    model: mujoco.MjModel, layout: SheetLayout, fold: Array
+) -> tuple[Array, mujoco.MjData]:
+    """:func:`sheet_qpos` and MjData with the plates' poses there (mj_kinematics: the plates
+    hang from the tree only, so the carriers do not move them)."""
+    qpos = _tree_qpos(model, layout, fold)
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    for p, joints in layout.carriers.items():
+        b = model.body(layout.bodies[p]).id
+        R = data.xmat[b].reshape(3, 3)
+        origin = model.body(names.base_carrier(plate_name(p))).id
+        move = data.xpos[b] - model.body_pos[origin]
+        values = (float(move[0]), float(move[1]), math.atan2(R[1, 0], R[0, 0]))
+        for jn, v in zip(joints, values, strict=True):
+            qpos[model.joint(jn).qposadr[0]] = v
+    return qpos, data
 
 
 def sheet_basis(
@@ -1263,9 +1278,7 @@ def sheet_basis(
     if layout.carriers:
         # Each carrier moves with its plate: the plate body's in-plane velocity at its origin
         # (where the carrier's is) and its turn rate, from the tree's Jacobian.
-        data = mujoco.MjData(model)
-        data.qpos[:] = sheet_qpos(model, layout, fold)
-        mujoco.mj_kinematics(model, data)
+        _, data = _sheet_state(model, layout, fold)
         mujoco.mj_comPos(model, data)
         jacp = np.zeros((3, model.nv))
         jacr = np.zeros((3, model.nv))

@@ -464,8 +464,8 @@ def residual(rs: RigidSheet, rho: Array) -> Array:
 
 def _base_terms(rs: RigidSheet) -> dict[str, NDArray[Any]]:
     """What :func:`_base_rows` needs of the sheet, flattened over every (base plate, crease on
-    its tree path) pair and built once: the pair's base-plate row, crease, parent plate, the
-    crease's axis (signed for the child's side) and its first end, in the flat sheet."""
+    its tree path) pair and built once: the pair's base-plate row, parent plate, the crease's
+    axis (signed for the child's side) and its first end, in the flat sheet."""
     got = rs._cache.get("base_terms")
     if isinstance(got, dict):
         return got
@@ -484,7 +484,6 @@ def _base_terms(rs: RigidSheet) -> dict[str, NDArray[Any]]:
     k = np.array(idx, dtype=np.intp)
     terms: dict[str, NDArray[Any]] = {
         "pair_row": k,
-        "crease": np.array(cs, dtype=np.intp),
         "parent": np.array(pars, dtype=np.intp),
         "axis": np.array(axes, dtype=float).reshape(-1, 3),
         "end": np.array(ends, dtype=float).reshape(-1, 3),
@@ -991,6 +990,8 @@ def _seed_system(
         ex = np.exp(np.clip(x, -50, 50))
         return np.where(signed, eps * m * ex, eps * x), np.where(signed, eps * m * ex, eps)
 
+    dn = None if ray is None else ray[1] / np.linalg.norm(ray[1])
+
     def fun(u: Array) -> tuple[Array, sp.csr_matrix]:
         rho, drho = rho_of(u)
         r, J = closure(rs, rho)
@@ -999,22 +1000,18 @@ def _seed_system(
         # Scale: one crease (a sparse row: a dense one would fill the normal equations in).
         res.append(np.array([u[pin] - (0.0 if signed[pin] else 1.0)]))
         blocks.append(sp.csr_matrix(([1.0], ([0], [pin])), shape=(1, C)))
-        if ray is not None:
-            D, dirs = ray
-            # The ray's scale exp(λ), clipped as the creases' own are (a wild LM step must
-            # not overflow).
-            lam = math.exp(float(np.clip(u[C], -50, 50)))
-            dn = dirs / np.linalg.norm(dirs)
-            res.append((rho[D] - eps * lam * dn) / eps)
-            Jr = sp.csr_matrix((drho[D] / eps, (np.arange(len(D)), D)), shape=(len(D), C))
-            blocks.append(Jr)
+        if ray is None or dn is None:
+            return np.concatenate(res), sp.vstack(blocks).tocsr()
+        D = ray[0]
+        # The ray's scale exp(λ), clipped as the creases' own are (a wild LM step must not
+        # overflow).
+        lam = math.exp(float(np.clip(u[C], -50, 50)))
+        res.append((rho[D] - eps * lam * dn) / eps)
+        blocks.append(sp.csr_matrix((drho[D] / eps, (np.arange(len(D)), D)), shape=(len(D), C)))
         J = sp.vstack(blocks).tocsr()
-        if ray is not None:
-            D, dirs = ray
-            dn = dirs / np.linalg.norm(dirs)
-            col = np.zeros(J.shape[0])
-            col[-len(D) :] = -math.exp(float(np.clip(u[C], -50, 50))) * dn
-            J = sp.hstack([J, sp.csr_matrix(col[:, None])]).tocsr()
+        col = np.zeros(J.shape[0])
+        col[-len(D) :] = -lam * dn
+        J = sp.hstack([J, sp.csr_matrix(col[:, None])]).tocsr()
         return np.concatenate(res), J
 
     return rho_of, fun
