@@ -275,18 +275,21 @@ def _vector_rows(
             for _ in range(kk):
                 v.unwrapped._run_physics(everyone)
 
-        best = {"single": math.inf, "raw": math.inf, "vector": math.inf, "pool": math.inf}
+        rollout_fn = _rollout_physics(v.unwrapped, kk)
+        best = {k: math.inf for k in ("single", "raw", "vector", "pool", "rollout")}
         for _ in range(rounds):
             for name, fn in (
                 ("single", single_fn),
                 ("raw", raw_fn),
                 ("vector", vec_fn),
                 ("pool", pool_fn),
+                ("rollout", rollout_fn),
             ):
                 best[name] = min(best[name], best_of(fn, 1))
         v.close()
         single, raw = k / best["single"], k / best["raw"]
         rate, pool = n * kk / best["vector"], n * kk / best["pool"]
+        rollout = n * kk / best["rollout"]
         singles.append(single)
         raws.append(raw)
         rows.append(
@@ -299,6 +302,9 @@ def _vector_rows(
                 # The ceiling here: the same threads stepping the same N physics, no task code.
                 "physics_vs_single_physics": pool / raw,
                 "overhead_vs_physics": pool / rate - 1,
+                # The alternative the env could step with: MuJoCo's own persistent pool.
+                "rollout_physics_steps_per_s": rollout,
+                "rollout_vs_pool": rollout / pool,
                 # Ideal on this machine: raw physics on every core (2 here) in parallel.
                 "overhead_vs_ideal": raw * min(n, os.cpu_count() or 1) / rate - 1,
             }
@@ -536,6 +542,52 @@ def bench_memory(plates: int = 400) -> dict[str, Any]:
     return {"plates": plates, "target_mb": 1024, "rows": rows}
 
 
+def _rollout_physics(vec: Any, kk: int) -> Callable[[], None]:
+    """kk control steps of the vector env's N physics through ``mujoco.rollout``'s persistent
+    thread pool instead of the env's threads: each env's state, warm start and controls in,
+    frame_skip steps, the end state back into its MjData and its kinematics (what the
+    measurement reads).
+
+    The env cannot step this way and stay bit-identical to N single envs: rollout returns no
+    warm start, so the next control step's solver would start elsewhere. This measures what
+    the switch would buy."""
+    import mujoco
+    from mujoco import rollout
+
+    envs = vec.envs
+    m, fs, n = envs[0].model, envs[0].frame_skip, len(envs)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state0 = np.empty((n, mujoco.mj_stateSize(m, spec)))
+    warm = np.empty((n, m.nv))
+    ctrl = np.empty((n, fs, m.nu))
+    out = np.empty((n, fs, state0.shape[1]))
+    threads = vec._threads
+    scratch = [mujoco.MjData(m) for _ in range(threads)]
+    pool = rollout.Rollout(nthread=threads)
+
+    def run() -> None:
+        for _ in range(kk):
+            for i, e in enumerate(envs):
+                mujoco.mj_getState(m, e.data, state0[i], spec)
+                warm[i] = e.data.qacc_warmstart
+                ctrl[i] = e.data.ctrl
+            pool.rollout(
+                [m] * n,
+                scratch,
+                state0,
+                ctrl,
+                nstep=fs,
+                initial_warmstart=warm,
+                state=out,
+                skip_checks=True,
+            )
+            for i, e in enumerate(envs):
+                mujoco.mj_setState(m, e.data, out[i, -1], spec)
+                mujoco.mj_kinematics(m, e.data)
+
+    return run
+
+
 def print_vector(vec: dict[str, Any]) -> None:
     print(
         f"\nNative vector env (make_vec vector_entry_point, nine plates, analytic info off): "
@@ -547,7 +599,9 @@ def print_vector(vec: dict[str, Any]) -> None:
             f"  N = {r['num_envs']:>2}: {r['env_steps_per_s']:6.0f} env steps/s = "
             f"{r['vs_single']:.2f}x the single env (target >= 1.8x at N >= 2); its physics "
             f"alone {r['physics_vs_single_physics']:.2f}x one env's, "
-            f"{100 * r['overhead_vs_physics']:.0f}% faster than the env (target <= 15%)"
+            f"{100 * r['overhead_vs_physics']:.0f}% faster than the env (target <= 15%); "
+            f"mujoco.rollout's pool on the same states {r['rollout_vs_pool']:.2f}x the env's "
+            "threads"
         )
     print_sheet_vector(vec["sheet"])
 
