@@ -84,6 +84,12 @@ class SheetMechanism:
         """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError)."""
         rs = kin.rigid_sheet(sheet)
         seed = kin.find_branch(rs)
+        # A seed reached from the file's folded state along a curve (no straight drive keeps
+        # every sign there) is driven back along that curve to the file's state.
+        curved = kin.curve_drive(rs, seed) if drive_creases is None else None
+        if curved is not None:
+            path = kin.follow(rs, drive=curved, seed=seed, fold_limit=fold_limit)
+            return cls(sheet, rs, path.seed, curved, path, fold_limit)
         drive = (
             kin.default_drive(rs, seed)
             if drive_creases is None
@@ -97,7 +103,13 @@ class SheetMechanism:
             # The seed folds every crease with its sign, but no state near flat lies on the
             # straight line of driving creases to the file's targets with those signs (a
             # multi-DOF sheet whose motion to its folded state curves in the driving creases:
-            # the n = 6 lattice, patterns 13 and 18). Follow the branch's own direction.
+            # the n = 6 lattice, patterns 13 and 18). Drive along a curve from the file's
+            # state back to flat, where one keeps every sign; else the branch's own direction.
+            back = kin.curve_seed(rs) if seed.curve is None else None  # else: tried above
+            curved = kin.curve_drive(rs, back) if back is not None else None
+            if curved is not None and back is not None:
+                path = kin.follow(rs, drive=curved, seed=back, fold_limit=fold_limit)
+                return cls(sheet, rs, path.seed, curved, path, fold_limit)
             drive = kin.branch_drive(
                 seed,
                 drive.creases,
@@ -139,7 +151,7 @@ class SheetMechanism:
             k = int(np.clip(np.searchsorted(ts, t), 1, len(ts) - 1))
             w = (t - ts[k - 1]) / max(ts[k] - ts[k - 1], 1e-300)
             guess = (1 - w) * self.path.fold[k - 1] + w * self.path.fold[k]
-        x = kin.reference_at(self.rigid, self.drive, t * self.drive.targets, guess)
+        x = kin.reference_at(self.rigid, self.drive, self.drive.at(t), guess)
         if x is None:  # pragma: no cover - the path holds it
             raise OrigamiError(f"no state of the branch at fold parameter {t:g}")
         return x

@@ -328,12 +328,13 @@ def simulate_sheet(
         duration = _positive("duration", duration)
     desc = from_sheet(mech, HOME_FOLD)
     path = mech.path
-    tgt = mech.drive.targets
-    speed_per_t = float(np.abs(tgt).max())  # driving-crease radians per unit fold parameter
+    drive = mech.drive
+    speed_per_t = drive.speed  # the fastest driving crease's radians per unit fold parameter
     if t_end is None:
         if path.end_reason == "lock":
             t_end = path.end_t - LOCK_STOP_MARGIN / speed_per_t
-        elif path.end_reason == "target":
+        elif path.end_reason in ("target", "crease_flat"):
+            # Nothing physical stops the sheet where a crease returns to flat: stop there.
             t_end = path.end_t
         else:
             t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
@@ -353,7 +354,7 @@ def simulate_sheet(
     act_qadr = model.jnt_qposadr[act_jnt]
     start = np.array(data.qpos[act_qadr], dtype=float)
     hold = np.array(data.ctrl, dtype=float) - start
-    goal = tgt * t_end
+    goal = drive.at(t_end)
     # The gravity hold at the goal, where the branch has a state there.
     hold_goal = hold
     t_goal = min(t_end, path.end_t)
@@ -364,8 +365,20 @@ def simulate_sheet(
         sheet_qpos(model, layout, goal_state),
         sheet_basis(model, layout, desc, goal_state),
     )
-    span = float(np.abs(goal - start).max())
     rate = quasi_static_rate(rs.n_plates) if rate is None else rate
+    via = None
+    if drive.via_t is None:
+        span = float(np.abs(goal - start).max())
+    else:
+        # A curved drive (waypoints): the targets follow it, t uniform in time, so that its
+        # fastest segment moves at the rate; home's servo offset fades out along the ramp.
+        span = (t_end - desc.home_t) * speed_per_t
+        offset = start - drive.at(desc.home_t)
+        t_home, t_span = desc.home_t, t_end - desc.home_t
+
+        def via(frac: float) -> Array:
+            return drive.at(t_home + t_span * frac) + offset * (1.0 - frac)
+
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
     watch = _SheetWatch(mech, probe, desc.home_fold)
     plate_names = watch.plate_names
@@ -403,7 +416,7 @@ def simulate_sheet(
         data,
         probe.body_ids,
         watch,
-        Ramp(start, goal, hold, hold_goal, ramp, settle),
+        Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0),
         fold_limit=phys.fold_limit,
         sample_every=max(1, round(sample_dt / phys.dt)),
         record=record,

@@ -109,7 +109,11 @@ class Watch(Protocol):
 @dataclass(frozen=True)
 class Ramp:
     """Servo targets from ``start`` to ``goal`` in ``ramp`` seconds, then ``settle`` held; the
-    control adds a gravity-holding offset moving from ``hold`` to ``hold_goal`` alike."""
+    control adds a gravity-holding offset moving from ``hold`` to ``hold_goal`` alike.
+
+    ``via`` (a curved drive): the targets at each fraction of the ramp in [0, 1] instead of
+    the straight line (via(0) = start, via(1) = goal), its fastest target moving at
+    ``via_rate`` [rad/s]."""
 
     start: Array
     goal: Array
@@ -117,12 +121,22 @@ class Ramp:
     hold_goal: Array
     ramp: float
     settle: float
+    via: Callable[[float], Array] | None = None
+    via_rate: float = 0.0
 
     @property
     def rate(self) -> float:
         """Speed of the fastest target [rad/s]."""
+        if self.via is not None:
+            return self.via_rate
         span = float(np.abs(self.goal - self.start).max()) if self.goal.size else 0.0
         return span / self.ramp if self.ramp > 0 else 0.0
+
+    def targets(self, frac: float) -> Array:
+        """The servo targets at fraction ``frac`` of the ramp [rad]."""
+        if self.via is not None:
+            return self.via(frac)
+        return self.start + (self.goal - self.start) * frac
 
 
 @dataclass
@@ -192,7 +206,7 @@ def fold_loop(
     while step < max_steps:
         step += 1
         frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
-        target = ramp.start + (ramp.goal - ramp.start) * frac
+        target = ramp.targets(frac)
         data.ctrl[:] = target + ramp.hold + (ramp.hold_goal - ramp.hold) * frac
         mujoco.mj_step(model, data)
         bad = health.diverged(data)

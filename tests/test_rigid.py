@@ -276,13 +276,14 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
         assert np.abs(got - exact).max() <= 1e-9
 
 
-def test_a_drive_off_the_files_targets_where_no_straight_drive_reaches_them(
+def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     tmp_path: Path,
 ) -> None:
     """n = 6 pattern 13: the seed folds every crease with its sign, but no state near flat
     lies on a straight line of driving creases to the file's targets with those signs (the
-    line from the file's state crosses flat), so following the file's drive is refused. The
-    mechanism is then driven along the branch's own direction, and says why."""
+    line from the file's state crosses flat), so following the file's drive is refused. A
+    curve from the file's state back to flat keeps every sign (rigid._descend_curved): the
+    mechanism is driven along it, through waypoints, to the file's state, and says why."""
     from origami_sim.folding import SheetMechanism
     from origami_sim.kinematics.interference import folding_range
 
@@ -298,19 +299,59 @@ def test_a_drive_off_the_files_targets_where_no_straight_drive_reaches_them(
     with pytest.raises(rigid.NotRigidlyFoldable, match="cross flat on the way"):
         rigid.follow(rs, file_drive, seed)
     mech = SheetMechanism.build(sheet)
+    drive = mech.drive
+    assert drive.source == "file" and drive.via_t is not None and drive.via is not None
+    assert "waypoints" in drive.note and mech.summary()["drive"]["note"] == drive.note
+    assert len(drive.creases) == n - 1
+    # The polyline: flat at 0, through every waypoint, the file's own targets at 1.
+    assert np.allclose(drive.at(0.0), 0.0)
+    for tk, wk in zip(drive.via_t, drive.via, strict=True):
+        assert np.allclose(drive.at(float(tk)), wk)
+    assert np.allclose(drive.at(1.0), rs.target[drive.creases])
+    # The path reaches the file's folded state, exact and with every sign all the way.
+    p = mech.path
+    assert p.end_reason == "target"
+    assert np.abs(p.fold[-1] - rs.target).max() < math.radians(1e-4)
+    assert max(rigid.closure_error(rs, x) for x in p.fold) < 1e-9
+    signed = rs.mv != 0
+    assert (np.sign(p.fold[:, signed]) == rs.mv[signed]).all()
+    assert set(np.round(drive.via_t, 12)) <= set(np.round(p.t, 12))  # a point at each corner
+
+
+def test_the_range_ends_where_a_crease_returns_to_flat(tmp_path: Path) -> None:
+    """n = 7 pattern 24: every crease changes sign along the lattice's own motion, and no
+    curve from the file's state to flat keeps the signs, so the mechanism is driven along its
+    branch's own direction; that branch brings a crease back to flat at t ~ 0.57, where the
+    motion of the assignment ends (before, the path went on with crossed creases)."""
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.kinematics.interference import folding_range
+
+    n, pattern = 7, 24
+    end = folding_range(n, pattern).end
+    thetas = np.linspace(math.radians(58.0), end + 0.3 * (math.radians(58.0) - end), 4)
+    sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
+    mech = SheetMechanism.build(sheet)
+    rs, p = mech.rigid, mech.path
     assert mech.drive.source == "branch" and "edges_foldAngle" in mech.drive.note
-    assert mech.summary()["drive"]["note"] == mech.drive.note
-    assert np.array_equal(mech.drive.creases, file_drive.creases)
-    assert max(rigid.closure_error(rs, x) for x in mech.path.fold) < 1e-9
-    assert mech.path.t[-1] > 0.5  # it folds well away from flat
+    assert p.end_reason == "crease_flat" and "returns to flat" in p.end_detail
+    signed = rs.mv != 0
+    assert (np.sign(p.fold[:, signed]) == rs.mv[signed]).all()
+    # At the end one assigned crease is (nearly) flat: the next bit of drive flips it.
+    rel = np.abs(p.fold[-1][signed]) / np.abs(p.fold[-1]).max()
+    assert rel.min() < 1e-6
+    assert max(rigid.closure_error(rs, x) for x in p.fold) < 1e-9
 
 
-def test_descent_from_a_folded_state_names_creases_that_cross_flat(tmp_path: Path) -> None:
+def test_a_large_sheet_whose_creases_cross_flat_along_the_lattice_motion(
+    tmp_path: Path,
+) -> None:
     """n = 20 pattern 441991: 28 of its creases change sign 0.8° from flat along the lattice's
-    motion, so the FOLD file's assignment (its folded state's signs) is not the motion's. The
-    file's folded state closes; followed back along the default drive, creases cross flat,
-    and find_branch's refusal says so (checked here on the descent itself: the whole search
-    takes over a minute)."""
+    motion, so the FOLD file's assignment (its folded state's signs) is not that motion's,
+    and followed back along the default drive's straight line creases cross flat too. A
+    curve from the file's state to flat keeps every sign (the sheet has 19 DOF): the
+    mechanism is driven along it to the file's state (this pattern was refused, after 44 s,
+    before the curved descent)."""
+    from origami_sim.folding import SheetMechanism
     from origami_sim.kinematics.forward import forward
     from origami_sim.trilattice import lattice
 
@@ -318,12 +359,22 @@ def test_descent_from_a_folded_state_names_creases_that_cross_flat(tmp_path: Pat
     thetas = np.radians([59.5, 57.0])
     st = forward(n, pattern, thetas)
     assert (np.sign(st.fold[-1]) != lattice(n).mv_assignment(pattern)).sum() == 28
-    rs = rigid.rigid_sheet(read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path)))
+    sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
+    rs = rigid.rigid_sheet(sheet)
     known = rigid._known_fold(rs)
     assert known is not None
-    got = rigid._descend(rs, known, rigid.SEED_EPS)
-    assert got.seed is None and got.closes
-    assert got.why is not None and "cross flat on the way" in got.why
+    N = rigid.null_space(rs, known)
+    D = np.array(sorted(rigid._pivots(N, np.isfinite(rs.target))), dtype=np.intp)
+    line = rigid._descend(rs, known, rigid.SEED_EPS, ray=(D, known[D]))  # the line only
+    assert line.seed is None and line.closes
+    assert line.why is not None and "cross flat on the way" in line.why
+    mech = SheetMechanism.build(sheet)
+    p = mech.path
+    assert mech.drive.via_t is not None and p.end_reason == "target"
+    assert np.abs(p.fold[-1] - rs.target).max() < math.radians(1e-4)
+    signed = rs.mv != 0
+    assert (np.sign(p.fold[:, signed]) == rs.mv[signed]).all()
+    assert max(rigid.closure_error(rs, x) for x in p.fold[::4]) < 1e-9
 
 
 def test_dof_of_a_large_lattice_near_flat_is_n_minus_1(tmp_path: Path) -> None:

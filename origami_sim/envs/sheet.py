@@ -33,7 +33,8 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     crease closed by equality constraints, a position servo on each of the pattern's d driving
     creases (:mod:`origami_sim.kinematics.rigid`: d = the DOF of its branch). The agent moves
     the servo targets and must fold the sheet to a target fold parameter t* (the driving
-    creases at t*·ρ*_D, the drive's targets scaled) and hold it there, without plates touching.
+    creases at ρ_D(t*): the drive's targets scaled, or on its waypoints) and hold it there,
+    without plates touching.
 
     ## Action Space
     `Box(-1, 1, (d,), float32)`: each entry moves its driving crease's servo target by
@@ -52,7 +53,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     | 0 .. C-1 | fold angle of every crease (FOLD: valley > 0), from body poses | -π | π | rad |
     | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | rad/s |
     | 2C .. 2C+d-1 | driving creases' fold angles | -π | π | rad |
-    | 2C+d .. 2C+2d-1 | their targets t*·ρ*_D | -π | π | rad |
+    | 2C+d .. 2C+2d-1 | their targets ρ_D(t*) | -π | π | rad |
 
     Crease order is `env.unwrapped.crease_names` (the file's names, else `e<edge index>`).
 
@@ -196,7 +197,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     # -- the MDP -------------------------------------------------------------------------------
 
     def _targets(self) -> Array:
-        return np.asarray(self.target * self.mech.drive.targets, dtype=float)
+        return np.asarray(self.mech.drive.at(self.target), dtype=float)
 
     def _obs(self, fold: Array) -> Array:
         obs = np.concatenate(

@@ -35,17 +35,23 @@ hole and are refused (:func:`rigid_sheet` says so).
   angles of order δ and √δ near flat: the n = 15 lattice) and the file gives a folded state
   (``edges_foldAngle`` of every assigned crease, of its sign) that closes, the seed is
   reached from that state instead, down the drive's straight line towards flat
-  (:func:`_descend`); where a crease crosses flat on that way, the refusal says so.
+  (:func:`_descend`). Where a crease crosses flat on that way, the seed is reached along a
+  curve on the solution set instead, every crease keeping its sign (:func:`_descend_curved`),
+  and the drive runs back along that curve through waypoints to the file's state
+  (:func:`curve_drive`); where no such curve is found either, the refusal says so.
 * Driving: DOF driving creases D (the user's, or the pivot creases of the null space at the
   seed, preferring creases with target angles) move linearly in the fold parameter t,
-  ρ_D(t) = t·ρ*_D, towards their targets ρ*_D (the file's ``edges_foldAngle``, else the seed's
-  direction scaled so that the largest reaches 180°); the other creases follow from the closure
-  conditions (Gauss-Newton on the sparse normal equations, SuperLU). t = 1 is the target.
+  ρ_D(t) = t·ρ*_D (or along the waypoints of a curved drive), towards their targets ρ*_D
+  (the file's ``edges_foldAngle``, else the seed's direction scaled so that the largest
+  reaches 180°); the other creases follow from the closure conditions (Gauss-Newton on the
+  sparse normal equations, SuperLU). t = 1 is the target.
 * The range ends at the target, where a crease reaches the plates' fold limit, where two plates
   that share only a vertex meet (the exact sector test of
   :func:`~origami_sim.kinematics.interference.vertex_pair_hits`), where plates that share no
   vertex meet (:func:`distant_intersections`, on sheets of up to DISTANT_MAX_PLATES plates),
-  or at a lock where the drive cannot advance (the Jacobian of the followers turns singular).
+  at a lock where the drive cannot advance (the Jacobian of the followers turns singular),
+  or where an assigned crease returns to flat (past it the sheet would fold that crease
+  against its assignment: the motion of the assignment ends there).
 
 Pure NumPy and SciPy: no mujoco, no gymnasium.
 """
@@ -98,7 +104,7 @@ MAX_STEP_ANGLE = math.radians(5.0)
 #: Dense SVD up to this many creases; above, the smallest eigenvalues of JᵀJ (shift-invert).
 DENSE_LIMIT = 2500
 
-END_REASONS = ("target", "crease_limit", "self_intersection", "lock")
+END_REASONS = ("target", "crease_limit", "self_intersection", "lock", "crease_flat")
 
 
 class NotRigidlyFoldable(OrigamiError):
@@ -846,10 +852,13 @@ class Seed:
     Attributes:
         fold: (C,) fold angles [rad].
         residual: closure error there.
+        curve: (K, C) exact states from this seed to the file's folded state, where the seed
+            was reached from that state along a curve (:func:`_descend_curved`), else None.
     """
 
     fold: Array
     residual: float
+    curve: Array | None = None
 
 
 def _lm(
@@ -1035,11 +1044,14 @@ class Descent:
         seed: (C,) the seed reached, or None.
         why: why not, a phrase (None with a seed, or where the folded state does not close).
         closes: whether the folded state closes (exactly, once its followers are solved).
+        curve: (K, C) the states from the seed to the folded state, where the seed was
+            reached along a curve rather than down the drive's line (else None).
     """
 
     seed: Array | None
     why: str | None
     closes: bool
+    curve: Array | None = None
 
 
 def _descend(
@@ -1085,29 +1097,108 @@ def _descend(
         if _signs_ok(rs, x, eps):
             return Descent(x, None, True)
         if np.abs(x).max() <= eps:
-            return Descent(None, "it reaches flat with a crease left flat", True)
+            return _or_curved(rs, known, eps, ray, "it reaches flat with a crease left flat")
         wrong = np.nonzero((np.sign(x) != rs.mv) & signed)[0]
         if wrong.size:
             c = int(wrong[0])
-            return Descent(
-                None,
+            why = (
                 f"{wrong.size} crease(s) cross flat on the way, first {rs.names[c]} "
-                f"({'M' if rs.mv[c] < 0 else 'V'}) at {100 * t:.0f}% of the drive",
-                True,
+                f"({'M' if rs.mv[c] < 0 else 'V'}) at {100 * t:.0f}% of the drive"
             )
+            return _or_curved(rs, known, eps, ray, why)
         got = fol.tangent(x)
         if got is None:
-            return Descent(None, "the drive locks on the way", True)
+            return _or_curved(rs, known, eps, ray, "the drive locks on the way")
         tn = max(t - h, 0.5 * t)
         y = fol.solve(x + (tn - t) * got[0], tn * dirs)
         if y is None:
             h /= 2
             if h < 1e-9 * t:
-                return Descent(None, "the drive locks on the way", True)
+                return _or_curved(rs, known, eps, ray, "the drive locks on the way")
             continue
         t, x = tn, y
         h *= 1.5
-    return Descent(None, "it does not reach flat", True)
+    return _or_curved(rs, known, eps, ray, "it does not reach flat")
+
+
+def _or_curved(
+    rs: RigidSheet,
+    known: Array,
+    eps: float,
+    ray: tuple[NDArray[np.intp], Array] | None,
+    why: str,
+) -> Descent:
+    """Where the drive's straight line from the folded state does not reach a seed (``why``):
+    a seed along a curve instead (:func:`_descend_curved`; not where the seed must lie on a
+    given ray)."""
+    curve = _descend_curved(rs, known, eps) if ray is None else None
+    if curve is None:
+        return Descent(None, why, True)
+    return Descent(curve[0], None, True, curve)
+
+
+def _retract(rs: RigidSheet, x: Array, iters: int = 30) -> Array | None:
+    """The closed state nearest ``x`` (Gauss-Newton, minimum-norm steps, dense), or None."""
+    for _ in range(iters):
+        if closure_error(rs, x) < CLOSE_TOL:
+            return x
+        r, J = closure_dense(rs, x)
+        x = x - np.linalg.lstsq(J, r, rcond=None)[0]
+        if not np.isfinite(x).all():
+            return None
+    return x if closure_error(rs, x) < CLOSE_TOL else None
+
+
+def _descend_curved(
+    rs: RigidSheet, known: Array, eps: float, max_points: int = 400
+) -> Array | None:
+    """(K, C) exact states from a seed to a folded state: the seed reached from ``known``
+    along a curve on the solution set towards flat, or None.
+
+    Where the drive's straight line from ``known`` makes a crease cross flat, the sheet (of
+    more than one DOF) may still fold there with every sign, along a curve: each step shrinks
+    every crease by the same fraction h, as nearly as the solution set's tangent allows in
+    the relative metric (least squares on Δρ_i/|ρ_i|, so a crease near flat is held to its
+    share), then closes the vertices again (Gauss-Newton, minimum-norm). A step that would
+    flip a sign or more than halve a crease is halved. Every state on the way is exact and
+    keeps every sign, so the seed reached is connected to ``known`` by a rigid motion with
+    the file's assignment. Dense linear algebra: for sheets of up to DENSE_LIMIT creases.
+    (Measured: the n = 7 lattice read back as FOLD, patterns 13, 18, 45 and 50, whose straight
+    descents cross flat at 34-59% of the drive, reach a seed in 11-16 steps.)"""
+    if rs.n_creases > DENSE_LIMIT:
+        return None
+    signed = rs.mv != 0
+    x = _retract(rs, known)
+    if x is None or (np.sign(x[signed]) != rs.mv[signed]).any():
+        return None
+    h = 0.05
+    states = [x]
+    for _ in range(max_points):
+        if _signs_ok(rs, x, eps):
+            return np.array(states[::-1])
+        _, J = closure_dense(rs, x)
+        T = _null_dense(sp.csr_matrix(J), RANK_RTOL)
+        if T.shape[1] == 0:
+            return None
+        peak = float(np.abs(x).max())
+        # Relative metric for the assigned creases (never below 1e-6 of the peak), absolute
+        # (on the peak's scale) for unassigned ones, which may pass through flat.
+        scale = np.where(signed, np.maximum(np.abs(x), 1e-6 * peak), peak)
+        a = np.linalg.lstsq(T / scale[:, None], -h * x / scale, rcond=None)[0]
+        y = _retract(rs, x + T @ a)
+        if (
+            y is None
+            or (np.sign(y[signed]) != rs.mv[signed]).any()
+            or (np.abs(y[signed]) < 0.5 * np.abs(x[signed])).any()
+        ):
+            h /= 2
+            if h < 1e-6:
+                return None
+            continue
+        x = y
+        states.append(x)
+        h = min(0.3, 1.5 * h)
+    return None
 
 
 def find_branch(
@@ -1170,7 +1261,7 @@ def find_branch(
     known = _known_fold(rs)
     descent = _descend(rs, known, eps, ray) if known is not None else None
     if descent is not None and descent.seed is not None:
-        return Seed(descent.seed, closure_error(rs, descent.seed))
+        return Seed(descent.seed, closure_error(rs, descent.seed), descent.curve)
     # Then, where dense linear algebra is affordable, the fastest crease of the first-order
     # motion nearest the signs as the scale (so no other crease leaves the seed's scale), and
     # a walk on the solution set into the signs' orthant (:func:`_orthant_walk`).
@@ -1228,20 +1319,69 @@ def find_branch(
 
 @dataclass(frozen=True)
 class SheetDrive:
-    """Driving creases and their targets: ρ_D(t) = t·targets, t in [0, 1].
+    """Driving creases and their values along the fold parameter t in [0, 1]: ρ_D(t) =
+    t·targets, or, with waypoints, the polyline from flat through ``via`` at ``via_t`` to the
+    targets at t = 1 (past t = 1, on along the last segment).
 
     Attributes:
         creases: (d,) crease indices.
-        targets: (d,) target fold angles [rad].
+        targets: (d,) target fold angles [rad], the driving creases' values at t = 1.
         source: "file" (edges_foldAngle), "user" (--drive-crease) or "branch" (the seed's
             direction, the largest reaching 180°).
         note: why this drive, where it is not the documented default (else "").
+        via_t: (K,) fold parameters of the waypoints, increasing in (0, 1), or None.
+        via: (K, d) the driving creases' values there [rad], or None.
     """
 
     creases: NDArray[np.intp]
     targets: Array
     source: str
     note: str = ""
+    via_t: Array | None = None
+    via: Array | None = None
+
+    def _knots(self) -> tuple[Array, Array]:
+        """(K + 2,) fold parameters and (K + 2, d) values of the polyline's corners."""
+        d = len(self.creases)
+        if self.via_t is None or self.via is None:
+            return np.array([0.0, 1.0]), np.vstack([np.zeros(d), self.targets])
+        return (
+            np.concatenate([[0.0], self.via_t, [1.0]]),
+            np.vstack([np.zeros(d), self.via, self.targets]),
+        )
+
+    def at(self, t: float) -> Array:
+        """(d,) the driving creases' values at fold parameter t [rad]."""
+        if self.via_t is None:
+            return np.asarray(t * self.targets)
+        T, W = self._knots()
+        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
+        w = (t - T[k]) / (T[k + 1] - T[k])
+        return np.asarray(W[k] + w * (W[k + 1] - W[k]))
+
+    def slope(self, t: float) -> Array:
+        """(d,) dρ_D/dt on the segment from t on [rad per unit t]."""
+        if self.via_t is None:
+            return np.asarray(self.targets)
+        T, W = self._knots()
+        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
+        return np.asarray((W[k + 1] - W[k]) / (T[k + 1] - T[k]))
+
+    @property
+    def first(self) -> Array:
+        """(d,) direction of the drive out of flat (the first segment's slope)."""
+        return self.slope(0.0)
+
+    @property
+    def speed(self) -> float:
+        """The fastest driving crease's largest speed along the drive [rad per unit t]."""
+        T, W = self._knots()
+        return float((np.abs(np.diff(W, axis=0)) / np.diff(T)[:, None]).max())
+
+    def corners(self, lo: float, hi: float) -> Array:
+        """Fold parameters in (lo, hi) where the drive turns (its waypoints)."""
+        T, _ = self._knots()
+        return np.asarray(T[(T > lo) & (T < hi)])
 
 
 def _pivots(N: Array, prefer: NDArray[np.bool_]) -> list[int]:
@@ -1274,6 +1414,66 @@ def default_drive(rs: RigidSheet, seed: Seed) -> SheetDrive:
     if has_t[D].all():
         return SheetDrive(D, rs.target[D], "file")
     return branch_drive(seed, D)
+
+
+def curve_drive(rs: RigidSheet, seed: Seed) -> SheetDrive | None:
+    """A drive through the states of ``seed.curve`` (the rigid motion found from the file's
+    folded state back to the seed) to the file's folded state at t = 1, or None where no
+    choice of driving creases fixes the sheet all along it.
+
+    The driving creases are DOF pivot creases of the null space at the folded state
+    (preferring creases with targets), kept where they fix the motion at every state of the
+    curve; the waypoints are the curve's states, at fold parameters proportional to the
+    driving creases' distance travelled (flat at 0, the seed at the first waypoint)."""
+    curve = seed.curve
+    if curve is None or len(curve) < 2:
+        return None
+    has_t = np.isfinite(rs.target)
+    for at in (curve[-1], curve[0]):
+        N = null_space(rs, at)
+        if N.shape[1] == 0:
+            continue
+        D = np.array(sorted(_pivots(N, has_t)), dtype=np.intp)
+        if all(_fixes(rs, x, D) for x in curve):
+            break
+    else:
+        return None
+    W = curve[:, D].copy()
+    # The last waypoint is the file's state: its own values, where it gives them (the curve
+    # ends at the closed state nearest the file's, which its rounding may move slightly).
+    W[-1] = np.where(has_t[D], rs.target[D], W[-1])
+    legs = np.concatenate([[np.linalg.norm(W[0])], np.linalg.norm(np.diff(W, axis=0), axis=1)])
+    T = np.cumsum(legs) / legs.sum()
+    return SheetDrive(
+        D,
+        W[-1].copy(),
+        "file",
+        f"no straight drive from flat to the file's folded state (edges_foldAngle) keeps every "
+        f"crease's sign; the drive follows, through {len(W) - 1} waypoints, a rigid motion with "
+        "every sign found from the file's state back to flat",
+        T[:-1].copy(),
+        W[:-1].copy(),
+    )
+
+
+def curve_seed(rs: RigidSheet, eps: float = SEED_EPS) -> Seed | None:
+    """A seed reached from the file's folded state along a curve (:func:`_descend_curved`),
+    with that curve, or None (no folded state in the file, or no such curve)."""
+    known = _known_fold(rs)
+    curve = _descend_curved(rs, known, eps) if known is not None else None
+    if curve is None:
+        return None
+    return Seed(curve[0], closure_error(rs, curve[0]), curve)
+
+
+def _fixes(rs: RigidSheet, rho: Array, D: NDArray[np.intp]) -> bool:
+    """Whether holding the creases D fixes the sheet's motion at ``rho``: the followers'
+    Jacobian has full column rank, at the rank tolerance that counts the DOF (near flat the
+    n = 20 lattice's smallest such σ are ~3e-8 of the largest, and still fix it)."""
+    _, J = closure_dense(rs, rho)
+    others = np.setdiff1d(np.arange(rs.n_creases), D)
+    sv = np.linalg.svd(J[:, others], compute_uv=False)
+    return bool(sv.size == len(others) and sv[-1] > RANK_RTOL * max(float(sv[0]), 1e-300))
 
 
 def branch_drive(seed: Seed, D: NDArray[np.intp], note: str = "") -> SheetDrive:
@@ -1411,15 +1611,17 @@ class _Follower:
         r = residual(self.rs, x)
         return x if np.abs(r).max(initial=0.0) < tol else None
 
-    def tangent(self, rho: Array) -> tuple[Array, spla.SuperLU] | None:
-        """dρ/dt at ``rho``, and the factorisation it used."""
+    def tangent(self, rho: Array, slope: Array | None = None) -> tuple[Array, spla.SuperLU] | None:
+        """dρ/dt at ``rho`` with the driving creases moving at ``slope`` (d,) (default the
+        straight drive's targets), and the factorisation it used."""
         f = self.factor(rho)
         if f is None:
             return None
         lu, Jo, Jd = f
+        sl = self.drive.targets if slope is None else slope
         d = np.zeros(self.rs.n_creases)
-        d[self.drive.creases] = self.drive.targets
-        d[self.others] = lu.solve(-(Jo.T @ (Jd @ self.drive.targets)))
+        d[self.drive.creases] = sl
+        d[self.others] = lu.solve(-(Jo.T @ (Jd @ sl)))
         return (d, lu) if np.isfinite(d).all() else None
 
 
@@ -1435,7 +1637,7 @@ def follow(
     :func:`default_drive`) to ``t_end`` or the end of the motion (module docstring)."""
     seed = find_branch(rs) if seed is None else seed
     drive = default_drive(rs, seed) if drive is None else drive
-    D, tgt = drive.creases, drive.targets
+    D, tgt = drive.creases, drive.first  # out of flat: along the first segment
     # A zero target holds an unassigned crease flat; an assigned one must fold.
     zero = tgt == 0
     if zero.all() or (rs.mv[D[zero]] != 0).any():
@@ -1457,14 +1659,23 @@ def follow(
             )
     fol = _Follower(rs, drive)
     t = float(np.mean(ratios))
-    x = fol.solve(seed.fold, t * tgt)
+    x = fol.solve(seed.fold, drive.at(t))
     if x is None:  # pragma: no cover - the seed is on the ray
         raise OrigamiError("the path follower could not start from the branch seed")
     ts, xs = [t], [x]
     h = 0.02
     reason, detail = "target", "reached the targets"
 
+    signed = rs.mv != 0
+
     def hit_of(y: Array) -> tuple[str, str] | None:
+        back = np.nonzero(signed & (np.sign(y) != rs.mv))[0]
+        if back.size:
+            c = int(back[0])
+            return "crease_flat", (
+                f"crease {rs.names[c]} ({'M' if rs.mv[c] < 0 else 'V'}) returns to flat: past "
+                "it the sheet would fold it against its assignment"
+            )
         peak = np.abs(y)
         if peak.max() >= fold_limit:
             c = int(np.argmax(peak))
@@ -1489,12 +1700,15 @@ def follow(
             # Newton iterations are where the time goes).
             tau = (xs[-1] - xs[-2]) / (ts[-1] - ts[-2])
         else:
-            got = fol.tangent(x)
+            got = fol.tangent(x, drive.slope(t))
             if got is None:
                 reason, detail = "lock", "the followers' Jacobian is singular"
                 break
             tau = got[0]
         h = min(h, t_end - t, MAX_STEP_ANGLE / max(float(np.abs(tau).max()), 1e-12))
+        turn = drive.corners(t + 1e-12, t + h)
+        if turn.size:  # a path point at each of the drive's corners
+            h = float(turn[0]) - t
         guess = x + h * tau
         if len(ts) >= 3 and ts[-1] > ts[-2] > ts[-3]:
             # Quadratic extrapolation through the last three points: the corrector then needs
@@ -1505,7 +1719,7 @@ def follow(
             l1 = (tn - t0_) * (tn - t2_) / ((t1_ - t0_) * (t1_ - t2_))
             l2 = (tn - t0_) * (tn - t1_) / ((t2_ - t0_) * (t2_ - t1_))
             guess = l0 * xs[-3] + l1 * xs[-2] + l2 * xs[-1]
-        y = fol.solve(guess, (t + h) * tgt)
+        y = fol.solve(guess, drive.at(t + h))
         if y is None:
             h /= 2
             if h < min_step:
@@ -1521,11 +1735,11 @@ def follow(
             c = int(np.argmax(np.abs(y)))
             tc, xc = t, x
             for _ in range(6):
-                got = fol.tangent(xc)
+                got = fol.tangent(xc, drive.slope(tc))
                 if got is None:
                     break
                 dt = (fold_limit - abs(xc[c])) / max(abs(got[0][c]), 1e-12)
-                z = fol.solve(xc + dt * got[0], (tc + dt) * tgt)
+                z = fol.solve(xc + dt * got[0], drive.at(tc + dt))
                 if z is None:
                     break
                 tc, xc = tc + dt, z
@@ -1541,7 +1755,7 @@ def follow(
             lo, hi, xlo = t, t + h, x
             while hi - lo > 1e-9 * max(1.0, hi):
                 mid = 0.5 * (lo + hi)
-                z = fol.solve(xlo + (mid - lo) * tau, mid * tgt)
+                z = fol.solve(xlo + (mid - lo) * tau, drive.at(mid))
                 if z is None:
                     break
                 if hit_of(z) is None:
