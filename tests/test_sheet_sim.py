@@ -286,3 +286,46 @@ def test_simulate_pattern_errors_are_one_line(
     assert len(lines) == 1 and message in lines[0], p.stderr
     assert not out.exists()
     assert rigid is not None
+
+
+def test_mujoco_follows_a_curved_drive_through_its_waypoints(tmp_path: Path) -> None:
+    """n = 6 pattern 4 read back from FOLD: no straight drive from flat reaches the file's
+    state with every sign, so the drive runs through waypoints (rigid.curve_drive). The
+    servo targets follow the polyline (not the chord from home to the goal), and MuJoCo
+    stays on the branch past several corners to the goal."""
+    sheet = read_fold(_lattice_fold_file(6, 4, tmp_path / "lattice.fold"))
+    phys = Physical(gravity=False)
+    mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
+    drive = mech.drive
+    assert drive.via_t is not None
+    t_end = 0.3
+    corners = drive.corners(from_sheet(mech).home_t, t_end)
+    assert len(corners) >= 3
+    # Each sample's control was set for the step before it, at time - timestep.
+    ctrls: list[tuple[float, np.ndarray]] = []
+    res = simulate_sheet(
+        mech,
+        phys=phys,
+        t_end=t_end,
+        on_sample=lambda m, d: ctrls.append((d.time - m.opt.timestep, d.ctrl.copy())),
+    )
+    assert res.stop_reason == "target"
+    assert res.max_fold_angle_error < math.radians(TARGET_DEG)
+    D = drive.creases
+    assert np.abs(res.fold[-1][D] - drive.at(t_end)).max() < math.radians(0.1)
+    # The commanded targets at every sample are the polyline's at the commanded parameter
+    # (no gravity: no holding offset). The chord would miss the corners by up to 0.37°.
+    t_home = res.fold_param[0]
+    frac = (res.fold_param - t_home) / (t_end - t_home)
+    k = int(np.searchsorted(frac, 0.5))
+    ramp = res.time[k] / frac[k]  # the parameter runs linearly in time over the ramp
+    for when, ctrl in ctrls[1 : len(res.fold_param)]:
+        t = t_home + (t_end - t_home) * min(when / ramp, 1.0)
+        assert np.abs(ctrl - drive.at(t)).max() < 1e-6
+    home, goal = drive.at(t_home), drive.at(t_end)
+    off = []
+    for tc in corners:
+        w = drive.at(float(tc))
+        u = float((w - home) @ (goal - home) / ((goal - home) @ (goal - home)))
+        off.append(np.abs(home + u * (goal - home) - w).max())
+    assert max(off) > math.radians(0.2)
