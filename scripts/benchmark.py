@@ -788,7 +788,9 @@ def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
             }
         )
     out["mujoco"] = rows
-    out["lattice_fold"] = [_bench_lattice_fold(n, p) for n, p in ((4, 2), (6, 7), (15, 2916))]
+    out["lattice_fold"] = [
+        _bench_lattice_fold(n, p) for n, p in ((4, 2), (6, 7), (15, 2916), (20, 441991))
+    ]
     return out
 
 
@@ -880,7 +882,11 @@ def bench_fold_sweep(sizes: tuple[int, ...] = (6, 7)) -> dict[str, Any]:
                 sheet = read_fold(f)
             try:
                 mech = SheetMechanism.build(sheet)
-                key = f"analysed, drive from the {mech.drive.source}"
+                via = " through waypoints" if mech.drive.via_t is not None else ""
+                key = (
+                    f"analysed, drive from the {mech.drive.source}{via}, range ends at "
+                    f"{mech.path.end_reason}"
+                )
             except NotRigidlyFoldable:
                 key = "refused"
             key += ", creases cross flat" if crosses else ""
