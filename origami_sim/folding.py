@@ -186,6 +186,13 @@ class SheetMechanism:
                 "targets_deg": [math.degrees(float(v)) for v in self.drive.targets],
                 "source": self.drive.source,
                 "note": self.drive.note or None,
+                # A curved drive's corners: fold parameter and the driving creases' values.
+                "waypoints": None
+                if self.drive.via_t is None or self.drive.via is None
+                else [
+                    {"fold": float(t), "deg": [math.degrees(float(v)) for v in w]}
+                    for t, w in zip(self.drive.via_t, self.drive.via, strict=True)
+                ],
             },
             "range": {
                 "end_reason": p.end_reason,

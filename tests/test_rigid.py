@@ -301,7 +301,10 @@ def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     mech = SheetMechanism.build(sheet)
     drive = mech.drive
     assert drive.source == "file" and drive.via_t is not None and drive.via is not None
-    assert "waypoints" in drive.note and mech.summary()["drive"]["note"] == drive.note
+    summary = mech.summary()["drive"]
+    assert "waypoints" in drive.note and summary["note"] == drive.note
+    assert [w["fold"] for w in summary["waypoints"]] == drive.via_t.tolist()
+    assert np.allclose([w["deg"] for w in summary["waypoints"]], np.degrees(drive.via))
     assert len(drive.creases) == n - 1
     # The polyline: flat at 0, through every waypoint, the file's own targets at 1.
     assert np.allclose(drive.at(0.0), 0.0)
