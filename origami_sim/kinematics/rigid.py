@@ -101,6 +101,8 @@ SEED_SPAN = 20.0
 CLOSE_TOL = 1e-11
 #: Largest crease-angle change between two path points [rad] (samples stay dense).
 MAX_STEP_ANGLE = math.radians(5.0)
+#: Smallest relative shrink step of the curved descent (:func:`_descend_curved`).
+CURVE_MIN_STEP = 1e-3
 #: Dense SVD up to this many creases; above, the smallest eigenvalues of JᵀJ (shift-invert).
 DENSE_LIMIT = 2500
 
@@ -1160,9 +1162,10 @@ def _descend_curved(
     every crease by the same fraction h, as nearly as the solution set's tangent allows in
     the relative metric (least squares on Δρ_i/|ρ_i|, so a crease near flat is held to its
     share), then closes the vertices again (Gauss-Newton, minimum-norm). A step that would
-    flip a sign or more than halve a crease is halved. Every state on the way is exact and
-    keeps every sign, so the seed reached is connected to ``known`` by a rigid motion with
-    the file's assignment. Dense linear algebra: for sheets of up to DENSE_LIMIT creases.
+    flip a sign or more than halve a crease is halved (down to CURVE_MIN_STEP). Every state
+    on the way is exact and keeps every sign, so the seed reached is connected to ``known``
+    by a rigid motion with the file's assignment. Dense linear algebra: for sheets of up to
+    DENSE_LIMIT creases.
     (Measured: the n = 7 lattice read back as FOLD, patterns 13, 18, 45 and 50, whose straight
     descents cross flat at 34-59% of the drive, reach a seed in 11-16 steps.)"""
     if rs.n_creases > DENSE_LIMIT:
@@ -1192,7 +1195,10 @@ def _descend_curved(
             or (np.abs(y[signed]) < 0.5 * np.abs(x[signed])).any()
         ):
             h /= 2
-            if h < 1e-6:
+            # Steps of 0.1 % mean a crease is pressed against flat: the curve is stuck at
+            # the signs' boundary (every descent that succeeded on the n = 6 and 7 lattices'
+            # exports kept h >= 0.019; the stuck ones crept at 1e-5 for 400 steps).
+            if h < CURVE_MIN_STEP:
                 return None
             continue
         x = y
