@@ -780,16 +780,33 @@ def compile_model(
         else None
     )
     inertias = constrained_inertia(model, qpos, joints, basis)
+    sheet = isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout)
+    # Crease patterns only: the lattice's servos are overdamped by its hinges too (nine
+    # plates: 1.6x), but its stop angles and tolerances are calibrated on these gains.
+    dampings = constrained_damping(model, qpos, joints, basis) if sheet else [0.0] * len(joints)
+    zeta = phys.servo_damping
     kps = []
-    for a, inertia in zip(layout.actuators, inertias, strict=True):
+    for a, inertia, c in zip(layout.actuators, inertias, dampings, strict=True):
         # Near the flat state (large n lock soon after it) the loops make the drive's inertia
         # huge; the servo must still not outrun the explicit step on the joint's own inertia.
         # kp <= SERVO_STEP_CAP·I_own/dt², i.e. ω_own·dt <= √SERVO_STEP_CAP.
         own = 1.0 / float(model.actuator(a).acc0[0])
-        inertia = min(inertia, SERVO_STEP_CAP * own / (w * phys.dt) ** 2)
+        kp_max = SERVO_STEP_CAP * own / phys.dt**2
+        inertia = min(inertia, kp_max / w**2)
+        kp, kv = w * w * inertia, 2 * zeta * w * inertia
+        # The hinges' damping that the drive moves through the loops is damping of the servo
+        # too: the servo's own kv makes up the rest of the critical damping, and where the
+        # hinges alone exceed it (multi-DOF sheets: 2.5-7x, which left the servos creeping
+        # with 0.1-0.2 s time constants), kp rises until they are critical (up to the cap).
+        if c <= 0.0:
+            pass
+        elif c >= kv:
+            kp, kv = min(max(kp, (c / (2 * zeta)) ** 2 / inertia), kp_max), 0.0
+        else:
+            kv -= c
         act = spec.actuator(a)
-        act.set_to_position(kp=w * w * inertia, kv=2 * phys.servo_damping * w * inertia)
-        kps.append(w * w * inertia)
+        act.set_to_position(kp=kp, kv=kv)
+        kps.append(kp)
     # The home control holds against gravity: holding torque / kp (holding_ctrl; the torque
     # does not depend on the gains, so the first compile serves).
     torque = holding_torque(model, qpos, joints, basis)
@@ -873,6 +890,28 @@ def constrained_inertia(
         acc = float(N[j] @ Minv @ N[j])
         out.append(1.0 / acc)
     return out
+
+
+def constrained_damping(
+    model: mujoco.MjModel, qpos: Array, joints: list[str], basis: Array | None = None
+) -> list[float]:
+    """Passive joint damping each joint sees through the loops with the other joints held,
+    at ``qpos``: c_k = b_kᵀ·diag(dof_damping)·b_k, b_k the motion per unit of joint k with
+    the others fixed (B = N·N[J]⁻¹, N the mechanism's motions). Zeros where the joints do not
+    fix the motion (fewer or more than its DOF)."""
+    if basis is None:
+        _, N = _null_space(model, qpos)
+    else:
+        N = basis
+    J = [int(model.joint(jn).dofadr[0]) for jn in joints]
+    if N.shape[1] != len(J):
+        return [0.0] * len(J)
+    try:
+        B = N @ np.linalg.inv(N[J])
+    except np.linalg.LinAlgError:  # pragma: no cover - the drive fixes the motion
+        return [0.0] * len(J)
+    C = np.asarray(model.dof_damping, dtype=float)
+    return [float(b @ (C * b)) for b in B.T]
 
 
 def _efc_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> Array:

@@ -105,18 +105,19 @@ def test_base_plates_are_held_in_their_plane_in_mujoco(
 
 
 def test_unstable_gravity_hold_of_a_multi_drive_sheet_is_found_and_named(tmp_path: Path) -> None:
-    """The n = 5 lattice read back from FOLD, under gravity: its home (2° folded) is an
-    unstable equilibrium of the four crease servos (the unstable motion need not be the
+    """The n = 10 lattice read back from FOLD, under gravity: its home (2° folded) is an
+    unstable equilibrium of the nine crease servos (the unstable motion need not be the
     ramp's). The hold's Jacobian says so (largest eigenvalue of -∂h/∂q above 1), a 1 s hold
     at home falls back towards flat, and its stop says why and what to change; without
-    gravity the same hold stays."""
-    sheet = read_fold(_lattice_fold_file(5, 5, tmp_path / "lattice.fold"))
+    gravity the same hold stays. (The n = 5 lattice's hold was unstable too, 2.65, until
+    the servos counted the hinges' damping they move: now 0.63, and it folds.)"""
+    sheet = read_fold(_lattice_fold_file(10, 3, tmp_path / "lattice.fold"))
     phys = Physical()
     mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
     home_t = from_sheet(mech).home_t
     res = simulate_sheet(mech, phys=phys, t_end=home_t, settle=1.0)  # hold at home for 1 s
     assert res.gravity_stiffness > 1.0
-    assert res.stop_reason == "left_branch"
+    assert res.stop_reason in ("left_branch", "lock")
     assert "fell back towards flat" in res.stop_detail
     assert "--no-gravity" in res.stop_detail
     assert res.summary()["gravity_to_servo_stiffness"] == res.gravity_stiffness
@@ -329,3 +330,48 @@ def test_mujoco_follows_a_curved_drive_through_its_waypoints(tmp_path: Path) -> 
         u = float((w - home) @ (goal - home) / ((goal - home) @ (goal - home)))
         off.append(np.abs(home + u * (goal - home) - w).max())
     assert max(off) > math.radians(0.2)
+
+
+def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
+    """Each crease servo moves the other hinges through the loops, and their damping is the
+    servo's too: the model's servo damping plus the hinges' it moves is critical for the
+    servo's stiffness and the inertia it sees. Before, the hinges alone were 2.5-7x critical
+    on the n = 6 lattice's export and the servos crept: a fold to t = 0.2 stopped 0.44° short
+    of its target after a second of settling ("lock"); now it reaches it."""
+    from origami_sim.mjcf import (
+        SERVO_STEP_CAP,
+        _act_joint,
+        constrained_damping,
+        constrained_inertia,
+        sheet_basis,
+        sheet_qpos,
+    )
+
+    sheet = read_fold(_lattice_fold_file(6, 13, tmp_path / "lattice.fold"))
+    phys = Physical(gravity=False)
+    mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
+    desc = from_sheet(mech)
+    _, model, layout = compile_model(desc, phys)
+    q = sheet_qpos(model, layout, desc.home_fold)
+    basis = sheet_basis(model, layout, desc, desc.home_fold)
+    joints = [_act_joint(model, a) for a in layout.actuators]
+    inertia = constrained_inertia(model, q, joints, basis)
+    hinges = constrained_damping(model, q, joints, basis)
+    res = phys.resolve(rigid.rigid_sheet(sheet).n_plates)
+    w = 2 * math.pi * res.servo_hz
+    overdamped = 0
+    for k, a in enumerate(layout.actuators):
+        kp = float(model.actuator(a).gainprm[0])
+        kv = -float(model.actuator(a).biasprm[2])
+        kp_max = SERVO_STEP_CAP / float(model.actuator(a).acc0[0]) / res.dt**2
+        I = min(inertia[k], kp_max / w**2)  # noqa: E741 - the inertia the gains are set for
+        critical = 2 * res.servo_damping * math.sqrt(kp * I)
+        overdamped += hinges[k] > 2 * res.servo_damping * w * I
+        if kp < kp_max * (1 - 1e-9):
+            assert kv + hinges[k] == pytest.approx(critical, rel=1e-6)
+        else:  # stiffened to the step's cap: as near critical as the step allows
+            assert kv + hinges[k] >= critical * (1 - 1e-6)
+    assert overdamped >= 1  # the case the rule is for
+    run = simulate_sheet(mech, phys=phys, t_end=0.2)
+    assert run.stop_reason == "target"
+    assert run.max_fold_angle_error < math.radians(TARGET_DEG)

@@ -183,6 +183,16 @@ def test_a_crease_pattern_point_takes_the_physics_options(tmp_path: Path) -> Non
         model = mujoco.MjModel.from_xml_path(str(folder / "model.xml"))
         assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         rows[hz]["kp"] = float(model.actuator_gainprm[0, 0])
-    # kp = (2π f)² · inertia: four times the frequency, sixteen times the stiffness (to the
-    # 7 significant digits model.xml keeps).
-    assert rows[20.0]["kp"] == pytest.approx(16 * rows[5.0]["kp"], rel=1e-5)
+    # The point's model has the gains compile_model gives at that servo frequency (to the 7
+    # significant digits model.xml keeps), and a faster servo is a stiffer one.
+    from origami_sim.description import from_sheet
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.mjcf import Physical, compile_model
+    from origami_sim.sheet import read_fold
+
+    for hz in (5.0, 20.0):
+        phys = Physical(integrator="implicitfast", servo_hz=hz)
+        mech = SheetMechanism.build(read_fold(a), fold_limit=phys.fold_limit)
+        _, model, _ = compile_model(from_sheet(mech), phys)
+        assert rows[hz]["kp"] == pytest.approx(float(model.actuator_gainprm[0, 0]), rel=1e-5)
+    assert rows[20.0]["kp"] > 2 * rows[5.0]["kp"]
