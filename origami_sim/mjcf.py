@@ -781,8 +781,8 @@ def compile_model(
     )
     inertias = constrained_inertia(model, qpos, joints, basis)
     sheet = isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout)
-    # Crease patterns only: the lattice's servos are overdamped by its hinges too (nine
-    # plates: 1.6x), but its stop angles and tolerances are calibrated on these gains.
+    # Crease patterns only: the lattice's servo is overdamped by its hinges too (nine plates:
+    # 1.27x critical), but its stop angles and tolerances are calibrated on these gains.
     dampings = constrained_damping(model, qpos, joints, basis) if sheet else [0.0] * len(joints)
     zeta = phys.servo_damping
     kps = []
