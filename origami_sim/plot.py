@@ -235,7 +235,7 @@ def sheet_fold_figure(
     order += [c for c in keys.values() if c not in order]
     shown = order[:SHEET_CURVES]
     fig, (ax, ax2) = plt.subplots(
-        2, 1, figsize=(8, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+        2, 1, figsize=(9.5, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
     cmap = plt.get_cmap("tab10")
     for i, c in enumerate(shown):
@@ -260,7 +260,8 @@ def sheet_fold_figure(
     extra = f" ({len(shown)} of {len(keys)} distinct motions)" if len(keys) > len(shown) else ""
     ax.set_title((title or "crease pattern") + extra, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="center left", ncol=2)
+    # Beside the axes: every curve starts at 0 on the left, where a legend inside would sit.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     diff = np.abs(measured - reference)
     err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
     ax2.semilogy(fold_param, np.maximum(err, 1e-9), "-", color="tab:red", lw=1)
