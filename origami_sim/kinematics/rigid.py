@@ -1595,10 +1595,13 @@ class _Follower:
         Jc = J.tocsc()
         return r, Jc[:, self.others], Jc[:, self.drive.creases]
 
-    def factor(self, rho: Array) -> tuple[Any, Any, Any] | None:
+    def factor(
+        self, rho: Array, parts: tuple[Array, Any, Any] | None = None
+    ) -> tuple[Any, Any, Any] | None:
         """A factorisation of the followers' normal matrix Joᵀ·Jo at ``rho`` (with Jo and Jd):
-        SuperLU, or Cholesky for small sheets."""
-        _, Jo, Jd = self._parts(rho)
+        SuperLU, or Cholesky for small sheets. ``parts``: :meth:`_parts` at ``rho``, where
+        the caller has them (the closure's assembly is a third of a Newton step)."""
+        _, Jo, Jd = self._parts(rho) if parts is None else parts
         if self.dense:
             try:
                 return _Cholesky(Jo.T @ Jo), Jo, Jd
@@ -1620,10 +1623,11 @@ class _Follower:
         x = rho.copy()
         x[self.drive.creases] = values
         for _ in range(iters):
-            r, Jo, _ = self._parts(x)
+            parts = self._parts(x)
+            r, Jo, _ = parts
             if float(np.abs(r).max(initial=0.0)) < tol:
                 return x
-            f = self.factor(x)
+            f = self.factor(x, parts)
             if f is None:
                 return None
             step = f[0].solve(-(Jo.T @ r))
