@@ -798,9 +798,7 @@ def compile_model(
         # too: the servo's own kv makes up the rest of the critical damping, and where the
         # hinges alone exceed it (multi-DOF sheets: 2.5-7x, which left the servos creeping
         # with 0.1-0.2 s time constants), kp rises until they are critical (up to the cap).
-        if c <= 0.0:
-            pass
-        elif c >= kv:
+        if c >= kv:
             kp, kv = min(max(kp, (c / (2 * zeta)) ** 2 / inertia), kp_max), 0.0
         else:
             kv -= c
