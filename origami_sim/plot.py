@@ -104,7 +104,7 @@ def fold_angles_figure(
     curves = st.fold if quantity == "fold" else st.dihedral
     solid = grid >= lo
     groups = _groups(n, curves)
-    fig, ax = plt.subplots(figsize=(7.5, 5.0), dpi=130)
+    fig, ax = plt.subplots(figsize=(9.5, 5.0), dpi=130)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     k = len(theta_measured)
     pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
@@ -188,7 +188,9 @@ def fold_angles_figure(
             )
     ax.set_title(title or f"{n * n}-plate mechanism, pattern {pattern}: {what}")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left" if quantity == "dihedral" else "center left")
+    # Beside the axes: every curve leaves the flat state at the left edge, where a legend
+    # inside would sit on them.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
