@@ -117,3 +117,28 @@ def test_native_vector_env_on_a_crease_pattern(miura_file: Path) -> None:
         native.step(np.full(native.action_space.shape, np.nan, dtype=np.float32))
     native.close()
     sync.close()
+
+
+@unbounded
+def test_a_curved_drive_sets_the_envs_targets_on_its_polyline(tmp_path: Path) -> None:
+    """The n = 6 lattice's FOLD export, pattern 4, drives through waypoints: the env's goal
+    for the driving creases (observed, and what the reward tracks) is the polyline's value at
+    the target fold parameter, not the targets scaled; the env passes the checker."""
+    from origami_sim.export import lattice_fold_document, write_fold
+    from origami_sim.kinematics.interference import folding_range
+
+    n, pattern = 6, 4
+    end = folding_range(n, pattern).end
+    thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
+    f = tmp_path / "lattice.fold"
+    write_fold(f, lattice_fold_document(n, pattern, thetas))
+    env = gym.make("OrigamiFold-v0", fold=str(f), target=0.3)
+    u = env.unwrapped
+    drive = u.mech.drive  # type: ignore[attr-defined]
+    assert drive.via_t is not None
+    obs, _ = env.reset(seed=0)
+    d = len(drive.creases)
+    np.testing.assert_allclose(obs[-d:], drive.at(0.3), rtol=0, atol=1e-12)
+    assert np.abs(drive.at(0.3) - 0.3 * drive.targets).max() > math.radians(0.1)
+    check_env(u, skip_render_check=True)
+    env.close()
