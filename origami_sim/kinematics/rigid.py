@@ -62,6 +62,7 @@ import math
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -913,6 +914,11 @@ def _signs_ok(rs: RigidSheet, rho: Array, eps: float) -> bool:
     )
 
 
+def _against(rs: RigidSheet, rho: Array) -> NDArray[np.intp]:
+    """Assigned creases folded against their assignment (or flat) in ``rho``."""
+    return np.nonzero((rs.mv != 0) & (np.sign(rho) != rs.mv))[0]
+
+
 def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 300) -> Array | None:
     """A folded state at scale ε with the assigned signs, by walking on the solution set.
 
@@ -1093,14 +1099,13 @@ def _descend(
     x = fol.solve(known, t * dirs, iters=20) if t > 0 else None
     if x is None:
         return Descent(None, None, False)
-    signed = rs.mv != 0
     h = 0.05 * t
     for _ in range(max_points):
         if _signs_ok(rs, x, eps):
             return Descent(x, None, True)
         if np.abs(x).max() <= eps:
             return _or_curved(rs, known, eps, ray, "it reaches flat with a crease left flat")
-        wrong = np.nonzero((np.sign(x) != rs.mv) & signed)[0]
+        wrong = _against(rs, x)
         if wrong.size:
             c = int(wrong[0])
             why = (
@@ -1172,28 +1177,25 @@ def _descend_curved(
         return None
     signed = rs.mv != 0
     x = _retract(rs, known)
-    if x is None or (np.sign(x[signed]) != rs.mv[signed]).any():
+    if x is None or _against(rs, x).size:
         return None
     h = 0.05
     states = [x]
+    T: Array | None = None  # the tangent at x, computed once per state
     for _ in range(max_points):
         if _signs_ok(rs, x, eps):
             return np.array(states[::-1])
-        _, J = closure_dense(rs, x)
-        T = _null_dense(sp.csr_matrix(J), RANK_RTOL)
-        if T.shape[1] == 0:
-            return None
+        if T is None:
+            T = _null_dense(sp.csr_matrix(closure_dense(rs, x)[1]), RANK_RTOL)
+            if T.shape[1] == 0:
+                return None
         peak = float(np.abs(x).max())
         # Relative metric for the assigned creases (never below 1e-6 of the peak), absolute
         # (on the peak's scale) for unassigned ones, which may pass through flat.
         scale = np.where(signed, np.maximum(np.abs(x), 1e-6 * peak), peak)
         a = np.linalg.lstsq(T / scale[:, None], -h * x / scale, rcond=None)[0]
         y = _retract(rs, x + T @ a)
-        if (
-            y is None
-            or (np.sign(y[signed]) != rs.mv[signed]).any()
-            or (np.abs(y[signed]) < 0.5 * np.abs(x[signed])).any()
-        ):
+        if y is None or _against(rs, y).size or (np.abs(y[signed]) < 0.5 * np.abs(x[signed])).any():
             h /= 2
             # Steps of 0.1 % mean a crease is pressed against flat: the curve is stuck at
             # the signs' boundary (every descent that succeeded on the n = 6 and 7 lattices'
@@ -1201,7 +1203,7 @@ def _descend_curved(
             if h < CURVE_MIN_STEP:
                 return None
             continue
-        x = y
+        x, T = y, None
         states.append(x)
         h = min(0.3, 1.5 * h)
     return None
@@ -1346,6 +1348,7 @@ class SheetDrive:
     via_t: Array | None = None
     via: Array | None = None
 
+    @cached_property
     def _knots(self) -> tuple[Array, Array]:
         """(K + 2,) fold parameters and (K + 2, d) values of the polyline's corners."""
         d = len(self.creases)
@@ -1356,22 +1359,24 @@ class SheetDrive:
             np.vstack([np.zeros(d), self.via, self.targets]),
         )
 
+    def _segment(self, t: float) -> tuple[float, Array, Array]:
+        """The segment from t on: its start's fold parameter and value, and its slope."""
+        T, W = self._knots
+        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
+        return float(T[k]), W[k], (W[k + 1] - W[k]) / (T[k + 1] - T[k])
+
     def at(self, t: float) -> Array:
         """(d,) the driving creases' values at fold parameter t [rad]."""
         if self.via_t is None:
             return np.asarray(t * self.targets)
-        T, W = self._knots()
-        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
-        w = (t - T[k]) / (T[k + 1] - T[k])
-        return np.asarray(W[k] + w * (W[k + 1] - W[k]))
+        t0, w0, sl = self._segment(t)
+        return np.asarray(w0 + (t - t0) * sl)
 
     def slope(self, t: float) -> Array:
         """(d,) dρ_D/dt on the segment from t on [rad per unit t]."""
         if self.via_t is None:
             return np.asarray(self.targets)
-        T, W = self._knots()
-        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
-        return np.asarray((W[k + 1] - W[k]) / (T[k + 1] - T[k]))
+        return np.asarray(self._segment(t)[2])
 
     @property
     def first(self) -> Array:
@@ -1381,12 +1386,12 @@ class SheetDrive:
     @property
     def speed(self) -> float:
         """The fastest driving crease's largest speed along the drive [rad per unit t]."""
-        T, W = self._knots()
+        T, W = self._knots
         return float((np.abs(np.diff(W, axis=0)) / np.diff(T)[:, None]).max())
 
     def corners(self, lo: float, hi: float) -> Array:
         """Fold parameters in (lo, hi) where the drive turns (its waypoints)."""
-        T, _ = self._knots()
+        T, _ = self._knots
         return np.asarray(T[(T > lo) & (T < hi)])
 
 
@@ -1692,10 +1697,8 @@ def follow(
     h = 0.02
     reason, detail = "target", "reached the targets"
 
-    signed = rs.mv != 0
-
     def hit_of(y: Array) -> tuple[str, str] | None:
-        back = np.nonzero(signed & (np.sign(y) != rs.mv))[0]
+        back = _against(rs, y)
         if back.size:
             c = int(back[0])
             return "crease_flat", (
