@@ -11,6 +11,7 @@ from origami_sim.kinematics import geometry
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import (
     VertexPairs,
+    _cones_apart,
     fold_limit,
     folding_range,
     triangles_intersect,
@@ -188,6 +189,47 @@ def test_vertex_pair_test_agrees_with_the_separating_axis_test() -> None:
                 hits += int(got.sum())
                 total += got.size
     assert hits > 10 and total > 1000
+
+
+def test_the_cone_screen_never_changes_the_answer() -> None:
+    """vertex_pair_hits with and without its bounding-cone screen, over random triangle pairs
+    sharing a vertex: in general position, and with one rotated about the shared vertex to
+    within ±1e-9..1e-2 rad of touching the other's sector (coplanar and not). The screen
+    clears a share of them (else it would be dead code) and never a pair that hits."""
+    rng = np.random.default_rng(11)
+    vp = VertexPairs(np.array([[0, 1]]), np.array([[0, 0]]))
+    states = []
+    for _ in range(400):
+        a = np.vstack([np.zeros(3), rng.standard_normal((2, 3))])
+        b = np.vstack([np.zeros(3), rng.standard_normal((2, 3))])
+        states.append(np.stack([a, b]))
+    # Edge to edge in one plane: b's first side at an angle g from a's first side, on the
+    # far side from a's second side, so the sectors are apart by g (touch at g = 0).
+    for g in (-1e-2, -1e-6, -1e-9, 0.0, 1e-9, 1e-7, 1e-6, 1e-5, 1e-2):
+        for _ in range(10):
+            phi_a, phi_b = rng.uniform(0.2, 2.5, 2)
+            start = -g  # b spans [-g - phi_b, -g], a spans [0, phi_a]
+            a = np.array([[0, 0, 0], [1, 0, 0], [np.cos(phi_a), np.sin(phi_a), 0]])
+            b = np.array(
+                [
+                    [0, 0, 0],
+                    [np.cos(start), np.sin(start), 0],
+                    [np.cos(start - phi_b), np.sin(start - phi_b), 0],
+                ]
+            )
+            tilt = rng.uniform(-1e-3, 1e-3)  # b's far corner slightly off the plane
+            b[2, 2] = tilt * (rng.random() < 0.5)
+            R = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+            states.append(np.stack([a @ R.T, b @ R.T]) * rng.uniform(0.1, 10))
+    P = np.stack(states)[:, :, :, :]  # (m, 2 plates, 3, 3)
+    exact = vertex_pair_hits(P, vp, screen=False)
+    one_by_one = np.array([vertex_pair_hits(x, vp)[0] for x in P])
+    assert np.array_equal(one_by_one, exact[:, 0])
+    assert np.array_equal(vertex_pair_hits(P, vp), exact)  # screened as a batch too
+    S = P[:, :, 1:, :] - P[:, :, :1, :]
+    cleared = _cones_apart(S[:, None], (S * S).sum(-1)[:, None])[:, 0]
+    assert not (cleared & exact[:, 0]).any()
+    assert 50 < int(cleared.sum()) < len(P) - 50 and int(exact.sum()) > 50
 
 
 def test_cross_and_dot_are_numpys_arithmetic() -> None:

@@ -131,7 +131,37 @@ class VertexPairs:
         )
 
 
-def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np.bool_]:
+#: How far apart [rad] two sectors' bounding cones must be for :func:`vertex_pair_hits` to
+#: skip the exact test: far above the rounding of the few operations the screen takes.
+SCREEN_MARGIN = 1e-6
+
+
+def _cones_apart(S: Array, len2: Array) -> NDArray[np.bool_]:
+    """(..., K) whether the two sectors of each pair certainly share no direction.
+
+    A sector of angle φ lies in the cone of half-angle φ/2 about its bisector, so two sectors
+    whose bisectors are more than the sum of their half-angles apart are disjoint (the
+    triangle inequality on the sphere). Degenerate sides give NaN, which never counts as apart.
+
+    Args:
+        S: (..., K, 2 sectors, 2 sides, 3) sector sides; len2: (..., K, 2, 2) their squared
+            lengths.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = S / np.sqrt(len2)[..., None]
+        b = u[..., 0, :] + u[..., 1, :]  # (..., K, 2, 3): bisectors, |b| = 2 cos(φ/2)
+        bb = np.einsum("...i,...i->...", b, b)
+        half = np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
+        cos_g = np.einsum("...i,...i->...", b[..., 0, :], b[..., 1, :]) / np.sqrt(
+            bb[..., 0] * bb[..., 1]
+        )
+        gap = np.arccos(np.clip(cos_g, -1.0, 1.0)) - half
+    return np.asarray(gap > SCREEN_MARGIN)
+
+
+def vertex_pair_hits(
+    P: Array, vp: VertexPairs, tol: float = 1e-9, screen: bool = True
+) -> NDArray[np.bool_]:
     """(..., K) which plates of ``vp`` intersect anywhere but at their shared vertex.
 
     Two triangles that share a vertex p intersect beyond it exactly when their sectors at p
@@ -147,9 +177,14 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     is one product of the candidate directions with the two "inward" vectors n × s1, s2 × n:
     the whole test is a few dozen NumPy calls whatever the batch (it runs on every env step).
 
+    Away from contact every pair's sectors are far apart, which a bounding-cone screen shows
+    in a third of the exact test's NumPy calls (``screen``; :func:`_cones_apart`): then the
+    answer is "none" without the exact test.
+
     Args:
         P: (..., F, 3, 3) every plate's corners [plate sides].
         vp: the K plate pairs that share one vertex.
+        screen: skip the exact test where the screen clears every pair (same answer).
     """
     lead = P.shape[:-3]
     K = vp.pairs.shape[0]
@@ -158,10 +193,12 @@ def vertex_pair_hits(P: Array, vp: VertexPairs, tol: float = 1e-9) -> NDArray[np
     plate, corner = vp.gather
     Q = P[..., plate, corner, :]  # (..., K, 2, 3, 3): shared corner, next, next-next
     S = Q[..., 1:, :] - Q[..., :1, :]  # (..., K, 2 sectors, 2 sides s1 s2, 3)
+    len2 = dot(S, S)  # (..., K, 2, 2)
+    if screen and _cones_apart(S, len2).all():
+        return np.zeros((*lead, K), dtype=bool)
     s1, s2 = S[..., 0, :], S[..., 1, :]
     n = cross(s1, s2)  # (..., K, 2, 3): each sector's normal
     size = np.sqrt(dot(n, n))  # |s1||s2| sin(angle)
-    len2 = dot(S, S)  # (..., K, 2, 2)
     len_s = np.sqrt(len2.max(axis=-1))
     L = cross(n[..., 0, :], n[..., 1, :])  # (..., K, 3): where the two planes meet
     # Candidate directions per sector: L, and the other sector's two sides.
