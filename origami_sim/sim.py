@@ -33,6 +33,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import mujoco
@@ -274,27 +275,33 @@ class Probe:
 
     def vertex_positions(self, xpos: Array, xmat: Array) -> Array:
         """(..., V, 3) vertex positions [plate sides], averaged over the plates that share one."""
-        P = self.vertices(xpos, xmat)
+        return self.vertex_mean(self.vertices(xpos, xmat))
+
+    def vertex_mean(self, P: Array) -> Array:
+        """(..., V, 3) vertex positions from plate corners P (..., F, 3, 3) [plate sides]: each
+        vertex the mean of its copies."""
+        return np.asarray(self._mean_of_copies @ P.reshape(*P.shape[:-3], -1, 3))
+
+    @cached_property
+    def _mean_of_copies(self) -> Array:
+        """(V, 3F) the average over each vertex's copies (plate corners), as one product."""
         faces = self.desc.pattern.faces
-        V = self.desc.pattern.n_vertices
-        out = np.zeros((*P.shape[:-3], V, 3))
-        count = np.zeros(V)
-        for f, tri in enumerate(faces.tolist()):
-            for j, v in enumerate(tri):
-                out[..., v, :] += P[..., f, j, :]
-                count[v] += 1
-        return out / count[:, None]
+        A = np.zeros((self.desc.pattern.n_vertices, faces.size))
+        A[faces.reshape(-1), np.arange(faces.size)] = 1.0
+        return A / A.sum(axis=1, keepdims=True)
 
     def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
-        """(C,) fold-angle velocities [rad/s] from body poses and MuJoCo's cvel (F, 6).
+        """(..., C) fold-angle velocities [rad/s] from body poses (..., F, 3|9) and MuJoCo's
+        cvel (..., F, 6).
 
         A crease folds at the relative angular velocity of its two plates about its axis:
         (ω_left - ω_right)·ê, with ê the crease direction a -> b.
         """
-        w = cvel[:, :3]  # angular velocity, world axes
-        R = xmat[self.cf[:, 0]].reshape(-1, 3, 3)  # the left plates' orientations
-        e = (R @ self._crease_dir[:, :, None])[:, :, 0]  # unit crease directions, world axes
-        return dot(w[self.cf[:, 0]] - w[self.cf[:, 1]], e)
+        w = cvel[..., :3]  # angular velocity, world axes
+        left = xmat[..., self.cf[:, 0], :]
+        R = left.reshape(*left.shape[:-1], 3, 3)  # the left plates' orientations
+        e = (R @ self._crease_dir[:, :, None])[..., 0]  # unit crease directions, world axes
+        return dot(w[..., self.cf[:, 0], :] - w[..., self.cf[:, 1], :], e)
 
     def intersecting(self, xpos: Array, xmat: Array) -> list[tuple[int, int]]:
         """Plate pairs that share only a vertex and intersect away from it (mid-planes)."""

@@ -5,9 +5,10 @@ import os
 # Before anything imports mujoco: render offscreen through EGL (Mesa) as the CLI does.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import settings
 
@@ -30,3 +31,21 @@ def _tests_write_nothing_into_the_tree() -> Iterator[None]:
     yield
     new = _tree() - before - {".pytest_cache", ".hypothesis", ".mypy_cache", ".ruff_cache"}
     assert not new, f"the tests wrote into the project's tree: {sorted(new)}"
+
+
+@pytest.fixture
+def same_infos() -> Callable[[dict[str, object], dict[str, object]], None]:
+    """Asserts two vector envs' infos equal: keys, masks, dtypes, values."""
+
+    def check(a: dict[str, object], b: dict[str, object]) -> None:
+        """The same info keys, masks, dtypes and values (NaN equal to NaN; objects by ==)."""
+        assert sorted(a) == sorted(b)
+        for key in a:
+            x, y = np.asarray(a[key]), np.asarray(b[key])
+            assert x.dtype == y.dtype and x.shape == y.shape, key
+            if x.dtype == object:
+                assert x.tolist() == y.tolist(), key
+            else:
+                assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), key
+
+    return check

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import gymnasium as gym
@@ -85,7 +86,9 @@ def test_sheet_env_errors(miura_file: Path) -> None:
     venv.close()
 
 
-def test_native_vector_env_on_a_crease_pattern(miura_file: Path) -> None:
+def test_native_vector_env_on_a_crease_pattern(
+    miura_file: Path, same_infos: Callable[..., None]
+) -> None:
     """gym.make_vec(vector_entry_point, fold=...) holds N sheet envs on one model, and equals
     the sync vector env bit for bit (same seeds and actions) through the time limit and the
     next-step autoreset; the reference in info too."""
@@ -109,8 +112,7 @@ def test_native_vector_env_on_a_crease_pattern(miura_file: Path) -> None:
         a, b = native.step(act), sync.step(act)
         for x, y in zip(a[:4], b[:4], strict=True):
             assert np.array_equal(x, y)
-        ra, rb = a[4]["reference_error"], b[4]["reference_error"]
-        assert np.array_equal(ra, rb, equal_nan=True)
+        same_infos(a[4], b[4])  # the reference and its error too
         truncated += int(a[3].sum())
     assert truncated == 6  # each env truncated at step 40 and 81, reset after each
     with pytest.raises(ValueError, match="finite"):

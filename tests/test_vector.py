@@ -2,6 +2,7 @@
 N separate envs (same seeds, same actions, through truncation and autoreset), bad actions."""
 
 import math
+from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
@@ -34,7 +35,7 @@ def test_spaces_and_metadata(env_id: str) -> None:
 
 
 @pytest.mark.parametrize("env_id", IDS)
-def test_bit_identical_to_separate_envs(env_id: str) -> None:
+def test_bit_identical_to_separate_envs(env_id: str, same_infos: Callable[..., None]) -> None:
     """Same seeds and actions as gym.make_vec(sync) over N separate envs: every observation,
     reward, termination and truncation equal bit for bit, across the time limit (so through
     truncation and the next-step autoreset too)."""
@@ -53,7 +54,7 @@ def test_bit_identical_to_separate_envs(env_id: str) -> None:
         b = sync.step(act)
         for x, y in zip(a[:4], b[:4], strict=True):
             assert np.array_equal(x, y)
-        assert np.array_equal(a[4]["fold_angles"], b[4]["fold_angles"])
+        same_infos(a[4], b[4])
         truncated += int(a[3].sum())
     assert truncated == n  # every env hit the time limit once and was reset after it
     native.close()

@@ -9,6 +9,7 @@ same mechanism.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -70,6 +71,99 @@ def checked_action(
     if not np.isfinite(a).all():
         raise ValueError(f"action must be finite (no NaN or inf), got {a.tolist()}")
     return np.clip(a, -1.0, 1.0)
+
+
+def checked_actions(actions: NDArray[np.float64], which: list[int]) -> NDArray[np.float64]:
+    """The vector env's rows ``which`` of ``actions`` (N, ...), finite (else a ValueError
+    naming the first env whose action is not), clipped to [-1, 1]."""
+    a = actions[which]
+    finite = np.isfinite(a).all(axis=tuple(range(1, a.ndim)))
+    if not finite.all():
+        k = int(np.argmin(finite))
+        raise ValueError(
+            f"action of env {which[k]} must be finite (no NaN or inf), got {a[k].tolist()}"
+        )
+    return np.clip(a, -1.0, 1.0)
+
+
+def object_column(values: list[Any]) -> NDArray[Any]:
+    """(m,) object array of ``values`` (strings or None), as Gymnasium's vector infos hold
+    them."""
+    out = np.empty(len(values), dtype=object)
+    out[:] = values
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BatchMeasure:
+    """What a step measures in m states of one model, in one batch (m = 1 for a single env;
+    the native vector env measures all its envs at once).
+
+    Attributes:
+        fold: (m, C) fold angles [rad].
+        rates: (m, C) fold-angle velocities [rad/s].
+        loop: (m,) loop gaps [plate sides].
+        failure: m reasons the simulation diverged, or None.
+        contact: m ways plates touch (:func:`contact_kinds`), or None.
+        gaps: (m, P) pivot gaps [rad] (the lattice; (m, 0) for a crease pattern).
+        plates: (m, F, 3, 3) plate corners [plate sides] (the lattice; None otherwise).
+    """
+
+    fold: Array
+    rates: Array
+    loop: Array
+    failure: list[str | None]
+    contact: list[str | None]
+    gaps: Array
+    plates: Array | None = None
+
+    @property
+    def touching(self) -> NDArray[np.bool_]:
+        """(m,) whether plates touch."""
+        return np.array([c is not None for c in self.contact], dtype=bool)
+
+    @property
+    def failed(self) -> NDArray[np.bool_]:
+        """(m,) whether the simulation diverged."""
+        return np.array([f is not None for f in self.failure], dtype=bool)
+
+
+@dataclass(frozen=True, eq=False)
+class BatchStep:
+    """A step's return for m envs: observations (m, D), rewards (m,), terminations (m,) and
+    the info as columns {key: (m, ...)} (numbers, arrays, or object arrays of str / None)."""
+
+    obs: Array
+    reward: Array
+    terminated: NDArray[np.bool_]
+    info: dict[str, NDArray[Any]]
+
+    def row(self, k: int) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        """Env k's ``step`` return (truncation is the caller's)."""
+        info = info_row(self.info, k)
+        return self.obs[k], float(self.reward[k]), bool(self.terminated[k]), False, info
+
+
+def info_row(info: dict[str, NDArray[Any]], k: int) -> dict[str, Any]:
+    """Env k's info from info columns, as a single env returns it (Python numbers and bools,
+    arrays, str or None)."""
+    out: dict[str, Any] = {}
+    for key, col in info.items():
+        v = col[k]
+        out[key] = v if col.dtype == object or col.ndim > 1 else v.item()
+    return out
+
+
+def finish_batch(
+    obs: Array, reward: Array, meas: BatchMeasure, info: dict[str, NDArray[Any]], box: Any
+) -> BatchStep:
+    """Terminated on contact or failure; a failed env's observation made finite and in
+    ``box``'s bounds (its episode ends on it)."""
+    failed = meas.failed
+    if failed.any():
+        obs = obs.copy()
+        obs[failed] = OrigamiBaseEnv.sanitize(obs[failed], box)
+    return BatchStep(obs, reward, meas.touching | failed, info)
 
 
 class MujocoRendering:
@@ -274,32 +368,55 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
     def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
         a = self._check_action(action)
         self._advance(a)
-        fold, gaps, loop = self.measure()
-        return self._complete(a, (fold, gaps, loop, self.in_contact(fold)))
+        cls = type(self)
+        return cls.complete_batch([self], a[None], cls.measure_batch([self])).row(0)
 
     @staticmethod
-    def measure_batch(envs: list[OrigamiBaseEnv]) -> list[tuple[Array, Array, float, bool]]:
-        """What :meth:`step` measures, for envs of one model in one batched NumPy call (the
-        native vector env's hook): per env fold angles, gaps, loop gap, whether plates touch."""
-        if not envs:
-            return []
+    def measure_batch(envs: list[OrigamiBaseEnv]) -> BatchMeasure:
+        """What a step measures, for envs of one model, in one batched NumPy call (a single
+        env's step is the batch of one; the native vector env measures all its envs)."""
         first = envs[0]
         ids = first.probe.body_ids
         xpos = np.stack([e.data.xpos[ids] for e in envs])
         xmat = np.stack([e.data.xmat[ids] for e in envs])
+        cvel = np.stack([e.data.cvel[ids] for e in envs])
         plates = first.probe.vertices(xpos, xmat)
         fold, gaps, loop = first.probe.measure(xpos, xmat, plates)
+        rates = first.probe.fold_rates(xpos, xmat, cvel)
         ncon = np.array([e.data.ncon for e in envs])
         kinds = contact_kinds(ncon, fold, plates, first)
-        return [(fold[k], gaps[k], float(loop[k]), kinds[k] is not None) for k in range(len(envs))]
+        failure = [e._failure(x) for e, x in zip(envs, loop.tolist(), strict=True)]
+        return BatchMeasure(fold, rates, loop, failure, kinds, gaps, plates)
 
-    def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
-    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        """The step's return from the action taken and the state measured after it: fold
-        angles, gaps, loop gap and whether plates touch (the task's part; the vector env
-        measures all its envs at once and calls this)."""
+    @staticmethod
+    def complete_batch(
+        envs: list[Any], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        """The task's part of a step for envs of one class: rewards, observations and info
+        from the actions taken (m, U) and the states measured after them, batched."""
         raise NotImplementedError
+
+    @staticmethod
+    def info_batch(envs: list[Any], meas: BatchMeasure) -> dict[str, NDArray[Any]]:
+        """The info columns every lattice task shares (see the envs' manuals)."""
+        first = envs[0]
+        error = np.full(len(envs), np.nan)
+        if first.analytic_info:  # closed form at the measured gaps (~0.2 ms for nine plates)
+            analytic, err = error_at_gaps(first.n, first.pattern, meas.gaps, meas.fold)
+            ok = np.isfinite(analytic).all(axis=1)
+            error[ok] = np.abs(err[ok]).max(axis=1)
+        return {
+            "drive_angles": meas.gaps,
+            "fold_angles": meas.fold,
+            "loop_gap": meas.loop,
+            "contact": meas.touching,
+            "analytic_error": error,
+            "diverged": object_column([e._diverged for e in envs]),
+        }
+
+    def _reset_measure(self) -> BatchMeasure:
+        """The reset state measured (the batch of one)."""
+        return type(self).measure_batch([self])
 
     def _reset_sim(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
@@ -307,23 +424,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         # Velocities only: perturbing positions would open the loops.
         self.data.qvel[:] = noise
         mujoco.mj_forward(self.model, self.data)
-
-    def _common_info(
-        self, fold: Array, gaps: Array, loop: float, contact: bool | None = None
-    ) -> dict[str, Any]:
-        error = float("nan")
-        if self.analytic_info:  # closed form at the measured gaps (~0.2 ms for nine plates)
-            analytic, err = error_at_gaps(self.n, self.pattern, gaps[None, :], fold[None, :])
-            if np.isfinite(analytic).all():
-                error = float(np.abs(err).max())
-        return {
-            "drive_angles": gaps.copy(),
-            "fold_angles": fold.copy(),
-            "loop_gap": loop,
-            "contact": self.in_contact(fold) if contact is None else contact,
-            "analytic_error": error,
-            "diverged": self._diverged,
-        }
+        self._diverged = None  # a new episode: the last one's divergence is not this one's
 
     def _failure(self, loop: float) -> str | None:
         if self._diverged is not None:
@@ -331,15 +432,6 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         if loop > LOOP_DIVERGED:
             return f"loops came apart (gap {loop:.2g})"
         return None
-
-    def _finish(
-        self, obs: Array, reward: float, contact: bool, failure: str | None, info: dict[str, Any]
-    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        """The step's return: terminated on contact or failure (then the observation is made
-        finite and in bounds); truncation is left to the TimeLimit wrapper."""
-        if failure is not None:
-            obs = self.sanitize(obs, self.obs_box)
-        return obs, float(reward), bool(contact or failure is not None), False, info
 
     @staticmethod
     def sanitize(obs: Array, box: gym.spaces.Box) -> Array:

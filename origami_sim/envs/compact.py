@@ -9,7 +9,14 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.envs.base import (
+    BatchMeasure,
+    BatchStep,
+    OrigamiBaseEnv,
+    finish_batch,
+    info_row,
+    object_column,
+)
 from origami_sim.mjcf import Physical
 from origami_sim.trilattice import THETA_FLAT, Drive
 
@@ -143,48 +150,61 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
 
-    def _shape(self) -> tuple[float, float]:
-        X = self.vertex_positions()
-        return hull_area(X[:, :2]) / self.flat_area, float(np.ptp(X[:, 2])) / self.sheet_height
+    @staticmethod
+    def _shape_batch(envs: list[OrigamiCompactEnv], meas: BatchMeasure) -> tuple[Array, Array]:
+        """(m,) footprints and heights, each relative to the flat sheet's (1, 0 where the
+        simulation diverged: a blown-up state has no shape to reward)."""
+        first = envs[0]
+        assert meas.plates is not None
+        ok = ~meas.failed
+        X = first.probe.vertex_mean(meas.plates[ok])  # (m', V, 3)
+        area, height = np.ones(ok.size), np.zeros(ok.size)
+        area[ok] = [hull_area(x[:, :2]) / first.flat_area for x in X]
+        height[ok] = np.ptp(X[..., 2], axis=-1) / first.sheet_height
+        return area, height
 
-    def _obs(self, fold: Array, gaps: Array, area: float, height: float) -> Array:
+    @staticmethod
+    def _obs_batch(meas: BatchMeasure, area: Array, height: Array) -> Array:
+        """(m, 2C + P + 2) observations (see the manual)."""
         return np.concatenate(
             [
-                np.clip(fold, -np.pi, np.pi),
-                self.fold_rates(),
-                np.clip(gaps, 0.0, THETA_FLAT),
-                [area, height],
-            ]
-        ).astype(np.float64)
+                np.clip(meas.fold, -np.pi, np.pi),
+                meas.rates,
+                np.clip(meas.gaps, 0.0, THETA_FLAT),
+                area[:, None],
+                height[:, None],
+            ],
+            axis=1,
+        )
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
         self._reset_sim()
-        fold, gaps, loop = self.measure()
-        area, height = self._shape()
-        info = self._common_info(fold, gaps, loop)
+        meas = self._reset_measure()
+        area, height = self._shape_batch([self], meas)
+        info = self.info_batch([self], meas)
         info.update(footprint=area, height=height)
-        return self._obs(fold, gaps, area, height), info
+        return self._obs_batch(meas, area, height)[0], info_row(info, 0)
 
-    def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
-    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        fold, gaps, loop, contact = measured
-        failure = self._failure(loop)
-        area, height = self._shape() if failure is None else (1.0, 0.0)
-        compact = (1.0 - area) - self.height_weight * height
-        ctrl = self.ctrl_cost_weight * float(a @ a)
-        penalty = self.contact_penalty if contact else 0.0
-        reward = compact - ctrl - penalty
-        info = self._common_info(fold, gaps, loop, contact)
+    @staticmethod
+    def complete_batch(
+        envs: list[OrigamiCompactEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        first = envs[0]
+        area, height = OrigamiCompactEnv._shape_batch(envs, meas)
+        compact = (1.0 - area) - first.height_weight * height
+        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        info = first.info_batch(envs, meas)
         info.update(
             footprint=area,
             height=height,
             reward_compact=compact,
             reward_ctrl=-ctrl,
             reward_contact=-penalty,
-            failure=failure,
+            failure=object_column(meas.failure),
         )
-        return self._finish(self._obs(fold, gaps, area, height), reward, contact, failure, info)
+        obs = OrigamiCompactEnv._obs_batch(meas, area, height)
+        return finish_batch(obs, compact - ctrl - penalty, meas, info, first.obs_box)

@@ -9,7 +9,14 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.envs.base import (
+    BatchMeasure,
+    BatchStep,
+    OrigamiBaseEnv,
+    finish_batch,
+    info_row,
+    object_column,
+)
 from origami_sim.errors import OrigamiError
 from origami_sim.mjcf import Physical
 from origami_sim.trilattice import THETA_FLAT, Drive
@@ -130,12 +137,19 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         self.observation_space = self.obs_box
         self.target = self.fixed_target if self.fixed_target is not None else THETA_FLAT
 
-    def _obs(self, fold: Array, gaps: Array) -> Array:
-        rates = self.fold_rates()
-        obs = np.concatenate(
-            [np.clip(fold, -np.pi, np.pi), rates, np.clip(gaps, 0.0, THETA_FLAT), [self.target]]
+    @staticmethod
+    def _obs_batch(envs: list[OrigamiFoldEnv], meas: BatchMeasure) -> Array:
+        """(m, 2C + P + 1) observations (see the manual)."""
+        target = np.array([e.target for e in envs])[:, None]
+        return np.concatenate(
+            [
+                np.clip(meas.fold, -np.pi, np.pi),
+                meas.rates,
+                np.clip(meas.gaps, 0.0, THETA_FLAT),
+                target,
+            ],
+            axis=1,
         )
-        return obs.astype(np.float64)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -145,26 +159,27 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         if self.fixed_target is None:
             lo, hi = self.target_range()
             self.target = float(self.np_random.uniform(lo, hi))
-        fold, gaps, loop = self.measure()
-        info = self._common_info(fold, gaps, loop)
-        info["target"] = self.target
-        return self._obs(fold, gaps), info
+        meas = self._reset_measure()
+        info = self.info_batch([self], meas)
+        info["target"] = np.array([self.target])
+        return self._obs_batch([self], meas)[0], info_row(info, 0)
 
-    def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, Array, float, bool]
-    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        fold, gaps, loop, contact = measured
-        failure = self._failure(loop)
-        track = abs(float(np.mean(gaps)) - self.target) / THETA_FLAT
-        ctrl = self.ctrl_cost_weight * float(a @ a)
-        penalty = self.contact_penalty if contact else 0.0
-        reward = -track - ctrl - penalty
-        info = self._common_info(fold, gaps, loop, contact)
+    @staticmethod
+    def complete_batch(
+        envs: list[OrigamiFoldEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        first = envs[0]
+        target = np.array([e.target for e in envs])
+        track = np.abs(meas.gaps.mean(axis=1) - target) / THETA_FLAT
+        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        info = first.info_batch(envs, meas)
         info.update(
-            target=self.target,
+            target=target,
             reward_tracking=-track,
             reward_ctrl=-ctrl,
             reward_contact=-penalty,
-            failure=failure,
+            failure=object_column(meas.failure),
         )
-        return self._finish(self._obs(fold, gaps), reward, contact, failure, info)
+        obs = OrigamiFoldEnv._obs_batch(envs, meas)
+        return finish_batch(obs, -track - ctrl - penalty, meas, info, first.obs_box)

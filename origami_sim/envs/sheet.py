@@ -14,7 +14,15 @@ from numpy.typing import NDArray
 
 from origami_sim import health, names
 from origami_sim.description import from_sheet
-from origami_sim.envs.base import RENDER_MODES, MujocoRendering, checked_action
+from origami_sim.envs.base import (
+    RENDER_MODES,
+    BatchMeasure,
+    BatchStep,
+    MujocoRendering,
+    checked_action,
+    info_row,
+    object_column,
+)
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
 from origami_sim.mjcf import Physical, compile_model
@@ -199,27 +207,39 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     def _targets(self) -> Array:
         return np.asarray(self.mech.drive.at(self.target), dtype=float)
 
-    def _obs(self, fold: Array) -> Array:
+    @staticmethod
+    def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> Array:
+        """(m, 2C + 2d) observations (see the manual), finite and in bounds."""
+        first = envs[0]
+        targets = np.stack([e._targets() for e in envs])
         obs = np.concatenate(
-            [np.clip(fold, -np.pi, np.pi), self.fold_rates(), fold[self.D], self._targets()]
+            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, meas.fold[:, first.D], targets],
+            axis=1,
         )
         obs = np.where(np.isfinite(obs), obs, 0.0)
-        return np.asarray(np.clip(obs, self.obs_box.low, self.obs_box.high), np.float64)
+        return np.asarray(np.clip(obs, first.obs_box.low, first.obs_box.high), np.float64)
 
-    def _info(self, fold: Array, loop: float, contact: str | None) -> dict[str, Any]:
+    @staticmethod
+    def _info_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> dict[str, Any]:
+        """The info columns (see the manual); the reference env by env (a path follower's
+        Newton solve each, warm-started from its last)."""
+        first = envs[0]
         info: dict[str, Any] = {
-            "fold_param_target": self.target,
-            "driving": fold[self.D].copy(),
-            "loop_gap": loop,
-            "contact": contact,
+            "fold_param_target": np.array([e.target for e in envs]),
+            "driving": meas.fold[:, first.D],
+            "loop_gap": meas.loop,
+            "contact": object_column(meas.contact),
         }
-        if self.analytic_info:
-            ref = self.mech.reference(fold[self.D], self._last_ref)
-            self._last_ref = ref
+        if first.analytic_info:
+            ref = np.full_like(meas.fold, np.nan)  # NaN where the branch has no state there
+            for k, e in enumerate(envs):
+                r = e.mech.reference(meas.fold[k, first.D], e._last_ref)
+                e._last_ref = r
+                if r is not None:
+                    ref[k] = r
             info["reference"] = ref
-            info["reference_error"] = (
-                float(np.abs(fold - ref).max()) if ref is not None else float("nan")
-            )
+            with np.errstate(invalid="ignore"):
+                info["reference_error"] = np.abs(meas.fold - ref).max(axis=1)
         return info
 
     def reset(
@@ -235,8 +255,8 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
         self._last_ref = self.desc.home_fold
         self._diverged = None
-        fold, loop = self.probe.measure(*self._poses())
-        return self._obs(fold), self._info(fold, loop, None)
+        meas = self.measure_batch([self])
+        return self._obs_batch([self], meas)[0], info_row(self._info_batch([self], meas), 0)
 
     # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
 
@@ -252,43 +272,58 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         self._diverged = health.diverged(self.data)
 
-    def _measure(self) -> tuple[Array, float, str | None, str | None]:
-        """Fold angles (C,), loop gap, failure (or None) and contact kind (or None)."""
+    def _measure(self) -> tuple[Array, Array, float, str | None, str | None]:
+        """Fold angles (C,), their rates (C,), loop gap, failure (or None) and contact kind (or
+        None)."""
         fold, loop = self.probe.measure(*self._poses())
         bad = self._diverged
         if bad is None and loop > LOOP_DIVERGED:
             bad = f"the loops came apart (gap {loop:.2g} plate sides)"
         contact = None if bad is not None else self.contact_kind(fold)
-        return fold, float(loop), bad, contact
+        return fold, self.fold_rates(), float(loop), bad, contact
 
     @staticmethod
-    def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> list[Any]:
-        """Each env's :meth:`_measure` (the vector env's hook; the lattice batches its own)."""
-        return [e._measure() for e in envs]
+    def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> BatchMeasure:
+        """What a step measures, env by env (the vector env's hook; the lattice's probe
+        batches its own)."""
+        fold, rates, loop, bad, contact = zip(*(e._measure() for e in envs), strict=True)
+        return BatchMeasure(
+            np.stack(fold),
+            np.stack(rates),
+            np.array(loop),
+            list(bad),
+            list(contact),
+            np.zeros((len(envs), 0)),
+        )
 
     def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
         a = self._check_action(action)
         self._set_ctrl(a)
         self._physics()
-        return self._complete(a, self._measure())
-
-    def _complete(
-        self, a: NDArray[np.float64], measured: tuple[Array, float, str | None, str | None]
-    ) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        """The step's return from the action and the state measured after it."""
-        fold, loop, bad, contact = measured
-        track = float(np.abs(fold[self.D] - self._targets()).mean()) / np.pi
-        ctrl_cost = self.ctrl_cost_weight * float(a @ a)
-        penalty = self.contact_penalty if contact else 0.0
-        reward = -track - ctrl_cost - penalty
-        info = self._info(fold, loop, contact)
-        info.update(
-            reward_tracking=-track, reward_ctrl=-ctrl_cost, reward_contact=-penalty, failure=bad
-        )
-        terminated = bool(contact is not None or bad is not None)
+        out = self.complete_batch([self], a[None], self.measure_batch([self])).row(0)
         if self.render_mode == "human":
             self.render()
-        return self._obs(fold), float(reward), terminated, False, info
+        return out
+
+    @staticmethod
+    def complete_batch(
+        envs: list[OrigamiSheetFoldEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        """The task's part of a step, batched: rewards, observations, info."""
+        first = envs[0]
+        targets = np.stack([e._targets() for e in envs])
+        track = np.abs(meas.fold[:, first.D] - targets).mean(axis=1) / np.pi
+        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        info = first._info_batch(envs, meas)
+        info.update(
+            reward_tracking=-track,
+            reward_ctrl=-ctrl,
+            reward_contact=-penalty,
+            failure=object_column(meas.failure),
+        )
+        obs = first._obs_batch(envs, meas)  # always finite and in bounds
+        return BatchStep(obs, -track - ctrl - penalty, meas.touching | meas.failed, info)
 
 
 def make_fold_env(**kwargs: Any) -> gym.Env[Any, Any]:

@@ -5,10 +5,12 @@ the same for OrigamiCompact-v0, and OrigamiFold-v0 with ``fold=``/``sheet=`` for
 pattern) builds an :class:`OrigamiVectorEnv`: one MuJoCo model, N ``MjData``. A step
 validates and applies the N actions, steps the N physics in a persistent pool of native
 threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the envs for the
-whole control period), measures the N states through the task's ``measure_batch`` (the
-lattice: :meth:`origami_sim.sim.Probe.measure` on stacked body poses and the plates' contact
-test, in one NumPy call; a crease pattern: env by env), then finishes each env's reward,
-observation and info with the single env's own code, so the task is defined in one place.
+whole control period), then runs the task's batched code once for all of them:
+``measure_batch`` (the lattice: :meth:`origami_sim.sim.Probe.measure` on stacked body poses
+and the plates' contact test, in one NumPy call; a crease pattern: env by env) and
+``complete_batch`` (rewards, observations and info columns, in NumPy over the batch). A single
+env's ``step`` is that same code on a batch of one, so the task is defined in one place; the
+info columns become Gymnasium's vector infos (each key with its ``_key`` mask) directly.
 
 Gymnasium 1.x semantics: ``metadata["autoreset_mode"]`` is NEXT_STEP (an env that ended is
 reset by the next ``step``, whose action for it is ignored, returning its first observation,
@@ -33,7 +35,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.envs.base import OrigamiBaseEnv, checked_actions
 from origami_sim.errors import OrigamiError
 
 if TYPE_CHECKING:
@@ -135,38 +137,55 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         if acts.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {acts.shape}")
         stepping = ~self._autoreset
-        checked: dict[int, NDArray[np.float64]] = {}
-        for i in np.nonzero(stepping)[0].tolist():
-            checked[i] = self.envs[i]._check_action(acts[i])  # ValueError: nothing changed
-        for i, a in checked.items():
-            self.envs[i]._set_ctrl(a)
-        self._run_physics(stepping)
-        # One (batched, where the task can) measurement of every env that stepped.
         idx: list[int] = np.nonzero(stepping)[0].tolist()
-        measure_batch: Any = type(self.envs[0]).measure_batch  # every env is of one class
-        batch = measure_batch([self.envs[i] for i in idx])
-        measured = dict(zip(idx, batch, strict=True))
+        checked = checked_actions(acts, idx)  # ValueError: nothing changed
+        for k, i in enumerate(idx):
+            self.envs[i]._set_ctrl(checked[k])
+        self._run_physics(stepping)
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)
         truncs = np.zeros(self.num_envs, dtype=bool)
         infos: dict[str, Any] = {}
-        for i, env in enumerate(self.envs):
-            if self._autoreset[i]:
-                o, info = env.reset()
-                self._elapsed[i] = 0
-            else:
-                o, r, term, _, info = env._complete(checked[i], measured[i])
-                self._elapsed[i] += 1
-                rewards[i], terms[i] = r, term
-                truncs[i] = (
-                    self.max_episode_steps is not None
-                    and self._elapsed[i] >= self.max_episode_steps
-                )
+        if idx:
+            # The task's own batched code (a single env runs it as a batch of one), once.
+            task: Any = type(self.envs[0])  # every env is of one class
+            envs = [self.envs[i] for i in idx]
+            out = task.complete_batch(envs, checked, task.measure_batch(envs))
+            obs[idx], rewards[idx], terms[idx] = out.obs, out.reward, out.terminated
+            self._elapsed[idx] += 1
+            if self.max_episode_steps is not None:
+                truncs[idx] = self._elapsed[idx] >= self.max_episode_steps
+            infos = self._columns(out.info, idx)
+        for i in np.nonzero(self._autoreset)[0].tolist():
+            o, info = self.envs[i].reset()
+            self._elapsed[i] = 0
             obs[i] = o
             infos = self._add_info(infos, info, i)
         self._autoreset = terms | truncs
         return obs, rewards, terms, truncs, infos
+
+    def _columns(self, info: dict[str, NDArray[Any]], idx: list[int]) -> dict[str, Any]:
+        """Info columns of the envs ``idx`` as Gymnasium's vector infos: each key an (N, ...)
+        array with the ``_key`` mask of the envs that have it (what ``_add_info`` builds env by
+        env, with the same dtypes: numbers, arrays, objects)."""
+        mask = np.zeros(self.num_envs, dtype=bool)
+        mask[idx] = True
+        out: dict[str, Any] = {}
+        every = len(idx) == self.num_envs  # the columns are whole (and fresh): no copy
+        for key, col in info.items():
+            if every:
+                out[key] = col
+                out[f"_{key}"] = mask.copy()
+                continue
+            if col.dtype == object:
+                full = np.full(self.num_envs, None, dtype=object)
+            else:
+                full = np.zeros((self.num_envs, *col.shape[1:]), dtype=col.dtype)
+            full[idx] = col
+            out[key] = full
+            out[f"_{key}"] = mask.copy()
+        return out
 
     def render(self) -> Any:
         if self.render_envs == "first":
