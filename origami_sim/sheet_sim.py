@@ -23,6 +23,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import mujoco
@@ -72,16 +73,39 @@ class SheetProbe:
         self.centres = layout.centres * desc.unit  # [file units]
 
     def poses(self, xpos: Array, xmat: Array) -> tuple[Array, Array]:
-        """Plate poses (R (P, 3, 3), t (P, 3) [file units]) from body poses (P, 3), (P, 9)."""
-        R = xmat.reshape(-1, 3, 3)
-        t = xpos * (self.unit / self.side) - np.einsum("pij,pj->pi", R, self.centres)
+        """Plate poses (R (..., P, 3, 3), t (..., P, 3) [file units]) from body poses
+        (..., P, 3), (..., P, 9)."""
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        t = xpos * (self.unit / self.side) - np.einsum("...pij,pj->...pi", R, self.centres)
         return R, t
 
     def measure(self, xpos: Array, xmat: Array) -> tuple[Array, float]:
         """Fold angles (C,) [rad] and loop gap [plate sides]."""
+        fold, loop = self.measure_many(xpos, xmat)
+        return fold, float(loop)
+
+    def measure_many(self, xpos: Array, xmat: Array) -> tuple[Array, Array]:
+        """Fold angles (..., C) [rad] and loop gaps (...) [plate sides] from body poses
+        (..., P, 3), (..., P, 9)."""
         R, t = self.poses(xpos, xmat)
         fold = rigid.fold_angles_from_positions(self.rs, R)
-        return fold, rigid.loop_gap_of_poses(self.rs, R, t) / self.unit
+        return fold, rigid.loop_gaps_of_poses(self.rs, R, t) / self.unit
+
+    def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
+        """(..., C) fold-angle velocities [rad/s] from body poses and MuJoCo's cvel
+        (..., P, 6): (ω_left - ω_right)·ê, ê the unit crease direction in the world."""
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        left, right = self.rs.crease_plates[:, 0], self.rs.crease_plates[:, 1]
+        ew = np.einsum("...cij,cj->...ci", R[..., left, :, :], self._crease_dir)
+        w = cvel[..., :3]
+        return np.asarray(np.einsum("...ci,...ci->...c", w[..., left, :] - w[..., right, :], ew))
+
+    @cached_property
+    def _crease_dir(self) -> Array:
+        """(C, 3) unit crease directions a -> b in the flat sheet (plate frames at home)."""
+        X = self.rs.vertices3
+        e = X[self.rs.crease_ends[:, 1]] - X[self.rs.crease_ends[:, 0]]
+        return np.asarray(e / np.linalg.norm(e, axis=1, keepdims=True))
 
     def intersecting(self, xpos: Array, xmat: Array) -> NDArray[np.intp]:
         return rigid.self_intersections_of_poses(self.rs, *self.poses(xpos, xmat))

@@ -52,6 +52,44 @@ def test_fold_rates_are_the_time_derivative_of_the_fold_angles() -> None:
     assert np.abs(rates - fd).max() < 1e-5 * max(1.0, np.abs(fd).max())
 
 
+def test_crease_pattern_fold_rates_are_the_time_derivative_too() -> None:
+    """The crease-pattern probe's rates (one state and a batch of two) against a central
+    difference of its measured fold angles, on a moving 3x3 Miura-ori."""
+    from origami_sim.envs.sheet import OrigamiSheetFoldEnv
+    from origami_sim.generators import miura
+
+    env = OrigamiSheetFoldEnv(sheet=miura(3, 3), reset_noise_scale=0.0)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.full(env.action_space.shape, -1.0))
+    model, data, probe = env.model, env.data, env.probe
+    ids = probe.body_ids
+    mujoco.mj_forward(model, data)  # poses and cvel of the current qpos, qvel
+    rates = env.fold_rates()
+    assert np.abs(rates).max() > 0.05
+
+    def fold() -> np.ndarray:
+        mujoco.mj_kinematics(model, data)
+        return probe.measure(data.xpos[ids], data.xmat[ids])[0]
+
+    h, q0 = 1e-6, data.qpos.copy()
+    mujoco.mj_integratePos(model, data.qpos, data.qvel, h)
+    fp = fold()
+    data.qpos[:] = q0
+    mujoco.mj_integratePos(model, data.qpos, data.qvel, -h)
+    fm = fold()
+    data.qpos[:] = q0
+    mujoco.mj_forward(model, data)
+    fd = (fp - fm) / (2 * h)
+    assert np.abs(rates - fd).max() < 1e-5 * max(1.0, np.abs(fd).max())
+    two = probe.fold_rates(
+        np.stack([data.xpos[ids]] * 2),
+        np.stack([data.xmat[ids]] * 2),
+        np.stack([data.cvel[ids]] * 2),
+    )
+    assert np.array_equal(two, np.stack([rates, rates]))
+
+
 def test_distance_to_branch_is_zero_on_it_and_large_off_it() -> None:
     gaps = np.radians([41.0, 43.0])
     on = forward(3, 0, gaps, "free").fold[0]

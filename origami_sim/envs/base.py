@@ -52,6 +52,14 @@ def contact_kinds(
     crossed: NDArray[np.bool_] = np.asarray(
         vertex_pair_hits(plates, env.probe.vertex_pairs).any(axis=1)
     )
+    return touch_kinds(ncon, at_limit, crossed)
+
+
+def touch_kinds(
+    ncon: NDArray[np.int_], at_limit: NDArray[np.bool_], crossed: NDArray[np.bool_]
+) -> list[str | None]:
+    """Per state "contact" (MuJoCo contacts: ncon > 0), else "crease_limit" (at_limit), else
+    "self_intersection" (crossed), else None: the order every env reports them in."""
     return [
         "contact" if c > 0 else "crease_limit" if lim else "self_intersection" if x else None
         for c, lim, x in zip(ncon.tolist(), at_limit.tolist(), crossed.tolist(), strict=True)

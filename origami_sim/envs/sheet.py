@@ -22,9 +22,11 @@ from origami_sim.envs.base import (
     checked_action,
     info_row,
     object_column,
+    touch_kinds,
 )
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
+from origami_sim.kinematics import rigid
 from origami_sim.mjcf import Physical, compile_model
 from origami_sim.sheet import Sheet, read_fold
 from origami_sim.sheet_sim import SheetProbe
@@ -183,24 +185,12 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
 
     def fold_rates(self) -> Array:
         """(C,) fold-angle velocities [rad/s]: (ω_left - ω_right)·ê from MuJoCo's cvel."""
-        R, _ = self.probe.poses(*self._poses())
-        rs = self.mech.rigid
-        X = rs.vertices3
-        e = X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]]
-        e /= np.linalg.norm(e, axis=1, keepdims=True)
-        left, right = rs.crease_plates[:, 0], rs.crease_plates[:, 1]
-        ew = np.einsum("cij,cj->ci", R[left], e)
-        w = self.data.cvel[self.probe.body_ids, :3]
-        return np.asarray(np.einsum("ci,ci->c", w[left] - w[right], ew))
+        return self.probe.fold_rates(*self._poses(), self.data.cvel[self.probe.body_ids])
 
-    def contact_kind(self, fold: Array) -> str | None:
-        if self.data.ncon > 0:
-            return "contact"
-        if float(np.abs(fold).max()) >= self._limit:
-            return "crease_limit"
-        if len(self.probe.intersecting(*self._poses())):
-            return "self_intersection"
-        return None
+    def contact_kind(self) -> str | None:
+        """How plates touch now ("contact", "crease_limit", "self_intersection"), or None
+        (also where the simulation diverged: see :meth:`measure_batch`)."""
+        return self.measure_batch([self]).contact[0]
 
     # -- the MDP -------------------------------------------------------------------------------
 
@@ -272,29 +262,37 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
         self._diverged = health.diverged(self.data)
 
-    def _measure(self) -> tuple[Array, Array, float, str | None, str | None]:
-        """Fold angles (C,), their rates (C,), loop gap, failure (or None) and contact kind (or
-        None)."""
-        fold, loop = self.probe.measure(*self._poses())
-        bad = self._diverged
-        if bad is None and loop > LOOP_DIVERGED:
-            bad = f"the loops came apart (gap {loop:.2g} plate sides)"
-        contact = None if bad is not None else self.contact_kind(fold)
-        return fold, self.fold_rates(), float(loop), bad, contact
-
     @staticmethod
     def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> BatchMeasure:
-        """What a step measures, env by env (the vector env's hook; the lattice's probe
-        batches its own)."""
-        fold, rates, loop, bad, contact = zip(*(e._measure() for e in envs), strict=True)
-        return BatchMeasure(
-            np.stack(fold),
-            np.stack(rates),
-            np.array(loop),
-            list(bad),
-            list(contact),
-            np.zeros((len(envs), 0)),
-        )
+        """What a step measures in envs of one model, batched (a single env's step is the
+        batch of one; the native vector env measures all its envs): fold angles, their rates,
+        loop gaps, divergence, and how plates touch (a MuJoCo contact, a crease at the fold
+        limit, plates sharing a vertex intersecting; not looked for where the state diverged).
+        """
+        first = envs[0]
+        probe, ids = first.probe, first.probe.body_ids
+        xpos = np.stack([e.data.xpos[ids] for e in envs])
+        xmat = np.stack([e.data.xmat[ids] for e in envs])
+        cvel = np.stack([e.data.cvel[ids] for e in envs])
+        fold, loop = probe.measure_many(xpos, xmat)
+        failure: list[str | None] = []
+        for e, gap in zip(envs, loop.tolist(), strict=True):
+            bad = e._diverged
+            if bad is None and gap > LOOP_DIVERGED:
+                bad = f"the loops came apart (gap {gap:.2g} plate sides)"
+            failure.append(bad)
+        ok = np.array([f is None for f in failure])
+        at_limit = np.zeros(len(envs), dtype=bool)
+        crossed = np.zeros(len(envs), dtype=bool)
+        if ok.any():
+            at_limit[ok] = np.abs(fold[ok]).max(axis=1, initial=0.0) >= first._limit
+            R, t = probe.poses(xpos[ok], xmat[ok])
+            crossed[ok] = rigid.corner_pair_hits(first.mech.rigid, R, t).any(axis=-1)
+        ncon = np.array([e.data.ncon for e in envs])
+        kinds = touch_kinds(ncon, at_limit, crossed)
+        contact = [k if bad is None else None for k, bad in zip(kinds, failure, strict=True)]
+        rates = probe.fold_rates(xpos, xmat, cvel)
+        return BatchMeasure(fold, rates, loop, failure, contact, np.zeros((len(envs), 0)))
 
     def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
         a = self._check_action(action)

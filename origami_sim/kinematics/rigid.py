@@ -667,25 +667,38 @@ def loop_gap(rs: RigidSheet, rho: Array) -> float:
 
 def loop_gap_of_poses(rs: RigidSheet, R: Array, t: Array) -> float:
     """:func:`loop_gap` of plate poses R (P, 3, 3), t (P, 3) [file units] (e.g. measured)."""
+    return float(loop_gaps_of_poses(rs, R, t))
+
+
+def loop_gaps_of_poses(rs: RigidSheet, R: Array, t: Array) -> Array:
+    """(...) :func:`loop_gap` of plate poses R (..., P, 3, 3), t (..., P, 3) [file units]: the
+    largest distance of a vertex's copy from its first copy."""
     pl, vs = _copies(rs)
-    X = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
-    first = np.zeros(rs.vertices3.shape)
-    idx = np.unique(vs, return_index=True)[1]
-    first[vs[idx]] = X[idx]
-    return float(np.linalg.norm(X - first[vs], axis=1).max())
+    X = np.einsum("...kij,kj->...ki", R[..., pl, :, :], rs.vertices3[vs]) + t[..., pl, :]
+    return np.asarray(np.linalg.norm(X - X[..., _first_copy(rs), :], axis=-1).max(axis=-1))
+
+
+def _first_copy(rs: RigidSheet) -> NDArray[np.intp]:
+    """(K,) for each vertex copy of :func:`_copies`, the index of its vertex's first copy."""
+    got = rs._cache.get("first_copy")
+    if got is None:
+        _, first, inverse = np.unique(_copies(rs)[1], return_index=True, return_inverse=True)
+        got = np.asarray(first[inverse], dtype=np.intp)
+        rs._cache["first_copy"] = got
+    return got  # type: ignore[return-value]
 
 
 def fold_angles_from_positions(rs: RigidSheet, R: Array) -> Array:
-    """(C,) fold angles [rad] measured from plate rotations R (P, 3, 3): the angle from the
-    left plate's normal to the right one's about the crease, FOLD sign."""
+    """(..., C) fold angles [rad] measured from plate rotations R (..., P, 3, 3): the angle
+    from the left plate's normal to the right one's about the crease, FOLD sign."""
     X = rs.vertices3
     e = X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]]
-    Rl, Rr = R[rs.crease_plates[:, 0]], R[rs.crease_plates[:, 1]]
-    ew = np.einsum("cij,cj->ci", Rl, e)
-    n1, n2 = Rl[:, :, 2], Rr[:, :, 2]
-    sin = np.einsum("ci,ci->c", np.cross(n2, n1), ew)
-    cos = np.einsum("ci,ci->c", n1, n2) * np.linalg.norm(ew, axis=1)
-    return np.arctan2(sin, cos)
+    Rl, Rr = R[..., rs.crease_plates[:, 0], :, :], R[..., rs.crease_plates[:, 1], :, :]
+    ew = np.einsum("...cij,cj->...ci", Rl, e)
+    n1, n2 = Rl[..., :, 2], Rr[..., :, 2]
+    sin = np.einsum("...i,...i->...", np.cross(n2, n1), ew)
+    cos = np.einsum("...i,...i->...", n1, n2) * np.linalg.norm(ew, axis=-1)
+    return np.asarray(np.arctan2(sin, cos))
 
 
 def self_intersections(rs: RigidSheet, rho: Array) -> NDArray[np.intp]:
@@ -695,13 +708,22 @@ def self_intersections(rs: RigidSheet, rho: Array) -> NDArray[np.intp]:
 
 def self_intersections_of_poses(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.intp]:
     """:func:`self_intersections` of plate poses R (P, 3, 3), t (P, 3) [file units]."""
-    if rs.corner_pairs.pairs.size == 0:
-        return np.zeros((0, 2), dtype=np.intp)
-    tri = rs.corner_tris
+    hits = corner_pair_hits(rs, R, t)
     plate = _corner_plate(rs)
-    Xc = np.einsum("kij,kmj->kmi", R[plate], rs.vertices3[tri]) + t[plate][:, None, :]
-    hits = vertex_pair_hits(Xc, rs.corner_pairs)
     return np.asarray(plate[rs.corner_pairs.pairs[hits]], dtype=np.intp).reshape(-1, 2)
+
+
+def corner_pair_hits(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.bool_]:
+    """(..., K) which of the K corner pairs (plates sharing only a vertex) intersect beyond it,
+    from plate poses R (..., P, 3, 3), t (..., P, 3) [file units]."""
+    if rs.corner_pairs.pairs.size == 0:
+        return np.zeros((*R.shape[:-3], 0), dtype=bool)
+    plate = _corner_plate(rs)
+    Xc = (
+        np.einsum("...kij,kmj->...kmi", R[..., plate, :, :], rs.vertices3[rs.corner_tris])
+        + t[..., plate, None, :]
+    )
+    return vertex_pair_hits(Xc, rs.corner_pairs)
 
 
 #: Sheets of at most this many plates also test plates that share no vertex along the path
