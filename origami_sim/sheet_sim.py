@@ -12,7 +12,8 @@ driving creases at their *measured* angles (:meth:`SheetMechanism.reference`: Ne
 vertex closure conditions), so the error is the physics' own, not the servo's lag.
 
 Stop reasons are the lattice's (:data:`origami_sim.sim.STOP_REASONS`): "target", "contact",
-"lock" (the drive stalls, or the branch has no state at the measured drive), "left_branch"
+"lock" (the drive stalls, or the branch has no state at the measured drive), "unsettled" (the
+servo still closing in a second after the ramp), "left_branch"
 (the measured angles are more than BRANCH_TOL from the branch's), "crease_limit",
 "self_intersection", "diverged".
 """
@@ -447,7 +448,7 @@ def simulate_sheet(
         stop_on_contact=stop_on_contact,
     )
     stop, detail, step = end.stop, end.detail, end.steps
-    if stiff >= 1.0 and stop in ("lock", "left_branch"):
+    if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
         D = mech.drive.creases
         back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
         fell = None

@@ -11,7 +11,8 @@ poses alone (not from joint coordinates):
 
 It stops (:data:`STOP_REASONS`) at the target ("target"); at the first plate-plate contact
 ("contact", θ reported); when the drive stalls behind its target or passes the end of its
-branch ("lock"); when the measured fold angles are no longer those of any state of the
+branch ("lock"); when its servo is still closing in on the target a second after the ramp
+("unsettled"); when the measured fold angles are no longer those of any state of the
 branch ("left_branch"); when a crease reaches the plates' fold limit ("crease_limit": the
 bevelled plates meet face to face; MuJoCo's joint limits hold the tree creases there, the loop
 creases are watched here); when two plates that share only a vertex intersect away from it
@@ -685,7 +686,7 @@ def simulate(
 
     xpos, xmat = np.array(xposs), np.array(xmats)
     fold, gaps, loop = probe.measure(xpos, xmat)
-    if stiff >= 1.0 and stop in ("lock", "left_branch"):
+    if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
         detail = _unstable_hold(detail, stiff, float(gaps[0].mean()), float(gaps[-1].mean()))
     meas = Measured(
         time=np.array(ts),

@@ -15,7 +15,9 @@ Stop policy, in the order it is checked at each step (reasons of :data:`STOP_REA
   LOOP_DIVERGED open;
 * "contact": the first plate-plate contact (unless ``stop_on_contact`` is off);
 * "lock": the drive lags its target by more than LOCK_LAG while moving slower than LOCK_SPEED
-  times the ramp rate for LOCK_TIME, or it cannot settle at the end;
+  times the ramp rate for LOCK_TIME without closing in on it, or it rests short of it at the
+  end; "unsettled": still moving towards its target SETTLE_MAX after the ramp (a servo too
+  weak or too damped for its load: no lock of the mechanism);
 * at each sample (and every step once a crease is within two samples of the limit):
   "crease_limit", "self_intersection", then the Watch's branch check ("lock" past the end of
   the branch, "left_branch").
@@ -36,13 +38,21 @@ from origami_sim import health
 
 Array = NDArray[np.float64]
 StopReason = Literal[
-    "target", "contact", "lock", "left_branch", "crease_limit", "self_intersection", "diverged"
+    "target",
+    "contact",
+    "lock",
+    "unsettled",
+    "left_branch",
+    "crease_limit",
+    "self_intersection",
+    "diverged",
 ]
 #: Every stop reason, in the order of the module docstring of origami_sim.sim.
 STOP_REASONS: tuple[StopReason, ...] = (
     "target",
     "contact",
     "lock",
+    "unsettled",
     "left_branch",
     "crease_limit",
     "self_intersection",
@@ -50,15 +60,18 @@ STOP_REASONS: tuple[StopReason, ...] = (
 )
 
 #: The drive "stalls" (lock) when it lags its target by more than this [rad] while moving
-#: slower than LOCK_SPEED times the ramp rate, for LOCK_TIME [s]. (A servo following a ramp
-#: lags too, but keeps moving.)
+#: slower than LOCK_SPEED times the ramp rate, for LOCK_TIME [s], and its lag has not shrunk
+#: below LOCK_CLOSING of what it was then. (A servo following a ramp lags too, but keeps
+#: moving; a slow servo after the ramp is slow, but closes in.)
 LOCK_LAG = math.radians(1.0)
 LOCK_SPEED = 0.1
 LOCK_TIME = 0.1
+LOCK_CLOSING = 0.98
 #: After the ramp, hold until the drive is this close to its target [rad] ...
 SETTLE_TOL = math.radians(0.05)
 #: ... or until it rests (slower than this [rad/s]) within LOCK_LAG of it, the servo's own
-#: steady offset under load, for at most SETTLE_MAX [s]; else it is stuck ("lock").
+#: steady offset under load, for at most SETTLE_MAX [s]; else it is stuck ("lock": at rest)
+#: or slow ("unsettled": still moving).
 SETTLE_SPEED = 1e-3
 SETTLE_MAX = 1.0
 #: Loops more open than this [plate sides] have come apart: the simulation diverged.
@@ -198,6 +211,7 @@ def fold_loop(
     stop: StopReason = "target"
     detail = "reached the target"
     lag_since: float | None = None
+    lag_then = 0.0
     near_limit = False
     last_peak = 0.0
     step = 0
@@ -232,8 +246,11 @@ def fold_loop(
         lag = float(np.abs(target - data.qpos[act_qadr]).max())
         speed = float(np.abs(data.qvel[act_vadr]).max())
         if lag > LOCK_LAG and speed < LOCK_SPEED * rate:
-            lag_since = data.time if lag_since is None else lag_since
-            if data.time - lag_since > LOCK_TIME:
+            if lag_since is None:
+                lag_since, lag_then = data.time, lag
+            elif data.time - lag_since > LOCK_TIME and lag < LOCK_CLOSING * lag_then:
+                lag_since, lag_then = data.time, lag  # closing in: slow, not stuck; again
+            elif data.time - lag_since > LOCK_TIME:
                 record()
                 return LoopEnd(
                     "lock", f"the drive stalls {math.degrees(lag):.2f}° behind its target", step
@@ -283,9 +300,18 @@ def fold_loop(
                 record()
             return LoopEnd(stop, detail, step)
     record()
+    if speed >= SETTLE_SPEED:
+        return LoopEnd(
+            "unsettled",
+            f"the drive was still {math.degrees(lag):.2f}° short of its target "
+            f"{SETTLE_MAX:g} s after the ramp, closing in at {math.degrees(speed):.2g}°/s: "
+            "its servo is too slow for this load (stiffer or less damped: --servo-hz, "
+            "--servo-damping), not a lock of the mechanism",
+            step,
+        )
     return LoopEnd(
         "lock",
-        f"the drive did not reach its target: {math.degrees(lag):.2f}° short after "
-        f"{SETTLE_MAX:g} s more",
+        f"the drive rests {math.degrees(lag):.2f}° short of its target {SETTLE_MAX:g} s after "
+        "the ramp",
         step,
     )

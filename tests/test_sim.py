@@ -131,6 +131,19 @@ def test_free_drive_with_unequal_gaps() -> None:
     assert r.max_fold_angle_error <= FLOOR and r.max_loop_gap <= LOOP_FLOOR
 
 
+def test_a_slow_servo_is_unsettled_not_a_lock() -> None:
+    """An overdamped servo (damping ratio 12) closes in on its target too slowly to settle in
+    the second after the ramp. That is "unsettled", with its speed and what to change, and
+    not the mechanism's "lock" (which it was reported as: its lag shrinks, a stalled drive's
+    does not). The same fold with the default servo reaches the target."""
+    r = simulate(3, 0, theta_end=math.radians(50), duration=0.2, phys=Physical(servo_damping=12))
+    assert r.stop_reason == "unsettled", r.stop_detail
+    assert "closing in" in r.stop_detail and "--servo-damping" in r.stop_detail
+    assert r.theta_end > math.radians(50) and r.max_fold_angle_error < math.radians(0.1)
+    ok = simulate(3, 0, theta_end=math.radians(50), duration=0.2)
+    assert ok.stop_reason == "target", ok.stop_detail
+
+
 def test_lock_is_detected_not_pushed_through() -> None:
     lock = folding_range(6, 0).lock  # ~44.2°
     assert lock is not None
