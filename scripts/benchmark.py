@@ -233,7 +233,59 @@ def bench_vector(
 
     out = _vector_rows({"analytic_info": False, "target": 0.8}, sizes, k, rounds)
     sheet = _vector_rows({"sheet": miura(3, 3), "analytic_info": False}, (2, 4, 8), k, rounds)
-    return {**out, "sheet": {"pattern": "miura 3x3", **sheet}}
+    return {**out, "projection": _projection(out), "sheet": {"pattern": "miura 3x3", **sheet}}
+
+
+def _projection(
+    vec: dict[str, Any], sizes: tuple[int, ...] = (2, 8, 32, 128), cores: tuple[int, ...] = (16, 64)
+) -> dict[str, Any]:
+    """What the measured rates project to on a machine with more cores (a model, not a
+    measurement): the physics spreads over the cores at this machine's raw rate per core, and
+    the rest of a vector step (the task's NumPy code, under the GIL) stays serial.
+
+    The serial part is timed here alone, the vector env stepping with its physics stubbed out,
+    at N = ``sizes``, and fitted as t0 + t1·N; on P cores a step of N envs then takes
+    ceil(N / P)·(one env's physics) + t0 + t1·N. Alone, the task code runs with warm caches,
+    faster than after the physics (in the rows above it cost ~1.5x more at N = 2), so this
+    projection is an upper bound.
+    """
+    import gymnasium as gym
+
+    n, serial = [], []
+    for m in sizes:
+        v = gym.make_vec(
+            "OrigamiFold-v0",
+            num_envs=m,
+            vectorization_mode="vector_entry_point",
+            analytic_info=False,
+            target=0.8,
+        )
+        v.reset(seed=0)
+        v.unwrapped._run_physics = lambda mask: None  # type: ignore[attr-defined]
+        act = np.zeros(v.action_space.shape or (m, 1), dtype=np.float32)
+        reps = max(20, 2000 // m)
+        serial.append(best_of(functools.partial(_env_steps, v, act, reps), 5) / reps)
+        n.append(m)
+        v.close()
+    t1, t0 = (float(x) for x in np.polyfit(n, serial, 1))
+    phys = 1.0 / vec["raw_control_steps_per_s"]
+    single = vec["single_env_steps_per_s"]
+    out: dict[str, Any] = {
+        "serial_s": dict(zip(n, serial, strict=True)),
+        "serial_fixed_s": t0,
+        "serial_per_env_s": t1,
+        "machines": [],
+    }
+    for p in cores:
+        rate, m = max(
+            (k / (math.ceil(k / p) * phys + t0 + t1 * k), k) for k in (p, 2 * p, 4 * p, 8 * p)
+        )
+        out["machines"].append(
+            {"cores": p, "num_envs": m, "env_steps_per_s": rate, "vs_single": rate / single}
+        )
+    out["ceiling_env_steps_per_s"] = 1.0 / t1  # infinitely many cores: the serial code alone
+    out["ceiling_vs_single"] = 1.0 / t1 / single
+    return out
 
 
 def _vector_rows(
@@ -603,6 +655,18 @@ def print_vector(vec: dict[str, Any]) -> None:
             f"mujoco.rollout's pool on the same states {r['rollout_vs_pool']:.2f}x the env's "
             "threads"
         )
+    pj = vec["projection"]
+    print(
+        f"  projected (physics over P cores; the task code serial, alone "
+        f"{1e6 * pj['serial_fixed_s']:.0f} us + {1e6 * pj['serial_per_env_s']:.1f} us per env a "
+        "step, an upper bound): "
+        + ", ".join(
+            f"{m['cores']} cores at N = {m['num_envs']}: {m['env_steps_per_s']:.0f} env steps/s "
+            f"({m['vs_single']:.1f}x one env)"
+            for m in pj["machines"]
+        )
+        + f"; ceiling {pj['ceiling_env_steps_per_s']:.0f}/s ({pj['ceiling_vs_single']:.0f}x)"
+    )
     print_sheet_vector(vec["sheet"])
 
 
