@@ -75,6 +75,23 @@ def test_single_vertex_has_k_minus_3_dof_folded(k: int) -> None:
     assert path.end_reason in rigid.END_REASONS
 
 
+def test_null_spaces_are_remembered_per_state_and_read_only() -> None:
+    """The same state gives the same (read-only) basis without solving again; another state
+    gives its own, equal to a fresh solve; the memo keeps at most NULL_MEMO states."""
+    rs = rigid.rigid_sheet(single_vertex([80.0, 100.0, 90.0, 50.0, 40.0]))
+    seed = rigid.find_branch(rs)
+    a = rigid.null_space(rs, seed.fold)
+    assert rigid.null_space(rs, seed.fold.copy()) is a
+    with pytest.raises(ValueError, match="read-only"):
+        a[0, 0] = 1.0
+    other = rigid.null_space(rs, 2 * seed.fold)
+    assert other is not a
+    assert np.array_equal(other, rigid._null_space(rs, 2 * seed.fold, rigid.RANK_RTOL))
+    for k in range(rigid.NULL_MEMO + 5):
+        rigid.null_space(rs, (1 + 1e-3 * k) * seed.fold)
+    assert len(rs._cache["null_space"]) == rigid.NULL_MEMO  # type: ignore[arg-type]
+
+
 def test_jacobian_matches_finite_differences() -> None:
     rs = rigid.rigid_sheet(miura(3, 3, angle=55.0))
     rng = np.random.default_rng(1)

@@ -63,7 +63,7 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import scipy.sparse as sp
@@ -817,7 +817,29 @@ def _corner_plate(rs: RigidSheet) -> NDArray[np.intp]:
 
 
 def null_space(rs: RigidSheet, rho: Array, rtol: float = RANK_RTOL) -> Array:
-    """(C, d) orthonormal basis of the first-order motions at ``rho`` (null space of J)."""
+    """(C, d) orthonormal basis of the first-order motions at ``rho`` (null space of J).
+
+    Remembered for the last NULL_MEMO states asked about: the curved descent and the drive
+    through its states (:func:`curve_drive`) ask for the same ones (at n = 20, 570 creases,
+    each takes ~0.1 s). The caller must not modify the basis."""
+    rho = np.asarray(rho, dtype=float)
+    memo = cast("dict[tuple[bytes, float], Array]", rs._cache.setdefault("null_space", {}))
+    key = (rho.tobytes(), rtol)
+    got = memo.get(key)
+    if got is None:
+        got = _null_space(rs, rho, rtol)
+        got.setflags(write=False)
+        if len(memo) >= NULL_MEMO:
+            del memo[next(iter(memo))]  # the oldest
+        memo[key] = got
+    return got
+
+
+#: How many states' null spaces :func:`null_space` remembers.
+NULL_MEMO = 64
+
+
+def _null_space(rs: RigidSheet, rho: Array, rtol: float) -> Array:
     _, J = closure(rs, rho)
     C = rs.n_creases
     if J.shape[0] == 0:
@@ -1208,7 +1230,7 @@ def _descend_curved(
         if _signs_ok(rs, x, eps):
             return np.array(states[::-1])
         if T is None:
-            T = _null_dense(sp.csr_matrix(closure_dense(rs, x)[1]), RANK_RTOL)
+            T = null_space(rs, x)  # dense here (C <= DENSE_LIMIT); remembered for the drive
             if T.shape[1] == 0:
                 return None
         peak = float(np.abs(x).max())
