@@ -47,23 +47,34 @@ def error_at_gaps(n: int, pattern: int, gaps: Array, fold: Array) -> tuple[Array
 
 
 def fit_gaps(
-    n: int, pattern: int, gaps: Array, fold: Array, iterations: int = 4, h: float = 1e-7
+    n: int,
+    pattern: int,
+    gaps: Array,
+    fold: Array,
+    iterations: int = 4,
+    h: float = 1e-7,
+    enough: float = 0.0,
 ) -> tuple[Array, float]:
     """The gaps (P,) near ``gaps`` whose closed form fits the measured fold (C,) best
     (Gauss-Newton from ``gaps``), and that fit's max |error| [rad]; (gaps, inf) where the
-    branch has no state at the measured gaps."""
+    branch has no state at the measured gaps. With ``enough`` > 0 it stops at the first fit
+    within it (for a yes/no question: "within ``enough`` of the branch?" gets the same answer
+    as from the full fit, whose error is never larger; each iteration is P + 1 closed-form
+    evaluations, ~10 ms at n = 20)."""
     g = np.array(gaps, dtype=float)
     P = g.size
     best, best_g = np.inf, g.copy()
     for _ in range(iterations):
         probes = np.vstack([g, g + h * np.eye(P)])
         st = forward(n, pattern, probes, "free")
-        if not st.exists.all():
+        if not st.exists[0]:
             return best_g, float(best)
         r = wrap(fold - st.fold[0])
         e = float(np.abs(r).max())
         if e < best:
             best, best_g = e, g.copy()
+        if best <= enough or not st.exists.all():  # (a probe past the branch's edge: no step)
+            return best_g, float(best)
         J = (st.fold[1:] - st.fold[0]).T / h  # (C, P)
         step = np.linalg.lstsq(J, r, rcond=None)[0]
         g = g + step
@@ -78,10 +89,17 @@ def fit_gaps(
 
 
 def distance_to_branch(
-    n: int, pattern: int, gaps: Array, fold: Array, iterations: int = 4, h: float = 1e-7
+    n: int,
+    pattern: int,
+    gaps: Array,
+    fold: Array,
+    iterations: int = 4,
+    h: float = 1e-7,
+    enough: float = 0.0,
 ) -> float:
-    """Max |fold - closed form| [rad] after fitting the gaps (P,) to the measured fold (C,)."""
-    return fit_gaps(n, pattern, gaps, fold, iterations, h)[1]
+    """Max |fold - closed form| [rad] after fitting the gaps (P,) to the measured fold (C,)
+    (the first fit within ``enough``, where that is all the caller asks: see fit_gaps)."""
+    return fit_gaps(n, pattern, gaps, fold, iterations, h, enough)[1]
 
 
 #: A gap is an angle between two plate edges one plate side long whose ends are known to the

@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import names
-from origami_sim.compare import distance_to_branch, error_at_gaps, error_within_uncertainty
+from origami_sim.compare import distance_to_branch, error_within_uncertainty
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.forward import forward
@@ -360,13 +360,12 @@ def _off_branch(
     """Why a measured state is no longer on the pattern's branch ("lock": past its end;
     "left_branch": on another one), or None if it is on it."""
     theta = math.degrees(float(gaps.mean()))
-    # The closed form at the measured gaps bounds the distance from above: within BRANCH_TOL
-    # the state is on the branch, and the fit (P + 1 FK calls per iteration: ~40 ms at n = 20,
-    # run at every sample) is only needed past it.
-    _, at_gaps = error_at_gaps(n, pattern, gaps[None, :], fold[None, :])
-    if np.isfinite(at_gaps).all() and float(np.abs(at_gaps).max(initial=0.0)) <= BRANCH_TOL:
-        return None
-    dist = distance_to_branch(n, pattern, gaps, fold)
+    # Only "within BRANCH_TOL?" is asked here: the fit of the gaps stops at the first fit
+    # within it, which is the closed form at the measured gaps themselves where that is close
+    # enough (its first evaluation), and at n = 20 near flat, where the error there is ~3°,
+    # the second of its four iterations (each P + 1 closed-form evaluations, ~10 ms at n = 20:
+    # the full fit at every sample took a third of the fold loop's time).
+    dist = distance_to_branch(n, pattern, gaps, fold, enough=BRANCH_TOL)
     if not np.isfinite(dist):
         if forward(n, pattern, np.array([gaps.mean()])).exists[0]:
             # Not a lock: the symmetric drive at the same mean has a state. Near flat on a
