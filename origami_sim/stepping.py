@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Literal, Protocol, get_args
 
 import mujoco
 import numpy as np
@@ -48,16 +48,7 @@ StopReason = Literal[
     "diverged",
 ]
 #: Every stop reason, in the order of the module docstring of origami_sim.sim.
-STOP_REASONS: tuple[StopReason, ...] = (
-    "target",
-    "contact",
-    "lock",
-    "unsettled",
-    "left_branch",
-    "crease_limit",
-    "self_intersection",
-    "diverged",
-)
+STOP_REASONS: tuple[StopReason, ...] = get_args(StopReason)
 
 #: The drive "stalls" (lock) when it lags its target by more than this [rad] while moving
 #: slower than LOCK_SPEED times the ramp rate, for LOCK_TIME [s], and its lag has not shrunk

@@ -4,6 +4,7 @@ states known to be on or off it, the servo's inertia against the acceleration Mu
 and the envs' divergence path."""
 
 import math
+from typing import Any
 
 import gymnasium as gym
 import mujoco
@@ -28,19 +29,17 @@ def _moving(n: int = 3, pattern: int = 0) -> tuple[mujoco.MjModel, mujoco.MjData
     return model, data, Probe(model, desc, layout, 0.1)
 
 
-def test_fold_rates_are_the_time_derivative_of_the_fold_angles() -> None:
-    model, data, probe = _moving()
+def _fold_rate_by_central_difference(
+    model: mujoco.MjModel, data: mujoco.MjData, probe: Any, h: float = 1e-6
+) -> np.ndarray:
+    """(C,) d(fold)/dt of ``probe``'s measured fold angles along data.qvel, by a central
+    difference of the positions ±h·qvel (data is left at its state, forward-computed)."""
     ids = probe.body_ids
 
     def fold() -> np.ndarray:
         mujoco.mj_kinematics(model, data)
-        return probe.measure(data.xpos[ids], data.xmat[ids])[0]
+        return np.asarray(probe.measure(data.xpos[ids], data.xmat[ids])[0])
 
-    mujoco.mj_forward(model, data)
-    rates = probe.fold_rates(data.xpos[ids], data.xmat[ids], data.cvel[ids])
-    assert np.abs(rates).max() > 0.05  # really moving
-    # Central difference of the measured fold angles along qvel.
-    h = 1e-6
     q0 = data.qpos.copy()
     mujoco.mj_integratePos(model, data.qpos, data.qvel, h)
     fp = fold()
@@ -48,7 +47,17 @@ def test_fold_rates_are_the_time_derivative_of_the_fold_angles() -> None:
     mujoco.mj_integratePos(model, data.qpos, data.qvel, -h)
     fm = fold()
     data.qpos[:] = q0
-    fd = (fp - fm) / (2 * h)
+    mujoco.mj_forward(model, data)
+    return (fp - fm) / (2 * h)
+
+
+def test_fold_rates_are_the_time_derivative_of_the_fold_angles() -> None:
+    model, data, probe = _moving()
+    ids = probe.body_ids
+    mujoco.mj_forward(model, data)
+    rates = probe.fold_rates(data.xpos[ids], data.xmat[ids], data.cvel[ids])
+    assert np.abs(rates).max() > 0.05  # really moving
+    fd = _fold_rate_by_central_difference(model, data, probe)
     assert np.abs(rates - fd).max() < 1e-5 * max(1.0, np.abs(fd).max())
 
 
@@ -67,20 +76,7 @@ def test_crease_pattern_fold_rates_are_the_time_derivative_too() -> None:
     mujoco.mj_forward(model, data)  # poses and cvel of the current qpos, qvel
     rates = env.fold_rates()
     assert np.abs(rates).max() > 0.05
-
-    def fold() -> np.ndarray:
-        mujoco.mj_kinematics(model, data)
-        return probe.measure(data.xpos[ids], data.xmat[ids])[0]
-
-    h, q0 = 1e-6, data.qpos.copy()
-    mujoco.mj_integratePos(model, data.qpos, data.qvel, h)
-    fp = fold()
-    data.qpos[:] = q0
-    mujoco.mj_integratePos(model, data.qpos, data.qvel, -h)
-    fm = fold()
-    data.qpos[:] = q0
-    mujoco.mj_forward(model, data)
-    fd = (fp - fm) / (2 * h)
+    fd = _fold_rate_by_central_difference(model, data, probe)
     assert np.abs(rates - fd).max() < 1e-5 * max(1.0, np.abs(fd).max())
     two = probe.fold_rates(
         np.stack([data.xpos[ids]] * 2),

@@ -405,7 +405,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         raise NotImplementedError
 
     @staticmethod
-    def info_batch(envs: list[Any], meas: BatchMeasure) -> dict[str, NDArray[Any]]:
+    def _info_batch(envs: list[Any], meas: BatchMeasure) -> dict[str, NDArray[Any]]:
         """The info columns every lattice task shares (see the envs' manuals)."""
         first = envs[0]
         error = np.full(len(envs), np.nan)
@@ -421,10 +421,6 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
             "analytic_error": error,
             "diverged": object_column([e._diverged for e in envs]),
         }
-
-    def _reset_measure(self) -> BatchMeasure:
-        """The reset state measured (the batch of one)."""
-        return type(self).measure_batch([self])
 
     def _reset_sim(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)

@@ -182,9 +182,9 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
         self._reset_sim()
-        meas = self._reset_measure()
+        meas = self.measure_batch([self])
         area, height = self._shape_batch([self], meas)
-        info = self.info_batch([self], meas)
+        info = self._info_batch([self], meas)
         info.update(footprint=area, height=height)
         return self._obs_batch(meas, area, height)[0], info_row(info, 0)
 
@@ -197,7 +197,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         compact = (1.0 - area) - first.height_weight * height
         ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        info = first.info_batch(envs, meas)
+        info = first._info_batch(envs, meas)
         info.update(
             footprint=area,
             height=height,

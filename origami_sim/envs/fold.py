@@ -159,8 +159,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         if self.fixed_target is None:
             lo, hi = self.target_range()
             self.target = float(self.np_random.uniform(lo, hi))
-        meas = self._reset_measure()
-        info = self.info_batch([self], meas)
+        meas = self.measure_batch([self])
+        info = self._info_batch([self], meas)
         info["target"] = np.array([self.target])
         return self._obs_batch([self], meas)[0], info_row(info, 0)
 
@@ -173,7 +173,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         track = np.abs(meas.gaps.mean(axis=1) - target) / THETA_FLAT
         ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        info = first.info_batch(envs, meas)
+        info = first._info_batch(envs, meas)
         info.update(
             target=target,
             reward_tracking=-track,
