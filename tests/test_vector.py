@@ -134,3 +134,33 @@ def test_one_model_shared() -> None:
     assert len({id(e.model) for e in v.envs}) == 1
     assert len({id(e.data) for e in v.envs}) == 4
     v.close()
+
+
+def test_gymnasium_vector_wrappers_see_every_episode() -> None:
+    """Gymnasium's own vector wrappers on the native env: RecordEpisodeStatistics reports
+    each episode's return and length as the rewards and steps summed here (through contact
+    terminations and the next-step autoreset), under observation normalisation."""
+    from gymnasium.wrappers.vector import NormalizeObservation, RecordEpisodeStatistics
+
+    n = 3
+    base = gym.make_vec(
+        "OrigamiFold-v0", num_envs=n, vectorization_mode="vector_entry_point", target=0.8
+    )
+    v = NormalizeObservation(RecordEpisodeStatistics(base))
+    v.reset(seed=0)
+    ret, length, seen = np.zeros(n), np.zeros(n, dtype=int), 0
+    resetting = np.zeros(n, dtype=bool)
+    for _ in range(250):
+        _, r, term, trunc, info = v.step(np.full((n, 1), -1.0, dtype=np.float32))
+        ret[~resetting] += r[~resetting]
+        length[~resetting] += 1
+        ended = term | trunc
+        if ended.any():
+            assert np.array_equal(info["_episode"], ended)
+            assert np.allclose(info["episode"]["r"][ended], ret[ended])
+            assert np.array_equal(info["episode"]["l"][ended], length[ended])
+            seen += int(ended.sum())
+        ret[ended], length[ended] = 0.0, 0
+        resetting = ended
+    assert seen >= n  # folding at full rate: every env's plates met at least once
+    v.close()
