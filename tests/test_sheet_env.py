@@ -7,6 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -119,6 +120,29 @@ def test_native_vector_env_on_a_crease_pattern(
         native.step(np.full(native.action_space.shape, np.nan, dtype=np.float32))
     native.close()
     sync.close()
+
+
+def test_a_diverged_env_in_a_batch_ends_alone(miura_file: Path) -> None:
+    """The batched step of two sheet envs, one reported diverged (as health.diverged reports
+    a MuJoCo warning) with a blown-up state: it gets its failure and no contact test, its
+    episode ends with a finite, in-bounds observation; the healthy one's goes on."""
+    from origami_sim.envs.vector import OrigamiVectorEnv
+
+    v = OrigamiVectorEnv(OrigamiSheetFoldEnv, 2, fold=str(miura_file))
+    v.reset(seed=0)
+    bad, ok = v.envs
+    bad._diverged = "MuJoCo warning mjWARN_BADQACC"
+    bad.data.qpos[:] = np.nan  # what a blown-up state looks like before MuJoCo resets it
+    mujoco.mj_kinematics(bad.model, bad.data)
+    meas = OrigamiSheetFoldEnv.measure_batch([bad, ok])
+    assert meas.failure == ["MuJoCo warning mjWARN_BADQACC", None]
+    assert meas.contact == [None, None] and np.isfinite(meas.fold[1]).all()
+    out = OrigamiSheetFoldEnv.complete_batch([bad, ok], np.zeros((2, len(ok.D))), meas)
+    assert out.terminated.tolist() == [True, False]
+    assert np.isfinite(out.obs).all()
+    assert all(v.single_observation_space.contains(o) for o in out.obs)
+    assert out.info["failure"].tolist() == ["MuJoCo warning mjWARN_BADQACC", None]
+    v.close()
 
 
 @unbounded
