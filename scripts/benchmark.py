@@ -233,7 +233,14 @@ def bench_vector(
 
     out = _vector_rows({"analytic_info": False, "target": 0.8}, sizes, k, rounds)
     sheet = _vector_rows({"sheet": miura(3, 3), "analytic_info": False}, (2, 4, 8), k, rounds)
-    return {**out, "projection": _projection(out), "sheet": {"pattern": "miura 3x3", **sheet}}
+    # The envs' default: the closed-form check in info, which the vector env batches.
+    checked = _vector_rows({"target": 0.8}, (2, 8), k, max(3, rounds // 2))
+    return {
+        **out,
+        "projection": _projection(out),
+        "sheet": {"pattern": "miura 3x3", **sheet},
+        "analytic_info": checked,
+    }
 
 
 def _projection(
@@ -668,6 +675,15 @@ def print_vector(vec: dict[str, Any]) -> None:
         + f"; ceiling {pj['ceiling_env_steps_per_s']:.0f}/s ({pj['ceiling_vs_single']:.0f}x)"
     )
     print_sheet_vector(vec["sheet"])
+    ai = vec["analytic_info"]
+    print(
+        f"  with the closed-form check in info (the default): single env "
+        f"{ai['single_env_steps_per_s']:.0f} steps/s; "
+        + ", ".join(
+            f"N = {r['num_envs']}: {r['env_steps_per_s']:.0f} ({r['vs_single']:.2f}x)"
+            for r in ai["rows"]
+        )
+    )
 
 
 def print_sheet_vector(sv: dict[str, Any]) -> None:
