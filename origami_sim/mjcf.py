@@ -761,6 +761,10 @@ def compile_model(
         for a in layout.actuators:
             act = spec.actuator(a)
             act.ctrlrange = [min(float(act.ctrlrange[0]), ctrl_min), float(act.ctrlrange[1])]
+    # The home keyframe, filled in below: the one compile then holds it (the gains and the
+    # keyframe are written into the compiled model as into the spec; a second compile took a
+    # fifth of a 5626-body sheet's build).
+    key = spec.add_key(name=names.HOME_KEY)
     try:
         model = spec.compile()
     except ValueError as e:  # pragma: no cover - Physical's ranges keep MuJoCo content
@@ -804,13 +808,17 @@ def compile_model(
             kv -= c
         act = spec.actuator(a)
         act.set_to_position(kp=kp, kv=kv)
+        i = model.actuator(a).id
+        model.actuator_gainprm[i] = act.gainprm
+        model.actuator_biasprm[i] = act.biasprm
         kps.append(kp)
     # The home control holds against gravity: holding torque / kp (holding_ctrl; the torque
     # does not depend on the gains, so the first compile serves).
     torque = holding_torque(model, qpos, joints, basis)
     ctrl = np.array([layout.home_qpos[j] for j in joints]) + torque / np.array(kps)
-    spec.add_key(name=names.HOME_KEY, qpos=qpos.tolist(), ctrl=ctrl.tolist())
-    model = spec.compile()
+    key.qpos, key.ctrl = qpos.tolist(), ctrl.tolist()
+    k = model.key(names.HOME_KEY).id
+    model.key_qpos[k], model.key_ctrl[k] = qpos, ctrl
     return spec, model, layout
 
 

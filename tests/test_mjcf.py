@@ -239,3 +239,39 @@ def test_the_equality_null_space_of_a_large_lattice_is_its_dof() -> None:
     _, model, _ = compile_model(from_lattice(20, 0))
     _, N = _null_space(model, model.key_qpos[0].copy())
     assert N.shape == (model.nv, 1)
+
+
+@pytest.mark.parametrize("case", ["nine plates", "n = 5 without gravity", "miura 3x3"])
+def test_one_compile_gives_the_model_its_spec_compiles_to(case: str) -> None:
+    """compile_model compiles once and writes the servo gains and the home keyframe into the
+    compiled model as into the spec: every array of MjModel, its options and statistics equal
+    those of compiling the returned spec again (a lattice with and without gravity, a crease
+    pattern, whose gains count the hinges' damping)."""
+    from origami_sim.description import from_sheet
+    from origami_sim.folding import SheetMechanism
+    from origami_sim.generators import miura
+
+    if case == "nine plates":
+        spec, model, _ = compile_model(from_lattice(3, 0))
+    elif case == "n = 5 without gravity":
+        spec, model, _ = compile_model(from_lattice(5, 7), Physical(gravity=False))
+    else:
+        spec, model, _ = compile_model(from_sheet(SheetMechanism.build(miura(3, 3))))
+    again = spec.compile()
+
+    def arrays(obj: object) -> dict[str, np.ndarray]:
+        out = {}
+        for name in dir(obj):
+            if not name.startswith("_"):
+                value = getattr(obj, name)
+                if isinstance(value, np.ndarray | float | int) and not isinstance(value, bool):
+                    out[name] = np.asarray(value)
+        return out
+
+    for part in (lambda m: m, lambda m: m.opt, lambda m: m.stat):
+        a, b = arrays(part(model)), arrays(part(again))
+        assert a.keys() == b.keys() and len(a) >= 5
+        differ = [k for k in a if not np.array_equal(a[k], b[k], equal_nan=True)]
+        assert not differ, differ
+    # The gains are the inertia rule's, not the builder's placeholder kp = 1, kv = 0.
+    assert model.nkey == 1 and not np.any(model.actuator_gainprm[:, 0] == 1.0)
