@@ -27,14 +27,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.angles import wrap
 from origami_sim.kinematics.forward import forward
 
 Array = NDArray[np.float64]
-
-
-def wrap(a: Array) -> Array:
-    """Angles wrapped to (-π, π]."""
-    return np.angle(np.exp(1j * a))
 
 
 def error_at_gaps(n: int, pattern: int, gaps: Array, fold: Array) -> tuple[Array, Array]:

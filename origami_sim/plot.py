@@ -18,6 +18,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.angles import angle_dist
 from origami_sim.kinematics.forward import forward
 from origami_sim.trilattice import THETA_FLAT, lattice
 
@@ -264,7 +265,7 @@ def sheet_fold_figure(
     ax.grid(alpha=0.3)
     # Beside the axes: every curve starts at 0 on the left, where a legend inside would sit.
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    diff = np.abs(measured - reference)
+    diff = angle_dist(measured, reference)
     err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
     ax2.semilogy(fold_param, np.maximum(err, 1e-9), "-", color="tab:red", lw=1)
     ax2.set_ylabel("max |error| [deg]")

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.analysis import dof_table, paper_jacobian, ranges
+from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics import nine_plate as npl
 from origami_sim.kinematics.branches import count_branches, prove_branches
 from origami_sim.kinematics.continuation import follow
@@ -260,7 +261,7 @@ def fig6_data() -> Fig6Data:
     path = follow(lattice(3).mechanism(0), THETA_HF)
     keep = path.drives[:, 0] >= THETA_HF
     st = forward(3, 0, path.drives[keep], "free")
-    err_num = float(np.abs(st.fold - path.fold[keep]).max())
+    err_num = max_angle_dist(st.fold, path.fold[keep])
     r = simulate(3, 0)
     return Fig6Data(
         theta_mj=r.measured.gaps.mean(axis=1),
@@ -356,7 +357,7 @@ def build_report(figure: Path | None = None) -> str:
         f"{'holds' if eq1_ok and proof_ok else 'fails'} |",
         f"| Fig. 6: dihedral angles vs θ | pattern 1 (the four patterns share these interior "
         f"angles) | closed form vs numerical "
-        f"path following {_small(fig.err_num, 6)}, vs MuJoCo {_small(fig.err_mj)} (max over "
+        f"path following {_small(fig.err_num, 5)}, vs MuJoCo {_small(fig.err_mj)} (max over "
         f"the fold) | redone below |",
         "",
         "## Eq. (1), by enumeration",

@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import names
+from origami_sim.angles import angle_diff, max_angle_dist
 from origami_sim.description import HOME_FOLD, SheetDescription, from_sheet
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
@@ -157,7 +158,7 @@ class SheetSimResult:
     @property
     def error(self) -> Array:
         """(k, C) measured - reference [rad]."""
-        return self.fold - self.reference
+        return angle_diff(self.fold, self.reference)
 
     @property
     def max_error_per_crease(self) -> Array:
@@ -252,7 +253,7 @@ class _SheetWatch:
         ref = self.reference(s.fold)
         if not np.isfinite(ref).all():
             return "lock", "the drive passed the end of the branch"
-        dist = float(np.abs(s.fold - ref).max())
+        dist = max_angle_dist(s.fold, ref)
         if dist > BRANCH_TOL:
             return "left_branch", (
                 f"the sheet left its branch at {self.where(s)} (fold angles "

@@ -32,6 +32,7 @@ use_project_env(__file__, "mujoco", "matplotlib", "scipy")
 import numpy as np
 
 from origami_sim import lattice
+from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
@@ -72,7 +73,7 @@ def _bench_path(n: int, p: int) -> dict[str, Any]:
     drives = path.drives
     t_fk_same = best_of(lambda: forward(n, p, drives, "free"), 5)
     st = forward(n, p, drives, "free")
-    err = float(np.abs(np.angle(np.exp(1j * (st.fold - path.fold)))).max())
+    err = max_angle_dist(st.fold, path.fold)
     return {
         "n": n,
         "pattern": p,

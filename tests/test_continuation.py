@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice, pattern_count
+from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
@@ -13,8 +14,8 @@ def _compare(n: int, p: int, path_drives: np.ndarray, fold: np.ndarray, end: flo
     keep = path_drives.min(axis=1) >= end
     st = forward(n, p, path_drives[keep], "free")
     assert st.exists.all()
-    # Compare on the circle: a fold of exactly ±π may come out as either sign.
-    return float(np.abs(np.angle(np.exp(1j * (st.fold - fold[keep])))).max())
+    # Compared on the circle: a fold of exactly ±π may come out as either sign.
+    return max_angle_dist(st.fold, fold[keep])
 
 
 @pytest.mark.parametrize(

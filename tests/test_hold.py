@@ -14,6 +14,7 @@ import pytest
 from mujoco import rollout
 
 from origami_sim import pattern_count
+from origami_sim.angles import angle_dist
 from origami_sim.description import from_lattice
 from origami_sim.mjcf import compile_model
 
@@ -47,7 +48,7 @@ def test_held_at_home_for_ten_seconds_under_gravity(n: int) -> None:
             assert np.isfinite(st).all()
             q = st[:, :, 1 : 1 + nq]  # state = time, qpos, ...
             worst = np.maximum(
-                worst, np.abs(q - np.array(x0)[:, None, 1 : 1 + nq]).max(axis=(1, 2))
+                worst, angle_dist(q, np.array(x0)[:, None, 1 : 1 + nq]).max(axis=(1, 2))
             )
             x = st[:, -1, :]
     bad = {p: math.degrees(w) for p, w in enumerate(worst) if w > TOL}

@@ -17,6 +17,7 @@ import pytest
 import trimesh
 
 from origami_sim import lattice
+from origami_sim.angles import max_angle_dist
 from origami_sim.cli import main
 from origami_sim.job import JobOptions, run_job
 from origami_sim.kinematics.geometry import fold_angles
@@ -88,7 +89,7 @@ def test_angles_csv(nine_plate_run: Path) -> None:
     rows = np.array([[float(v) for v in ln.split(",")[:-1]] for ln in lines[1:]])
     assert rows.shape[0] > 50
     meas, ana = rows[:, 2:11], rows[:, 11:]
-    assert np.abs(meas - ana).max() < 0.1
+    assert max_angle_dist(meas, ana, period=360.0) < 0.1
     assert rows[0, 1] == pytest.approx(58.0, abs=0.01) and rows[-1, 1] < 26.5
     assert all(ln.endswith(",") for ln in lines[1:])  # every row has its reference
 
@@ -308,7 +309,7 @@ def _frame_errors(doc: dict) -> float:  # type: ignore[type-arg]
         fold = np.degrees(fold_angles(cp, X))
         for c, (a, b) in enumerate(cp.creases.tolist()):
             e = edges.index((a, b)) if (a, b) in edges else edges.index((b, a))
-            worst = max(worst, abs(fold[c] - g["edges_foldAngle"][e]))
+            worst = max(worst, max_angle_dist(fold[c], g["edges_foldAngle"][e], period=360.0))
     return worst
 
 

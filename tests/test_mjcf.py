@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice, names
+from origami_sim.angles import max_angle_dist
 from origami_sim.description import from_lattice
 from origami_sim.kinematics.forward import forward
 from origami_sim.mjcf import Physical, compile_model, holding_torque
@@ -64,7 +65,7 @@ def test_joint_conventions_close_every_loop(n: int, pattern: int) -> None:
         fold, g, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
         assert loop < 1e-12
         assert np.abs(g - gaps).max() < 1e-12
-        assert np.abs(fold - forward(n, pattern, gaps, "free").fold[0]).max() < 1e-12
+        assert max_angle_dist(fold, forward(n, pattern, gaps, "free").fold[0]) < 1e-12
         assert data.ncon == 0
 
 

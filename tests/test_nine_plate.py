@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from origami_sim import lattice
+from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics import nine_plate as npl
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
@@ -24,8 +25,8 @@ def test_closed_form_equals_forward(pattern: int) -> None:
     st = forward(3, pattern, GRID)
     cf = npl.closed_form(pattern, GRID)
     assert st.exists.all()
-    assert np.abs(st.fold[:, IDX] - cf.fold).max() < 1e-12
-    assert np.abs(st.dihedral[:, IDX] - cf.interior).max() < 1e-12
+    assert max_angle_dist(st.fold[:, IDX], cf.fold) < 1e-12
+    assert max_angle_dist(st.dihedral[:, IDX], cf.interior) < 1e-12
 
 
 @pytest.mark.parametrize("pattern", range(4))

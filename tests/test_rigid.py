@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from origami_sim.angles import max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.generators import miura, single_vertex
 from origami_sim.kinematics import rigid
@@ -148,7 +149,7 @@ def test_file_targets_are_reached(tmp_path: Path) -> None:
     path = rigid.follow(rs2)
     assert path.drive.source == "file"
     assert path.end_reason == "target" and path.end_t == pytest.approx(1.0)
-    assert np.abs(path.fold[-1] - goal).max() < 1e-9
+    assert max_angle_dist(path.fold[-1], goal) < 1e-9
 
 
 def test_user_drive_is_checked() -> None:
@@ -203,7 +204,7 @@ def test_dependent_drive_is_refused(tmp_path: Path) -> None:
     drive = rigid.user_drive(rs, seed, {"e0": 0.8 * sign[0], "e4": 0.4 * sign[4]})
     path = rigid.follow(rs, drive=drive, seed=seed)
     assert path.end_reason == "target"
-    assert np.abs(path.fold[-1][[0, 4]] - [0.8 * sign[0], 0.4 * sign[4]]).max() < 1e-12
+    assert max_angle_dist(path.fold[-1][[0, 4]], [0.8 * sign[0], 0.4 * sign[4]]) < 1e-12
     assert rigid.closure_error(rs, path.fold[-1]) < 1e-9
 
 
@@ -282,7 +283,7 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     path = rigid.follow(rs, drive, seed)
     assert path.end_reason == "target"
     # The file's fold angles are written to 1e-6° or so: the branch reaches its state.
-    assert np.abs(path.fold[-1] - rs.target).max() < math.radians(1e-4)
+    assert max_angle_dist(path.fold[-1], rs.target) < math.radians(1e-4)
     for k in range(len(thetas)):
         exact = np.zeros(rs.n_creases)
         exact[to_gen] = st.fold[k]
@@ -331,7 +332,7 @@ def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     # The path reaches the file's folded state, exact and with every sign all the way.
     p = mech.path
     assert p.end_reason == "target"
-    assert np.abs(p.fold[-1] - rs.target).max() < math.radians(1e-4)
+    assert max_angle_dist(p.fold[-1], rs.target) < math.radians(1e-4)
     assert max(rigid.closure_error(rs, x) for x in p.fold) < 1e-9
     signed = rs.mv != 0
     assert (np.sign(p.fold[:, signed]) == rs.mv[signed]).all()
@@ -391,7 +392,7 @@ def test_a_large_sheet_whose_creases_cross_flat_along_the_lattice_motion(
     mech = SheetMechanism.build(sheet)
     p = mech.path
     assert mech.drive.via_t is not None and p.end_reason == "target"
-    assert np.abs(p.fold[-1] - rs.target).max() < math.radians(1e-4)
+    assert max_angle_dist(p.fold[-1], rs.target) < math.radians(1e-4)
     signed = rs.mv != 0
     assert (np.sign(p.fold[:, signed]) == rs.mv[signed]).all()
     assert max(rigid.closure_error(rs, x) for x in p.fold[::4]) < 1e-9

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from origami_sim import names
+from origami_sim.angles import max_angle_dist
 from origami_sim.description import from_sheet
 from origami_sim.folding import SheetMechanism
 from origami_sim.generators import miura, single_vertex
@@ -61,7 +62,7 @@ def test_multi_dof_vertex_in_mujoco_matches_the_path_follower() -> None:
     assert res.loop_gap.max() < 1e-5
     # It got there: both driving creases at their targets.
     D = mech.drive.creases
-    assert np.abs(res.fold[-1][D] - 0.6 * mech.drive.targets).max() < math.radians(0.1)
+    assert max_angle_dist(res.fold[-1][D], 0.6 * mech.drive.targets) < math.radians(0.1)
 
 
 def _lattice_fold_file(n: int, pattern: int, path: Path) -> Path:
@@ -313,7 +314,7 @@ def test_mujoco_follows_a_curved_drive_through_its_waypoints(tmp_path: Path) -> 
     assert res.stop_reason == "target"
     assert res.max_fold_angle_error < math.radians(TARGET_DEG)
     D = drive.creases
-    assert np.abs(res.fold[-1][D] - drive.at(t_end)).max() < math.radians(0.1)
+    assert max_angle_dist(res.fold[-1][D], drive.at(t_end)) < math.radians(0.1)
     # The commanded targets at every sample are the polyline's at the commanded parameter
     # (no gravity: no holding offset). The chord would miss the corners by up to 0.37°.
     t_home = res.fold_param[0]

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice, pattern_count
+from origami_sim.angles import max_angle_dist
 from origami_sim.cli import main
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
@@ -126,7 +127,7 @@ def test_free_drive_with_unequal_gaps() -> None:
     target = np.radians([45.0, 50.0, 40.0])
     r = simulate(4, 1, "free", gaps_end=target)
     assert r.stop_reason == "target", r.stop_detail
-    assert np.abs(r.measured.gaps[-1] - target).max() < math.radians(1)
+    assert max_angle_dist(r.measured.gaps[-1], target) < math.radians(1)
     assert np.ptp(r.measured.gaps[-1]) > math.radians(5)
     assert r.max_fold_angle_error <= FLOOR and r.max_loop_gap <= LOOP_FLOOR
 

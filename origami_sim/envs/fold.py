@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.angles import angle_dist
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
@@ -170,7 +171,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     ) -> BatchStep:
         first = envs[0]
         target = np.array([e.target for e in envs])
-        track = np.abs(meas.gaps.mean(axis=1) - target) / THETA_FLAT
+        track = angle_dist(meas.gaps.mean(axis=1), target) / THETA_FLAT
         ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
         info = first._info_batch(envs, meas)

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import health, names
+from origami_sim.angles import angle_dist
 from origami_sim.description import from_sheet
 from origami_sim.envs.base import (
     RENDER_MODES,
@@ -229,7 +230,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
                     ref[k] = r
             info["reference"] = ref
             with np.errstate(invalid="ignore"):
-                info["reference_error"] = np.abs(meas.fold - ref).max(axis=1)
+                info["reference_error"] = angle_dist(meas.fold, ref).max(axis=1)
         return info
 
     def reset(
@@ -310,7 +311,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         """The task's part of a step, batched: rewards, observations, info."""
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
-        track = np.abs(meas.fold[:, first.D] - targets).mean(axis=1) / np.pi
+        track = angle_dist(meas.fold[:, first.D], targets).mean(axis=1) / np.pi
         ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
         info = first._info_batch(envs, meas)
