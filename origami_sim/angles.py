@@ -14,7 +14,6 @@ Pure NumPy; broadcasts like subtraction; NaN stays NaN. Degrees with ``period=36
 from __future__ import annotations
 
 import math
-from typing import overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,26 +29,16 @@ def wrap(a: ArrayLike, period: float = TAU) -> Array:
     return np.asarray(half - np.mod(half - np.asarray(a, dtype=float), period))
 
 
-@overload
-def angle_diff(a: float, b: float, period: float = TAU) -> float: ...
-@overload
-def angle_diff(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array | float: ...
-def angle_diff(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array | float:
-    """a − b modulo ``period``, in (-period/2, period/2]; broadcasts; a float for floats."""
-    d = wrap(np.asarray(a, dtype=float) - np.asarray(b, dtype=float), period)
-    return float(d) if d.ndim == 0 else d
+def angle_diff(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array:
+    """a − b modulo ``period``, in (-period/2, period/2]; broadcasts (0-d for scalars)."""
+    return wrap(np.subtract(a, b, dtype=float), period)
 
 
-@overload
-def angle_dist(a: float, b: float, period: float = TAU) -> float: ...
-@overload
-def angle_dist(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array | float: ...
-def angle_dist(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array | float:
+def angle_dist(a: ArrayLike, b: ArrayLike, period: float = TAU) -> Array:
     """|a − b| modulo ``period``, in [0, period/2]: how far apart two angles are."""
-    d = np.abs(wrap(np.asarray(a, dtype=float) - np.asarray(b, dtype=float), period))
-    return float(d) if d.ndim == 0 else d
+    return np.abs(angle_diff(a, b, period))
 
 
 def max_angle_dist(a: ArrayLike, b: ArrayLike, period: float = TAU) -> float:
     """The largest :func:`angle_dist` over all elements (NaN if any element is NaN)."""
-    return float(np.max(np.abs(wrap(np.subtract(a, b, dtype=float), period)), initial=0.0))
+    return float(np.max(angle_dist(a, b, period), initial=0.0))

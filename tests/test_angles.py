@@ -32,7 +32,6 @@ def test_diff_and_dist_across_the_wrap() -> None:
     assert angle_diff(math.radians(-179), math.radians(179)) == pytest.approx(math.radians(2))
     assert angle_dist(179.0, -179.0, period=360.0) == pytest.approx(2.0)
     assert angle_dist(0.3, 0.1) == pytest.approx(0.2)  # ordinary differences are unchanged
-    assert isinstance(angle_diff(0.3, 0.1), float)
     d = angle_dist(np.array([[math.pi, 0.0]]), np.array([-math.pi, 0.5]))
     assert d.shape == (1, 2) and d[0, 0] < 1e-12 and d[0, 1] == pytest.approx(0.5)
     assert math.isnan(max_angle_dist([0.0, math.nan], [0.0, 0.0]))  # NaN is never hidden
