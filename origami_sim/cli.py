@@ -610,6 +610,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             spec.fixed[name] = vals[0]
         else:
             spec.swept[name] = vals
+    for switch, name in (("no_video", "video"), ("no_gravity", "gravity")):
+        if getattr(args, switch, False):
+            if getattr(args, name, None) is not None or name in spec.swept:
+                raise OrigamiError(f"--{switch.replace('_', '-')} and --{name} contradict")
+            spec.fixed[name] = False
     if args.samples is not None:
         spec.samples = args.samples
         spec.sample_seed = args.sample_seed
@@ -635,14 +640,20 @@ def cmd_pattern(args: argparse.Namespace) -> int:
     from origami_sim.generators import miura, single_vertex, waterbomb
     from origami_sim.sheet import read_fold
 
-    if args.kind == "check":
+    if args.kind in ("check", "convert"):
         if args.file is None:
-            raise OrigamiError("pattern check needs a FOLD file: origami-sim pattern check FILE")
+            raise OrigamiError(
+                f"pattern {args.kind} needs a FOLD or SVG file: "
+                f"origami-sim pattern {args.kind} FILE"
+                + (" -o OUT.fold" if args.kind == "convert" else "")
+            )
+        if args.kind == "convert" and args.output is None:
+            raise OrigamiError("pattern convert needs -o OUT.fold: the FOLD file to write")
         sheet = read_fold(Path(args.file), frame=args.frame, component=args.component)
     elif args.kind == "miura":
         sheet = miura(args.cols, args.rows, args.angle, args.a, args.b)
     elif args.kind == "waterbomb":
-        sheet = waterbomb(args.cols, args.rows, 45.0 if args.angle == 60.0 else args.angle)
+        sheet = waterbomb(args.cols, args.rows, args.angle)
     else:
         sectors = _degrees_list(args.sectors or "", "--sectors", hi=180.0)
         sheet = single_vertex(sectors, args.assign)
@@ -734,9 +745,52 @@ def cmd_view(args: argparse.Namespace) -> int:
         viewer.stop()
 
 
+def _add_pattern_parser(sub: Any) -> None:
+    """``origami-sim pattern KIND``: one subcommand per generator, each with its own help."""
+    t = sub.add_parser(
+        "pattern",
+        help="crease patterns: generate one (miura, waterbomb, vertex), check or convert a file",
+        description="Generate a crease pattern, check a FOLD or SVG file, or convert one to "
+        "FOLD. 'origami-sim pattern KIND --help' lists each kind's options.",
+        formatter_class=_Help,
+    )
+    kinds = t.add_subparsers(dest="kind", required=True, metavar="KIND", parser_class=_Parser)
+
+    def kind(name: str, text: str) -> argparse.ArgumentParser:
+        k = kinds.add_parser(name, help=text, description=text, formatter_class=_Help)
+        k.set_defaults(func=cmd_pattern)
+        return k
+
+    m = kind("miura", "a Miura-ori sheet of parallelogram cells")
+    m.add_argument("--cols", type=int, default=4, help="cells along the straight lines")
+    m.add_argument("--rows", type=int, default=4, help="cells along the zigzags")
+    m.add_argument("--angle", type=float, default=60.0, help="sector angle [deg], in (0, 90)")
+    m.add_argument("--a", type=float, default=1.0, help="cell side along the rows")
+    m.add_argument("--b", type=float, default=1.0, help="cell side along the zigzags")
+    w = kind("waterbomb", "a waterbomb tessellation of square cells")
+    w.add_argument("--cols", type=int, default=4, help="cells across")
+    w.add_argument("--rows", type=int, default=4, help="cells up")
+    w.add_argument("--angle", type=float, default=45.0, help="the diagonals' angle [deg]")
+    v = kind("vertex", "one vertex with the given sector angles")
+    v.add_argument("--sectors", default=None, help="sector angles DEG,... (sum 360)")
+    v.add_argument("--assign", default=None, help="one of M/V/U per crease, e.g. MMMV")
+    c = kind("check", "read a FOLD or SVG crease pattern and say what it holds")
+    cv = kind("convert", "read a FOLD or SVG crease pattern and write it as FOLD (-o)")
+    for k in (c, cv):
+        k.add_argument("file", nargs="?", default=None, help="the FOLD or SVG file to read")
+        k.add_argument("--frame", type=int, default=0, help="FOLD: the file frame to read")
+        k.add_argument("--component", type=int, default=None, help="which piece of a sheet")
+    for k in (m, w, v, c, cv):
+        k.add_argument("-o", "--output", default=None, help="write the pattern to this .fold file")
+        k.add_argument("--json", action="store_true", help="one JSON object on stdout")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
-        prog=PROG, description="Reference simulator for the n²-plate rigid origami mechanism."
+        prog=PROG,
+        description="Reference simulator for rigid origami: any crease pattern "
+        "(FOLD and SVG files, generators, the n²-plate lattice), its kinematics, MuJoCo "
+        "simulation checked against it, exports, envs and sweeps.",
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     a = sub.add_parser(
@@ -798,6 +852,9 @@ def build_parser() -> argparse.ArgumentParser:
             default=None,
             help=f"{name}: V or V1,V2,... or start:stop:count (as simulate's option)",
         )
+    # simulate's switches, as a user coming from simulate types them: fixed for every point.
+    w.add_argument("--no-video", action="store_true", help="as simulate: --video false")
+    w.add_argument("--no-gravity", action="store_true", help="as simulate: --gravity false")
     w.add_argument("--config", default=None, help="TOML file with [sweep] and [fixed] tables")
     w.add_argument("--samples", type=int, default=None, help="run K random points of the grid")
     w.add_argument("--sample-seed", type=int, default=0, help="seed of --samples")
@@ -809,30 +866,7 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, help="sweep folder (default: sweeps/sweep-<time>-<id>)")
     w.add_argument("--quiet", action="store_true", help="no progress")
     w.set_defaults(func=cmd_sweep)
-    t = sub.add_parser(
-        "pattern",
-        help="crease patterns: generate (miura, vertex) to FOLD, or check a FOLD file",
-        formatter_class=_Help,
-    )
-    t.add_argument("kind", choices=("miura", "waterbomb", "vertex", "check"), help="what to do")
-    t.add_argument("file", nargs="?", default=None, help="check: the FOLD file to read")
-    t.add_argument("-o", "--output", default=None, help="write the pattern to this .fold file")
-    t.add_argument("--cols", type=int, default=4, help="miura: cells along the straight lines")
-    t.add_argument("--rows", type=int, default=4, help="miura: cells along the zigzags")
-    t.add_argument(
-        "--angle",
-        type=float,
-        default=60.0,
-        help="miura: sector angle [deg] (default 60); waterbomb: diagonals [deg] (default 45)",
-    )
-    t.add_argument("--a", type=float, default=1.0, help="miura: cell side along the rows")
-    t.add_argument("--b", type=float, default=1.0, help="miura: cell side along the zigzags")
-    t.add_argument("--sectors", default=None, help="vertex: sector angles DEG,... (sum 360)")
-    t.add_argument("--assign", default=None, help="vertex: one of M/V/U per crease, e.g. MMMV")
-    t.add_argument("--frame", type=int, default=0, help="check: the file frame to read")
-    t.add_argument("--component", type=int, default=None, help="check: which piece of a sheet")
-    t.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    t.set_defaults(func=cmd_pattern)
+    _add_pattern_parser(sub)
     v = sub.add_parser(
         "view", help="live web viewer: move the drive, play a simulation", formatter_class=_Help
     )

@@ -155,18 +155,52 @@ def _segments_cross(p: Array, q: Array, r: Array, s: Array) -> bool:
     return d1 * d2 < 0 and d3 * d4 < 0
 
 
-def _flatten_frame(doc: dict[str, Any], frame: int) -> dict[str, Any]:
-    """FOLD frame ``frame`` (0: the file's own) with inheritance applied."""
+def _flatten_frame(doc: dict[str, Any], frame: int, what: str) -> dict[str, Any]:
+    """FOLD frame ``frame`` (0: the file's own) with inheritance applied. Every frame is
+    checked, not only the one read: a file with a broken frame is a broken file."""
     frames = doc.get("file_frames") or []
-    if frame == 0:
-        return {k: v for k, v in doc.items() if k != "file_frames"}
-    if not 1 <= frame <= len(frames):
+    if not isinstance(frames, list) or not all(isinstance(f, dict) for f in frames):
+        raise OrigamiError(f"{what}: file_frames must be a list of frame objects")
+    parents = [_frame_parent(what, k, fr, len(frames)) for k, fr in enumerate(frames, 1)]
+    if not 0 <= frame <= len(frames):
         raise OrigamiError(
-            f"frame {frame} does not exist: the file has frames 0..{len(frames)} (0 = its own)"
+            f"{what}: frame {frame} does not exist: the file has frames "
+            f"0..{len(frames)} (0 = its own)"
         )
-    fr = frames[frame - 1]
-    base = _flatten_frame(doc, int(fr.get("frame_parent", 0))) if fr.get("frame_inherit") else {}
-    return {**base, **fr}
+    for start in range(1, len(frames) + 1):  # no chain of parents may loop
+        _frame_chain(what, start, parents)
+    chain = _frame_chain(what, frame, parents)
+    k = parents[chain[-1] - 1] if chain else 0
+    own = {key: v for key, v in doc.items() if key != "file_frames"} if k == 0 else {}
+    for f in reversed(chain):  # the parent first, each child's own keys over it
+        own = {**own, **frames[f - 1]}
+    return own
+
+
+def _frame_chain(what: str, frame: int, parents: list[int | None]) -> list[int]:
+    """frame, its parent, ... as far as they inherit (0, the file's own, not listed)."""
+    chain: list[int] = []
+    k: int | None = frame
+    while k:
+        if k in chain:
+            raise OrigamiError(f"{what}: frame {chain[0]}'s frame_parent chain returns to {k}")
+        chain.append(k)
+        k = parents[k - 1]
+    return chain
+
+
+def _frame_parent(what: str, k: int, fr: dict[str, Any], n_frames: int) -> int | None:
+    """Frame k's parent index where it inherits (0: the file's own), else None."""
+    if not fr.get("frame_inherit"):
+        return None
+    parent = fr.get("frame_parent", 0)
+    if not isinstance(parent, int) or isinstance(parent, bool):
+        raise OrigamiError(f"{what}: frame {k}: frame_parent must be a frame index, got {parent!r}")
+    if not 0 <= parent <= n_frames:
+        raise OrigamiError(
+            f"{what}: frame {k}: frame_parent {parent} does not exist (frames 0..{n_frames})"
+        )
+    return parent
 
 
 def _to_plane(X: Array, what: str) -> Array:
@@ -205,7 +239,7 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         raise OrigamiError(f"{what} is not JSON, so not a FOLD file") from None
     if not isinstance(doc, dict):
         raise OrigamiError(f"{what} is not a FOLD file (its JSON is not an object)")
-    g = _flatten_frame(doc, frame)
+    g = _flatten_frame(doc, frame, what)
     if "vertices_coords" not in g or "edges_vertices" not in g:
         raise OrigamiError(
             f"{what} is not a FOLD crease pattern: it needs vertices_coords and edges_vertices"
@@ -241,7 +275,9 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         if key in seen:
             raise OrigamiError(f"{what}: edges {seen[key]} and {e} join the same vertices")
         seen[key] = e
-    asg = list(g.get("edges_assignment") or ["U"] * len(E))
+    asg = g.get("edges_assignment") or ["U"] * len(E)
+    if not isinstance(asg, list):
+        raise OrigamiError(f"{what}: edges_assignment must be a list of strings, one per edge")
     if len(asg) != len(E):
         raise OrigamiError(f"{what}: edges_assignment has {len(asg)} entries for {len(E)} edges")
     for e, a in enumerate(asg):
@@ -250,12 +286,7 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
                 f"{what}: edge {e} has assignment {a!r}; valid: {', '.join(ASSIGNMENTS)}"
             )
     asg = [str(a).upper() for a in asg]
-    ang = g.get("edges_foldAngle")
-    fold = np.full(len(E), np.nan)
-    if ang is not None:
-        if len(ang) != len(E):
-            raise OrigamiError(f"{what}: edges_foldAngle has {len(ang)} entries for {len(E)} edges")
-        fold = np.array([np.nan if v is None else float(v) for v in ang])
+    fold = _fold_angles(what, g.get("edges_foldAngle"), len(E))
     names_field = next((k for k in g if k.endswith(":edges_name") or k == "edges_name"), None)
     named = g.get(names_field) if names_field is not None else None
     edge_names = (
@@ -264,7 +295,13 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         else tuple(f"e{i}" for i in range(len(E)))
     )
     if g.get("faces_vertices"):
-        faces = [tuple(int(v) for v in f) for f in g["faces_vertices"]]
+        fv = g["faces_vertices"]
+        if not isinstance(fv, list) or not all(
+            isinstance(f, list) and all(isinstance(v, int) and not isinstance(v, bool) for v in f)
+            for f in fv
+        ):
+            raise OrigamiError(f"{what}: faces_vertices must be lists of vertex indices")
+        faces = [tuple(f) for f in fv]
     else:
         faces = _faces_from_graph(P, E, asg)
     faces = _check_faces(what, P, E, asg, faces)
@@ -273,6 +310,29 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         P, E, tuple(asg), fold, tuple(faces), edge_names, str(g.get("file_title", "")), base, held
     )
     return _one_component(what, sheet, component)
+
+
+def _fold_angles(what: str, ang: Any, n_edges: int) -> Array:
+    """(E,) edges_foldAngle [deg] (NaN where null), each a number in [-180, 180], or an error."""
+    fold = np.full(n_edges, np.nan)
+    if ang is None:
+        return fold
+    if not isinstance(ang, list) or len(ang) != n_edges:
+        got = f"{len(ang)} entries" if isinstance(ang, list) else type(ang).__name__
+        raise OrigamiError(
+            f"{what}: edges_foldAngle must list one angle per edge ({n_edges}), got {got}"
+        )
+    for e, v in enumerate(ang):
+        if v is None:
+            continue
+        if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
+            raise OrigamiError(f"{what}: edge {e}'s edges_foldAngle is {v!r}, not a number [deg]")
+        if abs(v) > 180.0:
+            raise OrigamiError(
+                f"{what}: edge {e}'s edges_foldAngle is {v}°, outside -180..180 [deg]"
+            )
+        fold[e] = float(v)
+    return fold
 
 
 def _base_and_held(

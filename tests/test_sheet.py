@@ -122,6 +122,11 @@ def test_f_edges_make_one_plate_and_frames_inherit(tmp_path: Path) -> None:
         {"frame_inherit": True, "frame_parent": 0, "edges_assignment": ["B", "B", "B", "B", "V"]}
     ]
     assert read_fold(_write(tmp_path, doc), frame=1).assignment[4] == "V"
+    # Two levels: frame 2 keeps frame 1's assignment and the file's coordinates.
+    doc["file_frames"].append({"frame_inherit": True, "frame_parent": 1, "file_title": "two"})
+    two = read_fold(_write(tmp_path, doc), frame=2)
+    assert two.assignment[4] == "V" and two.title == "two" and len(two.vertices) == 4
+    doc["file_frames"].pop()
     with pytest.raises(OrigamiError, match="frame 2 does not exist"):
         read_fold(_write(tmp_path, doc), frame=2)
 
@@ -172,6 +177,23 @@ def _bad_cases() -> list[tuple[str, Any, str]]:
             "overlap",
         ),
         ("pieces", two, "not connected: 2 pieces"),
+        ("angle strings", sq(edges_foldAngle=[None] * 4 + ["-180"]), "not a number"),
+        ("angle huge", sq(edges_foldAngle=[None] * 4 + [1e9]), "outside -180..180"),
+        ("angle bool", sq(edges_foldAngle=[None] * 4 + [True]), "not a number"),
+        ("angles not a list", sq(edges_foldAngle="M"), "one angle per edge"),
+        ("assignment string", sq(edges_assignment="BBBBM"), "must be a list"),
+        ("frames string", sq(file_frames="frames"), "file_frames must be a list"),
+        (
+            "parent missing",
+            sq(file_frames=[{"frame_inherit": True, "frame_parent": 7}]),
+            "frame_parent 7 does not exist",
+        ),
+        (
+            "parent loop",
+            sq(file_frames=[{"frame_inherit": True, "frame_parent": 1}]),
+            "frame_parent chain returns",
+        ),
+        ("face strings", sq(faces_vertices=[["0", "1", "2"], [0, 2, 3]]), "faces_vertices must"),
         (
             "layers",
             {
@@ -210,7 +232,7 @@ def test_pattern_cli_writes_and_checks(tmp_path: Path, capsys: pytest.CaptureFix
         (["pattern", "miura", "--angle", "95"], "(0, 90)"),
         (["pattern", "vertex", "--sectors", "90,90,90"], "add up to 360"),
         (["pattern", "vertex", "--sectors", "90,90,90,90", "--assign", "MMQ"], "--assign"),
-        (["pattern", "check"], "needs a FOLD file"),
+        (["pattern", "check"], "needs a FOLD or SVG file"),
     ):
         assert main(args) == 2
         err = capsys.readouterr().err

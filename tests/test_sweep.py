@@ -64,6 +64,8 @@ def test_bad_specs_are_one_line_errors(tmp_path: Path, capsys: pytest.CaptureFix
         (["--plates", "4,9", "--jobs", "0"], "--jobs"),
         (["--plates", "4,,9"], "comma-separated"),
         (["--config", str(tmp_path / "missing.toml")], "cannot read"),
+        (["--plates", "4,9", "--no-video", "--video", "true"], "contradict"),
+        (["--plates", "4,9", "--no-gravity", "--gravity", "true,false"], "contradict"),
     ):
         code = main(["sweep", "--out", str(tmp_path / "s"), "--quiet", *args])
         err = capsys.readouterr().err
@@ -142,6 +144,64 @@ def test_local_pool_and_ray_give_the_same_rows(tmp_path: Path) -> None:
     assert _comparable(_rows(tmp_path / "local")) == _comparable(_rows(tmp_path / "ray"))
 
 
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed")
+def test_a_sweep_on_a_head_started_with_ray_start(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The README's cluster route as a user takes it: a head from ``ray start`` (which Ray
+    >= 2.52 refuses without an auth token: RAY_AUTH_TOKEN here, as on every node), then
+    ``sweep --ray ADDRESS``; on the loopback address only."""
+    import secrets
+    import shutil
+    import signal
+    import subprocess
+    import sys
+    import tempfile
+    import time
+
+    ray_cli = shutil.which("ray", path=str(Path(sys.executable).parent))
+    if ray_cli is None:
+        pytest.skip("the ray command is not installed beside this Python")
+    monkeypatch.setenv("RAY_AUTH_TOKEN", secrets.token_hex(32))
+    port = _free_port()
+    # Ray's socket paths must stay under 107 bytes: a short temporary folder, not tmp_path.
+    tmp = tempfile.TemporaryDirectory(prefix="osray")
+    head = subprocess.Popen(
+        [ray_cli, "start", "--head", "--block", f"--port={port}", "--num-cpus=2",
+         "--node-ip-address=127.0.0.1", "--include-dashboard=false", "--disable-usage-stats",
+         f"--temp-dir={tmp.name}"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and head.poll() is None:
+            with __import__("socket").socket() as s:
+                if s.connect_ex(("127.0.0.1", port)) == 0:
+                    break
+            time.sleep(0.5)
+        assert head.poll() is None, head.stderr.read() if head.stderr else ""
+        out = tmp_path / "s"
+        code = main(["sweep", "--plates", "4,9", "--duration", "0.3", "--ray",
+                     f"127.0.0.1:{port}", "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
+        assert code == 0
+        assert [r["status"] for r in _rows(out)] == ["passed", "passed"]
+    finally:
+        head.send_signal(signal.SIGTERM)
+        try:
+            head.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            head.kill()
+        tmp.cleanup()
+
+
 def test_a_sweep_point_may_be_a_fold_file(tmp_path: Path) -> None:
     from origami_sim.generators import miura
     from origami_sim.sweep import parse_values, run_point
@@ -150,12 +210,15 @@ def test_a_sweep_point_may_be_a_fold_file(tmp_path: Path) -> None:
     miura(2, 2).write(a)
     miura(2, 2, angle=70.0).write(b)
     out = tmp_path / "sweep"
-    code = main(["sweep", "--fold", f"{a},{b}", "--quiet", "--out", str(out)])
+    # simulate's switches are taken as they are typed there.
+    argv = ["sweep", "--fold", f"{a},{b}", "--no-video", "--no-gravity", "--quiet", "--out"]
+    code = main([*argv, str(out)])
     assert code == 0
     with (out / "results.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert [r["status"] for r in rows] == ["passed", "passed"]
     assert {Path(r["fold"]).name for r in rows} == {"a.fold", "b.fold"}
+    assert all(r["gravity"] == "False" and r["video"] == "False" for r in rows), rows[0]
     assert all(float(r["max_fold_angle_error_deg"]) < 0.01 for r in rows)
     bad = run_point({"fold": str(a), "pattern": 1}, str(tmp_path / "bad"))
     assert bad["status"] == "invalid" and "pattern do not apply" in bad["reason"]
