@@ -94,7 +94,13 @@ def _patterns(text: str | None, n: int) -> list[int] | None:
 
 def add_sheet_arguments(p: argparse.ArgumentParser) -> None:
     """A crease pattern instead of the lattice: a FOLD file or a generator."""
-    p.add_argument("--fold", default=None, help="a FOLD crease pattern file (instead of --plates)")
+    p.add_argument(
+        "--fold",
+        "--svg",
+        dest="fold",
+        default=None,
+        help="a crease pattern file, FOLD or SVG (told by content; instead of --plates)",
+    )
     p.add_argument("--frame", type=int, default=0, help="--fold: the file frame to read")
     p.add_argument("--component", type=int, default=None, help="--fold: which piece of a sheet")
     p.add_argument(
@@ -119,7 +125,7 @@ def add_sheet_arguments(p: argparse.ArgumentParser) -> None:
 def sheet_from_args(args: argparse.Namespace) -> Any:
     """The Sheet the arguments name (--fold, --miura, --vertex), or None for the lattice."""
     from origami_sim.generators import miura, single_vertex, waterbomb
-    from origami_sim.sheet import read_fold
+    from origami_sim.read import read_pattern
 
     given = [
         k for k in ("fold", "miura", "waterbomb", "vertex") if getattr(args, k, None) is not None
@@ -131,7 +137,7 @@ def sheet_from_args(args: argparse.Namespace) -> Any:
     if not given:
         return None
     if args.fold is not None:
-        return read_fold(Path(args.fold), frame=args.frame, component=args.component)
+        return read_pattern(Path(args.fold), frame=args.frame, component=args.component)
     for kind in ("miura", "waterbomb"):
         text = getattr(args, kind)
         if text is None:
@@ -638,7 +644,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def cmd_pattern(args: argparse.Namespace) -> int:
     from origami_sim.generators import miura, single_vertex, waterbomb
-    from origami_sim.sheet import read_fold
+    from origami_sim.read import read_pattern
 
     if args.kind in ("check", "convert"):
         if args.file is None:
@@ -649,7 +655,7 @@ def cmd_pattern(args: argparse.Namespace) -> int:
             )
         if args.kind == "convert" and args.output is None:
             raise OrigamiError("pattern convert needs -o OUT.fold: the FOLD file to write")
-        sheet = read_fold(Path(args.file), frame=args.frame, component=args.component)
+        sheet = read_pattern(Path(args.file), frame=args.frame, component=args.component)
     elif args.kind == "miura":
         sheet = miura(args.cols, args.rows, args.angle, args.a, args.b)
     elif args.kind == "waterbomb":

@@ -227,16 +227,19 @@ def _to_plane(X: Array, what: str) -> Array:
 
 
 def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet:
-    """The crease pattern of a FOLD file (see the module docstring)."""
+    """The crease pattern of a FOLD file (see the module docstring); for FOLD or SVG by
+    content, :func:`origami_sim.read.read_pattern`."""
     what = str(path)
     try:
         text = Path(path).read_text()
     except OSError as err:
         raise OrigamiError(f"cannot read {what}: {err.strerror or err}") from None
+    except UnicodeDecodeError:
+        raise OrigamiError(f"{what} is not text, so neither FOLD nor SVG") from None
     try:
         doc = json.loads(text)
     except ValueError:
-        raise OrigamiError(f"{what} is not JSON, so not a FOLD file") from None
+        raise OrigamiError(f"{what} is neither JSON nor SVG, so not a FOLD or SVG file") from None
     if not isinstance(doc, dict):
         raise OrigamiError(f"{what} is not a FOLD file (its JSON is not an object)")
     g = _flatten_frame(doc, frame, what)
@@ -261,20 +264,6 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
     if (E < 0).any() or (E >= len(X)).any():
         raise OrigamiError(f"{what}: an edge names a vertex outside 0..{len(X) - 1}")
     P = _to_plane(X, what)
-    size = float(np.ptp(P, axis=0).max())
-    # Coincident vertices.
-    order = np.lexsort((P[:, 1], P[:, 0]))
-    for i, j in itertools.pairwise(order.tolist()):
-        if np.linalg.norm(P[i] - P[j]) <= COINCIDENT_TOL * size:
-            raise OrigamiError(f"{what}: vertices {int(i)} and {int(j)} coincide; merge them")
-    seen: dict[tuple[int, int], int] = {}
-    for e, (a, b) in enumerate(E.tolist()):
-        if a == b or np.linalg.norm(P[a] - P[b]) <= COINCIDENT_TOL * size:
-            raise OrigamiError(f"{what}: edge {e} ({a}-{b}) has zero length; remove it")
-        key = (min(a, b), max(a, b))
-        if key in seen:
-            raise OrigamiError(f"{what}: edges {seen[key]} and {e} join the same vertices")
-        seen[key] = e
     asg = g.get("edges_assignment") or ["U"] * len(E)
     if not isinstance(asg, list):
         raise OrigamiError(f"{what}: edges_assignment must be a list of strings, one per edge")
@@ -290,10 +279,9 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
     names_field = next((k for k in g if k.endswith(":edges_name") or k == "edges_name"), None)
     named = g.get(names_field) if names_field is not None else None
     edge_names = (
-        tuple(str(v) for v in named)
-        if isinstance(named, list) and len(named) == len(E)
-        else tuple(f"e{i}" for i in range(len(E)))
+        tuple(str(v) for v in named) if isinstance(named, list) and len(named) == len(E) else None
     )
+    faces: list[tuple[int, ...]] | None = None
     if g.get("faces_vertices"):
         fv = g["faces_vertices"]
         if not isinstance(fv, list) or not all(
@@ -302,14 +290,63 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         ):
             raise OrigamiError(f"{what}: faces_vertices must be lists of vertex indices")
         faces = [tuple(f) for f in fv]
-    else:
-        faces = _faces_from_graph(P, E, asg)
-    faces = _check_faces(what, P, E, asg, faces)
-    base, held = _base_and_held(what, g, len(faces))
-    sheet = Sheet(
-        P, E, tuple(asg), fold, tuple(faces), edge_names, str(g.get("file_title", "")), base, held
-    )
+    sheet = sheet_from_graph(
+        what, P, E, asg, fold, faces=faces, edge_names=edge_names,
+        title=str(g.get("file_title", "")), extras=g,
+    )  # fmt: skip
     return _one_component(what, sheet, component)
+
+
+def sheet_from_graph(
+    what: str,
+    P: Array,
+    E: NDArray[np.intp],
+    asg: list[str],
+    fold: Array,
+    *,
+    faces: list[tuple[int, ...]] | None = None,
+    edge_names: tuple[str, ...] | None = None,
+    title: str = "",
+    extras: dict[str, Any] | None = None,
+    drop_holes: bool = False,
+) -> Sheet:
+    """A checked :class:`Sheet` from a flat planar graph: (V, 2) coordinates, (E, 2) edges,
+    their assignments and target angles [deg, NaN none]; faces as given (checked) or built
+    from the graph, where ``drop_holes`` leaves out faces bounded by B edges alone
+    (holes, as Origami Simulator reads SVGs, which drops those bounded by cuts too: a strip
+    between two cuts is paper here). ``extras``: origami_sim's FOLD keys. Every
+    reader of crease patterns (FOLD, SVG) ends here."""
+    size = float(np.ptp(P, axis=0).max())
+    # Coincident vertices.
+    order = np.lexsort((P[:, 1], P[:, 0]))
+    for i, j in itertools.pairwise(order.tolist()):
+        if np.linalg.norm(P[i] - P[j]) <= COINCIDENT_TOL * size:
+            raise OrigamiError(f"{what}: vertices {int(i)} and {int(j)} coincide; merge them")
+    seen: dict[tuple[int, int], int] = {}
+    for e, (a, b) in enumerate(E.tolist()):
+        if a == b or np.linalg.norm(P[a] - P[b]) <= COINCIDENT_TOL * size:
+            raise OrigamiError(f"{what}: edge {e} ({a}-{b}) has zero length; remove it")
+        key = (min(a, b), max(a, b))
+        if key in seen:
+            raise OrigamiError(f"{what}: edges {seen[key]} and {e} join the same vertices")
+        seen[key] = e
+    if faces is None:
+        faces = _faces_from_graph(P, E, asg)
+        if drop_holes:
+            holes = [f for f in faces if _bounded_by(f, E, asg, "B")]
+            if len(holes) < len(faces):  # a sheet that is one face has no hole
+                faces = [f for f in faces if f not in holes]
+    faces = _check_faces(what, P, E, asg, faces)
+    base, held = _base_and_held(what, extras or {}, len(faces))
+    names = edge_names if edge_names is not None else tuple(f"e{i}" for i in range(len(E)))
+    return Sheet(P, E, tuple(asg), fold, tuple(faces), names, title, base, held)
+
+
+def _bounded_by(face: tuple[int, ...], E: NDArray[np.intp], asg: list[str], kinds: str) -> bool:
+    """Whether every side of ``face`` is an edge assigned one of ``kinds``."""
+    of = {(min(a, b), max(a, b)): asg[e] for e, (a, b) in enumerate(E.tolist())}
+    sides = zip(face, face[1:] + face[:1], strict=True)
+    return all(of.get((min(a, b), max(a, b)), "") in kinds for a, b in sides)
 
 
 def _fold_angles(what: str, ang: Any, n_edges: int) -> Array:

@@ -238,13 +238,13 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     """One crease-pattern point (``fold`` or ``miura``): run_sheet_job; raises OrigamiError
     for options that do not apply."""
     from origami_sim.generators import miura
-    from origami_sim.sheet import read_fold
+    from origami_sim.read import read_pattern
     from origami_sim.sheet_job import SheetJobOptions, run_sheet_job
 
     if "fold" in p and "miura" in p:
         raise OrigamiError("a point has one crease pattern: fold or miura, not both")
     if "fold" in p:
-        sheet = read_fold(Path(p.pop("fold")))
+        sheet = read_pattern(Path(p.pop("fold")))
     else:
         text = str(p.pop("miura")).lower()
         cols, x, rows = text.partition("x")

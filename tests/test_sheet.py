@@ -142,7 +142,7 @@ def _bad_cases() -> list[tuple[str, Any, str]]:
         "edges_assignment": ["B"] * 6,
     }
     return [
-        ("not json", "{oops", "not JSON"),
+        ("not json", "{oops", "neither JSON nor SVG"),
         ("not fold", {"hello": 1}, "needs vertices_coords and edges_vertices"),
         ("folded", folded, "not flat"),
         ("nan", sq(vertices_coords=[[0, 0], [1, 0], [float("nan"), 1], [0, 1]]), "NaN"),

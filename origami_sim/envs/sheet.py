@@ -29,7 +29,8 @@ from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
 from origami_sim.kinematics import rigid
 from origami_sim.mjcf import Physical, compile_model
-from origami_sim.sheet import Sheet, read_fold
+from origami_sim.read import read_pattern
+from origami_sim.sheet import Sheet
 from origami_sim.sheet_sim import SheetProbe
 from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED
 
@@ -125,7 +126,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
             )
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
             raise OrigamiError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
-        self.sheet = read_fold(Path(fold)) if fold is not None else sheet
+        self.sheet = read_pattern(Path(fold)) if fold is not None else sheet
         assert self.sheet is not None
         phys = (physical or Physical()).resolve(len(self.sheet.plates()))
         self.phys = phys
