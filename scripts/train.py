@@ -1,8 +1,8 @@
 """PPO (Stable-Baselines3) on OrigamiFold-v0 for a short budget, against random and zero
 policies on the same seeds, and a video of one trained episode.
 
-    pip install -e ".[rl]"      # stable-baselines3 (install a CPU build of torch first)
-    python scripts/train.py [--timesteps 30000] [--episodes 5] [--envs N] [--out runs/train]
+    pip install -e ".[rl]"      # stable-baselines3 and torch (see the README on its size)
+    python scripts/train.py [--timesteps 30000] [--episodes 20] [--envs N] [--out runs/train]
 
 Writes <out>/ppo_origami_fold.zip, <out>/eval.json and <out>/trained_episode.mp4.
 """
@@ -33,26 +33,41 @@ from origami_sim.render import write_mp4
 ENV_ID = "OrigamiFold-v0"
 
 
-def evaluate(policy: Any, seeds: list[int]) -> list[float]:
-    """Undiscounted return of ``policy(obs) -> action`` on one episode per seed."""
-    returns = []
+def evaluate(policy: Any, seeds: list[int]) -> dict[str, Any]:
+    """``policy(obs) -> action`` on one episode per seed: each episode's undiscounted return,
+    length [steps], how it ended (the contact kind, or None) and whether it ended in success
+    (``is_success`` on its last step), with their means."""
+    episodes: list[dict[str, Any]] = []
     env = gym.make(ENV_ID, analytic_info=False)
     for s in seeds:
         obs, _ = env.reset(seed=s)
-        total, done = 0.0, False
+        total, steps, done = 0.0, 0, False
+        info: dict[str, Any] = {}
         while not done:
-            obs, r, term, trunc, _ = env.step(policy(obs))
+            obs, r, term, trunc, info = env.step(policy(obs))
             total += float(r)
+            steps += 1
             done = term or trunc
-        returns.append(total)
+        episodes.append(
+            {"seed": s, "return": total, "length": steps, "contact": info.get("contact"),
+             "success": bool(info.get("is_success", False))}
+        )  # fmt: skip
     env.close()
-    return returns
+    returns = [float(e["return"]) for e in episodes]
+    return {
+        "episodes": episodes,
+        "return_mean": float(np.mean(returns)),
+        "return_std": float(np.std(returns)),
+        "length_mean": float(np.mean([e["length"] for e in episodes])),
+        "contact_rate": float(np.mean([e["contact"] is not None for e in episodes])),
+        "success_rate": float(np.mean([e["success"] for e in episodes])),
+    }
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--timesteps", type=int, default=30_000)
-    ap.add_argument("--episodes", type=int, default=5, help="evaluation episodes per policy")
+    ap.add_argument("--episodes", type=int, default=20, help="evaluation episodes per policy")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument(
         "--envs", type=int, default=1, help="parallel envs (> 1: the native vector env)"
@@ -105,16 +120,14 @@ def main() -> int:
         "random": evaluate(lambda o: rng.uniform(-1, 1, nu).astype(np.float32), seeds),
         "zero": evaluate(lambda o: np.zeros(nu, np.float32), seeds),
     }
-    summary = {
-        "timesteps": args.timesteps,
-        "train_s": train_s,
-        "seeds": seeds,
-        "returns": results,
-        "mean": {k: float(np.mean(v)) for k, v in results.items()},
-    }
+    summary = {"timesteps": args.timesteps, "train_s": train_s, "seeds": seeds, **results}
     (out / "eval.json").write_text(json.dumps(summary, indent=1))
-    for k, v in summary["mean"].items():
-        print(f"{k:>8}: mean return {v:8.2f} over {len(seeds)} episodes")
+    for k, v in results.items():
+        print(
+            f"{k:>8}: return {v['return_mean']:8.2f} ± {v['return_std']:.2f}, length "
+            f"{v['length_mean']:.0f}, contact in {v['contact_rate']:.0%}, success "
+            f"{v['success_rate']:.0%} over {len(seeds)} episodes"
+        )
 
     # One trained episode on video.
     venv = gym.make(ENV_ID, render_mode="rgb_array", width=480, height=360)

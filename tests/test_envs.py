@@ -11,6 +11,7 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
 from origami_sim.envs.fold import OrigamiFoldEnv
+from origami_sim.generators import miura
 
 IDS = ["OrigamiFold-v0", "OrigamiCompact-v0"]
 # Fold-angle velocities are honestly unbounded; the checker warns about that.
@@ -177,3 +178,57 @@ def test_render(mode: str, shape: tuple[int, ...]) -> None:
     img = env.render()
     assert img is not None and img.shape == shape
     env.close()
+
+
+@pytest.mark.parametrize("make", ["fold", "compact", "sheet"])
+def test_a_step_earns_between_0_and_1_until_contact(make: str) -> None:
+    """Ending early never pays: every step before plates touch earns a reward in [0, 1], the
+    step that ends on contact carries the penalty, and the info terms add up to the reward."""
+    env: gym.Env = {  # type: ignore[type-arg]
+        "fold": lambda: gym.make("OrigamiFold-v0"),
+        "compact": lambda: gym.make("OrigamiCompact-v0"),
+        "sheet": lambda: gym.make("OrigamiFold-v0", sheet=miura(2, 2), max_rate=math.radians(90)),
+    }[make]()
+    env.reset(seed=1)
+    env.action_space.seed(1)
+    ended = False
+    for k in range(400):
+        # Random actions biased to fold, so that the episode reaches contact.
+        a = np.clip(env.action_space.sample() - 0.6 * (make != "sheet"), -1, 1)
+        if make == "sheet":
+            a = np.clip(a + np.sign(env.unwrapped.mech.drive.targets), -1, 1)  # type: ignore[attr-defined]
+        _, r, term, trunc, info = env.step(a)
+        task = info.get("reward_tracking", info.get("reward_compact"))
+        assert r == pytest.approx(task + info["reward_ctrl"] + info["reward_contact"])
+        if term:
+            assert info["contact"] and r < 0, (k, r, info["contact"])
+            ended = True
+            break
+        assert 0.0 <= r <= 1.0
+        if trunc:
+            break
+    assert ended or make == "compact", "no contact: the test no longer reaches the edge"
+    env.close()
+
+
+def test_reset_options_target_and_success() -> None:
+    env = gym.make("OrigamiFold-v0")
+    obs, info = env.reset(seed=0, options={"target": math.radians(45)})
+    assert info["target"] == pytest.approx(math.radians(45)) and obs[-1] == pytest.approx(
+        math.radians(45)
+    )
+    u = env.unwrapped
+    for _ in range(120):
+        err = float(np.mean(u.measure()[1])) - u.target  # type: ignore[attr-defined]
+        a = np.array([np.clip(-err / (u.max_rate * u.dt), -1, 1)])  # type: ignore[attr-defined]
+        *_, info = env.step(a)
+    assert info["is_success"]
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(options={"targets": 1.0})
+    with pytest.raises(OrigamiError, match="drive angle in"):
+        env.reset(options={"target": 2.0})
+    compact = gym.make("OrigamiCompact-v0")
+    with pytest.raises(ValueError, match="valid: none"):
+        compact.reset(options={"target": 1.0})
+    env.close()
+    compact.close()

@@ -168,3 +168,50 @@ def test_a_curved_drive_sets_the_envs_targets_on_its_polyline(tmp_path: Path) ->
     assert np.abs(drive.at(0.3) - 0.3 * drive.targets).max() > math.radians(0.1)
     check_env(u, skip_render_check=True)
     env.close()
+
+
+def _p_controller(env: OrigamiSheetFoldEnv, obs: np.ndarray) -> np.ndarray:
+    """Move each driving crease's servo target towards its goal at the full rate."""
+    C, d = env.mech.rigid.n_creases, len(env.D)
+    now, goal = obs[2 * C : 2 * C + d], obs[2 * C + d :]
+    return np.clip((goal - now) / (env.max_rate * env.dt), -1.0, 1.0).astype(np.float32)
+
+
+def test_every_drawn_target_is_reachable_in_an_episode() -> None:
+    """On a 3x3 Miura-ori (driving crease range -2° .. -165°, 0.3° a step) random targets
+    lie within what the time limit reaches: the seeds that needed 424-532 steps before, and
+    a P-controller then succeeds (within 1°) in every one of them."""
+    env = gym.make("OrigamiFold-v0", sheet=miura(3, 3))
+    u: OrigamiSheetFoldEnv = env.unwrapped  # type: ignore[assignment]
+    reach = 0.75 * u.max_rate * u.dt * 300
+    for seed in range(3000, 3012):
+        obs, _ = env.reset(seed=seed)
+        home = u._drive_grid[0]
+        assert np.abs(u._targets() - home).max() <= reach + 1e-9
+        if seed in (3000, 3005, 3007, 3008):
+            info: dict = {}
+            for _ in range(300):
+                obs, _r, term, trunc, info = env.step(_p_controller(u, obs))
+                if term or trunc:
+                    break
+            assert info["is_success"], (seed, u.target)
+    # Without a time limit the whole range is drawn from (that is what left 45 % unsolvable).
+    free = OrigamiSheetFoldEnv(sheet=miura(3, 3), time_limit=None)
+    far = []
+    for seed in range(3000, 3012):
+        free.reset(seed=seed)
+        far.append(float(np.abs(free._targets() - free._drive_grid[0]).max()))
+    assert max(far) > reach
+    env.close()
+
+
+def test_reset_options_target_and_bad_options(miura_file: Path) -> None:
+    env = gym.make("OrigamiFold-v0", fold=str(miura_file))
+    u: OrigamiSheetFoldEnv = env.unwrapped  # type: ignore[assignment]
+    _, info = env.reset(seed=0, options={"target": 0.3})
+    assert u.target == 0.3 and info["fold_param_target"] == pytest.approx(0.3)
+    with pytest.raises(ValueError, match=r"unknown reset option.*'goal'.*valid: target"):
+        env.reset(options={"goal": 0.3})
+    with pytest.raises(OrigamiError, match="fold parameter in"):
+        env.reset(options={"target": 7.0})
+    env.close()

@@ -94,6 +94,65 @@ def checked_actions(actions: NDArray[np.float64], which: list[int]) -> NDArray[n
     return np.clip(a, -1.0, 1.0)
 
 
+#: A Fold task succeeds while its drive is within this of the target [rad].
+SUCCESS_TOL = math.radians(1.0)
+#: Targets are drawn within what this fraction of the time limit reaches at the full rate.
+REACH_FRACTION = 0.75
+
+
+def shaped_reward(
+    task: Array, actions: NDArray[np.float64], ctrl_cost_weight: float, penalty: Array
+) -> tuple[Array, Array]:
+    """Per-step reward ``task · (1 - ctrl_cost_weight · mean(a²)) - penalty`` and its control
+    term. ``task`` in [0, 1] and the control factor in [0, 1] (mean over the action's entries,
+    each in [-1, 1]) keep a step's reward non-negative until the contact penalty, which comes
+    with termination: ending an episode early never pays (the steps it gives up earn >= 0).
+
+    Args: task (m,), actions (m, U), penalty (m,). Returns reward (m,), control term (m,)
+    (the reward minus it minus the penalty is ``task``)."""
+    small = 1.0 - ctrl_cost_weight * (actions * actions).mean(axis=1)
+    small = np.clip(small, 0.0, 1.0)
+    task = np.clip(task, 0.0, 1.0)
+    return task * small - penalty, task * (small - 1.0)
+
+
+#: The episode length [steps] targets are drawn for by default (the registered time limit).
+DEFAULT_TIME_LIMIT = 300
+
+
+def reach_limit(rate: float, dt: float, steps: int | None) -> float:
+    """How far [rad] a servo target moved at ``rate`` [rad/s] every ``dt`` [s] travels in
+    REACH_FRACTION of ``steps`` (inf for None): a target beyond it cannot be reached and held
+    within an episode of that length. (The env cannot see the TimeLimit wrapped around it, so
+    it is told the length: the envs' ``time_limit`` argument.)"""
+    return math.inf if steps is None else REACH_FRACTION * rate * dt * float(steps)
+
+
+def checked_time_limit(steps: Any) -> int | None:
+    """The envs' ``time_limit`` argument: a positive int or None, else an OrigamiError."""
+    if steps is None:
+        return None
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+        raise OrigamiError(f"time_limit must be a positive number of steps or None, got {steps!r}")
+    return steps
+
+
+def reset_options(options: dict[str, Any] | None, valid: tuple[str, ...]) -> dict[str, Any]:
+    """``reset(options=...)`` checked: a dict with keys among ``valid`` (else a ValueError
+    that lists them)."""
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise ValueError(f"options must be a dict, got {type(options).__name__}")
+    bad = sorted(set(options) - set(valid))
+    if bad:
+        raise ValueError(
+            f"unknown reset option(s) {', '.join(map(repr, bad))}; valid: "
+            + (", ".join(valid) if valid else "none")
+        )
+    return dict(options)
+
+
 def object_column(values: list[Any]) -> NDArray[Any]:
     """(m,) object array of ``values`` (strings or None), as Gymnasium's vector infos hold
     them."""

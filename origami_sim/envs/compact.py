@@ -16,6 +16,8 @@ from origami_sim.envs.base import (
     finish_batch,
     info_row,
     object_column,
+    reset_options,
+    shaped_reward,
 )
 from origami_sim.mjcf import Physical
 from origami_sim.trilattice import THETA_FLAT, Drive
@@ -80,9 +82,13 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     | 2C+P+1 | height (z extent) / sheet height n·√3/2 | 0 | inf | - | 1 |
 
     ## Rewards
-    `reward = (1 - footprint/flat footprint) - height_weight · height/(n√3/2)
-    - ctrl_cost_weight · |a|² - contact_penalty · contact` with `height_weight = 0.5`,
-    `ctrl_cost_weight = 0.01`, `contact_penalty = 1`; every term is in `info`.
+    `reward = c · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty · contact` with
+    `c = clip(((1 - A) + height_weight · (1 - H)) / (1 + height_weight), 0, 1)`,
+    A = footprint / flat footprint, H = height / (n√3/2) (so flat earns 1/3 a step),
+    `height_weight = 0.5`, `ctrl_cost_weight = 0.01`, `contact_penalty = 1`. A step earns
+    [0, 1] until plates touch, which ends the episode with the penalty: ending early never
+    pays. Every term is in `info` (`reward_compact`, `reward_ctrl`, `reward_contact`).
+    `reset(options=...)` takes no options (any key is a ValueError).
 
     ## Starting State
     The `home` keyframe (2° folded on the pattern's branch) with joint velocities perturbed
@@ -101,7 +107,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     analytic_info=True)`.
 
     ## Version History
-    * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
+    * v0: initial version; rewards made non-negative per step (ending early never pays) (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
     """
 
     def __init__(
@@ -181,6 +187,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
+        reset_options(options, ())
         self._reset_sim()
         meas = self.measure_batch([self])
         area, height = self._shape_batch([self], meas)
@@ -194,17 +201,20 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     ) -> BatchStep:
         first = envs[0]
         area, height = OrigamiCompactEnv._shape_batch(envs, meas)
-        compact = (1.0 - area) - first.height_weight * height
-        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        # The footprint and height terms mapped affinely onto [0, 1] (flat: hw / (1 + hw)),
+        # so every step earns >= 0 and ending early never pays.
+        hw = first.height_weight
+        compact = np.clip(((1.0 - area) + hw * (1.0 - height)) / (1.0 + hw), 0.0, 1.0)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(compact, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)
         info.update(
             footprint=area,
             height=height,
             reward_compact=compact,
-            reward_ctrl=-ctrl,
+            reward_ctrl=ctrl,
             reward_contact=-penalty,
             failure=object_column(meas.failure),
         )
         obs = OrigamiCompactEnv._obs_batch(meas, area, height)
-        return finish_batch(obs, compact - ctrl - penalty, meas, info, first.obs_box)
+        return finish_batch(obs, reward, meas, info, first.obs_box)

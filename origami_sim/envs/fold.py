@@ -10,13 +10,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
+from origami_sim.description import HOME_FOLD
 from origami_sim.envs.base import (
+    DEFAULT_TIME_LIMIT,
+    SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
     OrigamiBaseEnv,
+    checked_time_limit,
     finish_batch,
     info_row,
     object_column,
+    reach_limit,
+    reset_options,
+    shaped_reward,
 )
 from origami_sim.errors import OrigamiError
 from origami_sim.mjcf import Physical
@@ -58,16 +65,20 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     Crease order is `env.unwrapped.desc.pattern.crease_names`.
 
     ## Rewards
-    `reward = -|θ - θ*| / (π/3) - ctrl_cost_weight · |a|² - contact_penalty · contact`, with θ
-    the mean measured gap, θ* the target, `ctrl_cost_weight = 0.01`, `contact_penalty = 1`.
-    `info` carries every term.
+    `reward = (1 - |θ - θ*| / (π/3)) · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty ·
+    contact`, with θ the mean measured gap, θ* the target, `ctrl_cost_weight = 0.01`,
+    `contact_penalty = 1`. A step earns [0, 1] until plates touch, which ends the episode with
+    the penalty: ending early never pays (a return is at most the episode's length). `info`
+    carries every term (`reward_tracking`, `reward_ctrl`, `reward_contact`, summing to the
+    reward) and `is_success`: |θ - θ*| < 1° with no contact.
 
     ## Starting State
     The model's `home` keyframe (2° folded on the chosen pattern's branch, every loop closed)
     with joint velocities perturbed by N(0, reset_noise_scale²) rad/s (positions are not
     perturbed: that would open the loops). The target is drawn uniformly at each reset from
-    the pattern's interference-free range (its folding-range end + 2° up to 58°) unless
-    `target` is given.
+    the pattern's interference-free range (its folding-range end + 2° up to 58°), within what
+    75 % of the time limit reaches at max_rate from home, unless `target` is given;
+    `reset(options={"target": θ*})` sets one episode's target [rad] (other keys: ValueError).
 
     ## Episode End
     Terminates when two plates touch (a MuJoCo contact, a crease whose bevelled plates meet
@@ -85,10 +96,12 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     "rgb_array" and `origami-sim view`, the web viewer). `physical`: an
     `origami_sim.mjcf.Physical` for plate size, thickness, density and timestep.
     `analytic_info=False` skips the closed-form check in `info` (NaN there; ~0.2 ms a step
-    saved for nine plates).
+    saved for nine plates). `time_limit`: the episode length [steps] random targets are drawn
+    for (default 300, the registered `max_episode_steps`; None: any target in the range).
 
     ## Version History
-    * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4).
+    * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4); rewards made non-negative per
+      step (ending early never pays), `is_success`, `reset(options={"target": ...})`.
     """
 
     def __init__(
@@ -108,6 +121,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         camera: str = "overview",
         physical: Physical | None = None,
         analytic_info: bool = True,
+        time_limit: int | None = DEFAULT_TIME_LIMIT,
     ) -> None:
         super().__init__(
             plates=plates,
@@ -123,9 +137,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             physical=physical,
             analytic_info=analytic_info,
         )
-        if target is not None and not (0.0 <= float(target) <= THETA_FLAT):
-            raise OrigamiError(f"target must be a drive angle in [0, π/3] rad, got {target!r}")
-        self.fixed_target = None if target is None else float(target)
+        self.fixed_target = None if target is None else self._checked_target(target, "target")
+        self.time_limit = checked_time_limit(time_limit)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
         C = self.desc.pattern.n_creases
@@ -137,6 +150,16 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
         self.target = self.fixed_target if self.fixed_target is not None else THETA_FLAT
+
+    @staticmethod
+    def _checked_target(target: Any, what: str) -> float:
+        try:
+            t = float(target)
+        except (TypeError, ValueError):
+            raise OrigamiError(f"{what} must be a drive angle [rad], got {target!r}") from None
+        if not 0.0 <= t <= THETA_FLAT:
+            raise OrigamiError(f"{what} must be a drive angle in [0, π/3] rad, got {target!r}")
+        return t
 
     @staticmethod
     def _obs_batch(envs: list[OrigamiFoldEnv], meas: BatchMeasure) -> Array:
@@ -156,9 +179,20 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
+        opts = reset_options(options, ("target",))
         self._reset_sim()
-        if self.fixed_target is None:
+        if "target" in opts:
+            self.target = self._checked_target(opts["target"], "options['target']")
+        elif self.fixed_target is None:
             lo, hi = self.target_range()
+            # Only what the time limit reaches at the full rate from home (58°).
+            lo = max(
+                lo,
+                min(
+                    hi,
+                    THETA_FLAT - HOME_FOLD - reach_limit(self.max_rate, self.dt, self.time_limit),
+                ),
+            )
             self.target = float(self.np_random.uniform(lo, hi))
         meas = self.measure_batch([self])
         info = self._info_batch([self], meas)
@@ -171,16 +205,19 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     ) -> BatchStep:
         first = envs[0]
         target = np.array([e.target for e in envs])
-        track = angle_dist(meas.gaps.mean(axis=1), target) / THETA_FLAT
-        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        err = angle_dist(meas.gaps.mean(axis=1), target)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(
+            1.0 - err / THETA_FLAT, actions, first.ctrl_cost_weight, penalty
+        )
         info = first._info_batch(envs, meas)
         info.update(
             target=target,
-            reward_tracking=-track,
-            reward_ctrl=-ctrl,
+            reward_tracking=np.clip(1.0 - err / THETA_FLAT, 0.0, 1.0),
+            reward_ctrl=ctrl,
             reward_contact=-penalty,
+            is_success=(err < SUCCESS_TOL) & ~meas.touching & ~meas.failed,
             failure=object_column(meas.failure),
         )
         obs = OrigamiFoldEnv._obs_batch(envs, meas)
-        return finish_batch(obs, -track - ctrl - penalty, meas, info, first.obs_box)
+        return finish_batch(obs, reward, meas, info, first.obs_box)

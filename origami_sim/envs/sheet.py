@@ -16,13 +16,19 @@ from origami_sim import health, names
 from origami_sim.angles import angle_dist
 from origami_sim.description import from_sheet
 from origami_sim.envs.base import (
+    DEFAULT_TIME_LIMIT,
     RENDER_MODES,
+    SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
     MujocoRendering,
     checked_action,
+    checked_time_limit,
     info_row,
     object_column,
+    reach_limit,
+    reset_options,
+    shaped_reward,
     touch_kinds,
 )
 from origami_sim.errors import OrigamiError
@@ -70,12 +76,17 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     Crease order is `env.unwrapped.crease_names` (the file's names, else `e<edge index>`).
 
     ## Rewards
-    `reward = -mean|ρ_D - t*·ρ*_D| / π - ctrl_cost_weight · |a|² - contact_penalty · contact`.
+    `reward = (1 - mean|ρ_D - ρ_D(t*)| / π) · (1 - ctrl_cost_weight · mean(a²)) -
+    contact_penalty · contact`. A step earns [0, 1] until plates touch, which ends the episode
+    with the penalty: ending early never pays. `info`: every term, and `is_success` (every
+    driving crease within 1° of its target, no contact).
 
     ## Starting State
     The model's `home` keyframe (2° folded on the assignment's branch) with joint velocities
     perturbed by N(0, reset_noise_scale²) rad/s. t* is drawn uniformly from the motion's range
-    (from home to 98 % of its end) unless `target` is given.
+    (from home to 98 % of its end), within what 75 % of the time limit reaches (every driving
+    crease's target moving at max_rate), unless `target` is given;
+    `reset(options={"target": t*})` sets one episode's fold parameter (other keys: ValueError).
 
     ## Episode End
     Terminates at a contact (MuJoCo contact, a crease at the plates' fold limit, plates sharing
@@ -89,9 +100,12 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     camera="overview", physical=None, analytic_info=True)`. `drive_creases`: {name: target
     [rad]} as for `--drive-crease`. `analytic_info=True` puts the path follower's fold angles at
     the measured driving creases and the largest error into `info` (`reference_error`).
+    `time_limit`: the episode length [steps] random targets are drawn for (default 300, the
+    registered `max_episode_steps`; None: any target in the range).
 
     ## Version History
-    * v0: crease patterns accepted (the lattice's parameters stay as they were).
+    * v0: crease patterns accepted (the lattice's parameters stay as they were); rewards made
+      non-negative per step, reachable targets, `is_success`, `reset(options=...)`.
     """
 
     metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 25}  # noqa: RUF012
@@ -113,6 +127,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         camera: str = "overview",
         physical: Physical | None = None,
         analytic_info: bool = True,
+        time_limit: int | None = DEFAULT_TIME_LIMIT,
     ) -> None:
         if (fold is None) == (sheet is None):
             raise OrigamiError("give a crease pattern as fold=PATH or sheet=Sheet (one of them)")
@@ -147,13 +162,12 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         self.D = self.mech.drive.creases
         d, C = len(self.D), self.mech.rigid.n_creases
         t_hi = self.mech.path.end_t
-        if target is not None and not (0.0 <= float(target) <= t_hi):
-            raise OrigamiError(
-                f"target must be a fold parameter in [0, {t_hi:.4f}] (the end of the motion), "
-                f"got {target!r}"
-            )
-        self.fixed_target = None if target is None else float(target)
+        self.fixed_target = None if target is None else self._checked_target(target, "target")
+        self.time_limit = checked_time_limit(time_limit)
         self.target = self.fixed_target if self.fixed_target is not None else 0.5 * t_hi
+        # The drive's values along its range, to find what an episode can reach.
+        self._t_grid = np.linspace(self.desc.home_t, 0.98 * t_hi, 200)
+        self._drive_grid = np.stack([np.asarray(self.mech.drive.at(t)) for t in self._t_grid])
         self.action_space = gym.spaces.Box(-1.0, 1.0, (d,), dtype=np.float32)
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(2 * d, -np.pi)])
         hi = -lo
@@ -195,6 +209,27 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         return self.measure_batch([self]).contact[0]
 
     # -- the MDP -------------------------------------------------------------------------------
+
+    def _checked_target(self, target: Any, what: str) -> float:
+        t_hi = self.mech.path.end_t
+        try:
+            t = float(target)
+        except (TypeError, ValueError):
+            raise OrigamiError(f"{what} must be a fold parameter, got {target!r}") from None
+        if not 0.0 <= t <= t_hi:
+            raise OrigamiError(
+                f"{what} must be a fold parameter in [0, {t_hi:.4f}] (the end of the motion), "
+                f"got {target!r}"
+            )
+        return t
+
+    def _reachable_t(self) -> float:
+        """The largest fold parameter (up to 98 % of the range) whose driving-crease targets
+        lie within :func:`reach_limit` of home's, each crease's servo moving at max_rate."""
+        reach = reach_limit(self.max_rate, self.dt, self.time_limit)
+        far = np.abs(self._drive_grid - self._drive_grid[0]).max(axis=1)
+        within = np.nonzero(far <= reach)[0]
+        return float(self._t_grid[within[-1]])
 
     def _targets(self) -> Array:
         return np.asarray(self.mech.drive.at(self.target), dtype=float)
@@ -238,12 +273,15 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
+        opts = reset_options(options, ("target",))
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
         if self.reset_noise_scale > 0:
             self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
         mujoco.mj_forward(self.model, self.data)
-        if self.fixed_target is None:
-            lo, hi = self.desc.home_t, 0.98 * self.mech.path.end_t
+        if "target" in opts:
+            self.target = self._checked_target(opts["target"], "options['target']")
+        elif self.fixed_target is None:
+            lo, hi = self.desc.home_t, self._reachable_t()
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
         self._last_ref = self.desc.home_fold
         self._diverged = None
@@ -312,18 +350,20 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         """The task's part of a step, batched: rewards, observations, info."""
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
-        track = angle_dist(meas.fold[:, first.D], targets).mean(axis=1) / np.pi
-        ctrl = first.ctrl_cost_weight * (actions * actions).sum(axis=1)
+        err = angle_dist(meas.fold[:, first.D], targets)
+        track = err.mean(axis=1) / np.pi
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(1.0 - track, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)
         info.update(
-            reward_tracking=-track,
-            reward_ctrl=-ctrl,
+            reward_tracking=1.0 - track,
+            reward_ctrl=ctrl,
             reward_contact=-penalty,
+            is_success=(err.max(axis=1) < SUCCESS_TOL) & ~meas.touching & ~meas.failed,
             failure=object_column(meas.failure),
         )
         obs = first._obs_batch(envs, meas)  # always finite and in bounds
-        return BatchStep(obs, -track - ctrl - penalty, meas.touching | meas.failed, info)
+        return BatchStep(obs, reward, meas.touching | meas.failed, info)
 
 
 def make_fold_env(**kwargs: Any) -> gym.Env[Any, Any]:
