@@ -153,15 +153,16 @@ def _free_port() -> int:
 
 
 @pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed")
-def test_a_sweep_on_a_head_started_with_ray_start(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_a_sweep_on_a_head_started_with_ray_start(tmp_path: Path) -> None:
     """The README's cluster route as a user takes it: a head from ``ray start`` (which Ray
     >= 2.52 refuses without an auth token: RAY_AUTH_TOKEN here, as on every node), then
-    ``sweep --ray ADDRESS``; on the loopback address only."""
+    ``origami-sim sweep --ray ADDRESS`` in its own process (a driver caches its token, so not
+    in this one, where another test may have started Ray); on the loopback address only."""
+    import os
     import secrets
     import shutil
     import signal
+    import socket
     import subprocess
     import sys
     import tempfile
@@ -170,28 +171,32 @@ def test_a_sweep_on_a_head_started_with_ray_start(
     ray_cli = shutil.which("ray", path=str(Path(sys.executable).parent))
     if ray_cli is None:
         pytest.skip("the ray command is not installed beside this Python")
-    monkeypatch.setenv("RAY_AUTH_TOKEN", secrets.token_hex(32))
+    env = {**os.environ, "RAY_AUTH_TOKEN": secrets.token_hex(32)}
     port = _free_port()
     # Ray's socket paths must stay under 107 bytes: a short temporary folder, not tmp_path.
     tmp = tempfile.TemporaryDirectory(prefix="osray")
+    log = (tmp_path / "head.log").open("w")
     head = subprocess.Popen(
         [ray_cli, "start", "--head", "--block", f"--port={port}", "--num-cpus=2",
          "--node-ip-address=127.0.0.1", "--include-dashboard=false", "--disable-usage-stats",
          f"--temp-dir={tmp.name}"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+        stdout=log, stderr=subprocess.STDOUT, env=env,
     )  # fmt: skip
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and head.poll() is None:
-            with __import__("socket").socket() as s:
+            with socket.socket() as s:
                 if s.connect_ex(("127.0.0.1", port)) == 0:
                     break
             time.sleep(0.5)
-        assert head.poll() is None, head.stderr.read() if head.stderr else ""
+        assert head.poll() is None, (tmp_path / "head.log").read_text()[-2000:]
         out = tmp_path / "s"
-        code = main(["sweep", "--plates", "4,9", "--duration", "0.3", "--ray",
-                     f"127.0.0.1:{port}", "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
-        assert code == 0
+        run = subprocess.run(
+            [sys.executable, "-m", "origami_sim", "sweep", "--plates", "4,9", "--duration",
+             "0.3", "--ray", f"127.0.0.1:{port}", "--no-video", "--quiet", "--out", str(out)],
+            env=env, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        assert run.returncode == 0, run.stderr[-2000:]
         assert [r["status"] for r in _rows(out)] == ["passed", "passed"]
     finally:
         head.send_signal(signal.SIGTERM)
@@ -199,6 +204,8 @@ def test_a_sweep_on_a_head_started_with_ray_start(
             head.wait(timeout=60)
         except subprocess.TimeoutExpired:
             head.kill()
+            head.wait()
+        log.close()
         tmp.cleanup()
 
 

@@ -1,0 +1,613 @@
+"""Panels that bend: the bar-and-hinge model of a crease pattern, and its quasi-static solution.
+
+Most patterns people fold are not rigidly foldable (bases, birds, tessellations): paper folds
+them because its facets bend a little and stretch a very little. The bar-and-hinge model
+(Schenk & Guest 2011; Filipov et al. 2017, SWOMPS; Liu & Paulino 2017, MERLIN2; Origami
+Simulator) captures that with three elements on the triangulated sheet:
+
+* **bars** on every edge of the triangulation: in-plane stretching, energy ½·k_b·(ℓ − ℓ0)²;
+* **crease hinges** on the M, V and U creases: energy ½·k_c·(θ − θ_rest)², θ the fold angle
+  between the two triangles (FOLD sign: valley > 0), θ_rest = fold percent × target;
+  U creases have no stiffness (they turn freely, as in Origami Simulator);
+* **facet hinges** on the facet edges (F) and on the diagonals the triangulation adds: the
+  panels' bending, energy ½·k_f·θ² (rest 0), much stiffer than a crease.
+
+Faces are triangulated as Origami Simulator does: a quad along its shorter diagonal, larger
+polygons by ear clipping (mapbox-earcut). Cuts (C) are refused: splitting their vertices is
+not done here.
+
+**Stiffness from the sheet** (:class:`Compliance`, SI units; after SWOMPS and MERLIN2, which
+derive hinge stiffness from plate theory): panel bending rigidity D = E·t³ / (12·(1 − ν²));
+a facet hinge of length L between triangles of mean height h̄ over it: k_f = D·L / h̄; a crease
+of width W (the band over which it bends), weakened by folding to a fraction f_c of the panel's
+rigidity: k_c = f_c·D·L / W; a bar of rest length ℓ0 carrying the membrane stiffness E·t of its
+tributary area A (a third of each triangle on it): k_b = E·t·A / ℓ0². The sheet is scaled so
+that its larger side is ``side`` metres. Origami Simulator's settings (axial 20, crease 0.7,
+panel 0.7; per unit length, on a sheet scaled to a bounding radius of 1) map to
+``Compliance.origami_simulator()``, which uses them as they are (k_b = 20/ℓ0, k_c = 0.7·L,
+k_f = 0.7·L in its normalised units).
+
+**Strain** (:func:`vertex_strain`) is Origami Simulator's measure: the mean over a vertex's
+bars of |ℓ/ℓ0 − 1|; the model reports its largest and mean over the vertices. Face-angle
+strain (the change of the triangles' corner angles) is implied by the bars of a triangle and
+is not reported separately.
+
+**The quasi-static solver** (:func:`fold_static`) steps the fold percent and finds, at each
+step, a minimum of the total energy by Newton's method with a sparse Hessian (analytic for the
+bars; for the hinges the Gauss-Newton term k·∇θ∇θᵀ plus k·(θ − θ_rest)·∇²θ, the latter by
+central differences of the analytic gradient ∇θ), a Levenberg-Marquardt shift where the
+Hessian is not positive definite, and an Armijo line search; the three corners of the held
+triangle are fixed. The flat state is a bifurcation point (every crease can leave it up or
+down): the first step is taken from a flat sheet perturbed out of plane by a tenth of a degree
+in the direction the assignment folds (each crease's wings lifted by the sign of its target),
+which selects the assignment's branch; later steps start from the last solution.
+
+Pure NumPy/SciPy (no mujoco): an independent reference for the MuJoCo simulation of the same
+energy.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from origami_sim.angles import angle_diff
+from origami_sim.errors import OrigamiError
+from origami_sim.sheet import Sheet
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class Compliance:
+    """The sheet's stiffness, SI units (see the module docstring for the mapping).
+
+    Attributes:
+        thickness: panel thickness t [m].
+        modulus: Young's modulus E [Pa] (paper and card: 2..6 GPa).
+        poisson: Poisson's ratio ν.
+        crease_width: W, the width a crease bends over [m].
+        crease_factor: f_c, a crease's bending rigidity as a fraction of the panel's.
+        side: the sheet's larger side [m].
+        normalized: Origami Simulator's axial, crease and panel stiffness used as they are
+            (per unit length on a sheet of bounding radius 1), or None for the physical ones.
+    """
+
+    thickness: float = 5e-4
+    modulus: float = 4e9
+    poisson: float = 0.3
+    crease_width: float = 1e-3
+    crease_factor: float = 1e-3
+    side: float = 0.1
+    normalized: tuple[float, float, float] | None = None
+
+    @classmethod
+    def origami_simulator(
+        cls, axial: float = 20.0, crease: float = 0.7, panel: float = 0.7
+    ) -> Compliance:
+        """Origami Simulator's stiffness settings (its defaults), in its normalised units."""
+        return cls(normalized=(float(axial), float(crease), float(panel)))
+
+    def __post_init__(self) -> None:
+        checks = {
+            "thickness": (self.thickness, 1e-6, 0.1, "m"),
+            "modulus": (self.modulus, 1e3, 1e13, "Pa"),
+            "poisson": (self.poisson, 0.0, 0.49, ""),
+            "crease_width": (self.crease_width, 1e-6, 1.0, "m"),
+            "crease_factor": (self.crease_factor, 1e-9, 1e3, ""),
+            "side": (self.side, 1e-3, 100.0, "m"),
+        }
+        for name, (v, lo, hi, unit) in checks.items():
+            if not (isinstance(v, int | float) and math.isfinite(v) and lo <= v <= hi):
+                raise OrigamiError(f"{name} must be in {lo:g}..{hi:g} {unit}, got {v!r}")
+        if self.normalized is not None and not all(
+            math.isfinite(k) and k > 0 for k in self.normalized
+        ):
+            raise OrigamiError(f"stiffness settings must be positive, got {self.normalized}")
+
+    @property
+    def bending_rigidity(self) -> float:
+        """D = E·t³ / (12 (1 − ν²)) [N·m]."""
+        return self.modulus * self.thickness**3 / (12.0 * (1.0 - self.poisson**2))
+
+
+@dataclass(frozen=True, eq=False)
+class BarHinge:
+    """A crease pattern's bar-and-hinge model.
+
+    Attributes:
+        sheet: the crease pattern.
+        X0: (V, 3) flat node positions, z = 0 [m] (normalised units with Origami Simulator's
+            settings).
+        tris: (T, 3) triangles, counter-clockwise.
+        bars: (B, 2) node pairs; L0: (B,) rest lengths; k_bar: (B,) stiffness [N/m].
+        hinges: (H, 4) nodes (a, b, c, d): axis a -> b, c on its left (triangle a, b, c),
+            d on its right (triangle b, a, d).
+        k_hinge: (H,) stiffness [N·m/rad]; target: (H,) rest angle at fold percent 1 [rad].
+        edge: (H,) the sheet edge of each hinge (-1: a diagonal the triangulation added).
+        facet: (H,) whether the hinge is a facet hinge (F edges and diagonals).
+        creases: (C,) hinge of each of the sheet's creases (M, V, U), in ``sheet.creases``
+            order.
+        held: (3,) nodes held fixed (a triangle of the held face).
+        tri_of_face: (T,) the sheet face of each triangle.
+    """
+
+    sheet: Sheet
+    X0: Array
+    tris: IntArray
+    bars: IntArray
+    L0: Array
+    k_bar: Array
+    hinges: IntArray
+    k_hinge: Array
+    target: Array
+    edge: IntArray
+    facet: NDArray[np.bool_]
+    creases: IntArray
+    held: IntArray
+    tri_of_face: IntArray
+    _adjacent: list[IntArray] = field(default_factory=list, repr=False)
+
+    @property
+    def n_dof(self) -> int:
+        return 3 * len(self.X0)
+
+    def rest(self, percent: float | Array) -> Array:
+        """(H,) rest angles [rad] at fold ``percent`` (a number, or (C,) per crease)."""
+        out = np.zeros(len(self.hinges))
+        p = np.broadcast_to(np.asarray(percent, dtype=float), (len(self.creases),))
+        out[self.creases] = p * self.target[self.creases]
+        return out
+
+
+# -- building the model ----------------------------------------------------------------------
+
+
+def triangulate(sheet: Sheet) -> tuple[IntArray, IntArray]:
+    """(T, 3) counter-clockwise triangles of the sheet's faces and (T,) each one's face: a
+    triangle as it is, a quad along its shorter diagonal, larger polygons by mapbox-earcut."""
+    import mapbox_earcut as earcut
+
+    P = sheet.vertices
+    tris: list[tuple[int, int, int]] = []
+    owner: list[int] = []
+    for f, cyc in enumerate(sheet.faces):
+        c = list(cyc)
+        if len(c) == 3:
+            new = [tuple(c)]
+        elif len(c) == 4 and _convex(P[c]):
+            d02 = float(np.linalg.norm(P[c[0]] - P[c[2]]))
+            d13 = float(np.linalg.norm(P[c[1]] - P[c[3]]))
+            new = (
+                [(c[0], c[1], c[2]), (c[0], c[2], c[3])]
+                if d02 <= d13
+                else [(c[1], c[2], c[3]), (c[1], c[3], c[0])]
+            )
+        else:
+            idx = earcut.triangulate_float64(P[c], np.array([len(c)], dtype=np.uint32))
+            new = [(c[i], c[j], c[k]) for i, j, k in idx.reshape(-1, 3).tolist()]
+        for t in new:
+            a, b, cc = t
+            area = _cross2(P[b] - P[a], P[cc] - P[a])
+            tris.append((a, b, cc) if area > 0 else (a, cc, b))
+            owner.append(f)
+    return np.array(tris, dtype=np.intp), np.array(owner, dtype=np.intp)
+
+
+def _cross2(u: Array, v: Array) -> float:
+    return float(u[0] * v[1] - u[1] * v[0])
+
+
+def _convex(Q: Array) -> bool:
+    k = len(Q)
+    s = [_cross2(Q[(i + 1) % k] - Q[i], Q[(i + 2) % k] - Q[(i + 1) % k]) for i in range(k)]
+    return all(x > 0 for x in s) or all(x < 0 for x in s)
+
+
+def bar_and_hinge(sheet: Sheet, compliance: Compliance | None = None) -> BarHinge:
+    """The bar-and-hinge model of ``sheet`` (see the module docstring)."""
+    comp = compliance or Compliance()
+    if "C" in sheet.assignment:
+        raise OrigamiError(
+            f"the compliant model does not take cuts (C edges: {sheet.assignment.count('C')})"
+        )
+    P = np.asarray(sheet.vertices, dtype=float)
+    if comp.normalized is None:
+        scale = comp.side / float(np.ptp(P, axis=0).max())
+    else:  # Origami Simulator: centred, bounding radius 1
+        scale = 1.0 / float(np.linalg.norm(P - P.mean(axis=0), axis=1).max())
+    P = (P - P.mean(axis=0)) * scale
+    X0 = np.column_stack([P, np.zeros(len(P))])
+    tris, owner = triangulate(sheet)
+    edge_of = {(min(a, b), max(a, b)): e for e, (a, b) in enumerate(sheet.edges.tolist())}
+    sides: dict[tuple[int, int], list[tuple[int, int]]] = {}  # (min, max) -> [(tri, third)]
+    for t, (a, b, c) in enumerate(tris.tolist()):
+        for u, v, w in ((a, b, c), (b, c, a), (c, a, b)):
+            sides.setdefault((min(u, v), max(u, v)), []).append((t, w))
+    bars = np.array(sorted(sides), dtype=np.intp)
+    L0 = np.linalg.norm(X0[bars[:, 1]] - X0[bars[:, 0]], axis=1)
+    tri_area = 0.5 * np.abs(
+        np.cross(X0[tris[:, 1]] - X0[tris[:, 0]], X0[tris[:, 2]] - X0[tris[:, 0]])[:, 2]
+    )
+    hinges, edge, facet = _hinges(tris, sides, edge_of, sheet)
+    H = np.array(hinges, dtype=np.intp).reshape(-1, 4)
+    edge_arr = np.array(edge, dtype=np.intp)
+    facet_arr = np.array(facet, dtype=bool)
+    L = np.linalg.norm(X0[H[:, 1]] - X0[H[:, 0]], axis=1)
+    tributary = np.array(
+        [sum(tri_area[t] for t, _ in sides[tuple(b)]) / 3.0 for b in bars.tolist()]
+    )
+    kinds = np.array([sheet.assignment[e] if e >= 0 else "F" for e in edge_arr.tolist()])
+    if comp.normalized is None:
+        D = comp.bending_rigidity
+        hbar = _mean_heights(X0, H, L)
+        k_hinge = np.where(facet_arr, D * L / hbar, comp.crease_factor * D * L / comp.crease_width)
+        k_bar = comp.modulus * comp.thickness * tributary / L0**2
+    else:
+        axial, crease, panel = comp.normalized
+        k_hinge = np.where(facet_arr, panel * L, crease * L)
+        k_bar = axial / L0
+    k_hinge = np.where(kinds == "U", 0.0, k_hinge)
+    target = np.zeros(len(H))
+    crease_edges = sheet.creases
+    hinge_of_edge = {int(e): h for h, e in enumerate(edge_arr.tolist()) if e >= 0}
+    creases = np.array([hinge_of_edge[int(e)] for e in crease_edges], dtype=np.intp)
+    t_deg = np.asarray(sheet.fold_angle, dtype=float)[crease_edges]
+    mv = np.array([{"M": -1.0, "V": 1.0}.get(sheet.assignment[int(e)], 0.0) for e in crease_edges])
+    # Without a target in the file, an M or V crease folds flat (±180°), as Origami Simulator.
+    target[creases] = np.radians(np.where(np.isfinite(t_deg), t_deg, 180.0 * mv))
+    held = tris[_held_triangle(sheet, tris, owner, X0)]
+    adjacent = _vertex_bars(len(X0), bars)
+    return BarHinge(
+        sheet, X0, tris, bars, L0, k_bar, H, k_hinge, target, edge_arr, facet_arr, creases,
+        held, owner, adjacent,
+    )  # fmt: skip
+
+
+def _hinges(
+    tris: IntArray,
+    sides: dict[tuple[int, int], list[tuple[int, int]]],
+    edge_of: dict[tuple[int, int], int],
+    sheet: Sheet,
+) -> tuple[list[tuple[int, int, int, int]], list[int], list[bool]]:
+    """Every interior side of the triangulation as a hinge (a, b, c, d), its sheet edge and
+    whether it is a facet hinge."""
+    hinges, edge, facet = [], [], []
+    for key, owners in sorted(sides.items()):
+        if len(owners) != 2:
+            continue
+        (t1, w1), (t2, w2) = owners
+        a, b = key
+        # a -> b runs counter-clockwise in the triangle on its left.
+        tri = tris[t1].tolist()
+        i = tri.index(a)
+        if tri[(i + 1) % 3] != b:
+            (t1, w1), (t2, w2) = (t2, w2), (t1, w1)
+        hinges.append((a, b, w1, w2))
+        e = edge_of.get(key, -1)
+        edge.append(e)
+        facet.append(e < 0 or sheet.assignment[e] == "F")
+    return hinges, edge, facet
+
+
+def _mean_heights(X: Array, H: IntArray, L: Array) -> Array:
+    """(H,) mean height of a hinge's two triangles over its axis."""
+    a, b, c, d = (X[H[:, k]] for k in range(4))
+    h1 = np.linalg.norm(np.cross(b - a, c - a), axis=1) / L
+    h2 = np.linalg.norm(np.cross(b - a, d - a), axis=1) / L
+    return 0.5 * (h1 + h2)
+
+
+def _held_triangle(sheet: Sheet, tris: IntArray, owner: IntArray, X0: Array) -> int:
+    """The triangle held still: of the sheet's held face if it names one, else the one whose
+    centroid is nearest the sheet's centre."""
+    centroid = X0[tris].mean(axis=1)
+    cand = np.arange(len(tris))
+    if sheet.held_face is not None:
+        cand = np.nonzero(owner == sheet.held_face)[0]
+    d = np.linalg.norm(centroid[cand, :2] - X0[:, :2].mean(axis=0), axis=1)
+    return int(cand[int(np.argmin(d))])
+
+
+def _vertex_bars(n: int, bars: IntArray) -> list[IntArray]:
+    at: list[list[int]] = [[] for _ in range(n)]
+    for k, (a, b) in enumerate(bars.tolist()):
+        at[a].append(k)
+        at[b].append(k)
+    return [np.array(x, dtype=np.intp) for x in at]
+
+
+# -- geometry of the elements ----------------------------------------------------------------
+
+
+def hinge_angles(X: Array, hinges: IntArray) -> Array:
+    """(H,) fold angles [rad] of hinges (a, b, c, d) at node positions X (V, 3): the angle
+    from the left triangle's normal to the right one's about a -> b, FOLD sign (valley > 0),
+    the convention of :func:`origami_sim.kinematics.rigid.fold_angles_from_positions`."""
+    a, b, c, d = (X[hinges[:, k]] for k in range(4))
+    e = b - a
+    n1 = np.cross(e, c - a)
+    n2 = np.cross(a - b, d - b)
+    sin = np.einsum("ij,ij->i", np.cross(n2, n1), e) / np.linalg.norm(e, axis=1)
+    cos = np.einsum("ij,ij->i", n1, n2)
+    return np.asarray(np.arctan2(sin, cos))
+
+
+def hinge_gradients(X: Array, hinges: IntArray) -> Array:
+    """(H, 4, 3) ∂θ/∂x of each hinge's nodes (a, b, c, d) [rad/m] (the classic dihedral
+    gradient: wings along their face normals, the axis ends by the lever rule)."""
+    a, b, c, d = (X[hinges[:, k]] for k in range(4))
+    e = b - a
+    le = np.linalg.norm(e, axis=1)[:, None]
+    n1 = np.cross(e, c - a)
+    n2 = np.cross(a - b, d - b)
+    u1 = n1 / np.einsum("ij,ij->i", n1, n1)[:, None]
+    u2 = n2 / np.einsum("ij,ij->i", n2, n2)[:, None]
+    gc = le * u1
+    gd = le * u2
+    dot = lambda p, q: np.einsum("ij,ij->i", p, q)[:, None] / le  # noqa: E731
+    ga = dot(c - b, e) * u1 + dot(d - b, e) * u2
+    gb = -(dot(c - a, e) * u1 + dot(d - a, e) * u2)
+    return np.stack([ga, gb, gc, gd], axis=1)
+
+
+def vertex_strain(model: BarHinge, X: Array) -> Array:
+    """(V,) Origami Simulator's strain at each vertex: the mean |ℓ/ℓ0 − 1| of its bars."""
+    L = np.linalg.norm(X[model.bars[:, 1]] - X[model.bars[:, 0]], axis=1)
+    eps = np.abs(L / model.L0 - 1.0)
+    return np.array([eps[k].mean() if len(k) else 0.0 for k in model._adjacent])
+
+
+# -- energy ----------------------------------------------------------------------------------
+
+
+def energy(model: BarHinge, X: Array, rest: Array) -> float:
+    """Total elastic energy [J] at node positions X (V, 3) with hinge rest angles (H,)."""
+    L = np.linalg.norm(X[model.bars[:, 1]] - X[model.bars[:, 0]], axis=1)
+    dth = angle_diff(hinge_angles(X, model.hinges), rest)
+    return float(0.5 * (model.k_bar @ (L - model.L0) ** 2) + 0.5 * (model.k_hinge @ dth**2))
+
+
+def gradient(model: BarHinge, X: Array, rest: Array) -> Array:
+    """(V, 3) ∂energy/∂X [N]."""
+    g = np.zeros_like(X)
+    d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
+    L = np.linalg.norm(d, axis=1)
+    f = (model.k_bar * (L - model.L0) / L)[:, None] * d
+    np.add.at(g, model.bars[:, 1], f)
+    np.add.at(g, model.bars[:, 0], -f)
+    dth = angle_diff(hinge_angles(X, model.hinges), rest)
+    gh = (model.k_hinge * dth)[:, None, None] * hinge_gradients(X, model.hinges)
+    np.add.at(g, model.hinges.reshape(-1), gh.reshape(-1, 3))
+    return g
+
+
+def hessian(model: BarHinge, X: Array, rest: Array, h: float | None = None) -> sp.csr_matrix:
+    """(3V, 3V) ∂²energy/∂X² (sparse): bars analytic, hinges k·∇θ∇θᵀ + k·(θ − θ_rest)·∇²θ
+    with ∇²θ by central differences of the analytic gradient (step ``h`` [m], default 1e-6
+    of the sheet's size)."""
+    step = h if h is not None else 1e-6 * float(np.ptp(model.X0, axis=0).max())
+    rows: list[IntArray] = []
+    cols: list[IntArray] = []
+    vals: list[Array] = []
+    # Bars: k (u uᵀ + (1 - L0/L)(I - u uᵀ)) on (b, b), -that on (a, b).
+    d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
+    L = np.linalg.norm(d, axis=1)
+    u = d / L[:, None]
+    uu = u[:, :, None] * u[:, None, :]
+    K = model.k_bar[:, None, None] * (uu + (1.0 - model.L0 / L)[:, None, None] * (np.eye(3) - uu))
+    for i, si in ((0, -1.0), (1, 1.0)):
+        for j, sj in ((0, -1.0), (1, 1.0)):
+            _block(rows, cols, vals, model.bars[:, i], model.bars[:, j], si * sj * K)
+    # Hinges.
+    G = hinge_gradients(X, model.hinges).reshape(-1, 12)
+    dth = angle_diff(hinge_angles(X, model.hinges), rest)
+    Hh = model.k_hinge[:, None, None] * G[:, :, None] * G[:, None, :]
+    D2 = np.zeros_like(Hh)
+    for k in range(12):
+        node, comp = divmod(k, 3)
+        # Each hinge's node moved on its own: hinges share nodes, so perturb per hinge.
+        plus = _local_grad(X, model.hinges, node, comp, step)
+        minus = _local_grad(X, model.hinges, node, comp, -step)
+        D2[:, :, k] = (plus - minus) / (2 * step)
+    D2 = 0.5 * (D2 + D2.transpose(0, 2, 1))
+    Hh += (model.k_hinge * dth)[:, None, None] * D2
+    for i in range(4):
+        for j in range(4):
+            _block(rows, cols, vals, model.hinges[:, i], model.hinges[:, j],
+                   Hh[:, 3 * i : 3 * i + 3, 3 * j : 3 * j + 3])  # fmt: skip
+    n = model.n_dof
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+    )
+
+
+def _local_grad(X: Array, hinges: IntArray, node: int, comp: int, step: float) -> Array:
+    """(H, 12) each hinge's gradient with its own node ``node`` moved by ``step`` along
+    ``comp`` (the hinges computed on private copies of their four nodes)."""
+    Y = X[hinges].copy()  # (H, 4, 3)
+    Y[:, node, comp] += step
+    local = np.arange(4 * len(hinges)).reshape(-1, 4)
+    return hinge_gradients(Y.reshape(-1, 3), local).reshape(-1, 12)
+
+
+def _block(
+    rows: list[IntArray],
+    cols: list[IntArray],
+    vals: list[Array],
+    i: IntArray,
+    j: IntArray,
+    K: Array,
+) -> None:
+    """Scatter (m, 3, 3) blocks K at node pairs (i, j) into COO lists."""
+    r = (3 * i[:, None, None] + np.arange(3)[None, :, None]).repeat(3, axis=2)
+    c = (3 * j[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
+    rows.append(r.ravel())
+    cols.append(c.ravel())
+    vals.append(K.ravel())
+
+
+# -- the quasi-static solution ---------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class StaticPath:
+    """Equilibria of the bar-and-hinge model along the fold percent.
+
+    Attributes:
+        percent: (k,) fold percents solved.
+        X: (k, V, 3) node positions [m].
+        fold: (k, C) fold angles of the sheet's creases [rad] (``sheet.creases`` order).
+        facet_fold: (k,) the largest |fold angle| of a facet hinge [rad] (how far panels bend).
+        strain_max, strain_mean: (k,) largest and mean vertex strain (:func:`vertex_strain`).
+        energy: (k,) total energy [J]; iterations: (k,) Newton iterations;
+        residual: (k,) largest |∂energy/∂x| over the free nodes [N] at the solution.
+    """
+
+    percent: Array
+    X: Array
+    fold: Array
+    facet_fold: Array
+    strain_max: Array
+    strain_mean: Array
+    energy: Array
+    iterations: NDArray[np.int_]
+    residual: Array
+
+
+def flat_seed(model: BarHinge, tilt: float = math.radians(0.1)) -> Array:
+    """The flat sheet nudged onto its assignment's branch: every crease's wing nodes lifted by
+    sin(tilt) × their distance from the crease, up for a valley, down for a mountain."""
+    X = model.X0.copy()
+    H = model.hinges[model.creases]
+    s = np.sign(model.target[model.creases])
+    dz = np.zeros(len(X))
+    for (a, b, c, d), sg in zip(H.tolist(), s.tolist(), strict=True):
+        e = X[b, :2] - X[a, :2]
+        for w in (c, d):
+            r = abs(_cross2(e, X[w, :2] - X[a, :2])) / float(np.linalg.norm(e))
+            dz[w] += sg * math.sin(tilt) * r
+    X[:, 2] = dz
+    X[model.held] = model.X0[model.held]
+    return X
+
+
+def solve(
+    model: BarHinge, rest: Array, X: Array, tol: float = 1e-7, max_iter: int = 200
+) -> tuple[Array, int, float]:
+    """A minimum of the energy near X (V, 3) with the held nodes fixed: positions, Newton
+    iterations, the final largest |gradient| [N]. Converged when that is below ``tol`` × the
+    largest hinge moment scale (k_hinge·1 rad / hinge length).
+
+    A full Newton step through stiff bars overshoots: it moves nodes along the tangents of
+    their rotations and stretches the bars to second order, so the energy rises, and the next
+    step pulls them back (then convergence is quadratic). Backtracking on the energy alone
+    would crawl there, so a step that raises the energy is kept on watch (Chamberlain's
+    watchdog): it stands if the step after it ends below where it started, else the solver
+    goes back and backtracks."""
+    free = np.ones(model.n_dof, dtype=bool)
+    free[(3 * model.held[:, None] + np.arange(3)).ravel()] = False
+    Lh = np.linalg.norm(model.X0[model.hinges[:, 1]] - model.X0[model.hinges[:, 0]], axis=1)
+    scale = float(np.max(model.k_hinge / Lh, initial=0.0)) or float(model.k_bar.max())
+    x = X.reshape(-1).copy()
+    e0 = energy(model, x.reshape(-1, 3), rest)
+    g = gradient(model, x.reshape(-1, 3), rest).reshape(-1)[free]
+    state = _Newton(model, rest, free)
+    it = 0
+    while it < max_iter:
+        gmax = float(np.abs(g).max(initial=0.0))
+        if gmax <= tol * scale:
+            return x.reshape(-1, 3), it, gmax
+        dx = state.direction(x, g)
+        it += 1
+        x1 = x.copy()
+        x1[free] += dx
+        e1 = energy(model, x1.reshape(-1, 3), rest)
+        # Below |dx·g| ~ 1e-13·E the energy cannot tell the step (its rounding): take it.
+        floor = abs(float(dx @ g)) < 1e-13 * max(abs(e0), 1e-300)
+        if floor or e1 <= e0 + 1e-4 * float(dx @ g):
+            x, e0, g = x1, e1, gradient(model, x1.reshape(-1, 3), rest).reshape(-1)[free]
+            continue
+        # On watch: one more full step from x1.
+        g1 = gradient(model, x1.reshape(-1, 3), rest).reshape(-1)[free]
+        dx2 = state.direction(x1, g1)
+        x2 = x1.copy()
+        x2[free] += dx2
+        e2 = energy(model, x2.reshape(-1, 3), rest)
+        it += 1
+        if e2 < e0:
+            x, e0, g = x2, e2, gradient(model, x2.reshape(-1, 3), rest).reshape(-1)[free]
+            continue
+        x, e0, g = state.backtrack(x, e0, g, dx, gmax)
+    gmax = float(np.abs(g).max(initial=0.0))
+    if gmax > tol * scale:
+        raise OrigamiError(
+            f"the quasi-static solver did not converge in {max_iter} steps "
+            f"(|gradient| {gmax:.3g} N, tolerance {tol * scale:.3g} N)"
+        )
+    return x.reshape(-1, 3), it, gmax
+
+
+class _Newton:
+    """Newton directions on the free coordinates, shifted (Levenberg-Marquardt) where the
+    Hessian is not positive definite; and the backtracking fallback."""
+
+    def __init__(self, model: BarHinge, rest: Array, free: NDArray[np.bool_]) -> None:
+        self.model, self.rest, self.free = model, rest, free
+
+    def direction(self, x: Array, g: Array) -> Array:
+        Hf = hessian(self.model, x.reshape(-1, 3), self.rest)[self.free][:, self.free].tocsc()
+        diag = np.abs(Hf.diagonal()) + 1e-300
+        lam = 0.0
+        for _ in range(40):
+            A = Hf + sp.diags(lam * diag) if lam > 0 else Hf
+            dx = spla.spsolve(A, -g)
+            if np.isfinite(dx).all() and float(dx @ g) < 0:
+                return np.asarray(dx)
+            lam = max(10 * lam, 1e-8)
+        return -g / diag  # pragma: no cover - a diagonal step always descends
+
+    def backtrack(
+        self, x: Array, e0: float, g: Array, dx: Array, gmax: float
+    ) -> tuple[Array, float, Array]:
+        alpha = 0.5
+        while alpha > 1e-10:
+            xt = x.copy()
+            xt[self.free] += alpha * dx
+            et = energy(self.model, xt.reshape(-1, 3), self.rest)
+            if et <= e0 + 1e-4 * alpha * float(dx @ g):
+                gt = gradient(self.model, xt.reshape(-1, 3), self.rest).reshape(-1)[self.free]
+                return xt, et, gt
+            alpha *= 0.5
+        raise OrigamiError(f"the quasi-static solver stalled (|gradient| {gmax:.3g} N)")
+
+
+def fold_static(model: BarHinge, percents: Array | list[float], tol: float = 1e-7) -> StaticPath:
+    """Equilibria at each fold percent (increasing, in (0, 1]), each solved from the last;
+    the first from :func:`flat_seed`."""
+    ps = np.asarray(percents, dtype=float)
+    if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
+        raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
+    X = flat_seed(model)
+    out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
+    for p in ps.tolist():
+        rest = model.rest(p)
+        X, it, res = solve(model, rest, X, tol)
+        th = hinge_angles(X, model.hinges)
+        s = vertex_strain(model, X)
+        out["percent"].append(p)
+        out["X"].append(X)
+        out["fold"].append(th[model.creases])
+        out["facet_fold"].append(float(np.abs(th[model.facet]).max(initial=0.0)))
+        out["strain_max"].append(float(s.max()))
+        out["strain_mean"].append(float(s.mean()))
+        out["energy"].append(energy(model, X, rest))
+        out["iterations"].append(it)
+        out["residual"].append(res)
+    return StaticPath(**{k: np.array(v) for k, v in out.items()})

@@ -1,0 +1,207 @@
+"""The bar-and-hinge model and its quasi-static solver: the fold-angle convention against the
+rigid kinematics, gradients and Hessian against finite differences at seeded random states,
+the triangulation, and the mechanics: a rigidly foldable pattern converges to the rigid path
+follower as its creases weaken against its panels (strain towards 0), a non-rigid one must
+strain to fold."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from origami_sim import OrigamiError
+from origami_sim.angles import max_angle_dist
+from origami_sim.folding import SheetMechanism
+from origami_sim.generators import miura, single_vertex, waterbomb
+from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics import rigid
+from origami_sim.sheet import Sheet, sheet_from_graph
+
+
+def hypar(rings: int = 4) -> Sheet:
+    """The pleated hyperbolic paraboloid: concentric squares alternating valley and mountain
+    from the outside in, diagonals alternating along their length (Maekawa at every vertex).
+    Not rigidly foldable (Demaine et al. 2011): it folds only by bending or stretching."""
+    pts: dict[tuple[float, float], int] = {}
+
+    def v(x: float, y: float) -> int:
+        return pts.setdefault((round(x, 12), round(y, 12)), len(pts))
+
+    edges, asg = [], []
+    centre = v(0.0, 0.0)
+    for k in range(rings, 0, -1):
+        r, q = k / rings, (k - 1) / rings
+        ring = [v(r, r), v(-r, r), v(-r, -r), v(r, -r)]
+        inner = [v(q, q), v(-q, q), v(-q, -q), v(q, -q)] if k > 1 else [centre] * 4
+        a = "B" if k == rings else ("M" if (rings - k) % 2 else "V")
+        for i in range(4):
+            edges += [(ring[i], ring[(i + 1) % 4]), (ring[i], inner[i])]
+            asg += [a, "M" if (rings - k) % 2 == 0 else "V"]
+    P = np.zeros((len(pts), 2))
+    for (x, y), i in pts.items():
+        P[i] = (x, y)
+    fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
+    return sheet_from_graph("hypar", P, np.array(edges), asg, fold)
+
+
+def test_fold_angle_convention_is_the_rigid_kinematics() -> None:
+    """On a rigidly folded Miura-ori (vertex positions from the rigid kinematics), every crease
+    hinge reads the rigid fold angle, valley > 0 included; facet diagonals read 0."""
+    s = miura(3, 2)
+    mech = SheetMechanism.build(s)
+    m = bh.bar_and_hinge(s)
+    fold = mech.at(0.6 * mech.path.end_t)
+    X = rigid.positions(mech.rigid, fold)
+    th = bh.hinge_angles(X, m.hinges)
+    assert np.abs(th[m.creases] - fold).max() < 1e-9
+    assert np.abs(th[m.facet]).max() < 1e-9
+    assert (np.sign(th[m.creases]) == mech.rigid.mv).all()
+
+
+def test_gradients_and_hessian_match_finite_differences() -> None:
+    rng = np.random.default_rng(7)
+    m = bh.bar_and_hinge(waterbomb(1, 1))
+    X = m.X0 + 2e-3 * rng.standard_normal(m.X0.shape)
+    rest = m.rest(0.4)
+    # Hinge angles: ∂θ/∂x against central differences.
+    G = bh.hinge_gradients(X, m.hinges)
+    h = 1e-7
+    for k in rng.choice(len(m.hinges), 5, replace=False):
+        for node in range(4):
+            for comp in range(3):
+                Xp, Xm = X.copy(), X.copy()
+                i = m.hinges[k, node]
+                Xp[i, comp] += h
+                Xm[i, comp] -= h
+                fd = (
+                    bh.hinge_angles(Xp, m.hinges[k : k + 1])
+                    - bh.hinge_angles(Xm, m.hinges[k : k + 1])
+                ) / (2 * h)
+                assert G[k, node, comp] == pytest.approx(float(fd[0]), rel=1e-5, abs=1e-4)
+    # Energy gradient and Hessian.
+    g = bh.gradient(m, X, rest)
+    Hs = bh.hessian(m, X, rest).toarray()
+    assert np.abs(Hs - Hs.T).max() <= 1e-9 * np.abs(Hs).max()
+    for i, comp in [(1, 2), (4, 0), (6, 1)]:
+        Xp, Xm = X.copy(), X.copy()
+        Xp[i, comp] += 1e-8
+        Xm[i, comp] -= 1e-8
+        fd_e = (bh.energy(m, Xp, rest) - bh.energy(m, Xm, rest)) / 2e-8
+        assert g[i, comp] == pytest.approx(fd_e, rel=1e-5, abs=1e-6)
+        fd_g = (bh.gradient(m, Xp, rest) - bh.gradient(m, Xm, rest)).reshape(-1) / 2e-8
+        assert np.abs(Hs[3 * i + comp] - fd_g).max() <= 1e-5 * np.abs(fd_g).max()
+
+
+def test_triangulation_follows_origami_simulator() -> None:
+    """Triangles as they are, quads along the shorter diagonal, larger polygons by earcut:
+    counter-clockwise, covering each face exactly."""
+    s = sheet_from_graph(
+        "shapes",
+        np.array([[0, 0], [3, 0], [3, 1], [0, 1], [4, 0.5], [3, 2], [1.5, 2.5], [0, 2]], float),
+        np.array([[0, 1], [1, 2], [2, 3], [3, 0], [1, 4], [4, 2], [2, 5], [5, 6], [6, 7], [7, 3]]),
+        ["B", "M", "V", "B", "B", "B", "B", "B", "B", "B"],
+        np.array([math.nan, -90, 90] + [math.nan] * 7),
+    )
+    tris, owner = bh.triangulate(s)
+    P = s.vertices
+    area = 0.5 * np.cross(P[tris[:, 1]] - P[tris[:, 0]], P[tris[:, 2]] - P[tris[:, 0]])
+    assert (area > 0).all()
+    for f, cyc in enumerate(s.faces):
+        Q = P[list(cyc)]
+        full = 0.5 * abs(float(Q[:, 0] @ np.roll(Q[:, 1], -1) - Q[:, 1] @ np.roll(Q[:, 0], -1)))
+        assert area[owner == f].sum() == pytest.approx(full)
+        assert (owner == f).sum() == len(cyc) - 2
+    quad = next(f for f, c in enumerate(s.faces) if len(c) == 4)
+    used = {
+        tuple(sorted(e))
+        for t in tris[owner == quad]
+        for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))
+    }
+    # The 3 x 1 rectangle's diagonals are equal: either is the shorter; the split is one of them.
+    assert {(0, 2), (1, 3)} & used
+
+
+def test_a_rigidly_foldable_pattern_converges_to_the_rigid_path() -> None:
+    """Miura-ori 3x3: as the creases weaken against the panels (facet/crease stiffness 4, 40,
+    400), the quasi-static fold approaches the rigid path follower's state at the same driving
+    crease: errors fall about tenfold each time, to under 0.1°, and the strain falls with them."""
+    s = miura(3, 3)
+    mech = SheetMechanism.build(s)
+    errs, strains = [], []
+    for cf in (1e-2, 1e-3, 1e-4):
+        m = bh.bar_and_hinge(s, bh.Compliance(crease_factor=cf))
+        path = bh.fold_static(m, np.linspace(0.05, 0.9, 12))
+        assert (np.sign(path.fold[0]) == mech.rigid.mv).all()  # the assignment's branch
+        err = 0.0
+        for f in path.fold:
+            ref = mech.reference(f[mech.drive.creases])
+            assert ref is not None
+            err = max(err, max_angle_dist(f, ref))
+        errs.append(err)
+        strains.append(float(path.strain_max.max()))
+    assert math.degrees(errs[-1]) < 0.1
+    assert errs[0] > 5 * errs[1] > 25 * errs[2]
+    assert strains[0] > 5 * strains[1] > 25 * strains[2] and strains[2] < 1e-6
+
+
+def test_a_non_rigid_pattern_must_strain_to_fold() -> None:
+    """The hypar has no rigid motion with its assignment: weaken its creases against the
+    panels as for the Miura-ori and its strain per radian of fold stays of order 1e-3 (the
+    Miura-ori's falls with the crease stiffness, to 5e-8 at the weakest)."""
+
+    def strain_per_fold(s: Sheet, cf: float) -> float:
+        m = bh.bar_and_hinge(s, bh.Compliance(crease_factor=cf))
+        p = bh.fold_static(m, np.linspace(0.05, 0.5, 10))
+        return float(p.strain_max[-1] / np.abs(p.fold[-1]).max())
+
+    with pytest.raises(rigid.NotRigidlyFoldable):
+        SheetMechanism.build(hypar())
+    hyp = [strain_per_fold(hypar(), cf) for cf in (1e-3, 1e-4)]
+    mi = [strain_per_fold(miura(3, 3), cf) for cf in (1e-3, 1e-4)]
+    assert min(hyp) > 5e-4
+    assert mi[1] < 1e-7 and mi[0] > 5 * mi[1]
+    assert hyp[1] > 1000 * mi[1]
+
+
+def test_stiffness_from_the_sheet_and_from_origami_simulator() -> None:
+    s = miura(2, 2)
+    comp = bh.Compliance(
+        thickness=1e-3, modulus=2e9, poisson=0.3, crease_width=2e-3, crease_factor=0.01, side=0.2
+    )
+    m = bh.bar_and_hinge(s, comp)
+    D = 2e9 * 1e-9 / (12 * (1 - 0.09))
+    assert comp.bending_rigidity == pytest.approx(D)
+    L = np.linalg.norm(m.X0[m.hinges[:, 1]] - m.X0[m.hinges[:, 0]], axis=1)
+    crease = m.creases[s.assignment[s.creases[0]] in "MV"]
+    assert m.k_hinge[crease] == pytest.approx(0.01 * D * L[crease] / 2e-3)
+    assert float(np.ptp(m.X0[:, :2], axis=0).max()) == pytest.approx(0.2)
+    assert (m.k_hinge[m.facet] > m.k_hinge[m.creases].max()).all()
+    os_m = bh.bar_and_hinge(s, bh.Compliance.origami_simulator())
+    assert np.linalg.norm(os_m.X0, axis=1).max() == pytest.approx(1.0)  # bounding radius 1
+    assert np.allclose(os_m.k_bar, 20.0 / os_m.L0)
+    Los = np.linalg.norm(os_m.X0[os_m.hinges[:, 1]] - os_m.X0[os_m.hinges[:, 0]], axis=1)
+    assert np.allclose(os_m.k_hinge, 0.7 * Los)
+
+
+def test_bad_settings_and_patterns_are_one_line_errors() -> None:
+    for kw, needle in (
+        ({"thickness": 0.0}, "thickness must be in"),
+        ({"poisson": 0.6}, "poisson must be in"),
+        ({"side": math.nan}, "side must be in"),
+    ):
+        with pytest.raises(OrigamiError, match=needle):
+            bh.Compliance(**kw)  # type: ignore[arg-type]
+    with pytest.raises(OrigamiError, match="positive"):
+        bh.Compliance.origami_simulator(axial=-1)
+    m = bh.bar_and_hinge(single_vertex([90, 90, 90, 90], "MMMV"))
+    with pytest.raises(OrigamiError, match="fold percents must increase"):
+        bh.fold_static(m, [0.5, 0.2])
+    cut = sheet_from_graph(
+        "cut", np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
+        np.array([[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]]), ["B", "B", "B", "B", "C"],
+        np.full(5, math.nan),
+    )  # fmt: skip
+    with pytest.raises(OrigamiError, match="does not take cuts"):
+        bh.bar_and_hinge(cut)
