@@ -9,6 +9,8 @@
   shifted by half a base.
 * :func:`single_vertex` — one degree-k vertex: k sectors with the given angles around it,
   each a triangular plate out to a rim at distance 1.
+* :func:`hypar` — the pleated hyperbolic paraboloid: concentric squares and their diagonals;
+  not rigidly foldable (it folds by bending its panels), the classic test of compliant models.
 
 Pure NumPy, like the rest of the pattern layer.
 """
@@ -21,7 +23,7 @@ import math
 import numpy as np
 
 from origami_sim.errors import OrigamiError
-from origami_sim.sheet import Sheet
+from origami_sim.sheet import Sheet, sheet_from_graph
 
 
 def _positive_int(what: str, v: object, hi: int) -> int:
@@ -191,3 +193,34 @@ def waterbomb(cols: int, rows: int, angle: float = 45.0, width: float = 2.0) -> 
         tuple(f"e{k}" for k in range(len(E))),
         f"waterbomb {cols}x{rows}, diagonals at {angle:g}°",
     )
+
+
+def hypar(rings: int = 4) -> Sheet:
+    """The pleated hypar: ``rings`` concentric squares (half-sizes k / rings, the outermost the
+    boundary) alternating valley and mountain from the outside in, and the two diagonals in
+    segments alternating along their length so that every vertex keeps Maekawa's rule
+    (M − V = ±2). Targets ±180°. It has no rigid folding motion with this assignment."""
+    rings = _positive_int("rings", rings, 50)
+    if rings < 2:
+        raise OrigamiError(f"rings must be at least 2 (one crease ring), got {rings}")
+    pts: dict[tuple[float, float], int] = {}
+
+    def v(x: float, y: float) -> int:
+        return pts.setdefault((round(x, 12), round(y, 12)), len(pts))
+
+    edges: list[tuple[int, int]] = []
+    asg: list[str] = []
+    centre = v(0.0, 0.0)
+    for k in range(rings, 0, -1):
+        r, q = k / rings, (k - 1) / rings
+        ring = [v(r, r), v(-r, r), v(-r, -r), v(r, -r)]
+        inner = [v(q, q), v(-q, q), v(-q, -q), v(q, -q)] if k > 1 else [centre] * 4
+        kind = "B" if k == rings else ("M" if (rings - k) % 2 else "V")
+        for i in range(4):
+            edges += [(ring[i], ring[(i + 1) % 4]), (ring[i], inner[i])]
+            asg += [kind, "M" if (rings - k) % 2 == 0 else "V"]
+    P = np.zeros((len(pts), 2))
+    for (x, y), i in pts.items():
+        P[i] = (x, y)
+    fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
+    return sheet_from_graph(f"hypar {rings}", P, np.array(edges), asg, fold)

@@ -14,36 +14,10 @@ import pytest
 from origami_sim import OrigamiError
 from origami_sim.angles import max_angle_dist
 from origami_sim.folding import SheetMechanism
-from origami_sim.generators import miura, single_vertex, waterbomb
+from origami_sim.generators import hypar, miura, single_vertex, waterbomb
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics import rigid
 from origami_sim.sheet import Sheet, sheet_from_graph
-
-
-def hypar(rings: int = 4) -> Sheet:
-    """The pleated hyperbolic paraboloid: concentric squares alternating valley and mountain
-    from the outside in, diagonals alternating along their length (Maekawa at every vertex).
-    Not rigidly foldable (Demaine et al. 2011): it folds only by bending or stretching."""
-    pts: dict[tuple[float, float], int] = {}
-
-    def v(x: float, y: float) -> int:
-        return pts.setdefault((round(x, 12), round(y, 12)), len(pts))
-
-    edges, asg = [], []
-    centre = v(0.0, 0.0)
-    for k in range(rings, 0, -1):
-        r, q = k / rings, (k - 1) / rings
-        ring = [v(r, r), v(-r, r), v(-r, -r), v(r, -r)]
-        inner = [v(q, q), v(-q, q), v(-q, -q), v(q, -q)] if k > 1 else [centre] * 4
-        a = "B" if k == rings else ("M" if (rings - k) % 2 else "V")
-        for i in range(4):
-            edges += [(ring[i], ring[(i + 1) % 4]), (ring[i], inner[i])]
-            asg += [a, "M" if (rings - k) % 2 == 0 else "V"]
-    P = np.zeros((len(pts), 2))
-    for (x, y), i in pts.items():
-        P[i] = (x, y)
-    fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
-    return sheet_from_graph("hypar", P, np.array(edges), asg, fold)
 
 
 def test_fold_angle_convention_is_the_rigid_kinematics() -> None:

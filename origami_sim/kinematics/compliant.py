@@ -40,7 +40,9 @@ Hessian is not positive definite, and an Armijo line search; the three corners o
 triangle are fixed. The flat state is a bifurcation point (every crease can leave it up or
 down): the first step is taken from a flat sheet perturbed out of plane by a tenth of a degree
 in the direction the assignment folds (each crease's wings lifted by the sign of its target),
-which selects the assignment's branch; later steps start from the last solution.
+which selects the assignment's branch, solved first with bars a thousand times softer (the
+nudge stretches bars to second order, which stiff bars would answer by snapping flat); later
+steps start from the last solution.
 
 Pure NumPy/SciPy (no mujoco): an independent reference for the MuJoCo simulation of the same
 energy.
@@ -48,6 +50,7 @@ energy.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -136,6 +139,8 @@ class BarHinge:
             order.
         held: (3,) nodes held fixed (a triangle of the held face).
         tri_of_face: (T,) the sheet face of each triangle.
+        thickness: the sheet's thickness [m] (Compliance.thickness; 1e-3 in Origami
+            Simulator's normalised units).
     """
 
     sheet: Sheet
@@ -152,6 +157,7 @@ class BarHinge:
     creases: IntArray
     held: IntArray
     tri_of_face: IntArray
+    thickness: float = 5e-4
     _adjacent: list[IntArray] = field(default_factory=list, repr=False)
 
     @property
@@ -164,6 +170,14 @@ class BarHinge:
         p = np.broadcast_to(np.asarray(percent, dtype=float), (len(self.creases),))
         out[self.creases] = p * self.target[self.creases]
         return out
+
+
+def inextensible(model: BarHinge, factor: float = 1e3) -> BarHinge:
+    """``model`` with bars ``factor`` times stiffer: panels that do not stretch, which is what
+    MuJoCo's rigid triangles are (:mod:`origami_sim.compliant_sim`), so the reference its
+    settled states are checked against. (With the sheet's own membrane stiffness, a non-rigid
+    pattern strains 1e-4 where MuJoCo's loops open 2e-6, and the two differ by ~0.5°.)"""
+    return dataclasses.replace(model, k_bar=model.k_bar * factor)
 
 
 # -- building the model ----------------------------------------------------------------------
@@ -266,7 +280,7 @@ def bar_and_hinge(sheet: Sheet, compliance: Compliance | None = None) -> BarHing
     adjacent = _vertex_bars(len(X0), bars)
     return BarHinge(
         sheet, X0, tris, bars, L0, k_bar, H, k_hinge, target, edge_arr, facet_arr, creases,
-        held, owner, adjacent,
+        held, owner, comp.thickness if comp.normalized is None else 1e-3, adjacent,
     )  # fmt: skip
 
 
@@ -595,10 +609,16 @@ def fold_static(model: BarHinge, percents: Array | list[float], tol: float = 1e-
     if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
     X = flat_seed(model)
+    # The nudge is not isometric (it stretches bars to second order in the tilt): against
+    # stiff bars that would snap the sheet back flat before the hinges pull. So the first
+    # step is solved first with bars a thousand times softer, which finds the branch state.
+    soft = dataclasses.replace(model, k_bar=model.k_bar * 1e-3)
+    X, it0, _ = solve(soft, model.rest(float(ps[0])), X, tol)
     out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
     for p in ps.tolist():
         rest = model.rest(p)
         X, it, res = solve(model, rest, X, tol)
+        it, it0 = it + it0, 0
         th = hinge_angles(X, model.hinges)
         s = vertex_strain(model, X)
         out["percent"].append(p)
