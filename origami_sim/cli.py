@@ -508,6 +508,21 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
             "--pattern, --drive and --theta-end are the lattice's; a crease pattern takes "
             "--drive-crease NAME=DEG,... and --fold-end T"
         )
+    panels = getattr(args, "panels", "rigid")
+    if panels == "compliant":
+        return _simulate_compliant(args, sheet, None)
+    if panels == "auto":
+        from origami_sim.folding import SheetMechanism
+        from origami_sim.kinematics.rigid import NotRigidlyFoldable
+
+        try:
+            SheetMechanism.build(sheet)
+        except NotRigidlyFoldable as e:
+            if not (args.quiet or args.json):
+                print(f"origami-sim: panels auto -> compliant ({e})", file=sys.stderr)
+            return _simulate_compliant(args, sheet, False)
+        if not (args.quiet or args.json):
+            print("origami-sim: panels auto -> rigid (rigidly foldable)", file=sys.stderr)
     fold_end = None
     if args.fold_end is not None:
         try:
@@ -531,6 +546,33 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     return code
 
 
+def _simulate_compliant(args: argparse.Namespace, sheet: Any, rigid: bool | None) -> int:
+    from origami_sim.compliant_job import CompliantJobOptions, run_compliant_job
+
+    if args.fold_end is not None or args.drive_crease is not None:
+        raise OrigamiError(
+            "--fold-end and --drive-crease are rigid panels'; compliant panels take "
+            "--fold-percent P (0..1] and --fold-steps N"
+        )
+    name = Path(args.fold).stem if args.fold else (f"miura-{args.miura}" if args.miura else "sheet")
+    opt = CompliantJobOptions(
+        sheet=sheet,
+        fold_end=args.fold_percent,
+        steps=args.fold_steps,
+        side=args.side,
+        thickness=args.thickness,
+        density=args.density,
+        gravity=False,
+        out=None if args.out is None else Path(args.out),
+        quiet=args.quiet,
+        json=args.json,
+        name="".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name) + "-compliant",
+        rigidly_foldable=rigid,
+    )
+    code, _ = run_compliant_job(opt)
+    return code
+
+
 #: The lattice job's ramp time [s]; a crease pattern left at it ramps at its quasi-static rate.
 DEFAULT_DURATION = 4.0
 
@@ -543,6 +585,22 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         "--fold-end",
         default=None,
         help="a crease pattern's fold parameter to reach (default: the end of its motion)",
+    )
+    s.add_argument(
+        "--panels",
+        choices=("rigid", "compliant", "auto"),
+        default="rigid",
+        help="a crease pattern's panels: rigid plates, compliant (bar-and-hinge: panels that "
+        "bend a little), or auto (rigid where the pattern is rigidly foldable, else compliant)",
+    )
+    s.add_argument(
+        "--fold-percent",
+        type=float,
+        default=1.0,
+        help="compliant panels: the fold percent to reach (rest angles = percent x targets)",
+    )
+    s.add_argument(
+        "--fold-steps", type=int, default=20, help="compliant panels: fold-percent steps"
     )
     s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
     s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")

@@ -91,6 +91,7 @@ class CompliantModel:
     right_body: IntArray
     node_tri: IntArray
     node_local: Array
+    xml: str = ""
     loop_rest: Array = field(default_factory=lambda: np.zeros(0))
 
     def set_percent(self, percent: float | Array) -> None:
@@ -252,7 +253,9 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
             eq.data[0:3] = (X[v] - cen[tl]).tolist()
     _excludes(spec, tris)
     m = spec.compile()
-    return _finish(model, m, tris, cen, joint_hinge, loops, tri_of_side, phys)
+    cm = _finish(model, m, tris, cen, joint_hinge, loops, tri_of_side, phys)
+    cm.xml = spec.to_xml()
+    return cm
 
 
 def _depth(parent: IntArray, t: int) -> int:
@@ -338,7 +341,10 @@ class CompliantRun:
         percent: (k,) fold percents; fold: (k, C) crease fold angles [rad]; facet_fold: (k,);
         strain_max, strain_mean: (k,) vertex strain (the loops' opening; the triangles are
         rigid); settled: (k,) whether the sheet came to rest; steps: (k,); time: (k,) [s];
-        contact: (k,) MuJoCo contacts at the end of each percent.
+        contact: (k,) MuJoCo contacts at the end of each percent; qpos: (k, nq);
+        time: (k,) simulated time at each [s]; nodes: (k, V, 3) node positions [m];
+        vertex_strain: (k, V); stop_reason: "target", "contact" (triangles that share no
+        vertex touch: the fold stops there), "unsettled" or "diverged", with its detail.
     """
 
     percent: Array
@@ -350,6 +356,11 @@ class CompliantRun:
     steps: NDArray[np.int_]
     contact: NDArray[np.int_]
     qpos: Array
+    time: Array
+    nodes: Array
+    vertex_strain: Array
+    stop_reason: str = "target"
+    stop_detail: str = ""
 
 
 def seed_qpos(cm: CompliantModel) -> Array:
@@ -391,35 +402,60 @@ def fold_compliant(
     percents: Array | list[float],
     max_time: float = 2.0,
     rate: float = 1.0,
+    stop_at_contact: bool = False,
 ) -> CompliantRun:
     """Fold percent by percent from the nudged flat state: the first percent is set at once
     (as the reference's first step; keep it small), later ones are ramped to at ``rate``
     [1/s] (a ramp from 0 would let the nudge relax back to flat, off the branch), and the
-    sheet settles at each: the fold angles, strain and contacts there."""
+    sheet settles at each: the fold angles, strain and contacts there. With
+    ``stop_at_contact`` the fold ends at the first percent where triangles touch."""
     data = mujoco.MjData(cm.model)
     data.qpos[:] = seed_qpos(cm)
     mujoco.mj_forward(cm.model, data)
-    out: dict[str, list[object]] = {k: [] for k in CompliantRun.__dataclass_fields__}
+    out: dict[str, list[object]] = {
+        k: [] for k in CompliantRun.__dataclass_fields__ if k not in ("stop_reason", "stop_detail")
+    }
     last: float | None = None
+    reason, detail = "target", "reached the last fold percent"
     for p in np.asarray(percents, dtype=float).tolist():
         if last is None:
             cm.set_percent(p)
         ramp = None if last is None else (last, p, abs(p - last) / rate)
-        ok, steps = settle(cm, data, max_time, ramp=ramp)
+        try:
+            ok, steps = settle(cm, data, max_time, ramp=ramp)
+        except OrigamiError as e:
+            reason, detail = "diverged", str(e)
+            break
         cm.set_percent(p)
         last = p
-        th = cm.fold_angles(data)
-        s = bh.vertex_strain(cm.bh, _bar_positions(cm, data))
-        out["percent"].append(p)
-        out["fold"].append(th[cm.bh.creases])
-        out["facet_fold"].append(float(np.abs(th[cm.bh.facet]).max(initial=0.0)))
-        out["strain_max"].append(float(s.max()))
-        out["strain_mean"].append(float(s.mean()))
-        out["settled"].append(ok)
-        out["steps"].append(steps)
-        out["contact"].append(int(data.ncon))
-        out["qpos"].append(data.qpos.copy())
-    return CompliantRun(**{k: np.array(v) for k, v in out.items()})
+        _record(cm, data, p, ok, steps, out)
+        if stop_at_contact and data.ncon > 0:
+            reason, detail = "contact", f"{data.ncon} contacts between panels at fold {p:.3f}"
+            break
+        if not ok:
+            reason, detail = "unsettled", f"still moving {max_time:g} s after fold {p:.3f}"
+            break
+    if not out["percent"]:
+        raise OrigamiError(f"the compliant simulation failed at its first step: {detail}")
+    run = {k: np.array(v) for k, v in out.items()}
+    return CompliantRun(**run, stop_reason=reason, stop_detail=detail)
+
+
+def _record(
+    cm: CompliantModel, data: mujoco.MjData, p: float, ok: bool, steps: int,
+    out: dict[str, list[object]],
+) -> None:  # fmt: skip
+    th = cm.fold_angles(data)
+    nodes = _bar_positions(cm, data)
+    s = bh.vertex_strain(cm.bh, nodes)
+    for key, value in (
+        ("percent", p), ("fold", th[cm.bh.creases]),
+        ("facet_fold", float(np.abs(th[cm.bh.facet]).max(initial=0.0))),
+        ("strain_max", float(s.max())), ("strain_mean", float(s.mean())), ("settled", ok),
+        ("steps", steps), ("contact", int(data.ncon)), ("qpos", data.qpos.copy()),
+        ("time", float(data.time)), ("nodes", nodes), ("vertex_strain", s),
+    ):  # fmt: skip
+        out[key].append(value)
 
 
 def _bar_positions(cm: CompliantModel, data: mujoco.MjData) -> Array:

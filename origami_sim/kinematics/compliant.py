@@ -602,9 +602,12 @@ class _Newton:
         raise OrigamiError(f"the quasi-static solver stalled (|gradient| {gmax:.3g} N)")
 
 
-def fold_static(model: BarHinge, percents: Array | list[float], tol: float = 1e-7) -> StaticPath:
+def fold_static(
+    model: BarHinge, percents: Array | list[float], tol: float = 1e-7, strict: bool = True
+) -> StaticPath:
     """Equilibria at each fold percent (increasing, in (0, 1]), each solved from the last;
-    the first from :func:`flat_seed`."""
+    the first from :func:`flat_seed`. A step that does not converge raises, or with
+    ``strict=False`` ends the path there (the percents solved are ``percent``)."""
     ps = np.asarray(percents, dtype=float)
     if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
@@ -617,7 +620,12 @@ def fold_static(model: BarHinge, percents: Array | list[float], tol: float = 1e-
     out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
     for p in ps.tolist():
         rest = model.rest(p)
-        X, it, res = solve(model, rest, X, tol)
+        try:
+            X, it, res = solve(model, rest, X, tol)
+        except OrigamiError:
+            if strict or not out["percent"]:
+                raise
+            break
         it, it0 = it + it0, 0
         th = hinge_angles(X, model.hinges)
         s = vertex_strain(model, X)

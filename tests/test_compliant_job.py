@@ -1,0 +1,108 @@
+"""simulate --panels compliant|auto: the summary keeps the crease-pattern summary's keys and
+adds the compliant ones, the outputs are complete (FOLD frames with simulated angles and
+strain), auto picks the model by rigid foldability, bad input leaves nothing."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from origami_sim.cli import main
+
+FAST = ["--fold-percent", "0.5", "--fold-steps", "5", "--no-video", "--json"]
+
+
+def _summary(capsys: pytest.CaptureFixture[str]) -> dict:  # type: ignore[type-arg]
+    out = capsys.readouterr().out.strip().splitlines()
+    return json.loads(out[-1])  # type: ignore[no-any-return]
+
+
+def test_compliant_run_has_the_rigid_keys_and_its_own(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert (
+        main(["simulate", "--miura", "2x2", "--no-video", "--json", "--out", str(tmp_path / "r")])
+        == 0
+    )
+    rigid = _summary(capsys)
+    code = main(
+        ["simulate", "--miura", "2x2", "--panels", "compliant", *FAST, "--out", str(tmp_path / "c")]
+    )
+    comp = _summary(capsys)
+    assert code == 0, comp["failures"]
+    assert set(rigid) <= set(comp)
+    assert {"panels", "max_strain", "mean_strain", "fold_reached", "contacts"} <= set(comp)
+    assert comp["panels"] == "compliant" and comp["stop_reason"] == "target"
+    assert comp["fold_end"] == pytest.approx(0.5) and 0.3 < comp["fold_reached"] < 0.7
+    assert comp["max_fold_angle_error_deg"] < 0.1 and comp["max_strain"] < 1e-5
+    for f in comp["files"].values():
+        assert Path(f).is_file() and Path(f).stat().st_size > 0
+    doc = json.loads((tmp_path / "c" / "fold.fold").read_text())
+    frames = doc["file_frames"]
+    assert len(frames) == 5 and all("origami_sim:vertices_strain" in fr for fr in frames)
+    assert len(frames[-1]["origami_sim:vertices_strain"]) == len(doc["vertices_coords"])
+    # The frames carry the simulated angles (not the targets): they grow with the percent.
+    last = [abs(a) for a in frames[-1]["edges_foldAngle"]]
+    first = [abs(a) for a in frames[0]["edges_foldAngle"]]
+    assert max(last) > 5 * max(first) > 0 and max(last) < 180 * 0.5 * 1.6
+
+
+def test_auto_chooses_by_rigid_foldability(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert (
+        main(
+            [
+                "simulate",
+                "--miura",
+                "2x2",
+                "--panels",
+                "auto",
+                "--no-video",
+                "--out",
+                str(tmp_path / "a"),
+            ]
+        )
+        == 0
+    )
+    assert "panels auto -> rigid" in capsys.readouterr().err
+    vertex = ["--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "auto"]
+    code = main(
+        [
+            "simulate",
+            *vertex,
+            "--fold-percent",
+            "0.3",
+            "--fold-steps",
+            "3",
+            "--out",
+            str(tmp_path / "b"),
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 0 and "panels auto -> compliant (not rigidly foldable" in err
+    s = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert s["panels"] == "compliant" and s["rigidly_foldable"] is False
+
+
+@pytest.mark.parametrize(
+    "extra,needle",
+    [
+        (["--fold-percent", "1.5"], "--fold-percent must be in (0, 1]"),
+        (["--fold-steps", "0"], "--fold-steps must be in 1..1000"),
+        (["--drive-crease", "e0=90"], "compliant panels take --fold-percent"),
+    ],
+)
+def test_bad_compliant_input_is_one_line_and_writes_nothing(
+    extra: list[str], needle: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "x"
+    assert (
+        main(["simulate", "--miura", "2x2", "--panels", "compliant", *extra, "--out", str(out)])
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1
+    assert not out.exists()
