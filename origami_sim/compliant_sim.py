@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import names
+from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.solids import polygon_solid
@@ -100,11 +101,13 @@ class CompliantModel:
         self.model.qpos_spring[self.joint_qadr] = rest[self.joint_hinge]
         self.loop_rest = rest[self.loop_hinge]
 
-    def fold_angles(self, data: mujoco.MjData) -> Array:
-        """(H,) every hinge's fold angle [rad] from its two triangles' poses (FOLD sign)."""
+    def fold_angles(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
+        """(H,) every hinge's fold angle [rad] from its two triangles' poses (FOLD sign), or
+        of the hinges ``which`` only."""
+        h = slice(None) if which is None else which
         R = data.xmat.reshape(-1, 3, 3)
-        Rl, Rr = R[self.left_body], R[self.right_body]
-        e = np.einsum("hij,hj->hi", Rl, self.axis_local)
+        Rl, Rr = R[self.left_body[h]], R[self.right_body[h]]
+        e = np.einsum("hij,hj->hi", Rl, self.axis_local[h])
         n1, n2 = Rl[:, :, 2], Rr[:, :, 2]
         sin = np.einsum("hi,hi->h", np.cross(n2, n1), e)
         return np.asarray(np.arctan2(sin, np.einsum("hi,hi->h", n1, n2)))
@@ -117,23 +120,17 @@ class CompliantModel:
 
     def apply_loop_springs(self, data: mujoco.MjData) -> None:
         """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
-        (a right triangle turns about −ê as θ grows), into ``data.qfrc_applied``."""
-        data.qfrc_applied[:] = 0.0
-        if not len(self.loop_hinge):
-            return
+        (a right triangle turns about −ê as θ grows), into ``data.xfrc_applied`` (pure
+        torques: MuJoCo maps them to joint forces in its own step)."""
+        data.xfrc_applied[:] = 0.0
         h = self.loop_hinge
-        th = self.fold_angles(data)[h]
-        tau = self.bh.k_hinge[h] * np.angle(np.exp(1j * (th - self.loop_rest)))
+        if not len(h):
+            return
+        tau = self.bh.k_hinge[h] * angle_diff(self.fold_angles(data, h), self.loop_rest)
         R = data.xmat.reshape(-1, 3, 3)
-        e = np.einsum("kij,kj->ki", R[self.left_body[h]], self.axis_local[h])
-        zero = np.zeros(3)
-        for k in range(len(h)):
-            t = tau[k] * e[k]
-            for body, sign in ((self.right_body[h[k]], 1.0), (self.left_body[h[k]], -1.0)):
-                mujoco.mj_applyFT(
-                    self.model, data, zero, sign * t, data.xpos[body], int(body),
-                    data.qfrc_applied,
-                )  # fmt: skip
+        t = tau[:, None] * np.einsum("kij,kj->ki", R[self.left_body[h]], self.axis_local[h])
+        np.add.at(data.xfrc_applied[:, 3:], self.right_body[h], t)
+        np.add.at(data.xfrc_applied[:, 3:], self.left_body[h], -t)
 
 
 def _tree(model: bh.BarHinge) -> tuple[IntArray, IntArray, IntArray]:

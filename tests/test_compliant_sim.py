@@ -29,8 +29,15 @@ def test_loop_springs_are_the_gradient_of_their_energy() -> None:
     d = mujoco.MjData(cm.model)
     d.qpos[:] = cs.seed_qpos(cm) + 0.05 * rng.standard_normal(cm.model.nq)
     cm.set_percent(0.3)
-    mujoco.mj_forward(cm.model, d)  # mj_applyFT's Jacobians need the com positions too
+    mujoco.mj_forward(cm.model, d)
     cm.apply_loop_springs(d)
+    # The applied body torques as joint forces (what mj_step does with xfrc_applied).
+    qfrc = np.zeros(cm.model.nv)
+    for b in range(cm.model.nbody):
+        if np.any(d.xfrc_applied[b]):
+            mujoco.mj_applyFT(
+                cm.model, d, d.xfrc_applied[b, :3], d.xfrc_applied[b, 3:], d.xipos[b], b, qfrc
+            )
 
     def energy(q: np.ndarray) -> float:
         dd = mujoco.MjData(cm.model)
@@ -46,7 +53,7 @@ def test_loop_springs_are_the_gradient_of_their_energy() -> None:
     ])  # fmt: skip
     # The loops are open at a random state, so the equality-closed hinge's angle depends a
     # little on which triangle's frame reads it: agreement to that level.
-    assert np.abs(d.qfrc_applied + grad).max() < 0.02 * np.abs(grad).max()
+    assert np.abs(qfrc + grad).max() < 0.02 * np.abs(grad).max()
 
 
 @pytest.mark.parametrize(
