@@ -322,6 +322,11 @@ def _finish(
                 model.X0[tris[ts, 2]] - model.X0[tris[ts, 0]])[:, 2]) / L) ** 2  # fmt: skip
             w = max(w, float(np.sqrt(np.max(model.k_hinge[loops] / (mass[ts] * h2 / 6)))))
     m.opt.timestep = min(phys.timestep, 0.2 / w)
+    # Contacts as stiff as the step allows (MuJoCo's default 20 ms time constant lets thin
+    # panels sink through each other at these time scales).
+    m.geom_solref[:] = [4 * m.opt.timestep, 1.0]
+    m.geom_solimp[:] = [0.99, 0.999, 0.1 * model.thickness, 0.5, 2.0]
+    m.geom_margin[:] = 0.0
     cm = CompliantModel(
         model, m, tri_body, jh, qadr, loops, axis, tri_body[left], tri_body[right], node_tri,
         node_local,

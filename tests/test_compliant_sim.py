@@ -92,3 +92,29 @@ def test_a_pattern_that_must_stretch_parts_from_the_reference() -> None:
     err = max(float(angle_dist(run.fold[k], ref.fold[k]).max()) for k in range(len(ps)))
     assert math.radians(0.1) < err < math.radians(1.0)
     assert run.strain_max[-1] > 2 * ref.strain_max[-1]
+
+
+def test_stacking_layers_stop_where_they_meet(tmp_path: object) -> None:
+    """The simple vertex (square, one M line across, its perpendicular half M, half V: Origami
+    Simulator's first demo) folds its M line, then snaps its other line flat: the quadrants
+    stack. With 2 mm panels the fold stops at the first contact between panels that share no
+    vertex, the layers touching, not passed through (penetration under 10 % of a thickness)."""
+    from origami_sim.svg import read_svg
+
+    path = tmp_path / "vertex.svg"  # type: ignore[operator]
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">'
+        '<rect width="100" height="100" stroke="black" fill="none"/>'
+        '<path d="M0 50H100 M50 0V50" stroke="red"/><path d="M50 50V100" stroke="blue"/></svg>'
+    )
+    t = 2e-3
+    m = bh.bar_and_hinge(read_svg(path), bh.Compliance(thickness=t))
+    cm = cs.build_compliant(m, cs.CompliantPhysics(density=700.0))
+    run = cs.fold_compliant(cm, np.linspace(0.05, 1.0, 20), stop_at_contact=True)
+    assert run.stop_reason == "contact" and run.percent[-1] < 1.0, run.stop_detail
+    d = mujoco.MjData(cm.model)
+    d.qpos[:] = run.qpos[-1]
+    mujoco.mj_forward(cm.model, d)
+    dist = np.array([c.dist for c in d.contact[: d.ncon]])
+    assert d.ncon > 0 and dist.min() > -0.1 * t, dist
+    assert np.abs(run.fold[-1]).max() > math.radians(150)  # stacked: folded nearly flat
