@@ -4,12 +4,13 @@ The crease-pattern job's contract (:mod:`origami_sim.sheet_job`): staged outputs
 place when complete, nothing left by bad input, a run that fails its cross-check or diverges
 kept and marked failed (exit status 1). It folds the compliant MuJoCo model
 (:mod:`origami_sim.compliant_sim`) to a fold percent in steps, settling at each, and checks
-every crease at every step against the quasi-static reference of the same energy with
+every crease at every step without contact against the quasi-static reference of the same energy with
 inextensible panels (:func:`origami_sim.kinematics.compliant.inextensible`).
 
 Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, ``max_strain``,
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
-``fold_percent``), ``fold_angles.png`` and ``fold.fold`` (a frame per fold percent with the
+``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
+strain) and ``fold.fold`` (a frame per fold percent with the
 simulated fold angles and ``origami_sim:vertices_strain``). Video and meshes are the rigid
 job's only, for now (``video`` in the summary says so).
 """
@@ -116,7 +117,7 @@ def _outputs(
     """Every output file, and the summary."""
     from origami_sim import export
     from origami_sim.angles import angle_dist
-    from origami_sim.plot import sheet_fold_figure
+    from origami_sim.plot import sheet_fold_figure, strain_figure
 
     sheet, stage = opt.sheet, folder.stage
     names = tuple(sheet.edge_names[int(e)] for e in sheet.creases)
@@ -124,6 +125,9 @@ def _outputs(
     ref_fold = np.full_like(run.fold, np.nan)
     ref_fold[: len(ref.percent)] = ref.fold
     err = angle_dist(run.fold, ref_fold)
+    # The reference has no contact: where panels touch the two part, so the check is made
+    # wherever no contact acts (as the rigid path's at the crease limit).
+    err[run.contact > 0] = np.nan
     worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
     failures = []
     if len(ref.percent) < k:
@@ -143,7 +147,13 @@ def _outputs(
         "angles": "angles.csv",
         "plot": "fold_angles.png",
         "fold": "fold.fold",
+        "picture": "final.png",
     }
+    strain_figure(
+        stage / "final.png", run.nodes[-1], cm.bh.tris, run.vertex_strain[-1],
+        title=f"{sheet.title or 'crease pattern'} at fold percent {run.percent[-1]:.2f} "
+        f"(MuJoCo; strain: the loops' opening, the triangles are rigid)",
+    )  # fmt: skip
     (stage / "model.xml").write_text(cm.xml)
     export.write_angles_csv(
         stage / "angles.csv", names, run.time, run.percent, run.fold, ref_fold,

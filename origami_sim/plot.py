@@ -274,3 +274,41 @@ def sheet_fold_figure(
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def strain_figure(
+    path: Path, X: Array, tris: NDArray[np.intp], strain: Array, title: str = ""
+) -> None:
+    """A folded sheet in 3-D, each triangle coloured by the strain at its corners (PNG).
+
+    Args:
+        X: (V, 3) node positions [m]; tris: (T, 3) triangles; strain: (V,) vertex strain
+            (Origami Simulator's |ℓ/ℓ0 − 1| averaged at each vertex, dimensionless).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import cm, colors
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(6.4, 5.2), dpi=110)
+    ax = fig.add_subplot(projection="3d")
+    face = strain[tris].mean(axis=1)
+    top = float(face.max()) if face.size and face.max() > 0 else 1.0
+    norm = colors.Normalize(vmin=0.0, vmax=top)
+    poly = Poly3DCollection(
+        X[tris], facecolors=cm.viridis(norm(face)), edgecolors=(0, 0, 0, 0.25), linewidths=0.3
+    )
+    ax.add_collection3d(poly)
+    lo, hi = X.min(axis=0), X.max(axis=0)
+    c, r = 0.5 * (lo + hi), 0.5 * float((hi - lo).max())
+    ax.set(xlim=(c[0] - r, c[0] + r), ylim=(c[1] - r, c[1] + r), zlim=(c[2] - r, c[2] + r))
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elev=28, azim=-60)
+    ax.set_axis_off()
+    bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, shrink=0.6, pad=0.02)
+    bar.set_label("strain |ℓ/ℓ0 − 1| (vertex mean)")
+    ax.set_title(title, fontsize=9)
+    fig.savefig(path, bbox_inches="tight")
+    plt.close(fig)

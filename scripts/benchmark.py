@@ -1032,6 +1032,66 @@ def print_patterns(pt: dict[str, Any]) -> None:
         print(line)
 
 
+def bench_compliant(sizes: tuple[int, ...] = (3, 6, 10, 20), steps: int = 2000) -> dict[str, Any]:
+    """Panels that bend: the compliant MuJoCo model's loop (its loop springs applied, then
+    mj_step) against raw mj_step of the same model, interleaved; and the quasi-static
+    reference's cost per fold-percent step, on Miura-ori sheets of growing size."""
+    import mujoco
+
+    from origami_sim import compliant_sim as cs
+    from origami_sim.generators import miura
+    from origami_sim.kinematics import compliant as bh
+
+    rows = []
+    for n in sizes:
+        m = bh.bar_and_hinge(miura(n, n))
+        cm = cs.build_compliant(m, cs.CompliantPhysics(contact=False))
+        d = mujoco.MjData(cm.model)
+        d.qpos[:] = cs.seed_qpos(cm)
+        mujoco.mj_forward(cm.model, d)
+        cm.set_percent(0.2)
+        k = max(50, steps // max(1, len(m.tris) // 50))
+
+        def loop(k: int = k, d: Any = d, cm: Any = cm) -> None:
+            for _ in range(k):
+                cm.apply_loop_springs(d)
+                mujoco.mj_step(cm.model, d)
+
+        def raw(k: int = k, d: Any = d, cm: Any = cm) -> None:
+            for _ in range(k):
+                mujoco.mj_step(cm.model, d)
+
+        t_loop, t_raw = best_of(loop, 3), best_of(raw, 3)
+        t0 = time.perf_counter()
+        p = bh.fold_static(m, np.linspace(0.05, 0.3, 6))
+        ref_s = (time.perf_counter() - t0) / 6
+        rows.append(
+            {
+                "cells": f"{n}x{n}",
+                "triangles": len(m.tris),
+                "loop_hinges": len(cm.loop_hinge),
+                "timestep_s": float(cm.model.opt.timestep),
+                "loop_steps_per_s": k / t_loop,
+                "raw_steps_per_s": k / t_raw,
+                "ratio": t_raw / t_loop,
+                "reference_s_per_fold_step": ref_s,
+                "reference_newton_iterations": p.iterations.tolist(),
+            }
+        )
+    return {"rows": rows}
+
+
+def print_compliant(res: dict[str, Any]) -> None:
+    print("\nPanels that bend (bar-and-hinge), Miura-ori n x n:")
+    for r in res["rows"]:
+        print(
+            f"  {r['cells']:>5} ({r['triangles']:>4} triangles, {r['loop_hinges']:>3} loop "
+            f"hinges, dt {r['timestep_s']:.1e} s): MuJoCo loop {r['loop_steps_per_s']:.0f} "
+            f"steps/s vs raw mj_step {r['raw_steps_per_s']:.0f} ({r['ratio']:.2f}x); reference "
+            f"{r['reference_s_per_fold_step'] * 1e3:.0f} ms per fold-percent step"
+        )
+
+
 def main() -> None:
     from origami_sim.render import choose_gl_backend
 
@@ -1041,7 +1101,7 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "foldsweep", "viewer", "memory", "vector", "large"),
+        choices=("patterns", "foldsweep", "viewer", "memory", "vector", "large", "compliant"),
         default=None,
         help="run one section only (patterns: any crease pattern; foldsweep: every lattice "
         "pattern read back from FOLD)",
@@ -1056,6 +1116,7 @@ def main() -> None:
             "patterns": (bench_patterns, print_patterns),
             "foldsweep": (bench_fold_sweep, print_fold_sweep),
             "viewer": (bench_viewer, None),
+            "compliant": (bench_compliant, print_compliant),
         }
         run, show = sections[args.only]
         out = run()
@@ -1079,6 +1140,7 @@ def main() -> None:
         "viewer": bench_viewer(),
         "patterns": bench_patterns(),
         "memory": bench_memory(),
+        "compliant": bench_compliant(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -1169,6 +1231,7 @@ def main() -> None:
     print_patterns(res["patterns"])
     print_memory(res["memory"])
     print_large(res["large"])
+    print_compliant(res["compliant"])
 
 
 if __name__ == "__main__":
