@@ -14,10 +14,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.branches import ENUMERATE_IN_ANALYSIS, count_branches, prove_branches
+from origami_sim.kinematics.branches import (
+    ENUMERATE_IN_ANALYSIS,
+    count_branches,
+    lattice_mechanism,
+    prove_branches,
+)
 from origami_sim.kinematics.constraints import RANK_RTOL, constraint_system, mobility
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, FoldingRange, folding_range
+from origami_sim.kinematics.interference import FoldingRange, folding_range
 from origami_sim.kinematics.nine_plate import paper_mechanism
 from origami_sim.trilattice import THETA_FLAT, Drive, lattice, pattern_count
 
@@ -84,7 +90,7 @@ def dof_table(n: int, end: float | None = None, pattern: int = 0) -> list[DofSta
         end = folding_range(n, pattern).end
     out = []
     for drive in ("symmetric", "free"):
-        system = constraint_system(lat.mechanism(pattern, drive))
+        system = constraint_system(lattice_mechanism(lat.n, pattern, drive))
         for state in ("flat", "folded"):
             if state == "flat" or n == 1:
                 gaps = np.full(n - 1, THETA_FLAT)

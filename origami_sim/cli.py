@@ -161,7 +161,7 @@ def sheet_mechanism(args: argparse.Namespace, sheet: Any, fold_limit: float) -> 
 
 def _analyze_sheet(args: argparse.Namespace, sheet: Any) -> int:
     from origami_sim.folding import not_foldable_summary
-    from origami_sim.kinematics.interference import fold_limit
+    from origami_sim.kinematics.contact import fold_limit
     from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
     ideal = args.thickness == 0
@@ -211,7 +211,7 @@ def _fmt(x: float | None, nd: int = 2) -> str:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     from origami_sim.analysis import analyze
-    from origami_sim.kinematics.interference import fold_limit
+    from origami_sim.kinematics.contact import fold_limit
 
     sheet = sheet_from_args(args)
     if sheet is not None:
@@ -316,7 +316,7 @@ def _state_json(lat: Any, st: Any, i: int, theta_deg: float | None) -> dict[str,
 
 def _angles_sheet(args: argparse.Namespace, sheet: Any) -> int:
     from origami_sim.kinematics import rigid
-    from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT
+    from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 
     if args.at is None:
         raise OrigamiError("--at T[,T...] (fold parameters in [0, 1]) is required with a pattern")

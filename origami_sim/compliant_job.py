@@ -4,8 +4,9 @@ The crease-pattern job's contract (:mod:`origami_sim.sheet_job`): staged outputs
 place when complete, nothing left by bad input, a run that fails its cross-check or diverges
 kept and marked failed (exit status 1). It folds the compliant MuJoCo model
 (:mod:`origami_sim.compliant_sim`) to a fold percent in steps, settling at each, and checks
-every crease at every step without contact against the quasi-static reference of the same energy with
-inextensible panels (:func:`origami_sim.kinematics.compliant.inextensible`).
+every crease at every step without contact against the quasi-static reference of the same
+energy with panels stiffened in-plane as MuJoCo's are
+(:func:`origami_sim.kinematics.compliant.inextensible`, ``MEMBRANE``).
 
 Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, ``max_strain``,
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column

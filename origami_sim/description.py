@@ -18,8 +18,9 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
+from origami_sim.kinematics.interference import folding_range
 from origami_sim.pattern import CreasePattern
 from origami_sim.trilattice import THETA_FLAT, Drive, check_drive, lattice
 

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid as kin
-from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.sheet import Sheet
 
 Array = NDArray[np.float64]

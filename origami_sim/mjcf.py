@@ -34,8 +34,8 @@ from numpy.typing import NDArray
 from origami_sim import health, names  # noqa: F401  (health: MuJoCo warnings to logging)
 from origami_sim.description import ModelDescription, SheetDescription
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.contact import DEFAULT_BEVEL, fold_limit
 from origami_sim.kinematics.geometry import fold_angles
-from origami_sim.kinematics.interference import DEFAULT_BEVEL, fold_limit
 from origami_sim.solids import (
     bevelled_edges,
     convex_pieces,

@@ -18,10 +18,11 @@ from numpy.typing import NDArray
 from origami_sim.analysis import dof_table, paper_jacobian, ranges
 from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics import nine_plate as npl
-from origami_sim.kinematics.branches import count_branches, prove_branches
+from origami_sim.kinematics.branches import count_branches, lattice_mechanism, prove_branches
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
+from origami_sim.kinematics.interference import folding_range
 from origami_sim.trilattice import THETA_FLAT, lattice, pattern_count
 
 Array = NDArray[np.float64]
@@ -258,7 +259,7 @@ def fig6_data() -> Fig6Data:
     from origami_sim.kinematics.geometry import dihedral_angles
     from origami_sim.sim import simulate
 
-    path = follow(lattice(3).mechanism(0), THETA_HF)
+    path = follow(lattice_mechanism(3, 0), THETA_HF)
     keep = path.drives[:, 0] >= THETA_HF
     st = forward(3, 0, path.drives[keep], "free")
     err_num = max_angle_dist(st.fold, path.fold[keep])

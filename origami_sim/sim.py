@@ -45,9 +45,9 @@ from origami_sim import names
 from origami_sim.compare import distance_to_branch, error_within_uncertainty
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.contact import VertexPairs, vertex_pair_hits
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.geometry import cross, dot
-from origami_sim.kinematics.interference import VertexPairs, vertex_pair_hits
 from origami_sim.mjcf import Layout, Physical, compile_model, holding_ctrl, state_qpos
 from origami_sim.pattern import CreasePattern
 

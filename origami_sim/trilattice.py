@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from functools import cached_property, partial
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from origami_sim import names
 from origami_sim.errors import OrigamiError
-from origami_sim.pattern import AngleDrive, CreasePattern, LinearCondition, Mechanism
+from origami_sim.pattern import AngleDrive, CreasePattern, LinearCondition
 
 #: Largest lattice size the package supports (400 plates).
 MAX_N = 20
@@ -274,20 +274,6 @@ class Lattice:
             p, a, b = self.node(0, k), self.node(1, k - 1), self.node(1, k)
             out.append(AngleDrive(p, a, b, f"gap_{vn[p]}"))
         return tuple(out)
-
-    def mechanism(self, pattern: int, drive: Drive = "symmetric") -> Mechanism:
-        """The lattice as a generic :class:`Mechanism` on the branch of ``pattern`` (with its
-        first-order state near flat, which the path follower starts from)."""
-        from origami_sim.kinematics.branches import near_flat_state  # it imports this module
-
-        return Mechanism(
-            pattern=self.crease_pattern,
-            conditions=self.boundary_conditions(),
-            drives=self.drives(),
-            coupled=check_drive(drive) == "symmetric",
-            mv=self.mv_assignment(pattern),
-            near_flat=partial(near_flat_state, self.n, check_pattern(self.n, pattern)),
-        )
 
 
 _CACHE: dict[int, Lattice] = {}

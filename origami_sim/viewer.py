@@ -32,8 +32,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import DEFAULT_FOLD_LIMIT, folding_range
+from origami_sim.kinematics.interference import folding_range
 from origami_sim.solids import bevelled_edges, plate_halves
 from origami_sim.trilattice import THETA_FLAT, check_pattern, lattice, pattern_count
 

@@ -33,6 +33,7 @@ import numpy as np
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
+from origami_sim.kinematics.branches import lattice_mechanism
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.interference import folding_range
@@ -67,7 +68,7 @@ def _bench_path(n: int, p: int) -> dict[str, Any]:
     """Numerical path following over the pattern's whole physical range, against the closed
     form at the same drives."""
     end = folding_range(n, p).end
-    mech = lattice(n).mechanism(p)
+    mech = lattice_mechanism(n, p)
     path = follow(mech, end)
     t_path = best_of(lambda: follow(mech, end), 3)
     drives = path.drives

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from origami_sim import lattice
 from origami_sim.angles import angle_diff, angle_dist, max_angle_dist, wrap
+from origami_sim.kinematics.branches import lattice_mechanism
 from origami_sim.kinematics.continuation import follow
 from origami_sim.kinematics.forward import forward
 from origami_sim.report import THETA_HF
@@ -42,7 +42,7 @@ def test_routes_meeting_at_180_degrees_agree_whichever_side_they_land() -> None:
     """The report's check (closed form vs path following, nine plates, pattern 0) at the
     end of the motion, where crease J-G sits at ±180°: each route is pushed to the other side
     of the wrap where it is within 1e-9 of it, as another machine's last bit may put it."""
-    path = follow(lattice(3).mechanism(0), THETA_HF)
+    path = follow(lattice_mechanism(3, 0), THETA_HF)
     keep = path.drives[:, 0] >= THETA_HF
     st = forward(3, 0, path.drives[keep], "free")
     fold = path.fold[keep]

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from origami_sim import lattice
 from origami_sim.analysis import dof_table, paper_jacobian
+from origami_sim.kinematics.branches import lattice_mechanism
 from origami_sim.kinematics.constraints import (
     constraint_system,
     mobility,
@@ -26,7 +27,7 @@ from origami_sim.kinematics.nine_plate import paper_mechanism
 def test_jacobian_matches_finite_differences(n: int, drive: str, seed: int) -> None:
     """At seeded random (not necessarily feasible) points, as mink does for its Jacobians."""
     lat = lattice(n)
-    system = constraint_system(lat.mechanism(0, drive))  # type: ignore[arg-type]
+    system = constraint_system(lattice_mechanism(lat.n, 0, drive))  # type: ignore[arg-type]
     rng = np.random.default_rng(seed)
     x = lat.flat.ravel() + 0.2 * rng.standard_normal(system.n_vars)
     J = system.jacobian(x)
@@ -36,7 +37,7 @@ def test_jacobian_matches_finite_differences(n: int, drive: str, seed: int) -> N
 def test_residual_vanishes_on_the_closed_form() -> None:
     for n in (2, 3, 5):
         lat = lattice(n)
-        system = constraint_system(lat.mechanism(1))
+        system = constraint_system(lattice_mechanism(lat.n, 1))
         X = forward(n, 1, 0.95).positions[0]
         assert np.abs(system.residual(X.ravel())).max() < 1e-12
 
@@ -55,7 +56,7 @@ def test_paper_conditions_agree_with_symmetric_drive() -> None:
     """Eq. (4)'s y_A = y_D and the drive coupling (equal gaps) give the same folded null space."""
     X = forward(3, 2, math.radians(35)).positions[0].ravel()
     a = mobility(constraint_system(paper_mechanism()).jacobian(X))
-    b = mobility(constraint_system(lattice(3).mechanism(2)).jacobian(X))
+    b = mobility(constraint_system(lattice_mechanism(3, 2)).jacobian(X))
     assert a.null_dim == b.null_dim == 1
 
 

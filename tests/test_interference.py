@@ -8,15 +8,15 @@ import pytest
 from origami_sim import OrigamiError, lattice
 from origami_sim.analysis import mirror, ranges
 from origami_sim.kinematics import geometry
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import (
+from origami_sim.kinematics.contact import (
     VertexPairs,
     _cones_apart,
     fold_limit,
-    folding_range,
     triangles_intersect,
     vertex_pair_hits,
 )
+from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.interference import folding_range
 
 T = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=float)
 

@@ -21,7 +21,8 @@ from origami_sim import health, names
 from origami_sim.compare import error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.interference import folding_range, vertex_pair_hits
+from origami_sim.kinematics.contact import vertex_pair_hits
+from origami_sim.kinematics.interference import folding_range
 from origami_sim.mjcf import Physical, compile_model
 from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
 from origami_sim.trilattice import THETA_FLAT, Drive, check_drive, check_pattern, n_from_plates

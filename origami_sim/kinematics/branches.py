@@ -26,6 +26,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,7 +39,16 @@ from origami_sim.kinematics.forward import (
     place_vertices,
     place_vertices_soa,
 )
-from origami_sim.trilattice import THETA_FLAT, Lattice, check_n, lattice
+from origami_sim.pattern import Mechanism
+from origami_sim.trilattice import (
+    THETA_FLAT,
+    Drive,
+    Lattice,
+    check_drive,
+    check_n,
+    check_pattern,
+    lattice,
+)
 
 Array = NDArray[np.float64]
 
@@ -414,3 +424,19 @@ def patterns_line(proof: BranchProof) -> str:
             "(one diagonal sign per row)"
         )
     return f"{head}the first-order proof does not close: {proof.detail}"
+
+
+def lattice_mechanism(n: int, pattern: int, drive: Drive = "symmetric") -> Mechanism:
+    """The n-lattice as a generic :class:`~origami_sim.pattern.Mechanism` on the branch of
+    ``pattern`` (with its first-order state near flat, :func:`near_flat_state`, which the path
+    follower starts from). Here, not on the lattice: the lattice's own module stays below the
+    kinematics that reads it (no import circle)."""
+    lat = lattice(n)
+    return Mechanism(
+        pattern=lat.crease_pattern,
+        conditions=lat.boundary_conditions(),
+        drives=lat.drives(),
+        coupled=check_drive(drive) == "symmetric",
+        mv=lat.mv_assignment(pattern),
+        near_flat=partial(near_flat_state, n, check_pattern(n, pattern)),
+    )

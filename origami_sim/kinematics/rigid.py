@@ -47,7 +47,7 @@ hole and are refused (:func:`rigid_sheet` says so).
   sparse normal equations, SuperLU). t = 1 is the target.
 * The range ends at the target, where a crease reaches the plates' fold limit, where two plates
   that share only a vertex meet (the exact sector test of
-  :func:`~origami_sim.kinematics.interference.vertex_pair_hits`), where plates that share no
+  :func:`~origami_sim.kinematics.contact.vertex_pair_hits`), where plates that share no
   vertex meet (:func:`distant_intersections`, on sheets of up to DISTANT_MAX_PLATES plates),
   at a lock where the drive cannot advance (the Jacobian of the followers turns singular),
   or where an assigned crease returns to flat (past it the sheet would fold that crease
@@ -71,7 +71,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.interference import (
+from origami_sim.kinematics.contact import (
     DEFAULT_FOLD_LIMIT,
     VertexPairs,
     triangles_intersect,
@@ -771,7 +771,7 @@ def _triangles(
 def distant_intersections(rs: RigidSheet, rho: Array) -> NDArray[np.intp]:
     """(k, 2) plate pairs that share no vertex and touch or intersect at ``rho`` (mid-planes):
     a k-d tree on the triangles' centres finds the candidates, the separating-axis test of
-    :func:`~origami_sim.kinematics.interference.triangles_intersect` decides."""
+    :func:`~origami_sim.kinematics.contact.triangles_intersect` decides."""
     from scipy.spatial import cKDTree
 
     tri, plate, near = _triangles(rs)
