@@ -152,8 +152,8 @@ def _outputs(
     }
     strain_figure(
         stage / "final.png", run.nodes[-1], cm.bh.tris, run.vertex_strain[-1],
-        title=f"{sheet.title or 'crease pattern'} at fold percent {run.percent[-1]:.2f} "
-        f"(MuJoCo; strain: the loops' opening, the triangles are rigid)",
+        title=f"{sheet.title or 'crease pattern'}, compliant panels in MuJoCo at fold percent "
+        f"{run.percent[-1]:.2f}",
     )  # fmt: skip
     (stage / "model.xml").write_text(cm.xml)
     export.write_angles_csv(
