@@ -12,8 +12,8 @@ Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, `
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
 ``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
 strain) and ``fold.fold`` (a frame per fold percent with the
-simulated fold angles and ``origami_sim:vertices_strain``). Video and meshes are the rigid
-job's only, for now (``video`` in the summary says so).
+simulated fold angles and ``origami_sim:vertices_strain``), ``fold.mp4`` / ``fold.gif`` (the
+panels coloured by how far their facets bend). Meshes are the rigid job's only, for now.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +30,7 @@ import numpy as np
 from origami_sim.errors import OrigamiError
 from origami_sim.job import _num, _write_json_atomic, terminate_as_interrupt
 from origami_sim.outdir import OutputFolder, default_name
+from origami_sim.render import VideoSettings
 from origami_sim.sheet import Sheet
 
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
@@ -52,6 +53,8 @@ class CompliantJobOptions:
     density: float = 800.0  # [kg/m³]
     gravity: bool = False
     out: Path | None = None
+    video: bool = True
+    video_settings: VideoSettings = field(default_factory=VideoSettings)
     quiet: bool = False
     json: bool = False
     name: str = "sheet"
@@ -79,12 +82,15 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
             cm = cs.build_compliant(
                 model, cs.CompliantPhysics(density=opt.density, gravity=opt.gravity)
             )
-            run = cs.fold_compliant(cm, percents, stop_at_contact=True)
+            recorder = _recorder(opt, cm)
+            run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
+            if recorder is not None:
+                recorder.close()
             wall = time.perf_counter() - t0
             t1 = time.perf_counter()
             ref = bh.fold_static(bh.inextensible(model, MEMBRANE), run.percent, strict=False)
             ref_s = time.perf_counter() - t1
-            code, summary = _outputs(opt, cm, run, ref, folder, wall, ref_s)
+            code, summary = _outputs(opt, cm, run, ref, folder, wall, ref_s, recorder)
             folder.commit()
         except BaseException:
             folder.abort()
@@ -106,6 +112,36 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
     return code, summary
 
 
+def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
+    """A FrameRecorder captioned with the fold reached, the panels coloured by how far their
+    facets bend (0 .. 10°, viridis), or None without video."""
+    if not opt.video:
+        return None
+    from matplotlib import colormaps
+
+    from origami_sim.render import FrameRecorder
+
+    creases = cm.bh.creases
+    target = cm.bh.target[creases]
+    body_tri = {int(b): t for t, b in enumerate(cm.tri_body.tolist())}
+    tri_hinges: list[list[int]] = [[] for _ in range(len(cm.bh.tris))]
+    for h in np.nonzero(cm.bh.facet)[0].tolist():
+        for b in (int(cm.left_body[h]), int(cm.right_body[h])):
+            tri_hinges[body_tri[b]].append(h)
+    geom = np.array([int(np.nonzero(cm.model.geom_bodyid == b)[0][0]) for b in cm.tri_body])
+    cmap = colormaps["viridis"]
+    mv = np.abs(target) > 0
+
+    def label(model: Any, data: Any) -> str:
+        th = cm.fold_angles(data)
+        bend = np.array([np.abs(th[hs]).max() if hs else 0.0 for hs in tri_hinges])
+        model.geom_rgba[geom] = cmap(np.clip(np.degrees(bend) / 10.0, 0.0, 1.0))
+        p = float(th[creases][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
+        return f"fold {p:5.3f} of the targets, facets bent up to {np.degrees(bend.max()):4.1f}°"
+
+    return FrameRecorder(opt.video_settings, label=label)
+
+
 def _outputs(
     opt: CompliantJobOptions,
     cm: Any,
@@ -114,6 +150,7 @@ def _outputs(
     folder: OutputFolder,
     wall: float,
     ref_s: float,
+    recorder: Any,
 ) -> tuple[int, dict[str, Any]]:
     """Every output file, and the summary."""
     from origami_sim import export
@@ -173,6 +210,9 @@ def _outputs(
     for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
         frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
     export.write_fold(stage / "fold.fold", doc)
+    from origami_sim.job import encode_video
+
+    video_note, encode_s = encode_video(recorder, stage, opt.video_settings.fps, files)
     target = cm.bh.target[cm.bh.creases]
     mv = np.abs(target) > 0
     reached = float(run.fold[-1][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
@@ -218,10 +258,15 @@ def _outputs(
         "dof": None,
         "rigidly_foldable": opt.rigidly_foldable,
         "drive_source": "fold percent x targets (every crease)",
-        "video": "not rendered for compliant panels yet",
+        "video": video_note,
         "frames_off_branch": off,
         "real_time_factor": float(run.time[-1]) / wall if wall > 0 else None,
-        "timing_s": {"simulate": wall, "reference": ref_s},
+        "timing_s": {
+            "simulate": wall - (recorder.render_s if recorder else 0.0),
+            "render": recorder.render_s if recorder else 0.0,
+            "encode": encode_s,
+            "reference": ref_s,
+        },
         "out": str(folder.out),
         "files": {k: str(folder.out / v) for k, v in files.items()},
     }

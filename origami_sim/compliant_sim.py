@@ -28,6 +28,7 @@ bifurcation is treated as there: the sheet starts from the same nudged flat stat
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
@@ -249,10 +250,25 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
             )  # fmt: skip
             eq.data[0:3] = (X[v] - cen[tl]).tolist()
     _excludes(spec, tris)
+    _scene(spec, X, thick)
     m = spec.compile()
     cm = _finish(model, m, tris, cen, joint_hinge, loops, tri_of_side, phys)
     cm.xml = spec.to_xml()
     return cm
+
+
+def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
+    """The rigid models' scene (floor, light, the overview / top / side cameras fitted to the
+    sheet), for video."""
+    from origami_sim.mjcf import Physical, _add_assets, _add_scene
+
+    _add_assets(spec)
+    # _add_scene reads positions in plate sides x side: metres here, side 1.
+    # The cameras fit everything the sheet can reach: the flat sheet lifted and lowered by its
+    # own size (a folded sheet stands up from its held triangle).
+    size = float(np.ptp(X, axis=0).max())
+    reach = np.stack([X + [0.0, 0.0, 0.6 * size], X - [0.0, 0.0, 0.6 * size]])
+    _add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
 
 
 def _depth(parent: IntArray, t: int) -> int:
@@ -379,6 +395,7 @@ def settle(
     max_time: float = 2.0,
     vel_tol: float = 1e-5,
     ramp: tuple[float, float, float] | None = None,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
 ) -> tuple[bool, int]:
     """Step until every joint is slower than ``vel_tol`` [rad/s] (after at least 20 steps and
     the ramp) or ``max_time`` [s] of simulated time: (settled, steps). ``ramp`` = (from, to,
@@ -392,6 +409,8 @@ def settle(
             cm.set_percent(ramp[0] + (ramp[1] - ramp[0]) * k / n_ramp)
         cm.apply_loop_springs(data)
         mujoco.mj_step(m, data)
+        if on_sample is not None:
+            on_sample(m, data)
         if not np.isfinite(data.qpos).all():
             raise OrigamiError(f"the compliant simulation diverged after {k} steps")
         if k >= max(20, n_ramp) and k % 10 == 0 and float(np.abs(data.qvel).max()) < vel_tol:
@@ -405,6 +424,7 @@ def fold_compliant(
     max_time: float = 2.0,
     rate: float = 1.0,
     stop_at_contact: bool = False,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
 ) -> CompliantRun:
     """Fold percent by percent from the nudged flat state: the first percent is set at once
     (as the reference's first step; keep it small), later ones are ramped to at ``rate``
@@ -424,7 +444,7 @@ def fold_compliant(
             cm.set_percent(p)
         ramp = None if last is None else (last, p, abs(p - last) / rate)
         try:
-            ok, steps = settle(cm, data, max_time, ramp=ramp)
+            ok, steps = settle(cm, data, max_time, ramp=ramp, on_sample=on_sample)
         except OrigamiError as e:
             reason, detail = "diverged", str(e)
             break
