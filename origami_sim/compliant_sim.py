@@ -267,7 +267,8 @@ def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
     # The cameras fit everything the sheet can reach: the flat sheet lifted and lowered by its
     # own size (a folded sheet stands up from its held triangle).
     size = float(np.ptp(X, axis=0).max())
-    reach = np.stack([X + [0.0, 0.0, 0.6 * size], X - [0.0, 0.0, 0.6 * size]])
+    lift = np.array([0.0, 0.0, 0.6 * size])
+    reach = np.stack([X + lift, X - lift])
     _add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
 
 
