@@ -123,7 +123,8 @@ def test_interrupt_keeps_finished_rows_and_resume_does_the_rest(tmp_path: Path) 
     with pytest.raises(OrigamiError, match="--resume"):
         run_sweep(spec, out, stream=None)
     rows = run_sweep(spec, out, resume=True, stream=None)
-    assert len(rows) == 4 and all(r["status"] == "passed" for r in rows)
+    assert len(rows) == 4, rows
+    assert all(r["status"] == "passed" for r in rows), [(r["status"], r["reason"]) for r in rows]
     again = _rows(out)
     # The finished point was not run again: its row (wall time included) is unchanged.
     assert [r for r in again if r["key"] == first[0]["key"]] == first
