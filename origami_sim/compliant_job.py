@@ -32,6 +32,7 @@ from origami_sim.job import _num, _write_json_atomic, terminate_as_interrupt
 from origami_sim.outdir import OutputFolder, default_name
 from origami_sim.render import VideoSettings
 from origami_sim.sheet import Sheet
+from origami_sim.summary import complete
 
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
 COMPLIANT_CHECK_TOL = math.radians(0.5)
@@ -275,5 +276,6 @@ def _outputs(
             "This run completed but FAILED:\n" + "".join(f"- {f}\n" for f in failures)
         )
         summary["files"]["failed"] = str(folder.out / "FAILED.txt")
+    summary = complete(summary, sheet.title or opt.name, panels="compliant")
     _write_json_atomic(stage / "summary.json", summary)
     return (1 if failures else 0), summary

@@ -28,6 +28,7 @@ import numpy as np
 from origami_sim.errors import OrigamiError
 from origami_sim.outdir import OutputFolder, default_name
 from origami_sim.render import VideoSettings
+from origami_sim.summary import complete
 from origami_sim.trilattice import THETA_FLAT, Drive, check_drive, check_pattern
 
 #: The run starts this folded (description.HOME_FOLD): targets must lie at or below it.
@@ -348,6 +349,7 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         )
         summary["files"]["failed"] = str(folder.out / "FAILED.txt")
     summary["timing_s"]["total"] = time.perf_counter() - t_all
+    summary = complete(summary, f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}")
     _write_json_atomic(folder.stage / "summary.json", summary)
     summary["_res"] = res
     return (1 if failures else 0), summary

@@ -33,6 +33,7 @@ from origami_sim.job import (
 from origami_sim.outdir import OutputFolder, default_name
 from origami_sim.render import VideoSettings
 from origami_sim.sheet import Sheet
+from origami_sim.summary import complete
 
 
 @dataclass
@@ -176,6 +177,7 @@ def _run(
         )
         summary["files"]["failed"] = str(folder.out / "FAILED.txt")
     summary["timing_s"]["total"] = time.perf_counter() - t_all
+    summary = complete(summary, opt.sheet.title or opt.name)
     _write_json_atomic(stage / "summary.json", summary)
     return (1 if failures else 0), summary, res
 

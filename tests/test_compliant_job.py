@@ -106,3 +106,30 @@ def test_bad_compliant_input_is_one_line_and_writes_nothing(
     err = capsys.readouterr().err
     assert needle in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def test_every_run_writes_one_summary_schema(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The lattice, a rigid crease pattern and compliant panels: the same keys, in the same
+    order (origami_sim.summary.KEYS), null where a key does not apply."""
+    from origami_sim.summary import KEYS
+
+    runs = {
+        "lattice": ["--plates", "4", "--duration", "0.5"],
+        "miura": ["--miura", "2x2"],
+        "compliant": ["--miura", "2x2", "--panels", "compliant", "--fold-percent", "0.3",
+                      "--fold-steps", "3"],
+    }  # fmt: skip
+    keys = {}
+    for name, args in runs.items():
+        assert main(["simulate", *args, "--no-video", "--json", "--out", str(tmp_path / name)]) == 0
+        s = _summary(capsys)
+        assert list(s)[: len(KEYS)] == list(KEYS), name
+        on_disk = json.loads((tmp_path / name / "summary.json").read_text())
+        assert list(on_disk) == list(s)
+        keys[name] = set(s)
+    assert keys["lattice"] == keys["miura"] == set(KEYS)
+    lat = json.loads((tmp_path / "lattice" / "summary.json").read_text())
+    assert lat["panels"] == "rigid" and lat["fold_start"] is None and lat["n"] == 2
+    assert lat["label"] == "4-plate lattice, pattern 0"
