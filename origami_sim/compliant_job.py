@@ -19,7 +19,6 @@ panels coloured by how far their facets bend). Meshes are the rigid job's only, 
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,11 +27,10 @@ from typing import Any
 import numpy as np
 
 from origami_sim.errors import OrigamiError
-from origami_sim.job import _num, _write_json_atomic, terminate_as_interrupt
+from origami_sim.job import _num, in_output_folder, print_result, write_summary
 from origami_sim.outdir import OutputFolder, default_name
 from origami_sim.render import VideoSettings
 from origami_sim.sheet import Sheet
-from origami_sim.summary import complete
 
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
 COMPLIANT_CHECK_TOL = math.radians(0.5)
@@ -76,41 +74,34 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
         raise OrigamiError(f"--fold-steps must be in 1..1000, got {opt.steps}")
     model = bh.bar_and_hinge(opt.sheet, bh.Compliance(thickness=opt.thickness, side=opt.side))
     percents = np.linspace(opt.fold_end / opt.steps, opt.fold_end, opt.steps)
-    with terminate_as_interrupt():
-        folder = OutputFolder.claim(opt.out_dir())
-        try:
-            t0 = time.perf_counter()
-            cm = cs.build_compliant(
-                model, cs.CompliantPhysics(density=opt.density, gravity=opt.gravity)
-            )
-            recorder = _recorder(opt, cm)
-            run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
-            if recorder is not None:
-                recorder.close()
-            wall = time.perf_counter() - t0
-            t1 = time.perf_counter()
-            ref = bh.fold_static(bh.inextensible(model, MEMBRANE), run.percent, strict=False)
-            ref_s = time.perf_counter() - t1
-            code, summary = _outputs(opt, cm, run, ref, folder, wall, ref_s, recorder)
-            folder.commit()
-        except BaseException:
-            folder.abort()
-            raise
-    if opt.json:
-        import json
 
-        print(json.dumps(summary))
-    elif not opt.quiet:
-        print(
-            f"{summary['pattern']}: compliant panels, {summary['stop_reason']} at fold percent "
-            f"{summary['fold_end']:.3f} (reached {summary['fold_reached']:.3f}); max error "
-            f"{_num(summary['max_fold_angle_error_deg'])}° against the quasi-static reference; "
-            f"strain max {summary['max_strain']:.2e}, mean {summary['mean_strain']:.2e}; "
-            f"{summary['status']}; outputs in {summary['out']}/"
+    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+        t0 = time.perf_counter()
+        cm = cs.build_compliant(
+            model, cs.CompliantPhysics(density=opt.density, gravity=opt.gravity)
         )
-    for f in summary["failures"]:
-        print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
+        recorder = _recorder(opt, cm)
+        run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
+        if recorder is not None:
+            recorder.close()
+        wall = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        ref = bh.fold_static(bh.inextensible(model, MEMBRANE), run.percent, strict=False)
+        return _outputs(opt, cm, run, ref, folder, wall, time.perf_counter() - t1, recorder)
+
+    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
+    print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary))
     return code, summary
+
+
+def _report(s: dict[str, Any]) -> None:
+    print(
+        f"{s['label']}: compliant panels, {s['stop_reason']} at fold percent "
+        f"{s['fold_end']:.3f} (reached {s['fold_reached']:.3f}); max error "
+        f"{_num(s['max_fold_angle_error_deg'])}° against the quasi-static reference; "
+        f"strain max {s['max_strain']:.2e}, mean {s['mean_strain']:.2e}; "
+        f"{s['status']}; outputs in {s['out']}/"
+    )
 
 
 def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
@@ -271,11 +262,5 @@ def _outputs(
         "out": str(folder.out),
         "files": {k: str(folder.out / v) for k, v in files.items()},
     }
-    if failures:
-        (stage / "FAILED.txt").write_text(
-            "This run completed but FAILED:\n" + "".join(f"- {f}\n" for f in failures)
-        )
-        summary["files"]["failed"] = str(folder.out / "FAILED.txt")
-    summary = complete(summary, sheet.title or opt.name, panels="compliant")
-    _write_json_atomic(stage / "summary.json", summary)
+    summary = write_summary(folder, summary, sheet.title or opt.name, panels="compliant")
     return (1 if failures else 0), summary

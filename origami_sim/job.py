@@ -16,7 +16,7 @@ import math
 import signal
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -204,20 +204,48 @@ class Progress:
             self.open = False
 
 
-def run_job(opt: JobOptions) -> tuple[int, dict[str, Any]]:
-    """Run the job; returns (exit status, summary). Raises OrigamiError on bad input."""
-    opt.check()
+def in_output_folder(
+    out: Path,
+    body: Callable[[OutputFolder], tuple[int, dict[str, Any]]],
+    quiet: bool = False,
+    json_out: bool = False,
+) -> tuple[int, dict[str, Any]]:
+    """Every job's frame: claim ``out``, run ``body`` on it (it writes into the staging folder
+    and returns (exit status, summary)), rename it into place when complete, or leave nothing
+    on any exception or signal (SIGTERM and SIGHUP too)."""
     with terminate_as_interrupt():
-        folder = OutputFolder.claim(opt.out_dir())
+        folder = OutputFolder.claim(out)
         try:
-            if folder.swept and not opt.quiet and not opt.json:
+            if folder.swept and not quiet and not json_out:
                 names = ", ".join(p.name for p in folder.swept)
                 print(f"origami-sim: removed leftovers of dead runs: {names}", file=sys.stderr)
-            code, summary = _run(opt, folder)
+            result = body(folder)
             folder.commit()
         except BaseException:
             folder.abort()
             raise
+    return result
+
+
+def print_result(
+    summary: dict[str, Any], json_out: bool, report: Callable[[], None] | None
+) -> None:
+    """The summary as one JSON line, or ``report()`` for a person (None: quiet); then each
+    failure, always."""
+    if json_out:
+        print(json.dumps(summary))
+    elif report is not None:
+        report()
+    for f in summary["failures"]:
+        print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
+
+
+def run_job(opt: JobOptions) -> tuple[int, dict[str, Any]]:
+    """Run the job; returns (exit status, summary). Raises OrigamiError on bad input."""
+    opt.check()
+    code, summary = in_output_folder(
+        opt.out_dir(), lambda folder: _run(opt, folder), opt.quiet, opt.json
+    )
     _finish(opt, summary, code)
     return code, summary
 
@@ -343,16 +371,29 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
             "frames_off_branch": notes["violations"],
         }
     )
+    summary["timing_s"]["total"] = time.perf_counter() - t_all
+    summary = write_summary(
+        folder, summary, f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}"
+    )
+    summary["_res"] = res
+    return (1 if failures else 0), summary
+
+
+def write_summary(
+    folder: OutputFolder, summary: dict[str, Any], label: str, panels: str = "rigid"
+) -> dict[str, Any]:
+    """Every job's last write: ``FAILED.txt`` where the run failed (listed in ``files``), then
+    the summary completed to the one schema (:func:`origami_sim.summary.complete`) as
+    ``summary.json``; returns it."""
+    failures = summary["failures"]
     if failures:
         (folder.stage / "FAILED.txt").write_text(
             "This run completed but FAILED:\n" + "".join(f"- {f}\n" for f in failures)
         )
         summary["files"]["failed"] = str(folder.out / "FAILED.txt")
-    summary["timing_s"]["total"] = time.perf_counter() - t_all
-    summary = complete(summary, f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}")
+    summary = complete(summary, label, panels)
     _write_json_atomic(folder.stage / "summary.json", summary)
-    summary["_res"] = res
-    return (1 if failures else 0), summary
+    return summary
 
 
 def _write_json_atomic(path: Path, obj: Any) -> None:

@@ -26,14 +26,14 @@ from origami_sim.job import (
     PhysicalOptions,
     Progress,
     _num,
-    _write_json_atomic,
     encode_video,
-    terminate_as_interrupt,
+    in_output_folder,
+    print_result,
+    write_summary,
 )
 from origami_sim.outdir import OutputFolder, default_name
 from origami_sim.render import VideoSettings
 from origami_sim.sheet import Sheet
-from origami_sim.summary import complete
 
 
 @dataclass
@@ -64,22 +64,15 @@ def run_sheet_job(opt: SheetJobOptions) -> tuple[int, dict[str, Any]]:
     if opt.duration is not None and not (math.isfinite(opt.duration) and opt.duration > 0):
         raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
     mech = SheetMechanism.build(opt.sheet, phys.fold_limit, opt.drive_creases)
-    with terminate_as_interrupt():
-        folder = OutputFolder.claim(opt.out_dir())
-        try:
-            code, summary, res = _run(opt, mech, phys, folder)
-            folder.commit()
-        except BaseException:
-            folder.abort()
-            raise
-    if opt.json:
-        import json
+    out: list[Any] = []
 
-        print(json.dumps(summary))
-    elif not opt.quiet:
-        _report(summary, res)
-    for f in summary["failures"]:
-        print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
+    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+        code, summary, res = _run(opt, mech, phys, folder)
+        out.append(res)
+        return code, summary
+
+    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
+    print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary, out[0]))
     return code, summary
 
 
@@ -147,7 +140,6 @@ def _run(
             else "cross-check failed: no branch state to compare with"
         )
     files, notes = _write_outputs(opt, mech, phys, res, recorder, folder.stage)
-    stage = folder.stage
     encode, video_note, off, t0 = notes["encode"], notes["video"], notes["off"], notes["t0"]
     summary.update(
         {
@@ -171,14 +163,8 @@ def _run(
             "files": {key: str(folder.out / v) for key, v in files.items()},
         }
     )
-    if failures:
-        (stage / "FAILED.txt").write_text(
-            "This run completed but FAILED:\n" + "".join(f"- {f}\n" for f in failures)
-        )
-        summary["files"]["failed"] = str(folder.out / "FAILED.txt")
     summary["timing_s"]["total"] = time.perf_counter() - t_all
-    summary = complete(summary, opt.sheet.title or opt.name)
-    _write_json_atomic(stage / "summary.json", summary)
+    summary = write_summary(folder, summary, opt.sheet.title or opt.name)
     return (1 if failures else 0), summary, res
 
 
