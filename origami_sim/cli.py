@@ -754,6 +754,20 @@ def cmd_pattern(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sheet_run(folder: Path) -> bool:
+    """Whether a run folder is a crease pattern's (its summary has no lattice n)."""
+    try:
+        s = json.loads((folder / "summary.json").read_text())
+    except (OSError, ValueError) as e:
+        raise OrigamiError(f"{folder} is not a run folder of origami-sim simulate ({e})") from None
+    if s.get("panels") == "compliant":
+        raise OrigamiError(
+            f"{folder} is a run with compliant panels: the viewer plays rigid runs only (its "
+            "fold.mp4 and final.png show the fold)"
+        )
+    return s.get("n") is None
+
+
 def cmd_view(args: argparse.Namespace) -> int:
     import functools
     import time
@@ -766,6 +780,8 @@ def cmd_view(args: argparse.Namespace) -> int:
     if not (isinstance(args.port, int) and 1 <= args.port <= 65535):
         raise OrigamiError(f"--port must be in 1..65535, got {args.port}")
     sheet = sheet_from_args(args)
+    sheet_run: Path | None = None
+    pb: Any
     if sheet is not None:
         from origami_sim.folding import parse_drive_creases
         from origami_sim.viewer import SheetViewer
@@ -774,6 +790,17 @@ def cmd_view(args: argparse.Namespace) -> int:
         make: Any = functools.partial(
             SheetViewer, sheet, spec, host=args.host, port=args.port, fast_render=args.fast_render
         )
+        pb = None
+    elif args.run is not None and _sheet_run(Path(args.run)):
+        from origami_sim.read import read_pattern
+        from origami_sim.viewer import SheetViewer
+
+        # The run's fold.fold holds the pattern as read (frame 0) and the folded frames.
+        sheet_run = Path(args.run)
+        make = functools.partial(
+            SheetViewer, read_pattern(sheet_run / "fold.fold"), None, host=args.host,
+            port=args.port, fast_render=args.fast_render,
+        )  # fmt: skip
         pb = None
     else:
         if args.run is not None:
@@ -788,6 +815,8 @@ def cmd_view(args: argparse.Namespace) -> int:
         viewer = make()
     except OSError as e:
         raise OrigamiError(f"cannot serve on {args.host}:{args.port}: {e.strerror or e}") from None
+    if sheet_run is not None:
+        pb = viewer.run_playback(sheet_run, viewer.mech)
     if pb is not None:
         viewer.load_playback(pb)
     print(f"origami-sim view: {viewer.url}  (Ctrl-C to stop)", flush=True)

@@ -529,6 +529,35 @@ def _side(doc: dict[str, Any]) -> float:
     return min(lengths) if lengths else 1.0
 
 
+@dataclass(frozen=True, eq=False)
+class SheetPlayback:
+    """A crease-pattern run to play: per frame the time [s], plate poses R (k, P, 3, 3) and
+    t (k, P, 3) [file units], fold angles (k, C) and their error (k, C) [rad] (what the
+    viewer reads of a simulation result)."""
+
+    time: Array
+    poses_R: Array
+    poses_t: Array
+    fold: Array
+    error: Array
+
+
+def _fit_plates(rs: Any, X: Array) -> tuple[Array, Array]:
+    """Each rigid plate's pose (R (P, 3, 3), t (P, 3)) that best maps its flat vertices onto
+    their positions X (V, 3) (Kabsch: the rotation from the SVD of the cross-covariance)."""
+    P = rs.n_plates
+    R, t = np.zeros((P, 3, 3)), np.zeros((P, 3))
+    for p in range(P):
+        vs = rs.plate_vertices(p)
+        A, B = rs.vertices3[vs], X[vs]
+        ca, cb = A.mean(axis=0), B.mean(axis=0)
+        U, _, Vt = np.linalg.svd((A - ca).T @ (B - cb))
+        d = np.sign(np.linalg.det(Vt.T @ U.T))
+        R[p] = Vt.T @ np.diag([1.0, 1.0, d]) @ U.T
+        t[p] = cb - R[p] @ ca
+    return R, t
+
+
 @dataclass
 class SheetState:
     """What the crease-pattern viewer shows now (tests read it)."""
@@ -750,6 +779,40 @@ class SheetViewer(_PlaybackControls):
         res = simulate_sheet(self.mech)
         self.load_playback(res)
         return res
+
+    @staticmethod
+    def run_playback(folder: Path, mech: Any) -> SheetPlayback:
+        """A crease-pattern run folder of ``simulate --fold`` (its fold.fold frames: vertex
+        positions and the simulated fold angles) as a playback of ``mech``'s plates: each
+        plate's pose fitted to its vertices (Kabsch), the error against the path follower at
+        the frame's driving creases."""
+        from origami_sim.angles import angle_dist
+
+        try:
+            doc = json.loads((folder / "fold.fold").read_text())
+        except (OSError, ValueError) as e:
+            raise OrigamiError(
+                f"{folder} is not a run folder of origami-sim simulate ({e})"
+            ) from None
+        rs = mech.rigid
+        frames = doc.get("file_frames", [])
+        if not frames:
+            raise OrigamiError(f"{folder}/fold.fold has no folded frames to play")
+        Rs, ts, folds, errs, times = [], [], [], [], []
+        for k, f in enumerate(frames):
+            X = np.array(f["vertices_coords"], dtype=float)
+            R, t = _fit_plates(rs, X)
+            fold = np.radians(np.array(f["edges_foldAngle"], dtype=float)[rs.crease_edge])
+            ref = mech.reference(fold[mech.drive.creases])
+            err = angle_dist(fold, ref) if ref is not None else np.full(len(fold), np.nan)
+            title = str(f.get("frame_title", ""))
+            Rs.append(R)
+            ts.append(t)
+            folds.append(fold)
+            errs.append(err)
+            times.append(float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else k)
+        return SheetPlayback(np.array(times), np.array(Rs), np.array(ts), np.array(folds),
+                             np.array(errs))  # fmt: skip
 
     def load_playback(self, res: Any) -> None:
         with self.lock:

@@ -228,3 +228,31 @@ def test_fast_rendering_checkbox(viewer: object, page: object) -> None:
     assert _sheet_pixels(pg.screenshot()) > 3000  # type: ignore[attr-defined]
     pg.get_by_text("fast rendering").click()  # type: ignore[attr-defined]
     assert _wait(lambda: v.fast_render is False)  # type: ignore[attr-defined]
+
+
+def test_a_crease_pattern_run_folder_plays(tmp_path: Path) -> None:
+    """origami-sim view RUN on a Miura-ori run: the pattern read back from the run's fold.fold,
+    each frame's plates fitted to its vertices, the error against the path follower."""
+    import json
+
+    from origami_sim.cli import _sheet_run, main
+    from origami_sim.read import read_pattern
+    from origami_sim.viewer import SheetViewer
+
+    run = tmp_path / "run"
+    assert main(["simulate", "--miura", "3x2", "--no-video", "--quiet", "--out", str(run)]) == 0
+    assert _sheet_run(run)
+    v = SheetViewer(read_pattern(run / "fold.fold"), port=_free_port())
+    try:
+        pb = SheetViewer.run_playback(run, v.mech)
+        doc = json.loads((run / "fold.fold").read_text())
+        assert len(pb.time) == len(doc["file_frames"]) > 5
+        assert np.nanmax(pb.error) < np.radians(0.01)  # as the run's own cross-check
+        v.load_playback(pb)
+        last = len(pb.time) - 1
+        v.show_frame(last)
+        X = np.array(doc["file_frames"][last]["vertices_coords"]) / v.unit
+        assert v.state.mode == "playback"
+        assert np.abs(v.scene_vertices() / v.unit - X).max() < 1e-6
+    finally:
+        v.stop()
