@@ -215,3 +215,44 @@ def test_reset_options_target_and_bad_options(miura_file: Path) -> None:
     with pytest.raises(OrigamiError, match="fold parameter in"):
         env.reset(options={"target": 7.0})
     env.close()
+
+
+@unbounded
+def test_compact_on_a_crease_pattern() -> None:
+    """OrigamiCompact-v0 on a Miura-ori: Gymnasium's checker; folding at the full rate shrinks
+    the footprint, and once folded a step earns more than the flat sheet's 1/3 (on the way
+    the height grows first: holding flat is the local optimum a learner must leave); the
+    native vector env gives the single env's steps bit for bit."""
+    from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
+
+    env = gym.make("OrigamiCompact-v0", sheet=miura(3, 3))
+    assert isinstance(env.unwrapped, OrigamiSheetCompactEnv)
+    check_env(env.unwrapped, skip_render_check=True)
+    fold = np.sign(env.unwrapped.mech.drive.targets).astype(np.float32)  # type: ignore[attr-defined]
+    last = []
+    for a in (np.zeros_like(fold), fold):
+        env.reset(seed=0)
+        r, info = 0.0, {}
+        for _ in range(400):
+            _, r, term, _trunc, info = env.step(a)
+            assert 0.0 <= r <= 1.0 and not term
+        last.append(r)
+    assert info["footprint"] < 0.6
+    # Home is 2° folded: a little above flat. Measured: 0.325 holding, 0.471 folded.
+    assert last[0] == pytest.approx(1 / 3, abs=0.02) and last[1] > last[0] + 0.1
+    with pytest.raises(ValueError, match="valid: none"):
+        env.reset(options={"target": 0.5})
+    v = gym.make_vec(
+        "OrigamiCompact-v0", num_envs=2, vectorization_mode="vector_entry_point", sheet=miura(3, 3)
+    )
+    o, _ = v.reset(seed=[5, 6])
+    single = [gym.make("OrigamiCompact-v0", sheet=miura(3, 3)) for _ in range(2)]
+    s0 = [e.reset(seed=s)[0] for e, s in zip(single, (5, 6), strict=True)]
+    assert np.array_equal(o, np.stack(s0))
+    for _ in range(5):
+        o, r, _te, _tr, _ = v.step(np.stack([fold, -fold]))
+        outs = [e.step(a) for e, a in zip(single, (fold, -fold), strict=True)]
+        assert np.array_equal(o, np.stack([x[0] for x in outs]))
+        assert np.array_equal(r, np.array([x[1] for x in outs]))
+    env.close()
+    v.close()

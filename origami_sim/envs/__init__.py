@@ -6,7 +6,8 @@ Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim
   angle and hold it; with ``fold="x.fold"`` or ``sheet=Sheet`` any crease pattern
   (:class:`~origami_sim.envs.sheet.OrigamiSheetFoldEnv`);
 * ``OrigamiCompact-v0`` (:class:`~origami_sim.envs.compact.OrigamiCompactEnv`): with the free
-  drive, fold as compactly as possible without plates touching.
+  drive, fold as compactly as possible without plates touching; with ``fold=`` or ``sheet=``
+  any rigid crease pattern (:class:`~origami_sim.envs.sheet_compact.OrigamiSheetCompactEnv`).
 
 Both have a native vector version (:mod:`origami_sim.envs.vector`):
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
@@ -32,7 +33,7 @@ def register() -> None:
     if COMPACT_ID not in gym.registry:
         gym.register(
             id=COMPACT_ID,
-            entry_point="origami_sim.envs.compact:OrigamiCompactEnv",
+            entry_point="origami_sim.envs.compact:make_compact_env",
             vector_entry_point="origami_sim.envs.vector:make_compact_vector",
             max_episode_steps=500,
         )

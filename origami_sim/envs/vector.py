@@ -270,6 +270,10 @@ def make_compact_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
     """``vector_entry_point`` of OrigamiCompact-v0."""
     from origami_sim.envs.compact import OrigamiCompactEnv
 
+    if "fold" in kwargs or "sheet" in kwargs:
+        from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
+
+        return OrigamiVectorEnv(OrigamiSheetCompactEnv, num_envs, **kwargs)
     return OrigamiVectorEnv(OrigamiCompactEnv, num_envs, **kwargs)
 
 
