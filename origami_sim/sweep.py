@@ -64,6 +64,10 @@ PARAMETERS: dict[str, type] = {
     # A crease pattern instead of the lattice: a FOLD file, or a generated Miura-ori "CxR".
     "fold": str,
     "miura": str,
+    # A crease pattern's panels: rigid, compliant or auto (as simulate --panels), and the
+    # fold percent compliant panels fold to.
+    "panels": str,
+    "fold_percent": float,
 }
 #: Columns of results.csv after the parameters.
 RESULT_COLUMNS = [
@@ -78,6 +82,9 @@ RESULT_COLUMNS = [
     "max_fold_angle_error_deg",
     "max_branch_distance_deg",
     "max_loop_gap",
+    "panels",
+    "max_strain",
+    "fold_reached",
     "steps",
     "wall_s",
     "folder",
@@ -231,6 +238,8 @@ SHEET_PARAMETERS = (
     "gravity",
     "video",
     "seed",
+    "panels",
+    "fold_percent",
 )
 
 
@@ -258,6 +267,23 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
             + ", ".join(SHEET_PARAMETERS)
         )
     p.pop("seed", None)  # the pattern run starts at rest: the seed changes nothing
+    panels = str(p.pop("panels", "rigid"))
+    percent = p.pop("fold_percent", None)
+    if panels not in ("rigid", "compliant", "auto"):
+        raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
+    if panels == "auto":
+        from origami_sim.folding import SheetMechanism
+        from origami_sim.kinematics.rigid import NotRigidlyFoldable
+
+        try:
+            SheetMechanism.build(sheet)
+            panels = "rigid"
+        except NotRigidlyFoldable:
+            panels = "compliant"
+    if panels == "compliant":
+        return _run_compliant_point(sheet, p, percent, folder)
+    if percent is not None:
+        raise OrigamiError("fold_percent applies to compliant panels only (panels=compliant)")
     code, s = run_sheet_job(
         SheetJobOptions(
             sheet=sheet, out=Path(folder), quiet=True, video=bool(p.pop("video", False)), **p
@@ -270,6 +296,39 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
         "range_end_deg": None,
         "max_fold_angle_error_deg": s["max_fold_angle_error_deg"],
         "max_loop_gap": s["max_loop_gap"],
+        "panels": "rigid",
+        "steps": s["steps"],
+    }
+
+
+def _run_compliant_point(
+    sheet: Any, p: dict[str, Any], percent: float | None, folder: str
+) -> dict[str, Any]:
+    """One crease-pattern point with compliant panels: run_compliant_job (plate side,
+    thickness and density apply; the rigid servo and integrator options do not)."""
+    from origami_sim.compliant_job import CompliantJobOptions, run_compliant_job
+
+    takes = {"side", "thickness", "density", "gravity", "video"}
+    bad = [k for k in p if k not in takes]
+    if bad:
+        raise OrigamiError(
+            f"{', '.join(bad)} do not apply to compliant panels; they take "
+            + ", ".join(sorted(takes | {"fold_percent"}))
+        )
+    code, s = run_compliant_job(
+        CompliantJobOptions(
+            sheet=sheet, fold_end=1.0 if percent is None else float(percent), out=Path(folder),
+            quiet=True, video=bool(p.pop("video", False)), **p,
+        )
+    )  # fmt: skip
+    return {
+        "status": "passed" if code == 0 else "failed",
+        "reason": "; ".join(s["failures"]),
+        "stop_reason": s["stop_reason"],
+        "max_fold_angle_error_deg": s["max_fold_angle_error_deg"],
+        "panels": "compliant",
+        "max_strain": s["max_strain"],
+        "fold_reached": s["fold_reached"],
         "steps": s["steps"],
     }
 
@@ -298,6 +357,8 @@ def run_point(params: dict[str, Any], folder: str) -> dict[str, Any]:
             row.update(_run_sheet_point(p, folder))
             row["wall_s"] = time.perf_counter() - t0
             return row
+        if p.pop("panels", "rigid") != "rigid" or "fold_percent" in p:
+            raise OrigamiError("panels and fold_percent are a crease pattern's (fold or miura)")
         n = n_from_plates(p.pop("plates", 9), min_n=2)
         theta = p.pop("theta_end", None)
         opt = JobOptions(

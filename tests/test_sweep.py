@@ -267,3 +267,22 @@ def test_a_crease_pattern_point_takes_the_physics_options(tmp_path: Path) -> Non
         _, model, _ = compile_model(from_sheet(mech), phys)
         assert rows[hz]["kp"] == pytest.approx(float(model.actuator_gainprm[0, 0]), rel=1e-5)
     assert rows[20.0]["kp"] > 2 * rows[5.0]["kp"]
+
+
+def test_a_sweep_over_panels(tmp_path: Path) -> None:
+    """panels is a sweep parameter: rigid and compliant rows of one pattern in one table with
+    the same columns (strain and fold reached where they apply); a lattice point refuses it."""
+    out = tmp_path / "s"
+    code = main(["sweep", "--miura", "2x2", "--panels", "rigid,compliant", "--fold-percent", "0.3",
+                 "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
+    assert code == 0
+    rows = {r["panels"]: r for r in _rows(out)}
+    assert set(rows) == {"rigid", "compliant"}, rows
+    assert rows["rigid"]["status"] == "invalid" and "fold_percent" in rows["rigid"]["reason"]
+    c = rows["compliant"]
+    assert c["status"] == "passed" and float(c["max_strain"]) < 1e-5
+    assert 0.2 < float(c["fold_reached"]) < 0.4 and float(c["max_fold_angle_error_deg"]) < 0.1
+    from origami_sim.sweep import run_point
+
+    bad = run_point({"plates": 4, "panels": "compliant"}, str(tmp_path / "bad"))
+    assert bad["status"] == "invalid" and "crease pattern's" in bad["reason"]
