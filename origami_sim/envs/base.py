@@ -38,6 +38,33 @@ HEADLESS_HUMAN = (
 )
 
 
+def hull_area(points: Array) -> float:
+    """Area of the convex hull of 2-D points (Andrew's monotone chain, then the shoelace)."""
+    pts = sorted(set(map(tuple, np.round(points, 12).tolist())))
+    if len(pts) < 3:
+        return 0.0
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while (
+                len(out) >= 2
+                and (
+                    (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                    - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
+                )
+                <= 0
+            ):
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    hull = np.array(lower[:-1] + upper[:-1])
+    x, y = hull[:, 0], hull[:, 1]
+    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
 def contact_kinds(
     ncon: NDArray[np.int_], fold: Array, plates: Array, env: OrigamiBaseEnv
 ) -> list[str | None]:

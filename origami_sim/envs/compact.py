@@ -15,6 +15,7 @@ from origami_sim.envs.base import (
     BatchStep,
     OrigamiBaseEnv,
     finish_batch,
+    hull_area,
     info_row,
     object_column,
     reset_options,
@@ -24,33 +25,6 @@ from origami_sim.mjcf import Physical
 from origami_sim.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
-
-
-def hull_area(points: Array) -> float:
-    """Area of the convex hull of 2-D points (Andrew's monotone chain, then the shoelace)."""
-    pts = sorted(set(map(tuple, np.round(points, 12).tolist())))
-    if len(pts) < 3:
-        return 0.0
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while (
-                len(out) >= 2
-                and (
-                    (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
-                    - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
-                )
-                <= 0
-            ):
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    hull = np.array(lower[:-1] + upper[:-1])
-    x, y = hull[:, 0], hull[:, 1]
-    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 class OrigamiCompactEnv(OrigamiBaseEnv):

@@ -11,11 +11,11 @@ from numpy.typing import NDArray
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
+    hull_area,
     object_column,
     reset_options,
     shaped_reward,
 )
-from origami_sim.envs.compact import hull_area
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.kinematics import rigid
 
