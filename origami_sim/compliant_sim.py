@@ -195,6 +195,7 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
     tris = model.tris
     T = len(tris)
     parent, via, loops = _tree(model)
+    left, right = _sides(model)
     cen = X[tris].mean(axis=1)
     thick = model.thickness  # the prisms' thickness: the sheet's, for mass and contact [m]
     spec = mujoco.MjSpec()
@@ -224,10 +225,10 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
         if p == -1:
             continue
         h = int(via[t])
-        a, bb, c, _ = model.hinges[h].tolist()
+        a, bb = model.hinges[h, :2].tolist()
         e = X[bb] - X[a]
         e /= np.linalg.norm(e)
-        is_left = c in tris[t].tolist() and a in tris[t].tolist() and bb in tris[t].tolist()
+        is_left = int(left[h]) == t  # a left child rises about +ê (valley > 0)
         b.add_joint(
             name=names.crease_joint(f"h{h}"), type=mujoco.mjtJoint.mjJNT_HINGE,
             pos=(X[a] - cen[t]).tolist(), axis=(e if is_left else -e).tolist(),
@@ -235,13 +236,9 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
         )  # fmt: skip
         joint_hinge.append(h)
     solref = [phys.eq_solref_steps * phys.timestep, 1.0]
-    tri_of_side = {}
-    for t, tri in enumerate(tris.tolist()):
-        for u, v in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
-            tri_of_side[(u, v)] = t
     for h in loops.tolist():
         a, bb = model.hinges[h, :2].tolist()
-        tl, tr = tri_of_side[(a, bb)], tri_of_side[(bb, a)]
+        tl, tr = int(left[h]), int(right[h])
         for v in (a, bb):
             eq = spec.add_equality(
                 name=f"loop_h{h}_v{v}", type=mujoco.mjtEq.mjEQ_CONNECT,
@@ -252,7 +249,7 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
     _excludes(spec, tris)
     _scene(spec, X, thick)
     m = spec.compile()
-    cm = _finish(model, m, tris, cen, joint_hinge, loops, tri_of_side, phys)
+    cm = _finish(model, m, cen, joint_hinge, loops, (left, right), phys)
     cm.xml = spec.to_xml()
     return cm
 
@@ -293,24 +290,22 @@ def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:
 def _finish(
     model: bh.BarHinge,
     m: mujoco.MjModel,
-    tris: IntArray,
     cen: Array,
     joint_hinge: list[int],
     loops: IntArray,
-    tri_of_side: dict[tuple[int, int], int],
+    sides: tuple[IntArray, IntArray],
     phys: CompliantPhysics,
 ) -> CompliantModel:
     """Ids and local frames; each joint's damping and the time step from its stiffness and
     its own inertia (the mass matrix's diagonal in the flat state)."""
-    T = len(tris)
-    tri_body = np.array([m.body(names.body(f"t{t}")).id for t in range(T)], dtype=np.intp)
+    tris = model.tris
+    tri_body = np.array([m.body(names.body(f"t{t}")).id for t in range(len(tris))], dtype=np.intp)
     jh = np.array(joint_hinge, dtype=np.intp)
     jid = [m.joint(names.crease_joint(f"h{h}")).id for h in jh.tolist()]
     qadr = m.jnt_qposadr[jid].astype(np.intp)
     dadr = m.jnt_dofadr[jid].astype(np.intp)
     H = model.hinges
-    left = np.array([tri_of_side[(a, b)] for a, b in H[:, :2].tolist()], dtype=np.intp)
-    right = np.array([tri_of_side[(b, a)] for a, b in H[:, :2].tolist()], dtype=np.intp)
+    left, right = sides
     e = model.X0[H[:, 1]] - model.X0[H[:, 0]]
     axis = e / np.linalg.norm(e, axis=1, keepdims=True)
     node_tri = np.zeros(len(model.X0), dtype=np.intp)
