@@ -29,6 +29,7 @@ from origami_sim.errors import OrigamiError
 
 _STAGE = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)$")
 _LOCK = re.compile(r"^\.(?P<name>.+)\.lock$")
+_LOCK_TMP = re.compile(r"^\.(?P<name>.+)\.lock\.(?P<pid>\d+)\.tmp$")
 
 
 def default_name(prefix: str) -> str:
@@ -55,19 +56,37 @@ def sweep_stale(parent: Path) -> list[Path]:
     if not parent.is_dir():
         return removed
     for p in parent.iterdir():
-        m = _STAGE.match(p.name)
-        if m and p.is_dir() and not p.is_symlink() and not _alive(int(m["pid"])):
+        stage, half = _STAGE.match(p.name), _LOCK_TMP.match(p.name)
+        if stage and p.is_dir() and not p.is_symlink() and not _alive(int(stage["pid"])):
             shutil.rmtree(p, ignore_errors=True)
+            removed.append(p)
+        elif half and p.is_file() and not _alive(int(half["pid"])):  # a lock half made
+            p.unlink(missing_ok=True)
             removed.append(p)
         elif _LOCK.match(p.name) and p.is_file():
             try:
-                pid = int(p.read_text().strip() or "0")
+                text = p.read_text().strip()
+                pid = int(text) if text else 0
             except (OSError, ValueError):
                 continue
-            if not _alive(pid):
+            # An empty lock names no process: its writer died before writing (older
+            # versions created the lock before writing it; _create_lock never leaves one).
+            if pid <= 0 or not _alive(pid):
                 p.unlink(missing_ok=True)
                 removed.append(p)
     return removed
+
+
+def _create_lock(lock: Path) -> None:
+    """Create ``lock`` holding this process's PID, atomically: the PID is written to a file
+    of its own first and hard-linked into place (FileExistsError if the lock exists), so a
+    lock never exists empty, whenever its writer is killed."""
+    tmp = lock.with_name(f"{lock.name}.{os.getpid()}.tmp")
+    tmp.write_text(str(os.getpid()))
+    try:
+        os.link(tmp, lock)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 @dataclass
@@ -127,7 +146,7 @@ class OutputFolder:
         swept = sweep_stale(parent)
         lock = parent / f".{real.name}.lock"
         try:
-            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            _create_lock(lock)
         except FileExistsError:
             try:
                 pid = lock.read_text().strip()
@@ -141,8 +160,6 @@ class OutputFolder:
         except OSError as e:
             _remove_made(made)
             raise OrigamiError(f"{what} cannot be written: {e.strerror or e}") from None
-        with os.fdopen(fd, "w") as fh:
-            fh.write(str(os.getpid()))
         stage = parent / f".{real.name}.partial-{os.getpid()}"
         folder = OutputFolder(out, real, stage, lock, swept, made, replace_empty)
         try:

@@ -484,6 +484,30 @@ def test_stale_staging_of_dead_runs_is_swept(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["new"]
 
 
+def test_a_lock_left_empty_or_half_made_is_swept(tmp_path: Path) -> None:
+    """A writer killed between creating its lock and writing its PID (the sweep's interrupted
+    worker did this) left an empty lock that blocked the folder for good ("being written by
+    another run (pid )"); and one killed between writing its PID file and linking it leaves
+    that file. Both name no live process: the next claim sweeps them and goes ahead. The lock
+    itself is never empty now (written to a file of its own, then hard-linked)."""
+    from origami_sim.outdir import OutputFolder
+
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    (tmp_path / ".run.lock").write_text("")
+    (tmp_path / f".run.lock.{int(dead.stdout)}.tmp").write_text(dead.stdout)
+    folder = OutputFolder.claim(tmp_path / "run")
+    try:
+        assert {p.name for p in folder.swept} == {".run.lock", f".run.lock.{int(dead.stdout)}.tmp"}
+        assert folder.lock.read_text() == str(os.getpid())
+        assert not list(tmp_path.glob(".run.lock.*.tmp"))
+    finally:
+        folder.abort()
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
 def test_out_symlink_to_empty_folder(tmp_path: Path) -> None:
     real = tmp_path / "elsewhere" / "target"
     real.mkdir(parents=True)
