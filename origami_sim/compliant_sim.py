@@ -39,6 +39,7 @@ from origami_sim import names
 from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
+from origami_sim.mjcf import _depth
 from origami_sim.solids import polygon_solid
 
 Array = NDArray[np.float64]
@@ -91,8 +92,6 @@ class CompliantModel:
     axis_local: Array
     left_body: IntArray
     right_body: IntArray
-    node_tri: IntArray
-    node_local: Array
     xml: str = ""
     loop_rest: Array = field(default_factory=lambda: np.zeros(0))
 
@@ -112,12 +111,6 @@ class CompliantModel:
         n1, n2 = Rl[:, :, 2], Rr[:, :, 2]
         sin = np.einsum("hi,hi->h", np.cross(n2, n1), e)
         return np.asarray(np.arctan2(sin, np.einsum("hi,hi->h", n1, n2)))
-
-    def node_positions(self, data: mujoco.MjData) -> Array:
-        """(V, 3) node positions [m], each from one triangle that has it."""
-        b = self.tri_body[self.node_tri]
-        R = data.xmat.reshape(-1, 3, 3)[b]
-        return np.asarray(data.xpos[b] + np.einsum("vij,vj->vi", R, self.node_local))
 
     def apply_loop_springs(self, data: mujoco.MjData) -> None:
         """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
@@ -204,7 +197,7 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
     spec.option.timestep = phys.timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
-    order = np.argsort([_depth(parent, t) for t in range(T)], kind="stable")
+    order = np.argsort([_depth(parent.tolist(), t) for t in range(T)], kind="stable")
     bodies: dict[int, mujoco.MjsBody] = {}
     joint_hinge: list[int] = []
     for t in order.tolist():
@@ -249,7 +242,7 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
     _excludes(spec, tris)
     _scene(spec, X, thick)
     m = spec.compile()
-    cm = _finish(model, m, cen, joint_hinge, loops, (left, right), phys)
+    cm = _finish(model, m, joint_hinge, loops, (left, right), phys)
     cm.xml = spec.to_xml()
     return cm
 
@@ -269,13 +262,6 @@ def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
     _add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
 
 
-def _depth(parent: IntArray, t: int) -> int:
-    d = 0
-    while parent[t] >= 0:
-        t, d = int(parent[t]), d + 1
-    return d
-
-
 def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:
     """Triangles that share a vertex never collide (their prisms meet at the seams)."""
     at: dict[int, list[int]] = {}
@@ -290,7 +276,6 @@ def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:
 def _finish(
     model: bh.BarHinge,
     m: mujoco.MjModel,
-    cen: Array,
     joint_hinge: list[int],
     loops: IntArray,
     sides: tuple[IntArray, IntArray],
@@ -308,10 +293,6 @@ def _finish(
     left, right = sides
     e = model.X0[H[:, 1]] - model.X0[H[:, 0]]
     axis = e / np.linalg.norm(e, axis=1, keepdims=True)
-    node_tri = np.zeros(len(model.X0), dtype=np.intp)
-    for t, tri in enumerate(tris.tolist()):
-        node_tri[tri] = t
-    node_local = model.X0 - cen[node_tri]
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
     M = np.zeros((m.nv, m.nv))
@@ -340,8 +321,7 @@ def _finish(
     m.geom_solimp[:] = [0.99, 0.999, 0.1 * model.thickness, 0.5, 2.0]
     m.geom_margin[:] = 0.0
     cm = CompliantModel(
-        model, m, tri_body, jh, qadr, loops, axis, tri_body[left], tri_body[right], node_tri,
-        node_local,
+        model, m, tri_body, jh, qadr, loops, axis, tri_body[left], tri_body[right],
     )  # fmt: skip
     cm.set_percent(0.0)
     return cm
