@@ -35,9 +35,14 @@ from origami_sim.trilattice import (  # noqa: E402
 
 
 def _register_envs() -> None:
+    envs = sys.modules.get("origami_sim.envs")
+    if envs is not None and not hasattr(envs, "register"):
+        # gymnasium is being imported by origami_sim.envs itself (``import origami_sim.envs.sb3``
+        # first): that module registers the envs when it has finished loading.
+        return
     from origami_sim.envs import register
 
-    register()  # OrigamiFold-v0, OrigamiCompact-v0
+    register()  # OrigamiFold-v0, OrigamiCompact-v0, ...
 
 
 class _RegisterOnGymnasium(importlib.abc.MetaPathFinder):

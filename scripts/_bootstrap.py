@@ -31,8 +31,16 @@ def _run(*cmd: str | os.PathLike[str], quiet: bool = False) -> int:
     return p.returncode
 
 
+#: The PyTorch the ``rl`` extra is installed on where none is yet: on the machines this project
+#: is tested on, pip takes this release as a CPU build from the local disk (36 s, ~1 GB in the
+#: venv); a plain ``torch`` (which Stable-Baselines3 asks for) resolves the CUDA build, ~3 GB.
+TORCH = "torch==2.13.0"
+
+
 def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
-    """Create .venv if needed and install the project with ``extras``; return its python."""
+    """Create .venv if needed and install the project with ``extras``; return its python.
+
+    With the ``rl`` extra, :data:`TORCH` is installed first unless the venv has a torch."""
     if sys.version_info < (3, 11):  # noqa: UP036 - this file may run under any python
         sys.exit(f"origami_sim needs Python >= 3.11; this is {sys.version.split()[0]}")
     py = venv_python()
@@ -59,6 +67,9 @@ def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
         )
         if _run(py, "-m", "pip", "install", "-q", "--upgrade", "pip", quiet=quiet) != 0:
             sys.exit("pip upgrade failed")
+        if "rl" in extras.split(",") and _run(py, "-c", "import torch", quiet=True) != 0:
+            if _run(py, "-m", "pip", "install", "-q", TORCH, quiet=quiet) != 0:
+                sys.exit(f"installing {TORCH} (for the rl extra) failed")
         target = f".[{extras}]" if extras else "."
         if _run(py, "-m", "pip", "install", "-q", "-e", target, quiet=quiet) != 0:
             sys.exit("installing the project failed")

@@ -4,7 +4,7 @@
     python3 scripts/check.py -- -k cli  # extra arguments go to pytest
 
 Creates ``.venv`` beside the project (or reuses it), installs the package with its ``test``,
-``dev``, ``cluster`` and ``viewer`` extras, then runs ``ruff check``, ``ruff format
+``dev``, ``cluster``, ``viewer`` and ``rl`` extras, then runs ``ruff check``, ``ruff format
 --check``, ``mypy`` and ``pytest``. Exits non-zero if any of them fails. Needs only Python
 >= 3.11 with its ``venv`` module (on Debian and Ubuntu: the ``python3-venv`` package).
 """
@@ -26,8 +26,9 @@ def run(*cmd: str | os.PathLike[str], env: dict[str, str] | None = None) -> int:
 
 
 def main(argv: list[str]) -> int:
-    # cluster: Ray, for the sweep engine's test; viewer: viser, for the browser test.
-    py = ensure_env("test,dev,cluster,viewer")
+    # cluster: Ray, for the sweep engine's test; viewer: viser, for the browser test; rl:
+    # Stable-Baselines3 (on a CPU build of torch), for the SB3 adapter's and baselines' tests.
+    py = ensure_env("test,dev,cluster,viewer,rl")
     env = dict(os.environ)
     env.setdefault("MUJOCO_GL", "egl")  # headless rendering (Mesa's EGL)
     steps: list[tuple[str | os.PathLike[str], ...]] = [

@@ -243,6 +243,18 @@ def test_envs_register_when_gymnasium_is_imported_after() -> None:
     assert out.stdout.strip() == "True True"
 
 
+@pytest.mark.parametrize("module", ["origami_sim.envs", "origami_sim.envs.vector"])
+def test_envs_register_when_an_env_module_is_the_first_import(module: str) -> None:
+    # Importing an env module first makes origami_sim.envs import gymnasium half-loaded: the
+    # registration hook must not import from it then (it did: ImportError, circular import).
+    code = (
+        f"import {module}; import gymnasium as gym; "
+        "print('OrigamiFold-v0' in gym.registry, 'OrigamiCompact-v0' in gym.registry)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "True True"
+
+
 def _write_lattice_fold(n: int, pattern: int, thetas: np.ndarray, folder: Path) -> Path:
     """The n² lattice's FOLD export at drive angles ``thetas`` (its base plates included)."""
     from origami_sim.export import lattice_fold_document, write_fold

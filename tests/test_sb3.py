@@ -1,5 +1,5 @@
 """The Stable-Baselines3 adapter over the native vector env (runs where the rl extra is
-installed; CI installs it not: PyTorch is large)."""
+installed: scripts/check.py, and so CI, installs it on a CPU build of torch)."""
 
 import importlib.util
 import math

@@ -37,3 +37,8 @@ def register() -> None:
             vector_entry_point="origami_sim.envs.vector:make_compact_vector",
             max_episode_steps=500,
         )
+
+
+# Registered here too: importing this package first starts gymnasium's import, which cannot
+# register from within this half-loaded module.
+register()
