@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 from origami_sim.angles import wrap
 from origami_sim.kinematics.forward import forward
+from origami_sim.trilattice import lattice
 
 Array = NDArray[np.float64]
 
@@ -40,6 +41,24 @@ def error_at_gaps(n: int, pattern: int, gaps: Array, fold: Array) -> tuple[Array
     """
     st = forward(n, pattern, gaps, "free")
     return st.fold, wrap(fold - st.fold)
+
+
+def branch_distances(n: int, gaps: Array, fold: Array) -> Array:
+    """How far m measured states are from every folding pattern's branch, at the measured
+    gaps: (m, 2^(n-1)) max over creases of the wrapped fold-angle error [rad] (inf where a
+    branch has no state at those gaps). Which branch a sheet left flat on is the argmin; near
+    flat every branch is close (they all meet there), so read it with a depth.
+
+    Args: gaps (m, n-1) [rad], fold (m, C) [rad] in the lattice's crease order.
+    """
+    lat = lattice(n)
+    K, m = 1 << (n - 1), gaps.shape[0]
+    tents = np.stack([lat.tents(p) for p in range(K)])  # (K, R)
+    # One closed-form call for all K branches at all m states: rows p·m + i.
+    st = forward(n, 0, np.tile(gaps, (K, 1)), "free", tents=np.repeat(tents, m, axis=0))
+    err = np.abs(wrap(np.tile(fold, (K, 1)) - st.fold)).max(axis=1)
+    out = np.where(np.isfinite(err), err, np.inf)
+    return out.reshape(K, m).T
 
 
 def fit_gaps(

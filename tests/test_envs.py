@@ -13,7 +13,7 @@ from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.generators import miura
 
-IDS = ["OrigamiFold-v0", "OrigamiCompact-v0"]
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0"]
 # Fold-angle velocities are honestly unbounded; the checker warns about that.
 unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 
@@ -36,7 +36,7 @@ def test_check_env(env_id: str) -> None:
         e.close()
     env = gym.make(f"origami_sim:{env_id}")
     check_env(env.unwrapped, skip_render_check=True)
-    assert env.spec is not None and env.spec.max_episode_steps in (300, 500)
+    assert env.spec is not None and env.spec.max_episode_steps in (200, 300, 500)
     env.close()
 
 

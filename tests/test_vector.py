@@ -14,7 +14,7 @@ from origami_sim import OrigamiError
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.envs.vector import OrigamiVectorEnv
 
-IDS = ["OrigamiFold-v0", "OrigamiCompact-v0"]
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0"]
 
 
 @pytest.mark.parametrize("env_id", IDS)
@@ -39,8 +39,10 @@ def test_bit_identical_to_separate_envs(env_id: str, same_infos: Callable[..., N
     """Same seeds and actions as gym.make_vec(sync) over N separate envs: every observation,
     reward, termination and truncation equal bit for bit, across the time limit (so through
     truncation and the next-step autoreset too)."""
-    n, steps = 3, 330 if env_id == IDS[0] else 520
-    kw = {"analytic_info": False}
+    spec = gym.spec(env_id)
+    assert spec.max_episode_steps is not None
+    n, steps = 3, spec.max_episode_steps + 20
+    kw = {} if env_id == "OrigamiBranch-v0" else {"analytic_info": False}
     native = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     sync = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync", **kw)
     a_obs, _ = native.reset(seed=7)

@@ -9,7 +9,10 @@ Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim
   drive, fold as compactly as possible without plates touching; with ``fold=`` or ``sheet=``
   any rigid crease pattern (:class:`~origami_sim.envs.sheet_compact.OrigamiSheetCompactEnv`).
 
-Both have a native vector version (:mod:`origami_sim.envs.vector`):
+* ``OrigamiBranch-v0`` (:class:`~origami_sim.envs.branch.OrigamiBranchEnv`): from the flat
+  n² lattice, fold onto the target branch (one of 2^(n-1)) past a depth, with bias torques.
+
+Each has a native vector version (:mod:`origami_sim.envs.vector`):
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
 """
 
@@ -19,10 +22,11 @@ import gymnasium as gym
 
 FOLD_ID = "OrigamiFold-v0"
 COMPACT_ID = "OrigamiCompact-v0"
+BRANCH_ID = "OrigamiBranch-v0"
 
 
 def register() -> None:
-    """Register both environments (idempotent)."""
+    """Register the environments (idempotent)."""
     if FOLD_ID not in gym.registry:
         gym.register(
             id=FOLD_ID,
@@ -36,6 +40,13 @@ def register() -> None:
             entry_point="origami_sim.envs.compact:make_compact_env",
             vector_entry_point="origami_sim.envs.vector:make_compact_vector",
             max_episode_steps=500,
+        )
+    if BRANCH_ID not in gym.registry:
+        gym.register(
+            id=BRANCH_ID,
+            entry_point="origami_sim.envs.branch:OrigamiBranchEnv",
+            vector_entry_point="origami_sim.envs.vector:make_branch_vector",
+            max_episode_steps=200,
         )
 
 

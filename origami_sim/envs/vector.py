@@ -277,4 +277,11 @@ def make_compact_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
     return OrigamiVectorEnv(OrigamiCompactEnv, num_envs, **kwargs)
 
 
-__all__ = ["OrigamiVectorEnv", "make_compact_vector", "make_fold_vector"]
+def make_branch_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
+    """``vector_entry_point`` of OrigamiBranch-v0."""
+    from origami_sim.envs.branch import OrigamiBranchEnv
+
+    return OrigamiVectorEnv(OrigamiBranchEnv, num_envs, **kwargs)
+
+
+__all__ = ["OrigamiVectorEnv", "make_branch_vector", "make_compact_vector", "make_fold_vector"]

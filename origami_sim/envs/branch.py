@@ -1,0 +1,320 @@
+"""OrigamiBranch-v0: choose the folding branch at the flat state (the n² lattice)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.compare import branch_distances
+from origami_sim.envs.base import (
+    BatchMeasure,
+    BatchStep,
+    OrigamiBaseEnv,
+    finish_batch,
+    info_row,
+    object_column,
+    reset_options,
+    shaped_reward,
+)
+from origami_sim.errors import OrigamiError
+from origami_sim.mjcf import Physical
+from origami_sim.trilattice import THETA_FLAT, Drive, lattice, n_from_plates, pattern_count
+
+Array = NDArray[np.float64]
+
+#: Where the shallowest folding pattern's range ends [rad of drive θ], per n (n² plates): the
+#: branch whose plates meet first (measured by :func:`origami_sim.kinematics.interference.
+#: folding_range` over every pattern; tests/test_branch_env.py checks it for n <= 5).
+SHALLOWEST_END = {
+    2: math.radians(5.70),
+    3: math.radians(25.99),
+    4: math.radians(39.84),
+    5: math.radians(44.16),
+    6: math.radians(47.89),
+}
+#: Default success depth: the drive folded this far from flat [rad].
+DEFAULT_DEPTH = math.radians(10.0)
+#: On a branch: every crease within this of the branch's closed form at the measured gaps [rad].
+BRANCH_TOL = math.radians(1.0)
+#: The bias torque's default, in units of a plate's weight times its side (m̄·g·s).
+BIAS_WEIGHTS = 10.0
+
+
+class OrigamiBranchEnv(OrigamiBaseEnv):
+    """
+    ## Description
+    The flat n²-plate mechanism is a bifurcation point: 2^(n-1) folding patterns (branches)
+    leave it, one mountain/valley choice per row of rhombi (the paper's eq. (1), confirmed by
+    :func:`origami_sim.kinematics.branches.count_branches`). Driving the pivots alone does
+    not say which branch the sheet takes: at flat every branch is tangent to the others, and
+    what tips it is whatever acts first — gravity (from flat with no bias the nine-plate sheet
+    takes pattern 1 every time under -z gravity), the reset's velocity noise, or the agent's
+    bias torques. The agent must fold the sheet, from flat, onto the target branch given in
+    its observation, past a stated depth, and hold it there without plates touching.
+
+    The branch is judged by the kinematics, not by signs: the measured fold angles are
+    compared with every pattern's closed form at the measured pivot gaps, and the sheet is on
+    the target branch when that branch is the nearest and every crease is within 1° of it.
+
+    ## Action Space
+    `Box(-1, 1, (U + n - 1,), float32)`: U = 1 (symmetric drive) or n - 1 (free drive).
+
+    | Num | Action | Min | Max | Name (MJCF) | Unit |
+    |-----|--------|-----|-----|-------------|------|
+    | 0 .. U-1 | change of the drive target θ (free: pivot k's) | -1 | 1 | `drive` / `drive_<pivot>` | rad per max_rate·dt |
+    | U + r | bias torque on every long diagonal of rhombus row r (> 0 toward valley) | -1 | 1 | `crease_<a>-<b>` / `loop_<a>-<b>_*` | bias_torque |
+
+    The drive moves its servo target by `action · max_rate · dt` (0.3° per step by default).
+    A bias of `b` applies the couple `b · bias_torque` about each diagonal of its row (equal
+    and opposite on the diagonal's two plates, held over the control period), by default 10
+    plate weights times a plate side (0.049 N·m for 0.1 m plates). Out-of-range actions are
+    clipped; NaN or inf raise `ValueError`.
+
+    ## Observation Space
+    `Box(float64)` of size 2C + P + n - 1:
+
+    | Num | Observation | Min | Max | Unit |
+    |-----|-------------|-----|-----|------|
+    | 0 .. C-1 | fold angle of every crease (valley > 0) | -π | π | rad |
+    | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | rad/s |
+    | 2C .. 2C+P-1 | pivot gaps | 0 | π/3 | rad |
+    | 2C+P+r | target branch's long diagonals in row r: -1 mountain, +1 valley | -1 | 1 | 1 |
+
+    ## Rewards
+    `reward = depth · on_target · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty ·
+    contact`, with depth = clip((π/3 - θ̄) / depth_target, 0, 1) (θ̄ the mean gap) and
+    on_target 1 while the nearest branch is the target (else 0). A step earns [0, 1] until
+    plates touch, which ends the episode with the penalty. `info["is_success"]`: folded past
+    the depth, on the target branch within 1°, no contact. The episode does not end on
+    success: holding the branch keeps earning.
+
+    ## Starting State
+    Flat (every crease at 0, gaps at 60°, servo targets at 60°), joint velocities perturbed by
+    N(0, reset_noise_scale²) rad/s. The target branch is drawn uniformly from the 2^(n-1)
+    patterns at each reset unless `target` is given; `reset(options={"target": p})` sets one
+    episode's.
+
+    ## Episode End
+    Terminates when plates touch or the simulation diverges (as OrigamiFold-v0); truncated at
+    `max_episode_steps` (200 steps = 2 s).
+
+    ## Arguments
+    `gym.make("OrigamiBranch-v0", plates=9, drive="symmetric", target=None, depth=10°,
+    bias_torque=None, frame_skip=40, max_rate=0.5236, reset_noise_scale=1e-3,
+    ctrl_cost_weight=0.01, contact_penalty=1.0, render_mode=None, ...)`. `plates`: n² with
+    n = 2..6 (the shallowest branch of n = 7 ends 7.8° from flat, and every step compares
+    2^(n-1) branches). `depth` [rad]: in (0, the shallowest branch's range - 1°]: 10° by
+    default (n = 2: 3.3°). `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
+    harder (gravity then picks the branch for some targets).
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(
+        self,
+        plates: int = 9,
+        drive: Drive = "symmetric",
+        target: int | None = None,
+        depth: float | None = None,
+        bias_torque: float | None = None,
+        frame_skip: int = 40,
+        max_rate: float = math.radians(30.0),
+        reset_noise_scale: float = 1e-3,
+        ctrl_cost_weight: float = 0.01,
+        contact_penalty: float = 1.0,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera: str = "overview",
+        physical: Physical | None = None,
+    ) -> None:
+        n = n_from_plates(plates)
+        if n not in SHALLOWEST_END:
+            raise OrigamiError(
+                f"OrigamiBranch-v0 takes plates = n² with n in 2..6 (4, 9, 16, 25, 36), got "
+                f"{plates!r}"
+            )
+        super().__init__(
+            plates=plates,
+            pattern=0,
+            drive=drive,
+            frame_skip=frame_skip,
+            max_rate=max_rate,
+            reset_noise_scale=reset_noise_scale,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+            physical=physical,
+            analytic_info=False,  # replaced by the distance to the nearest branch
+        )
+        self.depth_target = self._checked_depth(depth)
+        self.n_branches = pattern_count(self.n)
+        self.fixed_target = None if target is None else self._checked_branch(target, "target")
+        self.target = 0 if self.fixed_target is None else self.fixed_target
+        self.ctrl_cost_weight = float(ctrl_cost_weight)
+        self.contact_penalty = float(contact_penalty)
+        self.bias_torque = self._checked_bias(bias_torque)
+        self._bias_setup()
+        U = self.model.nu
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (U + self.n - 1,), dtype=np.float32)
+        C, P = self.desc.pattern.n_creases, len(self.desc.pivots)
+        rows = self.n - 1
+        lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), -np.ones(rows)])
+        hi = np.concatenate(
+            [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), np.ones(rows)]
+        )
+        self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
+        self.observation_space = self.obs_box
+
+    # -- arguments ------------------------------------------------------------------------------
+
+    def _checked_depth(self, depth: Any) -> float:
+        most = THETA_FLAT - SHALLOWEST_END[self.n] - math.radians(1.0)
+        d = min(DEFAULT_DEPTH, most) if depth is None else _float(depth, "depth")
+        if not 0.0 < d <= most:
+            raise OrigamiError(
+                f"depth must be in (0, {math.degrees(most):.2f}°] of drive for n = {self.n} "
+                f"(the shallowest branch's range less 1°), got {depth!r} rad"
+            )
+        return d
+
+    def _checked_branch(self, p: Any, what: str) -> int:
+        if isinstance(p, bool) or not isinstance(p, int | np.integer) or not 0 <= p < self.n_branches:
+            raise OrigamiError(
+                f"{what} must be a folding pattern in 0..{self.n_branches - 1} for n = {self.n}, "
+                f"got {p!r}"
+            )
+        return int(p)
+
+    def _checked_bias(self, torque: Any) -> float:
+        if torque is None:
+            m = float(self.model.body_mass[self.probe.body_ids].mean())
+            g = float(np.linalg.norm(self.model.opt.gravity)) or 9.81
+            return BIAS_WEIGHTS * m * g * self.phys.side
+        t = _float(torque, "bias_torque")
+        if not t >= 0.0:
+            raise OrigamiError(f"bias_torque must be >= 0 [N·m], got {torque!r}")
+        return t
+
+    def _bias_setup(self) -> None:
+        """The long diagonals (every one; their rows) that the bias acts on."""
+        lat = lattice(self.n)
+        rh, diag = lat.crease_rhombus
+        self.bias_creases = np.nonzero(diag)[0]
+        self.bias_rows = lat.rhombus_row[rh[self.bias_creases]]
+
+    def target_signs(self, pattern: int | None = None) -> Array:
+        """(n-1,) the long diagonals' assignment per rhombus row: -1 mountain, +1 valley."""
+        p = self.target if pattern is None else pattern
+        return np.array([1.0 if (p >> r) & 1 else -1.0 for r in range(self.n - 1)])
+
+    # -- stepping -------------------------------------------------------------------------------
+
+    def _set_ctrl(self, action: NDArray[np.float64]) -> None:
+        """The drive part moves the servo targets; the bias part sets the diagonals' couples
+        about their current axes (in world coordinates, on their two plates' bodies)."""
+        U = self.model.nu
+        super()._set_ctrl(action[:U])
+        ids = self.probe.body_ids
+        P = self.probe.vertices(self.data.xpos[ids], self.data.xmat[ids])  # (F, 3, 3)
+        c = self.bias_creases
+        f1, f2 = self.probe.cf[c, 0], self.probe.cf[c, 1]
+        e = P[f1, self.probe.corner[c, 1]] - P[f1, self.probe.corner[c, 0]]
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        # The fold angle grows when the left plate turns about e relative to the right one
+        # (origami_sim.sim.Probe.measure): +t·e on the left and -t·e on the right is valley.
+        t = (self.bias_torque * action[U:][self.bias_rows])[:, None] * e
+        torque = np.zeros((self.model.nbody, 3))
+        np.add.at(torque, ids[f1], t)
+        np.add.at(torque, ids[f2], -t)
+        self.data.xfrc_applied[:, 3:] = torque
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        gym.Env.reset(self, seed=seed)
+        opts = reset_options(options, ("target",))
+        if "target" in opts:
+            self.target = self._checked_branch(opts["target"], "options['target']")
+        elif self.fixed_target is None:
+            self.target = int(self.np_random.integers(self.n_branches))
+        mujoco.mj_resetData(self.model, self.data)  # qpos0: the flat sheet
+        self.data.ctrl[:] = self.ctrl_hi
+        self.data.qvel[:] = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
+        mujoco.mj_forward(self.model, self.data)
+        self._diverged = None
+        meas = self.measure_batch([self])
+        out = self.complete_batch([self], np.zeros((1, self.action_space.shape[0])), meas)
+        return out.obs[0], info_row(out.info, 0)
+
+    @staticmethod
+    def complete_batch(
+        envs: list[OrigamiBranchEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        first = envs[0]
+        target = np.array([e.target for e in envs])
+        dist = branch_distances(first.n, meas.gaps, meas.fold)  # (m, K)
+        nearest = dist.argmin(axis=1)
+        to_target = dist[np.arange(len(envs)), target]
+        on_target = (nearest == target) & np.isfinite(to_target)
+        depth = np.clip((THETA_FLAT - meas.gaps.mean(axis=1)) / first.depth_target, 0.0, 1.0)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(depth * on_target, actions, first.ctrl_cost_weight, penalty)
+        ok = ~meas.touching & ~meas.failed
+        info = {
+            "drive_angles": meas.gaps,
+            "fold_angles": meas.fold,
+            "loop_gap": meas.loop,
+            "contact": meas.touching,
+            "analytic_error": dist.min(axis=1),
+            "diverged": object_column([e._diverged for e in envs]),
+            "target": target,
+            "branch": nearest,
+            "branch_distance": to_target,
+            "depth": depth,
+            "reward_branch": depth * on_target,
+            "reward_ctrl": ctrl,
+            "reward_contact": -penalty,
+            "is_success": (depth >= 1.0) & on_target & (to_target < BRANCH_TOL) & ok,
+            "failure": object_column(meas.failure),
+        }
+        signs = np.stack([e.target_signs() for e in envs])
+        obs = np.concatenate(
+            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, np.clip(meas.gaps, 0, THETA_FLAT), signs],
+            axis=1,
+        )
+        return finish_batch(obs, reward, meas, info, first.obs_box)
+
+
+def _float(v: Any, what: str) -> float:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        raise OrigamiError(f"{what} must be a number, got {v!r}") from None
+    if not math.isfinite(f):
+        raise OrigamiError(f"{what} must be finite, got {v!r}")
+    return f
+
+
+def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.float32]:
+    """The scripted controller of OrigamiBranch-v0 (what the kinematics says to do): the full
+    bias toward the target branch's diagonals, from the first step; the drive folds at the
+    full rate until the mean gap is 2° past the success depth, then holds it
+    (proportional, saturating at the rate limit)."""
+    U = env.model.nu
+    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    gaps = obs[2 * C : 2 * C + P]
+    signs = obs[2 * C + P :]
+    goal = THETA_FLAT - env.depth_target - math.radians(2.0)
+    step = env.max_rate * env.dt
+    # Symmetric drive: one servo on the mean gap; free drive: one per pivot.
+    now = gaps if U == P else np.full(U, gaps.mean())
+    drive = np.clip((goal - now) / step, -1.0, 1.0)
+    return np.concatenate([drive, signs]).astype(np.float32)

@@ -1,0 +1,115 @@
+"""OrigamiBranch-v0: the scripted controller chooses every branch from flat; zero, random and
+unbiased policies do not; the branch is judged by the kinematics; bad input is refused."""
+
+import math
+
+import numpy as np
+import pytest
+
+import origami_sim  # noqa: F401  (registers the envs)
+from origami_sim import OrigamiError
+from origami_sim.envs.branch import SHALLOWEST_END, OrigamiBranchEnv, scripted_branch_action
+from origami_sim.kinematics.interference import folding_range
+from origami_sim.trilattice import THETA_FLAT
+
+
+def _episode(env: OrigamiBranchEnv, target: int, seed: int, policy: str) -> dict:
+    obs, info = env.reset(seed=seed, options={"target": target})
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        if policy == "scripted":
+            a = scripted_branch_action(env, obs)
+        elif policy == "drive_only":  # the scripted drive, no bias: gravity chooses
+            a = scripted_branch_action(env, obs)
+            a[env.model.nu :] = 0.0
+        elif policy == "zero":
+            a = np.zeros(env.action_space.shape, np.float32)
+        else:
+            a = rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)
+        obs, _, term, _, info = env.step(a)
+        if term:
+            break
+    return info
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_scripted_controller_reaches_every_branch(n: int) -> None:
+    env = OrigamiBranchEnv(plates=n * n)
+    K = env.n_branches
+    seeds = 2 if n == 3 else 1
+    results = [_episode(env, p, 100 * p + s, "scripted") for p in range(K) for s in range(seeds)]
+    success = [bool(r["is_success"]) for r in results]
+    assert np.mean(success) >= 0.9, success
+    for r in results:
+        if r["is_success"]:
+            assert r["branch"] == r["target"] and not r["contact"]
+            assert r["branch_distance"] < math.radians(1.0) and r["depth"] == 1.0
+
+
+def test_zero_random_and_unbiased_policies_fail() -> None:
+    env = OrigamiBranchEnv(plates=9)
+    for policy in ("zero", "random"):
+        assert not any(_episode(env, p, p, policy)["is_success"] for p in range(4))
+    # Without a bias the drive alone folds the sheet onto one branch, whatever the target:
+    # gravity breaks the flat state's symmetry (pattern 1 for -z gravity).
+    reached = {int(_episode(env, p, p, "drive_only")["branch"]) for p in range(4)}
+    assert len(reached) == 1
+
+
+def test_flat_start_is_no_success_and_is_on_every_branch() -> None:
+    env = OrigamiBranchEnv(plates=16)
+    obs, info = env.reset(seed=0)
+    assert info["depth"] == 0.0 and not info["is_success"]
+    assert np.allclose(info["drive_angles"], THETA_FLAT)
+    C = env.desc.pattern.n_creases
+    assert np.abs(obs[:C]).max() < 1e-9  # flat
+    assert info["analytic_error"] < 1e-9  # every branch passes through flat
+    assert set(obs[-3:].tolist()) <= {-1.0, 1.0}
+    assert np.array_equal(obs[-3:], env.target_signs())
+
+
+def test_bias_toward_valley_folds_its_row_valley() -> None:
+    """The couple's sign: a valley bias on row 0 alone, drive held, folds row 0's diagonals
+    positive (FOLD: valley > 0), and a mountain bias negative."""
+    env = OrigamiBranchEnv(plates=9, reset_noise_scale=0.0)
+    for sign in (1.0, -1.0):
+        env.reset(seed=0)
+        a = np.zeros(env.action_space.shape, np.float32)
+        a[0], a[1] = -1.0, sign  # fold a little, bias row 0
+        for _ in range(15):
+            obs, *_ = env.step(a)
+        row0 = env.bias_creases[env.bias_rows == 0]
+        assert np.all(np.sign(obs[row0]) == sign)
+
+
+def test_shallowest_end_table() -> None:
+    for n in (2, 3, 4):
+        ends = [folding_range(n, p).end for p in range(2 ** (n - 1))]
+        assert math.degrees(max(ends)) == pytest.approx(math.degrees(SHALLOWEST_END[n]), abs=0.01)
+
+
+@pytest.mark.parametrize(
+    ("kw", "needle"),
+    [
+        ({"plates": 49}, "n in 2..6"),
+        ({"plates": 10}, "perfect square"),
+        ({"depth": -0.1}, "depth must be in"),
+        ({"depth": math.radians(40)}, "depth must be in"),
+        ({"depth": "deep"}, "depth must be a number"),
+        ({"target": 4}, "target must be a folding pattern in 0..3"),
+        ({"target": True}, "target must be a folding pattern"),
+        ({"bias_torque": -1.0}, "bias_torque must be >= 0"),
+        ({"bias_torque": math.inf}, "bias_torque must be finite"),
+    ],
+)
+def test_bad_arguments(kw: dict[str, object], needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        OrigamiBranchEnv(**kw)  # type: ignore[arg-type]
+
+
+def test_bad_reset_options() -> None:
+    env = OrigamiBranchEnv(plates=9)
+    with pytest.raises(OrigamiError, match=r"options\['target'\] must be a folding pattern"):
+        env.reset(options={"target": 7})
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(options={"branch": 1})
