@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from origami_sim import health, names
 from origami_sim.compare import error_at_gaps
 from origami_sim.description import ModelDescription, from_lattice
+from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import vertex_pair_hits
 from origami_sim.kinematics.interference import folding_range
@@ -250,15 +251,29 @@ def info_row(info: dict[str, NDArray[Any]], k: int) -> dict[str, Any]:
 
 
 def finish_batch(
-    obs: Array, reward: Array, meas: BatchMeasure, info: dict[str, NDArray[Any]], box: Any
+    obs: Array,
+    reward: Array,
+    meas: BatchMeasure,
+    info: dict[str, NDArray[Any]],
+    box: Any,
+    envs: list[Any],
 ) -> BatchStep:
     """Terminated on contact or failure; a failed env's observation made finite and in
-    ``box``'s bounds (its episode ends on it)."""
+    ``box``'s bounds (its episode ends on it); each env's observation noise added."""
     failed = meas.failed
     if failed.any():
         obs = obs.copy()
         obs[failed] = OrigamiBaseEnv.sanitize(obs[failed], box)
-    return BatchStep(obs, reward, meas.touching | failed, info)
+    return BatchStep(observed(envs, obs, box), reward, meas.touching | failed, info)
+
+
+def observed(envs: list[Any], obs: Array, box: Any) -> Array:
+    """(m, D) observations with each env's observation noise (``randomize``), kept in
+    ``box``; the same array where no env adds noise."""
+    if all(e.randomization.observation_noise <= 0 for e in envs):
+        return obs
+    noisy = np.stack([e._observe(o) for e, o in zip(envs, obs, strict=True)])
+    return np.asarray(np.clip(noisy, box.low, box.high), dtype=np.float64)
 
 
 class MujocoRendering:
@@ -327,7 +342,9 @@ class MujocoRendering:
             self._renderer = None
 
 
-class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]):
+class OrigamiBaseEnv(
+    RandomizedPhysics, MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]
+):
     """Common base of :class:`OrigamiFoldEnv` and :class:`OrigamiCompactEnv` (not registered)."""
 
     metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 100}  # noqa: RUF012
@@ -346,6 +363,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         camera: str = "overview",
         physical: Physical | None = None,
         analytic_info: bool = True,
+        randomize: Any = None,
     ) -> None:
         self.analytic_info = bool(analytic_info)
         self.n = n_from_plates(plates)
@@ -378,6 +396,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         )
         _, self.model, self.layout = compile_model(self.desc, self.phys)
         self.data = mujoco.MjData(self.model)
+        self._setup_randomization(randomize)
         self.probe = Probe(self.model, self.desc, self.layout, self.phys.side)
         self._home = self.model.key(names.HOME_KEY).id
         jnt = self.model.actuator_trnid[:, 0]
@@ -440,6 +459,10 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         return checked_action(action, self.action_space.shape)
 
     def _set_ctrl(self, action: NDArray[np.float64]) -> None:
+        """Apply an action (through the randomisation's noise and delay)."""
+        self._apply_action(self._actuation(action))
+
+    def _apply_action(self, action: NDArray[np.float64]) -> None:
         """Move the drive targets by at most max_rate·dt (clipped to the actuator range)."""
         ctrl = self.data.ctrl + action * self.max_rate * self.dt
         self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
@@ -510,6 +533,7 @@ class OrigamiBaseEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.fl
         }
 
     def _reset_sim(self) -> None:
+        self._randomize_physics()
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
         noise = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
         # Velocities only: perturbing positions would open the loops.

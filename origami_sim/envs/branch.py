@@ -133,6 +133,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         height: int = 480,
         camera: str = "overview",
         physical: Physical | None = None,
+        randomize: Any = None,
     ) -> None:
         n = n_from_plates(plates)
         if n not in SHALLOWEST_END:
@@ -153,6 +154,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             camera=camera,
             physical=physical,
             analytic_info=False,  # replaced by the distance to the nearest branch
+            randomize=randomize,
         )
         self.depth_target = self._checked_depth(depth)
         self.n_branches = pattern_count(self.n)
@@ -176,17 +178,21 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     # -- arguments ------------------------------------------------------------------------------
 
     def _checked_depth(self, depth: Any) -> float:
-        most = THETA_FLAT - SHALLOWEST_END[self.n] - math.radians(1.0)
+        most = THETA_FLAT - SHALLOWEST_END[self.n] - math.radians(3.0)
         d = min(DEFAULT_DEPTH, most) if depth is None else _float(depth, "depth")
         if not 0.0 < d <= most:
             raise OrigamiError(
                 f"depth must be in (0, {math.degrees(most):.2f}°] of drive for n = {self.n} "
-                f"(the shallowest branch's range less 1°), got {depth!r} rad"
+                f"(the shallowest branch's range less 3°), got {depth!r} rad"
             )
         return d
 
     def _checked_branch(self, p: Any, what: str) -> int:
-        if isinstance(p, bool) or not isinstance(p, int | np.integer) or not 0 <= p < self.n_branches:
+        if (
+            isinstance(p, bool)
+            or not isinstance(p, int | np.integer)
+            or not 0 <= p < self.n_branches
+        ):
             raise OrigamiError(
                 f"{what} must be a folding pattern in 0..{self.n_branches - 1} for n = {self.n}, "
                 f"got {p!r}"
@@ -217,11 +223,11 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
 
     # -- stepping -------------------------------------------------------------------------------
 
-    def _set_ctrl(self, action: NDArray[np.float64]) -> None:
+    def _apply_action(self, action: NDArray[np.float64]) -> None:
         """The drive part moves the servo targets; the bias part sets the diagonals' couples
         about their current axes (in world coordinates, on their two plates' bodies)."""
         U = self.model.nu
-        super()._set_ctrl(action[:U])
+        super()._apply_action(action[:U])
         ids = self.probe.body_ids
         P = self.probe.vertices(self.data.xpos[ids], self.data.xmat[ids])  # (F, 3, 3)
         c = self.bias_creases
@@ -245,13 +251,15 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             self.target = self._checked_branch(opts["target"], "options['target']")
         elif self.fixed_target is None:
             self.target = int(self.np_random.integers(self.n_branches))
+        self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)  # qpos0: the flat sheet
         self.data.ctrl[:] = self.ctrl_hi
         self.data.qvel[:] = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
         mujoco.mj_forward(self.model, self.data)
         self._diverged = None
         meas = self.measure_batch([self])
-        out = self.complete_batch([self], np.zeros((1, self.action_space.shape[0])), meas)
+        idle = np.zeros((1, self.model.nu + self.n - 1))
+        out = self.complete_batch([self], idle, meas)
         return out.obs[0], info_row(out.info, 0)
 
     @staticmethod
@@ -287,10 +295,15 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         }
         signs = np.stack([e.target_signs() for e in envs])
         obs = np.concatenate(
-            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, np.clip(meas.gaps, 0, THETA_FLAT), signs],
+            [
+                np.clip(meas.fold, -np.pi, np.pi),
+                meas.rates,
+                np.clip(meas.gaps, 0, THETA_FLAT),
+                signs,
+            ],
             axis=1,
         )
-        return finish_batch(obs, reward, meas, info, first.obs_box)
+        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 
 def _float(v: Any, what: str) -> float:
@@ -303,18 +316,40 @@ def _float(v: Any, what: str) -> float:
     return f
 
 
+#: The scripted controller reads a row's tent as decided past this mean diagonal fold [rad].
+DECIDED = math.radians(1.0)
+
+
 def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.float32]:
-    """The scripted controller of OrigamiBranch-v0 (what the kinematics says to do): the full
-    bias toward the target branch's diagonals, from the first step; the drive folds at the
-    full rate until the mean gap is 2° past the success depth, then holds it
-    (proportional, saturating at the rate limit)."""
+    """The scripted controller of OrigamiBranch-v0 (what the kinematics says to do).
+
+    The full bias toward the target's diagonals. The drive reads each row's tent from
+    the mean fold of its diagonals: while every row is decided (past 1°) the target's way it
+    folds to 1° past the success depth and holds there (proportional, a quarter of the
+    deadbeat gain, saturating at the rate limit); while a row is undecided it holds, letting the bias tent
+    the sheet; while a row has tented the wrong way it unfolds towards flat, the only state
+    through which branches connect, with every bias against its row's tent (gravity tents a
+    flat sheet within one control step:
+    0.6° in 10 ms for nine plates, so a delayed first action finds it on gravity's branch)."""
     U = env.model.nu
     C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
     gaps = obs[2 * C : 2 * C + P]
     signs = obs[2 * C + P :]
-    goal = THETA_FLAT - env.depth_target - math.radians(2.0)
-    step = env.max_rate * env.dt
-    # Symmetric drive: one servo on the mean gap; free drive: one per pivot.
-    now = gaps if U == P else np.full(U, gaps.mean())
-    drive = np.clip((goal - now) / step, -1.0, 1.0)
-    return np.concatenate([drive, signs]).astype(np.float32)
+    tent = np.zeros(env.n - 1)
+    np.add.at(tent, env.bias_rows, obs[env.bias_creases])
+    tent /= np.bincount(env.bias_rows, minlength=env.n - 1)
+    bias = signs
+    if np.any(tent * signs < -DECIDED):
+        # A wrong tent: back to flat, every row's bias against its tent (a bias along it
+        # and gravity together hold the sheet folded against the servo).
+        drive, bias = np.ones(U), -np.sign(tent)
+    elif np.any(np.abs(tent) < DECIDED):
+        drive = np.zeros(U)  # undecided: let the bias act
+    else:
+        goal = THETA_FLAT - env.depth_target - math.radians(1.0)
+        step = env.max_rate * env.dt
+        # Symmetric drive: one servo on the mean gap; free drive: one per pivot.
+        now = gaps if U == P else np.full(U, gaps.mean())
+        # A quarter of the deadbeat gain: stable with a few steps of actuation delay.
+        drive = np.clip(0.25 * (goal - now) / step, -1.0, 1.0)
+    return np.concatenate([drive, bias]).astype(np.float32)

@@ -18,6 +18,7 @@ from origami_sim.envs.base import (
     hull_area,
     info_row,
     object_column,
+    observed,
     reset_options,
     shaped_reward,
 )
@@ -102,6 +103,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         camera: str = "overview",
         physical: Physical | None = None,
         analytic_info: bool = True,
+        randomize: Any = None,
     ) -> None:
         super().__init__(
             plates=plates,
@@ -116,6 +118,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             camera=camera,
             physical=physical,
             analytic_info=analytic_info,
+            randomize=randomize,
         )
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
@@ -168,7 +171,8 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         area, height = self._shape_batch([self], meas)
         info = self._info_batch([self], meas)
         info.update(footprint=area, height=height)
-        return self._obs_batch(meas, area, height)[0], info_row(info, 0)
+        obs = observed([self], self._obs_batch(meas, area, height), self.obs_box)
+        return obs[0], info_row(info, 0)
 
     @staticmethod
     def complete_batch(
@@ -192,7 +196,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             failure=object_column(meas.failure),
         )
         obs = OrigamiCompactEnv._obs_batch(meas, area, height)
-        return finish_batch(obs, reward, meas, info, first.obs_box)
+        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 
 def make_compact_env(**kwargs: Any) -> gym.Env[Any, Any]:

@@ -21,6 +21,7 @@ from origami_sim.envs.base import (
     finish_batch,
     info_row,
     object_column,
+    observed,
     reach_limit,
     reset_options,
     shaped_reward,
@@ -122,6 +123,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         physical: Physical | None = None,
         analytic_info: bool = True,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
+        randomize: Any = None,
     ) -> None:
         super().__init__(
             plates=plates,
@@ -136,6 +138,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             camera=camera,
             physical=physical,
             analytic_info=analytic_info,
+            randomize=randomize,
         )
         self.fixed_target = None if target is None else self._checked_target(target, "target")
         self.time_limit = checked_time_limit(time_limit)
@@ -197,7 +200,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         meas = self.measure_batch([self])
         info = self._info_batch([self], meas)
         info["target"] = np.array([self.target])
-        return self._obs_batch([self], meas)[0], info_row(info, 0)
+        obs = observed([self], self._obs_batch([self], meas), self.obs_box)
+        return obs[0], info_row(info, 0)
 
     @staticmethod
     def complete_batch(
@@ -220,4 +224,4 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             failure=object_column(meas.failure),
         )
         obs = OrigamiFoldEnv._obs_batch(envs, meas)
-        return finish_batch(obs, reward, meas, info, first.obs_box)
+        return finish_batch(obs, reward, meas, info, first.obs_box, envs)

@@ -26,11 +26,13 @@ from origami_sim.envs.base import (
     checked_time_limit,
     info_row,
     object_column,
+    observed,
     reach_limit,
     reset_options,
     shaped_reward,
     touch_kinds,
 )
+from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
 from origami_sim.folding import SheetMechanism
 from origami_sim.kinematics import rigid
@@ -43,7 +45,9 @@ from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED
 Array = NDArray[np.float64]
 
 
-class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]):
+class OrigamiSheetFoldEnv(
+    RandomizedPhysics, MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]
+):
     """
     ## Description
     Any rigid crease pattern (a FOLD file, or a :class:`~origami_sim.sheet.Sheet` from the
@@ -128,6 +132,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         physical: Physical | None = None,
         analytic_info: bool = True,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
+        randomize: Any = None,
     ) -> None:
         if (fold is None) == (sheet is None):
             raise OrigamiError("give a crease pattern as fold=PATH or sheet=Sheet (one of them)")
@@ -149,6 +154,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         self.desc = from_sheet(self.mech)
         self.spec, self.model, self.layout = compile_model(self.desc, phys)
         self.data = mujoco.MjData(self.model)
+        self._setup_randomization(randomize)
         self.probe = SheetProbe(self.model, self.desc, self.layout, phys.side)
         self.frame_skip = frame_skip
         self.max_rate = float(max_rate)
@@ -274,6 +280,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
         opts = reset_options(options, ("target",))
+        self._randomize_physics()
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
         if self.reset_noise_scale > 0:
             self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
@@ -286,7 +293,8 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         self._last_ref = self.desc.home_fold
         self._diverged = None
         meas = self.measure_batch([self])
-        return self._obs_batch([self], meas)[0], info_row(self._info_batch([self], meas), 0)
+        obs = observed([self], self._obs_batch([self], meas), self.obs_box)
+        return obs[0], info_row(self._info_batch([self], meas), 0)
 
     # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
 
@@ -294,6 +302,9 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
         return checked_action(action, self.action_space.shape, flatten=True)
 
     def _set_ctrl(self, a: NDArray[np.float64]) -> None:
+        """Move the driving creases' servo targets (through the randomisation's noise and
+        delay) by at most max_rate·dt."""
+        a = self._actuation(a)
         ctrl = self.data.ctrl + a * self.max_rate * self.dt
         self.data.ctrl[:] = np.clip(ctrl, -np.pi, np.pi)
 
@@ -363,6 +374,7 @@ class OrigamiSheetFoldEnv(MujocoRendering, gym.Env[NDArray[np.float64], NDArray[
             failure=object_column(meas.failure),
         )
         obs = first._obs_batch(envs, meas)  # always finite and in bounds
+        obs = observed(envs, obs, first.obs_box)
         return BatchStep(obs, reward, meas.touching | meas.failed, info)
 
 

@@ -13,6 +13,7 @@ from origami_sim.envs.base import (
     BatchStep,
     hull_area,
     object_column,
+    observed,
     reset_options,
     shaped_reward,
 )
@@ -119,4 +120,5 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
             footprint=area, height=height, reward_compact=compact, reward_ctrl=ctrl,
             reward_contact=-penalty, failure=object_column(meas.failure),
         )  # fmt: skip
+        obs = observed(envs, obs, first.obs_box)
         return BatchStep(obs, reward, meas.touching | meas.failed, info)

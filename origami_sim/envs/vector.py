@@ -239,6 +239,7 @@ def _sibling(env: TaskEnv) -> TaskEnv:
     other._np_random_seed = None
     other._diverged = None
     other.metadata = dict(env.metadata)
+    other._fresh_copy()  # its own delay queue; its own model where the physics is randomised
     return other
 
 
