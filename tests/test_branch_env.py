@@ -8,7 +8,8 @@ import pytest
 
 import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
-from origami_sim.envs.branch import SHALLOWEST_END, OrigamiBranchEnv, scripted_branch_action
+from origami_sim.envs.branch import SHALLOWEST_END, OrigamiBranchEnv
+from origami_sim.envs.scripted import scripted_branch_action
 from origami_sim.kinematics.interference import folding_range
 from origami_sim.trilattice import THETA_FLAT
 

@@ -1,0 +1,120 @@
+"""Scripted controllers: the best each task's kinematics says to do, written by hand.
+
+They are the upper reference a learner must approach (``scripts/baselines.py`` evaluates
+them beside random, zero and learned policies). Each reads only the observation (and the
+env's documented constants: rates, depths, ranges), as a learned policy does.
+
+``scripted_policy(env)`` returns ``policy(obs) -> action`` for the env's task.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.envs.branch import OrigamiBranchEnv
+from origami_sim.envs.compact import OrigamiCompactEnv
+from origami_sim.envs.fold import OrigamiFoldEnv
+from origami_sim.envs.sheet import OrigamiSheetFoldEnv
+from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
+from origami_sim.errors import OrigamiError
+from origami_sim.trilattice import THETA_FLAT
+
+Array = NDArray[np.float64]
+Policy = Callable[[Array], NDArray[np.float32]]
+
+#: The branch controller reads a row's tent as decided past this mean diagonal fold [rad].
+DECIDED = math.radians(1.0)
+#: ... and as at flat while every gap is within this of flat [rad].
+NEAR_FLAT = math.radians(0.5)
+
+
+def scripted_policy(env: Any) -> Policy:
+    """The scripted controller of ``env``'s task (a Gymnasium env, wrapped or not)."""
+    e = env.unwrapped
+    if isinstance(e, OrigamiBranchEnv):
+        return lambda obs: scripted_branch_action(e, obs)
+    if isinstance(e, OrigamiCompactEnv):
+        return lambda obs: _compact_lattice(e, obs)
+    if isinstance(e, OrigamiFoldEnv):
+        return lambda obs: _fold_lattice(e, obs)
+    if isinstance(e, OrigamiSheetCompactEnv):
+        raise OrigamiError("OrigamiCompact-v0 on a crease pattern has no scripted controller")
+    if isinstance(e, OrigamiSheetFoldEnv):
+        return lambda obs: _fold_sheet(e, obs)
+    raise OrigamiError(f"no scripted controller for {type(e).__name__}")
+
+
+def _servo_step(goal: Array, now: Array, step: float, gain: float = 1.0) -> Array:
+    """Proportional on a servo target that moves at most ``step`` a control step: ``gain`` 1
+    is deadbeat (saturating at the rate limit)."""
+    return np.clip(gain * (goal - now) / step, -1.0, 1.0)
+
+
+def _fold_lattice(env: OrigamiFoldEnv, obs: Array) -> NDArray[np.float32]:
+    """OrigamiFold-v0: the mean measured gap to the target in the observation."""
+    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    gaps, target = obs[2 * C : 2 * C + P], obs[-1]
+    a = _servo_step(np.full(env.model.nu, target), np.full(env.model.nu, gaps.mean()), _step(env))
+    return a.astype(np.float32)
+
+
+def _compact_lattice(env: OrigamiCompactEnv, obs: Array) -> NDArray[np.float32]:
+    """OrigamiCompact-v0: every pivot to 1° short of the pattern's folding-range end (where
+    plates would meet), the most compact interference-free state on the branch."""
+    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    gaps = obs[2 * C : 2 * C + P]
+    goal = env.range.end + math.radians(1.0)
+    now = gaps if env.model.nu == P else np.full(env.model.nu, gaps.mean())
+    return _servo_step(np.full(env.model.nu, goal), now, _step(env)).astype(np.float32)
+
+
+def _fold_sheet(env: OrigamiSheetFoldEnv, obs: Array) -> NDArray[np.float32]:
+    """OrigamiFold-v0 on a crease pattern: each driving crease to its target (both in the
+    observation)."""
+    C, d = env.mech.rigid.n_creases, len(env.D)
+    now, target = obs[2 * C : 2 * C + d], obs[2 * C + d : 2 * C + 2 * d]
+    return _servo_step(target, now, _step(env)).astype(np.float32)
+
+
+def _step(env: Any) -> float:
+    return float(env.max_rate * env.dt)
+
+
+def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.float32]:
+    """The scripted controller of OrigamiBranch-v0 (what the kinematics says to do).
+
+    The full bias toward the target's diagonals. The drive reads each row's tent from
+    the mean fold of its diagonals: while every row is decided (past 1°) the target's way it
+    folds to 1° past the success depth and holds there (proportional, a quarter of the
+    deadbeat gain, saturating at the rate limit); while a row is undecided, or wrong at flat,
+    it holds, letting the bias tent the sheet; while a row has tented the wrong way folded, it
+    unfolds towards flat, the only state through which branches connect, with every bias
+    against its row's tent (gravity tents a flat sheet within one control step: 0.6° in 10 ms
+    for nine plates, so a delayed first action finds it on gravity's branch)."""
+    U = env.model.nu
+    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    gaps = obs[2 * C : 2 * C + P]
+    signs = obs[2 * C + P :]
+    tent = np.zeros(env.n - 1)
+    np.add.at(tent, env.bias_rows, obs[env.bias_creases])
+    tent /= np.bincount(env.bias_rows, minlength=env.n - 1)
+    bias = signs
+    folded = gaps.mean() < THETA_FLAT - NEAR_FLAT
+    if np.any(tent * signs < -DECIDED) and folded:
+        # A wrong tent: back to flat, every row's bias against its tent (a bias along it
+        # and gravity together hold the sheet folded against the servo).
+        drive, bias = np.ones(U), -np.sign(tent)
+    elif np.any(tent * signs < DECIDED):
+        drive = np.zeros(U)  # undecided, or wrong but at flat: let the bias act
+    else:
+        goal = np.full(U, THETA_FLAT - env.depth_target - math.radians(1.0))
+        # Symmetric drive: one servo on the mean gap; free drive: one per pivot.
+        now = gaps if U == P else np.full(U, gaps.mean())
+        # A quarter of the deadbeat gain: stable with a few steps of actuation delay.
+        drive = _servo_step(goal, now, _step(env), gain=0.25)
+    return np.concatenate([drive, bias]).astype(np.float32)
