@@ -1,0 +1,67 @@
+"""scripts/baselines.py on a tiny budget: the table, the raw results and the curves are
+written (into a temporary folder), --json prints one object, bad input exits 2."""
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parent.parent / "scripts" / "baselines.py"
+needs_sb3 = pytest.mark.skipif(
+    importlib.util.find_spec("stable_baselines3") is None,
+    reason="stable-baselines3 is not installed (pip install -e '.[rl]')",
+)
+
+
+def _run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, timeout=600
+    )
+
+
+@needs_sb3
+def test_tiny_budget_writes_the_table_and_curves(tmp_path: Path) -> None:
+    p = _run(
+        "--task", "OrigamiBranch-v0", "--task", "OrigamiFold-v0",
+        "--policy", "scripted", "--policy", "zero", "--policy", "ppo",
+        "--episodes", "2", "--timesteps", "300", "--seeds", "1", "--envs", "2",
+        "--out", str(tmp_path),
+    )  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    table = (tmp_path / "baselines.md").read_text()
+    for row in ("| OrigamiBranch-v0 | scripted |", "| OrigamiFold-v0 | ppo |"):
+        assert row in table
+    assert "python3 scripts/baselines.py --task OrigamiBranch-v0" in table
+    res = json.loads((tmp_path / "baselines.json").read_text())["results"]
+    assert res["OrigamiBranch-v0/scripted"]["success_rate"] == 1.0
+    assert res["OrigamiBranch-v0/zero"]["success_rate"] == 0.0
+    assert res["OrigamiFold-v0/ppo"]["runs"][0]["curve"]  # at least one rollout's episodes
+    png = (tmp_path / "img" / "baselines_curves.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(tmp_path.rglob(".*.tmp"))
+
+
+def test_json_prints_one_object() -> None:
+    p = _run("--task", "OrigamiFold-v0", "--policy", "scripted", "--episodes", "2", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert {"return_mean", "return_std", "success_rate", "episodes"} <= set(out)
+    assert out["episodes"] == 2 and out["success_rate"] == 1.0
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--episodes", "0"], "--episodes must be >= 1"),
+        (["--json"], "--json evaluates one task and one policy"),
+        (["--task", "OrigamiFly-v0"], "invalid choice: 'OrigamiFly-v0'"),
+        (["--policy", "dqn"], "invalid choice: 'dqn'"),
+    ],
+)
+def test_bad_input_exits_2(args: list[str], needle: str, tmp_path: Path) -> None:
+    p = _run(*args, "--out", str(tmp_path))
+    assert p.returncode == 2 and needle in p.stderr
+    assert not list(tmp_path.iterdir())
