@@ -59,7 +59,8 @@ def evaluate(task: str, policy: Any, episodes: int, seed: int = 0) -> dict[str, 
     rows = []
     for k in range(episodes):
         obs, _ = env.reset(seed=EVAL_SEED + k)
-        total, steps, done, info = 0.0, 0, False, {}
+        total, steps, done = 0.0, 0, False
+        info: dict[str, Any] = {}
         while not done:
             obs, r, term, trunc, info = env.step(act(obs))
             total, steps, done = total + float(r), steps + 1, term or trunc
@@ -137,7 +138,7 @@ def train(task: str, algo: str, seed: int, timesteps: int, envs: int) -> tuple[A
 
         def _on_rollout_end(self) -> None:
             rollout["s"] += time.perf_counter() - rollout["start"]
-            done = [e["r"] for e in self.model.ep_info_buffer]
+            done = [e["r"] for e in self.model.ep_info_buffer or ()]
             if done:
                 curve.append((self.num_timesteps, time.perf_counter() - t0, float(np.mean(done))))
 
