@@ -4,13 +4,13 @@
     python3 scripts/baselines.py --task OrigamiBranch-v0 --policy scripted --episodes 20 --json
 
 Every policy is evaluated on the same seeded episodes (seeds 1000, 1001, ...): the return
-(undiscounted, mean ± std over episodes), the task's measure (Fold, Branch: the success rate,
+(undiscounted, mean ± std over episodes), the task's measure (Fold, Branch, Shape: the success rate,
 ``info["is_success"]`` on the last step; Compact: the last step's compactness
 ``reward_compact``), episode length and how often episodes end in contact. PPO and SAC (from
 Stable-Baselines3, the ``rl`` extra) train on the native vector env (``--envs`` copies,
 physics in threads) for ``--timesteps`` steps per seed, ``--seeds`` seeds, and are evaluated
-deterministically; their learning curves (the mean return of the episodes that ended in each
-rollout, against env steps and wall-clock time) go to a PNG.
+deterministically; their learning curves (after each rollout, the mean return of the last 100
+training episodes, SB3's ``ep_rew_mean``, against env steps and wall-clock time) go to a PNG.
 
 Without ``--json`` it runs every task and policy and writes ``<out>/baselines.md`` (the table,
 the command, the budget and the throughput), ``<out>/baselines.json`` and
@@ -46,6 +46,7 @@ TASKS: dict[str, dict[str, Any]] = {
     "OrigamiFold-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiCompact-v0": {"kwargs": {"analytic_info": False}, "measure": "compactness"},
     "OrigamiBranch-v0": {"kwargs": {}, "measure": "success"},
+    "OrigamiShape-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
 }
 POLICIES = ("scripted", "random", "zero", "ppo", "sac")
 LEARNED = ("ppo", "sac")
@@ -207,7 +208,7 @@ def write_outputs(results: dict[str, dict[str, Any]], args: argparse.Namespace, 
         f"{args.episodes} seeded episodes (seeds {EVAL_SEED}..{EVAL_SEED + args.episodes - 1}); "
         f"learned policies: {args.seeds} training seeds × {args.timesteps} env steps on "
         f"{args.envs} native vector envs, evaluated deterministically, episodes pooled over "
-        "seeds. Measure: the success rate (Fold, Branch), the final compactness (Compact).",
+        "seeds. Measure: the success rate (Fold, Branch, Shape), the final compactness (Compact).",
         "",
         "| task | policy | return | measure | length | contact |",
         "|---|---|---|---|---|---|",

@@ -13,7 +13,7 @@ from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.generators import miura
 
-IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0"]
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"]
 # Fold-angle velocities are honestly unbounded; the checker warns about that.
 unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 

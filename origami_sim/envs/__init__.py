@@ -10,7 +10,9 @@ Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim
   any rigid crease pattern (:class:`~origami_sim.envs.sheet_compact.OrigamiSheetCompactEnv`).
 
 * ``OrigamiBranch-v0`` (:class:`~origami_sim.envs.branch.OrigamiBranchEnv`): from the flat
-  n² lattice, fold onto the target branch (one of 2^(n-1)) past a depth, with bias torques.
+  n² lattice, fold onto the target branch (one of 2^(n-1)) past a depth, with bias torques;
+* ``OrigamiShape-v0`` (:class:`~origami_sim.envs.shape.OrigamiShapeEnv`): coordinate the
+  lattice's n - 1 pivots to reach a target folded shape (vertex RMS after alignment).
 
 Each has a native vector version (:mod:`origami_sim.envs.vector`):
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
@@ -23,6 +25,7 @@ import gymnasium as gym
 FOLD_ID = "OrigamiFold-v0"
 COMPACT_ID = "OrigamiCompact-v0"
 BRANCH_ID = "OrigamiBranch-v0"
+SHAPE_ID = "OrigamiShape-v0"
 
 
 def register() -> None:
@@ -47,6 +50,13 @@ def register() -> None:
             entry_point="origami_sim.envs.branch:OrigamiBranchEnv",
             vector_entry_point="origami_sim.envs.vector:make_branch_vector",
             max_episode_steps=200,
+        )
+    if SHAPE_ID not in gym.registry:
+        gym.register(
+            id=SHAPE_ID,
+            entry_point="origami_sim.envs.shape:OrigamiShapeEnv",
+            vector_entry_point="origami_sim.envs.vector:make_shape_vector",
+            max_episode_steps=300,
         )
 
 

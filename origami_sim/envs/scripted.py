@@ -9,6 +9,7 @@ env's documented constants: rates, depths, ranges), as a learned policy does.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -16,9 +17,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.compare import fit_gaps
 from origami_sim.envs.branch import OrigamiBranchEnv
 from origami_sim.envs.compact import OrigamiCompactEnv
 from origami_sim.envs.fold import OrigamiFoldEnv
+from origami_sim.envs.shape import OrigamiShapeEnv
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
 from origami_sim.errors import OrigamiError
@@ -38,6 +41,8 @@ def scripted_policy(env: Any) -> Policy:
     e = env.unwrapped
     if isinstance(e, OrigamiBranchEnv):
         return lambda obs: scripted_branch_action(e, obs)
+    if isinstance(e, OrigamiShapeEnv):
+        return _ShapeController(e)
     if isinstance(e, OrigamiCompactEnv):
         return lambda obs: _compact_lattice(e, obs)
     if isinstance(e, OrigamiFoldEnv):
@@ -71,6 +76,44 @@ def _compact_lattice(env: OrigamiCompactEnv, obs: Array) -> NDArray[np.float32]:
     goal = env.range.end + math.radians(1.0)
     now = gaps if env.model.nu == P else np.full(env.model.nu, gaps.mean())
     return _servo_step(np.full(env.model.nu, goal), now, _step(env)).astype(np.float32)
+
+
+class _ShapeController:
+    """OrigamiShape-v0: the target's gaps by inverse kinematics (Gauss-Newton on the closed
+    form from the target fold angles in the observation, once per target), then each pivot
+    to its gap."""
+
+    def __init__(self, env: OrigamiShapeEnv) -> None:
+        self.env = env
+        self._key: bytes = b""
+        self._goal = np.zeros(env.model.nu)
+
+    def __call__(self, obs: Array) -> NDArray[np.float32]:
+        env = self.env
+        C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+        gaps, target = obs[2 * C : 2 * C + P], obs[2 * C + P :]
+        if target.tobytes() != self._key:
+            self._goal = self._inverse(target)
+            self._key = target.tobytes()
+        return _servo_step(self._goal, gaps, _step(env)).astype(np.float32)
+
+    def _inverse(self, target: Array) -> Array:
+        """Gauss-Newton from the middle of the target range, then from the corners of a
+        3^P grid over it, until a fit within 1e-9 rad (the best fit otherwise)."""
+        env = self.env
+        P = len(env.desc.pivots)
+        lo, hi = env.gap_bounds()
+        grid = np.linspace(lo, hi, 3)
+        starts = [np.full(P, 0.5 * (lo + hi))]
+        starts += [np.array(c) for c in itertools.islice(itertools.product(grid, repeat=P), 81)]
+        best, best_err = starts[0], np.inf
+        for s in starts:
+            g, err = fit_gaps(env.n, env.pattern, s, target, iterations=20)
+            if err < best_err:
+                best, best_err = g, err
+            if best_err < 1e-9:
+                break
+        return best
 
 
 def _fold_sheet(env: OrigamiSheetFoldEnv, obs: Array) -> NDArray[np.float32]:

@@ -285,4 +285,17 @@ def make_branch_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
     return OrigamiVectorEnv(OrigamiBranchEnv, num_envs, **kwargs)
 
 
-__all__ = ["OrigamiVectorEnv", "make_branch_vector", "make_compact_vector", "make_fold_vector"]
+def make_shape_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
+    """``vector_entry_point`` of OrigamiShape-v0."""
+    from origami_sim.envs.shape import OrigamiShapeEnv
+
+    return OrigamiVectorEnv(OrigamiShapeEnv, num_envs, **kwargs)
+
+
+__all__ = [
+    "OrigamiVectorEnv",
+    "make_branch_vector",
+    "make_compact_vector",
+    "make_fold_vector",
+    "make_shape_vector",
+]

@@ -80,3 +80,17 @@ def drive_angles(drives: tuple[AngleDrive, ...], X: Array) -> Array:
     u, v = a - p, b - p
     cross = np.linalg.norm(np.cross(u, v), axis=-1)
     return np.arctan2(cross, np.einsum("...i,...i->...", u, v))
+
+
+def aligned_rms(X: Array, Y: Array) -> float:
+    """RMS distance between point sets X and Y (V, 3) after the rigid motion that best maps X
+    onto Y (Kabsch, by SciPy's ``Rotation.align_vectors`` on the centred sets); inf where X
+    is not finite. Same units as the points."""
+    if not np.isfinite(X).all():
+        return float("inf")
+    from scipy.spatial.transform import Rotation
+
+    a, b = X - X.mean(axis=0), Y - Y.mean(axis=0)
+    rot, _ = Rotation.align_vectors(b, a)
+    d = rot.apply(a) - b
+    return float(np.sqrt((d * d).sum(axis=1).mean()))

@@ -1,0 +1,252 @@
+"""OrigamiShape-v0: coordinate the n² lattice's free drive to reach a target folded shape."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.description import HOME_FOLD
+from origami_sim.envs.base import (
+    DEFAULT_TIME_LIMIT,
+    BatchMeasure,
+    BatchStep,
+    OrigamiBaseEnv,
+    checked_time_limit,
+    contact_kinds,
+    finish_batch,
+    info_row,
+    object_column,
+    reach_limit,
+    reset_options,
+    shaped_reward,
+)
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.geometry import aligned_rms
+from origami_sim.mjcf import Physical
+from origami_sim.trilattice import THETA_FLAT, lattice
+
+Array = NDArray[np.float64]
+
+#: A shape within this vertex RMS of the target (after alignment) succeeds [plate sides].
+SHAPE_TOL = 0.01
+#: The vertex RMS at which the shape reward reaches 0 [plate sides].
+SHAPE_SCALE = 0.25
+#: Targets keep this margin from flat and from the folding range's end [rad].
+TARGET_MARGIN = math.radians(2.0)
+
+
+class OrigamiShapeEnv(OrigamiBaseEnv):
+    """
+    ## Description
+    With the free drive the n²-plate mechanism has n - 1 degrees of freedom (one gap per
+    pivot), and a folded shape is reached only by coordinating them. Each episode draws a
+    target shape from the reachable set (the closed form at pivot gaps drawn independently,
+    kept where no crease passes its limit and no plates touch); the agent drives one servo per
+    pivot to bring the sheet to that shape and hold it, without plates touching.
+
+    ## Action Space
+    `Box(-1, 1, (n - 1,), float32)`: pivot k's servo target moves by `action · max_rate · dt`
+    (0.3° per step by default). Out-of-range actions are clipped; NaN or inf raise
+    `ValueError`.
+
+    ## Observation Space
+    `Box(float64)` of size 3C + P:
+
+    | Num | Observation | Min | Max | Unit |
+    |-----|-------------|-----|-----|------|
+    | 0 .. C-1 | fold angle of every crease (valley > 0) | -π | π | rad |
+    | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | rad/s |
+    | 2C .. 2C+P-1 | pivot gaps | 0 | π/3 | rad |
+    | 2C+P .. 3C+P-1 | the target shape's fold angles | -π | π | rad |
+
+    The target is given by its fold angles (what defines a shape up to a rigid motion); the
+    gaps that make it are for the agent to find.
+
+    ## Rewards
+    `reward = (1 - min(rms / 0.25, 1)) · (1 - ctrl_cost_weight · mean(a²)) -
+    contact_penalty · contact`, rms the vertex RMS distance [plate sides] between the sheet
+    and the target after the best rigid alignment (Kabsch). A step earns [0, 1] until plates
+    touch, which ends the episode with the penalty. `info["is_success"]`: rms < 0.01 plate
+    sides with no contact; `info["shape_rms"]` is the distance.
+
+    ## Starting State
+    The `home` keyframe (every gap at 58°, on the pattern's branch), velocities perturbed by
+    N(0, reset_noise_scale²) rad/s. The target's gaps are drawn uniformly per pivot from the
+    pattern's range (its folding-range end + 2° up to 58°, and within what 75 % of the time
+    limit reaches at max_rate), until one has no crease past its limit and no plates
+    touching; `reset(options={"target": gaps})` sets one episode's target gaps (P,) [rad].
+
+    ## Episode End
+    Terminates when plates touch or the simulation diverges (as OrigamiFold-v0); truncated at
+    `max_episode_steps` (300 steps = 3 s).
+
+    ## Arguments
+    `gym.make("OrigamiShape-v0", plates=9, pattern=0, frame_skip=40, max_rate=0.5236,
+    reset_noise_scale=1e-3, ctrl_cost_weight=0.01, contact_penalty=1.0, time_limit=300,
+    randomize=None, render_mode=None, ...)`. `plates`: n² with n >= 3 (n = 2 has one pivot:
+    OrigamiFold-v0). The drive is always free.
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(
+        self,
+        plates: int = 9,
+        pattern: int = 0,
+        frame_skip: int = 40,
+        max_rate: float = math.radians(30.0),
+        reset_noise_scale: float = 1e-3,
+        ctrl_cost_weight: float = 0.01,
+        contact_penalty: float = 1.0,
+        time_limit: int | None = DEFAULT_TIME_LIMIT,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera: str = "overview",
+        physical: Physical | None = None,
+        analytic_info: bool = True,
+        randomize: Any = None,
+    ) -> None:
+        super().__init__(
+            plates=plates,
+            pattern=pattern,
+            drive="free",
+            frame_skip=frame_skip,
+            max_rate=max_rate,
+            reset_noise_scale=reset_noise_scale,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera=camera,
+            physical=physical,
+            analytic_info=analytic_info,
+            randomize=randomize,
+        )
+        if self.n < 3:
+            raise OrigamiError(
+                "OrigamiShape-v0 needs plates >= 9 (n - 1 >= 2 pivots to coordinate); "
+                "n = 2 has one: use OrigamiFold-v0"
+            )
+        self.time_limit = checked_time_limit(time_limit)
+        self.ctrl_cost_weight = float(ctrl_cost_weight)
+        self.contact_penalty = float(contact_penalty)
+        C, P = self.desc.pattern.n_creases, len(self.desc.pivots)
+        lo = np.concatenate(
+            [np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), np.full(C, -np.pi)]
+        )
+        hi = np.concatenate(
+            [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), np.full(C, np.pi)]
+        )
+        self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
+        self.observation_space = self.obs_box
+        self._set_target(self.desc.home_gaps.copy())
+
+    # -- the target -----------------------------------------------------------------------------
+
+    def gap_bounds(self) -> tuple[float, float]:
+        """Where target gaps are drawn per pivot [rad]: the range less its margins, and what
+        the time limit reaches from home."""
+        lo = self.range.end + TARGET_MARGIN
+        hi = THETA_FLAT - TARGET_MARGIN
+        reach = reach_limit(self.max_rate, self.dt, self.time_limit)
+        return max(lo, min(hi, THETA_FLAT - HOME_FOLD - reach)), hi
+
+    def _target_state(self, gaps: Array) -> tuple[Array, Array] | None:
+        """The closed form at ``gaps`` (P,): (fold (C,), vertices (V, 3)), or None where the
+        branch has no state there, a crease passes its limit, or plates touch."""
+        st = forward(self.n, self.pattern, gaps[None], "free")
+        if not st.exists[0]:
+            return None
+        fold, X = st.fold[0], st.positions[0]
+        plates = X[lattice(self.n).plates][None]  # (1, F, 3, 3)
+        if contact_kinds(np.zeros(1, np.int_), fold[None], plates, self)[0] is not None:
+            return None
+        return fold, X
+
+    def _set_target(self, gaps: Array) -> None:
+        state = self._target_state(gaps)
+        if state is None:
+            raise OrigamiError(
+                f"target gaps {np.round(gaps, 4).tolist()} rad give no interference-free state "
+                f"of pattern {self.pattern}"
+            )
+        self.target_gaps = gaps
+        self.target_fold, self.target_vertices = state
+
+    def _draw_target(self) -> Array:
+        lo, hi = self.gap_bounds()
+        P = len(self.desc.pivots)
+        for _ in range(200):
+            g = self.np_random.uniform(lo, hi, P)
+            if self._target_state(g) is not None:
+                return g
+        raise OrigamiError(  # pragma: no cover - the home neighbourhood is always reachable
+            f"no interference-free target found in [{lo:.3f}, {hi:.3f}] rad after 200 draws"
+        )
+
+    def _checked_gaps(self, value: Any) -> Array:
+        P = len(self.desc.pivots)
+        try:
+            g = np.asarray(value, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise OrigamiError(f"options['target'] must be {P} gaps [rad], got {value!r}") from None
+        if g.size != P or not np.isfinite(g).all() or g.min() < 0 or g.max() > THETA_FLAT:
+            raise OrigamiError(
+                f"options['target'] must be {P} finite gaps in [0, π/3] rad, got {value!r}"
+            )
+        return g
+
+    # -- Gymnasium API --------------------------------------------------------------------------
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        super().reset(seed=seed)
+        opts = reset_options(options, ("target",))
+        self._reset_sim()
+        gaps = self._checked_gaps(opts["target"]) if "target" in opts else self._draw_target()
+        self._set_target(gaps)
+        meas = self.measure_batch([self])
+        idle = np.zeros((1, self.model.nu))
+        out = self.complete_batch([self], idle, meas)
+        return out.obs[0], info_row(out.info, 0)
+
+    @staticmethod
+    def complete_batch(
+        envs: list[OrigamiShapeEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        first = envs[0]
+        assert meas.plates is not None
+        X = first.probe.vertex_mean(meas.plates)  # (m, V, 3) [plate sides]
+        rms = np.array([aligned_rms(x, e.target_vertices) for x, e in zip(X, envs, strict=True)])
+        rms = np.where(np.isfinite(rms), rms, np.inf)
+        task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
+        info = first._info_batch(envs, meas)
+        info.update(
+            target_gaps=np.stack([e.target_gaps for e in envs]),
+            shape_rms=rms,
+            reward_shape=task,
+            reward_ctrl=ctrl,
+            reward_contact=-penalty,
+            is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
+            failure=object_column(meas.failure),
+        )
+        target = np.stack([e.target_fold for e in envs])
+        obs = np.concatenate(
+            [
+                np.clip(meas.fold, -np.pi, np.pi),
+                meas.rates,
+                np.clip(meas.gaps, 0, THETA_FLAT),
+                target,
+            ],
+            axis=1,
+        )
+        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
