@@ -232,3 +232,33 @@ def test_reset_options_target_and_success() -> None:
         compact.reset(options={"target": 1.0})
     env.close()
     compact.close()
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.0, True, "fast"])
+def test_target_motion_is_validated(bad: object) -> None:
+    with pytest.raises(
+        OrigamiError, match=r"target_motion must be a fraction of max_rate in \[0, 1\)"
+    ):
+        OrigamiFoldEnv(target_motion=bad)  # type: ignore[arg-type]
+
+
+def test_moving_target_stays_in_range_at_its_speed_and_is_tracked() -> None:
+    from origami_sim.envs.scripted import scripted_policy
+
+    env = OrigamiFoldEnv(target_motion=0.8, analytic_info=False)
+    policy = scripted_policy(env)
+    lo, hi = env.target_range()
+    success = []
+    for seed in range(4):
+        obs, info = env.reset(seed=seed)
+        targets = [info["target"]]
+        for _ in range(300):
+            obs, _, term, _, info = env.step(policy(obs))
+            targets.append(info["target"])
+            assert not term
+        t = np.array(targets)
+        assert lo - 1e-12 <= t.min() and t.max() <= hi + 1e-12
+        speed = np.abs(np.diff(t)).max() / env.dt
+        assert 0.5 * 0.8 * env.max_rate < speed <= 0.8 * env.max_rate + 1e-9
+        success.append(info["is_success"])
+    assert all(success)

@@ -80,7 +80,8 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     `gym.make("OrigamiCompact-v0", plates=9, pattern=0, drive="free", frame_skip=40,
     reset_noise_scale=1e-3, max_rate=0.5236, height_weight=0.5, ctrl_cost_weight=0.01,
     contact_penalty=1.0, render_mode=None, width=480, height=480, camera="overview",
-    analytic_info=True)`.
+    analytic_info=True, randomize=None)`. `randomize`: physics randomisation
+    (`origami_sim.envs.randomize`: mass, damping, servo gain, gravity tilt, delay, noise).
 
     ## Version History
     * v0: initial version; rewards made non-negative per step (ending early never pays) (MuJoCo >= 4.0.1, Gymnasium >= 1.4).

@@ -99,10 +99,16 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     `analytic_info=False` skips the closed-form check in `info` (NaN there; ~0.2 ms a step
     saved for nine plates). `time_limit`: the episode length [steps] random targets are drawn
     for (default 300, the registered `max_episode_steps`; None: any target in the range).
+    `target_motion` (difficulty): 0 (default) a fixed target; in (0, 1) the target moves on
+    a sine about the drawn one (amplitude 2°..8°, kept in the range, random phase) whose peak
+    speed is that fraction of max_rate; the observation holds the current target only, so a
+    controller must infer its motion (a proportional one lags it: docs/baselines.md).
+    `randomize`: physics randomisation (`origami_sim.envs.randomize`).
 
     ## Version History
     * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4); rewards made non-negative per
-      step (ending early never pays), `is_success`, `reset(options={"target": ...})`.
+      step (ending early never pays), `is_success`, `reset(options={"target": ...})`,
+      `target_motion`, `randomize`.
     """
 
     def __init__(
@@ -124,6 +130,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         analytic_info: bool = True,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
         randomize: Any = None,
+        target_motion: float = 0.0,
     ) -> None:
         super().__init__(
             plates=plates,
@@ -142,6 +149,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         )
         self.fixed_target = None if target is None else self._checked_target(target, "target")
         self.time_limit = checked_time_limit(time_limit)
+        self.target_motion = _checked_motion(target_motion)
+        self._wave = (0.0, 0.0, 1.0, 0.0)  # centre, amplitude [rad], period [s], phase
+        self._t = 0.0
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
         C = self.desc.pattern.n_creases
@@ -163,6 +173,31 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         if not 0.0 <= t <= THETA_FLAT:
             raise OrigamiError(f"{what} must be a drive angle in [0, π/3] rad, got {target!r}")
         return t
+
+    def _start_motion(self) -> None:
+        """A moving target (``target_motion`` > 0): a sine about this episode's target,
+        amplitude 2°..8° (kept in the range), period set so its peak speed is
+        target_motion · max_rate, random phase."""
+        self._t = 0.0
+        if self.target_motion == 0.0:
+            return
+        lo, hi = self.target_range()
+        amp = float(self.np_random.uniform(math.radians(2.0), math.radians(8.0)))
+        amp = min(amp, 0.5 * (hi - lo))
+        centre = float(np.clip(self.target, lo + amp, hi - amp))
+        period = 2 * math.pi * amp / (self.target_motion * self.max_rate)
+        self._wave = (centre, amp, period, float(self.np_random.uniform(0, 2 * math.pi)))
+        self.target = self._target_at(0.0)
+
+    def _target_at(self, t: float) -> float:
+        c, a, period, phase = self._wave
+        return c + a * math.sin(2 * math.pi * t / period + phase)
+
+    def _apply_action(self, action: NDArray[np.float64]) -> None:
+        super()._apply_action(action)
+        if self.target_motion > 0.0:  # the target this step is scored against
+            self._t += self.dt
+            self.target = self._target_at(self._t)
 
     @staticmethod
     def _obs_batch(envs: list[OrigamiFoldEnv], meas: BatchMeasure) -> Array:
@@ -197,6 +232,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
                 ),
             )
             self.target = float(self.np_random.uniform(lo, hi))
+        else:
+            self.target = self.fixed_target
+        self._start_motion()
         meas = self.measure_batch([self])
         info = self._info_batch([self], meas)
         info["target"] = np.array([self.target])
@@ -225,3 +263,13 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         )
         obs = OrigamiFoldEnv._obs_batch(envs, meas)
         return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+
+
+def _checked_motion(v: Any) -> float:
+    """``target_motion``: the moving target's peak speed as a fraction of max_rate, in [0, 1)."""
+    ok = isinstance(v, int | float) and not isinstance(v, bool) and 0.0 <= float(v) < 1.0
+    if not ok:
+        raise OrigamiError(
+            f"target_motion must be a fraction of max_rate in [0, 1) (0: a fixed target), got {v!r}"
+        )
+    return float(v)

@@ -105,7 +105,8 @@ class OrigamiSheetFoldEnv(
     [rad]} as for `--drive-crease`. `analytic_info=True` puts the path follower's fold angles at
     the measured driving creases and the largest error into `info` (`reference_error`).
     `time_limit`: the episode length [steps] random targets are drawn for (default 300, the
-    registered `max_episode_steps`; None: any target in the range).
+    registered `max_episode_steps`; None: any target in the range). `randomize`: physics
+    randomisation (`origami_sim.envs.randomize`).
 
     ## Version History
     * v0: crease patterns accepted (the lattice's parameters stay as they were); rewards made
