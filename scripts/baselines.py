@@ -158,8 +158,15 @@ def train(task: str, algo: str, seed: int, timesteps: int, envs: int) -> tuple[A
         )  # fmt: skip
     model.learn(total_timesteps=timesteps, callback=Curve())
     wall = time.perf_counter() - t0
+    adapter: Any = venv.venv  # VecMonitor -> the SB3 adapter -> the native vector env
+    physics = float(adapter.vec.physics_s)
     venv.close()
-    timing = {"train_s": wall, "rollout_s": rollout["s"], "steps_per_s": timesteps / wall}
+    timing = {
+        "train_s": wall,
+        "rollout_s": rollout["s"],
+        "physics_s": physics,
+        "steps_per_s": timesteps / wall,
+    }
     return model, {"curve": curve, **timing}
 
 
@@ -222,15 +229,30 @@ def write_outputs(results: dict[str, dict[str, Any]], args: argparse.Namespace, 
         for k, r in learned:
             sps = np.mean([x["steps_per_s"] for x in r["runs"]])
             roll = np.mean([x["rollout_s"] / x["train_s"] for x in r["runs"]])
+            phys = np.mean([x["physics_s"] / x["train_s"] for x in r["runs"]])
+            wall = np.mean([x["train_s"] for x in r["runs"]])
             lines.append(
-                f"- {k}: {sps:.0f} steps/s, {np.mean([x['train_s'] for x in r['runs']]):.0f} s "
-                f"a seed; collecting rollouts {100 * roll:.0f} % of it"
+                f"- {k}: {sps:.0f} steps/s, {wall:.0f} s a seed; collecting rollouts "
+                f"{100 * roll:.0f} % of it, stepping the physics (in threads) {100 * phys:.0f} %; "
+                f"16 cores: {_projection(wall, phys, args.envs)}"
             )
         lines += ["", "![learning curves](img/baselines_curves.png)"]
     _atomic(out / "baselines.md", "\n".join(lines) + "\n")
     _atomic(out / "baselines.json", json.dumps({"command": cmd, "results": results}, indent=1))
     if learned:
         _curves(learned, out / "img" / "baselines_curves.png")
+
+
+def _projection(wall: float, phys: float, envs: int) -> str:
+    """The same run's wall time on 16 cores, from the measured parallel part (the physics,
+    one thread per env up to the cores) and the rest taken as serial (policy, task code,
+    learner: torch on 2 threads), Amdahl's law; and with 16 envs for the same steps
+    (conservative: the serial part per step shrinks with more envs a step, taken here as
+    unchanged)."""
+    here = min(envs, os.cpu_count() or 1)
+    same = wall * ((1 - phys) + phys * here / min(envs, 16))
+    wide = wall * ((1 - phys) + phys * here / 16)
+    return f"{same:.0f} s with {envs} envs, {wide:.0f} s with 16 (projected)"
 
 
 def _curves(learned: list[tuple[str, dict[str, Any]]], path: Path) -> None:

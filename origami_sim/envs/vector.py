@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import copy
 import os
+import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING, Any, TypeAlias
 
@@ -114,6 +115,9 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         self._elapsed = np.zeros(num_envs, dtype=np.int64)
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._closed = False
+        #: Wall seconds spent stepping the physics (the part that runs in threads), and steps.
+        self.physics_s = 0.0
+        self.steps = 0
 
     # -- Gymnasium API ------------------------------------------------------------------------
 
@@ -142,7 +146,10 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         checked = checked_actions(acts, idx)  # ValueError: nothing changed
         for k, i in enumerate(idx):
             self.envs[i]._set_ctrl(checked[k])
+        t0 = time.perf_counter()
         self._run_physics(stepping)
+        self.physics_s += time.perf_counter() - t0
+        self.steps += 1
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)
