@@ -54,7 +54,7 @@ def register() -> None:
     if SHAPE_ID not in gym.registry:
         gym.register(
             id=SHAPE_ID,
-            entry_point="origami_sim.envs.shape:OrigamiShapeEnv",
+            entry_point="origami_sim.envs.sheet_shape:make_shape_env",
             vector_entry_point="origami_sim.envs.vector:make_shape_vector",
             max_episode_steps=300,
         )

@@ -24,6 +24,7 @@ from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.envs.shape import OrigamiShapeEnv
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
+from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
 from origami_sim.errors import OrigamiError
 from origami_sim.trilattice import THETA_FLAT
 
@@ -47,6 +48,8 @@ def scripted_policy(env: Any) -> Policy:
         return lambda obs: _compact_lattice(e, obs)
     if isinstance(e, OrigamiFoldEnv):
         return _FoldController(e)
+    if isinstance(e, OrigamiSheetShapeEnv):
+        return lambda obs: _shape_sheet(e, obs)
     if isinstance(e, OrigamiSheetCompactEnv):
         raise OrigamiError("OrigamiCompact-v0 on a crease pattern has no scripted controller")
     if isinstance(e, OrigamiSheetFoldEnv):
@@ -136,6 +139,14 @@ def _fold_sheet(env: OrigamiSheetFoldEnv, obs: Array) -> NDArray[np.float32]:
     observation)."""
     C, d = env.mech.rigid.n_creases, len(env.D)
     now, target = obs[2 * C : 2 * C + d], obs[2 * C + d : 2 * C + 2 * d]
+    return _servo_step(target, now, _step(env)).astype(np.float32)
+
+
+def _shape_sheet(env: OrigamiSheetShapeEnv, obs: Array) -> NDArray[np.float32]:
+    """OrigamiShape-v0 on a crease pattern: the target shape's fold angles include the
+    driving creases' (its DOF), so each driving crease goes to its own."""
+    C, d = env.mech.rigid.n_creases, len(env.D)
+    now, target = obs[2 * C : 2 * C + d], obs[2 * C + d :][env.D]
     return _servo_step(target, now, _step(env)).astype(np.float32)
 
 

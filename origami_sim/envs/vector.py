@@ -296,6 +296,10 @@ def make_shape_vector(num_envs: int, **kwargs: Any) -> OrigamiVectorEnv:
     """``vector_entry_point`` of OrigamiShape-v0."""
     from origami_sim.envs.shape import OrigamiShapeEnv
 
+    if "fold" in kwargs or "sheet" in kwargs:
+        from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
+
+        return OrigamiVectorEnv(OrigamiSheetShapeEnv, num_envs, **kwargs)
     return OrigamiVectorEnv(OrigamiShapeEnv, num_envs, **kwargs)
 
 

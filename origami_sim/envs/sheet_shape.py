@@ -1,0 +1,201 @@
+"""OrigamiShape-v0 on a crease pattern with more than one DOF (``fold=`` / ``sheet=``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim import names
+from origami_sim.envs.base import (
+    BatchMeasure,
+    BatchStep,
+    info_row,
+    object_column,
+    observed,
+    reset_options,
+    shaped_reward,
+)
+from origami_sim.envs.shape import SHAPE_SCALE, SHAPE_TOL
+from origami_sim.envs.sheet import OrigamiSheetFoldEnv
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid
+from origami_sim.kinematics.geometry import aligned_rms
+
+Array = NDArray[np.float64]
+
+
+class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
+    """
+    ## Description
+    OrigamiShape-v0 on any rigid crease pattern with d >= 2 driving creases (a degree-5 or
+    degree-6 vertex, any FOLD file whose motion has more than one DOF: give the drive with
+    `drive_creases`). Each episode draws a target shape from the reachable set: driving-crease
+    values scattered about a point of the followed branch (each ×0.5..1.5 of the branch's value
+    at a fold parameter drawn up to what the time limit reaches), solved for the other creases
+    by the path follower's Newton (kept where it closes, no crease passes its limit and no
+    plates intersect). One servo per driving crease brings the sheet to that shape.
+
+    ## Action Space
+    `Box(-1, 1, (d,), float32)`: driving crease k's servo target moves by
+    `action · max_rate · dt`.
+
+    ## Observation Space
+    `Box(float64)` of size 3C + d: every crease's fold angle (C) and its velocity (C), the
+    driving creases' fold angles (d), and the target shape's fold angles (C) [rad, rad/s].
+
+    ## Rewards
+    As the lattice's OrigamiShape-v0, on the vertex RMS after the best rigid alignment relative
+    to the flat sheet's size (`info["shape_rms"]`): `reward = (1 - min(rms / 0.25, 1)) · (1 -
+    ctrl_cost_weight · mean(a²)) - contact_penalty · contact`; `is_success`: rms < 0.01.
+
+    ## Starting State, Episode End, Arguments
+    As OrigamiFold-v0 on a crease pattern (home keyframe; terminates on contact or divergence;
+    300 steps); `reset(options={"target": values})` sets the driving creases' target values
+    (d,) [rad] (the rest solved as above). `drive_creases` (required unless the pattern's own
+    drive has d >= 2): {crease name: target [rad]}.
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        d, C = len(self.D), self.mech.rigid.n_creases
+        if d < 2:
+            raise OrigamiError(
+                f"OrigamiShape-v0 needs a crease pattern driven by >= 2 creases (drive_creases="
+                f"{{name: target, ...}}); this one has {d} driving crease: use OrigamiFold-v0"
+            )
+        pi = np.pi
+        lo = np.concatenate(
+            [np.full(C, -pi), np.full(C, -np.inf), np.full(d, -pi), np.full(C, -pi)]
+        )
+        self.obs_box = gym.spaces.Box(lo, -lo, dtype=np.float64)
+        self.observation_space = self.obs_box
+        flat = self.mech.rigid.vertices3
+        self.flat_size = float(np.ptp(flat, axis=0).max())
+        self._copies = rigid._copies(self.mech.rigid)
+        self._set_target(self.mech.path.fold[min(1, len(self.mech.path.t) - 1)].copy())
+
+    def _set_target(self, rho: Array) -> None:
+        self.target_fold = rho
+        self.target_values = rho[self.D]
+        self.target_vertices = rigid.positions(self.mech.rigid, rho)
+
+    def _solve(self, values: Array) -> Array | None:
+        """The branch state with the driving creases at ``values`` (Newton from the path's
+        state nearest in driving values), or None where it does not close, a crease passes
+        its limit or plates intersect."""
+        path, rs = self.mech.path, self.mech.rigid
+        near = np.abs(path.fold[:, self.D] - values).max(axis=1)
+        guess = path.fold[int(np.argmin(near))]
+        rho = rigid.reference_at(rs, self.mech.drive, values, guess)
+        if rho is None or np.abs(rho).max() >= self._limit:
+            return None
+        if rigid.self_intersections(rs, rho).size:
+            return None
+        return rho
+
+    def _draw_target(self) -> Array:
+        hi = self._reachable_t()
+        for _ in range(100):
+            t = float(self.np_random.uniform(0.3, 1.0)) * hi
+            values = self.mech.drive.at(t) * self.np_random.uniform(0.5, 1.5, len(self.D))
+            rho = self._solve(values)
+            if rho is not None:
+                return rho
+        raise OrigamiError("no target shape found near the branch after 100 draws")
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        gym.Env.reset(self, seed=seed)
+        opts = reset_options(options, ("target",))
+        self._randomize_physics()
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
+        if self.reset_noise_scale > 0:
+            self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
+        mujoco.mj_forward(self.model, self.data)
+        if "target" in opts:
+            self._set_target(self._checked_values(opts["target"]))
+        else:
+            self._set_target(self._draw_target())
+        self._last_ref = self.desc.home_fold
+        self._diverged = None
+        meas = self.measure_batch([self])
+        out = self.complete_batch([self], np.zeros((1, len(self.D))), meas)
+        return out.obs[0], info_row(out.info, 0)
+
+    def _checked_values(self, value: Any) -> Array:
+        d = len(self.D)
+        try:
+            v = np.asarray(value, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise OrigamiError(
+                f"options['target'] must be {d} fold angles [rad], got {value!r}"
+            ) from None
+        if v.size != d or not np.isfinite(v).all():
+            raise OrigamiError(
+                f"options['target'] must be {d} finite fold angles [rad], got {value!r}"
+            )
+        rho = self._solve(v)
+        if rho is None:
+            raise OrigamiError(
+                f"options['target'] {np.round(v, 4).tolist()} rad gives no interference-free "
+                "state of the branch"
+            )
+        return rho
+
+    @staticmethod
+    def complete_batch(  # type: ignore[override]
+        envs: list[OrigamiSheetShapeEnv], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        first = envs[0]
+        probe, ids = first.probe, first.probe.body_ids
+        R, t = probe.poses(
+            np.stack([e.data.xpos[ids] for e in envs]), np.stack([e.data.xmat[ids] for e in envs])
+        )
+        pl, vs = first._copies
+        X = np.einsum("mkij,kj->mki", R[:, pl], first.mech.rigid.vertices3[vs]) + t[:, pl]
+        rms = (
+            np.array([aligned_rms(x, e.target_vertices[vs]) for x, e in zip(X, envs, strict=True)])
+            / first.flat_size
+        )
+        task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
+        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+        reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
+        info = first._info_batch(envs, meas)  # type: ignore[arg-type]
+        info.pop("fold_param_target", None)  # the target is a shape here
+        info.update(
+            target_values=np.stack([e.target_values for e in envs]),
+            shape_rms=rms,
+            reward_shape=task,
+            reward_ctrl=ctrl,
+            reward_contact=-penalty,
+            is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
+            failure=object_column(meas.failure),
+        )
+        obs = np.concatenate(
+            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, meas.fold[:, first.D],
+             np.stack([e.target_fold for e in envs])],
+            axis=1,
+        )  # fmt: skip
+        obs = np.where(np.isfinite(obs), obs, 0.0)
+        obs = np.asarray(np.clip(obs, first.obs_box.low, first.obs_box.high), np.float64)
+        return BatchStep(
+            observed(envs, obs, first.obs_box), reward, meas.touching | meas.failed, info
+        )
+
+
+def make_shape_env(**kwargs: Any) -> gym.Env[Any, Any]:
+    """OrigamiShape-v0's entry point: a crease pattern with ``fold=`` / ``sheet=``, else the
+    n² lattice's free drive (:class:`~origami_sim.envs.shape.OrigamiShapeEnv`)."""
+    if "fold" in kwargs or "sheet" in kwargs:
+        return OrigamiSheetShapeEnv(**kwargs)
+    from origami_sim.envs.shape import OrigamiShapeEnv
+
+    return OrigamiShapeEnv(**kwargs)

@@ -1,0 +1,67 @@
+"""OrigamiShape-v0 on a crease pattern with two DOF (a degree-5 vertex): Gymnasium's checker,
+targets that close, the scripted controller reaching them, the native vector env, bad input."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import origami_sim  # noqa: F401  (registers the envs)
+from origami_sim import OrigamiError
+from origami_sim.envs.scripted import scripted_policy
+from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
+from origami_sim.generators import miura, single_vertex
+from origami_sim.kinematics import rigid
+
+VERTEX = single_vertex([70, 60, 80, 50, 100], "MVMVV")  # degree 5: two DOF
+
+
+@pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
+def test_checker_and_targets_close() -> None:
+    env = gym.make("OrigamiShape-v0", sheet=VERTEX)
+    e = env.unwrapped
+    assert isinstance(e, OrigamiSheetShapeEnv) and env.action_space.shape == (2,)
+    check_env(e, skip_render_check=True)
+    for seed in range(3):
+        obs, info = env.reset(seed=seed)
+        C = e.mech.rigid.n_creases
+        assert rigid.closure_error(e.mech.rigid, obs[-C:]) < 1e-9
+        assert np.allclose(obs[-C:][e.D], info["target_values"])
+
+
+def test_scripted_reaches_the_shape_and_zero_does_not() -> None:
+    env = gym.make("OrigamiShape-v0", sheet=VERTEX)
+    policy = scripted_policy(env)
+    zero = np.zeros(2, np.float32)
+    for seed in range(3):
+        for act in (policy, lambda obs: zero):
+            obs, info = env.reset(seed=seed)
+            for _ in range(300):
+                obs, _, term, _, info = env.step(act(obs))
+                assert not term
+            assert info["is_success"] == (act is policy), info["shape_rms"]
+
+
+def test_vector_env_matches_sync() -> None:
+    kw = {"sheet": VERTEX, "analytic_info": False}
+    mode = "vector_entry_point"
+    native = gym.make_vec("OrigamiShape-v0", num_envs=2, vectorization_mode=mode, **kw)
+    sync = gym.make_vec("OrigamiShape-v0", num_envs=2, vectorization_mode="sync", **kw)
+    a, _ = native.reset(seed=3)
+    b, _ = sync.reset(seed=3)
+    assert np.array_equal(a, b)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        act = rng.uniform(-1, 1, native.action_space.shape).astype(np.float32)
+        for x, y in zip(native.step(act)[:4], sync.step(act)[:4], strict=True):
+            assert np.array_equal(x, y)
+
+
+def test_one_dof_and_bad_targets_are_refused() -> None:
+    with pytest.raises(OrigamiError, match=r"needs a crease pattern driven by >= 2 creases"):
+        OrigamiSheetShapeEnv(sheet=miura(3, 3))
+    env = OrigamiSheetShapeEnv(sheet=VERTEX)
+    with pytest.raises(OrigamiError, match=r"options\['target'\] must be 2 finite fold angles"):
+        env.reset(options={"target": [0.1]})
+    with pytest.raises(OrigamiError, match="gives no interference-free state"):
+        env.reset(options={"target": [3.1, -3.1]})
