@@ -28,36 +28,28 @@ BRANCH_ID = "OrigamiBranch-v0"
 SHAPE_ID = "OrigamiShape-v0"
 
 
+#: id: (entry point, vector entry point, time limit [steps], reward threshold). The threshold
+#: (Gymnasium's "solved") is 95 % of the scripted controller's mean return on the baselines'
+#: evaluation episodes (docs/baselines.md).
+SPECS: dict[str, tuple[str, str, int, float | None]] = {
+    FOLD_ID: ("sheet:make_fold_env", "make_fold_vector", 300, None),
+    COMPACT_ID: ("compact:make_compact_env", "make_compact_vector", 500, None),
+    BRANCH_ID: ("branch:OrigamiBranchEnv", "make_branch_vector", 200, None),
+    SHAPE_ID: ("sheet_shape:make_shape_env", "make_shape_vector", 300, None),
+}
+
+
 def register() -> None:
     """Register the environments (idempotent)."""
-    if FOLD_ID not in gym.registry:
-        gym.register(
-            id=FOLD_ID,
-            entry_point="origami_sim.envs.sheet:make_fold_env",
-            vector_entry_point="origami_sim.envs.vector:make_fold_vector",
-            max_episode_steps=300,
-        )
-    if COMPACT_ID not in gym.registry:
-        gym.register(
-            id=COMPACT_ID,
-            entry_point="origami_sim.envs.compact:make_compact_env",
-            vector_entry_point="origami_sim.envs.vector:make_compact_vector",
-            max_episode_steps=500,
-        )
-    if BRANCH_ID not in gym.registry:
-        gym.register(
-            id=BRANCH_ID,
-            entry_point="origami_sim.envs.branch:OrigamiBranchEnv",
-            vector_entry_point="origami_sim.envs.vector:make_branch_vector",
-            max_episode_steps=200,
-        )
-    if SHAPE_ID not in gym.registry:
-        gym.register(
-            id=SHAPE_ID,
-            entry_point="origami_sim.envs.sheet_shape:make_shape_env",
-            vector_entry_point="origami_sim.envs.vector:make_shape_vector",
-            max_episode_steps=300,
-        )
+    for env_id, (entry, vector, steps, threshold) in SPECS.items():
+        if env_id not in gym.registry:
+            gym.register(
+                id=env_id,
+                entry_point=f"origami_sim.envs.{entry}",
+                vector_entry_point=f"origami_sim.envs.vector:{vector}",
+                max_episode_steps=steps,
+                reward_threshold=threshold,
+            )
 
 
 # Registered here too: importing this package first starts gymnasium's import, which cannot
