@@ -136,3 +136,19 @@ def test_every_task_accepts_it(make) -> None:  # type: ignore[no-untyped-def]
         env.step(env.action_space.sample())
     env.reset(seed=1)
     assert not np.array_equal(g0, env.unwrapped.model.opt.gravity)
+
+
+@pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
+@pytest.mark.parametrize(
+    ("env_id", "kw"),
+    [
+        ("OrigamiBranch-v0", {}),
+        ("OrigamiShape-v0", {}),
+        ("OrigamiFold-v0", {"target_motion": 0.5}),
+        ("OrigamiCompact-v0", {}),
+    ],
+)
+def test_checker_passes_with_randomisation(env_id: str, kw: dict) -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(gym.make(env_id, randomize=True, **kw).unwrapped, skip_render_check=True)
