@@ -49,7 +49,7 @@ def evaluate(policy: Any, seeds: list[int]) -> dict[str, Any]:
             steps += 1
             done = term or trunc
         episodes.append(
-            {"seed": s, "return": total, "length": steps, "contact": info.get("contact"),
+            {"seed": s, "return": total, "length": steps, "contact": bool(info.get("contact")),
              "success": bool(info.get("is_success", False))}
         )  # fmt: skip
     env.close()
@@ -59,7 +59,7 @@ def evaluate(policy: Any, seeds: list[int]) -> dict[str, Any]:
         "return_mean": float(np.mean(returns)),
         "return_std": float(np.std(returns)),
         "length_mean": float(np.mean([e["length"] for e in episodes])),
-        "contact_rate": float(np.mean([e["contact"] is not None for e in episodes])),
+        "contact_rate": float(np.mean([e["contact"] for e in episodes])),
         "success_rate": float(np.mean([e["success"] for e in episodes])),
     }
 

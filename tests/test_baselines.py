@@ -65,3 +65,19 @@ def test_bad_input_exits_2(args: list[str], needle: str, tmp_path: Path) -> None
     p = _run(*args, "--out", str(tmp_path))
     assert p.returncode == 2 and needle in p.stderr
     assert not list(tmp_path.iterdir())
+
+
+@needs_sb3
+def test_train_script_on_a_tiny_budget(tmp_path: Path) -> None:
+    """scripts/train.py as the README gives it, on 256 steps: its model, evaluation and
+    video; zero never touches (contact is a flag: it was counted as "not None", 100 %)."""
+    train = SCRIPT.with_name("train.py")
+    p = subprocess.run(
+        [sys.executable, str(train), "--timesteps", "256", "--episodes", "1", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    ev = json.loads((tmp_path / "eval.json").read_text())
+    assert ev["zero"]["contact_rate"] == 0.0 and ev["zero"]["length_mean"] == 300
+    assert (tmp_path / "ppo_origami_fold.zip").stat().st_size > 0
+    assert (tmp_path / "trained_episode.mp4").stat().st_size > 0
