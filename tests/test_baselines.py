@@ -72,10 +72,10 @@ def test_train_script_on_a_tiny_budget(tmp_path: Path) -> None:
     """scripts/train.py as the README gives it, on 256 steps: its model, evaluation and
     video; zero never touches (contact is a flag: it was counted as "not None", 100 %)."""
     train = SCRIPT.with_name("train.py")
+    args = ["--timesteps", "256", "--episodes", "1", "--out", str(tmp_path)]
     p = subprocess.run(
-        [sys.executable, str(train), "--timesteps", "256", "--episodes", "1", "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
+        [sys.executable, str(train), *args], capture_output=True, text=True, timeout=600
+    )
     assert p.returncode == 0, p.stderr
     ev = json.loads((tmp_path / "eval.json").read_text())
     assert ev["zero"]["contact_rate"] == 0.0 and ev["zero"]["length_mean"] == 300
