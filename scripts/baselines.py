@@ -45,7 +45,7 @@ from origami_sim.errors import OrigamiError
 TASKS: dict[str, dict[str, Any]] = {
     "OrigamiFold-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiCompact-v0": {"kwargs": {"analytic_info": False}, "measure": "compactness"},
-    "OrigamiBranch-v0": {"kwargs": {}, "measure": "success"},
+    "OrigamiBranch-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiShape-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
 }
 POLICIES = ("scripted", "random", "zero", "ppo", "sac")

@@ -42,7 +42,7 @@ def test_bit_identical_to_separate_envs(env_id: str, same_infos: Callable[..., N
     spec = gym.spec(env_id)
     assert spec.max_episode_steps is not None
     n, steps = 3, spec.max_episode_steps + 20
-    kw = {} if env_id == "OrigamiBranch-v0" else {"analytic_info": False}
+    kw = {"analytic_info": False}
     native = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     sync = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync", **kw)
     a_obs, _ = native.reset(seed=7)

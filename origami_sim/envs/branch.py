@@ -110,7 +110,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     n = 2..6 (the shallowest branch of n = 7 ends 7.8° from flat, and every step compares
     2^(n-1) branches). `depth` [rad]: in (0, the shallowest branch's range - 1°]: 10° by
     default (n = 2: 3.3°). `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
-    harder (gravity then picks the branch for some targets). `randomize`: physics
+    harder (gravity then picks the branch for some targets). `analytic_info` is accepted and
+    ignored (the branch distances are the reward's). `randomize`: physics
     randomisation (`origami_sim.envs.randomize`); an actuation delay is the hard part: gravity
     tents the flat sheet before the first bias arrives, and the sheet must be unfolded through
     flat to change branch.
@@ -137,7 +138,11 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         camera: str = "overview",
         physical: Physical | None = None,
         randomize: Any = None,
+        analytic_info: bool = True,
     ) -> None:
+        # analytic_info is accepted as every task accepts it; the branch distances it would
+        # switch off are the reward's own, so they are always computed.
+        del analytic_info
         n = n_from_plates(plates)
         if n not in SHALLOWEST_END:
             raise OrigamiError(
