@@ -81,3 +81,16 @@ def test_train_script_on_a_tiny_budget(tmp_path: Path) -> None:
     assert ev["zero"]["contact_rate"] == 0.0 and ev["zero"]["length_mean"] == 300
     assert (tmp_path / "ppo_origami_fold.zip").stat().st_size > 0
     assert (tmp_path / "trained_episode.mp4").stat().st_size > 0
+
+
+def test_reward_thresholds_are_95_percent_of_the_scripted_baseline() -> None:
+    """The registered thresholds follow the committed baselines (rerun both together)."""
+    import gymnasium as gym
+
+    import origami_sim  # noqa: F401  (registers the envs)
+
+    docs = SCRIPT.parent.parent / "docs" / "baselines.json"
+    results = json.loads(docs.read_text())["results"]
+    for task in ("OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"):
+        scripted = results[f"{task}/scripted"]["return_mean"]
+        assert gym.spec(task).reward_threshold == round(0.95 * scripted, 1)

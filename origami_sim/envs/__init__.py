@@ -30,12 +30,13 @@ SHAPE_ID = "OrigamiShape-v0"
 
 #: id: (entry point, vector entry point, time limit [steps], reward threshold). The threshold
 #: (Gymnasium's "solved") is 95 % of the scripted controller's mean return on the baselines'
-#: evaluation episodes (docs/baselines.md).
+#: evaluation episodes of the default task (nine plates; docs/baselines.md, kept equal by
+#: tests/test_baselines.py).
 SPECS: dict[str, tuple[str, str, int, float | None]] = {
-    FOLD_ID: ("sheet:make_fold_env", "make_fold_vector", 300, None),
-    COMPACT_ID: ("compact:make_compact_env", "make_compact_vector", 500, None),
-    BRANCH_ID: ("branch:OrigamiBranchEnv", "make_branch_vector", 200, None),
-    SHAPE_ID: ("sheet_shape:make_shape_env", "make_shape_vector", 300, None),
+    FOLD_ID: ("sheet:make_fold_env", "make_fold_vector", 300, 276.6),
+    COMPACT_ID: ("compact:make_compact_env", "make_compact_vector", 500, 175.6),
+    BRANCH_ID: ("branch:OrigamiBranchEnv", "make_branch_vector", 200, 178.2),
+    SHAPE_ID: ("sheet_shape:make_shape_env", "make_shape_vector", 300, 254.4),
 }
 
 
