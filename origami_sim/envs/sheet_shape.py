@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim import names
+from origami_sim.angles import angle_dist
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
@@ -91,7 +92,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         state nearest in driving values), or None where it does not close, a crease passes
         its limit or plates intersect."""
         path, rs = self.mech.path, self.mech.rigid
-        near = np.abs(path.fold[:, self.D] - values).max(axis=1)
+        near = angle_dist(path.fold[:, self.D], values).max(axis=1)
         guess = path.fold[int(np.argmin(near))]
         rho = rigid.reference_at(rs, self.mech.drive, values, guess)
         if rho is None or np.abs(rho).max() >= self._limit:
