@@ -40,6 +40,26 @@ SHAPE_SCALE = 0.25
 TARGET_MARGIN = math.radians(2.0)
 
 
+def shape_reward(
+    first: Any, rms: Array, actions: NDArray[np.float64], meas: BatchMeasure, info: dict
+) -> Array:
+    """The shape tasks' reward (m,) from the vertex RMS (m,) (in units of SHAPE_SCALE's), its
+    terms and ``is_success`` added to ``info`` (both tasks, lattice and crease pattern)."""
+    rms = np.where(np.isfinite(rms), rms, np.inf)
+    task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
+    penalty = np.where(meas.touching, first.contact_penalty, 0.0)
+    reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
+    info.update(
+        shape_rms=rms,
+        reward_shape=task,
+        reward_ctrl=ctrl,
+        reward_contact=-penalty,
+        is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
+        failure=object_column(meas.failure),
+    )
+    return reward
+
+
 class OrigamiShapeEnv(OrigamiBaseEnv):
     """
     ## Description
@@ -225,20 +245,9 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         assert meas.plates is not None
         X = first.probe.vertex_mean(meas.plates)  # (m, V, 3) [plate sides]
         rms = np.array([aligned_rms(x, e.target_vertices) for x, e in zip(X, envs, strict=True)])
-        rms = np.where(np.isfinite(rms), rms, np.inf)
-        task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
-        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)
-        info.update(
-            target_gaps=np.stack([e.target_gaps for e in envs]),
-            shape_rms=rms,
-            reward_shape=task,
-            reward_ctrl=ctrl,
-            reward_contact=-penalty,
-            is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
-            failure=object_column(meas.failure),
-        )
+        info["target_gaps"] = np.stack([e.target_gaps for e in envs])
+        reward = shape_reward(first, rms, actions, meas, info)
         target = np.stack([e.target_fold for e in envs])
         obs = np.concatenate(
             [

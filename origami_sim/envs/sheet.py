@@ -281,11 +281,7 @@ class OrigamiSheetFoldEnv(
     ) -> tuple[Array, dict[str, Any]]:
         super().reset(seed=seed)
         opts = reset_options(options, ("target",))
-        self._randomize_physics()
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
-        if self.reset_noise_scale > 0:
-            self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
-        mujoco.mj_forward(self.model, self.data)
+        self._reset_sim()
         if "target" in opts:
             self.target = self._checked_target(opts["target"], "options['target']")
         elif self.fixed_target is None:
@@ -296,6 +292,14 @@ class OrigamiSheetFoldEnv(
         meas = self.measure_batch([self])
         obs = observed([self], self._obs_batch([self], meas), self.obs_box)
         return obs[0], info_row(self._info_batch([self], meas), 0)
+
+    def _reset_sim(self) -> None:
+        """This episode's physics (randomised), the home keyframe, velocity noise."""
+        self._randomize_physics()
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
+        if self.reset_noise_scale > 0:
+            self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
+        mujoco.mj_forward(self.model, self.data)
 
     # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
 

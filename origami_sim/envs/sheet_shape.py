@@ -5,22 +5,18 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import names
 from origami_sim.angles import angle_dist
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
     info_row,
-    object_column,
     observed,
     reset_options,
-    shaped_reward,
 )
-from origami_sim.envs.shape import SHAPE_SCALE, SHAPE_TOL
+from origami_sim.envs.shape import shape_reward
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
@@ -116,11 +112,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
     ) -> tuple[Array, dict[str, Any]]:
         gym.Env.reset(self, seed=seed)
         opts = reset_options(options, ("target",))
-        self._randomize_physics()
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
-        if self.reset_noise_scale > 0:
-            self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
-        mujoco.mj_forward(self.model, self.data)
+        self._reset_sim()
         if "target" in opts:
             self._set_target(self._checked_values(opts["target"]))
         else:
@@ -166,20 +158,10 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
             np.array([aligned_rms(x, e.target_vertices[vs]) for x, e in zip(X, envs, strict=True)])
             / first.flat_size
         )
-        task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
-        penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)  # type: ignore[arg-type]
         info.pop("fold_param_target", None)  # the target is a shape here
-        info.update(
-            target_values=np.stack([e.target_values for e in envs]),
-            shape_rms=rms,
-            reward_shape=task,
-            reward_ctrl=ctrl,
-            reward_contact=-penalty,
-            is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
-            failure=object_column(meas.failure),
-        )
+        info["target_values"] = np.stack([e.target_values for e in envs])
+        reward = shape_reward(first, rms, actions, meas, info)
         obs = np.concatenate(
             [np.clip(meas.fold, -np.pi, np.pi), meas.rates, meas.fold[:, first.D],
              np.stack([e.target_fold for e in envs])],
