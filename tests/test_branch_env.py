@@ -92,7 +92,7 @@ def test_shallowest_end_table() -> None:
 @pytest.mark.parametrize(
     ("kw", "needle"),
     [
-        ({"plates": 49}, "n in 2..6"),
+        ({"plates": 36}, "n in 2..5"),
         ({"plates": 10}, "perfect square"),
         ({"depth": -0.1}, "depth must be in"),
         ({"depth": math.radians(40)}, "depth must be in"),

@@ -29,13 +29,12 @@ Array = NDArray[np.float64]
 
 #: Where the shallowest folding pattern's range ends [rad of drive θ], per n (n² plates): the
 #: branch whose plates meet first (measured by :func:`origami_sim.kinematics.interference.
-#: folding_range` over every pattern; tests/test_branch_env.py checks it for n <= 5).
+#: folding_range` over every pattern; tests/test_branch_env.py checks it for n <= 4).
 SHALLOWEST_END = {
     2: math.radians(5.70),
     3: math.radians(25.99),
     4: math.radians(39.84),
     5: math.radians(44.16),
-    6: math.radians(47.89),
 }
 #: Default success depth: the drive folded this far from flat [rad].
 DEFAULT_DEPTH = math.radians(10.0)
@@ -107,9 +106,10 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     `gym.make("OrigamiBranch-v0", plates=9, drive="symmetric", target=None, depth=10°,
     bias_torque=None, frame_skip=40, max_rate=0.5236, reset_noise_scale=1e-3,
     ctrl_cost_weight=0.01, contact_penalty=1.0, render_mode=None, ...)`. `plates`: n² with
-    n = 2..6 (the shallowest branch of n = 7 ends 7.8° from flat, and every step compares
-    2^(n-1) branches). `depth` [rad]: in (0, the shallowest branch's range - 1°]: 10° by
-    default (n = 2: 3.3°). `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
+    n = 2..5. (For n = 6 the scripted controller reached 17 of 32 targets: some runs end in
+    states no branch's closed form matches, or go unstable; n = 7's shallowest branch ends
+    7.8° from flat; and every step compares 2^(n-1) branches.) `depth` [rad]: in (0, the
+    shallowest branch's range less 3°], 10° by default. `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
     harder (gravity then picks the branch for some targets). `analytic_info` is accepted and
     ignored (the branch distances are the reward's). `randomize`: physics
     randomisation (`origami_sim.envs.randomize`); an actuation delay is the hard part: gravity
@@ -146,8 +146,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         n = n_from_plates(plates)
         if n not in SHALLOWEST_END:
             raise OrigamiError(
-                f"OrigamiBranch-v0 takes plates = n² with n in 2..6 (4, 9, 16, 25, 36), got "
-                f"{plates!r}"
+                f"OrigamiBranch-v0 takes plates = n² with n in 2..5 (4, 9, 16, 25), got {plates!r}"
             )
         super().__init__(
             plates=plates,
