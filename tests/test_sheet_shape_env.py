@@ -65,3 +65,35 @@ def test_one_dof_and_bad_targets_are_refused() -> None:
         env.reset(options={"target": [0.1]})
     with pytest.raises(OrigamiError, match="gives no interference-free state"):
         env.reset(options={"target": [3.1, -3.1]})
+
+
+def test_target_from_a_fold_file_of_the_folded_form(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A target given as FOLD (the same pattern, edges_foldAngle the folded form): the env
+    takes that state, the scripted controller reaches it; a file of another pattern, or an
+    angle off the branch, is refused by name."""
+    import dataclasses
+    import math
+
+    env = OrigamiSheetShapeEnv(sheet=VERTEX)
+    _, info = env.reset(seed=4)
+    rho = env.target_fold.copy()
+    deg = np.full(len(VERTEX.edges), np.nan)
+    deg[env.mech.rigid.crease_edge] = np.degrees(rho)
+    good = tmp_path / "shape.fold"
+    dataclasses.replace(VERTEX, fold_angle=deg).write(good)
+    obs, info = env.reset(seed=0, options={"target": str(good)})
+    assert np.abs(env.target_fold - rho).max() < math.radians(1e-4)
+    policy = scripted_policy(env)
+    for _ in range(300):
+        obs, _, _, _, info = env.step(policy(obs))
+    assert info["is_success"]
+    off = deg.copy()
+    off[env.mech.rigid.crease_edge[0]] += 5.0  # no longer a state of the branch
+    bad = tmp_path / "off.fold"
+    dataclasses.replace(VERTEX, fold_angle=off).write(bad)
+    with pytest.raises(OrigamiError, match="not an interference-free state"):
+        env.reset(options={"target": str(bad)})
+    other = tmp_path / "miura.fold"
+    miura(2, 2).write(other)
+    with pytest.raises(OrigamiError, match="gives no fold angle for crease"):
+        env.reset(options={"target": str(other)})

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import os
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -21,6 +24,7 @@ from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.geometry import aligned_rms
+from origami_sim.read import read_pattern
 
 Array = NDArray[np.float64]
 
@@ -52,7 +56,9 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
     ## Starting State, Episode End, Arguments
     As OrigamiFold-v0 on a crease pattern (home keyframe; terminates on contact or divergence;
     300 steps); `reset(options={"target": values})` sets the driving creases' target values
-    (d,) [rad] (the rest solved as above). `drive_creases` (required unless the pattern's own
+    (d,) [rad] (the rest solved as above); `reset(options={"target": "shape.fold"})` takes the
+    target folded form from a FOLD file of the same crease pattern (same coordinates) whose
+    `edges_foldAngle` is that state (within 0.1° of the branch). `drive_creases` (required unless the pattern's own
     drive has d >= 2): {crease name: target [rad]}.
 
     ## Version History
@@ -113,7 +119,9 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         gym.Env.reset(self, seed=seed)
         opts = reset_options(options, ("target",))
         self._reset_sim()
-        if "target" in opts:
+        if "target" in opts and isinstance(opts["target"], str | os.PathLike):
+            self._set_target(self._target_from_fold(Path(opts["target"])))
+        elif "target" in opts:
             self._set_target(self._checked_values(opts["target"]))
         else:
             self._set_target(self._draw_target())
@@ -122,6 +130,33 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         meas = self.measure_batch([self])
         out = self.complete_batch([self], np.zeros((1, len(self.D))), meas)
         return out.obs[0], info_row(out.info, 0)
+
+    def _target_from_fold(self, path: Path) -> Array:
+        """The target state given as a FOLD (or SVG) file of the same crease pattern (the
+        same vertex coordinates) whose fold angles (``edges_foldAngle``) are the folded form:
+        creases matched by their ends' coordinates, then the branch state at its driving
+        creases' angles, which must reproduce every file angle within 0.1°."""
+        rs = self.mech.rigid
+        other = rigid.rigid_sheet(read_pattern(path))
+
+        def ends(r: rigid.RigidSheet, c: int) -> frozenset[tuple[float, ...]]:
+            return frozenset(tuple(np.round(r.vertices3[v], 6)) for v in r.crease_ends[c])
+
+        theirs = {ends(other, c): float(other.target[c]) for c in range(other.n_creases)}
+        want = np.array([theirs.get(ends(rs, c), np.nan) for c in range(rs.n_creases)])
+        if not np.isfinite(want).all():
+            c = int(np.argmin(np.isfinite(want)))
+            raise OrigamiError(
+                f"target file {path} gives no fold angle for crease {self.crease_names[c]} (it "
+                "must be this crease pattern, at the same coordinates, with edges_foldAngle)"
+            )
+        rho = self._solve(want[self.D])
+        if rho is None or float(angle_dist(rho, want).max()) > math.radians(0.1):
+            raise OrigamiError(
+                f"target file {path}: its fold angles are not an interference-free state of "
+                "this crease pattern's branch (within 0.1°)"
+            )
+        return rho
 
     def _checked_values(self, value: Any) -> Array:
         d = len(self.D)
