@@ -114,3 +114,13 @@ def test_bad_reset_options() -> None:
         env.reset(options={"target": 7})
     with pytest.raises(ValueError, match="unknown reset option"):
         env.reset(options={"branch": 1})
+
+
+def test_no_crease_pattern_version_is_refused_by_name() -> None:
+    import gymnasium as gym
+
+    from origami_sim.generators import miura
+
+    for make in (gym.make, lambda i, **kw: gym.make_vec(i, 2, "vector_entry_point", **kw)):
+        with pytest.raises(OrigamiError, match="OrigamiBranch-v0 is the n² lattice's task"):
+            make("OrigamiBranch-v0", sheet=miura(3, 3))

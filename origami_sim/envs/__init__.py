@@ -28,26 +28,27 @@ BRANCH_ID = "OrigamiBranch-v0"
 SHAPE_ID = "OrigamiShape-v0"
 
 
-#: id: (entry point, vector entry point, time limit [steps], reward threshold). The threshold
+#: id: (entry points in :mod:`origami_sim.envs.tasks`, time limit [steps], reward threshold;
+#: which class runs the task is :data:`origami_sim.envs.tasks.CLASSES`). The threshold
 #: (Gymnasium's "solved") is 95 % of the scripted controller's mean return on the baselines'
 #: evaluation episodes of the default task (nine plates; docs/baselines.md, kept equal by
 #: tests/test_baselines.py).
-SPECS: dict[str, tuple[str, str, int, float | None]] = {
-    FOLD_ID: ("sheet:make_fold_env", "make_fold_vector", 300, 276.6),
-    COMPACT_ID: ("compact:make_compact_env", "make_compact_vector", 500, 175.6),
-    BRANCH_ID: ("branch:OrigamiBranchEnv", "make_branch_vector", 200, 178.2),
-    SHAPE_ID: ("sheet_shape:make_shape_env", "make_shape_vector", 300, 254.4),
+SPECS: dict[str, tuple[str, int, float | None]] = {
+    FOLD_ID: ("fold", 300, 276.6),
+    COMPACT_ID: ("compact", 500, 175.6),
+    BRANCH_ID: ("branch", 200, 178.2),
+    SHAPE_ID: ("shape", 300, 254.4),
 }
 
 
 def register() -> None:
     """Register the environments (idempotent)."""
-    for env_id, (entry, vector, steps, threshold) in SPECS.items():
+    for env_id, (entry, steps, threshold) in SPECS.items():
         if env_id not in gym.registry:
             gym.register(
                 id=env_id,
-                entry_point=f"origami_sim.envs.{entry}",
-                vector_entry_point=f"origami_sim.envs.vector:{vector}",
+                entry_point=f"origami_sim.envs.tasks:{entry}",
+                vector_entry_point=f"origami_sim.envs.tasks:{entry}_vector",
                 max_episode_steps=steps,
                 reward_threshold=threshold,
             )

@@ -10,7 +10,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.envs.base import (
-    RENDER_MODES,
     BatchMeasure,
     BatchStep,
     OrigamiBaseEnv,
@@ -198,16 +197,3 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         )
         obs = OrigamiCompactEnv._obs_batch(meas, area, height)
         return finish_batch(obs, reward, meas, info, first.obs_box, envs)
-
-
-def make_compact_env(**kwargs: Any) -> gym.Env[Any, Any]:
-    """OrigamiCompact-v0's entry point: on a crease pattern with ``fold=`` or ``sheet=``
-    (:class:`~origami_sim.envs.sheet_compact.OrigamiSheetCompactEnv`), else the lattice's."""
-    if "fold" in kwargs or "sheet" in kwargs:
-        from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
-
-        return OrigamiSheetCompactEnv(**kwargs)
-    return OrigamiCompactEnv(**kwargs)
-
-
-make_compact_env.metadata = {"render_modes": RENDER_MODES, "render_fps": 25}  # type: ignore[attr-defined]

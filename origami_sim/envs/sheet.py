@@ -381,16 +381,3 @@ class OrigamiSheetFoldEnv(
         obs = first._obs_batch(envs, meas)  # always finite and in bounds
         obs = observed(envs, obs, first.obs_box)
         return BatchStep(obs, reward, meas.touching | meas.failed, info)
-
-
-def make_fold_env(**kwargs: Any) -> gym.Env[Any, Any]:
-    """OrigamiFold-v0's entry point: the crease-pattern env with ``fold=`` or ``sheet=``,
-    else the n² lattice's (:class:`~origami_sim.envs.fold.OrigamiFoldEnv`)."""
-    if "fold" in kwargs or "sheet" in kwargs:
-        return OrigamiSheetFoldEnv(**kwargs)
-    from origami_sim.envs.fold import OrigamiFoldEnv
-
-    return OrigamiFoldEnv(**kwargs)
-
-
-make_fold_env.metadata = {"render_modes": RENDER_MODES, "render_fps": 25}  # type: ignore[attr-defined]

@@ -207,13 +207,3 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         return BatchStep(
             observed(envs, obs, first.obs_box), reward, meas.touching | meas.failed, info
         )
-
-
-def make_shape_env(**kwargs: Any) -> gym.Env[Any, Any]:
-    """OrigamiShape-v0's entry point: a crease pattern with ``fold=`` / ``sheet=``, else the
-    n² lattice's free drive (:class:`~origami_sim.envs.shape.OrigamiShapeEnv`)."""
-    if "fold" in kwargs or "sheet" in kwargs:
-        return OrigamiSheetShapeEnv(**kwargs)
-    from origami_sim.envs.shape import OrigamiShapeEnv
-
-    return OrigamiShapeEnv(**kwargs)
