@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -209,6 +210,20 @@ class OrigamiSheetFoldEnv(
     def fold_rates(self) -> Array:
         """(C,) fold-angle velocities [rad/s]: (ω_left - ω_right)·ê from MuJoCo's cvel."""
         return self.probe.fold_rates(*self._poses(), self.data.cvel[self.probe.body_ids])
+
+    @cached_property
+    def flat_size(self) -> float:
+        """The flat sheet's largest extent [file units] (the shape tasks' length scale)."""
+        return float(np.ptp(self.mech.rigid.vertices3, axis=0).max())
+
+    @staticmethod
+    def vertex_copies(envs: list[OrigamiSheetFoldEnv]) -> Array:
+        """(m, K, 3) every plate's copy of its vertices in m envs' states [file units] (the
+        vertex of copy k is ``rigid._copies(rs)[1][k]``)."""
+        probe, ids = envs[0].probe, envs[0].probe.body_ids
+        xpos = np.stack([e.data.xpos[ids] for e in envs])
+        R, t = probe.poses(xpos, np.stack([e.data.xmat[ids] for e in envs]))
+        return rigid.vertex_copies_of_poses(envs[0].mech.rigid, R, t)
 
     def contact_kind(self) -> str | None:
         """How plates touch now ("contact", "crease_limit", "self_intersection"), or None

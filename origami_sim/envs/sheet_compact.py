@@ -18,7 +18,6 @@ from origami_sim.envs.base import (
     shaped_reward,
 )
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
-from origami_sim.kinematics import rigid
 
 Array = NDArray[np.float64]
 
@@ -63,9 +62,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), np.full(d, np.pi), [2, 2]])
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
-        flat = self.mech.rigid.vertices3
-        self.flat_area = hull_area(flat[:, :2])
-        self.flat_size = float(np.ptp(flat, axis=0).max())
+        self.flat_area = hull_area(self.mech.rigid.vertices3[:, :2])
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -78,12 +75,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
         """(m,) footprints and heights relative to the flat sheet's (1, 0 where a state is
         not finite)."""
         first = envs[0]
-        probe, ids = first.probe, first.probe.body_ids
-        R, t = probe.poses(
-            np.stack([e.data.xpos[ids] for e in envs]), np.stack([e.data.xmat[ids] for e in envs])
-        )
-        pl, vs = rigid._copies(first.mech.rigid)
-        X = np.einsum("mkij,kj->mki", R[:, pl], first.mech.rigid.vertices3[vs]) + t[:, pl]
+        X = first.vertex_copies(envs)  # type: ignore[arg-type]
         area, height = np.ones(len(envs)), np.zeros(len(envs))
         for k in range(len(envs)):
             if np.isfinite(X[k]).all():

@@ -79,9 +79,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         )
         self.obs_box = gym.spaces.Box(lo, -lo, dtype=np.float64)
         self.observation_space = self.obs_box
-        flat = self.mech.rigid.vertices3
-        self.flat_size = float(np.ptp(flat, axis=0).max())
-        self._copies = rigid._copies(self.mech.rigid)
+        self._copy_vertex = rigid._copies(self.mech.rigid)[1]  # (K,) each copy's vertex
         self._set_target(self.mech.path.fold[min(1, len(self.mech.path.t) - 1)].copy())
 
     def _set_target(self, rho: Array) -> None:
@@ -183,12 +181,8 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         envs: list[OrigamiSheetShapeEnv], actions: NDArray[np.float64], meas: BatchMeasure
     ) -> BatchStep:
         first = envs[0]
-        probe, ids = first.probe, first.probe.body_ids
-        R, t = probe.poses(
-            np.stack([e.data.xpos[ids] for e in envs]), np.stack([e.data.xmat[ids] for e in envs])
-        )
-        pl, vs = first._copies
-        X = np.einsum("mkij,kj->mki", R[:, pl], first.mech.rigid.vertices3[vs]) + t[:, pl]
+        X = first.vertex_copies(envs)  # type: ignore[arg-type]
+        vs = first._copy_vertex
         rms = (
             np.array([aligned_rms(x, e.target_vertices[vs]) for x, e in zip(X, envs, strict=True)])
             / first.flat_size

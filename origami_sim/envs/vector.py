@@ -115,9 +115,8 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         self._elapsed = np.zeros(num_envs, dtype=np.int64)
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._closed = False
-        #: Wall seconds spent stepping the physics (the part that runs in threads), and steps.
+        #: Wall seconds spent stepping the physics (the part that runs in threads).
         self.physics_s = 0.0
-        self.steps = 0
 
     # -- Gymnasium API ------------------------------------------------------------------------
 
@@ -149,7 +148,6 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
         t0 = time.perf_counter()
         self._run_physics(stepping)
         self.physics_s += time.perf_counter() - t0
-        self.steps += 1
         obs = np.empty((self.num_envs, *first_shape(self.single_observation_space)))
         rewards = np.zeros(self.num_envs)
         terms = np.zeros(self.num_envs, dtype=bool)

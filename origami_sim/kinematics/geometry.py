@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
 
 from origami_sim.kinematics.vectors import cross, cross0, dot, dot0
 from origami_sim.pattern import AngleDrive, CreasePattern
@@ -88,8 +89,6 @@ def aligned_rms(X: Array, Y: Array) -> float:
     is not finite. Same units as the points."""
     if not np.isfinite(X).all():
         return float("inf")
-    from scipy.spatial.transform import Rotation
-
     a, b = X - X.mean(axis=0), Y - Y.mean(axis=0)
     rot, _ = Rotation.align_vectors(b, a)
     d = rot.apply(a) - b

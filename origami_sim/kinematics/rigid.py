@@ -648,11 +648,19 @@ def _copies(rs: RigidSheet) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     return got  # type: ignore[return-value]
 
 
+def vertex_copies_of_poses(rs: RigidSheet, R: Array, t: Array) -> Array:
+    """(..., K, 3) every plate's copy of each of its vertices (the copies of :func:`_copies`)
+    placed by plate poses R (..., P, 3, 3), t (..., P, 3) [file units]."""
+    pl, vs = _copies(rs)
+    return np.asarray(
+        np.einsum("...kij,kj->...ki", R[..., pl, :, :], rs.vertices3[vs]) + t[..., pl, :]
+    )
+
+
 def positions(rs: RigidSheet, rho: Array) -> Array:
     """(V, 3) vertex positions [file units], each from the first plate that has it."""
-    R, t = plate_poses(rs, rho)
-    pl, vs = _copies(rs)
-    X = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
+    X = vertex_copies_of_poses(rs, *plate_poses(rs, rho))
+    vs = _copies(rs)[1]
     out = np.zeros_like(rs.vertices3)
     first = np.unique(vs, return_index=True)[1]
     out[vs[first]] = X[first]
@@ -673,8 +681,7 @@ def loop_gap_of_poses(rs: RigidSheet, R: Array, t: Array) -> float:
 def loop_gaps_of_poses(rs: RigidSheet, R: Array, t: Array) -> Array:
     """(...) :func:`loop_gap` of plate poses R (..., P, 3, 3), t (..., P, 3) [file units]: the
     largest distance of a vertex's copy from its first copy."""
-    pl, vs = _copies(rs)
-    X = np.einsum("...kij,kj->...ki", R[..., pl, :, :], rs.vertices3[vs]) + t[..., pl, :]
+    X = vertex_copies_of_poses(rs, R, t)
     return np.asarray(np.linalg.norm(X - X[..., _first_copy(rs), :], axis=-1).max(axis=-1))
 
 
