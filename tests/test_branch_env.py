@@ -124,3 +124,19 @@ def test_no_crease_pattern_version_is_refused_by_name() -> None:
     for make in (gym.make, lambda i, **kw: gym.make_vec(i, 2, "vector_entry_point", **kw)):
         with pytest.raises(OrigamiError, match="OrigamiBranch-v0 is the n² lattice's task"):
             make("OrigamiBranch-v0", sheet=miura(3, 3))
+
+
+def test_thick_plates_shorten_the_depth_and_still_succeed() -> None:
+    """Plates 0.02 m thick on 0.1 m sides (fold limit 90°) meet 49.8° from flat on the
+    shallowest branch of n = 3: the default depth shrinks to that range less 3°, and the
+    scripted controller still reaches every branch without contact (at 10° it hit contact)."""
+    from origami_sim.mjcf import Physical
+
+    env = OrigamiBranchEnv(plates=9, physical=Physical(thickness=0.02))
+    end = max(folding_range(3, p, fold_limit=env.phys.fold_limit).end for p in range(4))
+    assert env.depth_target == pytest.approx(THETA_FLAT - end - math.radians(3.0))
+    assert env.depth_target < math.radians(10.0)
+    results = [_episode(env, p, p, "scripted") for p in range(4)]
+    assert all(r["is_success"] and not r["contact"] for r in results)
+    with pytest.raises(OrigamiError, match="depth must be in"):
+        OrigamiBranchEnv(plates=9, physical=Physical(thickness=0.02), depth=math.radians(10))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -22,14 +23,18 @@ from origami_sim.envs.base import (
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
+from origami_sim.kinematics.interference import folding_range
 from origami_sim.mjcf import Physical
 from origami_sim.trilattice import THETA_FLAT, Drive, lattice, n_from_plates, pattern_count
 
 Array = NDArray[np.float64]
 
-#: Where the shallowest folding pattern's range ends [rad of drive θ], per n (n² plates): the
-#: branch whose plates meet first (measured by :func:`origami_sim.kinematics.interference.
-#: folding_range` over every pattern; tests/test_branch_env.py checks it for n <= 4).
+#: Where the shallowest folding pattern's range ends [rad of drive θ], per n (n² plates), for
+#: plates of the default fold limit (DEFAULT_FOLD_LIMIT, 168.6°): the branch whose plates meet
+#: first (by :func:`origami_sim.kinematics.interference.folding_range` over every pattern,
+#: 0.3-4.7 s for n = 3..5, so kept here; tests/test_branch_env.py checks it for n <= 4).
+#: Other fold limits (thicker plates) are computed: :func:`shallowest_end`.
 SHALLOWEST_END = {
     2: math.radians(5.70),
     3: math.radians(25.99),
@@ -109,7 +114,9 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     n = 2..5. (For n = 6 the scripted controller reached 17 of 32 targets: some runs end in
     states no branch's closed form matches, or go unstable; n = 7's shallowest branch ends
     7.8° from flat; and every step compares 2^(n-1) branches.) `depth` [rad]: in (0, the
-    shallowest branch's range less 3°], 10° by default. `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
+    shallowest branch's range less 3°], 10° by default, or less where that range is shorter:
+    thick plates (`physical=Physical(thickness=...)`) meet sooner (at a 90° fold limit the
+    range of n = 3 ends at 49.8°, so the default depth is 7.2°). `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
     harder (gravity then picks the branch for some targets). `analytic_info` is accepted and
     ignored (the branch distances are the reward's). `randomize`: physics
     randomisation (`origami_sim.envs.randomize`); an actuation delay is the hard part: gravity
@@ -185,7 +192,14 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     # -- arguments ------------------------------------------------------------------------------
 
     def _checked_depth(self, depth: Any) -> float:
-        most = THETA_FLAT - SHALLOWEST_END[self.n] - math.radians(3.0)
+        end = shallowest_end(self.n, self.phys.fold_limit)
+        most = THETA_FLAT - end - math.radians(3.0)
+        if most <= 0.0:
+            raise OrigamiError(
+                f"plates with a fold limit of {math.degrees(self.phys.fold_limit):.1f}° (this "
+                f"thickness) end the shallowest branch of n = {self.n} at "
+                f"{math.degrees(end):.2f}°, within 3° of flat: no depth to fold to"
+            )
         d = min(DEFAULT_DEPTH, most) if depth is None else _float(depth, "depth")
         if not 0.0 < d <= most:
             raise OrigamiError(
@@ -311,6 +325,16 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             axis=1,
         )
         return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+
+
+@functools.lru_cache(maxsize=32)
+def shallowest_end(n: int, fold_limit: float) -> float:
+    """Where the shallowest folding pattern's range ends [rad of drive θ] for plates of this
+    fold limit [rad]: :data:`SHALLOWEST_END` at the default limit, else every pattern's
+    folding range (thicker plates meet sooner: 49.8° for n = 3 at a 90° limit)."""
+    if fold_limit == DEFAULT_FOLD_LIMIT:
+        return SHALLOWEST_END[n]
+    return max(folding_range(n, p, fold_limit=fold_limit).end for p in range(pattern_count(n)))
 
 
 def _float(v: Any, what: str) -> float:
