@@ -1,10 +1,10 @@
 """origami_sim: a reference simulator for rigid origami: the n²-plate mechanism and any crease
 pattern.
 
-Layers (data flows one way): patterns (:mod:`origami_sim.trilattice`, the n² lattice, with the
-generic triangulated description of :mod:`origami_sim.pattern`; :mod:`origami_sim.sheet` and
-:mod:`origami_sim.generators` for any crease pattern) ->
-:mod:`origami_sim.kinematics` (pure NumPy/SciPy: closed forms, path following, mobility,
+Layers (data flows one way): patterns (:mod:`origami_sim.patterns.trilattice`, the n² lattice, with
+the generic triangulated description of :mod:`origami_sim.patterns.triangulated`;
+:mod:`origami_sim.patterns.sheet` and :mod:`origami_sim.patterns.generators` for any crease
+pattern) -> :mod:`origami_sim.kinematics` (pure NumPy/SciPy: closed forms, path following, mobility,
 folding range) -> description -> mjcf -> sim -> outputs and envs -> cli.
 
 Importing the package imports neither mujoco nor gymnasium (the kinematics needs neither). The
@@ -19,13 +19,14 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
-from origami_sim.render import choose_gl_backend as _choose_gl_backend
+from origami_sim.outputs.render import choose_gl_backend as _choose_gl_backend
 
 # Before mujoco is imported (it reads MUJOCO_GL once): headless EGL/OSMesa without a display.
 _choose_gl_backend()
 
+from origami_sim import _moved  # noqa: E402
 from origami_sim.errors import OrigamiError  # noqa: E402
-from origami_sim.trilattice import (  # noqa: E402
+from origami_sim.patterns.trilattice import (  # noqa: E402
     MAX_N,
     Lattice,
     lattice,
@@ -70,6 +71,8 @@ class _RegisterOnGymnasium(importlib.abc.MetaPathFinder):
         loader.exec_module = exec_module  # type: ignore[method-assign]
         return spec
 
+
+_moved.install()  # the module paths before the stage folders, for one release
 
 if "gymnasium" in sys.modules:
     _register_envs()

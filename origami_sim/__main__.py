@@ -2,6 +2,6 @@
 
 import sys
 
-from origami_sim.cli import main
+from origami_sim.app.cli import main
 
 sys.exit(main())

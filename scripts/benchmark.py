@@ -33,12 +33,12 @@ import numpy as np
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
-from origami_sim.kinematics.branches import lattice_mechanism
-from origami_sim.kinematics.continuation import follow
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
-from origami_sim.kinematics.nine_plate import closed_form
-from origami_sim.trilattice import THETA_FLAT
+from origami_sim.kinematics.lattice.branches import lattice_mechanism
+from origami_sim.kinematics.lattice.continuation import follow
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.kinematics.lattice.nine_plate import closed_form
+from origami_sim.patterns.trilattice import THETA_FLAT
 
 
 def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
@@ -100,9 +100,9 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
     """Build+compile time, raw mj_step rate and the cross-check error of a default fold."""
     import mujoco
 
-    from origami_sim.description import from_lattice
-    from origami_sim.mjcf import Physical, compile_model
-    from origami_sim.sim import simulate
+    from origami_sim.model.description import from_lattice
+    from origami_sim.model.mjcf import Physical, compile_model
+    from origami_sim.sim.lattice import simulate
 
     # Pattern per size: 0 where it folds far; for n >= 10 (pattern 0 locks near flat) the one
     # of a sample with the lowest lock, found by tests of forward kinematics (see the note).
@@ -231,7 +231,7 @@ def bench_vector(
     """Native vector env (gym.make_vec vector_entry_point) against the single env and raw
     physics, nine plates, analytic info off: env steps per second (all N envs), in one run;
     and the same on a crease pattern (a 3 x 3 Miura-ori) at N = 2, 4, 8."""
-    from origami_sim.generators import miura
+    from origami_sim.patterns.generators import miura
 
     out = _vector_rows({"analytic_info": False, "target": 0.8}, sizes, k, rounds)
     sheet = _vector_rows({"sheet": miura(3, 3), "analytic_info": False}, (2, 4, 8), k, rounds)
@@ -389,13 +389,13 @@ def bench_viewer(sizes: tuple[int, ...] = (3, 6), moves: int = 15) -> dict[str, 
     try:
         from playwright.sync_api import sync_playwright
 
-        from origami_sim.viewer import HEADLESS_CHROMIUM_ARGS, Viewer
+        from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS, Viewer
     except ImportError as e:
         return {"skipped": f"missing {e.name}"}
     if chromium is None:
         return {"skipped": "no chromium"}
-    from origami_sim.generators import miura
-    from origami_sim.viewer import SheetViewer
+    from origami_sim.app.viewer import SheetViewer
+    from origami_sim.patterns.generators import miura
 
     args = list(HEADLESS_CHROMIUM_ARGS)
     rows = []
@@ -508,12 +508,12 @@ def bench_large(n: int = 20, pattern: int = 441991, end_deg: float = 58.55) -> d
     pattern's fold from home (59.04°) to ``end_deg``.
 
     The solver options are set on the model simulate compiles (this script swaps
-    origami_sim.sim.compile_model for the run; nothing else changes)."""
+    origami_sim.sim.lattice.compile_model for the run; nothing else changes)."""
     import mujoco
 
-    import origami_sim.sim as sim_mod
-    from origami_sim.description import from_lattice
-    from origami_sim.mjcf import Physical, compile_model
+    import origami_sim.sim.lattice as sim_mod
+    from origami_sim.model.description import from_lattice
+    from origami_sim.model.mjcf import Physical, compile_model
 
     rows = []
     desc = from_lattice(n, pattern)
@@ -712,10 +712,10 @@ def bench_job() -> dict[str, Any]:
     import tempfile
     from pathlib import Path
 
-    from origami_sim.render import choose_gl_backend
+    from origami_sim.outputs.render import choose_gl_backend
 
     choose_gl_backend()
-    from origami_sim.job import JobOptions, run_job
+    from origami_sim.app.job import JobOptions, run_job
 
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
@@ -732,8 +732,8 @@ def bench_job() -> dict[str, Any]:
 def _triangulated_miura(cols: int, rows: int) -> Any:
     """A Miura-ori whose quads are split along a diagonal into two triangular plates, the
     diagonal an unassigned crease (2·cols·rows plates)."""
-    from origami_sim.generators import miura
-    from origami_sim.sheet import Sheet
+    from origami_sim.patterns.generators import miura
+    from origami_sim.patterns.sheet import Sheet
 
     m = miura(cols, rows)
     edges = [tuple(e) for e in m.edges.tolist()]
@@ -763,13 +763,13 @@ def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
 
     import mujoco
 
-    from origami_sim.description import from_sheet
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.generators import miura
     from origami_sim.kinematics import rigid
-    from origami_sim.mjcf import Physical, compile_model
-    from origami_sim.sheet import read_fold
-    from origami_sim.sheet_sim import simulate_sheet
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.model.description import from_sheet
+    from origami_sim.model.mjcf import Physical, compile_model
+    from origami_sim.patterns.generators import miura
+    from origami_sim.patterns.sheet import read_fold
+    from origami_sim.sim.sheet import simulate_sheet
 
     out: dict[str, Any] = {}
     # 1. The large Miura-ori: model, seed, path; then one solve at a new drive value.
@@ -883,11 +883,11 @@ def _bench_lattice_fold(n: int, pattern: int) -> dict[str, Any]:
     follower."""
     import tempfile
 
-    from origami_sim.export import lattice_fold_document, write_fold
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.mjcf import Physical
-    from origami_sim.sheet import read_fold
-    from origami_sim.sheet_sim import simulate_sheet
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.model.mjcf import Physical
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
+    from origami_sim.patterns.sheet import read_fold
+    from origami_sim.sim.sheet import simulate_sheet
 
     lat = lattice(n)
     end = folding_range(n, pattern).end
@@ -944,10 +944,10 @@ def bench_fold_sweep(sizes: tuple[int, ...] = (6, 7)) -> dict[str, Any]:
     motion's)."""
     import tempfile
 
-    from origami_sim.export import lattice_fold_document, write_fold
-    from origami_sim.folding import SheetMechanism
+    from origami_sim.kinematics.folding import SheetMechanism
     from origami_sim.kinematics.rigid import NotRigidlyFoldable
-    from origami_sim.sheet import read_fold
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
+    from origami_sim.patterns.sheet import read_fold
 
     out = []
     for n in sizes:
@@ -1039,9 +1039,9 @@ def bench_compliant(sizes: tuple[int, ...] = (3, 6, 10, 20), steps: int = 2000) 
     reference's cost per fold-percent step, on Miura-ori sheets of growing size."""
     import mujoco
 
-    from origami_sim import compliant_sim as cs
-    from origami_sim.generators import miura
     from origami_sim.kinematics import compliant as bh
+    from origami_sim.patterns.generators import miura
+    from origami_sim.sim import compliant as cs
 
     rows = []
     for n in sizes:
@@ -1094,7 +1094,7 @@ def print_compliant(res: dict[str, Any]) -> None:
 
 
 def main() -> None:
-    from origami_sim.render import choose_gl_backend
+    from origami_sim.outputs.render import choose_gl_backend
 
     choose_gl_backend()  # before anything imports mujoco
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])

@@ -17,8 +17,8 @@ from _bootstrap import use_project_env
 
 use_project_env(__file__, "mujoco", "scipy")
 
-from origami_sim.description import from_lattice
-from origami_sim.mjcf import compile_model
+from origami_sim.model.description import from_lattice
+from origami_sim.model.mjcf import compile_model
 
 MODELS = {"four_plate.xml": 2, "nine_plate.xml": 3, "sixteen_plate.xml": 4}
 OUT = Path(__file__).resolve().parent.parent / "models"

@@ -27,7 +27,7 @@ def main() -> int:
     ap.add_argument("--check", action="store_true", help="compare instead of writing")
     args = ap.parse_args()
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from origami_sim.report import build_report
+    from origami_sim.paper.report import build_report
 
     if args.check:
         if REPORT.read_text() != build_report():

@@ -16,6 +16,6 @@ from _bootstrap import use_project_env
 
 if __name__ == "__main__":
     use_project_env(__file__, "imageio", "matplotlib", "mujoco", "scipy", "trimesh")
-    from origami_sim.cli import main
+    from origami_sim.app.cli import main
 
     sys.exit(main(["simulate", *sys.argv[1:]]))

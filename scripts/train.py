@@ -28,7 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 import origami_sim  # noqa: F401  (registers the envs)
-from origami_sim.render import write_mp4
+from origami_sim.outputs.render import write_mp4
 
 ENV_ID = "OrigamiFold-v0"
 

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from origami_sim.angles import angle_diff, angle_dist, max_angle_dist, wrap
-from origami_sim.kinematics.branches import lattice_mechanism
-from origami_sim.kinematics.continuation import follow
-from origami_sim.kinematics.forward import forward
-from origami_sim.report import THETA_HF
+from origami_sim.kinematics.lattice.branches import lattice_mechanism
+from origami_sim.kinematics.lattice.continuation import follow
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.paper.report import THETA_HF
 
 ROOT = Path(__file__).resolve().parent.parent
 

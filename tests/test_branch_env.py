@@ -10,8 +10,8 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.branch import SHALLOWEST_END, OrigamiBranchEnv
 from origami_sim.envs.scripted import scripted_branch_action
-from origami_sim.kinematics.interference import folding_range
-from origami_sim.trilattice import THETA_FLAT
+from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.patterns.trilattice import THETA_FLAT
 
 
 def _episode(env: OrigamiBranchEnv, target: int, seed: int, policy: str) -> dict:
@@ -119,7 +119,7 @@ def test_bad_reset_options() -> None:
 def test_no_crease_pattern_version_is_refused_by_name() -> None:
     import gymnasium as gym
 
-    from origami_sim.generators import miura
+    from origami_sim.patterns.generators import miura
 
     for make in (gym.make, lambda i, **kw: gym.make_vec(i, 2, "vector_entry_point", **kw)):
         with pytest.raises(OrigamiError, match="OrigamiBranch-v0 is the n² lattice's task"):
@@ -130,7 +130,7 @@ def test_thick_plates_shorten_the_depth_and_still_succeed() -> None:
     """Plates 0.02 m thick on 0.1 m sides (fold limit 90°) meet 49.8° from flat on the
     shallowest branch of n = 3: the default depth shrinks to that range less 3°, and the
     scripted controller still reaches every branch without contact (at 10° it hit contact)."""
-    from origami_sim.mjcf import Physical
+    from origami_sim.model.mjcf import Physical
 
     env = OrigamiBranchEnv(plates=9, physical=Physical(thickness=0.02))
     end = max(folding_range(3, p, fold_limit=env.phys.fold_limit).end for p in range(4))

@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice
-from origami_sim.kinematics.branches import (
+from origami_sim.kinematics.lattice.branches import (
     count_branches,
     count_branches_exhaustive,
     first_order_margins,
     near_flat_state,
     prove_branches,
 )
-from origami_sim.kinematics.forward import forward, place_vertices
-from origami_sim.trilattice import THETA_FLAT
+from origami_sim.kinematics.lattice.forward import forward, place_vertices
+from origami_sim.patterns.trilattice import THETA_FLAT
 
 
 @pytest.mark.parametrize("n", range(1, 7))

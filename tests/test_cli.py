@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from origami_sim.cli import main
+from origami_sim.app.cli import main
 
 
 def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:

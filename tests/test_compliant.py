@@ -13,11 +13,11 @@ import pytest
 
 from origami_sim import OrigamiError
 from origami_sim.angles import max_angle_dist
-from origami_sim.folding import SheetMechanism
-from origami_sim.generators import hypar, miura, single_vertex, waterbomb
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics import rigid
-from origami_sim.sheet import Sheet, sheet_from_graph
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.patterns.generators import hypar, miura, single_vertex, waterbomb
+from origami_sim.patterns.sheet import Sheet, sheet_from_graph
 
 
 def test_fold_angle_convention_is_the_rigid_kinematics() -> None:

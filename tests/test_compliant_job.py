@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from origami_sim.cli import main
+from origami_sim.app.cli import main
 
 FAST = ["--fold-percent", "0.5", "--fold-steps", "5", "--no-video", "--json"]
 
@@ -112,8 +112,8 @@ def test_every_run_writes_one_summary_schema(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The lattice, a rigid crease pattern and compliant panels: the same keys, in the same
-    order (origami_sim.summary.KEYS), null where a key does not apply."""
-    from origami_sim.summary import KEYS
+    order (origami_sim.outputs.summary.KEYS), null where a key does not apply."""
+    from origami_sim.outputs.summary import KEYS
 
     runs = {
         "lattice": ["--plates", "4", "--duration", "0.5"],

@@ -11,10 +11,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim import compliant_sim as cs
 from origami_sim.angles import angle_dist
-from origami_sim.generators import hypar, miura, single_vertex
 from origami_sim.kinematics import compliant as bh
+from origami_sim.patterns.generators import hypar, miura, single_vertex
+from origami_sim.sim import compliant as cs
 
 NO_CONTACT = cs.CompliantPhysics(contact=False)
 
@@ -99,7 +99,7 @@ def test_stacking_layers_stop_where_they_meet(tmp_path: object) -> None:
     Simulator's first demo) folds its M line, then snaps its other line flat: the quadrants
     stack. With 2 mm panels the fold stops at the first contact between panels that share no
     vertex, the layers touching, not passed through (penetration under 10 % of a thickness)."""
-    from origami_sim.svg import read_svg
+    from origami_sim.patterns.svg import read_svg
 
     path = tmp_path / "vertex.svg"  # type: ignore[operator]
     path.write_text(

@@ -8,15 +8,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origami_sim import lattice
-from origami_sim.analysis import dof_table, paper_jacobian
-from origami_sim.kinematics.branches import lattice_mechanism
-from origami_sim.kinematics.constraints import (
+from origami_sim.kinematics.lattice.analysis import dof_table, paper_jacobian
+from origami_sim.kinematics.lattice.branches import lattice_mechanism
+from origami_sim.kinematics.lattice.constraints import (
     constraint_system,
     mobility,
     numerical_jacobian,
 )
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.nine_plate import paper_mechanism
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.nine_plate import paper_mechanism
 
 
 @given(

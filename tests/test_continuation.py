@@ -5,10 +5,10 @@ import pytest
 
 from origami_sim import OrigamiError, lattice, pattern_count
 from origami_sim.angles import max_angle_dist
-from origami_sim.kinematics.branches import lattice_mechanism
-from origami_sim.kinematics.continuation import follow
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.lattice.branches import lattice_mechanism
+from origami_sim.kinematics.lattice.continuation import follow
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import folding_range
 
 
 def _compare(n: int, p: int, path_drives: np.ndarray, fold: np.ndarray, end: float) -> float:

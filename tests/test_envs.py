@@ -11,7 +11,7 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
 from origami_sim.envs.fold import OrigamiFoldEnv
-from origami_sim.generators import miura
+from origami_sim.patterns.generators import miura
 
 IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"]
 # Fold-angle velocities are honestly unbounded; the checker warns about that.

@@ -8,10 +8,10 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from origami_sim import lattice, pattern_count
-from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.geometry import edge_lengths, fold_angles
-from origami_sim.pattern import CreasePattern
-from origami_sim.trilattice import THETA_FLAT
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.patterns.triangulated import CreasePattern
+from origami_sim.patterns.trilattice import THETA_FLAT
 
 
 @given(

@@ -15,8 +15,8 @@ from mujoco import rollout
 
 from origami_sim import pattern_count
 from origami_sim.angles import angle_dist
-from origami_sim.description import from_lattice
-from origami_sim.mjcf import compile_model
+from origami_sim.model.description import from_lattice
+from origami_sim.model.mjcf import compile_model
 
 HOLD_S = 10.0
 TOL = math.radians(0.5)  # every hinge within this of its home value

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from origami_sim import lattice
-from origami_sim.export import fold_document
-from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.outputs.export import fold_document
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def test_mujoco_warnings_go_to_logging_not_to_a_file(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
 ) -> None:
-    import origami_sim.health  # noqa: F401  (installs the handler)
+    import origami_sim.model.health  # noqa: F401  (installs the handler)
 
     monkeypatch.chdir(tmp_path)
     m = mujoco.MjModel.from_xml_string(

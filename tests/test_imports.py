@@ -1,6 +1,8 @@
 """The layout's rules, read from the source (every import, at module level or inside a
-function): no import circles; the kinematics imports neither mujoco nor gymnasium; the crease
-pattern layer imports no kinematics; the generic kinematics imports nothing of the lattice."""
+function): the package is folders by stage, and a module imports only from its own stage or
+from stages below it (:data:`FLOORS`); no import circles; the kinematics imports neither mujoco
+nor gymnasium; the crease patterns import no kinematics; the generic kinematics imports nothing
+of the lattice."""
 
 from __future__ import annotations
 
@@ -9,16 +11,29 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent / "origami_sim"
 
-#: The crease-pattern layer: the one type, its readers and producers.
-PATTERNS = {"sheet", "svg", "read", "generators", "angles", "errors", "names"}
-#: The lattice's modules (the producer and its own references).
-LATTICE = {
-    "trilattice", "pattern", "kinematics.forward", "kinematics.branches",
-    "kinematics.interference", "kinematics.nine_plate", "kinematics.constraints",
-    "kinematics.continuation",
+#: The stages, bottom to top: a module may import its own stage and any lower one. envs and
+#: paper share a floor and must not import each other; the package's __init__ (the GL backend
+#: and the env registration hook) and __main__ stand above all.
+FLOORS = {
+    "errors": 0, "angles": 0, "_moved": 0,
+    "patterns": 1,
+    "kinematics": 2,
+    "model": 3,
+    "sim": 4,
+    "outputs": 5,
+    "envs": 6, "paper": 6,
+    "app": 7,
 }  # fmt: skip
-#: Generic kinematics: any crease pattern.
-GENERIC_KINEMATICS = {"kinematics.rigid", "kinematics.compliant", "kinematics.contact"}
+#: The lattice's own modules: its producer and its references.
+LATTICE_PREFIXES = ("patterns.trilattice", "kinematics.lattice")
+
+
+def _stage(module: str) -> str:
+    return module.split(".")[0]
+
+
+def _is_lattice(module: str) -> bool:
+    return module.startswith(LATTICE_PREFIXES)
 
 
 def _modules() -> dict[str, Path]:
@@ -84,25 +99,89 @@ def test_no_import_circles() -> None:
     assert not cycle, "import circle: " + " -> ".join(cycle)
 
 
-def test_the_layers_import_only_downward() -> None:
-    deps, ext = _graph()
+def test_every_module_sits_in_a_stage() -> None:
+    stray = [m for m in _modules() if m not in ("", "__main__") and _stage(m) not in FLOORS]
+    assert not stray, f"modules outside the stages {sorted(FLOORS)}: {sorted(stray)}"
+
+
+def _violations(deps: dict[str, set[str]], ext: dict[str, set[str]]) -> list[str]:
     bad = []
     for name, ds in deps.items():
-        if name.startswith("kinematics"):
+        if name in ("", "__main__"):
+            continue
+        stage = _stage(name)
+        for d in ds:
+            if _stage(d) != stage and FLOORS[_stage(d)] >= FLOORS[stage]:
+                bad.append(
+                    f"{name} (floor {FLOORS[stage]}) imports {d} (floor {FLOORS[_stage(d)]})"
+                )
+        if stage in ("kinematics", "patterns", "errors", "angles"):
             bad += [f"{name} imports {x}" for x in ext[name] & {"mujoco", "gymnasium"}]
-        if name in PATTERNS:
-            bad += [f"{name} imports {d}" for d in ds if d.startswith("kinematics")]
-            bad += [f"{name} imports {x}" for x in ext[name] & {"mujoco", "gymnasium"}]
-        if name in GENERIC_KINEMATICS:
-            bad += [f"{name} imports the lattice's {d}" for d in ds if d in LATTICE]
-    assert not bad, "\n".join(sorted(bad))
+        if stage == "kinematics" and not _is_lattice(name):
+            bad += [f"{name} imports the lattice's {d}" for d in ds if _is_lattice(d)]
+    return sorted(bad)
+
+
+def test_the_layers_import_only_downward() -> None:
+    bad = _violations(*_graph())
+    assert not bad, "\n".join(bad)
+
+
+def test_the_rules_catch_what_they_forbid() -> None:
+    """Each rule fires on a graph that breaks it (upward, sideways, mujoco in the kinematics,
+    the lattice in the generic kinematics)."""
+    deps = {
+        "kinematics.rigid": {"model.mjcf", "kinematics.lattice.forward"},
+        "envs.fold": {"paper.report", "sim.lattice"},
+        "model.mjcf": set(), "paper.report": set(), "sim.lattice": set(),
+        "kinematics.lattice.forward": set(),
+    }  # fmt: skip
+    ext = {m: set() for m in deps} | {"kinematics.rigid": {"mujoco"}}
+    bad = "\n".join(_violations(deps, ext))
+    assert "kinematics.rigid (floor 2) imports model.mjcf (floor 3)" in bad
+    assert "envs.fold (floor 6) imports paper.report (floor 6)" in bad
+    assert "kinematics.rigid imports mujoco" in bad
+    assert "kinematics.rigid imports the lattice's kinematics.lattice.forward" in bad
+    assert "sim.lattice" not in bad
 
 
 def test_the_rules_see_an_import_inside_a_function(tmp_path: Path) -> None:
     """The scanner counts function-level imports (the circle it found was one)."""
     p = tmp_path / "m.py"
     p.write_text(
-        "def f():\n    from origami_sim.kinematics.forward import forward\n    import mujoco\n"
+        "def f():\n    from origami_sim.kinematics.lattice.forward import forward\n"
+        "    import mujoco\n"
     )
     ours, other = _imports(p, _modules())
-    assert "kinematics.forward" in ours and "mujoco" in other
+    assert "kinematics.lattice.forward" in ours and "mujoco" in other
+
+
+def test_old_module_paths_still_work_for_a_release() -> None:
+    """Every moved module answers at its old path (the same module object), with a
+    DeprecationWarning that names the new path; origami_sim.sim still answers simulate."""
+    import subprocess
+    import sys
+
+    from origami_sim._moved import MOVED
+
+    code = (
+        "import importlib, warnings\n"
+        "from origami_sim._moved import MOVED\n"
+        "for old, new in MOVED.items():\n"
+        "    with warnings.catch_warnings(record=True) as w:\n"
+        "        warnings.simplefilter('always')\n"
+        "        m = importlib.import_module('origami_sim.' + old)\n"
+        "    assert m is importlib.import_module('origami_sim.' + new), old\n"
+        "    assert any(('origami_sim.' + new) in str(x.message) for x in w), old\n"
+        "with warnings.catch_warnings(record=True) as w:\n"
+        "    warnings.simplefilter('always')\n"
+        "    from origami_sim.sim import simulate\n"
+        "import origami_sim.sim.lattice as lat\n"
+        "assert simulate is lat.simulate and 'sim.lattice.simulate' in str(w[0].message)\n"
+        "print(len(MOVED))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout) == len(MOVED)
+    for new in MOVED.values():
+        assert (ROOT / (new.replace(".", "/") + ".py")).exists(), new

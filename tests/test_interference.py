@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice
-from origami_sim.analysis import mirror, ranges
 from origami_sim.kinematics import geometry
 from origami_sim.kinematics.contact import (
     VertexPairs,
@@ -15,8 +14,9 @@ from origami_sim.kinematics.contact import (
     triangles_intersect,
     vertex_pair_hits,
 )
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.lattice.analysis import mirror, ranges
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import folding_range
 
 T = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=float)
 
@@ -110,7 +110,7 @@ def test_lock_n4() -> None:
 
 def test_no_interference_above_the_reported_angle() -> None:
     """Scan finely above the reported interference: nothing touches there."""
-    from origami_sim.kinematics.interference import _plate_hits
+    from origami_sim.kinematics.lattice.interference import _plate_hits
 
     r = folding_range(5, 1)
     # 4.0 meets 4.1 as plates 2.1-4.0-3.0 and 2.2-4.1-3.1 touch: one event, named by the

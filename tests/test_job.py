@@ -18,8 +18,8 @@ import trimesh
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
-from origami_sim.cli import main
-from origami_sim.job import JobOptions, run_job
+from origami_sim.app.cli import main
+from origami_sim.app.job import JobOptions, run_job
 from origami_sim.kinematics.geometry import fold_angles
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -217,7 +217,7 @@ def test_unwritable_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
 
 
 def test_interrupted_run_leaves_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import origami_sim.sim as sim
+    import origami_sim.sim.lattice as sim
 
     def interrupt(*_: object, **__: object) -> None:
         raise KeyboardInterrupt
@@ -490,7 +490,7 @@ def test_a_lock_left_empty_or_half_made_is_swept(tmp_path: Path) -> None:
     another run (pid )"); and one killed between writing its PID file and linking it leaves
     that file. Both name no live process: the next claim sweeps them and goes ahead. The lock
     itself is never empty now (written to a file of its own, then hard-linked)."""
-    from origami_sim.outdir import OutputFolder
+    from origami_sim.outputs.outdir import OutputFolder
 
     dead = subprocess.run(
         [sys.executable, "-c", "import os; print(os.getpid())"],
@@ -547,7 +547,7 @@ def test_bad_out_targets_are_refused_before_any_work(
 
         monkeypatch.setattr(os, "rename", refuse)
         needle = "cannot be replaced"
-    import origami_sim.sim as sim
+    import origami_sim.sim.lattice as sim
 
     def never(*_: object, **__: object) -> None:
         raise AssertionError("the simulation ran")
@@ -563,7 +563,7 @@ def test_bad_out_targets_are_refused_before_any_work(
 def test_failed_cross_check_keeps_marked_evidence(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import origami_sim.sim as sim
+    import origami_sim.sim.lattice as sim
 
     monkeypatch.setattr(sim, "CROSS_CHECK_TOL", 0.0)
     out = tmp_path / "run"

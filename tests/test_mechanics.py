@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from origami_sim.folding import SheetMechanism
-from origami_sim.generators import miura
 from origami_sim.kinematics import rigid
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.patterns.generators import miura
 
 
 def _cell(mech: SheetMechanism, cols: int, k: int) -> tuple[float, float]:

@@ -6,12 +6,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim import OrigamiError, lattice, names
+from origami_sim import OrigamiError, lattice
 from origami_sim.angles import max_angle_dist
-from origami_sim.description import from_lattice
-from origami_sim.kinematics.forward import forward
-from origami_sim.mjcf import Physical, compile_model, holding_torque
-from origami_sim.sim import Probe
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.model.description import from_lattice
+from origami_sim.model.mjcf import Physical, compile_model, holding_torque
+from origami_sim.patterns import names
+from origami_sim.sim.lattice import Probe
 
 
 def _pose(model, layout, n, pattern, gaps):  # type: ignore[no-untyped-def]
@@ -235,7 +236,7 @@ def test_the_equality_null_space_of_a_large_lattice_is_its_dof() -> None:
     """n = 20, pattern 0, symmetric drive, at home 0.05° from flat: one motion, though the
     equality Jacobian's next singular values are only 3e-10 and 4e-10 of its largest (a
     relative rank tolerance of 1e-9 took them for motions: three)."""
-    from origami_sim.mjcf import _null_space
+    from origami_sim.model.mjcf import _null_space
 
     _, model, _ = compile_model(from_lattice(20, 0))
     _, N = _null_space(model, model.key_qpos[0].copy())
@@ -248,9 +249,9 @@ def test_one_compile_gives_the_model_its_spec_compiles_to(case: str) -> None:
     compiled model as into the spec: every array of MjModel, its options and statistics equal
     those of compiling the returned spec again (a lattice with and without gravity, a crease
     pattern, whose gains count the hinges' damping)."""
-    from origami_sim.description import from_sheet
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.generators import miura
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.model.description import from_sheet
+    from origami_sim.patterns.generators import miura
 
     if case == "nine plates":
         spec, model, _ = compile_model(from_lattice(3, 0))

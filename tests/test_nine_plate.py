@@ -7,9 +7,9 @@ import pytest
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
-from origami_sim.kinematics import nine_plate as npl
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
+from origami_sim.kinematics.lattice import nine_plate as npl
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import folding_range
 
 CP = lattice(3).crease_pattern
 IDX = [CP.crease_index(c) for c in npl.THETA_CREASES]

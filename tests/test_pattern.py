@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError, lattice, n_from_plates, pattern_count
-from origami_sim.kinematics.forward import measured_mv
-from origami_sim.kinematics.nine_plate import TABLE1_PRINTED
-from origami_sim.trilattice import MAX_N, check_pattern
+from origami_sim.kinematics.lattice.forward import measured_mv
+from origami_sim.kinematics.lattice.nine_plate import TABLE1_PRINTED
+from origami_sim.patterns.trilattice import MAX_N, check_pattern
 
 
 @pytest.mark.parametrize("n", range(1, 9))

@@ -11,12 +11,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim.compare import distance_to_branch
-from origami_sim.description import from_lattice
 from origami_sim.envs.fold import OrigamiFoldEnv
-from origami_sim.kinematics.forward import forward
-from origami_sim.mjcf import Physical, compile_model, constrained_inertia
-from origami_sim.sim import Probe, simulate
+from origami_sim.kinematics.lattice.compare import distance_to_branch
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.model.description import from_lattice
+from origami_sim.model.mjcf import Physical, compile_model, constrained_inertia
+from origami_sim.sim.lattice import Probe, simulate
 
 
 def _moving(n: int = 3, pattern: int = 0) -> tuple[mujoco.MjModel, mujoco.MjData, Probe]:
@@ -65,7 +65,7 @@ def test_crease_pattern_fold_rates_are_the_time_derivative_too() -> None:
     """The crease-pattern probe's rates (one state and a batch of two) against a central
     difference of its measured fold angles, on a moving 3x3 Miura-ori."""
     from origami_sim.envs.sheet import OrigamiSheetFoldEnv
-    from origami_sim.generators import miura
+    from origami_sim.patterns.generators import miura
 
     env = OrigamiSheetFoldEnv(sheet=miura(3, 3), reset_noise_scale=0.0)
     env.reset(seed=0)

@@ -12,7 +12,7 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.envs.randomize import Randomization
-from origami_sim.generators import miura
+from origami_sim.patterns.generators import miura
 
 
 @pytest.mark.parametrize(

@@ -7,10 +7,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim import lattice, names
-from origami_sim.description import from_lattice
-from origami_sim.mjcf import BACK_RGBA, FRONT_RGBA, MOUNTAIN_RGBA, VALLEY_RGBA, compile_model
-from origami_sim.render import CreaseLines, FrameRecorder, VideoSettings, caption
+from origami_sim import lattice
+from origami_sim.model.description import from_lattice
+from origami_sim.model.mjcf import BACK_RGBA, FRONT_RGBA, MOUNTAIN_RGBA, VALLEY_RGBA, compile_model
+from origami_sim.outputs.render import CreaseLines, FrameRecorder, VideoSettings, caption
+from origami_sim.patterns import names
 
 W, H = 640, 480
 
@@ -27,8 +28,8 @@ def _frame_and_sheet(
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)
     if state == "end":  # the last state of the motion: joints from the kinematics
-        from origami_sim.kinematics.forward import forward
-        from origami_sim.mjcf import state_qpos
+        from origami_sim.kinematics.lattice.forward import forward
+        from origami_sim.model.mjcf import state_qpos
 
         st = forward(n, 0, desc.gap_range[0] + 1e-6)
         _, _, layout = compile_model(desc)

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from origami_sim.report import build_report
+from origami_sim.paper.report import build_report
 
 ROOT = Path(__file__).resolve().parent.parent
 

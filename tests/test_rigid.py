@@ -19,9 +19,9 @@ import pytest
 
 from origami_sim.angles import max_angle_dist
 from origami_sim.errors import OrigamiError
-from origami_sim.generators import miura, single_vertex
 from origami_sim.kinematics import rigid
-from origami_sim.sheet import Sheet, read_fold
+from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.patterns.sheet import Sheet, read_fold
 
 
 def _straight_and_zigzag(
@@ -226,8 +226,8 @@ def test_holes_and_creases_inside_a_plate_are_refused() -> None:
 
 def test_kinematics_imports_neither_mujoco_nor_gymnasium() -> None:
     code = (
-        "import sys; import origami_sim.kinematics.rigid, origami_sim.kinematics.forward, "
-        "origami_sim.generators, origami_sim.sheet; "
+        "import sys; import origami_sim.kinematics.rigid, origami_sim.kinematics.lattice.forward, "
+        "origami_sim.patterns.generators, origami_sim.patterns.sheet; "
         "print(sorted(m for m in ('mujoco', 'gymnasium') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -257,7 +257,7 @@ def test_envs_register_when_an_env_module_is_the_first_import(module: str) -> No
 
 def _write_lattice_fold(n: int, pattern: int, thetas: np.ndarray, folder: Path) -> Path:
     """The n² lattice's FOLD export at drive angles ``thetas`` (its base plates included)."""
-    from origami_sim.export import lattice_fold_document, write_fold
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
 
     f = folder / "lattice.fold"
     write_fold(f, lattice_fold_document(n, pattern, thetas))
@@ -277,9 +277,9 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     n = 15 (315 creases, 14 DOF) is found only from the file's folded state (no local solve
     from flat finds its branch: :func:`rigid._descend`); n = 5 pattern 7 has two creases
     that cross flat along the lattice's own motion, and a motion of the file's signs."""
-    from origami_sim.kinematics.forward import forward
-    from origami_sim.kinematics.interference import folding_range
-    from origami_sim.trilattice import lattice
+    from origami_sim.kinematics.lattice.forward import forward
+    from origami_sim.kinematics.lattice.interference import folding_range
+    from origami_sim.patterns.trilattice import lattice
 
     cp = lattice(n).crease_pattern
     end = folding_range(n, pattern).end
@@ -314,8 +314,8 @@ def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     line from the file's state crosses flat), so following the file's drive is refused. A
     curve from the file's state back to flat keeps every sign (rigid._descend_curved): the
     mechanism is driven along it, through waypoints, to the file's state, and says why."""
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.kinematics.interference import folding_range
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.lattice.interference import folding_range
 
     n, pattern = 6, 13
     end = folding_range(n, pattern).end
@@ -356,8 +356,8 @@ def test_the_range_ends_where_a_crease_returns_to_flat(tmp_path: Path) -> None:
     curve from the file's state to flat keeps the signs, so the mechanism is driven along its
     branch's own direction; that branch brings a crease back to flat at t ~ 0.57, where the
     motion of the assignment ends (before, the path went on with crossed creases)."""
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.kinematics.interference import folding_range
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.lattice.interference import folding_range
 
     n, pattern = 7, 24
     end = folding_range(n, pattern).end
@@ -384,9 +384,9 @@ def test_a_large_sheet_whose_creases_cross_flat_along_the_lattice_motion(
     curve from the file's state to flat keeps every sign (the sheet has 19 DOF): the
     mechanism is driven along it to the file's state (this pattern was refused, after 44 s,
     before the curved descent)."""
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.kinematics.forward import forward
-    from origami_sim.trilattice import lattice
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.lattice.forward import forward
+    from origami_sim.patterns.trilattice import lattice
 
     n, pattern = 20, 441991
     thetas = np.radians([59.5, 57.0])
@@ -414,8 +414,8 @@ def test_dof_of_a_large_lattice_near_flat_is_n_minus_1(tmp_path: Path) -> None:
     """The n = 20 lattice read back as FOLD, 1° from flat: 19 DOF, though its smallest
     non-null singular values (3e-7 and 7e-7 of the largest) are below what the eigenvalues
     of JᵀJ resolve (the Gram route alone counted 21)."""
-    from origami_sim.kinematics.forward import forward
-    from origami_sim.trilattice import lattice
+    from origami_sim.kinematics.lattice.forward import forward
+    from origami_sim.patterns.trilattice import lattice
 
     n, pattern = 20, 441991
     cp = lattice(n).crease_pattern
@@ -460,7 +460,7 @@ def test_a_straight_sector_only_folds_along_its_line() -> None:
 
 
 def test_waterbomb_tessellation() -> None:
-    from origami_sim.generators import waterbomb
+    from origami_sim.patterns.generators import waterbomb
 
     one = rigid.rigid_sheet(waterbomb(1, 1))  # a single base: degree-6 vertex, 3 DOF
     assert rigid.dof(one, rigid.find_branch(one).fold) == 3

@@ -10,8 +10,8 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.scripted import scripted_policy
 from origami_sim.envs.shape import SHAPE_TOL, OrigamiShapeEnv
-from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.geometry import aligned_rms
+from origami_sim.kinematics.lattice.forward import forward
 
 
 def test_aligned_rms_ignores_rigid_motions() -> None:

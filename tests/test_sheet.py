@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError
-from origami_sim.cli import main
-from origami_sim.generators import miura, single_vertex
-from origami_sim.sheet import Sheet, read_fold
+from origami_sim.app.cli import main
+from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.patterns.sheet import Sheet, read_fold
 
 FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 

@@ -15,7 +15,7 @@ from gymnasium.utils.env_checker import check_env
 import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
-from origami_sim.generators import miura, single_vertex
+from origami_sim.patterns.generators import miura, single_vertex
 
 unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 
@@ -150,8 +150,8 @@ def test_a_curved_drive_sets_the_envs_targets_on_its_polyline(tmp_path: Path) ->
     """The n = 6 lattice's FOLD export, pattern 4, drives through waypoints: the env's goal
     for the driving creases (observed, and what the reward tracks) is the polyline's value at
     the target fold parameter, not the targets scaled; the env passes the checker."""
-    from origami_sim.export import lattice_fold_document, write_fold
-    from origami_sim.kinematics.interference import folding_range
+    from origami_sim.kinematics.lattice.interference import folding_range
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
 
     n, pattern = 6, 4
     end = folding_range(n, pattern).end

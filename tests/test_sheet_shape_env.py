@@ -10,8 +10,8 @@ import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
 from origami_sim.envs.scripted import scripted_policy
 from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
-from origami_sim.generators import miura, single_vertex
 from origami_sim.kinematics import rigid
+from origami_sim.patterns.generators import miura, single_vertex
 
 VERTEX = single_vertex([70, 60, 80, 50, 100], "MVMVV")  # degree 5: two DOF
 

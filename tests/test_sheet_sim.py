@@ -16,15 +16,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim import names
 from origami_sim.angles import max_angle_dist
-from origami_sim.description import from_sheet
-from origami_sim.folding import SheetMechanism
-from origami_sim.generators import miura, single_vertex
 from origami_sim.kinematics import rigid
-from origami_sim.mjcf import Physical, compile_model
-from origami_sim.sheet import read_fold
-from origami_sim.sheet_sim import simulate_sheet
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.model.description import from_sheet
+from origami_sim.model.mjcf import Physical, compile_model
+from origami_sim.patterns import names
+from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.patterns.sheet import read_fold
+from origami_sim.sim.sheet import simulate_sheet
 
 ROOT = Path(__file__).resolve().parents[1]
 FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
@@ -68,8 +68,8 @@ def test_multi_dof_vertex_in_mujoco_matches_the_path_follower() -> None:
 def _lattice_fold_file(n: int, pattern: int, path: Path) -> Path:
     """The n² lattice written as FOLD with its base plates (origami_sim:base_faces), from 58°
     to 1° past its range end."""
-    from origami_sim.export import lattice_fold_document, write_fold
-    from origami_sim.kinematics.interference import folding_range
+    from origami_sim.kinematics.lattice.interference import folding_range
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
 
     end = folding_range(n, pattern).end
     thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
@@ -85,7 +85,7 @@ def test_base_plates_are_held_in_their_plane_in_mujoco(
     MuJoCo as in the kinematics: the model's loops and supports leave exactly the sheet's
     DOF (without the carriers they left the flat state's 3(n - 1) more: the sheet sagged off
     its branch within 60 steps), and the model follows the branch."""
-    from origami_sim.mjcf import _null_space
+    from origami_sim.model.mjcf import _null_space
 
     sheet = read_fold(_lattice_fold_file(n, pattern, tmp_path / "lattice.fold"))
     assert len(sheet.base_faces) == n
@@ -132,7 +132,7 @@ def test_unstable_gravity_hold_of_a_multi_drive_sheet_is_found_and_named(tmp_pat
     _, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
-    from origami_sim.sheet_sim import sheet_gravity_stiffness
+    from origami_sim.sim.sheet import sheet_gravity_stiffness
 
     adr = [model.jnt_qposadr[model.actuator(a).trnid[0]] for a in layout.actuators]
     start = data.qpos[adr].copy()
@@ -339,7 +339,7 @@ def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
     servo's stiffness and the inertia it sees. Before, the hinges alone were 2.5-7x critical
     on the n = 6 lattice's export and the servos crept: a fold to t = 0.2 stopped 0.44° short
     of its target after a second of settling ("lock"); now it reaches it."""
-    from origami_sim.mjcf import (
+    from origami_sim.model.mjcf import (
         SERVO_STEP_CAP,
         _act_joint,
         constrained_damping,

@@ -9,11 +9,11 @@ import pytest
 
 from origami_sim import OrigamiError, lattice, pattern_count
 from origami_sim.angles import max_angle_dist
-from origami_sim.cli import main
-from origami_sim.kinematics.forward import forward
-from origami_sim.kinematics.interference import folding_range
-from origami_sim.mjcf import Physical
-from origami_sim.sim import STOP_REASONS, Probe, _off_branch, simulate
+from origami_sim.app.cli import main
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.model.mjcf import Physical
+from origami_sim.sim.lattice import STOP_REASONS, Probe, _off_branch, simulate
 
 FLOOR = math.radians(0.1)  # the cross-check's tolerance (sim.CROSS_CHECK_TOL)
 TARGET = math.radians(0.01)  # what every pattern of n = 2..5 reaches (README says so)
@@ -260,7 +260,11 @@ def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
     the branch at gaps g, measured with gaps g + δ (|δ| <= 1e-6), matches the closed form
     within a box of twice a loop gap of 1e-6 (the fitted shift stays inside it), and not
     within a box of 2e-7, where the error at the measured gaps stands."""
-    from origami_sim.compare import GAP_UNCERTAINTY, error_at_gaps, error_within_uncertainty
+    from origami_sim.kinematics.lattice.compare import (
+        GAP_UNCERTAINTY,
+        error_at_gaps,
+        error_within_uncertainty,
+    )
 
     n = 10
     st = forward(n, 0, np.array([math.radians(59.5)]))

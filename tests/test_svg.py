@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from origami_sim import OrigamiError
-from origami_sim.cli import main
-from origami_sim.read import read_pattern
-from origami_sim.sheet import Sheet, read_fold
-from origami_sim.svg import read_svg
+from origami_sim.app.cli import main
+from origami_sim.patterns.read import read_pattern
+from origami_sim.patterns.sheet import Sheet, read_fold
+from origami_sim.patterns.svg import read_svg
 
 FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 HEAD = '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">'

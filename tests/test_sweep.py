@@ -9,8 +9,8 @@ from typing import Any
 import pytest
 
 from origami_sim import OrigamiError
-from origami_sim.cli import main
-from origami_sim.sweep import (
+from origami_sim.app.cli import main
+from origami_sim.app.sweep import (
     TIMING_COLUMNS,
     LocalPool,
     SweepSpec,
@@ -211,8 +211,8 @@ def test_a_sweep_on_a_head_started_with_ray_start(tmp_path: Path) -> None:
 
 
 def test_a_sweep_point_may_be_a_fold_file(tmp_path: Path) -> None:
-    from origami_sim.generators import miura
-    from origami_sim.sweep import parse_values, run_point
+    from origami_sim.app.sweep import parse_values, run_point
+    from origami_sim.patterns.generators import miura
 
     a, b = tmp_path / "a.fold", tmp_path / "b.fold"
     miura(2, 2).write(a)
@@ -239,8 +239,8 @@ def test_a_crease_pattern_point_takes_the_physics_options(tmp_path: Path) -> Non
     own model carries them."""
     import mujoco
 
-    from origami_sim.generators import miura
-    from origami_sim.sweep import run_point
+    from origami_sim.app.sweep import run_point
+    from origami_sim.patterns.generators import miura
 
     a = tmp_path / "a.fold"
     miura(2, 2).write(a)
@@ -256,10 +256,10 @@ def test_a_crease_pattern_point_takes_the_physics_options(tmp_path: Path) -> Non
         rows[hz]["kp"] = float(model.actuator_gainprm[0, 0])
     # The point's model has the gains compile_model gives at that servo frequency (to the 7
     # significant digits model.xml keeps), and a faster servo is a stiffer one.
-    from origami_sim.description import from_sheet
-    from origami_sim.folding import SheetMechanism
-    from origami_sim.mjcf import Physical, compile_model
-    from origami_sim.sheet import read_fold
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.model.description import from_sheet
+    from origami_sim.model.mjcf import Physical, compile_model
+    from origami_sim.patterns.sheet import read_fold
 
     for hz in (5.0, 20.0):
         phys = Physical(integrator="implicitfast", servo_hz=hz)
@@ -282,7 +282,7 @@ def test_a_sweep_over_panels(tmp_path: Path) -> None:
     c = rows["compliant"]
     assert c["status"] == "passed" and float(c["max_strain"]) < 1e-5
     assert 0.2 < float(c["fold_reached"]) < 0.4 and float(c["max_fold_angle_error_deg"]) < 0.1
-    from origami_sim.sweep import run_point
+    from origami_sim.app.sweep import run_point
 
     bad = run_point({"plates": 4, "panels": "compliant"}, str(tmp_path / "bad"))
     assert bad["status"] == "invalid" and "crease pattern's" in bad["reason"]

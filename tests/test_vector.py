@@ -172,7 +172,7 @@ def test_one_env_diverging_ends_only_its_episode(same_infos: Callable[..., None]
     """A 10 ms step makes the folding env blow up while the holding one stays: the batched
     step ends that env's episode with its failure and a finite, in-bounds observation, the
     other goes on, and both match the sync vector env bit for bit through it."""
-    from origami_sim.mjcf import Physical
+    from origami_sim.model.mjcf import Physical
 
     kw = {"physical": Physical(timestep=0.01), "frame_skip": 4, "target": math.radians(40)}
     native = gym.make_vec(

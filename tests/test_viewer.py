@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from origami_sim.kinematics.forward import forward
+from origami_sim.kinematics.lattice.forward import forward
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 MISSING = [m for m in ("viser", "playwright") if importlib.util.find_spec(m) is None]
@@ -32,7 +32,7 @@ def _free_port() -> int:
 
 @pytest.fixture
 def viewer() -> Iterator[object]:
-    from origami_sim.viewer import Viewer
+    from origami_sim.app.viewer import Viewer
 
     v = Viewer(3, 0, port=_free_port())
     yield v
@@ -44,7 +44,7 @@ def page(viewer: object) -> Iterator[object]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        from origami_sim.viewer import HEADLESS_CHROMIUM_ARGS
+        from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS
 
         browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
         # The machine's default locale makes viser's client throw "Invalid language tag".
@@ -71,7 +71,7 @@ def _sheet_pixels(png: bytes) -> int:
 
     import imageio.v3 as iio
 
-    from origami_sim.viewer import FRONT
+    from origami_sim.app.viewer import FRONT
 
     img = iio.imread(io.BytesIO(png)).astype(float)[..., :3]
     # Lit plates: hue of the front colour (orange), far from the white/grey background.
@@ -106,8 +106,8 @@ def test_page_draws_the_sheet_and_the_slider_drives_it(viewer: object, page: obj
 
 
 def test_a_run_folder_plays(tmp_path: Path) -> None:
-    from origami_sim.cli import main
-    from origami_sim.viewer import Viewer
+    from origami_sim.app.cli import main
+    from origami_sim.app.viewer import Viewer
 
     run = tmp_path / "run"
     assert (
@@ -160,7 +160,7 @@ def test_free_drive_gaps(viewer: object) -> None:
     X = forward(3, 0, gaps[None, :], "free").positions[0]
     cp = viewer.lat.crease_pattern  # type: ignore[attr-defined]
     assert np.abs(viewer.scene_vertices() - X[cp.faces]).max() < 1e-9  # type: ignore[attr-defined]
-    from origami_sim.viewer import Viewer
+    from origami_sim.app.viewer import Viewer
 
     six = Viewer(6, 0, port=_free_port())
     try:  # n = 6, pattern 0 locks at 44.21°: no state at 30°, and the scene stays as it was
@@ -177,10 +177,10 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
     motion's range; Simulate plays MuJoCo's fold; Export writes a FOLD file we read back."""
     from playwright.sync_api import sync_playwright
 
-    from origami_sim.generators import miura
+    from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS, SheetViewer
     from origami_sim.kinematics import rigid
-    from origami_sim.sheet import read_fold
-    from origami_sim.viewer import HEADLESS_CHROMIUM_ARGS, SheetViewer
+    from origami_sim.patterns.generators import miura
+    from origami_sim.patterns.sheet import read_fold
 
     v = SheetViewer(miura(3, 3), port=_free_port())
     try:
@@ -235,9 +235,9 @@ def test_a_crease_pattern_run_folder_plays(tmp_path: Path) -> None:
     each frame's plates fitted to its vertices, the error against the path follower."""
     import json
 
-    from origami_sim.cli import _sheet_run, main
-    from origami_sim.read import read_pattern
-    from origami_sim.viewer import SheetViewer
+    from origami_sim.app.cli import _sheet_run, main
+    from origami_sim.app.viewer import SheetViewer
+    from origami_sim.patterns.read import read_pattern
 
     run = tmp_path / "run"
     assert main(["simulate", "--miura", "3x2", "--no-video", "--quiet", "--out", str(run)]) == 0

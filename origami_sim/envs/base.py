@@ -2,7 +2,7 @@
 
 Physics queries live here (dm_control style: ``fold_angles()``, ``gaps()``, ``loop_gap()``,
 ``in_contact()``), task logic in the env classes. The MuJoCo model is the one the simulator
-uses (:func:`origami_sim.mjcf.compile_model`), so an env and ``origami-sim simulate`` fold the
+uses (:func:`origami_sim.model.mjcf.compile_model`), so an env and ``origami-sim simulate`` fold the
 same mechanism.
 """
 
@@ -17,16 +17,23 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import health, names
-from origami_sim.compare import error_at_gaps
-from origami_sim.description import ModelDescription, from_lattice
 from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import vertex_pair_hits
-from origami_sim.kinematics.interference import folding_range
-from origami_sim.mjcf import Physical, compile_model
-from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
-from origami_sim.trilattice import THETA_FLAT, Drive, check_drive, check_pattern, n_from_plates
+from origami_sim.kinematics.lattice.compare import error_at_gaps
+from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.model import health
+from origami_sim.model.description import ModelDescription, from_lattice
+from origami_sim.model.mjcf import Physical, compile_model
+from origami_sim.patterns import names
+from origami_sim.patterns.trilattice import (
+    THETA_FLAT,
+    Drive,
+    check_drive,
+    check_pattern,
+    n_from_plates,
+)
+from origami_sim.sim.lattice import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
 
 Array = NDArray[np.float64]
 
@@ -389,7 +396,9 @@ class OrigamiBaseEnv(
         self.render_mode = render_mode
         self.width, self.height, self.camera = width, height, camera
         if physical is not None and not isinstance(physical, Physical):
-            raise OrigamiError(f"physical must be an origami_sim.mjcf.Physical, got {physical!r}")
+            raise OrigamiError(
+                f"physical must be an origami_sim.model.mjcf.Physical, got {physical!r}"
+            )
         self.phys = (physical or Physical()).resolve(self.n * self.n)
         self.desc: ModelDescription = from_lattice(
             self.n, self.pattern, self.drive, fold_limit=self.phys.fold_limit

@@ -11,7 +11,6 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.compare import branch_distances
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
@@ -24,15 +23,16 @@ from origami_sim.envs.base import (
 )
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
-from origami_sim.kinematics.interference import folding_range
-from origami_sim.mjcf import Physical
-from origami_sim.trilattice import THETA_FLAT, Drive, lattice, n_from_plates, pattern_count
+from origami_sim.kinematics.lattice.compare import branch_distances
+from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.model.mjcf import Physical
+from origami_sim.patterns.trilattice import THETA_FLAT, Drive, lattice, n_from_plates, pattern_count
 
 Array = NDArray[np.float64]
 
 #: Where the shallowest folding pattern's range ends [rad of drive θ], per n (n² plates), for
 #: plates of the default fold limit (DEFAULT_FOLD_LIMIT, 168.6°): the branch whose plates meet
-#: first (by :func:`origami_sim.kinematics.interference.folding_range` over every pattern,
+#: first (by :func:`origami_sim.kinematics.lattice.interference.folding_range` over every pattern,
 #: 0.3-4.7 s for n = 3..5, so kept here; tests/test_branch_env.py checks it for n <= 4).
 #: Other fold limits (thicker plates) are computed: :func:`shallowest_end`.
 SHALLOWEST_END = {
@@ -54,7 +54,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     ## Description
     The flat n²-plate mechanism is a bifurcation point: 2^(n-1) folding patterns (branches)
     leave it, one mountain/valley choice per row of rhombi (the paper's eq. (1), confirmed by
-    :func:`origami_sim.kinematics.branches.count_branches`). Driving the pivots alone does
+    :func:`origami_sim.kinematics.lattice.branches.count_branches`). Driving the pivots alone does
     not say which branch the sheet takes: at flat every branch is tangent to the others, and
     what tips it is whatever acts first — gravity (from flat with no bias the nine-plate sheet
     takes pattern 1 every time under -z gravity), the reset's velocity noise, or the agent's
@@ -256,7 +256,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         e = P[f1, self.probe.corner[c, 1]] - P[f1, self.probe.corner[c, 0]]
         e /= np.linalg.norm(e, axis=1, keepdims=True)
         # The fold angle grows when the left plate turns about e relative to the right one
-        # (origami_sim.sim.Probe.measure): +t·e on the left and -t·e on the right is valley.
+        # (origami_sim.sim.lattice.Probe.measure): +t·e on the left and -t·e on the right is valley.
         t = (self.bias_torque * action[U:][self.bias_rows])[:, None] * e
         torque = np.zeros((self.model.nbody, 3))
         np.add.at(torque, ids[f1], t)

@@ -21,8 +21,8 @@ from origami_sim.envs.base import (
     reset_options,
     shaped_reward,
 )
-from origami_sim.mjcf import Physical
-from origami_sim.trilattice import THETA_FLAT, Drive
+from origami_sim.model.mjcf import Physical
+from origami_sim.patterns.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
 

@@ -10,7 +10,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
-from origami_sim.description import HOME_FOLD
 from origami_sim.envs.base import (
     DEFAULT_TIME_LIMIT,
     SUCCESS_TOL,
@@ -27,8 +26,9 @@ from origami_sim.envs.base import (
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
-from origami_sim.mjcf import Physical
-from origami_sim.trilattice import THETA_FLAT, Drive
+from origami_sim.model.description import HOME_FOLD
+from origami_sim.model.mjcf import Physical
+from origami_sim.patterns.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
 
@@ -95,7 +95,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     `render_mode`: "rgb_array" or "depth_array" (offscreen), or "human" (MuJoCo's viewer
     window; it needs a display, and without one `render()` raises a RuntimeError that names
     "rgb_array" and `origami-sim view`, the web viewer). `physical`: an
-    `origami_sim.mjcf.Physical` for plate size, thickness, density and timestep.
+    `origami_sim.model.mjcf.Physical` for plate size, thickness, density and timestep.
     `analytic_info=False` skips the closed-form check in `info` (NaN there; ~0.2 ms a step
     saved for nine plates). `time_limit`: the episode length [steps] random targets are drawn
     for (default 300, the registered `max_episode_steps`; None: any target in the range).

@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.compare import fit_gaps
 from origami_sim.envs.branch import OrigamiBranchEnv
 from origami_sim.envs.compact import OrigamiCompactEnv
 from origami_sim.envs.fold import OrigamiFoldEnv
@@ -26,7 +25,8 @@ from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
 from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
 from origami_sim.errors import OrigamiError
-from origami_sim.trilattice import THETA_FLAT
+from origami_sim.kinematics.lattice.compare import fit_gaps
+from origami_sim.patterns.trilattice import THETA_FLAT
 
 Array = NDArray[np.float64]
 Policy = Callable[[Array], NDArray[np.float32]]

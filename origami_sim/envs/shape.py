@@ -9,7 +9,6 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.description import HOME_FOLD
 from origami_sim.envs.base import (
     DEFAULT_TIME_LIMIT,
     BatchMeasure,
@@ -25,10 +24,11 @@ from origami_sim.envs.base import (
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.forward import forward
 from origami_sim.kinematics.geometry import aligned_rms
-from origami_sim.mjcf import Physical
-from origami_sim.trilattice import THETA_FLAT, lattice
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.model.description import HOME_FOLD
+from origami_sim.model.mjcf import Physical
+from origami_sim.patterns.trilattice import THETA_FLAT, lattice
 
 Array = NDArray[np.float64]
 

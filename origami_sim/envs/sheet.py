@@ -13,9 +13,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim import health, names
 from origami_sim.angles import angle_dist
-from origami_sim.description import from_sheet
 from origami_sim.envs.base import (
     DEFAULT_TIME_LIMIT,
     RENDER_MODES,
@@ -35,13 +33,16 @@ from origami_sim.envs.base import (
 )
 from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
-from origami_sim.folding import SheetMechanism
 from origami_sim.kinematics import rigid
-from origami_sim.mjcf import Physical, compile_model
-from origami_sim.read import read_pattern
-from origami_sim.sheet import Sheet
-from origami_sim.sheet_sim import SheetProbe
-from origami_sim.sim import CREASE_LIMIT_TOL, LOOP_DIVERGED
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.model import health
+from origami_sim.model.description import from_sheet
+from origami_sim.model.mjcf import Physical, compile_model
+from origami_sim.patterns import names
+from origami_sim.patterns.read import read_pattern
+from origami_sim.patterns.sheet import Sheet
+from origami_sim.sim.lattice import CREASE_LIMIT_TOL, LOOP_DIVERGED
+from origami_sim.sim.sheet import SheetProbe
 
 Array = NDArray[np.float64]
 
@@ -51,7 +52,7 @@ class OrigamiSheetFoldEnv(
 ):
     """
     ## Description
-    Any rigid crease pattern (a FOLD file, or a :class:`~origami_sim.sheet.Sheet` from the
+    Any rigid crease pattern (a FOLD file, or a :class:`~origami_sim.patterns.sheet.Sheet` from the
     generators) simulated in MuJoCo: one body per plate, hinges on a spanning tree, every other
     crease closed by equality constraints, a position servo on each of the pattern's d driving
     creases (:mod:`origami_sim.kinematics.rigid`: d = the DOF of its branch). The agent moves
@@ -140,7 +141,7 @@ class OrigamiSheetFoldEnv(
             raise OrigamiError("give a crease pattern as fold=PATH or sheet=Sheet (one of them)")
         if sheet is not None and not isinstance(sheet, Sheet):
             raise OrigamiError(
-                f"sheet must be an origami_sim.sheet.Sheet, got {type(sheet).__name__}"
+                f"sheet must be an origami_sim.patterns.sheet.Sheet, got {type(sheet).__name__}"
             )
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise OrigamiError(

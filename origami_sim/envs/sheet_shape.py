@@ -24,7 +24,7 @@ from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.geometry import aligned_rms
-from origami_sim.read import read_pattern
+from origami_sim.patterns.read import read_pattern
 
 Array = NDArray[np.float64]
 

@@ -7,7 +7,7 @@ validates and applies the N actions, steps the N physics in a persistent pool of
 threads (``mj_step`` releases the GIL; each worker steps a fixed slice of the envs for the
 whole control period), then runs the task's batched code once for all of them:
 ``measure_batch`` (fold angles, rates, loop gaps and the plates' contact tests on stacked
-body poses: :meth:`origami_sim.sim.Probe.measure`, :meth:`origami_sim.sheet_sim.SheetProbe.
+body poses: :meth:`origami_sim.sim.lattice.Probe.measure`, :meth:`origami_sim.sim.sheet.SheetProbe.
 measure_many`) and
 ``complete_batch`` (rewards, observations and info columns, in NumPy over the batch). A single
 env's ``step`` is that same code on a batch of one, so the task is defined in one place; the

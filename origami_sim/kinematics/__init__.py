@@ -1,10 +1,11 @@
-"""Pure-NumPy kinematics of the n²-plate mechanism; nothing here imports mujoco.
+"""Kinematics: pure NumPy/SciPy, never mujoco or gymnasium.
 
-Three independent routes to the same motion:
+Generic, for any crease pattern: :mod:`.rigid` (closure of the plates' loops, branch finding
+at flat, drives, path following), :mod:`.folding` (a crease pattern as a mechanism: branch,
+drive, path and the reference fold angles at measured drives), :mod:`.compliant` (the
+bar-and-hinge energy and its quasi-static solver), :mod:`.contact` (fold limits of thick
+plates, plate-pair tests), :mod:`.solids` (thick plates as prisms), :mod:`.geometry` and
+:mod:`.vectors`.
 
-* :mod:`.forward` -- closed-form forward kinematics for any n, pattern and pivot gaps;
-* :mod:`.nine_plate` -- the paper's n = 3 closed forms (derived and as printed) and its
-  Table 2 transform chain;
-* :mod:`.continuation` -- numerical path following on the constraint equations of
-  :mod:`.constraints`, over any generic triangulated mechanism.
+The n² lattice's closed forms and the paper's analysis: :mod:`.lattice`.
 """

@@ -61,7 +61,7 @@ from numpy.typing import NDArray
 
 from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
-from origami_sim.sheet import Sheet
+from origami_sim.patterns.sheet import Sheet
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -174,7 +174,7 @@ class BarHinge:
 
 def inextensible(model: BarHinge, factor: float = 1e3) -> BarHinge:
     """``model`` with bars ``factor`` times stiffer: panels that do not stretch, which is what
-    MuJoCo's rigid triangles are (:mod:`origami_sim.compliant_sim`), so the reference its
+    MuJoCo's rigid triangles are (:mod:`origami_sim.sim.compliant`), so the reference its
     settled states are checked against. (With the sheet's own membrane stiffness, a non-rigid
     pattern strains 1e-4 where MuJoCo's loops open 2e-6, and the two differ by ~0.5°.)"""
     return dataclasses.replace(model, k_bar=model.k_bar * factor)

@@ -1,6 +1,6 @@
 """Contact between plates of any crease pattern: the crease limit that thick plates set, and
 the plate-pair intersection tests. Generic (no lattice): the rigid kinematics of every sheet
-and the lattice's folding range (:mod:`origami_sim.kinematics.interference`) use them.
+and the lattice's folding range (:mod:`origami_sim.kinematics.lattice.interference`) use them.
 
 Thick plates. The plates are solids of thickness t hinged on their mid-plane. Two plates that
 share a crease and stand at an interior angle φ = π - |ρ| (ρ the fold angle) overlap near the
@@ -90,7 +90,7 @@ class VertexPairs:
     @staticmethod
     def of(pattern: Any) -> VertexPairs:
         """The pairs of a triangulated pattern: anything with ``faces`` (F, 3) vertex indices
-        (the lattice's :class:`~origami_sim.pattern.CreasePattern`)."""
+        (the lattice's :class:`~origami_sim.patterns.triangulated.CreasePattern`)."""
         f = np.asarray(pattern.faces)
         same = f[:, None, :, None] == f[None, :, None, :]  # (F, F, 3, 3)
         count = same.sum(axis=(2, 3))

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from origami_sim.kinematics.vectors import cross, cross0, dot, dot0
-from origami_sim.pattern import AngleDrive, CreasePattern
+from origami_sim.patterns.triangulated import AngleDrive, CreasePattern
 
 __all__ = ["cross", "cross0", "dot", "dot0"]  # re-exported: their home is vectors
 

@@ -77,7 +77,7 @@ from origami_sim.kinematics.contact import (
     triangles_intersect,
     vertex_pair_hits,
 )
-from origami_sim.sheet import Sheet, _edge_faces
+from origami_sim.patterns.sheet import Sheet, _edge_faces
 
 Array = NDArray[np.float64]
 
@@ -747,7 +747,7 @@ def _triangles(
     are tested at their vertex)."""
     got = rs._cache.get("triangles")
     if got is None:
-        from origami_sim.solids import convex_pieces
+        from origami_sim.kinematics.solids import convex_pieces
 
         X = rs.vertices3
         tris, plates = [], []

@@ -1,0 +1,266 @@
+"""The main job with panels that bend: ``origami-sim simulate --fold FILE --panels compliant``.
+
+The crease-pattern job's contract (:mod:`origami_sim.app.sheet_job`): staged outputs renamed into
+place when complete, nothing left by bad input, a run that fails its cross-check or diverges
+kept and marked failed (exit status 1). It folds the compliant MuJoCo model
+(:mod:`origami_sim.sim.compliant`) to a fold percent in steps, settling at each, and checks
+every crease at every step without contact against the quasi-static reference of the same
+energy with panels stiffened in-plane as MuJoCo's are
+(:func:`origami_sim.kinematics.compliant.inextensible`, ``MEMBRANE``).
+
+Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, ``max_strain``,
+``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
+``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
+strain) and ``fold.fold`` (a frame per fold percent with the
+simulated fold angles and ``origami_sim:vertices_strain``), ``fold.mp4`` / ``fold.gif`` (the
+panels coloured by how far their facets bend). Meshes are the rigid job's only, for now.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from origami_sim.app.job import _num, in_output_folder, print_result, write_summary
+from origami_sim.errors import OrigamiError
+from origami_sim.outputs.outdir import OutputFolder, default_name
+from origami_sim.outputs.render import VideoSettings
+from origami_sim.patterns.sheet import Sheet
+
+#: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
+COMPLIANT_CHECK_TOL = math.radians(0.5)
+#: The reference's bars are this much stiffer than the sheet's membrane: MuJoCo's triangles are
+#: rigid and its loops close through stiff equalities, so its in-plane compliance is far below
+#: the sheet's (a flapping bird strains 2e-6 in MuJoCo, 1e-4 in the reference as it is).
+MEMBRANE = 30.0
+
+
+@dataclass
+class CompliantJobOptions:
+    """What a compliant run does (validated before anything is built or written)."""
+
+    sheet: Sheet
+    fold_end: float = 1.0  # fold percent to reach, (0, 1]
+    steps: int = 20  # fold-percent steps to it
+    side: float = 0.1  # [m]
+    thickness: float = 5e-4  # [m]
+    density: float = 800.0  # [kg/m³]
+    gravity: bool = False
+    out: Path | None = None
+    video: bool = True
+    video_settings: VideoSettings = field(default_factory=VideoSettings)
+    quiet: bool = False
+    json: bool = False
+    name: str = "sheet"
+    rigidly_foldable: bool | None = None
+
+    def out_dir(self) -> Path:
+        return self.out if self.out is not None else Path("runs") / default_name(self.name)
+
+
+def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
+    """Run it; returns (exit status, summary). Raises OrigamiError on bad input first."""
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.sim import compliant as cs
+
+    if not (math.isfinite(opt.fold_end) and 0 < opt.fold_end <= 1):
+        raise OrigamiError(f"--fold-percent must be in (0, 1], got {opt.fold_end}")
+    if not 1 <= opt.steps <= 1000:
+        raise OrigamiError(f"--fold-steps must be in 1..1000, got {opt.steps}")
+    model = bh.bar_and_hinge(opt.sheet, bh.Compliance(thickness=opt.thickness, side=opt.side))
+    percents = np.linspace(opt.fold_end / opt.steps, opt.fold_end, opt.steps)
+
+    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+        t0 = time.perf_counter()
+        cm = cs.build_compliant(
+            model, cs.CompliantPhysics(density=opt.density, gravity=opt.gravity)
+        )
+        recorder = _recorder(opt, cm)
+        run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
+        if recorder is not None:
+            recorder.close()
+        wall = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        ref = bh.fold_static(bh.inextensible(model, MEMBRANE), run.percent, strict=False)
+        return _outputs(opt, cm, run, ref, folder, wall, time.perf_counter() - t1, recorder)
+
+    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
+    print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary))
+    return code, summary
+
+
+def _report(s: dict[str, Any]) -> None:
+    print(
+        f"{s['label']}: compliant panels, {s['stop_reason']} at fold percent "
+        f"{s['fold_end']:.3f} (reached {s['fold_reached']:.3f}); max error "
+        f"{_num(s['max_fold_angle_error_deg'])}° against the quasi-static reference; "
+        f"strain max {s['max_strain']:.2e}, mean {s['mean_strain']:.2e}; "
+        f"{s['status']}; outputs in {s['out']}/"
+    )
+
+
+def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
+    """A FrameRecorder captioned with the fold reached, the panels coloured by how far their
+    facets bend (0 .. 10°, viridis), or None without video."""
+    if not opt.video:
+        return None
+    from matplotlib import colormaps
+
+    from origami_sim.outputs.render import FrameRecorder
+
+    creases = cm.bh.creases
+    target = cm.bh.target[creases]
+    body_tri = {int(b): t for t, b in enumerate(cm.tri_body.tolist())}
+    tri_hinges: list[list[int]] = [[] for _ in range(len(cm.bh.tris))]
+    for h in np.nonzero(cm.bh.facet)[0].tolist():
+        for b in (int(cm.left_body[h]), int(cm.right_body[h])):
+            tri_hinges[body_tri[b]].append(h)
+    geom = np.array([int(np.nonzero(cm.model.geom_bodyid == b)[0][0]) for b in cm.tri_body])
+    cmap = colormaps["viridis"]
+    mv = np.abs(target) > 0
+
+    def label(model: Any, data: Any) -> str:
+        th = cm.fold_angles(data)
+        bend = np.array([np.abs(th[hs]).max() if hs else 0.0 for hs in tri_hinges])
+        model.geom_rgba[geom] = cmap(np.clip(np.degrees(bend) / 10.0, 0.0, 1.0))
+        p = float(th[creases][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
+        return f"fold {p:5.3f} of the targets, facets bent up to {np.degrees(bend.max()):4.1f}°"
+
+    return FrameRecorder(opt.video_settings, label=label)
+
+
+def _outputs(
+    opt: CompliantJobOptions,
+    cm: Any,
+    run: Any,
+    ref: Any,
+    folder: OutputFolder,
+    wall: float,
+    ref_s: float,
+    recorder: Any,
+) -> tuple[int, dict[str, Any]]:
+    """Every output file, and the summary."""
+    from origami_sim.angles import angle_dist
+    from origami_sim.outputs import export
+    from origami_sim.outputs.plot import sheet_fold_figure, strain_figure
+
+    sheet, stage = opt.sheet, folder.stage
+    names = tuple(sheet.edge_names[int(e)] for e in sheet.creases)
+    k = len(run.percent)
+    ref_fold = np.full_like(run.fold, np.nan)
+    ref_fold[: len(ref.percent)] = ref.fold
+    err = angle_dist(run.fold, ref_fold)
+    # The reference has no contact: where panels touch the two part, so the check is made
+    # wherever no contact acts (as the rigid path's at the crease limit).
+    err[run.contact > 0] = np.nan
+    worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
+    failures = []
+    if len(ref.percent) < k:
+        failures.append(
+            f"cross-check incomplete: the quasi-static reference did not converge past fold "
+            f"percent {ref.percent[-1]:.3f} (the run reached {run.percent[-1]:.3f})"
+        )
+    if run.stop_reason == "diverged":
+        failures.append(f"the simulation diverged: {run.stop_detail}")
+    if not worst <= COMPLIANT_CHECK_TOL and math.isfinite(worst):
+        failures.append(
+            f"cross-check failed: {_num(math.degrees(worst))}° > "
+            f"{math.degrees(COMPLIANT_CHECK_TOL):g}° from the quasi-static reference"
+        )
+    files = {
+        "model": "model.xml",
+        "angles": "angles.csv",
+        "plot": "fold_angles.png",
+        "fold": "fold.fold",
+        "picture": "final.png",
+    }
+    strain_figure(
+        stage / "final.png", run.nodes[-1], cm.bh.tris, run.vertex_strain[-1],
+        title=f"{sheet.title or 'crease pattern'}, compliant panels in MuJoCo at fold percent "
+        f"{run.percent[-1]:.2f}",
+    )  # fmt: skip
+    (stage / "model.xml").write_text(cm.xml)
+    export.write_angles_csv(
+        stage / "angles.csv", names, run.time, run.percent, run.fold, ref_fold,
+        drive_column="fold_percent", note="the quasi-static reference did not converge here",
+    )  # fmt: skip
+    sheet_fold_figure(
+        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, names,
+        fold_limit=math.pi, title=f"{sheet.title or 'crease pattern'}: compliant panels",
+    )  # fmt: skip
+    scale = float(np.ptp(sheet.vertices, axis=0).max()) / float(np.ptp(cm.bh.X0, axis=0).max())
+    centre = np.append(sheet.vertices.mean(axis=0), 0.0)
+    doc, off = export.sheet_fold_document(
+        sheet, sheet.creases, [x * scale + centre for x in run.nodes], list(run.fold),
+        list(ref_fold), run.time.tolist(),
+    )  # fmt: skip
+    for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
+        frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
+    export.write_fold(stage / "fold.fold", doc)
+    from origami_sim.app.job import encode_video
+
+    video_note, encode_s = encode_video(recorder, stage, opt.video_settings.fps, files)
+    target = cm.bh.target[cm.bh.creases]
+    mv = np.abs(target) > 0
+    reached = float(run.fold[-1][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
+    steps = int(run.steps.sum())
+    summary: dict[str, Any] = {
+        "pattern": sheet.title or opt.name,
+        "panels": "compliant",
+        "plates": len(cm.bh.tris),
+        "creases": len(names),
+        "driving_creases": list(names),
+        "fold_start": 0.0,
+        "fold_target": opt.fold_end,
+        "fold_end": float(run.percent[-1]),
+        "fold_reached": reached,
+        "stop_reason": run.stop_reason,
+        "stop_detail": run.stop_detail,
+        "contacts": int(run.contact[-1]),
+        "contact_plates": None,
+        "max_fold_angle_error_deg": math.degrees(worst),
+        "max_fold_angle_error_per_crease_deg": dict(
+            zip(
+                names,
+                np.degrees(np.nanmax(np.where(np.isfinite(err), err, -1.0), axis=0)).tolist(),
+                strict=True,
+            )
+        ),
+        "max_strain": float(run.strain_max.max()),
+        "mean_strain": float(run.strain_mean[-1]),
+        "max_loop_gap": None,
+        "max_fold_angle_deg": math.degrees(float(np.abs(run.fold[-1]).max())),
+        "fold_limit_deg": None,
+        "range_end_fold": None,
+        "range_end_reason": None,
+        "steps": steps,
+        "sim_time_s": float(run.time[-1]),
+        "wall_s": wall,
+        "steps_per_s": steps / wall if wall > 0 else None,
+        "gravity_to_servo_stiffness": None,
+        "status": "failed" if failures else "passed",
+        "failures": failures,
+        "cross_check_tol_deg": math.degrees(COMPLIANT_CHECK_TOL),
+        "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
+        "dof": None,
+        "rigidly_foldable": opt.rigidly_foldable,
+        "drive_source": "fold percent x targets (every crease)",
+        "video": video_note,
+        "frames_off_branch": off,
+        "real_time_factor": float(run.time[-1]) / wall if wall > 0 else None,
+        "timing_s": {
+            "simulate": wall - (recorder.render_s if recorder else 0.0),
+            "render": recorder.render_s if recorder else 0.0,
+            "encode": encode_s,
+            "reference": ref_s,
+        },
+        "out": str(folder.out),
+        "files": {k: str(folder.out / v) for k, v in files.items()},
+    }
+    summary = write_summary(folder, summary, sheet.title or opt.name, panels="compliant")
+    return (1 if failures else 0), summary

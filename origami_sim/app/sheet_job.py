@@ -1,0 +1,301 @@
+"""The main job for any crease pattern: ``origami-sim simulate --fold FILE`` (or a
+generator).
+
+The lattice job's contract (:mod:`origami_sim.app.job`): outputs are staged and renamed into place
+only when complete, bad input leaves nothing, a run that diverges or fails its cross-check keeps
+its folder marked failed (``summary.json`` status, ``FAILED.txt``, exit status 1). Outputs:
+``summary.json``, ``model.xml``, ``angles.csv`` (``<crease>_fold_measured_deg`` and
+``<crease>_fold_reference_deg`` for every crease, the reference being the path follower's state
+at the measured driving creases), ``fold_angles.png``, ``fold.fold`` (the pattern as read plus
+folded frames), ``final.stl`` / ``final.glb`` and the video.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from origami_sim.app.job import (
+    PhysicalOptions,
+    Progress,
+    _num,
+    encode_video,
+    in_output_folder,
+    print_result,
+    write_summary,
+)
+from origami_sim.errors import OrigamiError
+from origami_sim.outputs.outdir import OutputFolder, default_name
+from origami_sim.outputs.render import VideoSettings
+from origami_sim.patterns.sheet import Sheet
+
+
+@dataclass
+class SheetJobOptions(PhysicalOptions):
+    """What a crease-pattern run does (validated before anything is built or written)."""
+
+    sheet: Sheet
+    drive_creases: dict[str, float] | None = None  # {name: target [rad]}
+    fold_end: float | None = None  # fold parameter to reach (default: the motion's end)
+    duration: float | None = None  # ramp [s]; None: quasi-static rate
+    out: Path | None = None
+    video: bool = True
+    video_settings: VideoSettings = field(default_factory=VideoSettings)
+    quiet: bool = False
+    json: bool = False
+    name: str = "sheet"
+
+    def out_dir(self) -> Path:
+        return self.out if self.out is not None else Path("runs") / default_name(self.name)
+
+
+def run_sheet_job(opt: SheetJobOptions) -> tuple[int, dict[str, Any]]:
+    """Run it; returns (exit status, summary). Raises OrigamiError on bad input (including
+    a pattern that is not rigidly foldable with its assignment) before writing anything."""
+    from origami_sim.kinematics.folding import SheetMechanism
+
+    phys = opt.physical()
+    if opt.duration is not None and not (math.isfinite(opt.duration) and opt.duration > 0):
+        raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
+    mech = SheetMechanism.build(opt.sheet, phys.fold_limit, opt.drive_creases)
+    out: list[Any] = []
+
+    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+        code, summary, res = _run(opt, mech, phys, folder)
+        out.append(res)
+        return code, summary
+
+    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
+    print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary, out[0]))
+    return code, summary
+
+
+def _say(opt: SheetJobOptions, text: str) -> None:
+    if not opt.quiet and not opt.json:
+        print(text, flush=True)
+
+
+def _run(
+    opt: SheetJobOptions, mech: Any, phys: Any, folder: OutputFolder
+) -> tuple[int, dict[str, Any], Any]:
+    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.sim.sheet import simulate_sheet
+
+    t_all = time.perf_counter()
+    rs = mech.rigid
+    d = mech.dof()
+    _say(
+        opt,
+        f"{opt.sheet.title or 'crease pattern'}: {rs.n_plates} plates, {rs.n_creases} creases; "
+        f"DOF {d['folded']} folded / {d['flat']} flat; rigidly foldable with its assignment",
+    )
+    _say(
+        opt,
+        f"  drive ({mech.drive.source}): "
+        + ", ".join(
+            f"{n} -> {math.degrees(float(v)):.1f}°"
+            for n, v in zip(mech.driving_names, mech.drive.targets, strict=True)
+        )
+        + f"; the motion ends at fold {mech.path.end_t:.4f} ({mech.path.end_detail})",
+    )
+    if mech.drive.note:
+        _say(opt, f"  ({mech.drive.note})")
+    recorder = _recorder(opt, mech, phys)
+    stream = None if (opt.quiet or opt.json) else sys.stderr
+    progress = Progress(stream, 0.0, mech.path.end_t, what="fold", degrees=False)
+
+    def on_sample(model: Any, data: Any) -> None:
+        if recorder is not None:
+            recorder(model, data)
+        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        frac = float(np.max(np.abs(data.qpos[qadr]) / np.abs(mech.drive.targets)))
+        progress(frac, float(data.time))
+
+    try:
+        res = simulate_sheet(
+            mech, t_end=opt.fold_end, duration=opt.duration, phys=phys, on_sample=on_sample
+        )
+    except BaseException:
+        progress.interrupted()
+        raise
+    finally:
+        if recorder is not None:
+            recorder.close()
+    progress.done(res.stop_reason)
+    summary = res.summary()
+    failures = []
+    if res.stop_reason == "diverged":
+        failures.append(f"the simulation diverged: {res.stop_detail}")
+    err = res.max_fold_angle_error
+    if not math.isfinite(err) or err > CROSS_CHECK_TOL:
+        failures.append(
+            f"cross-check failed: {_num(math.degrees(err))}° > {math.degrees(CROSS_CHECK_TOL):g}°"
+            if math.isfinite(err)
+            else "cross-check failed: no branch state to compare with"
+        )
+    files, notes = _write_outputs(opt, mech, phys, res, recorder, folder.stage)
+    encode, video_note, off, t0 = notes["encode"], notes["video"], notes["off"], notes["t0"]
+    summary.update(
+        {
+            "status": "failed" if failures else "passed",
+            "failures": failures,
+            "cross_check_tol_deg": math.degrees(CROSS_CHECK_TOL),
+            "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
+            "dof": mech.dof(),
+            "rigidly_foldable": True,
+            "drive_source": mech.drive.source,
+            "video": video_note,
+            "frames_off_branch": off,
+            "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
+            "timing_s": {
+                "simulate": res.wall_s - (recorder.render_s if recorder else 0.0),
+                "render": recorder.render_s if recorder else 0.0,
+                "encode": encode,
+                "export": time.perf_counter() - t0 - encode,
+            },
+            "out": str(folder.out),
+            "files": {key: str(folder.out / v) for key, v in files.items()},
+        }
+    )
+    summary["timing_s"]["total"] = time.perf_counter() - t_all
+    summary = write_summary(folder, summary, opt.sheet.title or opt.name)
+    return (1 if failures else 0), summary, res
+
+
+def _recorder(opt: SheetJobOptions, mech: Any, phys: Any) -> Any:
+    """A FrameRecorder with the crease lines and the first driving crease in the caption,
+    or None without video."""
+    from origami_sim.model.mjcf import MOUNTAIN_RGBA, VALLEY_RGBA, plate_name
+    from origami_sim.outputs.render import CreaseLines, FrameRecorder
+
+    rs = mech.rigid
+    recorder = None
+    if opt.video:
+        from origami_sim.model.description import from_sheet
+        from origami_sim.patterns import names
+
+        desc = from_sheet(mech)
+        s = phys.side
+        X = desc.vertices * s
+        centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(rs.n_plates)])
+        left = rs.crease_plates[:, 0]
+        local = X[rs.crease_ends] - centres[left][:, None, :]
+        sign = np.sign(mech.path.fold[-1])
+        rgba = np.array([MOUNTAIN_RGBA if m < 0 else VALLEY_RGBA for m in sign], dtype=np.float32)
+        lines = CreaseLines(
+            tuple(names.body(plate_name(int(p))) for p in left),
+            local,
+            rgba.reshape(-1, 4),
+            0.6 * opt.thickness,
+        )
+        d0 = int(mech.drive.creases[0])
+        jn = names.crease_joint(rs.names[d0])
+
+        def label(model: Any, data: Any) -> str:
+            q = float(data.qpos[model.joint(jn).qposadr[0]])
+            return f"{rs.names[d0]} = {math.degrees(q):7.2f}°"
+
+        recorder = FrameRecorder(opt.video_settings, creases=lines, label=label)
+    return recorder
+
+
+def _write_outputs(
+    opt: SheetJobOptions, mech: Any, phys: Any, res: Any, recorder: Any, stage: Path
+) -> tuple[dict[str, str], dict[str, Any]]:
+    """Every output file into ``stage``: {key: file name} (written and not empty) and notes."""
+    from origami_sim.kinematics import rigid
+    from origami_sim.outputs import export
+    from origami_sim.outputs.plot import sheet_fold_figure
+
+    rs = mech.rigid
+    files: dict[str, str] = {}
+    t0 = time.perf_counter()
+    (stage / "model.xml").write_text(res.xml)
+    files["model"] = "model.xml"
+    export.write_angles_csv(
+        stage / "angles.csv",
+        res.crease_names,
+        res.time,
+        res.fold_param,
+        res.fold,
+        res.reference,
+        drive_column="fold_parameter",
+        note="no branch state at these driving-crease angles (past the end of the motion)",
+    )
+    files["angles"] = "angles.csv"
+    sheet_fold_figure(
+        stage / "fold_angles.png",
+        res.fold_param,
+        res.fold,
+        res.reference,
+        res.crease_names,
+        res.driving,
+        fold_limit=res.fold_limit,
+        title=f"{res.label}: fold angles",
+    )
+    files["plot"] = "fold_angles.png"
+    k = len(res.time)
+    pick = np.unique(np.linspace(0, k - 1, min(k, 40)).astype(int))
+
+    def frame(i: int) -> Any:
+        R, t = res.poses_R[i], res.poses_t[i]
+        pl, vs = rigid._copies(rs)
+        Xc = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
+        out = np.zeros_like(rs.vertices3)
+        out[vs] = Xc  # any plate's copy (they agree to the loop gap)
+        return out
+
+    doc, off = export.sheet_fold_document(
+        opt.sheet,
+        rs.crease_edge,
+        [frame(i) for i in pick],
+        [res.fold[i] for i in pick],
+        [res.reference[i] for i in pick],
+        [float(res.time[i]) for i in pick],
+    )
+    export.write_fold(stage / "fold.fold", doc)
+    files["fold"] = "fold.fold"
+    unit = float(
+        np.median(
+            np.linalg.norm(
+                rs.vertices3[rs.crease_ends[:, 1]] - rs.vertices3[rs.crease_ends[:, 0]], axis=1
+            )
+        )
+    )
+    solids = export.sheet_solids(
+        rs,
+        res.poses_R[-1],
+        res.poses_t[-1],
+        phys.side / unit,
+        opt.thickness,
+        phys.resolve(rs.n_plates).bevel_width,
+    )
+    solids.write_stl(stage / "final.stl")
+    solids.write_glb(stage / "final.glb")
+    files["stl"], files["glb"] = "final.stl", "final.glb"
+    video_note, encode = encode_video(recorder, stage, opt.video_settings.fps, files)
+    return files, {"encode": encode, "video": video_note, "off": off, "t0": t0}
+
+
+def _report(s: dict[str, Any], res: Any) -> None:
+    print(f"\nResult: {res.stop_reason} — {res.stop_detail}")
+    print(
+        f"  fold {s['fold_start']:.4f} -> {s['fold_end']:.4f} (motion ends at "
+        f"{s['range_end_fold']:.4f}: {s['range_end_reason']}); largest fold angle "
+        f"{s['max_fold_angle_deg']:.2f}°"
+    )
+    err = s["max_fold_angle_error_deg"]
+    print(
+        f"  cross-check against the path follower, every crease: max |error| {_num(err)}° "
+        f"(tolerance {s['cross_check_tol_deg']:g}°) — {s['status'].upper()}"
+    )
+    print(
+        f"  loop gap {s['max_loop_gap']:.2e} plate sides; {s['steps']} steps in {s['wall_s']:.1f} s"
+    )
+    print(f"  outputs in {s['out']}/: " + ", ".join(Path(v).name for v in s["files"].values()))

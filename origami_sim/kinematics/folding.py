@@ -1,0 +1,226 @@
+"""A crease pattern as a mechanism: its branch, drive and path, and the analysis of
+``origami-sim analyze --fold``.
+
+:class:`SheetMechanism` bundles what every consumer of a non-lattice pattern needs, computed
+once: the rigid-folding model (:mod:`origami_sim.kinematics.rigid`), the branch of its M/V
+assignment, the drive (the default, or driving creases the user names) and the path along it
+to the end of the motion. It is also the kinematic reference of the simulation:
+:meth:`SheetMechanism.reference` gives every crease's fold angle at measured driving-crease
+angles (Newton on the closure conditions from the nearest path point), and
+:meth:`SheetMechanism.at` the state at a fold parameter.
+
+Pure NumPy/SciPy (no mujoco).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid as kin
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
+from origami_sim.patterns.sheet import Sheet
+
+Array = NDArray[np.float64]
+
+
+def parse_drive_creases(text: str) -> dict[str, float]:
+    """``NAME=DEG,NAME=DEG`` -> {name: target [rad]} (one-line errors)."""
+    out: dict[str, float] = {}
+    for part in text.split(","):
+        name, eq, value = part.strip().partition("=")
+        if not eq or not name:
+            raise OrigamiError(
+                f"--drive-crease takes NAME=DEG[,NAME=DEG...], e.g. e12=90; got {part.strip()!r}"
+            )
+        try:
+            deg = float(value)
+        except ValueError:
+            raise OrigamiError(f"--drive-crease {name}: {value!r} is not a number") from None
+        if not (math.isfinite(deg) and 0 < abs(deg) <= 180):
+            raise OrigamiError(
+                f"--drive-crease {name}: target must be in [-180, 180] degrees and not 0, "
+                f"got {value}"
+            )
+        if name in out:
+            raise OrigamiError(f"--drive-crease names {name} twice")
+        out[name] = math.radians(deg)
+    return out
+
+
+@dataclass(eq=False)
+class SheetMechanism:
+    """A crease pattern on the branch of its assignment, with a drive and its path.
+
+    Attributes:
+        sheet: the crease pattern.
+        rigid: its rigid-folding model.
+        seed: the branch state near flat.
+        drive: driving creases and targets.
+        path: the followed branch (fold parameter t, fold angles).
+        fold_limit: the plates' crease limit [rad].
+    """
+
+    sheet: Sheet
+    rigid: kin.RigidSheet
+    seed: kin.Seed
+    drive: kin.SheetDrive
+    path: kin.SheetPath
+    fold_limit: float
+    _dof: dict[str, int | None] = field(default_factory=dict, repr=False)
+
+    @classmethod
+    def build(
+        cls,
+        sheet: Sheet,
+        fold_limit: float = DEFAULT_FOLD_LIMIT,
+        drive_creases: dict[str, float] | None = None,
+    ) -> SheetMechanism:
+        """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError)."""
+        rs = kin.rigid_sheet(sheet)
+        seed = kin.find_branch(rs)
+        # A seed reached from the file's folded state along a curve (no straight drive keeps
+        # every sign there) is driven back along that curve to the file's state.
+        curved = kin.curve_drive(rs, seed) if drive_creases is None else None
+        if curved is not None:
+            path = kin.follow(rs, drive=curved, seed=seed, fold_limit=fold_limit)
+            return cls(sheet, rs, path.seed, curved, path, fold_limit)
+        drive = (
+            kin.default_drive(rs, seed)
+            if drive_creases is None
+            else kin.user_drive(rs, seed, drive_creases)
+        )
+        try:
+            path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
+        except kin.NotRigidlyFoldable:
+            if drive.source != "file":
+                raise
+            # The seed folds every crease with its sign, but no state near flat lies on the
+            # straight line of driving creases to the file's targets with those signs (a
+            # multi-DOF sheet whose motion to its folded state curves in the driving creases:
+            # the n = 6 lattice, patterns 13 and 18). Drive along a curve from the file's
+            # state back to flat, where one keeps every sign; else the branch's own direction.
+            back = kin.curve_seed(rs) if seed.curve is None else None  # else: tried above
+            curved = kin.curve_drive(rs, back) if back is not None else None
+            if curved is not None and back is not None:
+                path = kin.follow(rs, drive=curved, seed=back, fold_limit=fold_limit)
+                return cls(sheet, rs, path.seed, curved, path, fold_limit)
+            drive = kin.branch_drive(
+                seed,
+                drive.creases,
+                "no state near flat on the driving creases' straight line to the file's "
+                "targets (edges_foldAngle) folds every crease with its sign; the drive follows "
+                "the branch's own direction instead, which need not reach the file's state",
+            )
+            path = kin.follow(rs, drive=drive, seed=seed, fold_limit=fold_limit)
+        return cls(sheet, rs, path.seed, drive, path, fold_limit)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.rigid.names
+
+    @property
+    def driving_names(self) -> tuple[str, ...]:
+        return tuple(self.rigid.names[int(c)] for c in self.drive.creases)
+
+    def dof(self) -> dict[str, int | None]:
+        """DOF at the flat state and at the path's middle (a folded state)."""
+        if not self._dof:
+            C = self.rigid.n_creases
+            flat = kin.dof(self.rigid, np.zeros(C))
+            mid = self.path.fold[len(self.path.t) // 2]
+            folded = kin.dof(self.rigid, mid) if len(self.path.t) > 1 else None
+            self._dof.update(flat=flat, folded=folded)
+        return self._dof
+
+    def at(self, t: float) -> Array:
+        """(C,) fold angles [rad] at fold parameter t in [t_seed, end]."""
+        ts = self.path.t
+        if not (0.0 <= t <= ts[-1] + 1e-12):
+            raise OrigamiError(f"fold parameter {t:g} is outside the motion [0, {ts[-1]:.4g}]")
+        if t == 0.0:
+            return np.zeros(self.rigid.n_creases)
+        if t < ts[0]:  # between flat and the seed: the branch scaled down is close to it
+            guess = self.path.fold[0] * (t / ts[0])
+        else:
+            k = int(np.clip(np.searchsorted(ts, t), 1, len(ts) - 1))
+            w = (t - ts[k - 1]) / max(ts[k] - ts[k - 1], 1e-300)
+            guess = (1 - w) * self.path.fold[k - 1] + w * self.path.fold[k]
+        x = kin.reference_at(self.rigid, self.drive, self.drive.at(t), guess)
+        if x is None:  # pragma: no cover - the path holds it
+            raise OrigamiError(f"no state of the branch at fold parameter {t:g}")
+        return x
+
+    def reference(self, driving: Array, guess: Array | None = None) -> Array | None:
+        """(C,) the branch's fold angles with the driving creases at ``driving`` (d,) [rad],
+        or None where the branch has no such state."""
+        driving = np.asarray(driving, dtype=float)
+        if guess is None:
+            # The nearest path point in the driving creases.
+            d = np.linalg.norm(self.path.fold[:, self.drive.creases] - driving, axis=1)
+            guess = self.path.fold[int(np.argmin(d))]
+        return kin.reference_at(self.rigid, self.drive, driving, guess)
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready analysis (``origami-sim analyze --fold F --json``)."""
+        rs = self.rigid
+        d = self.dof()
+        p = self.path
+        return {
+            "title": self.sheet.title,
+            "vertices": len(self.sheet.vertices),
+            "interior_vertices": len(rs.interior),
+            "faces": len(self.sheet.faces),
+            "plates": rs.n_plates,
+            "creases": rs.n_creases,
+            "dof": {"flat": d["flat"], "folded": d["folded"]},
+            "flat_singular": d["folded"] is not None and d["flat"] != d["folded"],
+            "rigidly_foldable": True,
+            "drive": {
+                "creases": list(self.driving_names),
+                "targets_deg": [math.degrees(float(v)) for v in self.drive.targets],
+                "source": self.drive.source,
+                "note": self.drive.note or None,
+                # A curved drive's corners: fold parameter and the driving creases' values.
+                "waypoints": None
+                if self.drive.via_t is None or self.drive.via is None
+                else [
+                    {"fold": float(t), "deg": [math.degrees(float(v)) for v in w]}
+                    for t, w in zip(self.drive.via_t, self.drive.via, strict=True)
+                ],
+            },
+            "range": {
+                "end_reason": p.end_reason,
+                "end_fold": p.end_t,
+                "end_detail": p.end_detail,
+                "max_fold_angle_deg": math.degrees(float(np.abs(p.fold[-1]).max())),
+            },
+            "fold_limit_deg": math.degrees(self.fold_limit),
+            "closure_error": max(
+                kin.closure_error(rs, x) for x in p.fold[:: max(1, len(p.t) // 8)]
+            ),
+        }
+
+
+def not_foldable_summary(sheet: Sheet, err: kin.NotRigidlyFoldable) -> dict[str, Any]:
+    """What ``analyze --json`` reports for a pattern with no rigid motion of its assignment."""
+    rs = kin.rigid_sheet(sheet)
+    return {
+        "title": sheet.title,
+        "vertices": len(sheet.vertices),
+        "interior_vertices": len(rs.interior),
+        "faces": len(sheet.faces),
+        "plates": rs.n_plates,
+        "creases": rs.n_creases,
+        "dof": {"flat": kin.dof(rs, np.zeros(rs.n_creases)), "folded": None},
+        "flat_singular": None,
+        "rigidly_foldable": False,
+        "reason": str(err),
+        "drive": None,
+        "range": {"end_reason": None, "end_fold": None},
+    }

@@ -1,0 +1,314 @@
+"""The paper's Fig. 6 done right: every crease's angle against the drive θ.
+
+Analytic lines (closed form on a fine grid) with the simulation's measured values as markers
+over them; the lock, the geometric interference, the crease limit and the first MuJoCo
+contact marked. Two quantities: the signed fold angle (FOLD convention, as in angles.csv and
+fold.fold: 0 flat, valley > 0, mountain < 0; the main job's plot) or the paper's interior
+dihedral angle (180° flat; the paper reproduction). Curves are labelled with the crease names
+used everywhere else ("J-B"); for the nine-plate mechanism also θ1..θ9 as in the paper (equal
+ones share a line).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.angles import angle_dist
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.patterns.trilattice import THETA_FLAT, lattice
+
+Array = NDArray[np.float64]
+
+
+def _groups(n: int, curves: Array) -> list[tuple[str, list[int]]]:
+    """Creases whose analytic curves (m, C) coincide, as (label, crease indices)."""
+    cp = lattice(n).crease_pattern
+    if n == 3:
+        from origami_sim.kinematics.lattice.nine_plate import THETA_CREASES
+
+        idx = [cp.crease_index(c) for c in THETA_CREASES]
+        groups = [("θ1 = θ3 = θ4 = θ6", [0, 2, 3, 5]), ("θ2 = θ5", [1, 4]), ("θ7 = θ8", [6, 7])]
+        groups.append(("θ9", [8]))
+        split: list[tuple[str, list[int]]] = []
+        for label, ks in groups:
+            # Equal dihedral angles can differ in sign (M/V): split those for the fold angle.
+            for sign in (1, -1):
+                cs = [idx[k] for k in ks if np.sign(np.nanmean(curves[:, idx[k]])) in (sign, 0)]
+                if cs:
+                    names = ", ".join(cp.crease_names[c] for c in cs)
+                    split.append((f"{label} ({names})", cs))
+        return split
+    out: list[tuple[str, list[int]]] = []
+    used: set[int] = set()
+    for c in range(cp.n_creases):
+        if c in used:
+            continue
+        same = [
+            d
+            for d in range(cp.n_creases)
+            if d not in used and np.nanmax(np.abs(curves[:, d] - curves[:, c])) < 1e-9
+        ]
+        used.update(same)
+        same_names = [cp.crease_names[d] for d in same]
+        label = (
+            same_names[0]
+            if len(same_names) == 1
+            else f"{same_names[0]} (+{len(same_names) - 1} equal)"
+        )
+        out.append((label, same))
+    return out
+
+
+def fold_angles_figure(
+    path: Path,
+    n: int,
+    pattern: int,
+    theta_measured: Array,
+    angles_measured: Array,
+    *,
+    interference: float | None,
+    contact: float | None,
+    lock: float | None = None,
+    crease_limit: float | None = None,
+    fold_limit: float | None = None,
+    title: str | None = None,
+    numerical: tuple[Array, Array] | None = None,
+    quantity: Literal["fold", "dihedral"] = "fold",
+) -> None:
+    """Write the figure to ``path`` (PNG).
+
+    Args:
+        theta_measured: (k,) drive angle of each sample [rad].
+        angles_measured: (k, C) measured fold angles (``quantity="fold"``) or interior
+            dihedral angles ("dihedral") [rad].
+        interference, contact, lock, crease_limit: drive angles to mark [rad] (None: not).
+        fold_limit: the plates' fold limit [rad], drawn as ±lines on the fold-angle plot.
+        numerical: optional (θ (j,), angles (j, C)) from the path follower, drawn as crosses.
+        quantity: which angle the y axis shows.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    # Solid down to where the physical motion ends (crease limit included); thin and dashed on
+    # to where zero-thickness plates would stop (lock or interference).
+    ideal = max(interference or 0.0, lock or 0.0, 0.0)
+    lo = max(ideal, crease_limit or 0.0)
+    grid = np.linspace(THETA_FLAT, ideal, 800)
+    st = forward(n, pattern, grid)
+    curves = st.fold if quantity == "fold" else st.dihedral
+    solid = grid >= lo
+    groups = _groups(n, curves)
+    fig, ax = plt.subplots(figsize=(9.5, 5.0), dpi=130)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    k = len(theta_measured)
+    pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
+    for i, (label, cs) in enumerate(groups[:10]):
+        col = colors[i % len(colors)]
+        ax.plot(
+            np.degrees(grid[solid]),
+            np.degrees(curves[solid, cs[0]]),
+            color=col,
+            lw=1.6,
+            label=label,
+        )
+        if not solid.all():
+            ax.plot(
+                np.degrees(grid[~solid]),
+                np.degrees(curves[~solid, cs[0]]),
+                color=col,
+                lw=0.8,
+                ls="--",
+            )
+        ax.plot(
+            np.degrees(theta_measured[pick]),
+            np.degrees(angles_measured[pick][:, cs[0]]),
+            "o",
+            color=col,
+            ms=3.5,
+            mfc="none",
+        )
+        if numerical is not None:
+            ax.plot(
+                np.degrees(numerical[0]), np.degrees(numerical[1][:, cs[0]]), "x", color=col, ms=4
+            )
+    if len(groups) > 10:
+        ax.plot([], [], " ", label=f"... {len(groups) - 10} more curves not drawn")
+    ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="measured in MuJoCo")
+    if numerical is not None:
+        ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
+    top = 183 if quantity == "dihedral" else 178
+    # Events on the drive axis: (θ, label, colour, line style, text side).
+    events = [
+        (interference, "interference", "k", "--", "left"),
+        (contact, "first contact", "tab:red", ":", "right"),
+        (lock, "lock", "tab:purple", "-.", "left"),
+        (crease_limit, "crease limit", "tab:brown", "--", "left"),
+    ]
+    for at, what, colour, style, side in events:
+        if at is None:
+            continue
+        ax.axvline(math.degrees(at), color=colour, ls=style, lw=1)
+        ax.text(
+            math.degrees(at),
+            top,
+            f"{what} {math.degrees(at):.2f}° ",
+            rotation=90,
+            va="top",
+            ha=side,
+            fontsize=8,
+            color=colour,
+        )
+    if not solid.all():
+        ax.plot([], [], "--", color="0.4", lw=0.8, label="zero-thickness plates, beyond the limit")
+    ax.set_xlim(60, max(0.0, math.degrees(ideal) - 2))
+    ax.set_xlabel("driving angle θ [deg] (60 = flat)")
+    if quantity == "dihedral":
+        ax.set_ylim(0, 185)
+        ax.set_ylabel("interior dihedral angle [deg] (180 = flat)")
+        what = "dihedral angles"
+    else:
+        ax.set_ylim(-185, 185)
+        ax.set_ylabel("fold angle [deg] (FOLD: 0 flat, valley > 0, mountain < 0)")
+        what = "fold angles"
+        if fold_limit is not None:
+            for sgn in (1, -1):
+                ax.axhline(sgn * math.degrees(fold_limit), color="tab:brown", ls=":", lw=1)
+            ax.plot(
+                [],
+                [],
+                ":",
+                color="tab:brown",
+                label=f"fold limit ±{math.degrees(fold_limit):.2f}° (plate thickness)",
+            )
+    ax.set_title(title or f"{n * n}-plate mechanism, pattern {pattern}: {what}")
+    ax.grid(alpha=0.3)
+    # Beside the axes: every curve leaves the flat state at the left edge, where a legend
+    # inside would sit on them.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+#: A crease-pattern plot draws at most this many creases (the driving ones first, then those
+#: with the most distinct motions).
+SHEET_CURVES = 12
+
+
+def sheet_fold_figure(
+    path: Path,
+    fold_param: Array,
+    measured: Array,
+    reference: Array,
+    crease_names: tuple[str, ...],
+    driving: tuple[str, ...],
+    *,
+    fold_limit: float | None = None,
+    title: str = "",
+) -> None:
+    """Fold angles of a simulated crease pattern against the fold parameter: the path
+    follower's reference as lines, MuJoCo's measured values as markers, and below them every
+    sample's largest |measured - reference| (PNG).
+
+    Args:
+        fold_param: (k,) fold parameter commanded at each sample.
+        measured, reference: (k, C) fold angles [rad] (reference NaN where none).
+        crease_names, driving: every crease's name and the driving creases'.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    C = measured.shape[1]
+    # Creases with distinct motions: one per group of (nearly) equal reference curves.
+    ref = np.where(np.isfinite(reference), reference, measured)
+    keys: dict[tuple[float, ...], int] = {}
+    for c in range(C):
+        k = tuple(np.round(np.degrees(ref[:: max(1, len(ref) // 8), c]), 1).tolist())
+        keys.setdefault(k, c)
+    order = [crease_names.index(d) for d in driving]
+    order += [c for c in keys.values() if c not in order]
+    shown = order[:SHEET_CURVES]
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(9.5, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+    )
+    cmap = plt.get_cmap("tab10")
+    for i, c in enumerate(shown):
+        col = cmap(i % 10)
+        tag = " (drive)" if crease_names[c] in driving else ""
+        ax.plot(fold_param, np.degrees(reference[:, c]), "-", color=col, lw=1.2)
+        ax.plot(
+            fold_param[:: max(1, len(fold_param) // 40)],
+            np.degrees(measured[:: max(1, len(fold_param) // 40), c]),
+            "o",
+            ms=3,
+            color=col,
+            label=f"{crease_names[c]}{tag}",
+        )
+    ax.plot([], [], "-", color="0.3", label="path follower (reference)")
+    ax.plot([], [], "o", ms=3, color="0.3", label="MuJoCo (measured)")
+    if fold_limit is not None:
+        for sgn in (1, -1):
+            ax.axhline(sgn * math.degrees(fold_limit), color="tab:brown", ls=":", lw=1)
+    ax.set_ylim(-185, 185)
+    ax.set_ylabel("fold angle [deg] (FOLD: valley > 0)")
+    extra = f" ({len(shown)} of {len(keys)} distinct motions)" if len(keys) > len(shown) else ""
+    ax.set_title((title or "crease pattern") + extra, fontsize=10)
+    ax.grid(alpha=0.3)
+    # Beside the axes: every curve starts at 0 on the left, where a legend inside would sit.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    diff = angle_dist(measured, reference)
+    err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
+    ax2.semilogy(fold_param, np.maximum(err, 1e-9), "-", color="tab:red", lw=1)
+    ax2.set_ylabel("max |error| [deg]")
+    ax2.set_xlabel("fold parameter (0 flat, 1 at the drive's targets)")
+    ax2.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def strain_figure(
+    path: Path, X: Array, tris: NDArray[np.intp], strain: Array, title: str = ""
+) -> None:
+    """A folded sheet in 3-D, each triangle coloured by the strain at its corners (PNG).
+
+    Args:
+        X: (V, 3) node positions [m]; tris: (T, 3) triangles; strain: (V,) vertex strain
+            (Origami Simulator's |ℓ/ℓ0 − 1| averaged at each vertex, dimensionless).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import cm, colors
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    fig = plt.figure(figsize=(6.4, 5.2), dpi=110)
+    ax = fig.add_subplot(projection="3d")
+    face = strain[tris].mean(axis=1)
+    top = float(face.max()) if face.size and face.max() > 0 else 1.0
+    norm = colors.Normalize(vmin=0.0, vmax=top)
+    poly = Poly3DCollection(
+        X[tris], facecolors=cm.viridis(norm(face)), edgecolors=(0, 0, 0, 0.25), linewidths=0.3
+    )
+    ax.add_collection3d(poly)
+    lo, hi = X.min(axis=0), X.max(axis=0)
+    c, r = 0.5 * (lo + hi), 0.5 * float((hi - lo).max())
+    ax.set(xlim=(c[0] - r, c[0] + r), ylim=(c[1] - r, c[1] + r), zlim=(c[2] - r, c[2] + r))
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elev=28, azim=-60)
+    ax.set_axis_off()
+    bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, shrink=0.6, pad=0.02)
+    bar.set_label("strain |ℓ/ℓ0 − 1| (vertex mean)")
+    ax.set_title(title, fontsize=9)
+    fig.savefig(path, bbox_inches="tight")
+    plt.close(fig)

@@ -1,0 +1,473 @@
+"""Panels that bend, in MuJoCo: the bar-and-hinge model as rigid triangles on spring hinges.
+
+The model (:func:`build_compliant`) is the bar-and-hinge model of
+:mod:`origami_sim.kinematics.compliant` with its bars made rigid inside each triangle, which is
+what MuJoCo's bodies are:
+
+* every triangle of the triangulated sheet is a body (a thin prism of the sheet's thickness,
+  its mass from the sheet's density);
+* the hinges on a spanning tree of the triangles (breadth first from the held triangle) are
+  hinge joints with ``stiffness`` k (the same k as the reference's) about ``springref``; the
+  rest angle moves at run time through ``model.qpos_spring`` (fold percent × target);
+* every other hinge closes its loop with two ``connect`` equalities (at the ends of its axis;
+  their softness is the only in-plane compliance left, far stiffer than the reference's bars)
+  and carries its spring as equal and opposite torques about its axis, applied each step from
+  the bodies' poses (MuJoCo has no spring on an equality-closed hinge);
+* each joint is damped at the critical rate of its own stiffness against its own inertia
+  (``damping_ratio`` 1 by default), so a fold percent settles in a few of its periods;
+* triangles that share no vertex collide (MuJoCo contacts between the prisms); those that
+  share one are excluded, as in the rigid model.
+
+:func:`fold_compliant` steps the fold percent and lets the sheet settle at each one; its fold
+angles are then checked against the quasi-static reference's at the same fold percent
+(:func:`origami_sim.kinematics.compliant.fold_static`), crease by crease. The flat state's
+bifurcation is treated as there: the sheet starts from the same nudged flat state
+(:func:`origami_sim.kinematics.compliant.flat_seed`).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.angles import angle_diff
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics.solids import polygon_solid
+from origami_sim.model.mjcf import _depth
+from origami_sim.patterns import names
+
+Array = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class CompliantPhysics:
+    """MuJoCo settings of the compliant model.
+
+    Attributes:
+        density: the sheet's density [kg/m³] (paper about 800).
+        damping_ratio: each hinge's damping against its own stiffness and inertia.
+        timestep: the largest MuJoCo step [s]; the step is also kept under a fifth of the
+            stiffest hinge's period.
+        gravity: gravity on (the reference has none: off for the cross-check).
+        contact: contacts between triangles that share no vertex.
+        eq_solref_steps: the loop connects' time constant in steps (MuJoCo's floor is 2).
+    """
+
+    density: float = 800.0
+    damping_ratio: float = 1.0
+    timestep: float = 2e-4
+    gravity: bool = False
+    contact: bool = True
+    eq_solref_steps: float = 2.0
+
+
+@dataclass(eq=False)
+class CompliantModel:
+    """A compiled compliant model and what the simulation needs to drive and read it.
+
+    Attributes:
+        bh: the bar-and-hinge model it implements.
+        model: the compiled MjModel.
+        tri_body: (T,) body id of each triangle.
+        joint_hinge: (J,) the hinge each joint is; joint_qadr: (J,) its qpos address.
+        loop_hinge: (K,) hinges closed by equalities; loop_axis: (K, 3) their axes in the
+            left triangle's frame (unit); their springs' rest angles are ``loop_rest``.
+        axis_local: (H, 3) each hinge's axis a -> b in its left triangle's frame.
+        left_body, right_body: (H,) body ids of each hinge's two triangles.
+    """
+
+    bh: bh.BarHinge
+    model: mujoco.MjModel
+    tri_body: IntArray
+    joint_hinge: IntArray
+    joint_qadr: IntArray
+    loop_hinge: IntArray
+    axis_local: Array
+    left_body: IntArray
+    right_body: IntArray
+    xml: str = ""
+    loop_rest: Array = field(default_factory=lambda: np.zeros(0))
+
+    def set_percent(self, percent: float | Array) -> None:
+        """Move every hinge's rest angle to fold ``percent`` (tree: qpos_spring; loops)."""
+        rest = self.bh.rest(percent)
+        self.model.qpos_spring[self.joint_qadr] = rest[self.joint_hinge]
+        self.loop_rest = rest[self.loop_hinge]
+
+    def fold_angles(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
+        """(H,) every hinge's fold angle [rad] from its two triangles' poses (FOLD sign), or
+        of the hinges ``which`` only."""
+        h = slice(None) if which is None else which
+        R = data.xmat.reshape(-1, 3, 3)
+        Rl, Rr = R[self.left_body[h]], R[self.right_body[h]]
+        e = np.einsum("hij,hj->hi", Rl, self.axis_local[h])
+        n1, n2 = Rl[:, :, 2], Rr[:, :, 2]
+        sin = np.einsum("hi,hi->h", np.cross(n2, n1), e)
+        return np.asarray(np.arctan2(sin, np.einsum("hi,hi->h", n1, n2)))
+
+    def apply_loop_springs(self, data: mujoco.MjData) -> None:
+        """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
+        (a right triangle turns about −ê as θ grows), into ``data.xfrc_applied`` (pure
+        torques: MuJoCo maps them to joint forces in its own step)."""
+        data.xfrc_applied[:] = 0.0
+        h = self.loop_hinge
+        if not len(h):
+            return
+        tau = self.bh.k_hinge[h] * angle_diff(self.fold_angles(data, h), self.loop_rest)
+        R = data.xmat.reshape(-1, 3, 3)
+        t = tau[:, None] * np.einsum("kij,kj->ki", R[self.left_body[h]], self.axis_local[h])
+        np.add.at(data.xfrc_applied[:, 3:], self.right_body[h], t)
+        np.add.at(data.xfrc_applied[:, 3:], self.left_body[h], -t)
+
+
+def _tree(model: bh.BarHinge) -> tuple[IntArray, IntArray, IntArray]:
+    """The triangles' spanning tree of the stiffest hinges (Kruskal, stiffest first): the
+    off-tree hinges carry their springs explicitly, so they should be the soft ones (creases,
+    not facets), which keeps the time step large. Each triangle's parent (-1 root, the held
+    triangle) and the hinge to it (-1 root), and the hinges off the tree."""
+    T = len(model.tris)
+    left, right = _sides(model)
+    root_of = list(range(T))
+
+    def find(x: int) -> int:
+        while root_of[x] != x:
+            root_of[x] = root_of[root_of[x]]
+            x = root_of[x]
+        return x
+
+    nbrs: list[list[tuple[int, int]]] = [[] for _ in range(T)]
+    on_tree: set[int] = set()
+    for h in np.argsort(-model.k_hinge, kind="stable").tolist():
+        lt, rt = int(left[h]), int(right[h])
+        if find(lt) != find(rt):
+            root_of[find(lt)] = find(rt)
+            on_tree.add(h)
+            nbrs[lt].append((rt, h))
+            nbrs[rt].append((lt, h))
+    held = set(model.held.tolist())
+    root = next(t for t, tri in enumerate(model.tris.tolist()) if set(tri) == held)
+    parent = np.full(T, -2, dtype=np.intp)
+    via = np.full(T, -1, dtype=np.intp)
+    parent[root] = -1
+    queue = deque([root])
+    while queue:
+        t = queue.popleft()
+        for u, h in nbrs[t]:
+            if parent[u] == -2:
+                parent[u], via[u] = t, h
+                queue.append(u)
+    if (parent == -2).any():
+        raise OrigamiError("the triangulated sheet is not connected through its hinges")
+    loops = np.array([h for h in range(len(model.hinges)) if h not in on_tree], dtype=np.intp)
+    return parent, via, loops
+
+
+def _sides(model: bh.BarHinge) -> tuple[IntArray, IntArray]:
+    """(H,) each hinge's left triangle (a -> b counter-clockwise in it) and right one."""
+    tri_of = {}
+    for t, tri in enumerate(model.tris.tolist()):
+        for u, v in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
+            tri_of[(u, v)] = t
+    ab = model.hinges[:, :2].tolist()
+    left = np.array([tri_of[(a, b)] for a, b in ab], dtype=np.intp)
+    right = np.array([tri_of[(b, a)] for a, b in ab], dtype=np.intp)
+    return left, right
+
+
+def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) -> CompliantModel:
+    """The compliant MuJoCo model of ``model`` (see the module docstring)."""
+    phys = phys or CompliantPhysics()
+    X = model.X0
+    tris = model.tris
+    T = len(tris)
+    parent, via, loops = _tree(model)
+    left, right = _sides(model)
+    cen = X[tris].mean(axis=1)
+    thick = model.thickness  # the prisms' thickness: the sheet's, for mass and contact [m]
+    spec = mujoco.MjSpec()
+    spec.modelname = "compliant_sheet"
+    spec.compiler.degree = False
+    spec.option.timestep = phys.timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
+    order = np.argsort([_depth(parent.tolist(), t) for t in range(T)], kind="stable")
+    bodies: dict[int, mujoco.MjsBody] = {}
+    joint_hinge: list[int] = []
+    for t in order.tolist():
+        p = int(parent[t])
+        pb = spec.worldbody if p == -1 else bodies[p]
+        pc = np.zeros(3) if p == -1 else cen[p]
+        b = pb.add_body(name=names.body(f"t{t}"), pos=(cen[t] - pc).tolist())
+        bodies[t] = b
+        verts, faces = polygon_solid(X[tris[t]] - cen[t], thick, 0.0, np.zeros(3, dtype=bool))
+        spec.add_mesh(
+            name=f"tri{t}", uservert=verts.ravel().tolist(), userface=faces.ravel().tolist()
+        )
+        b.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"tri{t}", density=phys.density,
+            contype=1 if phys.contact else 0, conaffinity=1 if phys.contact else 0,
+            rgba=[0.92, 0.9, 0.82, 1.0], name=names.geom(f"t{t}"),
+        )  # fmt: skip
+        if p == -1:
+            continue
+        h = int(via[t])
+        a, bb = model.hinges[h, :2].tolist()
+        e = X[bb] - X[a]
+        e /= np.linalg.norm(e)
+        is_left = int(left[h]) == t  # a left child rises about +ê (valley > 0)
+        b.add_joint(
+            name=names.crease_joint(f"h{h}"), type=mujoco.mjtJoint.mjJNT_HINGE,
+            pos=(X[a] - cen[t]).tolist(), axis=(e if is_left else -e).tolist(),
+            stiffness=float(model.k_hinge[h]), springref=0.0,
+        )  # fmt: skip
+        joint_hinge.append(h)
+    solref = [phys.eq_solref_steps * phys.timestep, 1.0]
+    for h in loops.tolist():
+        a, bb = model.hinges[h, :2].tolist()
+        tl, tr = int(left[h]), int(right[h])
+        for v in (a, bb):
+            eq = spec.add_equality(
+                name=f"loop_h{h}_v{v}", type=mujoco.mjtEq.mjEQ_CONNECT,
+                objtype=mujoco.mjtObj.mjOBJ_BODY, name1=names.body(f"t{tl}"),
+                name2=names.body(f"t{tr}"), solref=solref, solimp=[0.9999, 0.9999, 0.001, 0.5, 2],
+            )  # fmt: skip
+            eq.data[0:3] = (X[v] - cen[tl]).tolist()
+    _excludes(spec, tris)
+    _scene(spec, X, thick)
+    m = spec.compile()
+    cm = _finish(model, m, joint_hinge, loops, (left, right), phys)
+    cm.xml = spec.to_xml()
+    return cm
+
+
+def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
+    """The rigid models' scene (floor, light, the overview / top / side cameras fitted to the
+    sheet), for video."""
+    from origami_sim.model.mjcf import Physical, _add_assets, _add_scene
+
+    _add_assets(spec)
+    # _add_scene reads positions in plate sides x side: metres here, side 1.
+    # The cameras fit everything the sheet can reach: the flat sheet lifted and lowered by its
+    # own size (a folded sheet stands up from its held triangle).
+    size = float(np.ptp(X, axis=0).max())
+    lift = np.array([0.0, 0.0, 0.6 * size])
+    reach = np.stack([X + lift, X - lift])
+    _add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
+
+
+def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:
+    """Triangles that share a vertex never collide (their prisms meet at the seams)."""
+    at: dict[int, list[int]] = {}
+    for t, tri in enumerate(tris.tolist()):
+        for v in tri:
+            at.setdefault(v, []).append(t)
+    pairs = {(a, b) for ts in at.values() for a in ts for b in ts if a < b}
+    for a, b in sorted(pairs):
+        spec.add_exclude(bodyname1=names.body(f"t{a}"), bodyname2=names.body(f"t{b}"))
+
+
+def _finish(
+    model: bh.BarHinge,
+    m: mujoco.MjModel,
+    joint_hinge: list[int],
+    loops: IntArray,
+    sides: tuple[IntArray, IntArray],
+    phys: CompliantPhysics,
+) -> CompliantModel:
+    """Ids and local frames; each joint's damping and the time step from its stiffness and
+    its own inertia (the mass matrix's diagonal in the flat state)."""
+    tris = model.tris
+    tri_body = np.array([m.body(names.body(f"t{t}")).id for t in range(len(tris))], dtype=np.intp)
+    jh = np.array(joint_hinge, dtype=np.intp)
+    jid = [m.joint(names.crease_joint(f"h{h}")).id for h in jh.tolist()]
+    qadr = m.jnt_qposadr[jid].astype(np.intp)
+    dadr = m.jnt_dofadr[jid].astype(np.intp)
+    H = model.hinges
+    left, right = sides
+    e = model.X0[H[:, 1]] - model.X0[H[:, 0]]
+    axis = e / np.linalg.norm(e, axis=1, keepdims=True)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    inertia = np.diag(M)[dadr]
+    k = model.k_hinge[jh]
+    k_eff = np.where(k > 0, k, np.max(k, initial=1e-9) * 1e-3)
+    m.dof_damping[dadr] = 2.0 * phys.damping_ratio * np.sqrt(k_eff * inertia)
+    w = float(np.sqrt(np.max(k_eff / inertia, initial=1.0)))
+    # A loop spring is explicit: its hinge's lighter triangle turning about the axis alone
+    # (I = m h² / 6) must stay well within the step's stability limit (ω dt < 2).
+    if len(loops):
+        mass = m.body_mass[tri_body]
+        a, b = H[loops, 0], H[loops, 1]
+        L = np.linalg.norm(model.X0[b] - model.X0[a], axis=1)
+        for side in (left, right):
+            ts = side[loops]
+            h2 = (2 * 0.5 * np.abs(np.cross(
+                model.X0[tris[ts, 1]] - model.X0[tris[ts, 0]],
+                model.X0[tris[ts, 2]] - model.X0[tris[ts, 0]])[:, 2]) / L) ** 2  # fmt: skip
+            w = max(w, float(np.sqrt(np.max(model.k_hinge[loops] / (mass[ts] * h2 / 6)))))
+    m.opt.timestep = min(phys.timestep, 0.2 / w)
+    # Contacts as stiff as the step allows (MuJoCo's default 20 ms time constant lets thin
+    # panels sink through each other at these time scales).
+    m.geom_solref[:] = [4 * m.opt.timestep, 1.0]
+    m.geom_solimp[:] = [0.99, 0.999, 0.1 * model.thickness, 0.5, 2.0]
+    m.geom_margin[:] = 0.0
+    cm = CompliantModel(
+        model, m, tri_body, jh, qadr, loops, axis, tri_body[left], tri_body[right],
+    )  # fmt: skip
+    cm.set_percent(0.0)
+    return cm
+
+
+@dataclass(frozen=True, eq=False)
+class CompliantRun:
+    """The compliant sheet settled at each fold percent.
+
+    Attributes:
+        percent: (k,) fold percents; fold: (k, C) crease fold angles [rad]; facet_fold: (k,);
+        strain_max, strain_mean: (k,) vertex strain (the loops' opening; the triangles are
+        rigid); settled: (k,) whether the sheet came to rest; steps: (k,); time: (k,) [s];
+        contact: (k,) MuJoCo contacts at the end of each percent; qpos: (k, nq);
+        time: (k,) simulated time at each [s]; nodes: (k, V, 3) node positions [m];
+        vertex_strain: (k, V); stop_reason: "target", "contact" (triangles that share no
+        vertex touch: the fold stops there), "unsettled" or "diverged", with its detail.
+    """
+
+    percent: Array
+    fold: Array
+    facet_fold: Array
+    strain_max: Array
+    strain_mean: Array
+    settled: NDArray[np.bool_]
+    steps: NDArray[np.int_]
+    contact: NDArray[np.int_]
+    qpos: Array
+    time: Array
+    nodes: Array
+    vertex_strain: Array
+    stop_reason: str = "target"
+    stop_detail: str = ""
+
+
+def seed_qpos(cm: CompliantModel) -> Array:
+    """(nq,) joint angles of :func:`~origami_sim.kinematics.compliant.flat_seed`'s state."""
+    th = bh.hinge_angles(bh.flat_seed(cm.bh), cm.bh.hinges)
+    q = np.zeros(cm.model.nq)
+    q[cm.joint_qadr] = th[cm.joint_hinge]
+    return q
+
+
+def settle(
+    cm: CompliantModel,
+    data: mujoco.MjData,
+    max_time: float = 2.0,
+    vel_tol: float = 1e-5,
+    ramp: tuple[float, float, float] | None = None,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+) -> tuple[bool, int]:
+    """Step until every joint is slower than ``vel_tol`` [rad/s] (after at least 20 steps and
+    the ramp) or ``max_time`` [s] of simulated time: (settled, steps). ``ramp`` = (from, to,
+    seconds) moves the fold percent linearly first (folding, not a jump: a jump of the rest
+    angles can throw a non-rigid sheet onto another equilibrium)."""
+    m = cm.model
+    n = int(max_time / m.opt.timestep)
+    n_ramp = 0 if ramp is None else max(1, int(ramp[2] / m.opt.timestep))
+    for k in range(1, n + 1):
+        if ramp is not None and k <= n_ramp:
+            cm.set_percent(ramp[0] + (ramp[1] - ramp[0]) * k / n_ramp)
+        cm.apply_loop_springs(data)
+        mujoco.mj_step(m, data)
+        if on_sample is not None:
+            on_sample(m, data)
+        if not np.isfinite(data.qpos).all():
+            raise OrigamiError(f"the compliant simulation diverged after {k} steps")
+        if k >= max(20, n_ramp) and k % 10 == 0 and float(np.abs(data.qvel).max()) < vel_tol:
+            return True, k
+    return False, n
+
+
+def fold_compliant(
+    cm: CompliantModel,
+    percents: Array | list[float],
+    max_time: float = 2.0,
+    rate: float = 1.0,
+    stop_at_contact: bool = False,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+) -> CompliantRun:
+    """Fold percent by percent from the nudged flat state: the first percent is set at once
+    (as the reference's first step; keep it small), later ones are ramped to at ``rate``
+    [1/s] (a ramp from 0 would let the nudge relax back to flat, off the branch), and the
+    sheet settles at each: the fold angles, strain and contacts there. With
+    ``stop_at_contact`` the fold ends at the first percent where triangles touch."""
+    data = mujoco.MjData(cm.model)
+    data.qpos[:] = seed_qpos(cm)
+    mujoco.mj_forward(cm.model, data)
+    out: dict[str, list[object]] = {
+        k: [] for k in CompliantRun.__dataclass_fields__ if k not in ("stop_reason", "stop_detail")
+    }
+    last: float | None = None
+    reason, detail = "target", "reached the last fold percent"
+    for p in np.asarray(percents, dtype=float).tolist():
+        if last is None:
+            cm.set_percent(p)
+        ramp = None if last is None else (last, p, abs(p - last) / rate)
+        try:
+            ok, steps = settle(cm, data, max_time, ramp=ramp, on_sample=on_sample)
+        except OrigamiError as e:
+            reason, detail = "diverged", str(e)
+            break
+        cm.set_percent(p)
+        last = p
+        _record(cm, data, p, ok, steps, out)
+        if stop_at_contact and data.ncon > 0:
+            reason, detail = "contact", f"{data.ncon} contacts between panels at fold {p:.3f}"
+            break
+        if not ok:
+            reason, detail = "unsettled", f"still moving {max_time:g} s after fold {p:.3f}"
+            break
+    if not out["percent"]:
+        raise OrigamiError(f"the compliant simulation failed at its first step: {detail}")
+    run = {k: np.array(v) for k, v in out.items()}
+    return CompliantRun(**run, stop_reason=reason, stop_detail=detail)
+
+
+def _record(
+    cm: CompliantModel, data: mujoco.MjData, p: float, ok: bool, steps: int,
+    out: dict[str, list[object]],
+) -> None:  # fmt: skip
+    th = cm.fold_angles(data)
+    nodes = _bar_positions(cm, data)
+    s = bh.vertex_strain(cm.bh, nodes)
+    for key, value in (
+        ("percent", p), ("fold", th[cm.bh.creases]),
+        ("facet_fold", float(np.abs(th[cm.bh.facet]).max(initial=0.0))),
+        ("strain_max", float(s.max())), ("strain_mean", float(s.mean())), ("settled", ok),
+        ("steps", steps), ("contact", int(data.ncon)), ("qpos", data.qpos.copy()),
+        ("time", float(data.time)), ("nodes", nodes), ("vertex_strain", s),
+    ):  # fmt: skip
+        out[key].append(value)
+
+
+def _bar_positions(cm: CompliantModel, data: mujoco.MjData) -> Array:
+    """(V, 3) node positions averaged over the triangles that have them [m] (a loop that
+    opens shows as strain of the bars across it)."""
+    R = data.xmat.reshape(-1, 3, 3)
+    tris = cm.bh.tris
+    cen = cm.bh.X0[tris].mean(axis=1)
+    acc = np.zeros_like(cm.bh.X0)
+    cnt = np.zeros(len(cm.bh.X0))
+    for j in range(3):
+        v = tris[:, j]
+        b = cm.tri_body
+        p = data.xpos[b] + np.einsum("tij,tj->ti", R[b], cm.bh.X0[v] - cen)
+        np.add.at(acc, v, p)
+        np.add.at(cnt, v, 1.0)
+    return acc / cnt[:, None]

@@ -1,0 +1,497 @@
+"""Fold any crease pattern in MuJoCo and check every measured fold angle against the path
+follower.
+
+:func:`simulate_sheet` starts at the model's ``home`` keyframe (a small fold on the branch of
+the pattern's assignment), moves the driving creases' servo targets along the drive,
+ρ_D(t) = t·targets, from home to ``t_end`` at a quasi-static rate, and every ``sample_dt``
+measures from the plate bodies' poses alone: every crease's fold angle (tree hinges and
+loop-closing creases alike, from the two plates' normals about the crease), the loop gap
+(the largest distance between two plates' copies of one vertex) and plates that share only a
+vertex intersecting. The kinematic reference at each sample is the branch state with the
+driving creases at their *measured* angles (:meth:`SheetMechanism.reference`: Newton on the
+vertex closure conditions), so the error is the physics' own, not the servo's lag.
+
+Stop reasons are the lattice's (:data:`origami_sim.sim.lattice.STOP_REASONS`): "target", "contact",
+"lock" (the drive stalls, or the branch has no state at the measured drive), "unsettled" (the
+servo still closing in a second after the ramp), "left_branch"
+(the measured angles are more than BRANCH_TOL from the branch's), "crease_limit",
+"self_intersection", "diverged".
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.angles import angle_diff, max_angle_dist
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.model.description import HOME_FOLD, SheetDescription, from_sheet
+from origami_sim.model.mjcf import (
+    Physical,
+    SheetLayout,
+    compile_model,
+    holding_ctrl,
+    sheet_basis,
+    sheet_qpos,
+)
+from origami_sim.patterns import names
+from origami_sim.sim.lattice import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
+from origami_sim.sim.stepping import Ramp, Sample, StopReason, fold_loop
+
+Array = NDArray[np.float64]
+
+#: The default run stops this far (in the driving creases [rad]) before a lock and past a
+#: range end where plates meet, as the lattice's does.
+LOCK_STOP_MARGIN = math.radians(0.2)
+DEFAULT_OVERSHOOT = math.radians(0.5)
+
+
+def quasi_static_rate(plates: int) -> float:
+    """Default speed of the fastest driving crease [rad/s]: 30°/s up to 25 plates, then
+    30°/s · 5/√plates (the lattice's rule with n = √plates)."""
+    return math.radians(30.0) * min(1.0, 5.0 / math.sqrt(plates))
+
+
+class SheetProbe:
+    """Plate poses, fold angles, loop gap and intersections from body poses."""
+
+    def __init__(
+        self, model: mujoco.MjModel, desc: SheetDescription, layout: SheetLayout, side: float
+    ) -> None:
+        self.rs = desc.mechanism.rigid
+        self.body_ids = np.array([model.body(b).id for b in layout.bodies])
+        self.unit = desc.unit
+        self.side = side
+        self.centres = layout.centres * desc.unit  # [file units]
+
+    def poses(self, xpos: Array, xmat: Array) -> tuple[Array, Array]:
+        """Plate poses (R (..., P, 3, 3), t (..., P, 3) [file units]) from body poses
+        (..., P, 3), (..., P, 9)."""
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        t = xpos * (self.unit / self.side) - np.einsum("...pij,pj->...pi", R, self.centres)
+        return R, t
+
+    def measure(self, xpos: Array, xmat: Array) -> tuple[Array, float]:
+        """Fold angles (C,) [rad] and loop gap [plate sides]."""
+        fold, loop = self.measure_many(xpos, xmat)
+        return fold, float(loop)
+
+    def measure_many(self, xpos: Array, xmat: Array) -> tuple[Array, Array]:
+        """Fold angles (..., C) [rad] and loop gaps (...) [plate sides] from body poses
+        (..., P, 3), (..., P, 9)."""
+        R, t = self.poses(xpos, xmat)
+        fold = rigid.fold_angles_from_positions(self.rs, R)
+        return fold, rigid.loop_gaps_of_poses(self.rs, R, t) / self.unit
+
+    def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
+        """(..., C) fold-angle velocities [rad/s] from body poses and MuJoCo's cvel
+        (..., P, 6): (ω_left - ω_right)·ê, ê the unit crease direction in the world."""
+        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        left, right = self.rs.crease_plates[:, 0], self.rs.crease_plates[:, 1]
+        ew = np.einsum("...cij,cj->...ci", R[..., left, :, :], self._crease_dir)
+        w = cvel[..., :3]
+        return np.asarray(np.einsum("...ci,...ci->...c", w[..., left, :] - w[..., right, :], ew))
+
+    @cached_property
+    def _crease_dir(self) -> Array:
+        """(C, 3) unit crease directions a -> b in the flat sheet (plate frames at home)."""
+        X = self.rs.vertices3
+        e = X[self.rs.crease_ends[:, 1]] - X[self.rs.crease_ends[:, 0]]
+        return np.asarray(e / np.linalg.norm(e, axis=1, keepdims=True))
+
+    def intersecting(self, xpos: Array, xmat: Array) -> NDArray[np.intp]:
+        return rigid.self_intersections_of_poses(self.rs, *self.poses(xpos, xmat))
+
+
+@dataclass
+class SheetSimResult:
+    """A simulated fold of a crease pattern, measured and cross-checked.
+
+    Attributes:
+        time: (k,) sample times [s].
+        fold: (k, C) measured fold angles [rad].
+        reference: (k, C) the branch's fold angles at the measured driving creases [rad]
+            (NaN where the branch has no state there).
+        loop_gap: (k,) [plate sides].
+        ncontact: (k,) contacts.
+        fold_param: (k,) the drive's fold parameter commanded.
+        plate_poses: (k, P, 3, 3), (k, P, 3) measured plate poses [file units].
+    """
+
+    label: str
+    crease_names: tuple[str, ...]
+    driving: tuple[str, ...]
+    stop_reason: StopReason
+    stop_detail: str
+    time: Array
+    fold: Array
+    reference: Array
+    loop_gap: Array
+    ncontact: NDArray[np.int_]
+    fold_param: Array
+    t_start: float
+    t_target: float
+    steps: int
+    wall_s: float
+    sim_time: float
+    fold_limit: float
+    range_end: float
+    range_end_reason: str
+    plates: int
+    contact_plates: tuple[str, str] | None = None
+    xml: str = field(repr=False, default="")
+    poses_R: Array = field(repr=False, default_factory=lambda: np.zeros((0, 0, 3, 3)))
+    poses_t: Array = field(repr=False, default_factory=lambda: np.zeros((0, 0, 3)))
+    #: :func:`sheet_gravity_stiffness` at home (NaN without gravity): unstable >= 1.
+    gravity_stiffness: float = float("nan")
+
+    @property
+    def error(self) -> Array:
+        """(k, C) measured - reference [rad]."""
+        return angle_diff(self.fold, self.reference)
+
+    @property
+    def max_error_per_crease(self) -> Array:
+        err = np.abs(self.error)
+        ok = np.isfinite(err).all(axis=1)
+        return err[ok].max(axis=0) if ok.any() else np.full(err.shape[1], np.nan)
+
+    @property
+    def max_fold_angle_error(self) -> float:
+        e = self.max_error_per_crease
+        return float(np.nanmax(e)) if np.isfinite(e).any() else math.nan
+
+    def summary(self) -> dict[str, Any]:
+        """The ``origami-sim simulate --fold F --json`` object (the lattice's keys where they
+        apply)."""
+        deg = math.degrees
+
+        def fin(x: float) -> float | None:
+            return x if math.isfinite(x) else None
+
+        return {
+            "pattern": self.label,
+            "plates": self.plates,
+            "creases": len(self.crease_names),
+            "driving_creases": list(self.driving),
+            "fold_start": self.t_start,
+            "fold_target": self.t_target,
+            "fold_end": float(self.fold_param[-1]),
+            "stop_reason": self.stop_reason,
+            "stop_detail": self.stop_detail,
+            "contact_plates": None if self.contact_plates is None else list(self.contact_plates),
+            "max_fold_angle_error_deg": fin(deg(self.max_fold_angle_error)),
+            "max_fold_angle_error_per_crease_deg": {
+                c: fin(deg(float(e)))
+                for c, e in zip(self.crease_names, self.max_error_per_crease, strict=True)
+            },
+            "max_loop_gap": float(self.loop_gap.max()),
+            "max_fold_angle_deg": deg(float(np.abs(self.fold[-1]).max())),
+            "fold_limit_deg": deg(self.fold_limit),
+            "range_end_fold": self.range_end,
+            "range_end_reason": self.range_end_reason,
+            "steps": self.steps,
+            "sim_time_s": self.sim_time,
+            "wall_s": self.wall_s,
+            "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
+            "gravity_to_servo_stiffness": fin(self.gravity_stiffness),
+        }
+
+
+class _SheetWatch:
+    """A crease pattern for the fold loop: samples from body poses (the drive = the driving
+    creases' fold angles), vertex-pair intersections, and the branch check against the path
+    follower at the measured driving creases (each solve starts from the last one)."""
+
+    def __init__(self, mech: SheetMechanism, probe: SheetProbe, home: Array) -> None:
+        self.mech, self.probe = mech, probe
+        self.crease_names = mech.names
+        self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
+        self.D = mech.drive.creases
+        self._last: Array | None = home
+        self._cache: tuple[bytes, Array] | None = None
+        self._sampled: tuple[bytes, Sample] | None = None
+
+    def reference(self, fold: Array) -> Array:
+        """(C,) the branch's fold angles at the driving creases of ``fold`` (NaN: none)."""
+        key = fold[self.D].tobytes()
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        ref = self.mech.reference(fold[self.D], self._last)
+        if ref is None and self._last is not None:
+            ref = self.mech.reference(fold[self.D])
+        self._last = ref
+        out = np.full(len(fold), np.nan) if ref is None else ref
+        self._cache = (key, out)
+        return out
+
+    def sample(self, xpos: Array, xmat: Array) -> Sample:
+        # The loop samples right after the caller's record() of the same state: measure once.
+        key = xpos.tobytes() + xmat.tobytes()
+        if self._sampled is not None and self._sampled[0] == key:
+            return self._sampled[1]
+        fold, loop = self.probe.measure(xpos, xmat)
+        out = Sample(fold, fold[self.D], loop)
+        self._sampled = (key, out)
+        return out
+
+    def intersecting(self, xpos: Array, xmat: Array) -> tuple[int, int] | None:
+        hit = self.probe.intersecting(xpos, xmat)
+        return (int(hit[0][0]), int(hit[0][1])) if len(hit) else None
+
+    def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
+        ref = self.reference(s.fold)
+        if not np.isfinite(ref).all():
+            return "lock", "the drive passed the end of the branch"
+        dist = max_angle_dist(s.fold, ref)
+        if dist > BRANCH_TOL:
+            return "left_branch", (
+                f"the sheet left its branch at {self.where(s)} (fold angles "
+                f"{math.degrees(dist):.1f}° from the branch's at the measured drive, loop gap "
+                f"{s.loop:.1e})"
+            )
+        return None
+
+    def where(self, s: Sample) -> str:
+        return f"{self.crease_names[int(self.D[0])]} = {math.degrees(float(s.drive[0])):.2f}°"
+
+
+def sheet_gravity_stiffness(
+    model: mujoco.MjModel,
+    layout: SheetLayout,
+    desc: SheetDescription,
+    start: Array,
+    hold: Array,
+) -> float:
+    """How much faster the sheet's weight loads its driving creases than their servos resist,
+    at home (dimensionless; the hold is unstable >= 1). NaN where the branch has no state a
+    probe step away.
+
+    Servo i pushes kp_i·(q*_i + h_i - q_i), h the offset holding the home state against the
+    weight; a small move δ of the driving creases leaves the restoring torques
+    -diag(kp)·(I + H)·δ with H = ∂h/∂q, the hold's Jacobian (its columns from the branch's
+    states one GRAVITY_PROBE_STEP along each driving crease). diag(kp)·H is the weight's
+    stiffness, symmetric, so the hold is stable exactly when every eigenvalue of -H is below 1:
+    the largest is returned. (With several drives the unstable motion need not be the
+    ramp's: the n = 5 lattice read back from FOLD raises two driving creases and lowers two.)
+    """
+    mech = desc.mechanism
+    D = mech.drive.creases
+    home = desc.home_fold
+    A = len(D)
+    H = np.zeros((A, A))
+    for i in range(A):
+        for step in (GRAVITY_PROBE_STEP, -GRAVITY_PROBE_STEP):
+            v = home[D].copy()
+            v[i] += step
+            st = mech.reference(v, home)
+            if st is not None:
+                break
+        else:
+            return float("nan")
+        h = holding_ctrl(
+            model, layout, sheet_qpos(model, layout, st), sheet_basis(model, layout, desc, st)
+        )
+        H[:, i] = (h - hold) / step
+    return float(np.linalg.eigvals(-H).real.max())
+
+
+def _positive(what: str, v: object, allow_zero: bool = False) -> float:
+    bound = ">= 0" if allow_zero else "> 0"
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    if v < 0 or (v == 0 and not allow_zero):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    return float(v)
+
+
+def simulate_sheet(
+    mech: SheetMechanism,
+    *,
+    t_end: float | None = None,
+    rate: float | None = None,
+    duration: float | None = None,
+    settle: float = 0.1,
+    phys: Physical | None = None,
+    sample_dt: float = 0.005,
+    stop_on_contact: bool = True,
+    on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+) -> SheetSimResult:
+    """Fold ``mech`` from home to fold parameter ``t_end`` and cross-check every crease.
+
+    Args:
+        mech: the pattern, its branch and drive (its fold limit should be ``phys``'s).
+        t_end: fold parameter to reach (default: just before a lock, just past a range end
+            where plates meet, else the target 1); at least the home state's.
+        rate: speed of the fastest driving crease's target [rad/s] (default
+            :func:`quasi_static_rate`).
+        duration: ramp time [s] (overrides ``rate``).
+        settle: time held at the target [s].
+        phys: physical parameters.
+        sample_dt: measure every this much simulated time [s].
+        stop_on_contact: stop at the first plate-plate contact.
+        on_sample: called with (model, data) at each sample.
+    """
+    if phys is not None and not isinstance(phys, Physical):
+        raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
+    rs = mech.rigid
+    phys = (phys or Physical()).resolve(rs.n_plates)
+    settle = _positive("settle", settle, allow_zero=True)
+    sample_dt = _positive("sample_dt", sample_dt)
+    if rate is not None:
+        rate = _positive("rate", rate)
+    if duration is not None:
+        duration = _positive("duration", duration)
+    desc = from_sheet(mech, HOME_FOLD)
+    path = mech.path
+    drive = mech.drive
+    speed_per_t = drive.speed  # the fastest driving crease's radians per unit fold parameter
+    if t_end is None:
+        if path.end_reason == "lock":
+            t_end = path.end_t - LOCK_STOP_MARGIN / speed_per_t
+        elif path.end_reason in ("target", "crease_flat"):
+            # Nothing physical stops the sheet where a crease returns to flat: stop there.
+            t_end = path.end_t
+        else:
+            t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
+    t_end = float(t_end)
+    hi = path.end_t + 2 * DEFAULT_OVERSHOOT / speed_per_t
+    if not (math.isfinite(t_end) and desc.home_t <= t_end <= hi):
+        raise OrigamiError(
+            f"the fold parameter to reach must be in [{desc.home_t:.4f}, {hi:.4f}] (from home "
+            f"to just past the end of the motion), got {t_end:g}"
+        )
+    spec, model, layout = compile_model(desc, phys)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    mujoco.mj_forward(model, data)
+    probe = SheetProbe(model, desc, layout, phys.side)
+    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
+    act_qadr = model.jnt_qposadr[act_jnt]
+    start = np.array(data.qpos[act_qadr], dtype=float)
+    hold = np.array(data.ctrl, dtype=float) - start
+    goal = drive.at(t_end)
+    # The gravity hold at the goal, where the branch has a state there.
+    hold_goal = hold
+    t_goal = min(t_end, path.end_t)
+    goal_state = mech.at(t_goal)
+    hold_goal = holding_ctrl(
+        model,
+        layout,
+        sheet_qpos(model, layout, goal_state),
+        sheet_basis(model, layout, desc, goal_state),
+    )
+    rate = quasi_static_rate(rs.n_plates) if rate is None else rate
+    via = None
+    if drive.via_t is None:
+        span = float(np.abs(goal - start).max())
+    else:
+        # A curved drive (waypoints): the targets follow it, t uniform in time, so that its
+        # fastest segment moves at the rate; home's servo offset fades out along the ramp.
+        span = (t_end - desc.home_t) * speed_per_t
+        offset = start - drive.at(desc.home_t)
+        t_home, t_span = desc.home_t, t_end - desc.home_t
+
+        def via(frac: float) -> Array:
+            return drive.at(t_home + t_span * frac) + offset * (1.0 - frac)
+
+    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    watch = _SheetWatch(mech, probe, desc.home_fold)
+    plate_names = watch.plate_names
+    stiff = sheet_gravity_stiffness(model, layout, desc, start, hold) if phys.gravity else math.nan
+
+    ts: list[float] = []
+    folds: list[Array] = []
+    refs: list[Array] = []
+    gaps: list[float] = []
+    ncons: list[int] = []
+    params: list[float] = []
+    Rs: list[Array] = []
+    tvecs: list[Array] = []
+
+    def record() -> None:
+        xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
+        R, tv = probe.poses(xp, xm)
+        s = watch.sample(xp, xm)  # measured once: the loop's own sample of this state reuses it
+        frac = min(data.time / ramp, 1.0) if ramp > 0 else 1.0
+        ts.append(float(data.time))
+        folds.append(s.fold)
+        refs.append(watch.reference(s.fold))
+        gaps.append(s.loop)
+        ncons.append(int(data.ncon))
+        params.append(desc.home_t + (t_end - desc.home_t) * frac)
+        Rs.append(R.copy())
+        tvecs.append(tv.copy())
+        if on_sample is not None:
+            on_sample(model, data)
+
+    t0 = time.perf_counter()
+    record()
+    end = fold_loop(
+        model,
+        data,
+        probe.body_ids,
+        watch,
+        Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0),
+        fold_limit=phys.fold_limit,
+        sample_every=max(1, round(sample_dt / phys.dt)),
+        record=record,
+        stop_on_contact=stop_on_contact,
+    )
+    stop, detail, step = end.stop, end.detail, end.steps
+    if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
+        D = mech.drive.creases
+        back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
+        fell = None
+        if back.any():
+            c = int(D[np.argmax(back)])
+            fell = (
+                f"{rs.names[c]} {math.degrees(folds[0][c]):.2f}° -> "
+                f"{math.degrees(folds[-1][c]):.2f}°"
+            )
+        detail = unstable_hold(
+            detail, stiff, fell, "--no-gravity or lighter plates (--density, --thickness)"
+        )
+    contact_plates = (
+        None
+        if end.contact_plates is None
+        else (plate_names[end.contact_plates[0]], plate_names[end.contact_plates[1]])
+    )
+    wall = time.perf_counter() - t0
+    return SheetSimResult(
+        label=desc.label,
+        crease_names=rs.names,
+        driving=mech.driving_names,
+        stop_reason=stop,
+        stop_detail=detail,
+        time=np.array(ts),
+        fold=np.array(folds),
+        reference=np.array(refs),
+        loop_gap=np.array(gaps),
+        ncontact=np.array(ncons),
+        fold_param=np.array(params),
+        t_start=desc.home_t,
+        t_target=t_end,
+        steps=step,
+        wall_s=wall,
+        sim_time=float(data.time),
+        fold_limit=phys.fold_limit,
+        range_end=path.end_t,
+        range_end_reason=path.end_reason,
+        plates=rs.n_plates,
+        contact_plates=contact_plates,
+        xml=spec.to_xml(),
+        poses_R=np.array(Rs),
+        poses_t=np.array(tvecs),
+        gravity_stiffness=stiff,
+    )
