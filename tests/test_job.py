@@ -453,10 +453,16 @@ def test_signals_leave_nothing(tmp_path: Path, sig: signal.Signals) -> None:
         stderr=subprocess.PIPE,
         stdout=subprocess.DEVNULL,
         text=True,
+        # A suite started in the background (``cmd &``) hands its children SIGINT ignored, and
+        # Python then keeps it ignored, as a background job should: give the run the default.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
-    for _ in range(600):
-        if any((tmp_path / "deep").glob(".run.partial-*")):
-            break
+    # Wait for the staging folder as long as the run lives (a loaded machine can take over 30 s
+    # to import and analyse before it claims its folder; a fixed deadline there let the run
+    # finish before the signal was sent).
+    deadline = time.monotonic() + 300
+    while not any((tmp_path / "deep").glob(".run.partial-*")):
+        assert p.poll() is None and time.monotonic() < deadline, "the run never staged its folder"
         time.sleep(0.05)
     time.sleep(0.5)
     p.send_signal(sig)
