@@ -764,6 +764,7 @@ def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
     import mujoco
 
     from origami_sim.kinematics import rigid
+    from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
     from origami_sim.kinematics.folding import SheetMechanism
     from origami_sim.model.description import from_sheet
     from origami_sim.model.mjcf import Physical, compile_model
@@ -819,7 +820,7 @@ def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
         "mjcf_build_compile_s": t3 - t2,
     }
     # MJCF of the big one too.
-    mech_big = SheetMechanism(rs.sheet, rs, path.seed, path.drive, path, rigid.DEFAULT_FOLD_LIMIT)
+    mech_big = SheetMechanism(rs.sheet, rs, path.seed, path.drive, path, DEFAULT_FOLD_LIMIT)
     t0 = time.perf_counter()
     _, model_big, _ = compile_model(from_sheet(mech_big))
     out["miura_big"]["mjcf_build_compile_s"] = time.perf_counter() - t0

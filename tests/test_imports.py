@@ -184,4 +184,5 @@ def test_old_module_paths_still_work_for_a_release() -> None:
     assert out.returncode == 0, out.stderr
     assert int(out.stdout) == len(MOVED)
     for new in MOVED.values():
-        assert (ROOT / (new.replace(".", "/") + ".py")).exists(), new
+        path = ROOT / new.replace(".", "/")
+        assert path.with_suffix(".py").exists() or (path / "__init__.py").exists(), new

@@ -236,7 +236,7 @@ def test_the_equality_null_space_of_a_large_lattice_is_its_dof() -> None:
     """n = 20, pattern 0, symmetric drive, at home 0.05° from flat: one motion, though the
     equality Jacobian's next singular values are only 3e-10 and 4e-10 of its largest (a
     relative rank tolerance of 1e-9 took them for motions: three)."""
-    from origami_sim.model.mjcf import _null_space
+    from origami_sim.model.mjcf.queries import _null_space
 
     _, model, _ = compile_model(from_lattice(20, 0))
     _, N = _null_space(model, model.key_qpos[0].copy())

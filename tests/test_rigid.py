@@ -20,6 +20,7 @@ import pytest
 from origami_sim.angles import max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
+from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.patterns.generators import miura, single_vertex
 from origami_sim.patterns.sheet import Sheet, read_fold
 
@@ -58,7 +59,7 @@ def test_miura_folds_with_one_dof_along_its_closed_form(cols: int, rows: int, an
     assert np.abs(lhs - rhs[:, :1]).max() < 1e-8
     assert np.abs(rhs - rhs[:, :1]).max() < 1e-8  # every zigzag crease folds alike
     # It ends where the zigzag creases (the fastest) reach the plates' fold limit.
-    assert abs(float(np.abs(path.fold[-1]).max()) - rigid.DEFAULT_FOLD_LIMIT) < 1e-8
+    assert abs(float(np.abs(path.fold[-1]).max()) - DEFAULT_FOLD_LIMIT) < 1e-8
 
 
 @pytest.mark.parametrize("k", [4, 5, 6, 7])
@@ -87,7 +88,7 @@ def test_null_spaces_are_remembered_per_state_and_read_only() -> None:
         a[0, 0] = 1.0
     other = rigid.null_space(rs, 2 * seed.fold)
     assert other is not a
-    assert np.array_equal(other, rigid._null_space(rs, 2 * seed.fold, rigid.RANK_RTOL))
+    assert np.array_equal(other, rigid.mobility._null_space(rs, 2 * seed.fold, rigid.RANK_RTOL))
     for k in range(rigid.NULL_MEMO + 5):
         rigid.null_space(rs, (1 + 1e-3 * k) * seed.fold)
     assert len(rs._cache["null_space"]) == rigid.NULL_MEMO  # type: ignore[arg-type]
@@ -275,7 +276,7 @@ def test_lattice_read_back_from_its_fold_export_is_the_same_mechanism(
     its own driving creases the generic kinematics gives the closed form's fold angles.
 
     n = 15 (315 creases, 14 DOF) is found only from the file's folded state (no local solve
-    from flat finds its branch: :func:`rigid._descend`); n = 5 pattern 7 has two creases
+    from flat finds its branch: :func:`rigid.branch._descend`); n = 5 pattern 7 has two creases
     that cross flat along the lattice's own motion, and a motion of the file's signs."""
     from origami_sim.kinematics.lattice.forward import forward
     from origami_sim.kinematics.lattice.interference import folding_range
@@ -312,7 +313,7 @@ def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     """n = 6 pattern 13: the seed folds every crease with its sign, but no state near flat
     lies on a straight line of driving creases to the file's targets with those signs (the
     line from the file's state crosses flat), so following the file's drive is refused. A
-    curve from the file's state back to flat keeps every sign (rigid._descend_curved): the
+    curve from the file's state back to flat keeps every sign (rigid.branch._descend_curved): the
     mechanism is driven along it, through waypoints, to the file's state, and says why."""
     from origami_sim.kinematics.folding import SheetMechanism
     from origami_sim.kinematics.lattice.interference import folding_range
@@ -323,7 +324,7 @@ def test_a_curved_drive_to_the_files_state_where_no_straight_drive_reaches_it(
     sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
     rs = rigid.rigid_sheet(sheet)
     seed = rigid.find_branch(rs)
-    assert rigid._signs_ok(rs, seed.fold, rigid.SEED_EPS)
+    assert rigid.drive._signs_ok(rs, seed.fold, rigid.SEED_EPS)
     file_drive = rigid.default_drive(rs, seed)
     assert file_drive.source == "file" and len(file_drive.creases) == n - 1
     with pytest.raises(rigid.NotRigidlyFoldable, match="cross flat on the way"):
@@ -394,11 +395,11 @@ def test_a_large_sheet_whose_creases_cross_flat_along_the_lattice_motion(
     assert (np.sign(st.fold[-1]) != lattice(n).mv_assignment(pattern)).sum() == 28
     sheet = read_fold(_write_lattice_fold(n, pattern, thetas, tmp_path))
     rs = rigid.rigid_sheet(sheet)
-    known = rigid._known_fold(rs)
+    known = rigid.branch._known_fold(rs)
     assert known is not None
     N = rigid.null_space(rs, known)
-    D = np.array(sorted(rigid._pivots(N, np.isfinite(rs.target))), dtype=np.intp)
-    line = rigid._descend(rs, known, rigid.SEED_EPS, ray=(D, known[D]))  # the line only
+    D = np.array(sorted(rigid.drive._pivots(N, np.isfinite(rs.target))), dtype=np.intp)
+    line = rigid.branch._descend(rs, known, rigid.SEED_EPS, ray=(D, known[D]))  # the line only
     assert line.seed is None and line.closes
     assert line.why is not None and "cross flat on the way" in line.why
     mech = SheetMechanism.build(sheet)
@@ -475,7 +476,7 @@ def test_sparse_null_space_route_agrees_with_the_dense_one(monkeypatch: pytest.M
     seed = rigid.find_branch(rs)
     flat = np.zeros(rs.n_creases)
     dense = (rigid.null_space(rs, flat).shape[1], rigid.null_space(rs, seed.fold).shape[1])
-    monkeypatch.setattr(rigid, "DENSE_LIMIT", 10)
+    monkeypatch.setattr(rigid.mobility, "DENSE_LIMIT", 10)
     sparse = (rigid.null_space(rs, flat).shape[1], rigid.null_space(rs, seed.fold).shape[1])
     assert dense == sparse == (rs.n_creases - 2 * len(rs.interior), 1)
     N = rigid.null_space(rs, seed.fold)

@@ -85,7 +85,7 @@ def test_base_plates_are_held_in_their_plane_in_mujoco(
     MuJoCo as in the kinematics: the model's loops and supports leave exactly the sheet's
     DOF (without the carriers they left the flat state's 3(n - 1) more: the sheet sagged off
     its branch within 60 steps), and the model follows the branch."""
-    from origami_sim.model.mjcf import _null_space
+    from origami_sim.model.mjcf.queries import _null_space
 
     sheet = read_fold(_lattice_fold_file(n, pattern, tmp_path / "lattice.fold"))
     assert len(sheet.base_faces) == n

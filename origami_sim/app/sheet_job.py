@@ -245,7 +245,7 @@ def _write_outputs(
 
     def frame(i: int) -> Any:
         R, t = res.poses_R[i], res.poses_t[i]
-        pl, vs = rigid._copies(rs)
+        pl, vs = rigid.vertex_copies(rs)
         Xc = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
         out = np.zeros_like(rs.vertices3)
         out[vs] = Xc  # any plate's copy (they agree to the loop gap)

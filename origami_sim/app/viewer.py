@@ -734,13 +734,13 @@ class SheetViewer(_PlaybackControls):
 
     def scene_vertices(self) -> Array:
         """(V, 3) every vertex as the scene holds it (each from its first plate's node)."""
-        from origami_sim.kinematics.rigid import _copies
+        from origami_sim.kinematics.rigid import vertex_copies
 
         rs = self.mech.rigid
         q = np.array([n.wxyz for n in self.plates], dtype=float)
         pos = np.array([n.position for n in self.plates], dtype=float)
         R = quat_to_matrix(q)
-        pl, vs = _copies(rs)
+        pl, vs = vertex_copies(rs)
         Xc = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs] / self.unit) + pos[pl]
         out = np.zeros_like(rs.vertices3)
         first = np.unique(vs, return_index=True)[1]

@@ -220,7 +220,7 @@ class OrigamiSheetFoldEnv(
     @staticmethod
     def vertex_copies(envs: list[OrigamiSheetFoldEnv]) -> Array:
         """(m, K, 3) every plate's copy of its vertices in m envs' states [file units] (the
-        vertex of copy k is ``rigid._copies(rs)[1][k]``)."""
+        vertex of copy k is ``rigid.vertex_copies(rs)[1][k]``)."""
         probe, ids = envs[0].probe, envs[0].probe.body_ids
         xpos = np.stack([e.data.xpos[ids] for e in envs])
         R, t = probe.poses(xpos, np.stack([e.data.xmat[ids] for e in envs]))

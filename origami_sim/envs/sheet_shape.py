@@ -79,7 +79,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         )
         self.obs_box = gym.spaces.Box(lo, -lo, dtype=np.float64)
         self.observation_space = self.obs_box
-        self._copy_vertex = rigid._copies(self.mech.rigid)[1]  # (K,) each copy's vertex
+        self._copy_vertex = rigid.vertex_copies(self.mech.rigid)[1]  # (K,) each copy's vertex
         self._set_target(self.mech.path.fold[min(1, len(self.mech.path.t) - 1)].copy())
 
     def _set_target(self, rho: Array) -> None:

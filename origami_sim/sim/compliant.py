@@ -39,7 +39,7 @@ from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.solids import polygon_solid
-from origami_sim.model.mjcf import _depth
+from origami_sim.model.mjcf import tree_depth
 from origami_sim.patterns import names
 
 Array = NDArray[np.float64]
@@ -197,7 +197,7 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
     spec.option.timestep = phys.timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
-    order = np.argsort([_depth(parent.tolist(), t) for t in range(T)], kind="stable")
+    order = np.argsort([tree_depth(parent.tolist(), t) for t in range(T)], kind="stable")
     bodies: dict[int, mujoco.MjsBody] = {}
     joint_hinge: list[int] = []
     for t in order.tolist():
@@ -250,16 +250,16 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
 def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
     """The rigid models' scene (floor, light, the overview / top / side cameras fitted to the
     sheet), for video."""
-    from origami_sim.model.mjcf import Physical, _add_assets, _add_scene
+    from origami_sim.model.mjcf import Physical, add_assets, add_scene
 
-    _add_assets(spec)
-    # _add_scene reads positions in plate sides x side: metres here, side 1.
+    add_assets(spec)
+    # add_scene reads positions in plate sides x side: metres here, side 1.
     # The cameras fit everything the sheet can reach: the flat sheet lifted and lowered by its
     # own size (a folded sheet stands up from its held triangle).
     size = float(np.ptp(X, axis=0).max())
     lift = np.array([0.0, 0.0, 0.6 * size])
     reach = np.stack([X + lift, X - lift])
-    _add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
+    add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
 
 
 def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:

@@ -1,0 +1,167 @@
+"""What a drive is: a branch's seed (:class:`Seed`), the driving creases and their directions
+(:class:`SheetDrive`, straight or through waypoints), a followed path (:class:`SheetPath`),
+and the sign tests on fold angles that the branch search and the follower share."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.kinematics.rigid.structure import Array, RigidSheet
+
+#: Fold scale of the branch seed [rad] (geometric mean of the assigned |fold angles|).
+SEED_EPS = 1e-2
+
+#: A seed crease smaller than this fraction of the largest stays flat: not a fold of its sign.
+SEED_FLAT = 1e-3
+
+#: ... and no seed crease may exceed SEED_SPAN·SEED_EPS (the seed stays near flat).
+SEED_SPAN = 20.0
+
+
+@dataclass(frozen=True)
+class Seed:
+    """A state on the assignment's branch near flat.
+
+    Attributes:
+        fold: (C,) fold angles [rad].
+        residual: closure error there.
+        curve: (K, C) exact states from this seed to the file's folded state, where the seed
+            was reached from that state along a curve (:func:`_descend_curved`), else None.
+    """
+
+    fold: Array
+    residual: float
+    curve: Array | None = None
+
+
+def _signs_ok(rs: RigidSheet, rho: Array, eps: float) -> bool:
+    """Near flat, and every assigned crease folded with its sign (not relatively flat)."""
+    signed = rs.mv != 0
+    peak = float(np.abs(rho).max())
+    return bool(
+        peak <= SEED_SPAN * eps
+        and (~signed | ((np.sign(rho) == rs.mv) & (np.abs(rho) > SEED_FLAT * peak))).all()
+    )
+
+
+def _against(rs: RigidSheet, rho: Array) -> NDArray[np.intp]:
+    """Assigned creases folded against their assignment (or flat) in ``rho``."""
+    return np.nonzero((rs.mv != 0) & (np.sign(rho) != rs.mv))[0]
+
+
+@dataclass(frozen=True)
+class SheetDrive:
+    """Driving creases and their values along the fold parameter t in [0, 1]: ρ_D(t) =
+    t·targets, or, with waypoints, the polyline from flat through ``via`` at ``via_t`` to the
+    targets at t = 1 (past t = 1, on along the last segment).
+
+    Attributes:
+        creases: (d,) crease indices.
+        targets: (d,) target fold angles [rad], the driving creases' values at t = 1.
+        source: "file" (edges_foldAngle), "user" (--drive-crease) or "branch" (the seed's
+            direction, the largest reaching 180°).
+        note: why this drive, where it is not the documented default (else "").
+        via_t: (K,) fold parameters of the waypoints, increasing in (0, 1), or None.
+        via: (K, d) the driving creases' values there [rad], or None.
+    """
+
+    creases: NDArray[np.intp]
+    targets: Array
+    source: str
+    note: str = ""
+    via_t: Array | None = None
+    via: Array | None = None
+
+    @cached_property
+    def _knots(self) -> tuple[Array, Array]:
+        """(K + 2,) fold parameters and (K + 2, d) values of the polyline's corners."""
+        d = len(self.creases)
+        if self.via_t is None or self.via is None:
+            return np.array([0.0, 1.0]), np.vstack([np.zeros(d), self.targets])
+        return (
+            np.concatenate([[0.0], self.via_t, [1.0]]),
+            np.vstack([np.zeros(d), self.via, self.targets]),
+        )
+
+    def _segment(self, t: float) -> tuple[float, Array, Array]:
+        """The segment from t on: its start's fold parameter and value, and its slope."""
+        T, W = self._knots
+        k = int(np.clip(np.searchsorted(T, t, side="right") - 1, 0, len(T) - 2))
+        return float(T[k]), W[k], (W[k + 1] - W[k]) / (T[k + 1] - T[k])
+
+    def at(self, t: float) -> Array:
+        """(d,) the driving creases' values at fold parameter t [rad]."""
+        if self.via_t is None:
+            return np.asarray(t * self.targets)
+        t0, w0, sl = self._segment(t)
+        return np.asarray(w0 + (t - t0) * sl)
+
+    def slope(self, t: float) -> Array:
+        """(d,) dρ_D/dt on the segment from t on [rad per unit t]."""
+        if self.via_t is None:
+            return np.asarray(self.targets)
+        return np.asarray(self._segment(t)[2])
+
+    @property
+    def first(self) -> Array:
+        """(d,) direction of the drive out of flat (the first segment's slope)."""
+        return self.slope(0.0)
+
+    @property
+    def speed(self) -> float:
+        """The fastest driving crease's largest speed along the drive [rad per unit t]."""
+        T, W = self._knots
+        return float((np.abs(np.diff(W, axis=0)) / np.diff(T)[:, None]).max())
+
+    def corners(self, lo: float, hi: float) -> Array:
+        """Fold parameters in (lo, hi) where the drive turns (its waypoints)."""
+        T, _ = self._knots
+        return np.asarray(T[(T > lo) & (T < hi)])
+
+
+def _pivots(N: Array, prefer: NDArray[np.bool_]) -> list[int]:
+    """d rows of N (C, d) spanning its column space, largest first (pivoted Gram-Schmidt),
+    from the preferred rows while they suffice."""
+    A = N.T.copy()
+    d = A.shape[0]
+    picks: list[int] = []
+    for _ in range(d):
+        norms = np.linalg.norm(A, axis=0)
+        cand = np.where(prefer, norms, -1.0)
+        j = int(np.argmax(cand)) if cand.max() > 1e-6 * max(norms.max(), 1e-300) else -1
+        if j < 0:
+            j = int(np.argmax(norms))
+        picks.append(j)
+        q = A[:, j] / np.linalg.norm(A[:, j])
+        A -= np.outer(q, q @ A)
+    return picks
+
+
+@dataclass(frozen=True)
+class SheetPath:
+    """A followed branch.
+
+    Attributes:
+        t: (k,) fold parameter of each point.
+        fold: (k, C) fold angles [rad].
+        drive: the drive.
+        end_reason: one of END_REASONS.
+        end_detail: a sentence.
+        end_t: fold parameter where the motion ends.
+        seed: the branch seed.
+    """
+
+    t: Array
+    fold: Array
+    drive: SheetDrive
+    end_reason: str
+    end_detail: str
+    seed: Seed
+
+    @property
+    def end_t(self) -> float:
+        return float(self.t[-1])

@@ -1,0 +1,390 @@
+"""The builder of a :class:`~origami_sim.model.description.SheetDescription` (any crease pattern
+of polygonal plates): a spanning tree of crease hinges from the held plate, base plates on
+carriers, loops closed by equalities, one servo per driving crease."""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.solids import (
+    convex_pieces,
+    polygon_halves,
+    polygon_solid,
+)
+from origami_sim.model.description import SheetDescription
+from origami_sim.model.mjcf.lattice import _add_plate_geoms, tree_depth
+from origami_sim.model.mjcf.physical import CARRIER_MASS_FRACTION, Array, Physical
+from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
+from origami_sim.patterns import names
+
+
+@dataclass(frozen=True, eq=False)
+class SheetLayout:
+    """How a :class:`SheetDescription` maps onto the model.
+
+    Attributes:
+        bodies: body name per plate.
+        parent: parent plate per plate (-1: the world).
+        tree_creases: crease index -> joint name, for creases on the tree.
+        loop_creases: crease indices closed by equalities.
+        driving: crease indices of the actuated creases, in ctrl order.
+        actuators: actuator names, in ctrl order.
+        centres: (P, 3) each body's origin in the flat sheet [plate sides] (body frames are
+            world-parallel when flat, so a plate's pose is x = xmat·(x_flat - centre) + xpos).
+        home_qpos: {joint name: value} at home (the tree's hinges; carriers follow from them,
+            :func:`sheet_qpos`).
+    """
+
+    bodies: tuple[str, ...]
+    parent: tuple[int, ...]
+    tree_creases: dict[int, str]
+    loop_creases: tuple[int, ...]
+    driving: tuple[int, ...]
+    actuators: tuple[str, ...]
+    centres: Array
+    home_qpos: dict[str, float] = field(default_factory=dict)
+    #: Plates held in the base plane through a carrier (origami_sim:base_faces, the held
+    #: plate excepted): plate -> its carrier's joint names (slide x, slide y, turn z).
+    carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
+
+
+def plate_name(p: int) -> str:
+    return f"p{p}"
+
+
+def _sheet_tree(desc: SheetDescription) -> tuple[list[int], list[int], list[bool]]:
+    """Spanning tree of plates with every driving crease on it (those first, then the rest in
+    breadth-first order from the held plate). Returns parent plate, crease to the parent and
+    whether the plate is that crease's left plate, per plate."""
+    rs = desc.mechanism.rigid
+    P = rs.n_plates
+    uf = list(range(P))
+
+    def find(a: int) -> int:
+        while uf[a] != a:
+            uf[a] = uf[uf[a]]
+            a = uf[a]
+        return a
+
+    driving = [int(c) for c in desc.mechanism.drive.creases]
+    bfs = [int(rs.via[p]) for p in rs.order if rs.via[p] >= 0]
+    chosen = []
+    for c in dict.fromkeys(driving + bfs + list(range(rs.n_creases))):
+        a, b = (find(int(x)) for x in rs.crease_plates[c])
+        if a == b:
+            if c in driving:
+                raise OrigamiError(
+                    f"driving creases {', '.join(rs.names[d] for d in driving)} close a loop of "
+                    "plates among themselves; pick creases that do not"
+                )
+            continue
+        uf[a] = b
+        chosen.append(c)
+    adj: list[list[tuple[int, int, bool]]] = [[] for _ in range(P)]
+    for c in chosen:
+        pl, pr = (int(x) for x in rs.crease_plates[c])
+        adj[pr].append((pl, c, True))
+        adj[pl].append((pr, c, False))
+    parent, via, left = [-2] * P, [-1] * P, [False] * P
+    root = desc.fixed_plate
+    parent[root] = -1
+    queue = deque([root])
+    while queue:
+        p = queue.popleft()
+        for q, c, is_left in adj[p]:
+            if parent[q] == -2:
+                parent[q], via[q], left[q] = p, c, is_left
+                queue.append(q)
+    return parent, via, left
+
+
+def _sheet_plate_geoms(
+    spec: mujoco.MjSpec,
+    b: mujoco.MjsBody,
+    p: int,
+    desc: SheetDescription,
+    phys: Physical,
+    X: Array,
+    centre: Array,
+    crease_edges: set[frozenset[int]],
+    meshes: dict[bytes, str],
+) -> None:
+    """Plate p's geoms on body b: each face's convex pieces as a bevelled solid (collision,
+    hidden) and its front and back halves (visual, the sheet's two colours)."""
+    rs = desc.mechanism.rigid
+    faces = desc.mechanism.sheet.faces
+    held = p == desc.fixed_plate
+    k = 0
+    for f in rs.plate_faces[p]:
+        cyc = list(faces[f])
+        for piece in convex_pieces(X[cyc, :2]):
+            vs = [cyc[i] for i in piece]
+            poly = X[vs] - centre
+            bev = np.array(
+                [frozenset((vs[i], vs[(i + 1) % len(vs)])) in crease_edges for i in range(len(vs))]
+            )
+            # Pieces of one shape, orientation and bevels share their meshes.
+            key = np.round(poly, 12).tobytes() + bev.tobytes()
+            mesh = meshes.get(key, "")
+            if not mesh:
+                mesh = meshes[key] = names.mesh(str(len(meshes)))
+                verts, tris = polygon_solid(poly, phys.thickness, phys.bevel_width, bev)
+                spec.add_mesh(
+                    name=mesh, uservert=verts.ravel().tolist(), userface=tris.ravel().tolist()
+                )
+                halves = polygon_halves(poly, phys.thickness, phys.bevel_width, bev)
+                for side_name, (hv, hf) in zip(("front", "back"), halves, strict=True):
+                    spec.add_mesh(
+                        name=f"{mesh}_{side_name}",
+                        uservert=hv.ravel().tolist(),
+                        userface=hf.ravel().tolist(),
+                    )
+            _add_plate_geoms(b, mesh, plate_name(p), held, phys.density, suffix=f"_{k}")
+            k += 1
+
+
+def _sheet_loops(
+    spec: mujoco.MjSpec,
+    desc: SheetDescription,
+    phys: Physical,
+    X: Array,
+    centres: Array,
+    tree_creases: dict[int, str],
+) -> list[int]:
+    """Every crease off the tree closes its loop: a connect equality at each of its ends."""
+    rs = desc.mechanism.rigid
+    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
+    loops = []
+    for c in range(rs.n_creases):
+        if c in tree_creases:
+            continue
+        loops.append(c)
+        pl, pr = (int(x) for x in rs.crease_plates[c])
+        for v in rs.crease_ends[c].tolist():
+            eq = spec.add_equality(
+                name=names.loop_equality(rs.names[c], f"v{v}"),
+                type=mujoco.mjtEq.mjEQ_CONNECT,
+                objtype=mujoco.mjtObj.mjOBJ_BODY,
+                name1=names.body(plate_name(pl)),
+                name2=names.body(plate_name(pr)),
+                solref=solref,
+                solimp=list(phys.eq_solimp),
+            )
+            eq.data[0:3] = (X[v] - centres[pl]).tolist()
+    return loops
+
+
+def _sheet_bases(
+    spec: mujoco.MjSpec,
+    desc: SheetDescription,
+    phys: Physical,
+    centres: Array,
+    plate_mass: float,
+    plate_inertia: float,
+) -> dict[int, tuple[str, str, str]]:
+    """Hold every base plate in the base plane, free to slide and turn in it (the kinematics'
+    base rows, :func:`origami_sim.kinematics.rigid.closure._base_rows`): a carrier body on the world
+    with two slides and a turn about z, and the plate welded to it (6 rows against the
+    carrier's 3 DOF: the plate's tilt and height). MuJoCo has no planar equality of its own.
+    The carrier sits where the plate's body frame is in the flat sheet, so the weld's relative
+    pose (from qpos0) is the identity."""
+    rs = desc.mechanism.rigid
+    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
+    mass = CARRIER_MASS_FRACTION * plate_mass
+    inertia = max(CARRIER_MASS_FRACTION * plate_inertia, 1e-12)
+    out: dict[int, tuple[str, str, str]] = {}
+    for p in rs.base_plates.tolist():
+        plate = plate_name(p)
+        carrier = spec.worldbody.add_body(name=names.base_carrier(plate), pos=centres[p].tolist())
+        carrier.mass = mass
+        carrier.inertia = [inertia, inertia, inertia]
+        carrier.explicitinertial = True
+        joints = (
+            names.base_joint(plate, "x"),
+            names.base_joint(plate, "y"),
+            names.base_joint(plate, "rz"),
+        )
+        for jn, kind, axis in zip(
+            joints,
+            (mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE),
+            ([1, 0, 0], [0, 1, 0], [0, 0, 1]),
+            strict=True,
+        ):
+            carrier.add_joint(name=jn, type=kind, axis=axis)
+        eq = spec.add_equality(
+            name=names.base_equality(plate),
+            type=mujoco.mjtEq.mjEQ_WELD,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            name1=names.base_carrier(plate),
+            name2=names.body(plate),
+            solref=solref,
+            solimp=list(phys.eq_solimp),
+        )
+        # Anchor at the carrier's origin, relative pose from qpos0 (zero quaternion), full
+        # torque.
+        eq.data[:] = [0.0] * 10 + [1.0] + [0.0] * (len(eq.data) - 11)
+        out[p] = joints
+    return out
+
+
+def _sheet_drive(
+    spec: mujoco.MjSpec, desc: SheetDescription, tree_creases: dict[int, str]
+) -> tuple[tuple[int, ...], list[str]]:
+    """A position servo on each driving crease's hinge (gains set in compile_model)."""
+    rs = desc.mechanism.rigid
+    driving = tuple(int(c) for c in desc.mechanism.drive.creases)
+    acts = []
+    for c in driving:
+        an = names.actuator(rs.names[c])
+        act = spec.add_actuator(
+            name=an,
+            trntype=mujoco.mjtTrn.mjTRN_JOINT,
+            target=tree_creases[c],
+            ctrlrange=[-math.pi, math.pi],
+            ctrllimited=True,
+        )
+        act.set_to_position(kp=1.0, kv=0.0)  # gains set in compile_model from the inertia
+        acts.append(an)
+    return driving, acts
+
+
+def _sheet_excludes(spec: mujoco.MjSpec, desc: SheetDescription) -> None:
+    """Plates sharing a vertex never collide (their solids meet at the seams by construction;
+    the simulation checks them from the measured poses instead)."""
+    rs = desc.mechanism.rigid
+    P = rs.n_plates
+    at_vertex: dict[int, list[int]] = {}
+    for p in range(P):
+        for v in rs.plate_vertices(p):
+            at_vertex.setdefault(v, []).append(p)
+    pairs = {(a, b) for ps in at_vertex.values() for a in ps for b in ps if a < b}
+    for i, j in sorted(pairs):
+        spec.add_exclude(bodyname1=names.body(plate_name(i)), bodyname2=names.body(plate_name(j)))
+
+
+def build_sheet_spec(
+    desc: SheetDescription, phys: Physical | None = None
+) -> tuple[mujoco.MjSpec, SheetLayout]:
+    """The model of a crease pattern as an MjSpec: one body per plate (its faces as bevelled
+    prisms, convex pieces for collision), hinges on a spanning tree holding the driving
+    creases, connect equalities closing every other crease, a position servo per driving
+    crease, the held plate welded to the world."""
+    rs = desc.mechanism.rigid
+    phys = (phys or Physical()).resolve(rs.n_plates)
+    spec = mujoco.MjSpec()
+    spec.modelname = "".join(ch if ch.isalnum() else "_" for ch in desc.label)[:60] or "sheet"
+    spec.compiler.degree = False
+    spec.option.timestep = phys.dt
+    spec.option.integrator = phys.mj_integrator
+    spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
+    add_assets(spec)
+    s = phys.side
+    X = desc.vertices * s  # (V, 3) [m]
+    faces = desc.mechanism.sheet.faces
+    crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
+    parent, via, left = _sheet_tree(desc)
+    P = rs.n_plates
+    centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(P)])  # [m]
+    # Hinge damping as for the lattice: critical for a plate flapping at 30 Hz.
+    area = np.mean(
+        [
+            0.5 * abs(float(np.cross(X[f[1]] - X[f[0]], X[f[2]] - X[f[0]])[2])) * (len(f) - 2)
+            for f in faces
+        ]
+    )
+    plate_inertia = area * phys.thickness * phys.density * area / 12
+    damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
+    limit = phys.fold_limit
+    limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
+    order = sorted(range(P), key=lambda p: tree_depth(parent, p))
+    bodies: dict[int, mujoco.MjsBody] = {}
+    tree_creases: dict[int, str] = {}
+    meshes: dict[bytes, str] = {}
+    for p in order:
+        pbody = spec.worldbody if parent[p] == -1 else bodies[parent[p]]
+        pcen = np.zeros(3) if parent[p] == -1 else centres[parent[p]]
+        b = pbody.add_body(name=names.body(plate_name(p)), pos=(centres[p] - pcen).tolist())
+        bodies[p] = b
+        _sheet_plate_geoms(spec, b, p, desc, phys, X, centres[p], crease_edges, meshes)
+        if parent[p] == -1:
+            continue
+        c = via[p]
+        a_, b_ = (int(v) for v in rs.crease_ends[c])
+        e = X[b_] - X[a_]
+        e /= np.linalg.norm(e)
+        jn = names.crease_joint(rs.names[c])
+        b.add_joint(
+            name=jn,
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            pos=(X[a_] - centres[p]).tolist(),
+            axis=(e if left[p] else -e).tolist(),  # a left child rises about +ê (valley > 0)
+            damping=damping,
+            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            range=[-limit, limit],
+            solref_limit=limit_solref,
+        )
+        tree_creases[c] = jn
+    loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
+    carriers = _sheet_bases(
+        spec, desc, phys, centres, float(area * phys.thickness * phys.density), float(plate_inertia)
+    )
+    driving, acts = _sheet_drive(spec, desc, tree_creases)
+    _sheet_excludes(spec, desc)
+    _add_sensors(spec, list(tree_creases.values()), None)
+    add_scene(spec, desc.vertices, desc.motion, phys)
+    home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
+    layout = SheetLayout(
+        bodies=tuple(names.body(plate_name(p)) for p in range(P)),
+        parent=tuple(parent),
+        tree_creases=tree_creases,
+        loop_creases=tuple(loops),
+        driving=driving,
+        actuators=tuple(acts),
+        centres=centres / s,
+        home_qpos=home,
+        carriers=carriers,
+    )
+    return spec, layout
+
+
+def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
+    """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, and each
+    base carrier where its plate is (the plate's in-plane offset and turn from the flat
+    sheet, read from the tree's forward kinematics)."""
+    if not layout.carriers:
+        return _tree_qpos(model, layout, fold)
+    return _sheet_state(model, layout, fold)[0]
+
+
+def _tree_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
+    """qpos0 with the tree's hinges at fold angles ``fold``."""
+    qpos = model.qpos0.copy()
+    for c, jn in layout.tree_creases.items():
+        qpos[model.joint(jn).qposadr[0]] = float(fold[c])
+    return qpos
+
+
+def _sheet_state(
+    model: mujoco.MjModel, layout: SheetLayout, fold: Array
+) -> tuple[Array, mujoco.MjData]:
+    """:func:`sheet_qpos` and MjData with the plates' poses there (mj_kinematics: the plates
+    hang from the tree only, so the carriers do not move them)."""
+    qpos = _tree_qpos(model, layout, fold)
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    for p, joints in layout.carriers.items():
+        b = model.body(layout.bodies[p]).id
+        R = data.xmat[b].reshape(3, 3)
+        origin = model.body(names.base_carrier(plate_name(p))).id
+        move = data.xpos[b] - model.body_pos[origin]
+        values = (float(move[0]), float(move[1]), math.atan2(R[1, 0], R[0, 0]))
+        for jn, v in zip(joints, values, strict=True):
+            qpos[model.joint(jn).qposadr[0]] = v
+    return qpos, data
