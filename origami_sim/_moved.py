@@ -50,14 +50,21 @@ def warn_moved(old: str, new: str, stacklevel: int = 3) -> None:
 
 
 class _Alias(importlib.abc.Loader):
+    """Loads an old path as the module at its new path (imported there, never twice)."""
+
     def __init__(self, new: str) -> None:
         self.new = new
+        self.spec: importlib.machinery.ModuleSpec | None = None
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
-        return importlib.import_module(self.new)
+        module = importlib.import_module(self.new)
+        self.spec = module.__spec__
+        return module
 
     def exec_module(self, module: ModuleType) -> None:
-        pass  # the module at its new path is already loaded
+        # The import system has just set the old path's spec on the module: give it back its
+        # own (the module is loaded already; nothing runs again).
+        module.__spec__ = self.spec
 
 
 class MovedFinder(importlib.abc.MetaPathFinder):
@@ -72,11 +79,10 @@ class MovedFinder(importlib.abc.MetaPathFinder):
         old = name.removeprefix(PACKAGE + ".")
         if old == name or old not in MOVED:
             return None
-        new = f"{PACKAGE}.{MOVED[old]}"
         warn_moved(old, MOVED[old], stacklevel=4)
-        if new in sys.modules:
-            sys.modules[name] = sys.modules[new]
-        return importlib.util.spec_from_loader(name, _Alias(new))
+        # (Never put the module into sys.modules under the old name here: the import system
+        # would then load it afresh from its own spec, a second copy with classes of its own.)
+        return importlib.util.spec_from_loader(name, _Alias(f"{PACKAGE}.{MOVED[old]}"))
 
 
 def install() -> None:

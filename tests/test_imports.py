@@ -165,13 +165,18 @@ def test_old_module_paths_still_work_for_a_release() -> None:
     from origami_sim._moved import MOVED
 
     code = (
-        "import importlib, warnings\n"
+        "import importlib, sys, warnings\n"
         "from origami_sim._moved import MOVED\n"
+        "loaded = {}\n"
+        "for new in list(MOVED.values())[::2]:  # half of them loaded at the new path first\n"
+        "    loaded[new] = importlib.import_module('origami_sim.' + new)\n"
         "for old, new in MOVED.items():\n"
         "    with warnings.catch_warnings(record=True) as w:\n"
         "        warnings.simplefilter('always')\n"
         "        m = importlib.import_module('origami_sim.' + old)\n"
         "    assert m is importlib.import_module('origami_sim.' + new), old\n"
+        "    assert m is sys.modules['origami_sim.' + new] is loaded.get(new, m), old\n"
+        "    assert m.__spec__.name == 'origami_sim.' + new, old\n"
         "    assert any(('origami_sim.' + new) in str(x.message) for x in w), old\n"
         "with warnings.catch_warnings(record=True) as w:\n"
         "    warnings.simplefilter('always')\n"
