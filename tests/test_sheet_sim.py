@@ -341,7 +341,7 @@ def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
     of its target after a second of settling ("lock"); now it reaches it."""
     from origami_sim.model.mjcf import (
         SERVO_STEP_CAP,
-        _act_joint,
+        actuated_joint,
         constrained_damping,
         constrained_inertia,
         sheet_basis,
@@ -355,7 +355,7 @@ def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
     _, model, layout = compile_model(desc, phys)
     q = sheet_qpos(model, layout, desc.home_fold)
     basis = sheet_basis(model, layout, desc, desc.home_fold)
-    joints = [_act_joint(model, a) for a in layout.actuators]
+    joints = [actuated_joint(model, a) for a in layout.actuators]
     inertia = constrained_inertia(model, q, joints, basis)
     hinges = constrained_damping(model, q, joints, basis)
     res = phys.resolve(rigid.rigid_sheet(sheet).n_plates)

@@ -43,6 +43,7 @@ from origami_sim.model.mjcf.physical import (
     default_timestep,
 )
 from origami_sim.model.mjcf.queries import (
+    actuated_joint,
     constrained_damping,
     constrained_inertia,
     holding_ctrl,
@@ -80,6 +81,7 @@ __all__ = [
     "Layout",
     "Physical",
     "SheetLayout",
+    "actuated_joint",
     "add_assets",
     "add_scene",
     "build_sheet_spec",

@@ -14,7 +14,7 @@ from origami_sim.model.description import ModelDescription, SheetDescription
 from origami_sim.model.mjcf.lattice import Layout, build_spec
 from origami_sim.model.mjcf.physical import SERVO_STEP_CAP, Physical
 from origami_sim.model.mjcf.queries import (
-    _act_joint,
+    actuated_joint,
     constrained_damping,
     constrained_inertia,
     holding_torque,
@@ -62,7 +62,7 @@ def compile_model(
         qpos = model.qpos0.copy()
         for jn, v in layout.home_qpos.items():
             qpos[model.joint(jn).qposadr[0]] = v
-    joints = [_act_joint(model, a) for a in layout.actuators]
+    joints = [actuated_joint(model, a) for a in layout.actuators]
     basis = (
         sheet_basis(model, layout, desc, desc.home_fold)
         if isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout)

@@ -20,7 +20,7 @@ def holding_ctrl(
 ) -> Array:
     """(A,) position-servo targets minus joint values that hold the model still at ``qpos``
     against gravity: holding torque / kp (see :func:`holding_torque`)."""
-    joints = [_act_joint(model, a) for a in layout.actuators]
+    joints = [actuated_joint(model, a) for a in layout.actuators]
     kp = np.array([float(model.actuator(a).gainprm[0]) for a in layout.actuators])
     return holding_torque(model, qpos, joints, basis) / kp
 
@@ -135,7 +135,8 @@ def _efc_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> Array:
     return J
 
 
-def _act_joint(model: mujoco.MjModel, actuator: str) -> str:
+def actuated_joint(model: mujoco.MjModel, actuator: str) -> str:
+    """The name of the joint that ``actuator`` drives."""
     jid = int(model.actuator(actuator).trnid[0])
     return str(model.joint(jid).name)
 
