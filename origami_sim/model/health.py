@@ -37,10 +37,13 @@ def route_mujoco_warnings() -> None:
 
 def first_warning(d: mujoco.MjData) -> str | None:
     """The first MuJoCo warning counted so far in ``d``, by name, or None."""
+    counts = d.warning.number  # every counter in one call (the fold loop asks at every step)
+    if not counts.any():
+        return None
     for i, name in WARNINGS:
-        if d.warning[i].number > 0:
+        if counts[i] > 0:
             return f"MuJoCo warning {name}"
-    return None
+    return None  # pragma: no cover - a counter outside mjtWarning
 
 
 def diverged(d: mujoco.MjData) -> str | None:

@@ -560,6 +560,38 @@ def _cross_check(
     return analytic, err, per_crease, float(branch), float(shift[ok].max(initial=0.0)), centre
 
 
+def _lattice_ramp(
+    mech: tuple[int, int, Drive],
+    desc: ModelDescription,
+    model: mujoco.MjModel,
+    layout: Layout,
+    data: mujoco.MjData,
+    theta_end: float,
+    gaps_end: Array | None,
+    rate: float | None,
+    duration: float | None,
+    settle: float,
+) -> Ramp:
+    """The servo targets from home (``data`` at its home key) to the goal gaps; the control adds
+    the home key's gravity-holding offset, moving to the goal state's where the closed form has
+    one, so that the servo lags only by what the load changes on the way."""
+    n, pattern, drive = mech
+    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
+    start = np.array(data.qpos[model.jnt_qposadr[act_jnt]], dtype=float)
+    hold = np.array(data.ctrl, dtype=float) - start
+    goal = _goal(desc, drive, theta_end, gaps_end, model.nu)
+    hold_goal = hold
+    st_goal = forward(n, pattern, goal[None, :] if drive == "free" else goal[:1], drive)
+    if st_goal.exists[0]:
+        q_goal = state_qpos(model, layout, desc, st_goal.positions[0], st_goal.gaps[0])
+        hold_goal = holding_ctrl(model, layout, q_goal)
+    span = float(np.abs(goal - start).max())
+    rate = quasi_static_rate(n) if rate is None else rate
+    dt = float(model.opt.timestep)
+    ramp = duration if duration is not None else max(span / rate, 10 * dt)
+    return Ramp(start, goal, hold, hold_goal, ramp, settle)
+
+
 def simulate(
     n: int,
     pattern: int = 0,
@@ -625,28 +657,15 @@ def simulate(
         data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
     mujoco.mj_forward(model, data)
     probe = Probe(model, desc, layout, phys.side)
-    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
-    act_qadr = model.jnt_qposadr[act_jnt]
-    # The drive's reference moves from home to the goal; the control adds the home key's
-    # gravity-holding offset, so the servo lags only by what the load changes on the way.
-    start = np.array(data.qpos[act_qadr], dtype=float)
-    hold = np.array(data.ctrl, dtype=float) - start
-    goal = _goal(desc, drive, theta_end, gaps_end, model.nu)
-    # ... and the offset that holds the goal state, where the kinematics has one: the hold
-    # moves between the two along the ramp.
-    hold_goal = hold
-    st_goal = forward(n, pattern, goal[None, :] if drive == "free" else goal[:1], drive)
-    if st_goal.exists[0]:
-        q_goal = state_qpos(model, layout, desc, st_goal.positions[0], st_goal.gaps[0])
-        hold_goal = holding_ctrl(model, layout, q_goal)
+    ramp = _lattice_ramp(
+        (n, pattern, drive), desc, model, layout, data, theta_end, gaps_end, rate, duration, settle
+    )
     stiff = (
-        gravity_stiffness(model, layout, desc, n, pattern, drive, start, goal, hold)
+        gravity_stiffness(model, layout, desc, n, pattern, drive, ramp.start, ramp.goal, ramp.hold)
         if phys.gravity
         else float("nan")
     )
-    span = float(np.abs(goal - start).max())
-    rate = quasi_static_rate(n) if rate is None else rate
-    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    goal = ramp.goal
 
     ts, ctrls, xposs, xmats, ncons = [], [], [], [], []
     watch = _LatticeWatch(n, pattern, probe, desc)
@@ -667,7 +686,7 @@ def simulate(
         data,
         probe.body_ids,
         watch,
-        Ramp(start, goal, hold, hold_goal, ramp, settle),
+        ramp,
         fold_limit=phys.fold_limit,
         sample_every=max(1, round(sample_dt / phys.dt)),
         record=record,

@@ -219,6 +219,8 @@ class _SheetWatch:
         self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
         self.D = mech.drive.creases
         self._last: Array | None = home
+        self._last_drive: Array = home[self.D]
+        self._before: tuple[Array, Array] | None = None  # the reference before the last
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
 
@@ -227,13 +229,29 @@ class _SheetWatch:
         key = fold[self.D].tobytes()
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
-        ref = self.mech.reference(fold[self.D], self._last)
+        drive = fold[self.D]
+        ref = self.mech.reference(drive, self._guess(drive))
         if ref is None and self._last is not None:
-            ref = self.mech.reference(fold[self.D])
-        self._last = ref
+            ref = self.mech.reference(drive)
+        self._before = None if ref is None or self._last is None else (self._last_drive, self._last)
+        self._last, self._last_drive = ref, drive
         out = np.full(len(fold), np.nan) if ref is None else ref
         self._cache = (key, out)
         return out
+
+    def _guess(self, drive: Array) -> Array | None:
+        """Newton's start at ``drive``: the secant through the last two references, projected
+        onto the drive's step (samples are dense: one Newton step then closes the vertices,
+        against two or three from the last reference alone), else the last reference."""
+        if self._before is None or self._last is None:
+            return self._last
+        d0, r0 = self._before
+        step = self._last_drive - d0
+        norm = float(step @ step)
+        if norm <= 0.0:
+            return self._last
+        s = float((drive - self._last_drive) @ step) / norm
+        return self._last + s * (self._last - r0)
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
         # The loop samples right after the caller's record() of the same state: measure once.
@@ -315,6 +333,114 @@ def _positive(what: str, v: object, allow_zero: bool = False) -> float:
     return float(v)
 
 
+def _fold_end(mech: SheetMechanism, home_t: float, t_end: float | None) -> float:
+    """The fold parameter to reach: the caller's, checked, else just before a lock, at a
+    target or where a crease returns to flat, else just past the range end (plates meet)."""
+    path, speed_per_t = mech.path, mech.drive.speed
+    if t_end is None:
+        if path.end_reason == "lock":
+            t_end = path.end_t - LOCK_STOP_MARGIN / speed_per_t
+        elif path.end_reason in ("target", "crease_flat"):
+            # Nothing physical stops the sheet where a crease returns to flat: stop there.
+            t_end = path.end_t
+        else:
+            t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
+    t_end = float(t_end)
+    hi = path.end_t + 2 * DEFAULT_OVERSHOOT / speed_per_t
+    if not (math.isfinite(t_end) and home_t <= t_end <= hi):
+        raise OrigamiError(
+            f"the fold parameter to reach must be in [{home_t:.4f}, {hi:.4f}] (from home "
+            f"to just past the end of the motion), got {t_end:g}"
+        )
+    return t_end
+
+
+class _SheetRecord:
+    """What a crease-pattern run keeps at each sample: time, fold angles and their reference,
+    loop gap, contacts, fold parameter and the plates' poses."""
+
+    def __init__(self) -> None:
+        self.ts: list[float] = []
+        self.folds: list[Array] = []
+        self.refs: list[Array] = []
+        self.gaps: list[float] = []
+        self.ncons: list[int] = []
+        self.params: list[float] = []
+        self.Rs: list[Array] = []
+        self.tvecs: list[Array] = []
+
+    def add(self, time: float, s: Sample, ref: Array, ncon: int, param: float, pose: Any) -> None:
+        self.ts.append(time)
+        self.folds.append(s.fold)
+        self.refs.append(ref)
+        self.gaps.append(s.loop)
+        self.ncons.append(ncon)
+        self.params.append(param)
+        self.Rs.append(pose[0].copy())
+        self.tvecs.append(pose[1].copy())
+
+
+def _sheet_ramp(
+    mech: SheetMechanism,
+    desc: SheetDescription,
+    model: mujoco.MjModel,
+    layout: SheetLayout,
+    data: mujoco.MjData,
+    t_end: float,
+    rate: float,
+    duration: float | None,
+    settle: float,
+    phys: Physical,
+) -> Ramp:
+    """The servo targets from home (``data`` at its home key) to the drive at ``t_end``, with
+    the gravity hold moving from home's to the goal's; through the waypoints of a curved
+    drive, t uniform in time."""
+    drive = mech.drive
+    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
+    start = np.array(data.qpos[model.jnt_qposadr[act_jnt]], dtype=float)
+    hold = np.array(data.ctrl, dtype=float) - start
+    goal = drive.at(t_end)
+    # The gravity hold at the goal, where the branch has a state there.
+    goal_state = mech.at(min(t_end, mech.path.end_t))
+    hold_goal = holding_ctrl(
+        model,
+        layout,
+        sheet_qpos(model, layout, goal_state),
+        sheet_basis(model, layout, desc, goal_state),
+    )
+    via = None
+    if drive.via_t is None:
+        span = float(np.abs(goal - start).max())
+    else:
+        # A curved drive (waypoints): the targets follow it, t uniform in time, so that its
+        # fastest segment moves at the rate; home's servo offset fades out along the ramp.
+        span = (t_end - desc.home_t) * drive.speed
+        offset = start - drive.at(desc.home_t)
+        t_home, t_span = desc.home_t, t_end - desc.home_t
+
+        def via(frac: float) -> Array:
+            return drive.at(t_home + t_span * frac) + offset * (1.0 - frac)
+
+    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    return Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0)
+
+
+def _fell_detail(mech: SheetMechanism, folds: list[Array], detail: str, stiff: float) -> str:
+    """A stop's sentence where the sheet's weight beats its servos' hold (``stiff`` >= 1):
+    which driving crease fell back, and what to change."""
+    D, rs = mech.drive.creases, mech.rigid
+    back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
+    fell = None
+    if back.any():
+        c = int(D[np.argmax(back)])
+        fell = (
+            f"{rs.names[c]} {math.degrees(folds[0][c]):.2f}° -> {math.degrees(folds[-1][c]):.2f}°"
+        )
+    return unstable_hold(
+        detail, stiff, fell, "--no-gravity or lighter plates (--density, --thickness)"
+    )
+
+
 def simulate_sheet(
     mech: SheetMechanism,
     *,
@@ -354,84 +480,32 @@ def simulate_sheet(
         duration = _positive("duration", duration)
     desc = from_sheet(mech, HOME_FOLD)
     path = mech.path
-    drive = mech.drive
-    speed_per_t = drive.speed  # the fastest driving crease's radians per unit fold parameter
-    if t_end is None:
-        if path.end_reason == "lock":
-            t_end = path.end_t - LOCK_STOP_MARGIN / speed_per_t
-        elif path.end_reason in ("target", "crease_flat"):
-            # Nothing physical stops the sheet where a crease returns to flat: stop there.
-            t_end = path.end_t
-        else:
-            t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
-    t_end = float(t_end)
-    hi = path.end_t + 2 * DEFAULT_OVERSHOOT / speed_per_t
-    if not (math.isfinite(t_end) and desc.home_t <= t_end <= hi):
-        raise OrigamiError(
-            f"the fold parameter to reach must be in [{desc.home_t:.4f}, {hi:.4f}] (from home "
-            f"to just past the end of the motion), got {t_end:g}"
-        )
+    t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
     mujoco.mj_forward(model, data)
     probe = SheetProbe(model, desc, layout, phys.side)
-    act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
-    act_qadr = model.jnt_qposadr[act_jnt]
-    start = np.array(data.qpos[act_qadr], dtype=float)
-    hold = np.array(data.ctrl, dtype=float) - start
-    goal = drive.at(t_end)
-    # The gravity hold at the goal, where the branch has a state there.
-    hold_goal = hold
-    t_goal = min(t_end, path.end_t)
-    goal_state = mech.at(t_goal)
-    hold_goal = holding_ctrl(
-        model,
-        layout,
-        sheet_qpos(model, layout, goal_state),
-        sheet_basis(model, layout, desc, goal_state),
-    )
     rate = quasi_static_rate(rs.n_plates) if rate is None else rate
-    via = None
-    if drive.via_t is None:
-        span = float(np.abs(goal - start).max())
-    else:
-        # A curved drive (waypoints): the targets follow it, t uniform in time, so that its
-        # fastest segment moves at the rate; home's servo offset fades out along the ramp.
-        span = (t_end - desc.home_t) * speed_per_t
-        offset = start - drive.at(desc.home_t)
-        t_home, t_span = desc.home_t, t_end - desc.home_t
-
-        def via(frac: float) -> Array:
-            return drive.at(t_home + t_span * frac) + offset * (1.0 - frac)
-
-    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    ramp_ = _sheet_ramp(mech, desc, model, layout, data, t_end, rate, duration, settle, phys)
+    ramp = ramp_.ramp
     watch = _SheetWatch(mech, probe, desc.home_fold)
     plate_names = watch.plate_names
-    stiff = sheet_gravity_stiffness(model, layout, desc, start, hold) if phys.gravity else math.nan
+    stiff = (
+        sheet_gravity_stiffness(model, layout, desc, ramp_.start, ramp_.hold)
+        if phys.gravity
+        else math.nan
+    )
 
-    ts: list[float] = []
-    folds: list[Array] = []
-    refs: list[Array] = []
-    gaps: list[float] = []
-    ncons: list[int] = []
-    params: list[float] = []
-    Rs: list[Array] = []
-    tvecs: list[Array] = []
+    rec = _SheetRecord()
 
     def record() -> None:
         xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
-        R, tv = probe.poses(xp, xm)
         s = watch.sample(xp, xm)  # measured once: the loop's own sample of this state reuses it
         frac = min(data.time / ramp, 1.0) if ramp > 0 else 1.0
-        ts.append(float(data.time))
-        folds.append(s.fold)
-        refs.append(watch.reference(s.fold))
-        gaps.append(s.loop)
-        ncons.append(int(data.ncon))
-        params.append(desc.home_t + (t_end - desc.home_t) * frac)
-        Rs.append(R.copy())
-        tvecs.append(tv.copy())
+        param = desc.home_t + (t_end - desc.home_t) * frac
+        ref = watch.reference(s.fold)
+        rec.add(float(data.time), s, ref, int(data.ncon), param, probe.poses(xp, xm))
         if on_sample is not None:
             on_sample(model, data)
 
@@ -442,7 +516,7 @@ def simulate_sheet(
         data,
         probe.body_ids,
         watch,
-        Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0),
+        ramp_,
         fold_limit=phys.fold_limit,
         sample_every=max(1, round(sample_dt / phys.dt)),
         record=record,
@@ -450,18 +524,7 @@ def simulate_sheet(
     )
     stop, detail, step = end.stop, end.detail, end.steps
     if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
-        D = mech.drive.creases
-        back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
-        fell = None
-        if back.any():
-            c = int(D[np.argmax(back)])
-            fell = (
-                f"{rs.names[c]} {math.degrees(folds[0][c]):.2f}° -> "
-                f"{math.degrees(folds[-1][c]):.2f}°"
-            )
-        detail = unstable_hold(
-            detail, stiff, fell, "--no-gravity or lighter plates (--density, --thickness)"
-        )
+        detail = _fell_detail(mech, rec.folds, detail, stiff)
     contact_plates = (
         None
         if end.contact_plates is None
@@ -474,12 +537,12 @@ def simulate_sheet(
         driving=mech.driving_names,
         stop_reason=stop,
         stop_detail=detail,
-        time=np.array(ts),
-        fold=np.array(folds),
-        reference=np.array(refs),
-        loop_gap=np.array(gaps),
-        ncontact=np.array(ncons),
-        fold_param=np.array(params),
+        time=np.array(rec.ts),
+        fold=np.array(rec.folds),
+        reference=np.array(rec.refs),
+        loop_gap=np.array(rec.gaps),
+        ncontact=np.array(rec.ncons),
+        fold_param=np.array(rec.params),
         t_start=desc.home_t,
         t_target=t_end,
         steps=step,
@@ -491,7 +554,7 @@ def simulate_sheet(
         plates=rs.n_plates,
         contact_plates=contact_plates,
         xml=spec.to_xml(),
-        poses_R=np.array(Rs),
-        poses_t=np.array(tvecs),
+        poses_R=np.array(rec.Rs),
+        poses_t=np.array(rec.tvecs),
         gravity_stiffness=stiff,
     )

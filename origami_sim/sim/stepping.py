@@ -177,132 +177,201 @@ def fold_loop(
 
     ``record()`` is called at every sample and at the stop (the caller stores what it needs:
     poses, controls, frames); the loop reads samples itself through ``watch``.
-    """
-    act_jnt = [int(model.actuator(a).trnid[0]) for a in range(model.nu)]
-    act_qadr = model.jnt_qposadr[act_jnt]
-    act_vadr = model.jnt_dofadr[act_jnt]
-    dt = float(model.opt.timestep)
-    nsteps = math.ceil((ramp.ramp + ramp.settle) / dt)
-    max_steps = nsteps + math.ceil(SETTLE_MAX / dt)
-    limit = fold_limit - CREASE_LIMIT_TOL
-    geom_body = model.geom_bodyid
-    plate_of_body = {int(b): i for i, b in enumerate(body_ids)}
-    rate = ramp.rate
 
-    def at_limit(s: Sample) -> tuple[StopReason, str]:
-        c = int(np.argmax(np.abs(s.fold)))
-        return "crease_limit", (
-            f"crease {watch.crease_names[c]} reached the plates' fold limit "
-            f"±{math.degrees(fold_limit):.2f}° at {watch.where(s)}"
-        )
-
-    def poses() -> tuple[Array, Array]:
-        return data.xpos[body_ids], data.xmat[body_ids]
-
-    stop: StopReason = "target"
-    detail = "reached the target"
-    lag_since: float | None = None
-    lag_then = 0.0
-    near_limit = False
-    last_peak = 0.0
+    What runs at every step is kept to what must: the servo targets, ``mj_step`` and the
+    contact count. The health check (MuJoCo's warnings, a non-finite state) and the drive's lag
+    (the lock test: a lock must last LOCK_TIME, many samples) are read at each sample during
+    the ramp, before a contact, and at every step after the ramp (the settle test ends the
+    hold on the step it is met)."""
+    loop = _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record)
+    nsteps = math.ceil((ramp.ramp + ramp.settle) / loop.dt)
+    max_steps = nsteps + math.ceil(SETTLE_MAX / loop.dt)
     step = 0
-    lag = 0.0
-    speed = 0.0
     while step < max_steps:
         step += 1
         frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
-        target = ramp.targets(frac)
-        data.ctrl[:] = target + ramp.hold + (ramp.hold_goal - ramp.hold) * frac
+        target = loop.control(frac)
         mujoco.mj_step(model, data)
-        bad = health.diverged(data)
-        if bad is not None:
-            return LoopEnd("diverged", bad, step)
-        if data.ncon and stop_on_contact:
-            c = data.contact[0]
-            b1, b2 = (plate_of_body[int(geom_body[g])] for g in c.geom)
-            record()
-            s = watch.sample(*poses())
-            if s.loop > LOOP_DIVERGED:  # plates flung apart collide: that is no real contact
-                return LoopEnd(
-                    "diverged", f"the loops came apart (gap {s.loop:.2g} plate sides)", step
-                )
-            names = watch.plate_names
-            return LoopEnd(
-                "contact",
-                f"plates {names[b1]} and {names[b2]} touch",
-                step,
-                (b1, b2),
-                np.array(data.qpos[act_qadr], dtype=float),
-            )
-        lag = float(np.abs(target - data.qpos[act_qadr]).max())
-        speed = float(np.abs(data.qvel[act_vadr]).max())
-        if lag > LOCK_LAG and speed < LOCK_SPEED * rate:
-            if lag_since is None:
-                lag_since, lag_then = data.time, lag
-            elif data.time - lag_since > LOCK_TIME and lag < LOCK_CLOSING * lag_then:
-                lag_since, lag_then = data.time, lag  # closing in: slow, not stuck; again
-            elif data.time - lag_since > LOCK_TIME:
-                record()
-                return LoopEnd(
-                    "lock", f"the drive stalls {math.degrees(lag):.2f}° behind its target", step
-                )
-        else:
-            lag_since = None
         sampled = step % sample_every == 0
-        if not sampled and near_limit:
-            # Close to the fold limit: watch the creases every step, so that none passes it
-            # by more than one step's worth (sampling alone allowed a sample's worth).
-            s = watch.sample(*poses())
-            if float(np.abs(s.fold).max()) >= limit:
-                record()
-                stop, detail = at_limit(s)
-                return LoopEnd(stop, detail, step)
+        settling = step >= nsteps
+        # MuJoCo resets a blown-up state itself and keeps the warning counted: asking at each
+        # sample, before a contact and at the end finds it (a reset sheet lies flat and still).
+        if sampled or settling or (data.ncon and stop_on_contact):
+            bad = health.diverged(data)
+            if bad is not None:
+                return LoopEnd("diverged", bad, step)
+        if data.ncon and stop_on_contact:
+            return loop.contact(step)
+        if sampled or settling:
+            end = loop.lagging(target, step)
+            if end is not None:
+                return end
+        if not sampled and loop.near_limit:
+            end = loop.limit_check(step)
+            if end is not None:
+                return end
         if sampled:
-            record()
-            s = watch.sample(*poses())
-            if s.loop > LOOP_DIVERGED:
-                return LoopEnd(
-                    "diverged", f"the loops came apart (gap {s.loop:.2g} plate sides)", step
-                )
-            peak = float(np.abs(s.fold).max())
-            if peak >= limit:
-                stop, detail = at_limit(s)
-                return LoopEnd(stop, detail, step)
-            # Rising towards the limit fast enough to reach it within two samples?
-            near_limit = peak + 2.0 * max(peak - last_peak, 0.0) >= limit
-            last_peak = peak
-            hit = watch.intersecting(*poses())
-            if hit is not None:
-                a, b = hit
-                names = watch.plate_names
-                return LoopEnd(
-                    "self_intersection",
-                    f"plates {names[a]} and {names[b]}, which share a vertex, intersect at "
-                    f"{watch.where(s)}",
-                    step,
-                )
-            off = watch.off_branch(s)
-            if off is not None:
-                return LoopEnd(off[0], off[1], step)
-        if step >= nsteps and (lag < SETTLE_TOL or (speed < SETTLE_SPEED and lag < LOCK_LAG)):
-            if lag >= SETTLE_TOL:
-                detail = f"reached the target to {math.degrees(lag):.2f}° (servo offset)"
+            end = loop.at_sample(step)
+            if end is not None:
+                return end
+        if settling and loop.settled():
             if step % sample_every:
                 record()
-            return LoopEnd(stop, detail, step)
+            return LoopEnd("target", loop.settled_detail(), step)
     record()
-    if speed >= SETTLE_SPEED:
+    return loop.not_settled(step)
+
+
+class _FoldLoop:
+    """The state and the tests of :func:`fold_loop` (one run)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        body_ids: NDArray[np.intp],
+        watch: Watch,
+        ramp: Ramp,
+        fold_limit: float,
+        record: Callable[[], None],
+    ) -> None:
+        self.model, self.data, self.body_ids = model, data, body_ids
+        self.watch, self.ramp, self.record = watch, ramp, record
+        act_jnt = [int(model.actuator(a).trnid[0]) for a in range(model.nu)]
+        self.act_qadr = model.jnt_qposadr[act_jnt]
+        self.act_vadr = model.jnt_dofadr[act_jnt]
+        self.dt = float(model.opt.timestep)
+        self.fold_limit = fold_limit
+        self.limit = fold_limit - CREASE_LIMIT_TOL
+        self.plate_of_body = {int(b): i for i, b in enumerate(body_ids)}
+        self.rate = ramp.rate
+        # ctrl = target + hold offset, both affine in the ramp's fraction on a straight ramp.
+        self.c0 = ramp.start + ramp.hold
+        self.c1 = ramp.goal - ramp.start + ramp.hold_goal - ramp.hold
+        self.dhold = ramp.hold_goal - ramp.hold
+        self.ctrl = data.ctrl  # a view into MjData, written in place at every step
+        self.buf = np.empty_like(self.c0)
+        self.frac = 0.0
+        self.lag_since: float | None = None
+        self.lag_then = 0.0
+        self.lag = 0.0
+        self.speed = 0.0
+        self.near_limit = False
+        self.last_peak = 0.0
+
+    def control(self, frac: float) -> Array | None:
+        """Set the servos for ``frac`` of the ramp; the targets (None: read them lazily)."""
+        if self.ramp.via is not None:
+            target = self.ramp.via(frac)
+            self.data.ctrl[:] = target + self.ramp.hold + self.dhold * frac
+            return target
+        np.multiply(self.c1, frac, out=self.buf)
+        np.add(self.buf, self.c0, out=self.ctrl)
+        self.frac = frac
+        return None
+
+    def _target(self, target: Array | None) -> Array:
+        return self.ramp.targets(self.frac) if target is None else target
+
+    def poses(self) -> tuple[Array, Array]:
+        return self.data.xpos[self.body_ids], self.data.xmat[self.body_ids]
+
+    def contact(self, step: int) -> LoopEnd:
+        c = self.data.contact[0]
+        geom_body = self.model.geom_bodyid
+        b1, b2 = (self.plate_of_body[int(geom_body[g])] for g in c.geom)
+        self.record()
+        s = self.watch.sample(*self.poses())
+        if s.loop > LOOP_DIVERGED:  # plates flung apart collide: that is no real contact
+            return LoopEnd("diverged", f"the loops came apart (gap {s.loop:.2g} plate sides)", step)
+        names = self.watch.plate_names
         return LoopEnd(
-            "unsettled",
-            f"the drive was still {math.degrees(lag):.2f}° short of its target "
-            f"{SETTLE_MAX:g} s after the ramp, closing in at {math.degrees(speed):.2g}°/s: "
-            "its servo is too slow for this load (stiffer or less damped: --servo-hz, "
-            "--servo-damping), not a lock of the mechanism",
+            "contact",
+            f"plates {names[b1]} and {names[b2]} touch",
+            step,
+            (b1, b2),
+            np.array(self.data.qpos[self.act_qadr], dtype=float),
+        )
+
+    def lagging(self, target: Array | None, step: int) -> LoopEnd | None:
+        """The lock test on the drive's lag behind its targets (module docstring)."""
+        data = self.data
+        self.lag = float(np.abs(self._target(target) - data.qpos[self.act_qadr]).max())
+        self.speed = float(np.abs(data.qvel[self.act_vadr]).max())
+        if not (self.lag > LOCK_LAG and self.speed < LOCK_SPEED * self.rate):
+            self.lag_since = None
+        elif self.lag_since is None:
+            self.lag_since, self.lag_then = data.time, self.lag
+        elif data.time - self.lag_since > LOCK_TIME and self.lag < LOCK_CLOSING * self.lag_then:
+            self.lag_since, self.lag_then = data.time, self.lag  # closing in: slow, not stuck
+        elif data.time - self.lag_since > LOCK_TIME:
+            self.record()
+            why = f"the drive stalls {math.degrees(self.lag):.2f}° behind its target"
+            return LoopEnd("lock", why, step)
+        return None
+
+    def _at_limit(self, s: Sample, step: int) -> LoopEnd:
+        c = int(np.argmax(np.abs(s.fold)))
+        return LoopEnd(
+            "crease_limit",
+            f"crease {self.watch.crease_names[c]} reached the plates' fold limit "
+            f"±{math.degrees(self.fold_limit):.2f}° at {self.watch.where(s)}",
             step,
         )
-    return LoopEnd(
-        "lock",
-        f"the drive rests {math.degrees(lag):.2f}° short of its target {SETTLE_MAX:g} s after "
-        "the ramp",
-        step,
-    )
+
+    def limit_check(self, step: int) -> LoopEnd | None:
+        """Close to the fold limit: the creases watched every step, so that none passes it by
+        more than one step's worth (sampling alone allowed a sample's worth)."""
+        s = self.watch.sample(*self.poses())
+        if float(np.abs(s.fold).max()) >= self.limit:
+            self.record()
+            return self._at_limit(s, step)
+        return None
+
+    def at_sample(self, step: int) -> LoopEnd | None:
+        """Record the sample; the loop gap, fold limit, interference and branch tests."""
+        self.record()
+        s = self.watch.sample(*self.poses())
+        if s.loop > LOOP_DIVERGED:
+            return LoopEnd("diverged", f"the loops came apart (gap {s.loop:.2g} plate sides)", step)
+        peak = float(np.abs(s.fold).max())
+        if peak >= self.limit:
+            return self._at_limit(s, step)
+        # Rising towards the limit fast enough to reach it within two samples?
+        self.near_limit = peak + 2.0 * max(peak - self.last_peak, 0.0) >= self.limit
+        self.last_peak = peak
+        hit = self.watch.intersecting(*self.poses())
+        if hit is not None:
+            names = self.watch.plate_names
+            return LoopEnd(
+                "self_intersection",
+                f"plates {names[hit[0]]} and {names[hit[1]]}, which share a vertex, intersect "
+                f"at {self.watch.where(s)}",
+                step,
+            )
+        off = self.watch.off_branch(s)
+        return None if off is None else LoopEnd(off[0], off[1], step)
+
+    def settled(self) -> bool:
+        """At the target, or resting within LOCK_LAG of it (the servo's steady offset)."""
+        return self.lag < SETTLE_TOL or (self.speed < SETTLE_SPEED and self.lag < LOCK_LAG)
+
+    def settled_detail(self) -> str:
+        if self.lag >= SETTLE_TOL:
+            return f"reached the target to {math.degrees(self.lag):.2f}° (servo offset)"
+        return "reached the target"
+
+    def not_settled(self, step: int) -> LoopEnd:
+        """SETTLE_MAX after the ramp without settling: still moving, or stuck short."""
+        lag, speed = math.degrees(self.lag), math.degrees(self.speed)
+        if self.speed >= SETTLE_SPEED:
+            return LoopEnd(
+                "unsettled",
+                f"the drive was still {lag:.2f}° short of its target {SETTLE_MAX:g} s after "
+                f"the ramp, closing in at {speed:.2g}°/s: its servo is too slow for this load "
+                "(stiffer or less damped: --servo-hz, --servo-damping), not a lock of the "
+                "mechanism",
+                step,
+            )
+        why = f"the drive rests {lag:.2f}° short of its target {SETTLE_MAX:g} s after the ramp"
+        return LoopEnd("lock", why, step)
