@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypedDict
 
 import gymnasium as gym
 import mujoco
@@ -347,6 +347,35 @@ class MujocoRendering:
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+class EnvOptions(TypedDict, total=False):
+    """The keyword options every origami env takes, with the same meaning in each (defaults
+    in :class:`OrigamiBaseEnv` and :class:`~origami_sim.envs.sheet.OrigamiSheetFoldEnv`).
+
+    Attributes:
+        frame_skip: MuJoCo steps per env step (40 x 0.25 ms: a 10 ms control step).
+        max_rate: the drive's largest speed an action asks for [rad/s].
+        reset_noise_scale: std of the reset's joint velocities [rad/s].
+        render_mode, width, height, camera: Gymnasium's rendering options (offscreen
+            "rgb_array" / "depth_array", or "human").
+        physical: an :class:`~origami_sim.model.mjcf.Physical` (plate size, thickness,
+            density, timestep).
+        analytic_info: the kinematic cross-check in ``info`` (False: NaN there, faster).
+        randomize: physics randomisation (True, a dict of ranges or a
+            :class:`~origami_sim.envs.randomize.Randomization`).
+    """
+
+    frame_skip: int
+    max_rate: float
+    reset_noise_scale: float
+    render_mode: str | None
+    width: int
+    height: int
+    camera: str
+    physical: Physical | None
+    analytic_info: bool
+    randomize: Any
 
 
 class OrigamiBaseEnv(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Any
+from typing import Any, Unpack
 
 import gymnasium as gym
 import mujoco
@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiBaseEnv,
     finish_batch,
     info_row,
@@ -25,7 +26,6 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.lattice.compare import branch_distances
 from origami_sim.kinematics.lattice.interference import folding_range
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive, lattice, n_from_plates, pattern_count
 
 Array = NDArray[np.float64]
@@ -134,22 +134,13 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         target: int | None = None,
         depth: float | None = None,
         bias_torque: float | None = None,
-        frame_skip: int = 40,
-        max_rate: float = math.radians(30.0),
-        reset_noise_scale: float = 1e-3,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        randomize: Any = None,
-        analytic_info: bool = True,
+        **options: Unpack[EnvOptions],
     ) -> None:
         # analytic_info is accepted as every task accepts it; the branch distances it would
         # switch off are the reward's own, so they are always computed.
-        del analytic_info
+        options.pop("analytic_info", None)
         n = n_from_plates(plates)
         if n not in SHALLOWEST_END:
             raise OrigamiError(
@@ -159,16 +150,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             plates=plates,
             pattern=0,
             drive=drive,
-            frame_skip=frame_skip,
-            max_rate=max_rate,
-            reset_noise_scale=reset_noise_scale,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-            physical=physical,
-            analytic_info=False,  # replaced by the distance to the nearest branch
-            randomize=randomize,
+            **options,
         )
         self.depth_target = self._checked_depth(depth)
         self.n_branches = pattern_count(self.n)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Unpack
 
 import gymnasium as gym
 import numpy as np
@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiBaseEnv,
     finish_batch,
     hull_area,
@@ -21,7 +22,6 @@ from origami_sim.envs.base import (
     reset_options,
     shaped_reward,
 )
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
@@ -91,34 +91,16 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         plates: int = 9,
         pattern: int = 0,
         drive: Drive = "free",
-        frame_skip: int = 40,
-        reset_noise_scale: float = 1e-3,
-        max_rate: float = math.radians(30.0),
         height_weight: float = 0.5,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = True,
-        randomize: Any = None,
+        **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(
             plates=plates,
             pattern=pattern,
             drive=drive,
-            frame_skip=frame_skip,
-            max_rate=max_rate,
-            reset_noise_scale=reset_noise_scale,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-            physical=physical,
-            analytic_info=analytic_info,
-            randomize=randomize,
+            **options,
         )
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Unpack
 
 import gymnasium as gym
 import numpy as np
@@ -15,6 +15,7 @@ from origami_sim.envs.base import (
     SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiBaseEnv,
     checked_time_limit,
     finish_batch,
@@ -27,7 +28,6 @@ from origami_sim.envs.base import (
 )
 from origami_sim.errors import OrigamiError
 from origami_sim.model.description import HOME_FOLD
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
@@ -116,36 +116,18 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         plates: int = 9,
         pattern: int = 0,
         drive: Drive = "symmetric",
-        frame_skip: int = 40,
         target: float | None = None,
-        reset_noise_scale: float = 1e-3,
-        max_rate: float = math.radians(30.0),
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = True,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
-        randomize: Any = None,
         target_motion: float = 0.0,
+        **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(
             plates=plates,
             pattern=pattern,
             drive=drive,
-            frame_skip=frame_skip,
-            max_rate=max_rate,
-            reset_noise_scale=reset_noise_scale,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-            physical=physical,
-            analytic_info=analytic_info,
-            randomize=randomize,
+            **options,
         )
         self.fixed_target = None if target is None else self._checked_target(target, "target")
         self.time_limit = checked_time_limit(time_limit)

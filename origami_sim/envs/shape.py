@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Unpack
 
 import gymnasium as gym
 import numpy as np
@@ -13,6 +13,7 @@ from origami_sim.envs.base import (
     DEFAULT_TIME_LIMIT,
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiBaseEnv,
     checked_time_limit,
     contact_kinds,
@@ -27,7 +28,6 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.geometry import aligned_rms
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.model.description import HOME_FOLD
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import THETA_FLAT, lattice
 
 Array = NDArray[np.float64]
@@ -119,34 +119,16 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         self,
         plates: int = 9,
         pattern: int = 0,
-        frame_skip: int = 40,
-        max_rate: float = math.radians(30.0),
-        reset_noise_scale: float = 1e-3,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = True,
-        randomize: Any = None,
+        **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(
             plates=plates,
             pattern=pattern,
             drive="free",
-            frame_skip=frame_skip,
-            max_rate=max_rate,
-            reset_noise_scale=reset_noise_scale,
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            camera=camera,
-            physical=physical,
-            analytic_info=analytic_info,
-            randomize=randomize,
+            **options,
         )
         if self.n < 3:
             raise OrigamiError(
