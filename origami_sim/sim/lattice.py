@@ -31,7 +31,6 @@ lattice's Watch (samples, intersections, the closed-form branch check) and assem
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -66,7 +65,7 @@ from origami_sim.sim.stepping import (
     Ramp,
     Sample,
     StopReason,
-    fold_loop,
+    run_fold,
 )
 
 Array = NDArray[np.float64]
@@ -679,29 +678,22 @@ def simulate(
         if on_sample is not None:
             on_sample(model, data)
 
-    t0 = time.perf_counter()
-    record()
-    end = fold_loop(
+    end, wall = run_fold(
         model,
         data,
         probe.body_ids,
         watch,
         ramp,
         fold_limit=phys.fold_limit,
-        sample_every=max(1, round(sample_dt / phys.dt)),
+        sample_dt=sample_dt,
         record=record,
         stop_on_contact=stop_on_contact,
     )
     stop, detail, step = end.stop, end.detail, end.steps
     face_names = desc.pattern.face_names
     crease_names = desc.pattern.crease_names
-    contact_plates = (
-        None
-        if end.contact_plates is None
-        else (face_names[end.contact_plates[0]], face_names[end.contact_plates[1]])
-    )
+    contact_plates = end.contact_names(face_names)
     contact_theta = None if end.contact_drive is None else float(np.mean(end.contact_drive))
-    wall = time.perf_counter() - t0
 
     xpos, xmat = np.array(xposs), np.array(xmats)
     fold, gaps, loop = probe.measure(xpos, xmat)

@@ -21,7 +21,6 @@ servo still closing in a second after the ramp), "left_branch"
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -46,7 +45,7 @@ from origami_sim.model.mjcf import (
 )
 from origami_sim.patterns import names
 from origami_sim.sim.lattice import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
-from origami_sim.sim.stepping import Ramp, Sample, StopReason, fold_loop
+from origami_sim.sim.stepping import Ramp, Sample, StopReason, run_fold
 
 Array = NDArray[np.float64]
 
@@ -509,28 +508,21 @@ def simulate_sheet(
         if on_sample is not None:
             on_sample(model, data)
 
-    t0 = time.perf_counter()
-    record()
-    end = fold_loop(
+    end, wall = run_fold(
         model,
         data,
         probe.body_ids,
         watch,
         ramp_,
         fold_limit=phys.fold_limit,
-        sample_every=max(1, round(sample_dt / phys.dt)),
+        sample_dt=sample_dt,
         record=record,
         stop_on_contact=stop_on_contact,
     )
     stop, detail, step = end.stop, end.detail, end.steps
     if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
         detail = _fell_detail(mech, rec.folds, detail, stiff)
-    contact_plates = (
-        None
-        if end.contact_plates is None
-        else (plate_names[end.contact_plates[0]], plate_names[end.contact_plates[1]])
-    )
-    wall = time.perf_counter() - t0
+    contact_plates = end.contact_names(plate_names)
     return SheetSimResult(
         label=desc.label,
         crease_names=rs.names,

@@ -26,7 +26,8 @@ Stop policy, in the order it is checked at each step (reasons of :data:`STOP_REA
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal, Protocol, get_args
 
@@ -159,6 +160,42 @@ class LoopEnd:
     steps: int
     contact_plates: tuple[int, int] | None = None
     contact_drive: Array | None = None
+
+    def contact_names(self, plate_names: Sequence[str]) -> tuple[str, str] | None:
+        """The touching plates by name, for "contact"."""
+        if self.contact_plates is None:
+            return None
+        return plate_names[self.contact_plates[0]], plate_names[self.contact_plates[1]]
+
+
+def run_fold(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    body_ids: NDArray[np.intp],
+    watch: Watch,
+    ramp: Ramp,
+    *,
+    fold_limit: float,
+    sample_dt: float,
+    record: Callable[[], None],
+    stop_on_contact: bool = True,
+) -> tuple[LoopEnd, float]:
+    """Record the start and run :func:`fold_loop`, sampling every ``sample_dt`` [s] of
+    simulated time: how it ended and the loop's wall time [s]."""
+    t0 = time.perf_counter()
+    record()
+    end = fold_loop(
+        model,
+        data,
+        body_ids,
+        watch,
+        ramp,
+        fold_limit=fold_limit,
+        sample_every=max(1, round(sample_dt / float(model.opt.timestep))),
+        record=record,
+        stop_on_contact=stop_on_contact,
+    )
+    return end, time.perf_counter() - t0
 
 
 def fold_loop(
