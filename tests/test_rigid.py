@@ -507,3 +507,68 @@ def test_plates_without_a_common_vertex_end_the_range(tmp_path: Path) -> None:
     assert phi == pytest.approx(math.degrees(math.acos(-1 / 6)), abs=1e-4)
     before = path.fold[-2]
     assert len(rigid.distant_intersections(rs, before)) == 0
+
+
+def _lattice_mv_only(n: int, pattern: int, folder: Path) -> tuple[Sheet, np.ndarray]:
+    """The n² lattice's FOLD export with its M/V assignment only (no edges_foldAngle, no
+    frames) read back, and the closed form's state at θ = 58° in the sheet's crease order."""
+    from origami_sim.kinematics.lattice.forward import forward
+    from origami_sim.outputs.export import lattice_fold_document
+    from origami_sim.patterns.trilattice import lattice
+
+    theta = math.radians(58.0)
+    doc = lattice_fold_document(n, pattern, np.array([theta]))
+    doc.pop("file_frames", None)
+    doc["edges_foldAngle"] = [None] * len(doc["edges_assignment"])
+    f = folder / "mv_only.fold"
+    f.write_text(json.dumps(doc))
+    sheet = read_fold(f)
+    rs = rigid.rigid_sheet(sheet)
+    gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
+    cp = lattice(n).crease_pattern
+    exact = np.zeros(rs.n_creases)
+    exact[[gen[frozenset(e)] for e in cp.creases.tolist()]] = forward(n, pattern, [theta]).fold[0]
+    return sheet, exact
+
+
+def test_the_normal_rows_second_order_terms_are_the_closures() -> None:
+    """The second-order seed's pair terms are the closure's rows about each vertex normal to
+    second order: at ε·t, t a first-order motion, the residual's normal rows are ε²·q(t), up to
+    a rest of order ε⁴ (the rows are even in ρ: the mirrored sheet folds the other way), checked
+    at two scales on a Miura-ori and a degree-6 vertex."""
+    from origami_sim.kinematics.rigid.branch import _normal_terms
+
+    rng = np.random.default_rng(3)
+    for sheet in (miura(3, 3), single_vertex([50, 70, 60, 55, 65, 60], "MVMVMV")):
+        rs = rigid.rigid_sheet(sheet)
+        N0 = rigid.null_space(rs, np.zeros(rs.n_creases))
+        t = N0 @ rng.normal(size=N0.shape[1])
+        t /= np.abs(t).max()
+        v, ci, cj, coef = _normal_terms(rs)
+        q = np.bincount(v, coef * t[ci] * t[cj], minlength=rs.loop_crease.shape[0])
+        errs = []
+        for eps in (1e-2, 1e-3):
+            normal = rigid.residual(rs, eps * t)[: 3 * len(rs.interior)].reshape(-1, 3)[:, 2]
+            errs.append(np.abs(normal / eps**2 - q).max())
+        assert np.abs(q).max() > 1e-3  # a random first-order motion is not a motion
+        assert errs[0] < 1e-3 * np.abs(q).max()
+        assert errs[1] < 0.02 * errs[0]  # the rest is O(ε²): a hundred times smaller at ε/10
+
+
+@pytest.mark.parametrize("pattern", [6, 12, 19, 25])
+def test_lattice_from_its_mv_assignment_alone_finds_its_branch(
+    pattern: int, tmp_path: Path
+) -> None:
+    """n = 6 patterns 6, 12, 19, 25 read as FOLD with the M/V assignment only: no local solve
+    from every crease at the seed's scale found their seed (NotRigidlyFoldable, 9-17 s); the
+    flat state's second-order analysis finds a first-order motion that closes every vertex to
+    second order with the assigned signs, and the seed from it is on the lattice's branch: the
+    branch followed from it reaches the closed form's state at θ = 58° (free drive)."""
+    sheet, exact = _lattice_mv_only(6, pattern, tmp_path)
+    rs = rigid.rigid_sheet(sheet)
+    seed = rigid.find_branch(rs)
+    assert rigid.dof(rs, seed.fold) == 5
+    D = rigid.default_drive(rs, seed).creases
+    path = rigid.follow(rs, rigid.SheetDrive(D, exact[D], "closed form"), seed)
+    assert path.end_reason == "target"
+    assert max_angle_dist(path.fold[-1], exact) < 1e-9

@@ -31,7 +31,12 @@ hole and are refused (:func:`rigid_sheet` says so).
   assigned |ρ_i| fixed at ε. A pattern is *rigidly foldable with its assignment* when a
   solution exists with every assigned crease folded (|ρ_i| > 1e-3 of the mean); otherwise
   :class:`NotRigidlyFoldable` names the crease that would have to stay flat or the vertex
-  that cannot close. Where no local solve from flat finds the branch (large sheets mix fold
+  that cannot close. The LM starts from every crease at ε, then from the flat state's
+  second-order analysis: a first-order motion t = N₀·a (N₀ the null space at flat) whose
+  rows about each vertex normal, Σ_{i<j} t_i t_j (ω_i × ω_j)_z / 2, vanish with every
+  assigned crease of its sign (least squares in a; the n = 6 lattice's patterns 6, 12, 19
+  and 25 read with their M/V assignment alone are found this way, and no other start found
+  them). Where no local solve from flat finds the branch (large sheets mix fold
   angles of order δ and √δ near flat: the n = 15 lattice) and the file gives a folded state
   (``edges_foldAngle`` of every assigned crease, of its sign) that closes, the seed is
   reached from that state instead, down the drive's straight line towards flat

@@ -30,6 +30,9 @@ from origami_sim.kinematics.rigid.structure import Array, NotRigidlyFoldable, Ri
 
 #: Smallest relative shrink step of the curved descent (:func:`_descend_curved`).
 CURVE_MIN_STEP = 1e-3
+#: In the second-order seed, every assigned crease folds with its sign by at least this
+#: fraction of the largest fold.
+SECOND_ORDER_MARGIN = 0.05
 
 
 def _lm(
@@ -132,6 +135,73 @@ def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 3
         if got is None:
             return None
         x = got
+    return None
+
+
+#: Random restarts of the second-order seed (:func:`_second_order_seed`).
+SECOND_ORDER_STARTS = 64
+
+
+def _normal_terms(rs: RigidSheet) -> tuple[NDArray[np.intp], ...]:
+    """The second-order closure condition about each interior vertex's normal, as pair terms:
+    vertex, creases i and j (i before j counter-clockwise) and the coefficient (ω_i × ω_j)_z / 2
+    of ρ_i·ρ_j, ω the creases' flat directions. At flat the rows about the normal vanish to
+    first order; their second-order part Σ_{i<j} ρ_i ρ_j (ω_i × ω_j)_z / 2 decides which first-
+    order motions are motions (the product of the vertex's rotations, expanded)."""
+    got = rs._cache.get("normal_terms")
+    if isinstance(got, tuple):
+        return got
+    lc, al = rs.loop_crease, rs.loop_alpha
+    vs, ci, cj, coef = [], [], [], []
+    for v in range(lc.shape[0]):
+        ks = np.nonzero(lc[v] >= 0)[0]
+        ang = np.concatenate([[0.0], np.cumsum(al[v, ks])[:-1]])
+        a, b = np.triu_indices(len(ks), 1)
+        vs.append(np.full(len(a), v))
+        ci.append(lc[v, ks[a]])
+        cj.append(lc[v, ks[b]])
+        coef.append(0.5 * np.sin(ang[b] - ang[a]))
+    out = tuple(np.concatenate(x) if x else np.zeros(0) for x in (vs, ci, cj, coef))
+    rs._cache["normal_terms"] = out
+    return out  # type: ignore[return-value]
+
+
+def _second_order_seed(rs: RigidSheet, eps: float) -> Array | None:
+    """A start for the seed from the flat state's second-order analysis: a first-order motion
+    t = N₀·a (N₀ the null space at flat) that keeps every vertex closed to second order (the
+    normal rows, :func:`_normal_terms`) and folds every assigned crease with its sign, found
+    by least squares in a from the motion nearest the signs and from random restarts; scaled
+    to fold scale ε. Where the branch's fold angles are of one order near flat (the n = 6
+    lattice's patterns 6, 12, 19, 25: a local solve at ε from every crease at ε found none),
+    this lands next to the seed, and the seed's own solve closes it."""
+    from scipy.optimize import least_squares
+
+    C = rs.n_creases
+    signed = rs.mv != 0
+    m = rs.mv.astype(float)
+    N0 = null_space(rs, np.zeros(C))
+    if N0.shape[1] == 0 or not signed.any():
+        return None
+    v, ci, cj, coef = _normal_terms(rs)
+    Vi = rs.loop_crease.shape[0]
+    k = N0.shape[1]
+
+    def res(a: Array) -> Array:
+        t = N0 @ a
+        q = np.bincount(v, coef * t[ci] * t[cj], minlength=Vi)
+        short = np.where(signed, np.maximum(SECOND_ORDER_MARGIN * np.abs(t).max() - m * t, 0), 0)
+        return np.concatenate([q, short, [a @ a - 1.0]])
+
+    d = N0.T @ np.where(signed, m, 0.0)
+    if not np.abs(d).max() > 0:
+        return None
+    rng = np.random.default_rng(0)
+    for s in range(SECOND_ORDER_STARTS):
+        a0 = d / np.linalg.norm(d) + (rng.normal(0.0, 0.5, k) if s else 0.0)
+        sol = least_squares(res, a0 / np.linalg.norm(a0), method="trf", max_nfev=200)
+        t = N0 @ sol.x
+        if np.abs(res(sol.x)).max() < 1e-9 and (~signed | (np.sign(t) == m)).all():
+            return t * (eps / float(np.exp(np.mean(np.log(np.abs(t[signed]))))))
     return None
 
 
@@ -423,6 +493,19 @@ def find_branch(
     descent = _descend(rs, known, eps, ray) if known is not None else None
     if descent is not None and descent.seed is not None:
         return Seed(descent.seed, closure_error(rs, descent.seed), descent.curve)
+    # Then from the flat state's second-order analysis (one order of fold angles near flat).
+    if ray is None and C <= DENSE_LIMIT:
+        guess = _second_order_seed(rs, eps)
+        if guess is not None:
+            pin = int(np.argmax(np.abs(guess)))  # the scale on its largest crease
+            scaled = guess * (eps / abs(guess[pin]))
+            u0 = plain.copy()
+            u0[:C] = np.where(
+                signed, np.log(np.maximum(np.abs(scaled), 1e-300) / eps), scaled / eps
+            )
+            got = attempt(u0)
+            if got is not None:
+                return got
     # Then, where dense linear algebra is affordable, the fastest crease of the first-order
     # motion nearest the signs as the scale (so no other crease leaves the seed's scale), and
     # a walk on the solution set into the signs' orthant (:func:`_orthant_walk`).
