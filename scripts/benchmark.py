@@ -1094,6 +1094,51 @@ def print_compliant(res: dict[str, Any]) -> None:
         )
 
 
+def bench_loop(repeat: int = 3) -> dict[str, Any]:
+    """The fold loop against raw ``mj_step`` on the same model, interleaved, best of
+    ``repeat``: nine plates (the closed-form branch check at each sample) and a 3x3 Miura-ori
+    (the path follower's reference at each sample). The loop's rate is steps / wall time of
+    the simulation's loop (the lattice's cross-check runs after it, the crease pattern's
+    reference inside it, at every sample)."""
+    import mujoco
+
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.model.description import from_lattice, from_sheet
+    from origami_sim.model.mjcf import compile_model
+    from origami_sim.patterns.generators import miura
+    from origami_sim.sim.lattice import simulate
+    from origami_sim.sim.sheet import simulate_sheet
+
+    mech = SheetMechanism.build(miura(3, 3))
+    runs: dict[str, tuple[Callable[[], Any], Any]] = {
+        "nine plates": (lambda: simulate(3, 0), compile_model(from_lattice(3, 0))[1]),
+        "Miura-ori 3x3": (lambda: simulate_sheet(mech), compile_model(from_sheet(mech, 0.05))[1]),
+    }
+    rows = []
+    for name, (run, model) in runs.items():
+        data = mujoco.MjData(model)
+        loop = raw = 0.0
+        for _ in range(repeat):
+            r = run()
+            loop = max(loop, r.steps / r.wall_s)
+            mujoco.mj_resetDataKeyframe(model, data, 0)
+            raw = max(raw, 4000 / best_of(functools.partial(_steps, model, data, 4000), 1))
+        rows.append(
+            {"mechanism": name, "steps": r.steps, "loop_steps_per_s": loop,
+             "raw_steps_per_s": raw, "ratio": loop / raw}
+        )  # fmt: skip
+    return {"rows": rows}
+
+
+def print_loop(res: dict[str, Any]) -> None:
+    print("\nFold loop against raw mj_step (same model, best of 3, interleaved)")
+    for r in res["rows"]:
+        print(
+            f"  {r['mechanism']:>14}: loop {r['loop_steps_per_s']:.0f} steps/s, raw "
+            f"{r['raw_steps_per_s']:.0f} steps/s: {r['ratio']:.2f} of raw ({r['steps']} steps)"
+        )
+
+
 def main() -> None:
     from origami_sim.outputs.render import choose_gl_backend
 
@@ -1103,7 +1148,16 @@ def main() -> None:
     ap.add_argument("--configs", type=int, default=1_000_000, help="closed-form batch size")
     ap.add_argument(
         "--only",
-        choices=("patterns", "foldsweep", "viewer", "memory", "vector", "large", "compliant"),
+        choices=(
+            "patterns",
+            "foldsweep",
+            "viewer",
+            "memory",
+            "vector",
+            "large",
+            "compliant",
+            "loop",
+        ),
         default=None,
         help="run one section only (patterns: any crease pattern; foldsweep: every lattice "
         "pattern read back from FOLD)",
@@ -1119,6 +1173,7 @@ def main() -> None:
             "foldsweep": (bench_fold_sweep, print_fold_sweep),
             "viewer": (bench_viewer, None),
             "compliant": (bench_compliant, print_compliant),
+            "loop": (bench_loop, print_loop),
         }
         run, show = sections[args.only]
         out = run()
@@ -1143,6 +1198,7 @@ def main() -> None:
         "patterns": bench_patterns(),
         "memory": bench_memory(),
         "compliant": bench_compliant(),
+        "loop": bench_loop(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -1234,6 +1290,7 @@ def main() -> None:
     print_memory(res["memory"])
     print_large(res["large"])
     print_compliant(res["compliant"])
+    print_loop(res["loop"])
 
 
 if __name__ == "__main__":
