@@ -555,19 +555,19 @@ def test_the_normal_rows_second_order_terms_are_the_closures() -> None:
         assert errs[1] < 0.02 * errs[0]  # the rest is O(ε²): a hundred times smaller at ε/10
 
 
-@pytest.mark.parametrize("pattern", [6, 12, 19, 25])
+@pytest.mark.parametrize(("n", "pattern"), [(6, 6), (6, 12), (6, 19), (6, 25), (7, 9), (7, 14)])
 def test_lattice_from_its_mv_assignment_alone_finds_its_branch(
-    pattern: int, tmp_path: Path
+    n: int, pattern: int, tmp_path: Path
 ) -> None:
-    """n = 6 patterns 6, 12, 19, 25 read as FOLD with the M/V assignment only: no local solve
-    from every crease at the seed's scale found their seed (NotRigidlyFoldable, 9-17 s); the
-    flat state's second-order analysis finds a first-order motion that closes every vertex to
-    second order with the assigned signs, and the seed from it is on the lattice's branch: the
-    branch followed from it reaches the closed form's state at θ = 58° (free drive)."""
-    sheet, exact = _lattice_mv_only(6, pattern, tmp_path)
+    """The lattice read as FOLD with the M/V assignment only (the signs at 58°): no local solve
+    from every crease at the seed's scale found these seeds (NotRigidlyFoldable after 9-35 s);
+    the flat state's second-order analysis finds a first-order motion that closes every vertex
+    to second order with the assigned signs, and the seed from it is on the lattice's branch:
+    the branch followed from it reaches the closed form's state at θ = 58° (free drive)."""
+    sheet, exact = _lattice_mv_only(n, pattern, tmp_path)
     rs = rigid.rigid_sheet(sheet)
     seed = rigid.find_branch(rs)
-    assert rigid.dof(rs, seed.fold) == 5
+    assert rigid.dof(rs, seed.fold) == n - 1
     D = rigid.default_drive(rs, seed).creases
     path = rigid.follow(rs, rigid.SheetDrive(D, exact[D], "closed form"), seed)
     assert path.end_reason == "target"

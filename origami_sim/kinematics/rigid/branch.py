@@ -31,8 +31,8 @@ from origami_sim.kinematics.rigid.structure import Array, NotRigidlyFoldable, Ri
 #: Smallest relative shrink step of the curved descent (:func:`_descend_curved`).
 CURVE_MIN_STEP = 1e-3
 #: In the second-order seed, every assigned crease folds with its sign by at least this
-#: fraction of the largest fold.
-SECOND_ORDER_MARGIN = 0.05
+#: fraction of the assigned creases' mean fold.
+SECOND_ORDER_MARGIN = 0.01
 
 
 def _lm(
@@ -138,8 +138,8 @@ def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 3
     return None
 
 
-#: Random restarts of the second-order seed (:func:`_second_order_seed`).
-SECOND_ORDER_STARTS = 64
+#: The second-order seed's closure to second order: |q| below this x max|t|².
+SECOND_ORDER_TOL = 1e-6
 
 
 def _normal_terms(rs: RigidSheet) -> tuple[NDArray[np.intp], ...]:
@@ -169,40 +169,63 @@ def _normal_terms(rs: RigidSheet) -> tuple[NDArray[np.intp], ...]:
 def _second_order_seed(rs: RigidSheet, eps: float) -> Array | None:
     """A start for the seed from the flat state's second-order analysis: a first-order motion
     t = N₀·a (N₀ the null space at flat) that keeps every vertex closed to second order (the
-    normal rows, :func:`_normal_terms`) and folds every assigned crease with its sign, found
-    by least squares in a from the motion nearest the signs and from random restarts; scaled
-    to fold scale ε. Where the branch's fold angles are of one order near flat (the n = 6
-    lattice's patterns 6, 12, 19, 25: a local solve at ε from every crease at ε found none),
-    this lands next to the seed, and the seed's own solve closes it."""
-    from scipy.optimize import least_squares
+    normal rows q(t), :func:`_normal_terms`) and folds every assigned crease with its sign,
+    scaled to fold scale ε; None where there is none.
+
+    The signs are linear in a: m_i·(N₀·a)_i >= SECOND_ORDER_MARGIN x their mean, with the
+    mean fixed (Σ m_i·t_i = number of assigned creases), a polytope. A linear program finds a
+    point deepest inside it; SLSQP then minimises |q(N₀·a)|² over it (quartic, with its
+    gradient), never leaving the signs' orthant. (Least squares with the signs as penalties
+    found the n = 7 lattice's patterns 9 and 14 from none of 64 starts; this finds them from
+    one, and every n = 6 pattern.)"""
+    from scipy.optimize import LinearConstraint, linprog, minimize
 
     C = rs.n_creases
     signed = rs.mv != 0
-    m = rs.mv.astype(float)
     N0 = null_space(rs, np.zeros(C))
-    if N0.shape[1] == 0 or not signed.any():
+    k = N0.shape[1]
+    if k == 0 or not signed.any():
         return None
+    S = (rs.mv.astype(float)[:, None] * N0)[signed]  # rows: m_i·t_i as functions of a
+    count = S.shape[0]
+    total = S.sum(axis=0)
+    # Deepest point: max s with S·a >= s and Σ S·a = count (s <= 1 bounds it).
+    lp = linprog(
+        np.concatenate([np.zeros(k), [-1.0]]),
+        A_ub=np.hstack([-S, np.ones((count, 1))]),
+        b_ub=np.zeros(count),
+        A_eq=np.concatenate([total, [0.0]])[None, :],
+        b_eq=[float(count)],
+        bounds=[(None, None)] * k + [(None, 1.0)],
+    )
+    if not lp.success or lp.x[-1] <= 0:
+        return None  # no first-order motion folds every assigned crease with its sign
     v, ci, cj, coef = _normal_terms(rs)
     Vi = rs.loop_crease.shape[0]
-    k = N0.shape[1]
 
-    def res(a: Array) -> Array:
+    def f(a: Array) -> tuple[float, Array]:
         t = N0 @ a
         q = np.bincount(v, coef * t[ci] * t[cj], minlength=Vi)
-        short = np.where(signed, np.maximum(SECOND_ORDER_MARGIN * np.abs(t).max() - m * t, 0), 0)
-        return np.concatenate([q, short, [a @ a - 1.0]])
+        g = np.zeros(C)
+        np.add.at(g, ci, 2 * q[v] * coef * t[cj])
+        np.add.at(g, cj, 2 * q[v] * coef * t[ci])
+        return float(q @ q), N0.T @ g
 
-    d = N0.T @ np.where(signed, m, 0.0)
-    if not np.abs(d).max() > 0:
+    cons = [
+        LinearConstraint(S, SECOND_ORDER_MARGIN, np.inf),
+        LinearConstraint(total[None, :], float(count), float(count)),
+    ]
+    sol = minimize(
+        f, lp.x[:k], jac=True, method="SLSQP", constraints=cons,
+        options={"maxiter": 1000, "ftol": 1e-24},
+    )  # fmt: skip
+    t = N0 @ sol.x
+    q = np.bincount(v, coef * t[ci] * t[cj], minlength=Vi)
+    if not np.abs(q).max(initial=0.0) < SECOND_ORDER_TOL * float(np.abs(t).max()) ** 2:
         return None
-    rng = np.random.default_rng(0)
-    for s in range(SECOND_ORDER_STARTS):
-        a0 = d / np.linalg.norm(d) + (rng.normal(0.0, 0.5, k) if s else 0.0)
-        sol = least_squares(res, a0 / np.linalg.norm(a0), method="trf", max_nfev=200)
-        t = N0 @ sol.x
-        if np.abs(res(sol.x)).max() < 1e-9 and (~signed | (np.sign(t) == m)).all():
-            return t * (eps / float(np.exp(np.mean(np.log(np.abs(t[signed]))))))
-    return None
+    if not (np.sign(t[signed]) == rs.mv[signed]).all():
+        return None
+    return t * (eps / float(np.exp(np.mean(np.log(np.abs(t[signed]))))))
 
 
 def _seed_weights(rs: RigidSheet, eps: float) -> Array:
