@@ -455,6 +455,35 @@ def _descend_curved(
     return None
 
 
+def _refusal(rs: RigidSheet, rho: Array, descent: Descent | None) -> NotRigidlyFoldable:
+    """Why no seed was found, from the best failed attempt ``rho``: the assigned crease it
+    kept flat, else the vertex it could not close; and, where the file's folded state is rigid
+    but its way back to flat is not, why."""
+    signed = rs.mv != 0
+    small = np.nonzero(signed & (np.abs(rho) <= SEED_FLAT * np.abs(rho).max()))[0]
+    if small.size:
+        c = int(small[np.argmin(np.abs(rho[small]))])
+        why = (
+            f"closing every vertex would keep crease {rs.names[c]} "
+            f"({'M' if rs.mv[c] < 0 else 'V'}) flat"
+        )
+    else:
+        R, _ = _loops(rs, rho)
+        v = int(np.argmax(np.linalg.norm(R - np.eye(3), axis=(1, 2))))
+        why = f"vertex {int(rs.interior[v])} cannot close with its creases' signs"
+    if descent is not None and descent.closes and descent.why is not None:
+        # The file's folded state is rigid: the assignment is its signs, not the motion's.
+        why += (
+            f"; the file's folded state (edges_foldAngle) is rigid, but followed back "
+            f"towards flat along the drive {descent.why}: the M/V assignment describes the "
+            "folded state, not the motion to it"
+        )
+    return NotRigidlyFoldable(
+        f"not rigidly foldable with this M/V assignment: no rigid motion out of the flat "
+        f"state folds every M and V crease with its sign ({why})"
+    )
+
+
 def find_branch(
     rs: RigidSheet,
     ray: tuple[NDArray[np.intp], Array] | None = None,
@@ -554,26 +583,4 @@ def find_branch(
         got = attempt(u0)
         if got is not None:
             return got
-    rho = min(best, key=lambda b: b[0])[1]
-    small = np.nonzero(signed & (np.abs(rho) <= SEED_FLAT * np.abs(rho).max()))[0]
-    if small.size:
-        c = int(small[np.argmin(np.abs(rho[small]))])
-        why = (
-            f"closing every vertex would keep crease {rs.names[c]} "
-            f"({'M' if rs.mv[c] < 0 else 'V'}) flat"
-        )
-    else:
-        R, _ = _loops(rs, rho)
-        v = int(np.argmax(np.linalg.norm(R - np.eye(3), axis=(1, 2))))
-        why = f"vertex {int(rs.interior[v])} cannot close with its creases' signs"
-    if descent is not None and descent.closes and descent.why is not None:
-        # The file's folded state is rigid: the assignment is its signs, not the motion's.
-        why += (
-            f"; the file's folded state (edges_foldAngle) is rigid, but followed back "
-            f"towards flat along the drive {descent.why}: the M/V assignment describes the "
-            "folded state, not the motion to it"
-        )
-    raise NotRigidlyFoldable(
-        f"not rigidly foldable with this M/V assignment: no rigid motion out of the flat "
-        f"state folds every M and V crease with its sign ({why})"
-    )
+    raise _refusal(rs, min(best, key=lambda b: b[0])[1], descent)
