@@ -572,3 +572,56 @@ def test_lattice_from_its_mv_assignment_alone_finds_its_branch(
     path = rigid.follow(rs, rigid.SheetDrive(D, exact[D], "closed form"), seed)
     assert path.end_reason == "target"
     assert max_angle_dist(path.fold[-1], exact) < 1e-9
+
+
+def _walks_to(rs: rigid.RigidSheet, start: np.ndarray, goal: np.ndarray, steps: int) -> bool:
+    """Whether the closure's solution set joins ``start`` and ``goal`` near the straight
+    segment between them with every assigned crease keeping its sign: each point of the
+    segment projected onto it (minimum-norm Gauss-Newton) stays within a fifth of the fold."""
+    signed = rs.mv != 0
+    for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        y = (1 - s) * start + s * goal
+        z = y.copy()
+        for _ in range(20):
+            r, J = rigid.closure(rs, z)
+            if np.abs(r).max() < 1e-12:
+                break
+            z = z - np.linalg.lstsq(J.toarray(), r, rcond=None)[0]
+        if np.abs(rigid.residual(rs, z)).max() > 1e-10:
+            return False
+        if not (np.sign(z[signed]) == rs.mv[signed]).all():
+            return False
+        if np.abs(z - y).max() > 0.2 * np.abs(y).max():
+            return False
+    return True
+
+
+def test_far_folding_n15_lattice_from_its_mv_assignment_alone(tmp_path: Path) -> None:
+    """n = 15 pattern 2916 (315 creases, 14 DOF) as FOLD with M/V only: its branch near flat
+    mixes fold angles of two orders, and it was found only from the file's own folded state
+    (edges_foldAngle); the second-order seed finds it from the signs alone. The seed is on the
+    lattice's branch: the solution set joins it to the closed form's state of the same size
+    near flat, every crease keeping its sign."""
+    from scipy.optimize import brentq
+
+    from origami_sim.kinematics.lattice.forward import forward
+    from origami_sim.patterns.trilattice import lattice
+
+    n, pattern = 15, 2916
+    sheet, _ = _lattice_mv_only(n, pattern, tmp_path)
+    rs = rigid.rigid_sheet(sheet)
+    seed = rigid.find_branch(rs)
+    assert rigid.dof(rs, seed.fold) == n - 1
+    gen = {frozenset(rs.crease_ends[c].tolist()): c for c in range(rs.n_creases)}
+    to_gen = [gen[frozenset(e)] for e in lattice(n).crease_pattern.creases.tolist()]
+
+    def state(d: float) -> np.ndarray:
+        x = np.zeros(rs.n_creases)
+        x[to_gen] = forward(n, pattern, [math.radians(60.0 - d)]).fold[0]
+        return x
+
+    size = float(np.linalg.norm(seed.fold))
+    near = state(brentq(lambda d: float(np.linalg.norm(state(d))) - size, 1e-7, 1.0))
+    assert _walks_to(rs, seed.fold, near, 40)
+    mirror = -near  # the other branch through flat: its signs are all wrong
+    assert not _walks_to(rs, seed.fold, mirror, 40)
