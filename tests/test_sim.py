@@ -12,6 +12,7 @@ from origami_sim.angles import max_angle_dist
 from origami_sim.app.cli import main
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.model.description import from_lattice
 from origami_sim.model.mjcf import Physical
 from origami_sim.sim.lattice import STOP_REASONS, Probe, _off_branch, simulate
 
@@ -306,3 +307,36 @@ def test_gravity_out_stiffing_the_servo_is_named() -> None:
     free = simulate(10, phys=Physical(gravity=False), theta_end=math.radians(59.4))
     assert math.isnan(free.gravity_stiffness)
     assert free.summary()["gravity_to_servo_stiffness"] is None
+
+
+def test_the_branch_check_waits_only_where_the_sample_cannot_have_left(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The lattice watch skips the closed-form branch check while the distance it last found
+    plus every fold change since stays below half the tolerance (a distance to a set moves
+    no faster than the state), never more than SKIP_MAX samples in a row; a jump onto the
+    mirror branch is checked, and caught, at the very sample it happens."""
+    import origami_sim.sim.lattice as lat
+    from origami_sim.sim.stepping import Sample
+
+    calls: list[float] = []
+    real = lat._branch_check
+
+    def counted(*args: object) -> object:
+        calls.append(1.0)
+        return real(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(lat, "_branch_check", counted)
+    desc = from_lattice(3, 0)
+    watch = lat._LatticeWatch(3, 0, None, desc)  # type: ignore[arg-type]
+    gaps = np.radians(np.linspace(50.0, 49.0, 40))  # slow: 0.025° of drive a sample
+    for g in gaps:
+        st = forward(3, 0, np.full(2, g), "free")
+        assert watch.off_branch(Sample(st.fold[0], st.gaps[0], 0.0)) is None
+    assert len(calls) < len(gaps) / 2  # most samples waited
+    assert len(calls) >= len(gaps) / (lat.SKIP_MAX + 1)  # never more than SKIP_MAX in a row
+    n_before = len(calls)
+    g = np.full(2, gaps[-1])
+    mirror = forward(3, 3, g, "free").fold[0]
+    off = watch.off_branch(Sample(mirror, g, 0.0))
+    assert len(calls) == n_before + 1 and off is not None and off[0] == "left_branch"

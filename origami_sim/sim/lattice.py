@@ -40,6 +40,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import VertexPairs, vertex_pair_hits
 from origami_sim.kinematics.geometry import cross, dot
@@ -93,6 +94,8 @@ LOCK_MARGIN = math.radians(0.2)
 CROSS_CHECK_TOL = math.radians(0.1)
 #: A sample farther than this from the closed form at its own gaps is off the branch [rad].
 BRANCH_TOL = math.radians(2.0)
+#: At most this many samples in a row skip the closed-form branch check (_LatticeWatch).
+SKIP_MAX = 3
 #: The step along the ramp over which :func:`gravity_stiffness` differentiates the hold [rad].
 GRAVITY_PROBE_STEP = math.radians(0.01)
 #: The default target stops this far above a lock [rad]: past it the branch does not exist,
@@ -359,6 +362,14 @@ def _off_branch(
 ) -> tuple[StopReason, str] | None:
     """Why a measured state is no longer on the pattern's branch ("lock": past its end;
     "left_branch": on another one), or None if it is on it."""
+    return _branch_check(n, pattern, fold, gaps, loop)[0]
+
+
+def _branch_check(
+    n: int, pattern: int, fold: Array, gaps: Array, loop: float
+) -> tuple[tuple[StopReason, str] | None, float]:
+    """:func:`_off_branch` and an upper bound of the state's distance to the branch [rad]
+    (inf where the closed form has no state at the measured gaps)."""
     theta = math.degrees(float(gaps.mean()))
     # Only "within BRANCH_TOL?" is asked here: the fit of the gaps stops at the first fit
     # within it, which is the closed form at the measured gaps themselves where that is close
@@ -374,18 +385,20 @@ def _off_branch(
             # servos' spread puts the measured gaps outside it, so the closed form cannot
             # be compared here.
             spread = float(gaps.max() - gaps.min())
-            return "left_branch", (
+            return (
+                "left_branch",
                 f"the measured pivot gaps (mean θ ≈ {theta:.2f}°, spread {spread:.1e} rad) "
                 "have no state on the branch though their mean is inside its range: the "
-                "closed form is too ill conditioned here to cross-check (large n near flat)"
-            )
-        return "lock", f"the drive passed the end of the branch at θ ≈ {theta:.2f}°"
+                "closed form is too ill conditioned here to cross-check (large n near flat)",
+            ), dist
+        return ("lock", f"the drive passed the end of the branch at θ ≈ {theta:.2f}°"), dist
     if dist > BRANCH_TOL:
-        return "left_branch", (
+        return (
+            "left_branch",
             f"the mechanism left its branch at θ ≈ {theta:.2f}° (fold angles "
-            f"{math.degrees(dist):.1f}° from any state of it, loop gap {float(loop):.1e})"
-        )
-    return None
+            f"{math.degrees(dist):.1f}° from any state of it, loop gap {float(loop):.1e})",
+        ), dist
+    return None, dist
 
 
 class _LatticeWatch:
@@ -396,6 +409,9 @@ class _LatticeWatch:
         self.n, self.pattern, self.probe = n, pattern, probe
         self.crease_names = desc.pattern.crease_names
         self.plate_names = desc.pattern.face_names
+        self._last: Array | None = None  # the fold angles at the last sample
+        self._bound = math.inf  # upper bound of their distance to the branch [rad]
+        self._skipped = 0
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
         fold, gaps, loop = self.probe.measure(xpos, xmat)
@@ -406,7 +422,20 @@ class _LatticeWatch:
         return (int(hit[0][0]), int(hit[0][1])) if hit else None
 
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
-        return _off_branch(self.n, self.pattern, s.fold, s.drive, s.loop)
+        # A distance to a set moves no faster than the state: d(now) <= d(checked) + the
+        # largest fold change since (max norm). Where that bound stays below half the
+        # tolerance the sample cannot have left the branch, and the closed-form check (most
+        # of a sample's cost) waits, at most SKIP_MAX samples (a lock is then found within
+        # them; near one the fold angles move fast, and the bound runs out sooner).
+        if self._last is not None and self._skipped < SKIP_MAX:
+            self._bound += float(np.abs(angle_diff(s.fold, self._last)).max())
+            self._last = s.fold
+            if self._bound < 0.5 * BRANCH_TOL:
+                self._skipped += 1
+                return None
+        off, dist = _branch_check(self.n, self.pattern, s.fold, s.drive, s.loop)
+        self._last, self._bound, self._skipped = s.fold, dist, 0
+        return off
 
     def where(self, s: Sample) -> str:
         return f"θ ≈ {math.degrees(float(s.drive.mean())):.2f}°"
