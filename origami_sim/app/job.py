@@ -21,7 +21,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO, TypeVar
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from origami_sim.outputs.outdir import OutputFolder, default_name
 from origami_sim.outputs.render import VideoSettings
 from origami_sim.outputs.summary import complete
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive, check_drive, check_pattern
+
+if TYPE_CHECKING:  # the recorder imports mujoco; the CLI imports this module before it
+    from origami_sim.outputs.render import FrameRecorder
 
 #: The run starts this folded (description.HOME_FOLD): targets must lie at or below it.
 HOME_THETA = THETA_FLAT - math.radians(2.0)
@@ -312,8 +315,8 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
         progress(float(np.mean(data.qpos[qadr])), float(data.time))
 
-    try:
-        res = simulate(
+    res = run_with_progress(
+        lambda: simulate(
             opt.n,
             opt.pattern,
             opt.drive,
@@ -323,26 +326,14 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
             on_sample=on_sample,
             qvel_noise=1e-3,
             rng=np.random.default_rng(opt.seed),
-        )
-    except BaseException:
-        progress.interrupted()
-        raise
-    finally:
-        if recorder is not None:
-            recorder.close()
-    progress.done(res.stop_reason)
-
+        ),
+        progress,
+        recorder,
+    )
     summary = res.summary()
-    failures = []
-    if res.stop_reason == "diverged":
-        failures.append(f"the simulation diverged: {res.stop_detail}")
-    err = summary["max_fold_angle_error_deg"]
-    if err is None or res.max_fold_angle_error > CROSS_CHECK_TOL:
-        failures.append(
-            f"cross-check failed: {_num(err)}° > {math.degrees(CROSS_CHECK_TOL):g}°"
-            if err is not None
-            else "cross-check failed: no closed-form state to compare with"
-        )
+    failures = simulation_failures(
+        res.stop_reason, res.stop_detail, res.max_fold_angle_error, "closed-form"
+    )
     t0 = time.perf_counter()
     files, notes = _write_files(opt, res, rng, folder.stage, recorder)
     t_export = time.perf_counter() - t0 - notes["encode"]
@@ -511,6 +502,43 @@ def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:
         _report(opt, res, summary)
     for f in summary["failures"]:
         print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
+
+
+R = TypeVar("R")
+
+
+def run_with_progress(
+    run: Callable[[], R], progress: Progress, recorder: FrameRecorder | None
+) -> R:
+    """Run a simulation under its progress line: an interruption is said on it, the video is
+    closed either way, and the line ends with the stop reason."""
+    try:
+        res = run()
+    except BaseException:
+        progress.interrupted()
+        raise
+    finally:
+        if recorder is not None:
+            recorder.close()
+    progress.done(res.stop_reason)  # type: ignore[attr-defined]
+    return res
+
+
+def simulation_failures(stop: str, detail: str, err: float, reference: str) -> list[str]:
+    """Why a run failed: it diverged, or its largest fold-angle error ``err`` [rad] against
+    the ``reference`` ("closed-form", "branch") exceeds CROSS_CHECK_TOL or has no state."""
+    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+
+    failures = []
+    if stop == "diverged":
+        failures.append(f"the simulation diverged: {detail}")
+    if not math.isfinite(err):
+        failures.append(f"cross-check failed: no {reference} state to compare with")
+    elif err > CROSS_CHECK_TOL:
+        failures.append(
+            f"cross-check failed: {_num(math.degrees(err))}° > {math.degrees(CROSS_CHECK_TOL):g}°"
+        )
+    return failures
 
 
 def _num(x: float | None, nd: int = 4) -> str:

@@ -28,6 +28,8 @@ from origami_sim.app.job import (
     encode_video,
     in_output_folder,
     print_result,
+    run_with_progress,
+    simulation_failures,
     write_summary,
 )
 from origami_sim.errors import OrigamiError
@@ -117,28 +119,17 @@ def _run(
         frac = float(np.max(np.abs(data.qpos[qadr]) / np.abs(mech.drive.targets)))
         progress(frac, float(data.time))
 
-    try:
-        res = simulate_sheet(
+    res = run_with_progress(
+        lambda: simulate_sheet(
             mech, t_end=opt.fold_end, duration=opt.duration, phys=phys, on_sample=on_sample
-        )
-    except BaseException:
-        progress.interrupted()
-        raise
-    finally:
-        if recorder is not None:
-            recorder.close()
-    progress.done(res.stop_reason)
+        ),
+        progress,
+        recorder,
+    )
     summary = res.summary()
-    failures = []
-    if res.stop_reason == "diverged":
-        failures.append(f"the simulation diverged: {res.stop_detail}")
-    err = res.max_fold_angle_error
-    if not math.isfinite(err) or err > CROSS_CHECK_TOL:
-        failures.append(
-            f"cross-check failed: {_num(math.degrees(err))}° > {math.degrees(CROSS_CHECK_TOL):g}°"
-            if math.isfinite(err)
-            else "cross-check failed: no branch state to compare with"
-        )
+    failures = simulation_failures(
+        res.stop_reason, res.stop_detail, res.max_fold_angle_error, "branch"
+    )
     files, notes = _write_outputs(opt, mech, phys, res, recorder, folder.stage)
     encode, video_note, off, t0 = notes["encode"], notes["video"], notes["off"], notes["t0"]
     summary.update(
