@@ -66,7 +66,7 @@ from origami_sim.sim.stepping import (
     Ramp,
     Sample,
     StopReason,
-    run_fold,
+    fold_loop,
 )
 
 Array = NDArray[np.float64]
@@ -707,7 +707,7 @@ def simulate(
         if on_sample is not None:
             on_sample(model, data)
 
-    end, wall = run_fold(
+    end = fold_loop(
         model,
         data,
         probe.body_ids,
@@ -757,7 +757,7 @@ def simulate(
         max_loop_gap=float(loop.max()),
         max_branch_distance=float(branch),
         steps=step,
-        wall_s=wall,
+        wall_s=end.wall_s,
         sim_time=float(data.time),
         crease_names=crease_names,
         xml=spec.to_xml(),

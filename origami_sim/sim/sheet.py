@@ -45,7 +45,7 @@ from origami_sim.model.mjcf import (
 )
 from origami_sim.patterns import names
 from origami_sim.sim.lattice import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
-from origami_sim.sim.stepping import Ramp, Sample, StopReason, run_fold
+from origami_sim.sim.stepping import Ramp, Sample, StopReason, fold_loop
 
 Array = NDArray[np.float64]
 
@@ -508,7 +508,7 @@ def simulate_sheet(
         if on_sample is not None:
             on_sample(model, data)
 
-    end, wall = run_fold(
+    end = fold_loop(
         model,
         data,
         probe.body_ids,
@@ -538,7 +538,7 @@ def simulate_sheet(
         t_start=desc.home_t,
         t_target=t_end,
         steps=step,
-        wall_s=wall,
+        wall_s=end.wall_s,
         sim_time=float(data.time),
         fold_limit=phys.fold_limit,
         range_end=path.end_t,

@@ -160,42 +160,14 @@ class LoopEnd:
     steps: int
     contact_plates: tuple[int, int] | None = None
     contact_drive: Array | None = None
+    #: The loop's wall time [s], the start's record included.
+    wall_s: float = 0.0
 
     def contact_names(self, plate_names: Sequence[str]) -> tuple[str, str] | None:
         """The touching plates by name, for "contact"."""
         if self.contact_plates is None:
             return None
         return plate_names[self.contact_plates[0]], plate_names[self.contact_plates[1]]
-
-
-def run_fold(
-    model: mujoco.MjModel,
-    data: mujoco.MjData,
-    body_ids: NDArray[np.intp],
-    watch: Watch,
-    ramp: Ramp,
-    *,
-    fold_limit: float,
-    sample_dt: float,
-    record: Callable[[], None],
-    stop_on_contact: bool = True,
-) -> tuple[LoopEnd, float]:
-    """Record the start and run :func:`fold_loop`, sampling every ``sample_dt`` [s] of
-    simulated time: how it ended and the loop's wall time [s]."""
-    t0 = time.perf_counter()
-    record()
-    end = fold_loop(
-        model,
-        data,
-        body_ids,
-        watch,
-        ramp,
-        fold_limit=fold_limit,
-        sample_every=max(1, round(sample_dt / float(model.opt.timestep))),
-        record=record,
-        stop_on_contact=stop_on_contact,
-    )
-    return end, time.perf_counter() - t0
 
 
 def fold_loop(
@@ -206,21 +178,40 @@ def fold_loop(
     ramp: Ramp,
     *,
     fold_limit: float,
-    sample_every: int,
+    sample_dt: float,
     record: Callable[[], None],
     stop_on_contact: bool = True,
 ) -> LoopEnd:
-    """Step ``data`` along ``ramp`` until a stop reason (module docstring).
+    """Step ``data`` along ``ramp`` until a stop reason (module docstring), sampling every
+    ``sample_dt`` [s] of simulated time.
 
-    ``record()`` is called at every sample and at the stop (the caller stores what it needs:
-    poses, controls, frames); the loop reads samples itself through ``watch``.
+    ``record()`` is called at the start, at every sample and at the stop (the caller stores
+    what it needs: poses, controls, frames); the loop reads samples itself through ``watch``.
+    The end carries the loop's wall time.
 
     What runs at every step is kept to what must: the servo targets, ``mj_step`` and the
     contact count. The health check (MuJoCo's warnings, a non-finite state) and the drive's lag
     (the lock test: a lock must last LOCK_TIME, many samples) are read at each sample during
     the ramp, before a contact, and at every step after the ramp (the settle test ends the
     hold on the step it is met)."""
-    loop = _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record)
+    t0 = time.perf_counter()
+    record()
+    sample_every = max(1, round(sample_dt / float(model.opt.timestep)))
+    end = _run(model, data, _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record),
+               sample_every, stop_on_contact)  # fmt: skip
+    end.wall_s = time.perf_counter() - t0
+    return end
+
+
+def _run(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    loop: _FoldLoop,
+    sample_every: int,
+    stop_on_contact: bool,
+) -> LoopEnd:
+    """The loop itself: step, and stop on the first stop reason."""
+    ramp, record = loop.ramp, loop.record
     nsteps = math.ceil((ramp.ramp + ramp.settle) / loop.dt)
     max_steps = nsteps + math.ceil(SETTLE_MAX / loop.dt)
     step = 0
