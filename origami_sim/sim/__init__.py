@@ -15,9 +15,12 @@ def __getattr__(name: str) -> Any:
     if name.startswith("__"):
         raise AttributeError(name)
     import importlib
+    import importlib.util
 
     from origami_sim._moved import warn_moved
 
+    if importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        return importlib.import_module(f"{__name__}.{name}")  # a submodule not imported yet
     lattice = importlib.import_module("origami_sim.sim.lattice")
     if not hasattr(lattice, name):
         raise AttributeError(f"module 'origami_sim.sim' has no attribute {name!r}")
