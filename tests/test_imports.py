@@ -169,7 +169,7 @@ def test_old_module_paths_still_work_for_a_release() -> None:
         "from origami_sim._moved import MOVED\n"
         "import origami_sim.sim as sim_pkg\n"
         "assert 'origami_sim.sim.stepping' not in sys.modules\n"
-        "assert sim_pkg.stepping.__name__ == 'origami_sim.sim.stepping'  # a submodule, not a name\n"
+        "assert sim_pkg.stepping.__name__ == 'origami_sim.sim.stepping'  # a submodule\n"
         "loaded = {}\n"
         "for new in list(MOVED.values())[::2]:  # half of them loaded at the new path first\n"
         "    loaded[new] = importlib.import_module('origami_sim.' + new)\n"
