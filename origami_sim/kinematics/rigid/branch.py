@@ -140,6 +140,9 @@ def _orthant_walk(rs: RigidSheet, eps: float, pin: int, w: Array, iters: int = 3
 
 #: The second-order seed's closure to second order: |q| below this x max|t|².
 SECOND_ORDER_TOL = 1e-6
+#: ... tried up to this many first-order motions (SLSQP's dense steps cost the cube of it:
+#: the n = 20 lattice's 228 take 16 s).
+SECOND_ORDER_MAX_DIM = 300
 
 
 def _normal_terms(rs: RigidSheet) -> tuple[NDArray[np.intp], ...]:
@@ -184,7 +187,7 @@ def _second_order_seed(rs: RigidSheet, eps: float) -> Array | None:
     signed = rs.mv != 0
     N0 = null_space(rs, np.zeros(C))
     k = N0.shape[1]
-    if k == 0 or not signed.any():
+    if k == 0 or k > SECOND_ORDER_MAX_DIM or not signed.any():
         return None
     S = (rs.mv.astype(float)[:, None] * N0)[signed]  # rows: m_i·t_i as functions of a
     count = S.shape[0]
