@@ -21,7 +21,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
-from typing import TYPE_CHECKING, Any, TextIO, TypeVar
+from typing import TYPE_CHECKING, Any, Protocol, TextIO, TypeVar
 
 import numpy as np
 
@@ -504,7 +504,12 @@ def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:
         print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
 
 
-R = TypeVar("R")
+class _Stopped(Protocol):
+    @property
+    def stop_reason(self) -> str: ...
+
+
+R = TypeVar("R", bound=_Stopped)
 
 
 def run_with_progress(
@@ -520,7 +525,7 @@ def run_with_progress(
     finally:
         if recorder is not None:
             recorder.close()
-    progress.done(res.stop_reason)  # type: ignore[attr-defined]
+    progress.done(res.stop_reason)
     return res
 
 

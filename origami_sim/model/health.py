@@ -37,7 +37,7 @@ def route_mujoco_warnings() -> None:
 
 def first_warning(d: mujoco.MjData) -> str | None:
     """The first MuJoCo warning counted so far in ``d``, by name, or None."""
-    counts = d.warning.number  # every counter in one call (the fold loop asks at every step)
+    counts = d.warning.number  # every counter in one call (asked at every env step)
     if not counts.any():
         return None
     for i, name in WARNINGS:

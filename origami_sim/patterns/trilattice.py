@@ -22,12 +22,10 @@ tent choices leave the flat state at all is a result, not an assumption: see
 :func:`origami_sim.kinematics.lattice.branches.count_branches`.
 
 The lattice produces the generic triangulated description of
-:mod:`origami_sim.patterns.triangulated`
-(:class:`~origami_sim.patterns.triangulated.CreasePattern`,
-:class:`~origami_sim.patterns.triangulated.Mechanism`); a
-*folding pattern* here is the lattice's index p in [0, 2^(n-1)), not a crease pattern (those
-are :class:`~origami_sim.patterns.sheet.Sheet` or
-:class:`~origami_sim.patterns.triangulated.CreasePattern`).
+:mod:`origami_sim.patterns.triangulated` (:class:`~.triangulated.CreasePattern`,
+:class:`~.triangulated.Mechanism`); a *folding pattern* here is the lattice's index p in
+[0, 2^(n-1)), not a crease pattern (those are :class:`~.sheet.Sheet` or
+:class:`~.triangulated.CreasePattern`).
 """
 
 from __future__ import annotations

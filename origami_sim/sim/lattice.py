@@ -166,8 +166,7 @@ class SimResult:
     range_end: float = 0.0
     #: The largest shift of the gaps the cross-check used [rad] (within the measurement's own
     #: uncertainty; see origami_sim.kinematics.lattice.compare), and the largest error at the
-    #: measured gaps
-    #: themselves [rad].
+    #: measured gaps themselves [rad].
     max_gap_shift: float = 0.0
     max_error_at_measured_gaps: float = 0.0
     #: :func:`gravity_stiffness` at home (NaN without gravity): the hold is unstable >= 1.

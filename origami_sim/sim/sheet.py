@@ -218,8 +218,7 @@ class _SheetWatch:
         self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
         self.D = mech.drive.creases
         self._last: Array | None = home
-        self._last_drive: Array = home[self.D]
-        self._before: tuple[Array, Array] | None = None  # the reference before the last
+        self._before: Array | None = None  # the reference before the last
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
 
@@ -232,8 +231,8 @@ class _SheetWatch:
         ref = self.mech.reference(drive, self._guess(drive))
         if ref is None and self._last is not None:
             ref = self.mech.reference(drive)
-        self._before = None if ref is None or self._last is None else (self._last_drive, self._last)
-        self._last, self._last_drive = ref, drive
+        self._before = None if ref is None else self._last
+        self._last = ref
         out = np.full(len(fold), np.nan) if ref is None else ref
         self._cache = (key, out)
         return out
@@ -241,16 +240,16 @@ class _SheetWatch:
     def _guess(self, drive: Array) -> Array | None:
         """Newton's start at ``drive``: the secant through the last two references, projected
         onto the drive's step (samples are dense: one Newton step then closes the vertices,
-        against two or three from the last reference alone), else the last reference."""
-        if self._before is None or self._last is None:
-            return self._last
-        d0, r0 = self._before
-        step = self._last_drive - d0
+        against two or three from the last reference alone), else the last reference. (A
+        reference holds its driving creases at their measured values: its drive is ref[D].)"""
+        last, before = self._last, self._before
+        if before is None or last is None:
+            return last
+        step = last[self.D] - before[self.D]
         norm = float(step @ step)
         if norm <= 0.0:
-            return self._last
-        s = float((drive - self._last_drive) @ step) / norm
-        return self._last + s * (self._last - r0)
+            return last
+        return last + float((drive - last[self.D]) @ step) / norm * (last - before)
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
         # The loop samples right after the caller's record() of the same state: measure once.
@@ -368,7 +367,9 @@ class _SheetRecord:
         self.Rs: list[Array] = []
         self.tvecs: list[Array] = []
 
-    def add(self, time: float, s: Sample, ref: Array, ncon: int, param: float, pose: Any) -> None:
+    def add(
+        self, time: float, s: Sample, ref: Array, ncon: int, param: float, pose: tuple[Array, Array]
+    ) -> None:
         self.ts.append(time)
         self.folds.append(s.fold)
         self.refs.append(ref)

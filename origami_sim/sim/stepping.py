@@ -197,21 +197,15 @@ def fold_loop(
     t0 = time.perf_counter()
     record()
     sample_every = max(1, round(sample_dt / float(model.opt.timestep)))
-    end = _run(model, data, _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record),
-               sample_every, stop_on_contact)  # fmt: skip
+    loop = _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record)
+    end = _run(loop, sample_every, stop_on_contact)
     end.wall_s = time.perf_counter() - t0
     return end
 
 
-def _run(
-    model: mujoco.MjModel,
-    data: mujoco.MjData,
-    loop: _FoldLoop,
-    sample_every: int,
-    stop_on_contact: bool,
-) -> LoopEnd:
+def _run(loop: _FoldLoop, sample_every: int, stop_on_contact: bool) -> LoopEnd:
     """The loop itself: step, and stop on the first stop reason."""
-    ramp, record = loop.ramp, loop.record
+    model, data, ramp, record = loop.model, loop.data, loop.ramp, loop.record
     nsteps = math.ceil((ramp.ramp + ramp.settle) / loop.dt)
     max_steps = nsteps + math.ceil(SETTLE_MAX / loop.dt)
     step = 0

@@ -169,11 +169,11 @@ def _normal_terms(rs: RigidSheet) -> tuple[NDArray[np.intp], ...]:
     return out  # type: ignore[return-value]
 
 
-def _second_order_seed(rs: RigidSheet, eps: float) -> Array | None:
+def _second_order_seed(rs: RigidSheet) -> Array | None:
     """A start for the seed from the flat state's second-order analysis: a first-order motion
     t = N₀·a (N₀ the null space at flat) that keeps every vertex closed to second order (the
     normal rows q(t), :func:`_normal_terms`) and folds every assigned crease with its sign,
-    scaled to fold scale ε; None where there is none.
+    a direction (its scale is the caller's); None where there is none.
 
     The signs are linear in a: m_i·(N₀·a)_i >= SECOND_ORDER_MARGIN x their mean, with the
     mean fixed (Σ m_i·t_i = number of assigned creases), a polytope. A linear program finds a
@@ -228,7 +228,7 @@ def _second_order_seed(rs: RigidSheet, eps: float) -> Array | None:
         return None
     if not (np.sign(t[signed]) == rs.mv[signed]).all():
         return None
-    return t * (eps / float(np.exp(np.mean(np.log(np.abs(t[signed]))))))
+    return t
 
 
 def _seed_weights(rs: RigidSheet, eps: float) -> Array:
@@ -281,6 +281,15 @@ def _seed_system(
         return np.concatenate(res), J
 
     return rho_of, fun
+
+
+def _seed_variables(rs: RigidSheet, rho: Array, eps: float, like: Array) -> Array:
+    """The seed system's variables u (:func:`_seed_system`) of fold angles ``rho``: assigned
+    creases ρ = ε·m·exp(u), the others ρ = ε·u; the rest of ``like`` (the ray's scale) kept."""
+    u = like.copy()
+    signed = rs.mv != 0
+    u[: rs.n_creases] = np.where(signed, np.log(np.maximum(np.abs(rho), 1e-300) / eps), rho / eps)
+    return u
 
 
 def _known_fold(rs: RigidSheet) -> Array | None:
@@ -534,10 +543,7 @@ def find_branch(
     if start is not None and _signs_ok(rs, start, SEED_SPAN * eps):
         # A seed found before (without the ray): its magnitudes are a good start.
         scale = float(np.abs(start[pin])) if signed[pin] and start[pin] != 0 else 1.0
-        st = start * (eps / scale)
-        u0 = plain.copy()
-        u0[:C] = np.where(signed, np.log(np.maximum(np.abs(st), 1e-300) / eps), st / eps)
-        got = attempt(u0)
+        got = attempt(_seed_variables(rs, start * (eps / scale), eps, plain))
         if got is not None:
             return got
     got = attempt(plain, iters=60)
@@ -550,15 +556,10 @@ def find_branch(
         return Seed(descent.seed, closure_error(rs, descent.seed), descent.curve)
     # Then from the flat state's second-order analysis (one order of fold angles near flat).
     if ray is None and C <= DENSE_LIMIT:
-        guess = _second_order_seed(rs, eps)
+        guess = _second_order_seed(rs)
         if guess is not None:
             pin = int(np.argmax(np.abs(guess)))  # the scale on its largest crease
-            scaled = guess * (eps / abs(guess[pin]))
-            u0 = plain.copy()
-            u0[:C] = np.where(
-                signed, np.log(np.maximum(np.abs(scaled), 1e-300) / eps), scaled / eps
-            )
-            got = attempt(u0)
+            got = attempt(_seed_variables(rs, guess * (eps / abs(guess[pin])), eps, plain))
             if got is not None:
                 return got
     # Then, where dense linear algebra is affordable, the fastest crease of the first-order
