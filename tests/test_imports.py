@@ -26,6 +26,8 @@ FLOORS = {
 }  # fmt: skip
 #: The lattice's own modules: its producer and its references.
 LATTICE_PREFIXES = ("patterns.trilattice", "kinematics.lattice")
+#: The one generic kinematics module where producers' references plug in (mechanism_of).
+PLUG = "kinematics.mechanism"
 
 
 def _stage(module: str) -> str:
@@ -117,7 +119,7 @@ def _violations(deps: dict[str, set[str]], ext: dict[str, set[str]]) -> list[str
                 )
         if stage in ("kinematics", "patterns", "errors", "angles"):
             bad += [f"{name} imports {x}" for x in ext[name] & {"mujoco", "gymnasium"}]
-        if stage == "kinematics" and not _is_lattice(name):
+        if stage == "kinematics" and not _is_lattice(name) and name != PLUG:
             bad += [f"{name} imports the lattice's {d}" for d in ds if _is_lattice(d)]
     return sorted(bad)
 

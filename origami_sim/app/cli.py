@@ -159,10 +159,11 @@ def sheet_from_args(args: argparse.Namespace) -> Any:
 
 def sheet_mechanism(args: argparse.Namespace, sheet: Any, fold_limit: float) -> Any:
     """The SheetMechanism of ``sheet`` with the arguments' drive."""
-    from origami_sim.kinematics.folding import SheetMechanism, parse_drive_creases
+    from origami_sim.kinematics.folding import parse_drive_creases
+    from origami_sim.kinematics.mechanism import mechanism_of
 
     spec = parse_drive_creases(args.drive_crease) if args.drive_crease else None
-    return SheetMechanism.build(sheet, fold_limit=fold_limit, drive_creases=spec)
+    return mechanism_of(sheet, fold_limit=fold_limit, drive_creases=spec)
 
 
 def _analyze_sheet(args: argparse.Namespace, sheet: Any) -> int:
@@ -518,11 +519,11 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     if panels == "compliant":
         return _simulate_compliant(args, sheet, None)
     if panels == "auto":
-        from origami_sim.kinematics.folding import SheetMechanism
+        from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
         try:
-            SheetMechanism.build(sheet)
+            mechanism_of(sheet)
         except NotRigidlyFoldable as e:
             if not (args.quiet or args.json):
                 print(f"origami-sim: panels auto -> compliant ({e})", file=sys.stderr)

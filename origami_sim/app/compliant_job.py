@@ -223,6 +223,7 @@ def _outputs(
         "stop_detail": run.stop_detail,
         "contacts": int(run.contact[-1]),
         "contact_plates": None,
+        "reference": "quasi-static solver",
         "max_fold_angle_error_deg": math.degrees(worst),
         "max_fold_angle_error_per_crease_deg": dict(
             zip(

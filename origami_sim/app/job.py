@@ -402,12 +402,12 @@ def _write_files(
     """
     from origami_sim.outputs.export import (
         fold_document,
-        lattice_supports,
         plates_solids,
         write_angles_csv,
         write_fold,
     )
     from origami_sim.outputs.plot import fold_angles_figure
+    from origami_sim.patterns.trilattice import lattice_supports
 
     n, p = opt.n, opt.pattern
     meas = res.measured

@@ -60,12 +60,12 @@ class SheetJobOptions(PhysicalOptions):
 def run_sheet_job(opt: SheetJobOptions) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input (including
     a pattern that is not rigidly foldable with its assignment) before writing anything."""
-    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.mechanism import mechanism_of
 
     phys = opt.physical()
     if opt.duration is not None and not (math.isfinite(opt.duration) and opt.duration > 0):
         raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
-    mech = SheetMechanism.build(opt.sheet, phys.fold_limit, opt.drive_creases)
+    mech = mechanism_of(opt.sheet, phys.fold_limit, opt.drive_creases)
     out: list[Any] = []
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:

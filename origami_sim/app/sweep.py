@@ -272,11 +272,11 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     if panels not in ("rigid", "compliant", "auto"):
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
     if panels == "auto":
-        from origami_sim.kinematics.folding import SheetMechanism
+        from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
         try:
-            SheetMechanism.build(sheet)
+            mechanism_of(sheet)
             panels = "rigid"
         except NotRigidlyFoldable:
             panels = "compliant"

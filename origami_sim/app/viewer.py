@@ -591,10 +591,10 @@ class SheetViewer(_PlaybackControls):
             raise OrigamiError(
                 "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
             ) from None
-        from origami_sim.kinematics.folding import SheetMechanism
+        from origami_sim.kinematics.mechanism import mechanism_of
 
         self.sheet = sheet
-        self.mech = SheetMechanism.build(sheet, DEFAULT_FOLD_LIMIT, drive_creases)
+        self.mech = mechanism_of(sheet, DEFAULT_FOLD_LIMIT, drive_creases)
         rs = self.mech.rigid
         X = rs.vertices3
         lengths = np.linalg.norm(X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]], axis=1)

@@ -34,7 +34,7 @@ from origami_sim.envs.base import (
 from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
-from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model import health
 from origami_sim.model.description import from_sheet
 from origami_sim.model.mjcf import Physical, compile_model
@@ -153,7 +153,7 @@ class OrigamiSheetFoldEnv(
         assert self.sheet is not None
         phys = (physical or Physical()).resolve(len(self.sheet.plates()))
         self.phys = phys
-        self.mech = SheetMechanism.build(self.sheet, phys.fold_limit, drive_creases)
+        self.mech = mechanism_of(self.sheet, phys.fold_limit, drive_creases)
         self.desc = from_sheet(self.mech)
         self.spec, self.model, self.layout = compile_model(self.desc, phys)
         self.data = mujoco.MjData(self.model)

@@ -15,6 +15,7 @@ Pure NumPy/SciPy (no mujoco).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,6 +25,7 @@ from numpy.typing import NDArray
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid as kin
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
+from origami_sim.kinematics.reference import FoldReference, PathReference
 from origami_sim.patterns.sheet import Sheet
 
 Array = NDArray[np.float64]
@@ -64,6 +66,8 @@ class SheetMechanism:
         drive: driving creases and targets.
         path: the followed branch (fold parameter t, fold angles).
         fold_limit: the plates' crease limit [rad].
+        independent: the producer's own reference (the lattice's closed form), made for a
+            run from the rigid model; None: runs are checked against the path follower.
     """
 
     sheet: Sheet
@@ -72,6 +76,7 @@ class SheetMechanism:
     drive: kin.SheetDrive
     path: kin.SheetPath
     fold_limit: float
+    independent: Callable[[kin.RigidSheet], FoldReference] | None = field(default=None, repr=False)
     _dof: dict[str, int | None] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -80,10 +85,36 @@ class SheetMechanism:
         sheet: Sheet,
         fold_limit: float = DEFAULT_FOLD_LIMIT,
         drive_creases: dict[str, float] | None = None,
+        *,
+        start: Array | None = None,
+        independent: Callable[[kin.RigidSheet], FoldReference] | None = None,
     ) -> SheetMechanism:
-        """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError)."""
+        """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError).
+
+        ``start``: (C,) a state near flat that the producer hands the branch search (its
+        magnitudes and signs; the lattice's own), tried first. ``independent``: the
+        producer's reference (:attr:`independent`)."""
+        mech = cls._build(sheet, fold_limit, drive_creases, start)
+        mech.independent = independent
+        return mech
+
+    def make_reference(self, home: Array | None = None) -> FoldReference:
+        """A fresh reference for one run: the producer's own where it has one, else the path
+        follower (its first solve starting from ``home``, (C,) [rad])."""
+        if self.independent is not None:
+            return self.independent(self.rigid)
+        return PathReference(self, home)
+
+    @classmethod
+    def _build(
+        cls,
+        sheet: Sheet,
+        fold_limit: float,
+        drive_creases: dict[str, float] | None,
+        start: Array | None,
+    ) -> SheetMechanism:
         rs = kin.rigid_sheet(sheet)
-        seed = kin.find_branch(rs)
+        seed = kin.find_branch(rs, start=start)
         # A seed reached from the file's folded state along a curve (no straight drive keeps
         # every sign there) is driven back along that curve to the file's state.
         curved = kin.curve_drive(rs, seed) if drive_creases is None else None

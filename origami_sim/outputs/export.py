@@ -34,6 +34,7 @@ from origami_sim import __version__
 from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.kinematics.solids import bevelled_edges, plate_solid
 from origami_sim.patterns.triangulated import CreasePattern
+from origami_sim.patterns.trilattice import lattice_supports as lattice_supports  # moved there
 
 Array = NDArray[np.float64]
 
@@ -187,13 +188,6 @@ def fold_document(
     if held_face is not None:
         doc["origami_sim:held_face"] = held_face
     return doc, off
-
-
-def lattice_supports(n: int) -> dict[str, Any]:
-    """How the n² lattice is held, as :func:`fold_document` writes it: the bottom plates stay
-    in the base plane, free to turn about the pivots (``base_faces``), and the middle one (left
-    of the middle for even n) is the plate welded to the world (``held_face``)."""
-    return {"base_faces": tuple(range(n)), "held_face": n // 2 if n % 2 else n // 2 - 1}
 
 
 def lattice_fold_document(n: int, pattern: int, thetas: Array) -> dict[str, Any]:

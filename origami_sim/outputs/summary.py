@@ -21,7 +21,7 @@ KEYS: tuple[str, ...] = (
     "fold_start", "fold_target", "fold_end", "fold_reached",
     "contact_theta_deg", "contact_plates", "contacts", "lock_deg", "interference_deg",
     "crease_limit_deg", "range_end_deg", "range_end_fold", "range_end_reason",
-    "fold_limit_deg", "max_fold_angle_deg",
+    "fold_limit_deg", "max_fold_angle_deg", "reference",
     "max_fold_angle_error_deg", "max_fold_angle_error_per_crease_deg",
     "max_fold_angle_error_at_measured_gaps_deg", "max_branch_distance_deg", "max_gap_shift_rad",
     "cross_check_tol_deg", "cross_check_passed",

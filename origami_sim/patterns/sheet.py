@@ -45,6 +45,20 @@ PLANAR_TOL = 1e-3
 COINCIDENT_TOL = 1e-9
 
 
+@dataclass(frozen=True)
+class PatternSource:
+    """Who produced a sheet, carrying the producer's own data (a producer subclasses it: the
+    n² lattice's :class:`~origami_sim.patterns.trilattice.LatticeSource` holds its size and
+    pattern index). Everything downstream sees a :class:`Sheet`; only a producer's own
+    references (the lattice's closed form) read this.
+
+    Attributes:
+        kind: the producer ("lattice", ...).
+    """
+
+    kind: str
+
+
 @dataclass(frozen=True, eq=False)
 class Sheet:
     """A flat crease pattern of polygonal faces.
@@ -62,6 +76,8 @@ class Sheet:
             it and see a free sheet).
         held_face: the face welded to the world (FOLD ``origami_sim:held_face``), or None
             (the one nearest the sheet's centre; a base face where there are any).
+        source: the producer and its own data, where one made the sheet in memory (None for
+            files; FOLD does not carry it).
     """
 
     vertices: Array
@@ -73,6 +89,7 @@ class Sheet:
     title: str = ""
     base_faces: tuple[int, ...] = ()
     held_face: int | None = None
+    source: PatternSource | None = None
 
     @property
     def creases(self) -> NDArray[np.intp]:
@@ -113,6 +130,8 @@ class Sheet:
             "edges_assignment": list(self.assignment),
             "faces_vertices": [list(f) for f in self.faces],
         }
+        if self.edge_names != tuple(f"e{i}" for i in range(len(self.edges))):
+            doc["origami_sim:edges_name"] = list(self.edge_names)  # read_fold reads them back
         if self.base_faces:
             doc["origami_sim:base_faces"] = list(self.base_faces)
         if self.held_face is not None:

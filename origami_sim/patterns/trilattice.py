@@ -21,7 +21,12 @@ diagonals of rhombus row r, in the FOLD sign convention seen from +z (valley > 0
 tent choices leave the flat state at all is a result, not an assumption: see
 :func:`origami_sim.kinematics.lattice.branches.count_branches`.
 
-The lattice produces the generic triangulated description of
+The lattice produces a :class:`~.sheet.Sheet` in memory (:func:`lattice_sheet`), the crease
+pattern type that FOLD files, SVG drawings and the generators give everything downstream: its
+creases first, in the closed form's order and with its names, then the boundary; the M/V
+assignment of the pattern; the bottom plates as base faces; and a :class:`LatticeSource`
+(size and pattern index) for the lattice's own references. It also produces the generic
+triangulated description of
 :mod:`origami_sim.patterns.triangulated` (:class:`~.triangulated.CreasePattern`,
 :class:`~.triangulated.Mechanism`); a *folding pattern* here is the lattice's index p in
 [0, 2^(n-1)), not a crease pattern (those are :class:`~.sheet.Sheet` or
@@ -32,14 +37,16 @@ from __future__ import annotations
 
 import math
 import numbers
+from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.patterns import names
+from origami_sim.patterns.sheet import PatternSource, Sheet
 from origami_sim.patterns.triangulated import AngleDrive, CreasePattern, LinearCondition
 
 #: Largest lattice size the package supports (400 plates).
@@ -275,6 +282,62 @@ class Lattice:
             p, a, b = self.node(0, k), self.node(1, k - 1), self.node(1, k)
             out.append(AngleDrive(p, a, b, f"gap_{vn[p]}"))
         return tuple(out)
+
+
+@dataclass(frozen=True)
+class LatticeSource(PatternSource):
+    """The producer's data of a lattice sheet: its size and folding pattern index (its pivots,
+    tents and closed form follow from them: :func:`lattice`, :mod:`origami_sim.kinematics.lattice`).
+    """
+
+    kind: str = "lattice"
+    n: int = 0
+    pattern: int = 0
+
+
+class Supports(TypedDict):
+    """Plates held in the base plane and the one welded to the world (face indices)."""
+
+    base_faces: tuple[int, ...]
+    held_face: int
+
+
+def lattice_supports(n: int) -> Supports:
+    """How the n² lattice is held: the bottom plates stay in the base plane, free to turn about
+    the pivots (``base_faces``), and the middle one (left of the middle for even n) is the
+    plate welded to the world (``held_face``)."""
+    return {"base_faces": tuple(range(n)), "held_face": n // 2 if n % 2 else n // 2 - 1}
+
+
+def lattice_sheet(n: int, pattern: int = 0) -> Sheet:
+    """The n² lattice's folding pattern ``pattern`` as a :class:`~.sheet.Sheet` (no file).
+
+    Edges: the creases in :attr:`Lattice.crease_pattern`'s order (so a generic model's crease
+    i is the closed form's crease i), named as there ("J-G"), then the boundary edges; the
+    assignment is :meth:`Lattice.mv_assignment`, no target fold angles (the branch is the
+    assignment's); faces the plates (counter-clockwise); the bottom plates are base faces and
+    :func:`lattice_supports`' plate is held.
+    """
+    lat = lattice(n)
+    pattern = check_pattern(lat.n, pattern)
+    cp = lat.crease_pattern
+    vn = lat.vertex_names
+    creases = cp.creases
+    inner = {frozenset(e) for e in creases.tolist()}
+    boundary = [e for e in cp.edges.tolist() if frozenset(e) not in inner]
+    edges = np.array([*creases.tolist(), *boundary], dtype=np.intp).reshape(-1, 2)
+    mv = lat.mv_assignment(pattern)
+    return Sheet(
+        vertices=lat.flat[:, :2].copy(),
+        edges=edges,
+        assignment=tuple("V" if m > 0 else "M" for m in mv) + ("B",) * len(boundary),
+        fold_angle=np.full(len(edges), np.nan),
+        faces=tuple(tuple(int(v) for v in f) for f in cp.faces.tolist()),
+        edge_names=cp.crease_names + tuple(names.crease_name(vn[a], vn[b]) for a, b in boundary),
+        title=f"{lat.n * lat.n}-plate lattice, pattern {pattern}",
+        source=LatticeSource(n=lat.n, pattern=pattern),
+        **lattice_supports(lat.n),
+    )
 
 
 _CACHE: dict[int, Lattice] = {}

@@ -191,6 +191,7 @@ class SimResult:
             "stop_detail": self.stop_detail,
             "contact_theta_deg": None if self.contact_theta is None else deg(self.contact_theta),
             "contact_plates": None if self.contact_plates is None else list(self.contact_plates),
+            "reference": "closed form",
             "max_fold_angle_error_deg": _finite_or_none(deg(self.max_fold_angle_error)),
             "max_fold_angle_error_per_crease_deg": {
                 c: _finite_or_none(deg(float(e)))

@@ -7,9 +7,11 @@ the pattern's assignment), moves the driving creases' servo targets along the dr
 measures from the plate bodies' poses alone: every crease's fold angle (tree hinges and
 loop-closing creases alike, from the two plates' normals about the crease), the loop gap
 (the largest distance between two plates' copies of one vertex) and plates that share only a
-vertex intersecting. The kinematic reference at each sample is the branch state with the
-driving creases at their *measured* angles (:meth:`SheetMechanism.reference`: Newton on the
-vertex closure conditions), so the error is the physics' own, not the servo's lag.
+vertex intersecting. The kinematic reference at each sample is the branch state at the drive the
+measurement reached (:meth:`SheetMechanism.make_reference`, a
+:class:`~origami_sim.kinematics.reference.FoldReference`: the path follower with the driving
+creases at their *measured* angles, or a producer's own, the n² lattice's closed form at the
+measured pivot gaps), so the error is the physics' own, not the servo's lag.
 
 Stop reasons are the lattice's (:data:`origami_sim.sim.lattice.STOP_REASONS`): "target", "contact",
 "lock" (the drive stalls, or the branch has no state at the measured drive), "unsettled" (the
@@ -119,8 +121,8 @@ class SheetSimResult:
     Attributes:
         time: (k,) sample times [s].
         fold: (k, C) measured fold angles [rad].
-        reference: (k, C) the branch's fold angles at the measured driving creases [rad]
-            (NaN where the branch has no state there).
+        reference: (k, C) the branch's fold angles at the measured drive [rad] (NaN where the
+            branch has no state there), from the reference named ``reference_label``.
         loop_gap: (k,) [plate sides].
         ncontact: (k,) contacts.
         fold_param: (k,) the drive's fold parameter commanded.
@@ -153,6 +155,8 @@ class SheetSimResult:
     poses_t: Array = field(repr=False, default_factory=lambda: np.zeros((0, 0, 3)))
     #: :func:`sheet_gravity_stiffness` at home (NaN without gravity): unstable >= 1.
     gravity_stiffness: float = float("nan")
+    #: What ``reference`` is ("path follower", "closed form").
+    reference_label: str = "path follower"
 
     @property
     def error(self) -> Array:
@@ -189,6 +193,7 @@ class SheetSimResult:
             "stop_reason": self.stop_reason,
             "stop_detail": self.stop_detail,
             "contact_plates": None if self.contact_plates is None else list(self.contact_plates),
+            "reference": self.reference_label,
             "max_fold_angle_error_deg": fin(deg(self.max_fold_angle_error)),
             "max_fold_angle_error_per_crease_deg": {
                 c: fin(deg(float(e)))
@@ -209,47 +214,28 @@ class SheetSimResult:
 
 class _SheetWatch:
     """A crease pattern for the fold loop: samples from body poses (the drive = the driving
-    creases' fold angles), vertex-pair intersections, and the branch check against the path
-    follower at the measured driving creases (each solve starts from the last one)."""
+    creases' fold angles), vertex-pair intersections, and the branch check against the
+    mechanism's reference (:meth:`SheetMechanism.make_reference`: the producer's own, the
+    lattice's closed form, else the path follower at the measured driving creases)."""
 
     def __init__(self, mech: SheetMechanism, probe: SheetProbe, home: Array) -> None:
         self.mech, self.probe = mech, probe
+        self.ref = mech.make_reference(home)
         self.crease_names = mech.names
         self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
         self.D = mech.drive.creases
-        self._last: Array | None = home
-        self._before: Array | None = None  # the reference before the last
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
 
     def reference(self, fold: Array) -> Array:
-        """(C,) the branch's fold angles at the driving creases of ``fold`` (NaN: none)."""
-        key = fold[self.D].tobytes()
+        """(C,) the reference's fold angles at the drive ``fold`` reached (NaN: none)."""
+        key = fold.tobytes()
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
-        drive = fold[self.D]
-        ref = self.mech.reference(drive, self._guess(drive))
-        if ref is None and self._last is not None:
-            ref = self.mech.reference(drive)
-        self._before = None if ref is None else self._last
-        self._last = ref
+        ref = self.ref.at(fold)
         out = np.full(len(fold), np.nan) if ref is None else ref
         self._cache = (key, out)
         return out
-
-    def _guess(self, drive: Array) -> Array | None:
-        """Newton's start at ``drive``: the secant through the last two references, projected
-        onto the drive's step (samples are dense: one Newton step then closes the vertices,
-        against two or three from the last reference alone), else the last reference. (A
-        reference holds its driving creases at their measured values: its drive is ref[D].)"""
-        last, before = self._last, self._before
-        if before is None or last is None:
-            return last
-        step = last[self.D] - before[self.D]
-        norm = float(step @ step)
-        if norm <= 0.0:
-            return last
-        return last + float((drive - last[self.D]) @ step) / norm * (last - before)
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
         # The loop samples right after the caller's record() of the same state: measure once.
@@ -270,6 +256,10 @@ class _SheetWatch:
         if not np.isfinite(ref).all():
             return "lock", "the drive passed the end of the branch"
         dist = max_angle_dist(s.fold, ref)
+        if dist > BRANCH_TOL:
+            # Far at the measured drive: is it off the branch, or is the drive's reading
+            # ill conditioned here (the reference's own distance, which may refit the drive)?
+            dist = self.ref.distance(s.fold)
         if dist > BRANCH_TOL:
             return "left_branch", (
                 f"the sheet left its branch at {self.where(s)} (fold angles "
@@ -550,4 +540,5 @@ def simulate_sheet(
         poses_R=np.array(rec.Rs),
         poses_t=np.array(rec.tvecs),
         gravity_stiffness=stiff,
+        reference_label=watch.ref.label,
     )

@@ -541,6 +541,9 @@ def find_branch(
     plain = np.zeros(n_u)
     plain[:C] = np.where(signed, 0.0, 1.0)
     if start is not None and _signs_ok(rs, start, SEED_SPAN * eps):
+        err = closure_error(rs, start)
+        if ray is None and err < CLOSE_TOL:
+            return Seed(np.array(start, dtype=float), err)  # a state of the branch already
         # A seed found before (without the ray): its magnitudes are a good start.
         scale = float(np.abs(start[pin])) if signed[pin] and start[pin] != 0 else 1.0
         got = attempt(_seed_variables(rs, start * (eps / scale), eps, plain))

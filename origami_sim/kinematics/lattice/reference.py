@@ -1,0 +1,93 @@
+"""The n² lattice in the one pipeline: its closed form as a reference for the generic
+kinematics and simulation, and its own near-flat state as the generic branch search's start.
+
+The lattice's sheet (:func:`origami_sim.patterns.trilattice.lattice_sheet`) lists its creases
+in the closed form's order, so fold-angle vectors pass between the generic model and the
+closed form unchanged. The closed form is driven by the pivot gaps; at a measured state they
+are read from the vertex positions that the measured fold angles place (the plates' tree:
+its loop gap is the measurement's own), and the closed form is evaluated there (free drive):
+a reference independent of the path follower, which drives the generic model by creases.
+
+Pure NumPy (no mujoco).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid
+from origami_sim.kinematics.geometry import fold_angles
+from origami_sim.kinematics.lattice.branches import near_flat_state
+from origami_sim.kinematics.lattice.compare import distance_to_branch
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.patterns.sheet import Sheet
+from origami_sim.patterns.trilattice import LatticeSource, lattice
+
+Array = NDArray[np.float64]
+
+#: The drive of the start handed to the branch search: θ = π/3 - NEAR_FLAT [rad] (fold
+#: angles ~√NEAR_FLAT, the search's own scale).
+NEAR_FLAT = 1e-4
+
+
+def lattice_source(sheet: Sheet) -> LatticeSource | None:
+    """The sheet's lattice producer data, if the lattice made it."""
+    src = sheet.source
+    return src if isinstance(src, LatticeSource) else None
+
+
+def _source(sheet: Sheet) -> LatticeSource:
+    src = lattice_source(sheet)
+    if src is None:
+        raise OrigamiError(f"{sheet.title or 'the sheet'} is not an n² lattice's sheet")
+    return src
+
+
+def near_flat_fold(sheet: Sheet) -> Array:
+    """(C,) the lattice's own state near flat, θ = π/3 - NEAR_FLAT on the symmetric drive, as
+    fold angles in the sheet's crease order [rad]: the closed form's, else (where its
+    construction fails so near flat) the first-order state (:func:`near_flat_state`). The
+    start the producer hands the generic branch search, which from the assignment alone
+    does not find the n = 20 lattice's branches (their sliver near flat is too thin)."""
+    src = _source(sheet)
+    st = forward(src.n, src.pattern, np.array([math.pi / 3 - NEAR_FLAT]))
+    if st.exists[0]:
+        return np.asarray(st.fold[0])
+    X = near_flat_state(src.n, src.pattern, NEAR_FLAT)
+    return np.asarray(fold_angles(lattice(src.n).crease_pattern, X))
+
+
+class ClosedFormReference:
+    """The lattice's closed form behind :class:`~origami_sim.kinematics.reference.FoldReference`:
+    fold angles at the measured pivot gaps (free drive), and the distance to the branch after
+    fitting the gaps (:func:`~origami_sim.kinematics.lattice.compare.distance_to_branch`)."""
+
+    label = "closed form"
+
+    def __init__(self, rs: rigid.RigidSheet) -> None:
+        src = _source(rs.sheet)
+        self.n, self.pattern, self.rs = src.n, src.pattern, rs
+        lat = lattice(src.n)
+        self._pab = np.array([(d.apex, d.a, d.b) for d in lat.drives()], dtype=np.intp)
+        if rs.names != lat.crease_pattern.crease_names:
+            raise OrigamiError("the lattice sheet's creases are not in the closed form's order")
+
+    def gaps(self, fold: Array) -> Array:
+        """(P,) the pivot gaps [rad] of the state that ``fold`` (C,) places."""
+        X = rigid.positions(self.rs, np.asarray(fold, dtype=float))
+        p, a, b = self._pab.T
+        u, v = X[a] - X[p], X[b] - X[p]
+        cos = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        return np.asarray(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+    def at(self, fold: Array) -> Array | None:
+        st = forward(self.n, self.pattern, self.gaps(fold)[None, :], "free")
+        return np.asarray(st.fold[0]) if st.exists[0] else None
+
+    def distance(self, fold: Array) -> float:
+        return float(distance_to_branch(self.n, self.pattern, self.gaps(fold), fold))
+

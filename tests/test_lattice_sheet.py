@@ -1,0 +1,160 @@
+"""The n² lattice as one crease pattern among others: its Sheet made in memory, the generic
+kinematics and simulation on it, and its closed form as their independent reference."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from origami_sim.angles import max_angle_dist
+from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid
+from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.reference import ClosedFormReference, near_flat_fold
+from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.kinematics.reference import PathReference
+from origami_sim.patterns.generators import miura
+from origami_sim.patterns.sheet import read_fold
+from origami_sim.patterns.trilattice import LatticeSource, lattice, lattice_sheet, pattern_count
+
+#: The generic path follower and the closed form are two solutions of one set of conditions:
+#: they agree to their Newton tolerances (measured: <= 1.6e-9 rad up to n = 10 at every path
+#: point, 2e-9 at n = 20).
+AGREE = 1e-8
+
+
+@pytest.mark.parametrize(("n", "pattern"), [(2, 1), (3, 0), (3, 1), (5, 11)])
+def test_the_lattice_sheet_is_the_lattice(n: int, pattern: int) -> None:
+    """Creases first, in the closed form's order and with its names; the pattern's M/V; the
+    bottom plates as base faces and one of them held; its producer's data; and the closed
+    form's states close the generic vertex conditions with the same signs."""
+    sheet = lattice_sheet(n, pattern)
+    lat = lattice(n)
+    cp = lat.crease_pattern
+    rs = rigid.rigid_sheet(sheet)
+    assert rs.names == cp.crease_names
+    assert rs.n_plates == n * n and len(sheet.faces) == n * n
+    assert (rs.mv == lat.mv_assignment(pattern)).all()
+    assert sheet.base_faces == tuple(range(n)) and sheet.held_face in sheet.base_faces
+    assert sheet.source == LatticeSource(n=n, pattern=pattern)
+    assert np.isnan(sheet.fold_angle).all()  # the branch is the assignment's, no targets
+    st = forward(n, pattern, np.radians([55.0, 40.0]))
+    for fold in st.fold:
+        assert rigid.closure_error(rs, fold) < 1e-12
+        assert (np.sign(fold) == rs.mv).all()
+
+
+def test_the_lattice_sheet_equals_its_fold_export_read_back(tmp_path: Path) -> None:
+    """The in-memory sheet and the lattice's FOLD export (what `simulate --plates` writes)
+    read back as a generic file: the same vertices, edges, assignments, faces and supports."""
+    from origami_sim.outputs.export import lattice_fold_document, write_fold
+
+    n, pattern = 4, 5
+    f = tmp_path / "lattice.fold"
+    write_fold(f, lattice_fold_document(n, pattern, np.radians([58.0])))
+    back = read_fold(f)
+    sheet = lattice_sheet(n, pattern)
+    assert np.allclose(back.vertices, sheet.vertices, atol=1e-12)
+    key = {frozenset(e): a for e, a in zip(sheet.edges.tolist(), sheet.assignment, strict=True)}
+    got = {frozenset(e): a for e, a in zip(back.edges.tolist(), back.assignment, strict=True)}
+    assert got == key
+    assert {frozenset(f) for f in back.faces} == {frozenset(f) for f in sheet.faces}
+    assert back.base_faces == sheet.base_faces and back.held_face == sheet.held_face
+    # And the sheet's own FOLD (no frames) reads back to itself; FOLD does not carry the
+    # producer, so a file is a plain crease pattern again.
+    g = tmp_path / "sheet.fold"
+    g.write_text(json.dumps(sheet.to_fold()))
+    again = read_fold(g)
+    assert again.assignment == sheet.assignment and again.edge_names == sheet.edge_names
+    assert again.source is None
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5, 6])
+def test_the_generic_follower_equals_the_closed_form_on_every_pattern(n: int) -> None:
+    """Every folding pattern of n = 2..6 (31) through the generic kinematics (branch search
+    from the producer's start, the default drive, the path follower to the range end), and
+    at every point of its path the closed form at that point's own pivot gaps: the same
+    fold angles for every crease."""
+    for pattern in range(pattern_count(n)):
+        mech = mechanism_of(lattice_sheet(n, pattern))
+        ref = mech.make_reference()
+        assert isinstance(ref, ClosedFormReference)
+        assert len(mech.path.t) > 10
+        worst = 0.0
+        for fold in mech.path.fold:
+            at = ref.at(fold)
+            assert at is not None, (n, pattern)
+            worst = max(worst, max_angle_dist(fold, at))
+        assert worst < AGREE, (n, pattern, worst)
+        # Where a crease crosses flat along the lattice's motion (n = 5 patterns 4, 7, 8, 11)
+        # the assignment's branch ends there: the closed form has it flat too.
+        end = mech.path.end_reason
+        assert end in ("crease_limit", "contact", "lock", "self_intersection", "crease_flat")
+        if end == "crease_flat":
+            at = ref.at(mech.path.fold[-1])
+            assert at is not None and np.abs(at).min() < 1e-6
+
+
+@pytest.mark.parametrize(("n", "pattern"), [(15, 2916), (20, 441991)])
+def test_large_lattices_find_their_branch_from_the_producers_start(n: int, pattern: int) -> None:
+    """The n = 20 lattice's pattern 441991 has no seed the branch search finds from its
+    assignment alone (66 s, refused: its branch leaves flat in a sliver); with the state
+    its producer hands the search (the closed form 0.006° from flat) it is found at once,
+    and the generic path follows the closed form at every point to where a crease first
+    returns to flat (0.3° from flat at n = 20)."""
+    sheet = lattice_sheet(n, pattern)
+    mech = mechanism_of(sheet)
+    start = near_flat_fold(sheet)
+    assert max_angle_dist(mech.seed.fold, start) == 0.0  # the start was a state: kept
+    ref = mech.make_reference()
+    worst = max(max_angle_dist(x, at) for x in mech.path.fold if (at := ref.at(x)) is not None)
+    assert worst < AGREE
+    assert mech.path.end_reason == "crease_flat"
+    assert math.degrees(ref.gaps(mech.path.fold[-1]).mean()) < 59.8
+
+
+def test_the_closed_form_reference_sees_a_state_off_the_branch() -> None:
+    """Its distance is the closed form's after refitting the gaps: a state on the branch is
+    within the agreement, one crease moved by 3° is 3° off, whatever the gaps say."""
+    mech = mechanism_of(lattice_sheet(3, 1))
+    ref = mech.make_reference()
+    fold = mech.path.fold[len(mech.path.t) // 2]
+    assert ref.distance(fold) < AGREE
+    bent = fold.copy()
+    bent[4] += math.radians(3.0)
+    assert ref.distance(bent) > math.radians(1.0)
+
+
+def test_other_sheets_keep_the_path_follower_as_their_reference() -> None:
+    mech = mechanism_of(miura(2, 2))
+    assert mech.independent is None
+    assert isinstance(mech.make_reference(), PathReference)
+    with pytest.raises(OrigamiError, match="not an n² lattice"):
+        ClosedFormReference(mech.rigid)
+    # Built without its producer's plug, the lattice's sheet is checked by the path follower.
+    plain = SheetMechanism.build(lattice_sheet(3, 0))
+    assert isinstance(plain.make_reference(), PathReference)
+
+
+def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_form() -> None:
+    """A third route: the lattice's sheet in the generic MuJoCo model (bases on carriers,
+    driven by creases) folds to the crease limit where the lattice's own model does (θ =
+    26.0°, the kinematics' 25.99°), and every crease stays within the cross-check's 0.1° of
+    the closed form at the pivot gaps it reached (measured 1.2e-4°)."""
+    from origami_sim.model.mjcf import Physical
+    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.sim.sheet import simulate_sheet
+
+    phys = Physical(gravity=False)
+    mech = mechanism_of(lattice_sheet(3, 0), fold_limit=phys.resolve(9).fold_limit)
+    res = simulate_sheet(mech, phys=phys)
+    assert res.reference_label == "closed form" and res.summary()["reference"] == "closed form"
+    assert res.stop_reason == "crease_limit"
+    assert res.max_fold_angle_error < CROSS_CHECK_TOL
+    theta = math.degrees(float(ClosedFormReference(mech.rigid).gaps(res.fold[-1]).mean()))
+    assert theta == pytest.approx(26.0, abs=0.05)
