@@ -133,3 +133,23 @@ def test_every_run_writes_one_summary_schema(
     lat = json.loads((tmp_path / "lattice" / "summary.json").read_text())
     assert lat["panels"] == "rigid" and lat["fold_start"] is None and lat["n"] == 2
     assert lat["label"] == "4-plate lattice, pattern 0"
+
+
+def test_the_lattice_folds_with_compliant_panels(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--plates N --panels compliant`: the lattice's sheet in the compliant pipeline (its
+    creases' names, its label); a rigidly foldable pattern strains next to nothing and agrees
+    with the quasi-static reference; the rigid lattice's options are refused by name."""
+    code = main(
+        ["simulate", "--plates", "9", "--pattern", "1", "--panels", "compliant", *FAST,
+         "--out", str(tmp_path / "c")]
+    )  # fmt: skip
+    s = _summary(capsys)
+    assert code == 0, s["failures"]
+    assert s["label"] == "9-plate lattice, pattern 1" and s["panels"] == "compliant"
+    assert "J-G" in s["max_fold_angle_error_per_crease_deg"]
+    assert s["max_fold_angle_error_deg"] < 0.1 and s["max_strain"] < 1e-5
+    assert s["reference"] == "quasi-static solver"
+    assert main(["simulate", "--plates", "9", "--panels", "compliant", "--theta-end", "40"]) == 2
+    assert "--theta-end are the rigid lattice's" in capsys.readouterr().err

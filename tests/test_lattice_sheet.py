@@ -13,11 +13,10 @@ import pytest
 from origami_sim.angles import max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
-from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.folding import PathReference, SheetMechanism
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.reference import ClosedFormReference, near_flat_fold
 from origami_sim.kinematics.mechanism import mechanism_of
-from origami_sim.kinematics.reference import PathReference
 from origami_sim.patterns.generators import miura
 from origami_sim.patterns.sheet import read_fold
 from origami_sim.patterns.trilattice import LatticeSource, lattice, lattice_sheet, pattern_count

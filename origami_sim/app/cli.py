@@ -464,6 +464,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if sheet is not None:
         return _simulate_sheet(args, sheet)
     n = n_from_plates(args.plates, min_n=2)
+    panels = getattr(args, "panels", "rigid")
+    if panels == "compliant":
+        # The lattice is one crease pattern among others: its sheet, with panels that bend.
+        from origami_sim.patterns.trilattice import lattice_sheet
+
+        sheet = lattice_sheet(n, check_pattern(n, args.pattern))
+        return _simulate_compliant(args, sheet, True, f"{n * n}-p{args.pattern}")
+    if panels == "auto" and not (args.quiet or args.json):
+        print(
+            "origami-sim: panels auto -> rigid (every lattice pattern folds rigidly)",
+            file=sys.stderr,
+        )
     theta_end = None
     if args.theta_end is not None:
         vals = _degrees_list(args.theta_end, "--theta-end")
@@ -553,7 +565,9 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     return code
 
 
-def _simulate_compliant(args: argparse.Namespace, sheet: Any, rigid: bool | None) -> int:
+def _simulate_compliant(
+    args: argparse.Namespace, sheet: Any, rigid: bool | None, name: str | None = None
+) -> int:
     from origami_sim.app.compliant_job import CompliantJobOptions, run_compliant_job
 
     if args.fold_end is not None or args.drive_crease is not None:
@@ -561,7 +575,17 @@ def _simulate_compliant(args: argparse.Namespace, sheet: Any, rigid: bool | None
             "--fold-end and --drive-crease are rigid panels'; compliant panels take "
             "--fold-percent P (0..1] and --fold-steps N"
         )
-    name = Path(args.fold).stem if args.fold else (f"miura-{args.miura}" if args.miura else "sheet")
+    if args.drive != "symmetric" or args.theta_end is not None:
+        raise OrigamiError(
+            "--drive and --theta-end are the rigid lattice's; compliant panels take "
+            "--fold-percent P (0..1] and --fold-steps N"
+        )
+    if name is None:
+        name = (
+            Path(args.fold).stem
+            if args.fold
+            else (f"miura-{args.miura}" if args.miura else "sheet")
+        )
     opt = CompliantJobOptions(
         sheet=sheet,
         fold_end=args.fold_percent,
@@ -573,6 +597,7 @@ def _simulate_compliant(args: argparse.Namespace, sheet: Any, rigid: bool | None
         out=None if args.out is None else Path(args.out),
         quiet=args.quiet,
         json=args.json,
+        video=not args.no_video,
         name="".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name) + "-compliant",
         rigidly_foldable=rigid,
     )
@@ -597,8 +622,9 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         "--panels",
         choices=("rigid", "compliant", "auto"),
         default="rigid",
-        help="a crease pattern's panels: rigid plates, compliant (bar-and-hinge: panels that "
-        "bend a little), or auto (rigid where the pattern is rigidly foldable, else compliant)",
+        help="the panels (of any pattern, the lattice's too): rigid plates, compliant "
+        "(bar-and-hinge: panels that bend a little), or auto (rigid where the pattern is "
+        "rigidly foldable, else compliant)",
     )
     s.add_argument(
         "--fold-percent",

@@ -90,4 +90,3 @@ class ClosedFormReference:
 
     def distance(self, fold: Array) -> float:
         return float(distance_to_branch(self.n, self.pattern, self.gaps(fold), fold))
-
