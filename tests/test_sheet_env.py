@@ -256,3 +256,55 @@ def test_compact_on_a_crease_pattern() -> None:
         assert np.array_equal(r, np.array([x[1] for x in outs]))
     env.close()
     v.close()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"frame_skip": 0}, "frame_skip must be a positive integer"),
+        ({"max_rate": -1.0}, "max_rate must be a positive rate"),
+        ({"reset_noise_scale": float("nan")}, "reset_noise_scale must be >= 0"),
+        ({"render_mode": "video"}, "render_mode must be one of human, rgb_array"),
+        ({"camera": "front"}, "camera must be one of overview, top, side"),
+        ({"width": 0}, "width must be a positive number of pixels"),
+        ({"physical": {"side": 0.1}}, "physical must be an origami_sim.model.mjcf.Physical"),
+    ],
+)
+@pytest.mark.parametrize("which", ["lattice", "crease pattern", "crease-pattern compact"])
+def test_every_env_takes_its_common_options_through_one_base(
+    which: str, kwargs: dict, match: str
+) -> None:
+    """Every env, the lattice's and any crease pattern's, every task, is an OrigamiEnv: the
+    same options refused with the same line (the crease-pattern envs took a bad camera, rate
+    or noise before and failed later, or not at all)."""
+    from origami_sim.envs.base import OrigamiEnv
+    from origami_sim.envs.compact import OrigamiCompactEnv
+    from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
+
+    make: Callable[..., OrigamiEnv] = {
+        "lattice": lambda **k: OrigamiCompactEnv(plates=4, **k),
+        "crease pattern": lambda **k: OrigamiSheetFoldEnv(sheet=miura(2, 2), **k),
+        "crease-pattern compact": lambda **k: OrigamiSheetCompactEnv(sheet=miura(2, 2), **k),
+    }[which]
+    assert isinstance(make(), OrigamiEnv)
+    with pytest.raises(OrigamiError, match=match):
+        make(**kwargs)
+
+
+def test_the_lattice_sheet_in_the_crease_pattern_env_reports_the_closed_form() -> None:
+    """`sheet=lattice_sheet(n, p)`: the lattice as one crease pattern among others in the
+    crease-pattern env; its info's reference is the closed form at the measured pivot gaps,
+    which the folded sheet stays on."""
+    from origami_sim.patterns.trilattice import lattice_sheet
+
+    env = gym.make("OrigamiFold-v0", sheet=lattice_sheet(3, 1), target=0.3)
+    _, info = env.reset(seed=0)
+    u = env.unwrapped
+    assert type(u._ref).__name__ == "ClosedFormReference"  # type: ignore[attr-defined]
+    act = np.sign(u.mech.drive.targets).astype(np.float32)  # type: ignore[attr-defined]
+    for _ in range(30):
+        _, _, term, _, info = env.step(act)
+        assert not term
+    assert 0.0 < info["reference_error"] < math.radians(0.05)
+    assert np.abs(info["driving"]).max() > math.radians(10.0)
+    env.close()

@@ -378,12 +378,172 @@ class EnvOptions(TypedDict, total=False):
     randomize: Any
 
 
-class OrigamiBaseEnv(
+class OrigamiEnv(
     RandomizedPhysics, MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]
 ):
-    """Common base of :class:`OrigamiFoldEnv` and :class:`OrigamiCompactEnv` (not registered)."""
+    """The one base of every origami env, the lattice's and any crease pattern's, every task:
+    the options' checks (:class:`EnvOptions`), the compiled model and its data, the stepping
+    protocol the native vector env drives (:meth:`_check_action`, :meth:`_set_ctrl`,
+    :meth:`_physics`, then the class's ``measure_batch`` and ``complete_batch``), the reset of
+    the physics and rendering. A mechanism's base (:class:`OrigamiBaseEnv`, the lattice;
+    :class:`~origami_sim.envs.sheet.OrigamiSheetFoldEnv`, any crease pattern) adds its probe
+    and measurements, a task its rewards (not registered)."""
 
-    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 100}  # noqa: RUF012
+    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 25}  # noqa: RUF012
+    #: The mechanism's probe of body poses (its ``body_ids`` are the plates'), set by its base.
+    probe: Any
+
+    def _setup_options(
+        self,
+        frame_skip: int,
+        max_rate: float,
+        reset_noise_scale: float,
+        render_mode: str | None,
+        width: int,
+        height: int,
+        camera: str,
+        analytic_info: bool,
+    ) -> None:
+        """Check and keep the options every env takes (one-line errors naming the valid ones)."""
+        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
+            raise OrigamiError(f"frame_skip must be a positive integer, got {frame_skip!r}")
+        if not (isinstance(max_rate, (int, float)) and math.isfinite(max_rate) and max_rate > 0):
+            raise OrigamiError(f"max_rate must be a positive rate [rad/s], got {max_rate!r}")
+        noise = reset_noise_scale
+        if not (isinstance(noise, (int, float)) and math.isfinite(noise) and noise >= 0):
+            raise OrigamiError(f"reset_noise_scale must be >= 0, got {reset_noise_scale!r}")
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise OrigamiError(
+                f"render_mode must be one of {', '.join(RENDER_MODES)} or None, got {render_mode!r}"
+            )
+        if camera not in names.CAMERAS:
+            raise OrigamiError(f"camera must be one of {', '.join(names.CAMERAS)}, got {camera!r}")
+        for what, v in (("width", width), ("height", height)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise OrigamiError(f"{what} must be a positive number of pixels, got {v!r}")
+        self.frame_skip = frame_skip
+        self.max_rate = float(max_rate)
+        self.reset_noise_scale = float(reset_noise_scale)
+        self.render_mode = render_mode
+        self.width, self.height, self.camera = width, height, camera
+        self.analytic_info = bool(analytic_info)
+
+    @staticmethod
+    def _physical(physical: Any, plates: int) -> Physical:
+        """``physical`` (default :class:`Physical`) checked and resolved for ``plates``."""
+        if physical is not None and not isinstance(physical, Physical):
+            raise OrigamiError(
+                f"physical must be an origami_sim.model.mjcf.Physical, got {physical!r}"
+            )
+        return (physical if physical is not None else Physical()).resolve(plates)
+
+    def _setup_model(self, desc: Any, phys: Physical, randomize: Any) -> None:
+        """Compile ``desc`` with ``phys`` (resolved), make its data and randomisation, and the
+        action space (one entry per actuator)."""
+        self.phys = phys
+        self.spec, self.model, self.layout = compile_model(desc, phys)
+        self.data = mujoco.MjData(self.model)
+        self._setup_randomization(randomize)
+        self._home = self.model.key(names.HOME_KEY).id
+        self._act_qadr = self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
+        self.ctrl_lo = self.model.actuator_ctrlrange[:, 0].copy()
+        self.ctrl_hi = self.model.actuator_ctrlrange[:, 1].copy()
+        self._limit = phys.fold_limit - CREASE_LIMIT_TOL
+        # Gymnasium wants render_fps == round(1/dt) on the instance.
+        self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
+        self._renderer: mujoco.Renderer | None = None
+        self._render_error: str | None = None
+        self._human: Any = None
+        self._diverged: str | None = None
+
+    @property
+    def dt(self) -> float:
+        """Control period [s]: frame_skip MuJoCo steps."""
+        return float(self.model.opt.timestep * self.frame_skip)
+
+    def _poses(self) -> tuple[Array, Array]:
+        ids = self.probe.body_ids
+        return self.data.xpos[ids], self.data.xmat[ids]
+
+    def _check_action(self, action: Any) -> NDArray[np.float64]:
+        return checked_action(action, self.action_space.shape, flatten=True)
+
+    def _set_ctrl(self, action: NDArray[np.float64]) -> None:
+        """Apply an action (through the randomisation's noise and delay)."""
+        self._apply_action(self._actuation(action))
+
+    def _apply_action(self, action: NDArray[np.float64]) -> None:
+        """Move the servo targets by at most max_rate·dt (clipped to the actuator range)."""
+        ctrl = self.data.ctrl + action * self.max_rate * self.dt
+        self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
+
+    def _physics(self) -> None:
+        """Step frame_skip times (MuJoCo only: safe to run in a thread, mj_step drops the GIL).
+
+        One call of frame_skip steps, as Gymnasium's MuJoCo envs step: a Python loop of single
+        steps (to stop at the first contact) cost the vector env a fifth of its physics time
+        in GIL hand-offs. A step that makes contact ends the episode either way."""
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
+        # control step sees every one of them.
+        self._diverged = health.diverged(self.data)
+
+    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
+        a = self._check_action(action)
+        self._set_ctrl(a)
+        self._physics()
+        cls = type(self)
+        out = cls.complete_batch([self], a[None], cls.measure_batch([self])).row(0)
+        if self.render_mode == "human":
+            self.render()
+        return out
+
+    @staticmethod
+    def measure_batch(envs: list[Any]) -> BatchMeasure:
+        """What a step measures, for envs of one model, batched (the mechanism's base)."""
+        raise NotImplementedError
+
+    @staticmethod
+    def complete_batch(
+        envs: list[Any], actions: NDArray[np.float64], meas: BatchMeasure
+    ) -> BatchStep:
+        """The task's part of a step for envs of one class: rewards, observations and info
+        from the actions taken (m, U) and the states measured after them, batched."""
+        raise NotImplementedError
+
+    def _reset_sim(self) -> None:
+        """This episode's physics (randomised), the home keyframe, joint velocities perturbed
+        by N(0, reset_noise_scale²) (velocities only: perturbing positions would open the
+        loops)."""
+        self._randomize_physics()
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
+        noise = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
+        self.data.qvel[:] = noise
+        mujoco.mj_forward(self.model, self.data)
+        self._diverged = None  # a new episode: the last one's divergence is not this one's
+
+    def _failure(self, loop: float) -> str | None:
+        """Why the state is no good (MuJoCo's warning, loops apart), or None."""
+        if self._diverged is not None:
+            return self._diverged
+        if loop > LOOP_DIVERGED:
+            return f"the loops came apart (gap {loop:.2g} plate sides)"
+        return None
+
+    @staticmethod
+    def sanitize(obs: Array, box: gym.spaces.Box) -> Array:
+        """A diverged state's observation made finite and in bounds (the episode ends on it).
+
+        (np.nan_to_num is avoided on the hot path: it builds an np.finfo per call, ~0.2 ms.)
+        """
+        obs = np.where(np.isfinite(obs), obs, 0.0)
+        return np.asarray(np.clip(obs, box.low, box.high), dtype=np.float64)
+
+
+class OrigamiBaseEnv(OrigamiEnv):
+    """The n² lattice's env base, under :class:`OrigamiFoldEnv`, :class:`OrigamiCompactEnv`
+    and the Branch and Shape tasks (not registered)."""
 
     def __init__(
         self,
@@ -401,67 +561,25 @@ class OrigamiBaseEnv(
         analytic_info: bool = True,
         randomize: Any = None,
     ) -> None:
-        self.analytic_info = bool(analytic_info)
         self.n = n_from_plates(plates)
         if self.n < 2:
             raise OrigamiError("plates must be >= 4: a single plate has no drive")
         self.pattern = check_pattern(self.n, pattern)
         self.drive = check_drive(drive)
-        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
-            raise OrigamiError(f"frame_skip must be a positive integer, got {frame_skip!r}")
-        if not (math.isfinite(max_rate) and max_rate > 0):
-            raise OrigamiError(f"max_rate must be a positive rate [rad/s], got {max_rate!r}")
-        if not (math.isfinite(reset_noise_scale) and reset_noise_scale >= 0):
-            raise OrigamiError(f"reset_noise_scale must be >= 0, got {reset_noise_scale!r}")
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise OrigamiError(
-                f"render_mode must be one of {', '.join(RENDER_MODES)} or None, got {render_mode!r}"
-            )
-        if camera not in names.CAMERAS:
-            raise OrigamiError(f"camera must be one of {', '.join(names.CAMERAS)}, got {camera!r}")
-        self.frame_skip = frame_skip
-        self.max_rate = float(max_rate)
-        self.reset_noise_scale = float(reset_noise_scale)
-        self.render_mode = render_mode
-        self.width, self.height, self.camera = width, height, camera
-        if physical is not None and not isinstance(physical, Physical):
-            raise OrigamiError(
-                f"physical must be an origami_sim.model.mjcf.Physical, got {physical!r}"
-            )
-        self.phys = (physical or Physical()).resolve(self.n * self.n)
+        self._setup_options(
+            frame_skip, max_rate, reset_noise_scale, render_mode, width, height, camera,
+            analytic_info,
+        )  # fmt: skip
+        phys = self._physical(physical, self.n * self.n)
         self.desc: ModelDescription = from_lattice(
-            self.n, self.pattern, self.drive, fold_limit=self.phys.fold_limit
+            self.n, self.pattern, self.drive, fold_limit=phys.fold_limit
         )
-        _, self.model, self.layout = compile_model(self.desc, self.phys)
-        self.data = mujoco.MjData(self.model)
-        self._setup_randomization(randomize)
-        self.probe = Probe(self.model, self.desc, self.layout, self.phys.side)
-        self._home = self.model.key(names.HOME_KEY).id
-        jnt = self.model.actuator_trnid[:, 0]
-        self._act_qadr = self.model.jnt_qposadr[jnt]
-        self.ctrl_lo = self.model.actuator_ctrlrange[:, 0].copy()
-        self.ctrl_hi = self.model.actuator_ctrlrange[:, 1].copy()
-        self.range = folding_range(self.n, self.pattern, fold_limit=self.phys.fold_limit)
-        self._limit = self.phys.fold_limit - CREASE_LIMIT_TOL
-        # Gymnasium wants render_fps == round(1/dt) on the instance.
-        self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.model.nu,), dtype=np.float32)
-        self._renderer: mujoco.Renderer | None = None
-        self._render_error: str | None = None
-        self._human: Any = None
+        self._setup_model(self.desc, phys, randomize)
+        self.probe = Probe(self.model, self.desc, self.layout, phys.side)
+        self.range = folding_range(self.n, self.pattern, fold_limit=phys.fold_limit)
         self.obs_box: Any = None  # the task's observation Box, set by each task
-        self._diverged: str | None = None
 
     # -- physics queries ------------------------------------------------------------------------
-
-    @property
-    def dt(self) -> float:
-        """Control period [s]: frame_skip MuJoCo steps."""
-        return float(self.model.opt.timestep * self.frame_skip)
-
-    def _poses(self) -> tuple[Array, Array]:
-        ids = self.probe.body_ids
-        return self.data.xpos[ids], self.data.xmat[ids]
 
     def measure(self) -> tuple[Array, Array, float]:
         """Fold angles (C,) [rad], pivot gaps (P,) [rad], loop gap [plate sides]."""
@@ -491,42 +609,6 @@ class OrigamiBaseEnv(
         """Actuated drive angles [rad] (joint coordinates of the driven pivots)."""
         return np.array(self.data.qpos[self._act_qadr], dtype=np.float64)
 
-    # -- stepping -------------------------------------------------------------------------------
-
-    def _check_action(self, action: Any) -> NDArray[np.float64]:
-        return checked_action(action, self.action_space.shape)
-
-    def _set_ctrl(self, action: NDArray[np.float64]) -> None:
-        """Apply an action (through the randomisation's noise and delay)."""
-        self._apply_action(self._actuation(action))
-
-    def _apply_action(self, action: NDArray[np.float64]) -> None:
-        """Move the drive targets by at most max_rate·dt (clipped to the actuator range)."""
-        ctrl = self.data.ctrl + action * self.max_rate * self.dt
-        self.data.ctrl[:] = np.clip(ctrl, self.ctrl_lo, self.ctrl_hi)
-
-    def _physics(self) -> None:
-        """Step frame_skip times (MuJoCo only: safe to run in a thread, mj_step drops the GIL).
-
-        One call of frame_skip steps, as Gymnasium's MuJoCo envs step: a Python loop of single
-        steps (to stop at the first contact) cost the vector env a fifth of its physics time
-        in GIL hand-offs. A step that makes contact ends the episode either way."""
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
-        # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
-        # control step sees every one of them.
-        self._diverged = health.diverged(self.data)
-
-    def _advance(self, action: NDArray[np.float64]) -> None:
-        """Move the drive targets by at most max_rate·dt and step frame_skip times."""
-        self._set_ctrl(action)
-        self._physics()
-
-    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        a = self._check_action(action)
-        self._advance(a)
-        cls = type(self)
-        return cls.complete_batch([self], a[None], cls.measure_batch([self])).row(0)
-
     @staticmethod
     def measure_batch(envs: list[OrigamiBaseEnv]) -> BatchMeasure:
         """What a step measures, for envs of one model, in one batched NumPy call (a single
@@ -545,14 +627,6 @@ class OrigamiBaseEnv(
         return BatchMeasure(fold, rates, loop, failure, kinds, gaps, plates)
 
     @staticmethod
-    def complete_batch(
-        envs: list[Any], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
-        """The task's part of a step for envs of one class: rewards, observations and info
-        from the actions taken (m, U) and the states measured after them, batched."""
-        raise NotImplementedError
-
-    @staticmethod
     def _info_batch(envs: list[Any], meas: BatchMeasure) -> dict[str, NDArray[Any]]:
         """The info columns every lattice task shares (see the envs' manuals)."""
         first = envs[0]
@@ -569,31 +643,6 @@ class OrigamiBaseEnv(
             "analytic_error": error,
             "diverged": object_column([e._diverged for e in envs]),
         }
-
-    def _reset_sim(self) -> None:
-        self._randomize_physics()
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
-        noise = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
-        # Velocities only: perturbing positions would open the loops.
-        self.data.qvel[:] = noise
-        mujoco.mj_forward(self.model, self.data)
-        self._diverged = None  # a new episode: the last one's divergence is not this one's
-
-    def _failure(self, loop: float) -> str | None:
-        if self._diverged is not None:
-            return self._diverged
-        if loop > LOOP_DIVERGED:
-            return f"loops came apart (gap {loop:.2g})"
-        return None
-
-    @staticmethod
-    def sanitize(obs: Array, box: gym.spaces.Box) -> Array:
-        """A diverged state's observation made finite and in bounds (the episode ends on it).
-
-        (np.nan_to_num is avoided on the hot path: it builds an np.finfo per call, ~0.2 ms.)
-        """
-        obs = np.where(np.isfinite(obs), obs, 0.0)
-        return np.asarray(np.clip(obs, box.low, box.high), dtype=np.float64)
 
     # -- helpers --------------------------------------------------------------------------------
 

@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
@@ -20,8 +19,7 @@ from origami_sim.envs.base import (
     SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
-    MujocoRendering,
-    checked_action,
+    OrigamiEnv,
     checked_time_limit,
     info_row,
     object_column,
@@ -31,25 +29,19 @@ from origami_sim.envs.base import (
     shaped_reward,
     touch_kinds,
 )
-from origami_sim.envs.randomize import RandomizedPhysics
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.mechanism import mechanism_of
-from origami_sim.model import health
 from origami_sim.model.description import from_sheet
-from origami_sim.model.mjcf import Physical, compile_model
-from origami_sim.patterns import names
+from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet
-from origami_sim.sim.lattice import CREASE_LIMIT_TOL, LOOP_DIVERGED
 from origami_sim.sim.sheet import SheetProbe
 
 Array = NDArray[np.float64]
 
 
-class OrigamiSheetFoldEnv(
-    RandomizedPhysics, MujocoRendering, gym.Env[NDArray[np.float64], NDArray[np.float32]]
-):
+class OrigamiSheetFoldEnv(OrigamiEnv):
     """
     ## Description
     Any rigid crease pattern (a FOLD file, or a :class:`~origami_sim.patterns.sheet.Sheet` from the
@@ -104,8 +96,10 @@ class OrigamiSheetFoldEnv(
     frame_skip=40, target=None, reset_noise_scale=1e-3, max_rate=0.5236,
     ctrl_cost_weight=0.01, contact_penalty=1.0, render_mode=None, width=480, height=480,
     camera="overview", physical=None, analytic_info=True)`. `drive_creases`: {name: target
-    [rad]} as for `--drive-crease`. `analytic_info=True` puts the path follower's fold angles at
-    the measured driving creases and the largest error into `info` (`reference_error`).
+    [rad]} as for `--drive-crease`. `analytic_info=True` puts the reference's fold angles at the
+    measured drive and the largest error into `info` (`reference`, `reference_error`): the
+    path follower at the measured driving creases, or the pattern's own reference (the n²
+    lattice's sheet, `sheet=lattice_sheet(n, p)`: its closed form at the measured pivot gaps).
     `time_limit`: the episode length [steps] random targets are drawn for (default 300, the
     registered `max_episode_steps`; None: any target in the range). `randomize`: physics
     randomisation (`origami_sim.envs.randomize`).
@@ -143,30 +137,19 @@ class OrigamiSheetFoldEnv(
             raise OrigamiError(
                 f"sheet must be an origami_sim.patterns.sheet.Sheet, got {type(sheet).__name__}"
             )
-        if render_mode is not None and render_mode not in RENDER_MODES:
-            raise OrigamiError(
-                f"render_mode must be one of {', '.join(RENDER_MODES)} or None, got {render_mode!r}"
-            )
-        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
-            raise OrigamiError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
+        self._setup_options(
+            frame_skip, max_rate, reset_noise_scale, render_mode, width, height, camera,
+            analytic_info,
+        )  # fmt: skip
         self.sheet = read_pattern(Path(fold)) if fold is not None else sheet
         assert self.sheet is not None
-        phys = (physical or Physical()).resolve(len(self.sheet.plates()))
-        self.phys = phys
+        phys = self._physical(physical, len(self.sheet.plates()))
         self.mech = mechanism_of(self.sheet, phys.fold_limit, drive_creases)
         self.desc = from_sheet(self.mech)
-        self.spec, self.model, self.layout = compile_model(self.desc, phys)
-        self.data = mujoco.MjData(self.model)
-        self._setup_randomization(randomize)
+        self._setup_model(self.desc, phys, randomize)
         self.probe = SheetProbe(self.model, self.desc, self.layout, phys.side)
-        self.frame_skip = frame_skip
-        self.max_rate = float(max_rate)
-        self.reset_noise_scale = float(reset_noise_scale)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
-        self.analytic_info = bool(analytic_info)
-        self.render_mode = render_mode
-        self.width, self.height, self.camera = int(width), int(height), camera
         self.crease_names = self.mech.names
         self.D = self.mech.drive.creases
         d, C = len(self.D), self.mech.rigid.n_creases
@@ -177,29 +160,13 @@ class OrigamiSheetFoldEnv(
         # The drive's values along its range, to find what an episode can reach.
         self._t_grid = np.linspace(self.desc.home_t, 0.98 * t_hi, 200)
         self._drive_grid = np.stack([np.asarray(self.mech.drive.at(t)) for t in self._t_grid])
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (d,), dtype=np.float32)
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(2 * d, -np.pi)])
         hi = -lo
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
-        self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}
-        self._act_q = self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
-        self._renderer = None
-        self._render_error = None
-        self._human = None
-        self._last_ref: Array | None = None
-        self._diverged: str | None = None
-        self._limit = phys.fold_limit - CREASE_LIMIT_TOL
-
-    @property
-    def dt(self) -> float:
-        return float(self.model.opt.timestep) * self.frame_skip
+        self._ref = self.mech.make_reference(self.desc.home_fold)
 
     # -- physics queries ---------------------------------------------------------------------
-
-    def _poses(self) -> tuple[Array, Array]:
-        ids = self.probe.body_ids
-        return self.data.xpos[ids], self.data.xmat[ids]
 
     def fold_angles(self) -> Array:
         """(C,) measured fold angles [rad]."""
@@ -272,7 +239,7 @@ class OrigamiSheetFoldEnv(
     @staticmethod
     def _info_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> dict[str, Any]:
         """The info columns (see the manual); the reference env by env (a path follower's
-        Newton solve each, warm-started from its last)."""
+        Newton solve each, warm-started from its last, or the closed form)."""
         first = envs[0]
         info: dict[str, Any] = {
             "fold_param_target": np.array([e.target for e in envs]),
@@ -283,8 +250,7 @@ class OrigamiSheetFoldEnv(
         if first.analytic_info:
             ref = np.full_like(meas.fold, np.nan)  # NaN where the branch has no state there
             for k, e in enumerate(envs):
-                r = e.mech.reference(meas.fold[k, first.D], e._last_ref)
-                e._last_ref = r
+                r = e._ref.at(meas.fold[k])
                 if r is not None:
                     ref[k] = r
             info["reference"] = ref
@@ -303,36 +269,13 @@ class OrigamiSheetFoldEnv(
         elif self.fixed_target is None:
             lo, hi = self.desc.home_t, self._reachable_t()
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
-        self._last_ref = self.desc.home_fold
+        self._ref = self.mech.make_reference(self.desc.home_fold)
         self._diverged = None
         meas = self.measure_batch([self])
         obs = observed([self], self._obs_batch([self], meas), self.obs_box)
         return obs[0], info_row(self._info_batch([self], meas), 0)
 
-    def _reset_sim(self) -> None:
-        """This episode's physics (randomised), the home keyframe, velocity noise."""
-        self._randomize_physics()
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(names.HOME_KEY).id)
-        if self.reset_noise_scale > 0:
-            self.data.qvel[:] = self.np_random.normal(0.0, self.reset_noise_scale, self.model.nv)
-        mujoco.mj_forward(self.model, self.data)
-
-    # -- stepping (the protocol the native vector env drives: check, set, physics, complete) --
-
-    def _check_action(self, action: Any) -> NDArray[np.float64]:
-        return checked_action(action, self.action_space.shape, flatten=True)
-
-    def _set_ctrl(self, a: NDArray[np.float64]) -> None:
-        """Move the driving creases' servo targets (through the randomisation's noise and
-        delay) by at most max_rate·dt."""
-        a = self._actuation(a)
-        ctrl = self.data.ctrl + a * self.max_rate * self.dt
-        self.data.ctrl[:] = np.clip(ctrl, -np.pi, np.pi)
-
-    def _physics(self) -> None:
-        """frame_skip MuJoCo steps (safe in a thread: mj_step drops the GIL)."""
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
-        self._diverged = health.diverged(self.data)
+    # -- stepping (the base's protocol: check, set, physics, then these two batched) --------
 
     @staticmethod
     def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> BatchMeasure:
@@ -347,12 +290,7 @@ class OrigamiSheetFoldEnv(
         xmat = np.stack([e.data.xmat[ids] for e in envs])
         cvel = np.stack([e.data.cvel[ids] for e in envs])
         fold, loop = probe.measure_many(xpos, xmat)
-        failure: list[str | None] = []
-        for e, gap in zip(envs, loop.tolist(), strict=True):
-            bad = e._diverged
-            if bad is None and gap > LOOP_DIVERGED:
-                bad = f"the loops came apart (gap {gap:.2g} plate sides)"
-            failure.append(bad)
+        failure = [e._failure(gap) for e, gap in zip(envs, loop.tolist(), strict=True)]
         ok = np.array([f is None for f in failure])
         at_limit = np.zeros(len(envs), dtype=bool)
         crossed = np.zeros(len(envs), dtype=bool)
@@ -365,15 +303,6 @@ class OrigamiSheetFoldEnv(
         contact = [k if bad is None else None for k, bad in zip(kinds, failure, strict=True)]
         rates = probe.fold_rates(xpos, xmat, cvel)
         return BatchMeasure(fold, rates, loop, failure, contact, np.zeros((len(envs), 0)))
-
-    def step(self, action: Any) -> tuple[Array, float, bool, bool, dict[str, Any]]:
-        a = self._check_action(action)
-        self._set_ctrl(a)
-        self._physics()
-        out = self.complete_batch([self], a[None], self.measure_batch([self])).row(0)
-        if self.render_mode == "human":
-            self.render()
-        return out
 
     @staticmethod
     def complete_batch(

@@ -123,7 +123,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
             self._set_target(self._checked_values(opts["target"]))
         else:
             self._set_target(self._draw_target())
-        self._last_ref = self.desc.home_fold
+        self._ref = self.mech.make_reference(self.desc.home_fold)
         self._diverged = None
         meas = self.measure_batch([self])
         out = self.complete_batch([self], np.zeros((1, len(self.D))), meas)
