@@ -237,3 +237,37 @@ def test_pattern_cli_writes_and_checks(tmp_path: Path, capsys: pytest.CaptureFix
         assert main(args) == 2
         err = capsys.readouterr().err
         assert needle in err and err.count("\n") == 1, err
+
+
+def test_pattern_lattice_writes_the_lattice_as_a_crease_pattern(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`pattern lattice`: the lattice's sheet as FOLD (its crease names kept), which reads back
+    as the same pattern here and in the FOLD reference library (faces rebuilt, M/V counted)."""
+    from origami_sim.patterns.trilattice import lattice, lattice_sheet
+
+    out = tmp_path / "l16.fold"
+    assert main(["pattern", "lattice", "--plates", "16", "--pattern", "5", "-o", str(out)]) == 0
+    assert "16-plate lattice, pattern 5" in capsys.readouterr().out
+    back, sheet = read_fold(out), lattice_sheet(4, 5)
+    _same(back, sheet)
+    assert back.edge_names == sheet.edge_names and back.base_faces == sheet.base_faces
+    mv = lattice(4).mv_assignment(5)
+    assert main(["pattern", "lattice", "--plates", "10"]) == 2
+    assert "perfect square" in capsys.readouterr().err
+    if not (shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir()):
+        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
+    js = (
+        "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
+        f"'{out}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
+        "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
+        "F.convert.edges_vertices_to_faces_vertices_edges(g);"
+        "console.log(JSON.stringify([g.faces_vertices.length,"
+        "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
+    )
+    res = subprocess.run(
+        ["node", "-e", js], capture_output=True, text=True, check=True,
+        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
+    )  # fmt: skip
+    faces, m, v = json.loads(res.stdout)
+    assert faces == 16 and (m, v) == (int((mv < 0).sum()), int((mv > 0).sum()))

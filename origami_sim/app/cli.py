@@ -751,6 +751,11 @@ def cmd_pattern(args: argparse.Namespace) -> int:
         sheet = miura(args.cols, args.rows, args.angle, args.a, args.b)
     elif args.kind == "waterbomb":
         sheet = waterbomb(args.cols, args.rows, args.angle)
+    elif args.kind == "lattice":
+        from origami_sim.patterns.trilattice import lattice_sheet
+
+        n = n_from_plates(args.plates, min_n=2)
+        sheet = lattice_sheet(n, check_pattern(n, args.pattern))
     else:
         sectors = _degrees_list(args.sectors or "", "--sectors", hi=180.0)
         sheet = single_vertex(sectors, args.assign)
@@ -875,7 +880,8 @@ def _add_pattern_parser(sub: Any) -> None:
     """``origami-sim pattern KIND``: one subcommand per generator, each with its own help."""
     t = sub.add_parser(
         "pattern",
-        help="crease patterns: generate one (miura, waterbomb, vertex), check or convert a file",
+        help="crease patterns: generate one (miura, waterbomb, vertex, lattice), check or "
+        "convert a file",
         description="Generate a crease pattern, check a FOLD or SVG file, or convert one to "
         "FOLD. 'origami-sim pattern KIND --help' lists each kind's options.",
         formatter_class=_Help,
@@ -900,13 +906,16 @@ def _add_pattern_parser(sub: Any) -> None:
     v = kind("vertex", "one vertex with the given sector angles")
     v.add_argument("--sectors", default=None, help="sector angles DEG,... (sum 360)")
     v.add_argument("--assign", default=None, help="one of M/V/U per crease, e.g. MMMV")
+    lat = kind("lattice", "the n²-plate lattice's folding pattern as a crease pattern")
+    lat.add_argument("--plates", default="9", help="plate count n²: 4, 9, 16, ..., 400")
+    lat.add_argument("--pattern", type=int, default=0, help="folding pattern in [0, 2^(n-1))")
     c = kind("check", "read a FOLD or SVG crease pattern and say what it holds")
     cv = kind("convert", "read a FOLD or SVG crease pattern and write it as FOLD (-o)")
     for k in (c, cv):
         k.add_argument("file", nargs="?", default=None, help="the FOLD or SVG file to read")
         k.add_argument("--frame", type=int, default=0, help="FOLD: the file frame to read")
         k.add_argument("--component", type=int, default=None, help="which piece of a sheet")
-    for k in (m, w, v, c, cv):
+    for k in (m, w, v, lat, c, cv):
         k.add_argument("-o", "--output", default=None, help="write the pattern to this .fold file")
         k.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
