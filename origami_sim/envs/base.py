@@ -210,6 +210,7 @@ class BatchMeasure:
         contact: m ways plates touch (:func:`contact_kinds`), or None.
         gaps: (m, P) pivot gaps [rad] (the lattice; (m, 0) for a crease pattern).
         plates: (m, F, 3, 3) plate corners [plate sides] (the lattice; None otherwise).
+        strain: (m, V) vertex strain (compliant panels; None otherwise).
     """
 
     fold: Array
@@ -219,6 +220,7 @@ class BatchMeasure:
     contact: list[str | None]
     gaps: Array
     plates: Array | None = None
+    strain: Array | None = None
 
     @property
     def touching(self) -> NDArray[np.bool_]:

@@ -25,10 +25,27 @@ CLASSES: dict[str, tuple[str, str | None]] = {
 }
 
 
+#: Every task's class with compliant panels (``panels="compliant"``), where it has one.
+COMPLIANT: dict[str, str] = {FOLD_ID: "compliant:OrigamiCompliantFoldEnv"}
+PANELS = ("rigid", "compliant", "auto")
+
+
 def task_class(env_id: str, kwargs: dict[str, Any]) -> Any:
     """The env class of ``env_id`` for these keyword arguments: the crease pattern's with
-    ``fold=`` or ``sheet=``, else the lattice's (an OrigamiError where the task has no
-    crease-pattern version)."""
+    ``fold=`` or ``sheet=``, else the lattice's; with ``panels="compliant"`` (or "auto" and a
+    pattern that does not fold rigidly) the compliant panels' (an OrigamiError where the task
+    has no such version). ``panels`` is taken out of ``kwargs``."""
+    panels = kwargs.pop("panels", "rigid")
+    if panels not in PANELS:
+        raise OrigamiError(f"panels must be one of {', '.join(PANELS)}, got {panels!r}")
+    if panels == "auto":
+        panels = "compliant" if _not_rigid(kwargs) else "rigid"
+    if panels == "compliant":
+        if env_id not in COMPLIANT:
+            raise OrigamiError(
+                f"{env_id} has rigid panels only; compliant panels: {', '.join(COMPLIANT)}"
+            )
+        return _load(COMPLIANT[env_id])
     lattice, sheet = CLASSES[env_id]
     path = lattice
     if "fold" in kwargs or "sheet" in kwargs:
@@ -37,8 +54,33 @@ def task_class(env_id: str, kwargs: dict[str, Any]) -> Any:
                 f"{env_id} is the n² lattice's task: it takes plates=..., not fold= or sheet="
             )
         path = sheet
+    return _load(path)
+
+
+def _load(path: str) -> Any:
     module, name = path.split(":")
     return getattr(importlib.import_module(f"origami_sim.envs.{module}"), name)
+
+
+def _not_rigid(kwargs: dict[str, Any]) -> bool:
+    """Whether the crease pattern of ``kwargs`` has no rigid motion of its assignment (the
+    lattice's always has)."""
+    from pathlib import Path
+
+    from origami_sim.kinematics.mechanism import mechanism_of
+    from origami_sim.kinematics.rigid import NotRigidlyFoldable
+    from origami_sim.patterns.read import read_pattern
+
+    sheet = kwargs.get("sheet")
+    if sheet is None and kwargs.get("fold") is not None:
+        sheet = read_pattern(Path(kwargs["fold"]))
+    if sheet is None:
+        return False
+    try:
+        mechanism_of(sheet)
+    except NotRigidlyFoldable:
+        return True
+    return False
 
 
 class Entry:
@@ -51,6 +93,7 @@ class Entry:
         self.env_id = env_id
 
     def __call__(self, **kwargs: Any) -> Any:
+        kwargs = dict(kwargs)
         return task_class(self.env_id, kwargs)(**kwargs)
 
 
@@ -63,6 +106,7 @@ class VectorEntry:
     def __call__(self, num_envs: int, **kwargs: Any) -> Any:
         from origami_sim.envs.vector import OrigamiVectorEnv
 
+        kwargs = dict(kwargs)
         return OrigamiVectorEnv(task_class(self.env_id, kwargs), num_envs, **kwargs)
 
 

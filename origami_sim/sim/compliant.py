@@ -112,6 +112,15 @@ class CompliantModel:
         sin = np.einsum("hi,hi->h", np.cross(n2, n1), e)
         return np.asarray(np.arctan2(sin, np.einsum("hi,hi->h", n1, n2)))
 
+    def fold_rates(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
+        """(H,) every hinge's fold-angle velocity [rad/s] (or the hinges ``which``'):
+        (ω_left - ω_right)·ê from MuJoCo's cvel, ê the axis in the world."""
+        h = slice(None) if which is None else which
+        R = data.xmat.reshape(-1, 3, 3)
+        e = np.einsum("hij,hj->hi", R[self.left_body[h]], self.axis_local[h])
+        w = data.cvel[:, :3]
+        return np.asarray(np.einsum("hi,hi->h", w[self.left_body[h]] - w[self.right_body[h]], e))
+
     def apply_loop_springs(self, data: mujoco.MjData) -> None:
         """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
         (a right triangle turns about −ê as θ grows), into ``data.xfrc_applied`` (pure
@@ -444,7 +453,7 @@ def _record(
     out: dict[str, list[object]],
 ) -> None:  # fmt: skip
     th = cm.fold_angles(data)
-    nodes = _bar_positions(cm, data)
+    nodes = node_positions(cm, data)
     s = bh.vertex_strain(cm.bh, nodes)
     for key, value in (
         ("percent", p), ("fold", th[cm.bh.creases]),
@@ -456,7 +465,7 @@ def _record(
         out[key].append(value)
 
 
-def _bar_positions(cm: CompliantModel, data: mujoco.MjData) -> Array:
+def node_positions(cm: CompliantModel, data: mujoco.MjData) -> Array:
     """(V, 3) node positions averaged over the triangles that have them [m] (a loop that
     opens shows as strain of the bars across it)."""
     R = data.xmat.reshape(-1, 3, 3)

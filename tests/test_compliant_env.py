@@ -1,0 +1,125 @@
+"""OrigamiFold-v0 with compliant panels: checker, the task, determinism, the native vector
+env, auto panels, the reference in info, errors."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import origami_sim  # noqa: F401  (registers the envs)
+from origami_sim import OrigamiError
+from origami_sim.envs.base import OrigamiEnv
+from origami_sim.envs.compliant import OrigamiCompliantFoldEnv
+from origami_sim.patterns.generators import miura, single_vertex
+
+unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
+
+
+@unbounded
+def test_checker_and_the_one_base() -> None:
+    env = gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="compliant")
+    u = env.unwrapped
+    assert isinstance(u, OrigamiCompliantFoldEnv) and isinstance(u, OrigamiEnv)
+    assert env.spec is not None and env.spec.max_episode_steps == 300
+    check_env(u, skip_render_check=True)
+    env.close()
+
+
+def test_folding_to_the_target_and_holding_it() -> None:
+    """Fed back on the fold reached (not the commanded percent: at rest angles p x the
+    targets a Miura-ori settles a little short of p, its creases' targets are not one rigid
+    state), the sheet reaches the target and holds it: the step's reward grows to ~1 and the
+    episode succeeds; a rigidly foldable sheet strains next to nothing; nothing
+    terminates."""
+    env = OrigamiCompliantFoldEnv(sheet=miura(2, 2), target=0.3)
+    obs, info = env.reset(seed=0)
+    assert info["fold_reached"] == pytest.approx(0.02, abs=0.005)  # home: settled at 2 %
+    rewards = []
+    for _ in range(120):
+        a = np.clip([20.0 * (env.target - info["fold_reached"])], -1, 1).astype(np.float32)
+        obs, r, term, trunc, info = env.step(a)
+        assert not term and not trunc
+        rewards.append(r)
+    assert info["fold_reached"] == pytest.approx(0.3, abs=0.005) and info["is_success"]
+    assert info["fold_percent"] > 0.3  # commanded past the target to reach it
+    assert rewards[-1] > 0.99 > 0.8 > rewards[0] and info["strain_max"] < 1e-5
+    assert obs[-2] == pytest.approx(0.3) and obs[-3] == pytest.approx(info["fold_percent"])
+
+
+def test_deterministic_and_the_vector_env_equals_single_envs() -> None:
+    """The same seed gives the same episode; the native vector env's envs each own their
+    model (a sibling's rest angles are its own) and match single envs bit for bit."""
+    kw = {"sheet": miura(2, 2), "panels": "compliant"}
+    acts = np.random.default_rng(1).uniform(-1, 1, (12, 2, 1)).astype(np.float32)
+    venv = gym.make_vec("OrigamiFold-v0", num_envs=2, vectorization_mode="vector_entry_point", **kw)
+    vobs, _ = venv.reset(seed=5)
+    singles = [gym.make("OrigamiFold-v0", **kw) for _ in range(2)]
+    sobs = [e.reset(seed=5 + i)[0] for i, e in enumerate(singles)]
+    np.testing.assert_array_equal(vobs, np.stack(sobs))
+    models = [e.model for e in venv.unwrapped.envs]  # type: ignore[attr-defined]
+    assert models[0] is not models[1]
+    for a in acts:
+        vo, vr, _, _, _ = venv.step(a)
+        so = [e.step(a[i]) for i, e in enumerate(singles)]
+        np.testing.assert_array_equal(vo, np.stack([s[0] for s in so]))
+        np.testing.assert_array_equal(vr, [s[1] for s in so])
+    venv.close()
+
+
+def test_auto_panels_pick_by_rigid_foldability_and_the_lattice_bends_too() -> None:
+    """panels="auto": rigid for a rigidly foldable pattern, compliant for one that is not
+    (an all-mountain vertex); plates=N with compliant panels folds the lattice's sheet."""
+    from origami_sim.envs.sheet import OrigamiSheetFoldEnv
+
+    rigid = gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="auto").unwrapped
+    assert isinstance(rigid, OrigamiSheetFoldEnv)
+    stuck = single_vertex([80, 100, 100, 80], "MMMM")
+    bent = gym.make("OrigamiFold-v0", sheet=stuck, panels="auto").unwrapped
+    assert isinstance(bent, OrigamiCompliantFoldEnv)
+    lat = gym.make("OrigamiFold-v0", plates=9, pattern=1, panels="compliant").unwrapped
+    assert isinstance(lat, OrigamiCompliantFoldEnv)
+    assert "J-G" in lat.crease_names and len(lat.crease_names) == 9
+
+
+def test_the_reference_in_info_where_the_sheet_has_settled() -> None:
+    """analytic_info: against the quasi-static reference at the commanded percent, every
+    crease within 0.1° once the sheet has settled there (held for 0.5 s)."""
+    env = OrigamiCompliantFoldEnv(sheet=miura(2, 2), target=0.2, analytic_info=True)
+    env.reset(seed=0)
+    for _ in range(40):
+        a = np.clip((0.2 - env.percent) / (env.max_rate * env.dt), -1, 1)
+        _, _, _, _, info = env.step(np.array([a], dtype=np.float32))
+    for _ in range(50):
+        _, _, _, _, info = env.step(np.zeros(1, dtype=np.float32))
+    assert info["fold_percent"] == pytest.approx(0.2)
+    assert info["reference_error"] < math.radians(0.1)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"sheet": miura(2, 2), "target": 1.5}, "target must be a fold percent in"),
+        ({"sheet": miura(2, 2), "camera": "front"}, "camera must be one of"),
+        ({"sheet": miura(2, 2), "max_rate": 0.0}, "max_rate must be a positive rate"),
+        ({}, "give one crease pattern"),
+        ({"sheet": miura(2, 2), "plates": 9}, "give one crease pattern"),
+    ],
+)
+def test_compliant_env_errors(kwargs: dict, match: str) -> None:
+    with pytest.raises(OrigamiError, match=match):
+        OrigamiCompliantFoldEnv(**kwargs)
+
+
+def test_tasks_without_compliant_panels_say_so() -> None:
+    with pytest.raises(OrigamiError, match="panels must be one of rigid, compliant, auto"):
+        gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="soft")
+    with pytest.raises(OrigamiError, match="OrigamiBranch-v0 has rigid panels only"):
+        gym.make("OrigamiBranch-v0", plates=9, panels="compliant")
+    env = OrigamiCompliantFoldEnv(sheet=miura(2, 2))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"unknown reset option.*'goal'; valid: target"):
+        env.reset(options={"goal": 0.3})
