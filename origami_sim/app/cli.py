@@ -212,6 +212,104 @@ def _analyze_sheet(args: argparse.Namespace, sheet: Any) -> int:
     return 0
 
 
+def _say(args: argparse.Namespace, line: str) -> None:
+    """A note on stderr (not with --json or --quiet)."""
+    if not (getattr(args, "json", False) or getattr(args, "quiet", False)):
+        print(f"origami-sim: {line}", file=sys.stderr)
+
+
+def _compliant_analysis(args: argparse.Namespace, sheet: Any, command: str) -> int:
+    """``analyze`` / ``angles`` with compliant panels (or auto on a pattern that is not
+    rigidly foldable): the quasi-static bar-and-hinge solution, no MuJoCo."""
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.kinematics.compliant_analysis import compliant_states, compliant_summary
+
+    if sheet is None:
+        sheet = _lattice_sheet_of(args)
+    if args.panels == "auto":
+        from origami_sim.kinematics.mechanism import mechanism_of
+        from origami_sim.kinematics.rigid import NotRigidlyFoldable
+
+        try:
+            mechanism_of(sheet)
+        except NotRigidlyFoldable as e:
+            _say(args, f"panels auto -> compliant ({e})")
+        else:
+            _say(args, "panels auto -> rigid (rigidly foldable)")
+            return (
+                _analyze_sheet(args, sheet) if command == "analyze" else _angles_sheet(args, sheet)
+            )
+    if args.thickness <= 0:
+        raise OrigamiError("compliant panels need a sheet thickness > 0 (--thickness [m])")
+    compliance = bh.Compliance(thickness=args.thickness, side=args.side)
+    if command == "analyze":
+        res = compliant_summary(sheet, compliance, args.fold_percent, args.fold_steps)
+    else:
+        if args.fold_percent is None:
+            raise OrigamiError("angles --panels compliant needs --fold-percent P[,P...] in (0, 1]")
+        res = compliant_states(sheet, compliance, _numbers(args.fold_percent, "--fold-percent"))
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    _print_compliant(res, command)
+    return 0
+
+
+def _lattice_sheet_of(args: argparse.Namespace) -> Any:
+    """The lattice's sheet that --plates and --pattern (angles) or one --patterns (analyze)
+    name."""
+    from origami_sim.patterns.trilattice import lattice_sheet
+
+    n = n_from_plates(args.plates, min_n=2)
+    if hasattr(args, "patterns"):
+        pats = [0] if args.patterns is None else _patterns(args.patterns, n)
+        if pats is None or len(pats) != 1:
+            raise OrigamiError("compliant panels analyse one lattice pattern: --patterns P")
+        return lattice_sheet(n, pats[0])
+    return lattice_sheet(n, check_pattern(n, args.pattern))
+
+
+def _numbers(text: str, what: str) -> list[float]:
+    try:
+        return [float(v) for v in str(text).split(",")]
+    except ValueError:
+        raise OrigamiError(f"{what} takes numbers P[,P...], got {text!r}") from None
+
+
+def _print_compliant(res: dict[str, Any], command: str) -> None:
+    title = res["title"] or "crease pattern"
+    if command == "analyze":
+        print(
+            f"{title}, compliant panels (bar and hinge, quasi-static): {res['triangles']} "
+            f"triangles, {res['bars']} bars, {res['creases']} creases, "
+            f"{res['facet_hinges']} facet hinges"
+        )
+        print(f"  {'percent':>8} {'reached':>8} {'max strain':>11} {'mean strain':>12} "
+              f"{'facet bend [deg]':>17} {'energy [J]':>11}")  # fmt: skip
+        for st in res["steps"]:
+            print(
+                f"  {st['fold_percent']:>8.3f} {st['fold_reached']:>8.3f} "
+                f"{st['max_strain']:>11.2e} {st['mean_strain']:>12.2e} "
+                f"{st['max_facet_fold_deg']:>17.3f} {st['energy_J']:>11.3e}"
+            )
+        if res["solved_to"] < res["fold_target"]:
+            print(
+                f"  (the solution stops at {res['solved_to']:.3f}: the next step did not converge)"
+            )
+        return
+    for st in res["states"]:
+        if not st["solved"]:
+            print(f"fold percent {st['fold_percent']:g}: not reached (a step did not converge)")
+            continue
+        print(
+            f"fold percent {st['fold_percent']:g} (reached {st['fold_reached']:.4f}, "
+            f"max strain {st['max_strain']:.2e}):"
+        )
+        print(f"  {'crease':<9} {'fold [deg]':>11}")
+        for name, c in st["creases"].items():
+            print(f"  {name:<9} {c['fold_angle_deg']:>11.4f}")
+
+
 def _fmt(x: float | None, nd: int = 2) -> str:
     return "-" if x is None else f"{x:.{nd}f}"
 
@@ -221,12 +319,17 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     from origami_sim.kinematics.lattice.analysis import analyze
 
     sheet = sheet_from_args(args)
-    if sheet is not None:
-        return _analyze_sheet(args, sheet)
-    if args.plates is None:
+    if sheet is None and args.plates is None:
         raise OrigamiError(
             "analyze needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
         )
+    if args.panels != "rigid":
+        if sheet is None and args.panels == "auto":
+            _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
+        else:
+            return _compliant_analysis(args, sheet, "analyze")
+    if sheet is not None:
+        return _analyze_sheet(args, sheet)
     n = n_from_plates(args.plates)
     pats = _patterns(args.patterns, n)
     # --thickness 0: the paper's zero-thickness rigid origami (no crease limit).
@@ -372,12 +475,22 @@ def cmd_angles(args: argparse.Namespace) -> int:
     from origami_sim.kinematics.lattice.forward import forward
 
     sheet = sheet_from_args(args)
-    if sheet is not None:
-        return _angles_sheet(args, sheet)
-    if args.plates is None:
+    if sheet is None and args.plates is None:
         raise OrigamiError(
             "angles needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
         )
+    if args.panels != "rigid":
+        if sheet is None and args.panels == "auto":
+            _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
+        else:
+            return _compliant_analysis(args, sheet, "angles")
+    elif args.fold_percent is not None:
+        raise OrigamiError(
+            "--fold-percent is compliant panels' (--panels compliant); rigid "
+            "panels take --at T (a pattern) or --theta / --gaps (the lattice)"
+        )
+    if sheet is not None:
+        return _angles_sheet(args, sheet)
     n = n_from_plates(args.plates)
     pattern = check_pattern(n, args.pattern)
     lat = lattice(n)
@@ -434,6 +547,34 @@ def _physical(args: argparse.Namespace) -> Any:
     from origami_sim.model.mjcf import Physical
 
     return Physical(side=args.side, thickness=args.thickness, bevel=args.bevel)
+
+
+def _add_panels_arguments(p: argparse.ArgumentParser, percents: str) -> None:
+    """--panels, and the fold percent(s) of compliant panels (``analyze``: one, with steps;
+    ``angles``: a list)."""
+    p.add_argument(
+        "--panels",
+        choices=("rigid", "compliant", "auto"),
+        default="rigid",
+        help="rigid plates (the kinematics), compliant (the quasi-static bar-and-hinge "
+        "solution: panels that bend a little), or auto (rigid where the pattern is rigidly "
+        "foldable, else compliant)",
+    )
+    if percents == "one":
+        p.add_argument(
+            "--fold-percent", type=float, default=1.0,
+            help="compliant panels: the fold percent to reach (rest angles = percent x targets)",
+        )  # fmt: skip
+        p.add_argument("--fold-steps", type=int, default=10, help="compliant panels: steps")
+    else:
+        p.add_argument(
+            "--fold-percent", default=None,
+            help="compliant panels: fold percents P[,P...] in (0, 1] (solved folding from flat)",
+        )  # fmt: skip
+        p.add_argument("--side", type=float, default=0.1, help="compliant panels: side [m]")
+        p.add_argument(
+            "--thickness", type=float, default=0.002, help="compliant panels: thickness [m]"
+        )
 
 
 def _add_plate_arguments(p: argparse.ArgumentParser) -> None:
@@ -941,6 +1082,7 @@ def build_parser() -> argparse.ArgumentParser:
         f"n = {LARGE_N} the first {LARGE_N_PATTERNS})",
     )
     _add_plate_arguments(a)
+    _add_panels_arguments(a, percents="one")
     a.add_argument("--json", action="store_true", help="one JSON object on stdout")
     a.set_defaults(func=cmd_analyze)
     g = sub.add_parser("angles", help="vertex positions and fold angles at given drive values")
@@ -964,6 +1106,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="free drive: n-1 pivot gaps DEG,... per state, states separated by ';'",
     )
+    _add_panels_arguments(g, percents="list")
     g.add_argument("--json", action="store_true", help="one JSON object on stdout")
     g.set_defaults(func=cmd_angles)
     s = sub.add_parser(

@@ -28,6 +28,7 @@ import numpy as np
 
 from origami_sim.app.job import _num, in_output_folder, print_result, write_summary
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder, default_name
 from origami_sim.outputs.render import VideoSettings
 from origami_sim.patterns.sheet import Sheet
@@ -114,7 +115,6 @@ def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
     from origami_sim.outputs.render import FrameRecorder
 
     creases = cm.bh.creases
-    target = cm.bh.target[creases]
     body_tri = {int(b): t for t, b in enumerate(cm.tri_body.tolist())}
     tri_hinges: list[list[int]] = [[] for _ in range(len(cm.bh.tris))]
     for h in np.nonzero(cm.bh.facet)[0].tolist():
@@ -122,13 +122,12 @@ def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
             tri_hinges[body_tri[b]].append(h)
     geom = np.array([int(np.nonzero(cm.model.geom_bodyid == b)[0][0]) for b in cm.tri_body])
     cmap = colormaps["viridis"]
-    mv = np.abs(target) > 0
 
     def label(model: Any, data: Any) -> str:
         th = cm.fold_angles(data)
         bend = np.array([np.abs(th[hs]).max() if hs else 0.0 for hs in tri_hinges])
         model.geom_rgba[geom] = cmap(np.clip(np.degrees(bend) / 10.0, 0.0, 1.0))
-        p = float(th[creases][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
+        p = float(fold_reached(cm.bh, th[creases]))
         return f"fold {p:5.3f} of the targets, facets bent up to {np.degrees(bend.max()):4.1f}°"
 
     return FrameRecorder(opt.video_settings, label=label)
@@ -205,9 +204,7 @@ def _outputs(
     from origami_sim.app.job import encode_video
 
     video_note, encode_s = encode_video(recorder, stage, opt.video_settings.fps, files)
-    target = cm.bh.target[cm.bh.creases]
-    mv = np.abs(target) > 0
-    reached = float(run.fold[-1][mv] @ target[mv] / (target[mv] @ target[mv])) if mv.any() else 0.0
+    reached = float(fold_reached(cm.bh, run.fold[-1]))
     steps = int(run.steps.sum())
     summary: dict[str, Any] = {
         "pattern": sheet.title or opt.name,

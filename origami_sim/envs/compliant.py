@@ -37,6 +37,7 @@ from origami_sim.envs.base import (
 )
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.model import health
 from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.read import read_pattern
@@ -161,9 +162,6 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         self._renderer, self._render_error, self._human = None, None, None
         self.crease_names = tuple(self.sheet.edge_names[int(e)] for e in self.sheet.creases)
         C = len(cm.bh.creases)
-        target_h = cm.bh.target[cm.bh.creases]
-        self._mv = np.abs(target_h) > 0
-        self._target_angles = target_h
         self.home_qpos = cs.fold_compliant(cm, [HOME_PERCENT]).qpos[-1].copy()
         self._setup_randomization(randomize)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
@@ -226,10 +224,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
 
     def reached(self, fold: Array) -> Array:
         """(...,) the fold reached: fold angles (..., C) projected on the targets (0..1)."""
-        t = self._target_angles[self._mv]
-        if not self._mv.any():
-            return np.zeros(fold.shape[:-1])
-        return np.asarray(fold[..., self._mv] @ t / (t @ t))
+        return fold_reached(self.cm.bh, fold)
 
     @staticmethod
     def measure_batch(envs: list[OrigamiCompliantFoldEnv]) -> BatchMeasure:

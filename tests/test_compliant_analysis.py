@@ -1,0 +1,96 @@
+"""analyze and angles with panels that bend (--panels compliant|auto): the quasi-static
+bar-and-hinge solution without MuJoCo, and the fold-reached measure across ±180°."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from origami_sim.app.cli import main
+from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics.compliant_analysis import reached
+from origami_sim.patterns.generators import miura
+
+
+def _json(capsys: pytest.CaptureFixture[str]) -> dict:  # type: ignore[type-arg]
+    return json.loads(capsys.readouterr().out.strip().splitlines()[-1])  # type: ignore[no-any-return]
+
+
+def test_fold_reached_reads_a_crease_at_180_degrees_on_either_side() -> None:
+    """A sheet folded flat has its valleys at +180° and its mountains at -180°; floating point
+    puts some of them on the other side of the circle. The fold reached is 1 either way (a
+    plain projection read 0.667 for the 3x3 Miura-ori folded flat, and the compliant job's
+    fold_reached with it), and a crease folded against its target still counts against."""
+    model = bh.bar_and_hinge(miura(3, 3), bh.Compliance())
+    t = model.target[model.creases]
+    assert np.allclose(np.abs(t), math.pi)
+    eps = 1e-9
+    flipped = -t + np.sign(t) * eps  # each one just across ±180° from its target
+    assert reached(model, t) == pytest.approx(1.0)
+    assert reached(model, flipped) == pytest.approx(1.0, abs=1e-6)
+    assert reached(model, 0.4 * t) == pytest.approx(0.4)
+    assert reached(model, -0.1 * t) == pytest.approx(-0.1)
+
+
+def test_analyze_a_rigidly_foldable_pattern_with_compliant_panels(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A Miura-ori folds to its percent with next to no strain, all the way to flat-folded."""
+    args = ["analyze", "--miura", "3x3", "--panels", "compliant", "--fold-steps", "5", "--json"]
+    assert main(args) == 0
+    res = _json(capsys)
+    assert res["panels"] == "compliant" and res["triangles"] == 18 and res["creases"] == 12
+    steps = res["steps"]
+    assert [s["fold_percent"] for s in steps] == pytest.approx([0.2, 0.4, 0.6, 0.8, 1.0])
+    for s in steps:
+        assert s["fold_reached"] == pytest.approx(s["fold_percent"], abs=0.03)
+        assert s["max_strain"] < 1e-4
+    assert res["solved_to"] == pytest.approx(1.0)
+
+
+def test_angles_of_a_pattern_that_must_bend(capsys: pytest.CaptureFixture[str]) -> None:
+    """auto on a degree-4 vertex MMMV with right angles (no rigid motion of those signs):
+    compliant, said so; it folds its one straight line of mountains (c0, c2) with their rest
+    angles and keeps the crossing pair (c1 M, c3 V) next to flat, straining to do so: half
+    the fold."""
+    args = ["angles", "--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "auto"]
+    assert main([*args, "--fold-percent", "0.3,0.6", "--json"]) == 0
+    out = capsys.readouterr()
+    res = json.loads(out.out)
+    assert "panels auto -> compliant" not in out.err  # --json keeps stderr quiet
+    a, b = res["states"]
+    assert a["solved"] and b["solved"] and b["max_strain"] > a["max_strain"] > 1e-5
+    cr = b["creases"]
+    assert cr["c0"]["fold_angle_deg"] == pytest.approx(-0.6 * 180, abs=0.5)
+    assert abs(cr["c1"]["fold_angle_deg"]) < 1 and abs(cr["c3"]["fold_angle_deg"]) < 1
+    assert b["fold_reached"] == pytest.approx(0.5 * 0.6, abs=0.01)
+    assert main([*args, "--fold-percent", "0.3"]) == 0
+    assert "panels auto -> compliant (not rigidly foldable" in capsys.readouterr().err
+
+
+def test_the_lattice_with_compliant_panels_and_the_errors(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["angles", "--plates", "9", "--pattern", "1", "--panels", "compliant",
+                 "--fold-percent", "0.2", "--json"]) == 0  # fmt: skip
+    st = _json(capsys)["states"][0]
+    assert st["solved"] and "J-G" in st["creases"]
+    for args, needle in (
+        (
+            ["angles", "--plates", "9", "--theta", "40", "--fold-percent", "0.2"],
+            "compliant panels'",
+        ),
+        (["analyze", "--plates", "9", "--patterns", "all", "--panels", "compliant"], "one lattice"),
+        (
+            ["analyze", "--miura", "2x2", "--panels", "compliant", "--thickness", "0"],
+            "thickness > 0",
+        ),
+        (["analyze", "--miura", "2x2", "--panels", "compliant", "--fold-percent", "1.5"], "(0, 1]"),
+        (["angles", "--miura", "2x2", "--panels", "compliant"], "needs --fold-percent"),
+    ):
+        assert main(args) == 2, args
+        err = capsys.readouterr().err
+        assert needle in err and err.count("\n") == 1, err
