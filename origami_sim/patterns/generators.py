@@ -12,6 +12,11 @@ FOLD).
   each a triangular plate out to a rim at distance 1.
 * :func:`hypar` — the pleated hyperbolic paraboloid: concentric squares and their diagonals;
   not rigidly foldable (it folds by bending its panels), the classic test of compliant models.
+* :func:`map_fold` — a map's fold: a ``cols`` x ``rows`` grid of square panels, straight
+  creases one way alternating valley / mountain, the crossing lines alternating at every
+  crease they cross (each vertex three of one kind, one of the other: flat-foldable). Folded
+  one line at a time, never all at once: not rigidly foldable (every vertex is two straight
+  creases crossing at right angles, which fold one line at a time).
 
 Pure NumPy, like the rest of the pattern layer.
 """
@@ -225,3 +230,32 @@ def hypar(rings: int = 4) -> Sheet:
         P[i] = (x, y)
     fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
     return sheet_from_graph(f"hypar {rings}", P, np.array(edges), asg, fold)
+
+
+def map_fold(cols: int, rows: int, side: float = 1.0) -> Sheet:
+    """A map's fold of ``cols`` x ``rows`` square panels of ``side`` (module docstring): the
+    ``cols - 1`` lines x = i alternate V, M from the left; each segment of the ``rows - 1``
+    lines y = j between two of them alternates along the line, starting with V on line 1 and
+    with M on line 2, and so on. Targets ±180°."""
+    cols = _positive_int("cols", cols, 500)
+    rows = _positive_int("rows", rows, 500)
+    side = _positive("side", side)
+    if cols < 2 and rows < 2:
+        raise OrigamiError("a map needs at least two panels (cols or rows >= 2)")
+
+    def vid(i: int, j: int) -> int:
+        return j * (cols + 1) + i
+
+    P = np.array([[i * side, j * side] for j in range(rows + 1) for i in range(cols + 1)])
+    edges: list[tuple[int, int]] = []
+    asg: list[str] = []
+    for j in range(rows + 1):  # horizontal segments
+        for i in range(cols):
+            edges.append((vid(i, j), vid(i + 1, j)))
+            asg.append("B" if j in (0, rows) else "V" if (i + j) % 2 else "M")
+    for i in range(cols + 1):  # vertical lines
+        for j in range(rows):
+            edges.append((vid(i, j), vid(i, j + 1)))
+            asg.append("B" if i in (0, cols) else "V" if i % 2 else "M")
+    fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
+    return sheet_from_graph(f"map fold {cols}x{rows}", P, np.array(edges), asg, fold)

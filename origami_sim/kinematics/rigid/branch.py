@@ -27,6 +27,7 @@ from origami_sim.kinematics.rigid.drive import (
 from origami_sim.kinematics.rigid.mobility import DENSE_LIMIT, RANK_RTOL, null_space
 from origami_sim.kinematics.rigid.newton import CLOSE_TOL, _Follower
 from origami_sim.kinematics.rigid.structure import Array, NotRigidlyFoldable, RigidSheet
+from origami_sim.kinematics.rigid.vertices import degree4_refusal
 
 #: Smallest relative shrink step of the curved descent (:func:`_descend_curved`).
 CURVE_MIN_STEP = 1e-3
@@ -511,6 +512,11 @@ def find_branch(
     Raises:
         NotRigidlyFoldable: no such state (naming the crease or vertex that prevents it).
     """
+    # First the vertices alone: a degree-4 vertex that cannot fold with its signs decides at
+    # once (exact, rs-wide; the search below, refusing, has tried every start: minutes).
+    refused = degree4_refusal(rs)
+    if refused is not None:
+        raise refused
     C = rs.n_creases
     signed = rs.mv != 0
     m = np.where(signed, rs.mv, 1).astype(float)
