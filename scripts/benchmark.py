@@ -1139,6 +1139,54 @@ def print_loop(res: dict[str, Any]) -> None:
         )
 
 
+def bench_verdict(
+    sizes: tuple[int, ...] = (10, 40, 75), search: tuple[int, ...] = (4, 10)
+) -> dict[str, Any]:
+    """How fast a big non-rigid sheet is called not rigidly foldable: the n x n map fold
+    (every vertex two straight creases crossing), through find_branch as it stands (the
+    degree-4 vertex verdict first), and for the small ones also the sheet-wide search alone
+    (the vertex verdict switched off): seconds, one run each."""
+    from origami_sim.kinematics import rigid
+    from origami_sim.kinematics.rigid import branch
+    from origami_sim.patterns.generators import map_fold
+
+    def verdict(n: int) -> float:
+        rs = rigid.rigid_sheet(map_fold(n, n))
+        t0 = time.perf_counter()
+        try:
+            branch.find_branch(rs)
+        except rigid.NotRigidlyFoldable:
+            return time.perf_counter() - t0
+        raise AssertionError(f"the {n}x{n} map fold was found rigidly foldable")
+
+    rows = []
+    for n in sizes:
+        t0 = time.perf_counter()
+        rigid.rigid_sheet(map_fold(n, n))
+        build = time.perf_counter() - t0
+        row: dict[str, Any] = {"n": n, "model_s": build, "verdict_s": verdict(n)}
+        if n in search:
+            saved = branch.degree4_refusal
+            branch.degree4_refusal = lambda rs: None  # type: ignore[assignment]
+            try:
+                row["search_alone_s"] = verdict(n)
+            finally:
+                branch.degree4_refusal = saved
+        rows.append(row)
+    return {"rows": rows}
+
+
+def print_verdict(res: dict[str, Any]) -> None:
+    print("\nNot rigidly foldable: the n x n map fold's verdict (find_branch)")
+    for r in res["rows"]:
+        alone = r.get("search_alone_s")
+        extra = "" if alone is None else f"; the search alone {alone:.2f} s"
+        print(
+            f"  {r['n']:>3} x {r['n']:<3}: verdict {r['verdict_s'] * 1e3:.1f} ms (the rigid "
+            f"model {r['model_s']:.2f} s){extra}"
+        )
+
+
 def main() -> None:
     from origami_sim.outputs.render import choose_gl_backend
 
@@ -1157,6 +1205,7 @@ def main() -> None:
             "large",
             "compliant",
             "loop",
+            "verdict",
         ),
         default=None,
         help="run one section only (patterns: any crease pattern; foldsweep: every lattice "
@@ -1174,6 +1223,7 @@ def main() -> None:
             "viewer": (bench_viewer, None),
             "compliant": (bench_compliant, print_compliant),
             "loop": (bench_loop, print_loop),
+            "verdict": (bench_verdict, print_verdict),
         }
         run, show = sections[args.only]
         out = run()
@@ -1199,6 +1249,7 @@ def main() -> None:
         "memory": bench_memory(),
         "compliant": bench_compliant(),
         "loop": bench_loop(),
+        "verdict": bench_verdict(),
     }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -1291,6 +1342,7 @@ def main() -> None:
     print_large(res["large"])
     print_compliant(res["compliant"])
     print_loop(res["loop"])
+    print_verdict(res["verdict"])
 
 
 if __name__ == "__main__":

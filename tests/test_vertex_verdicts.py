@@ -111,3 +111,18 @@ def test_a_map_fold_drawn_in_illustrator_is_refused_and_folds_with_compliant_pan
     comp = json.loads(capsys.readouterr().out)
     assert comp["panels"] == "compliant" and comp["solved_to"] == pytest.approx(0.2)
     assert comp["steps"][-1]["max_strain"] > 0 and math.isfinite(comp["steps"][-1]["energy_J"])
+
+
+def test_the_flat_dof_of_a_large_sheet_matches_the_dense_route() -> None:
+    """Above DENSE_LIMIT creases the DOF comes from shift-invert eigenpairs of JᵀJ, started
+    at the bound C - (rows that are not zero) (at flat: C - 2·V_int, one eigsh call where
+    doubling from 12 took five: 11 s -> 1.8 s on the 75x75 map fold); the 36x36 map fold
+    (2,520 creases) gives the dense SVD route's count."""
+    from origami_sim.kinematics.rigid import mobility
+    from origami_sim.kinematics.rigid.closure import closure
+
+    rs = rigid.rigid_sheet(map_fold(36, 36))
+    assert rs.n_creases > mobility.DENSE_LIMIT
+    flat = np.zeros(rs.n_creases)
+    _, J = closure(rs, flat)
+    assert rigid.dof(rs, flat) == mobility._null_dense(J, mobility.RANK_RTOL).shape[1] == 70

@@ -63,7 +63,10 @@ def _null_space(rs: RigidSheet, rho: Array, rtol: float) -> Array:
     # Large sheets: the smallest eigenpairs of JᵀJ (its eigenvalues are σ², hence rtol²).
     A = (J.T @ J).tocsc()
     scale = float(spla.norm(A, 1))
-    k = min(12, C - 1)
+    # At least C - (rows that are not zero) motions: start there (at flat the normal rows
+    # vanish and the bound is C - 2·V_int, often the answer: one eigsh call, not five).
+    live = int(np.count_nonzero(np.asarray(abs(J).sum(axis=1)).ravel() > 1e-12 * scale**0.5))
+    k = min(max(12, C - live + 12), C - 1)
     while True:
         w, v = spla.eigsh(A, k=k, sigma=-1e-9 * scale, which="LM")
         keep = w < (rtol**2) * scale * 1e3
