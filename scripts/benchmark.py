@@ -1167,7 +1167,7 @@ def bench_verdict(
         row: dict[str, Any] = {"n": n, "model_s": build, "verdict_s": verdict(n)}
         if n in search:
             saved = branch.degree4_refusal
-            branch.degree4_refusal = lambda rs: None  # type: ignore[assignment]
+            branch.degree4_refusal = lambda rs: None
             try:
                 row["search_alone_s"] = verdict(n)
             finally:
