@@ -1,5 +1,6 @@
 """Shared test settings: headless rendering and hypothesis's profile."""
 
+import json
 import os
 
 # Before anything imports mujoco: render offscreen through EGL (Mesa) as the CLI does.
@@ -49,3 +50,30 @@ def same_infos() -> Callable[[dict[str, object], dict[str, object]], None]:
                 assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), key
 
     return check
+
+
+FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
+
+
+def fold_library_counts(path: Path) -> list[int]:
+    """What the FOLD reference library (npm ``fold``) reads of a crease pattern file: its
+    faces rebuilt from the edges alone, and its mountain and valley edges (a pytest skip
+    where node or the library is missing; .ci/run installs them)."""
+    import shutil
+    import subprocess
+
+    if not (shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir()):
+        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
+    js = (
+        "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
+        f"'{path}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
+        "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
+        "F.convert.edges_vertices_to_faces_vertices_edges(g);"
+        "console.log(JSON.stringify([g.faces_vertices.length,"
+        "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
+    )
+    res = subprocess.run(
+        ["node", "-e", js], capture_output=True, text=True, check=True,
+        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
+    )  # fmt: skip
+    return list(json.loads(res.stdout))

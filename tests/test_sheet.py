@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from conftest import fold_library_counts
 
 from origami_sim import OrigamiError
 from origami_sim.app.cli import main
@@ -255,19 +256,5 @@ def test_pattern_lattice_writes_the_lattice_as_a_crease_pattern(
     mv = lattice(4).mv_assignment(5)
     assert main(["pattern", "lattice", "--plates", "10"]) == 2
     assert "perfect square" in capsys.readouterr().err
-    if not (shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir()):
-        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
-    js = (
-        "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
-        f"'{out}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
-        "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
-        "F.convert.edges_vertices_to_faces_vertices_edges(g);"
-        "console.log(JSON.stringify([g.faces_vertices.length,"
-        "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
-    )
-    res = subprocess.run(
-        ["node", "-e", js], capture_output=True, text=True, check=True,
-        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
-    )  # fmt: skip
-    faces, m, v = json.loads(res.stdout)
+    faces, m, v = fold_library_counts(out)
     assert faces == 16 and (m, v) == (int((mv < 0).sum()), int((mv > 0).sum()))

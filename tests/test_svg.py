@@ -6,13 +6,12 @@ back by npm fold too)."""
 import json
 import math
 import os
-import shutil
-import subprocess
 from collections import Counter
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import fold_library_counts
 
 from origami_sim import OrigamiError
 from origami_sim.app.cli import main
@@ -287,21 +286,7 @@ def test_convert_round_trip_and_the_fold_library(tmp_path: Path) -> None:
     )
     doc = json.loads(out.read_text())
     assert doc["edges_foldAngle"].count(90.0) == 8
-    if not (shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir()):
-        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
-    js = (
-        "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
-        f"'{out}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
-        "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
-        "F.convert.edges_vertices_to_faces_vertices_edges(g);"
-        "console.log(JSON.stringify([g.faces_vertices.length,"
-        "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
-    )
-    res = subprocess.run(
-        ["node", "-e", js], capture_output=True, text=True, check=True,
-        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
-    )  # fmt: skip
-    assert json.loads(res.stdout) == [24, 12, 12]
+    assert fold_library_counts(out) == [24, 12, 12]
 
 
 def test_convert_needs_an_output_and_refuses_nothing_else(

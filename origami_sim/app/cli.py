@@ -549,17 +549,22 @@ def _physical(args: argparse.Namespace) -> Any:
     return Physical(side=args.side, thickness=args.thickness, bevel=args.bevel)
 
 
-def _add_panels_arguments(p: argparse.ArgumentParser, percents: str) -> None:
-    """--panels, and the fold percent(s) of compliant panels (``analyze``: one, with steps;
-    ``angles``: a list)."""
+def _add_panels_option(p: argparse.ArgumentParser, compliant: str) -> None:
+    """--panels rigid|compliant|auto (of any pattern, the lattice's too)."""
     p.add_argument(
         "--panels",
         choices=("rigid", "compliant", "auto"),
         default="rigid",
-        help="rigid plates (the kinematics), compliant (the quasi-static bar-and-hinge "
-        "solution: panels that bend a little), or auto (rigid where the pattern is rigidly "
-        "foldable, else compliant)",
+        help=f"the panels of any pattern, the lattice's too: rigid plates, compliant "
+        f"({compliant}: panels that bend a little), or auto (rigid where the pattern is "
+        "rigidly foldable, else compliant)",
     )
+
+
+def _add_panels_arguments(p: argparse.ArgumentParser, percents: str) -> None:
+    """--panels, and the fold percent(s) of compliant panels (``analyze``: one, with steps;
+    ``angles``: a list)."""
+    _add_panels_option(p, "the quasi-static bar-and-hinge solution")
     if percents == "one":
         p.add_argument(
             "--fold-percent", type=float, default=1.0,
@@ -759,14 +764,7 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         default=None,
         help="a crease pattern's fold parameter to reach (default: the end of its motion)",
     )
-    s.add_argument(
-        "--panels",
-        choices=("rigid", "compliant", "auto"),
-        default="rigid",
-        help="the panels (of any pattern, the lattice's too): rigid plates, compliant "
-        "(bar-and-hinge: panels that bend a little), or auto (rigid where the pattern is "
-        "rigidly foldable, else compliant)",
-    )
+    _add_panels_option(s, "the bar-and-hinge model in MuJoCo")
     s.add_argument(
         "--fold-percent",
         type=float,
