@@ -5,7 +5,6 @@ back by npm fold too)."""
 
 import json
 import math
-import os
 from collections import Counter
 from pathlib import Path
 
@@ -19,7 +18,6 @@ from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet, read_fold
 from origami_sim.patterns.svg import read_svg
 
-FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 HEAD = '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">'
 
 
