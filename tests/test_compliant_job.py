@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from origami_sim.app.cli import main
@@ -153,3 +154,41 @@ def test_the_lattice_folds_with_compliant_panels(
     assert s["reference"] == "quasi-static solver"
     assert main(["simulate", "--plates", "9", "--panels", "compliant", "--theta-end", "40"]) == 2
     assert "--theta-end are the rigid lattice's" in capsys.readouterr().err
+
+
+def test_compliant_runs_write_meshes_coloured_by_strain(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """final.stl / final.glb: one closed prism per triangle at the settled state, where the
+    FOLD file's last frame puts its nodes (to the sheet's thickness), coloured by strain in
+    the GLB (a sheet that must bend: the MMMV vertex, its strain unequal)."""
+    import trimesh
+
+    out = tmp_path / "v"
+    args = ["--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "compliant"]
+    assert main(["simulate", *args, *FAST, "--out", str(out)]) == 0
+    s = _summary(capsys)
+    assert {"stl", "glb"} <= set(s["files"])
+    scene = trimesh.load(out / "final.glb")
+    meshes = list(scene.geometry.values())
+    assert len(meshes) == 4 and all(m.is_watertight for m in meshes)
+    colours = {tuple(m.visual.vertex_colors[0]) for m in meshes}
+    assert len(colours) > 1  # strain differs from panel to panel
+    doc = json.loads((out / "fold.fold").read_text())
+    nodes = np.array(doc["file_frames"][-1]["vertices_coords"])  # the file's units
+    stl = (out / "final.stl").read_text()
+    assert stl.count("endsolid t") == 4
+    # The meshes are in the model's metres (the sheet scaled to its 0.1 m side, centred), as
+    # the rigid jobs' are: the last frame's nodes taken there.
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.patterns.generators import single_vertex
+
+    sheet = single_vertex([90, 90, 90, 90], "MMMV")
+    X0 = bh.bar_and_hinge(sheet, bh.Compliance(thickness=0.002, side=0.1)).X0
+    scale = np.ptp(sheet.vertices, axis=0).max() / np.ptp(X0, axis=0).max()
+    centre = np.append(sheet.vertices.mean(axis=0), 0.0)
+    nodes_m = (nodes - centre) / scale
+    corners = np.concatenate([m.vertices for m in meshes])
+    # Every prism corner lies within the thickness of a node of the last frame.
+    d = np.linalg.norm(corners[:, None, :] - nodes_m[None, :, :], axis=2).min(axis=1)
+    assert d.max() < 0.002

@@ -13,7 +13,8 @@ Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, `
 ``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
 strain) and ``fold.fold`` (a frame per fold percent with the
 simulated fold angles and ``origami_sim:vertices_strain``), ``fold.mp4`` / ``fold.gif`` (the
-panels coloured by how far their facets bend). Meshes are the rigid job's only, for now.
+panels coloured by how far their facets bend), ``final.stl`` / ``final.glb`` (every triangle
+at the settled state as a prism of the sheet's thickness [m], the GLB coloured by strain).
 """
 
 from __future__ import annotations
@@ -201,6 +202,7 @@ def _outputs(
     for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
         frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
     export.write_fold(stage / "fold.fold", doc)
+    files.update(_write_meshes(cm, run, stage))
     from origami_sim.app.job import encode_video
 
     video_note, encode_s = encode_video(recorder, stage, opt.video_settings.fps, files)
@@ -262,3 +264,23 @@ def _outputs(
     }
     summary = write_summary(folder, summary, sheet.title or opt.name, panels="compliant")
     return (1 if failures else 0), summary
+
+
+def _write_meshes(cm: Any, run: Any, stage: Path) -> dict[str, str]:
+    """``final.stl`` and ``final.glb``: every triangle at the settled state (its body's pose)
+    as a prism of the sheet's thickness [m], coloured in the GLB by its nodes' mean strain."""
+    import mujoco
+
+    from origami_sim.outputs.export import triangle_solids
+
+    data = mujoco.MjData(cm.model)
+    data.qpos[:] = run.qpos[-1]
+    mujoco.mj_kinematics(cm.model, data)
+    tris = cm.bh.tris
+    flat = cm.bh.X0[tris] - cm.bh.X0[tris].mean(axis=1, keepdims=True)  # body frames
+    R = data.xmat[cm.tri_body].reshape(-1, 3, 3)
+    corners = data.xpos[cm.tri_body][:, None, :] + np.einsum("tij,tkj->tki", R, flat)
+    solids = triangle_solids(corners, cm.bh.thickness, run.vertex_strain[-1][tris].mean(axis=1))
+    solids.write_stl(stage / "final.stl")
+    solids.write_glb(stage / "final.glb")
+    return {"stl": "final.stl", "glb": "final.glb"}

@@ -356,3 +356,26 @@ def sheet_solids(
         meshes.append(parts[0] if len(parts) == 1 else trimesh.util.concatenate(parts))
         plate_names.append(f"p{p}")
     return PlateSolids(tuple(plate_names), tuple(meshes))
+
+
+def triangle_solids(corners: Array, thickness: float, strain: Array | None = None) -> PlateSolids:
+    """Compliant panels' triangles as closed prisms of ``thickness`` [m], named t0, t1, ...:
+    ``corners`` (T, 3, 3) each triangle's corners [m] (counter-clockwise in the flat sheet);
+    with ``strain`` (T,) each coloured by it (viridis, 0 .. the largest), which the GLB keeps
+    (STL has no colour)."""
+    import trimesh
+    from matplotlib import colormaps
+
+    from origami_sim.kinematics.solids import polygon_solid
+
+    colours = None
+    if strain is not None:
+        top = float(np.max(strain, initial=0.0))
+        rgba = colormaps["viridis"](np.asarray(strain) / top if top > 0 else np.zeros(len(corners)))
+        colours = np.round(np.asarray(rgba) * 255).astype(np.uint8)
+    meshes = []
+    for t, tri in enumerate(corners):
+        v, f = polygon_solid(tri, thickness, 0.0, np.zeros(3, dtype=bool))
+        fc = None if colours is None else np.repeat(colours[t][None, :], len(f), axis=0)
+        meshes.append(trimesh.Trimesh(vertices=v, faces=f, face_colors=fc, process=False))
+    return PlateSolids(tuple(f"t{t}" for t in range(len(corners))), tuple(meshes))
