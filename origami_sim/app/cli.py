@@ -340,6 +340,14 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
+    _print_lattice_analysis(res, n, phys)
+    if pats is not None and len(pats) < pattern_count(n):
+        print(f"  ({len(pats)} of {pattern_count(n)} patterns; --patterns all for every one)")
+    return 0
+
+
+def _print_lattice_analysis(res: dict[str, Any], n: int, phys: Any) -> None:
+    """``analyze --plates N`` as text: DOF, the paper's Jacobian, eq. (1), folding ranges."""
     d = res["dof"]
     sh = res["jacobian_shapes"]
     print(
@@ -394,9 +402,6 @@ def cmd_analyze(args: argparse.Namespace) -> int:
             f"{_fmt(r['interference_deg']):>13} {_fmt(r['crease_limit_deg']):>13} "
             f"{_fmt(r['end_deg']):>8}  {r['end_reason'] or '-'}: {what}"
         )
-    if pats is not None and len(pats) < pattern_count(n):
-        print(f"  ({len(pats)} of {pattern_count(n)} patterns; --patterns all for every one)")
-    return 0
 
 
 def _state_json(lat: Any, st: Any, i: int, theta_deg: float | None) -> dict[str, Any]:

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_sim.app.job import _num, in_output_folder, print_result, write_summary
 from origami_sim.errors import OrigamiError
@@ -33,6 +34,8 @@ from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder, default_name
 from origami_sim.outputs.render import VideoSettings
 from origami_sim.patterns.sheet import Sheet
+
+Array = NDArray[np.float64]
 
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
 COMPLIANT_CHECK_TOL = math.radians(0.5)
@@ -145,71 +148,16 @@ def _outputs(
     recorder: Any,
 ) -> tuple[int, dict[str, Any]]:
     """Every output file, and the summary."""
-    from origami_sim.angles import angle_dist
-    from origami_sim.outputs import export
-    from origami_sim.outputs.plot import sheet_fold_figure, strain_figure
-
-    sheet, stage = opt.sheet, folder.stage
-    names = tuple(sheet.edge_names[int(e)] for e in sheet.creases)
-    k = len(run.percent)
-    ref_fold = np.full_like(run.fold, np.nan)
-    ref_fold[: len(ref.percent)] = ref.fold
-    err = angle_dist(run.fold, ref_fold)
-    # The reference has no contact: where panels touch the two part, so the check is made
-    # wherever no contact acts (as the rigid path's at the crease limit).
-    err[run.contact > 0] = np.nan
-    worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
-    failures = []
-    if len(ref.percent) < k:
-        failures.append(
-            f"cross-check incomplete: the quasi-static reference did not converge past fold "
-            f"percent {ref.percent[-1]:.3f} (the run reached {run.percent[-1]:.3f})"
-        )
-    if run.stop_reason == "diverged":
-        failures.append(f"the simulation diverged: {run.stop_detail}")
-    if not worst <= COMPLIANT_CHECK_TOL and math.isfinite(worst):
-        failures.append(
-            f"cross-check failed: {_num(math.degrees(worst))}° > "
-            f"{math.degrees(COMPLIANT_CHECK_TOL):g}° from the quasi-static reference"
-        )
-    files = {
-        "model": "model.xml",
-        "angles": "angles.csv",
-        "plot": "fold_angles.png",
-        "fold": "fold.fold",
-        "picture": "final.png",
-    }
-    strain_figure(
-        stage / "final.png", run.nodes[-1], cm.bh.tris, run.vertex_strain[-1],
-        title=f"{sheet.title or 'crease pattern'}, compliant panels in MuJoCo at fold percent "
-        f"{run.percent[-1]:.2f}",
-    )  # fmt: skip
-    (stage / "model.xml").write_text(cm.xml)
-    export.write_angles_csv(
-        stage / "angles.csv", names, run.time, run.percent, run.fold, ref_fold,
-        drive_column="fold_percent", note="the quasi-static reference did not converge here",
-    )  # fmt: skip
-    sheet_fold_figure(
-        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, names,
-        fold_limit=math.pi, title=f"{sheet.title or 'crease pattern'}: compliant panels",
-    )  # fmt: skip
-    scale = float(np.ptp(sheet.vertices, axis=0).max()) / float(np.ptp(cm.bh.X0, axis=0).max())
-    centre = np.append(sheet.vertices.mean(axis=0), 0.0)
-    doc, off = export.sheet_fold_document(
-        sheet, sheet.creases, [x * scale + centre for x in run.nodes], list(run.fold),
-        list(ref_fold), run.time.tolist(),
-    )  # fmt: skip
-    for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
-        frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
-    export.write_fold(stage / "fold.fold", doc)
-    files.update(_write_meshes(cm, run, stage))
+    names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
+    ref_fold, err, worst, failures = _cross_check(run, ref)
+    files, off = _write_files(opt, cm, run, ref_fold, names, folder.stage)
     from origami_sim.app.job import encode_video
 
-    video_note, encode_s = encode_video(recorder, stage, opt.video_settings.fps, files)
-    reached = float(fold_reached(cm.bh, run.fold[-1]))
+    video_note, encode_s = encode_video(recorder, folder.stage, opt.video_settings.fps, files)
     steps = int(run.steps.sum())
+    render_s = recorder.render_s if recorder else 0.0
     summary: dict[str, Any] = {
-        "pattern": sheet.title or opt.name,
+        "pattern": opt.sheet.title or opt.name,
         "panels": "compliant",
         "plates": len(cm.bh.tris),
         "creases": len(names),
@@ -217,7 +165,7 @@ def _outputs(
         "fold_start": 0.0,
         "fold_target": opt.fold_end,
         "fold_end": float(run.percent[-1]),
-        "fold_reached": reached,
+        "fold_reached": float(fold_reached(cm.bh, run.fold[-1])),
         "stop_reason": run.stop_reason,
         "stop_detail": run.stop_detail,
         "contacts": int(run.contact[-1]),
@@ -233,37 +181,105 @@ def _outputs(
         ),
         "max_strain": float(run.strain_max.max()),
         "mean_strain": float(run.strain_mean[-1]),
-        "max_loop_gap": None,
         "max_fold_angle_deg": math.degrees(float(np.abs(run.fold[-1]).max())),
-        "fold_limit_deg": None,
-        "range_end_fold": None,
-        "range_end_reason": None,
         "steps": steps,
         "sim_time_s": float(run.time[-1]),
         "wall_s": wall,
         "steps_per_s": steps / wall if wall > 0 else None,
-        "gravity_to_servo_stiffness": None,
         "status": "failed" if failures else "passed",
         "failures": failures,
         "cross_check_tol_deg": math.degrees(COMPLIANT_CHECK_TOL),
         "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
-        "dof": None,
         "rigidly_foldable": opt.rigidly_foldable,
         "drive_source": "fold percent x targets (every crease)",
         "video": video_note,
         "frames_off_branch": off,
         "real_time_factor": float(run.time[-1]) / wall if wall > 0 else None,
         "timing_s": {
-            "simulate": wall - (recorder.render_s if recorder else 0.0),
-            "render": recorder.render_s if recorder else 0.0,
+            "simulate": wall - render_s,
+            "render": render_s,
             "encode": encode_s,
             "reference": ref_s,
         },
         "out": str(folder.out),
         "files": {k: str(folder.out / v) for k, v in files.items()},
     }
-    summary = write_summary(folder, summary, sheet.title or opt.name, panels="compliant")
+    summary = write_summary(folder, summary, opt.sheet.title or opt.name, panels="compliant")
     return (1 if failures else 0), summary
+
+
+def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
+    """The reference's fold angles at the run's percents (k, C; NaN past where it
+    converged), the error (k, C; NaN where panels touch: the reference has no contact, so
+    the check is made wherever no contact acts, as the rigid path's at the crease limit), its
+    largest [rad] and the failures it makes."""
+    from origami_sim.angles import angle_dist
+
+    k = len(run.percent)
+    ref_fold = np.full_like(run.fold, np.nan)
+    ref_fold[: len(ref.percent)] = ref.fold
+    err = angle_dist(run.fold, ref_fold)
+    err[run.contact > 0] = np.nan
+    worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
+    failures = []
+    if len(ref.percent) < k:
+        failures.append(
+            f"cross-check incomplete: the quasi-static reference did not converge past fold "
+            f"percent {ref.percent[-1]:.3f} (the run reached {run.percent[-1]:.3f})"
+        )
+    if run.stop_reason == "diverged":
+        failures.append(f"the simulation diverged: {run.stop_detail}")
+    if not worst <= COMPLIANT_CHECK_TOL and math.isfinite(worst):
+        failures.append(
+            f"cross-check failed: {_num(math.degrees(worst))}° > "
+            f"{math.degrees(COMPLIANT_CHECK_TOL):g}° from the quasi-static reference"
+        )
+    return ref_fold, err, worst, failures
+
+
+def _write_files(
+    opt: CompliantJobOptions,
+    cm: Any,
+    run: Any,
+    ref_fold: Array,
+    names: tuple[str, ...],
+    stage: Path,
+) -> tuple[dict[str, str], int]:
+    """model.xml, angles.csv, fold_angles.png, final.png, fold.fold and the meshes into
+    ``stage``: {key: file name} and the FOLD frames off the branch."""
+    from origami_sim.outputs import export
+    from origami_sim.outputs.plot import sheet_fold_figure, strain_figure
+
+    sheet = opt.sheet
+    title = sheet.title or "crease pattern"
+    strain_figure(
+        stage / "final.png", run.nodes[-1], cm.bh.tris, run.vertex_strain[-1],
+        title=f"{title}, compliant panels in MuJoCo at fold percent {run.percent[-1]:.2f}",
+    )  # fmt: skip
+    (stage / "model.xml").write_text(cm.xml)
+    export.write_angles_csv(
+        stage / "angles.csv", names, run.time, run.percent, run.fold, ref_fold,
+        drive_column="fold_percent", note="the quasi-static reference did not converge here",
+    )  # fmt: skip
+    sheet_fold_figure(
+        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, names,
+        fold_limit=math.pi, title=f"{title}: compliant panels",
+    )  # fmt: skip
+    scale = float(np.ptp(sheet.vertices, axis=0).max()) / float(np.ptp(cm.bh.X0, axis=0).max())
+    centre = np.append(sheet.vertices.mean(axis=0), 0.0)
+    doc, off = export.sheet_fold_document(
+        sheet, sheet.creases, [x * scale + centre for x in run.nodes], list(run.fold),
+        list(ref_fold), run.time.tolist(),
+    )  # fmt: skip
+    for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
+        frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
+    export.write_fold(stage / "fold.fold", doc)
+    files = {
+        "model": "model.xml", "angles": "angles.csv", "plot": "fold_angles.png",
+        "fold": "fold.fold", "picture": "final.png",
+    }  # fmt: skip
+    files.update(_write_meshes(cm, run, stage))
+    return files, off
 
 
 def _write_meshes(cm: Any, run: Any, stage: Path) -> dict[str, str]:

@@ -63,10 +63,13 @@ from origami_sim.sim.stepping import (
     SETTLE_SPEED,
     SETTLE_TOL,
     STOP_REASONS,
+    LoopEnd,
     Ramp,
     Sample,
     StopReason,
+    Timing,
     fold_loop,
+    positive,
 )
 
 Array = NDArray[np.float64]
@@ -441,16 +444,6 @@ class _LatticeWatch:
         return f"θ ≈ {math.degrees(float(s.drive.mean())):.2f}°"
 
 
-def _positive(what: str, v: object, allow_zero: bool = False) -> float:
-    """``v`` as a finite float > 0 (>= 0 with allow_zero), else an OrigamiError."""
-    bound = ">= 0" if allow_zero else "> 0"
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
-    if v < 0 or (v == 0 and not allow_zero):
-        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
-    return float(v)
-
-
 def _theta_end(desc: ModelDescription, theta_end: float | None) -> float:
     """The run's target drive [rad]: the given one, checked, or by default just above a lock
     (past it there is no state of the branch), else just past where plates meet (so the run
@@ -663,18 +656,12 @@ def simulate(
     drive = check_drive(drive)
     if n < 2:
         raise OrigamiError("a single plate (n = 1) has no drive to simulate; plates must be >= 4")
-    if rate is not None:
-        rate = _positive("rate", rate)
-    if duration is not None:
-        duration = _positive("duration", duration)
-    settle = _positive("settle", settle, allow_zero=True)
-    sample_dt = _positive("sample_dt", sample_dt)
-    qvel_noise = _positive("qvel_noise", qvel_noise, allow_zero=True)
+    timing = Timing.checked(rate, duration, settle, sample_dt)
+    qvel_noise = positive("qvel_noise", qvel_noise, allow_zero=True)
     if phys is not None and not isinstance(phys, Physical):
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     phys = (phys or Physical()).resolve(n * n)
     desc = from_lattice(n, pattern, drive, fold_limit=phys.fold_limit)
-    lo, _ = desc.gap_range
     theta_end = _theta_end(desc, theta_end)
     # The servo must be able to command the requested end even below the range (a lock test).
     spec, model, layout = compile_model(desc, phys, ctrl_min=theta_end)
@@ -686,56 +673,74 @@ def simulate(
     mujoco.mj_forward(model, data)
     probe = Probe(model, desc, layout, phys.side)
     ramp = _lattice_ramp(
-        (n, pattern, drive), desc, model, layout, data, theta_end, gaps_end, rate, duration, settle
-    )
+        (n, pattern, drive), desc, model, layout, data, theta_end, gaps_end, timing.rate,
+        timing.duration, timing.settle,
+    )  # fmt: skip
     stiff = (
         gravity_stiffness(model, layout, desc, n, pattern, drive, ramp.start, ramp.goal, ramp.hold)
         if phys.gravity
         else float("nan")
     )
-    goal = ramp.goal
-
-    ts, ctrls, xposs, xmats, ncons = [], [], [], [], []
-    watch = _LatticeWatch(n, pattern, probe, desc)
-
-    def record() -> None:
-        ts.append(data.time)
-        ctrls.append(data.ctrl.copy())
-        xposs.append(data.xpos[probe.body_ids].copy())
-        xmats.append(data.xmat[probe.body_ids].copy())
-        ncons.append(data.ncon)
-        if on_sample is not None:
-            on_sample(model, data)
-
+    rec = _LatticeRecord(model, data, probe.body_ids, on_sample)
     end = fold_loop(
-        model,
-        data,
-        probe.body_ids,
-        watch,
-        ramp,
-        fold_limit=phys.fold_limit,
-        sample_dt=sample_dt,
-        record=record,
+        model, data, probe.body_ids, _LatticeWatch(n, pattern, probe, desc), ramp,
+        fold_limit=phys.fold_limit, sample_dt=timing.sample_dt, record=rec.add,
         stop_on_contact=stop_on_contact,
-    )
-    stop, detail, step = end.stop, end.detail, end.steps
-    face_names = desc.pattern.face_names
-    crease_names = desc.pattern.crease_names
-    contact_plates = end.contact_names(face_names)
-    contact_theta = None if end.contact_drive is None else float(np.mean(end.contact_drive))
+    )  # fmt: skip
+    return _lattice_result((n, pattern, drive), desc, phys, probe, rec, end, ramp, stiff, spec)
 
-    xpos, xmat = np.array(xposs), np.array(xmats)
+
+class _LatticeRecord:
+    """What a lattice run keeps at each sample: time, servo targets, the plates' body poses
+    and contacts (measured from the poses after the loop, in one batch)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        body_ids: NDArray[np.intp],
+        on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None,
+    ) -> None:
+        self.model, self.data, self.ids, self.on_sample = model, data, body_ids, on_sample
+        self.ts: list[float] = []
+        self.ctrls: list[Array] = []
+        self.xposs: list[Array] = []
+        self.xmats: list[Array] = []
+        self.ncons: list[int] = []
+
+    def add(self) -> None:
+        d = self.data
+        self.ts.append(float(d.time))
+        self.ctrls.append(d.ctrl.copy())
+        self.xposs.append(d.xpos[self.ids].copy())
+        self.xmats.append(d.xmat[self.ids].copy())
+        self.ncons.append(int(d.ncon))
+        if self.on_sample is not None:
+            self.on_sample(self.model, d)
+
+
+def _lattice_result(
+    mech: tuple[int, int, Drive],
+    desc: ModelDescription,
+    phys: Physical,
+    probe: Probe,
+    rec: _LatticeRecord,
+    end: LoopEnd,
+    ramp: Ramp,
+    stiff: float,
+    spec: mujoco.MjSpec,
+) -> SimResult:
+    """The run measured from its recorded poses and cross-checked against the closed form."""
+    n, pattern, drive = mech
+    detail = end.detail
+    xpos, xmat = np.array(rec.xposs), np.array(rec.xmats)
     fold, gaps, loop = probe.measure(xpos, xmat)
-    if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
+    if stiff >= 1.0 and end.stop in ("lock", "unsettled", "left_branch"):
         detail = _unstable_hold(detail, stiff, float(gaps[0].mean()), float(gaps[-1].mean()))
     meas = Measured(
-        time=np.array(ts),
-        ctrl=np.array(ctrls),
-        gaps=gaps,
-        fold=fold,
-        loop_gap=loop,
-        ncontact=np.array(ncons),
-    )
+        time=np.array(rec.ts), ctrl=np.array(rec.ctrls), gaps=gaps, fold=fold, loop_gap=loop,
+        ncontact=np.array(rec.ncons),
+    )  # fmt: skip
     analytic, err, per_crease, branch, shift, centre = _cross_check(
         n, pattern, desc, gaps, fold, loop
     )
@@ -745,28 +750,28 @@ def simulate(
         drive=drive,
         theta_start=float(gaps[0].mean()),
         theta_end=float(gaps[-1].mean()),
-        theta_target=float(goal.mean()),
-        stop_reason=stop,
+        theta_target=float(ramp.goal.mean()),
+        stop_reason=end.stop,
         stop_detail=detail,
-        contact_theta=contact_theta,
-        contact_plates=contact_plates,
+        contact_theta=None if end.contact_drive is None else float(np.mean(end.contact_drive)),
+        contact_plates=end.contact_names(desc.pattern.face_names),
         measured=meas,
         analytic=analytic,
         error=err,
         max_error_per_crease=per_crease,
         max_loop_gap=float(loop.max()),
         max_branch_distance=float(branch),
-        steps=step,
+        steps=end.steps,
         wall_s=end.wall_s,
-        sim_time=float(data.time),
-        crease_names=crease_names,
+        sim_time=float(rec.data.time),
+        crease_names=desc.pattern.crease_names,
         xml=spec.to_xml(),
         pattern_description=desc.pattern,
         mv=desc.mv,
         vertex_positions=probe.vertex_positions(xpos, xmat),
         final_plate_vertices=probe.vertices(xpos[-1], xmat[-1]),
         fold_limit=phys.fold_limit,
-        range_end=lo,
+        range_end=desc.gap_range[0],
         max_gap_shift=shift,
         max_error_at_measured_gaps=centre,
         gravity_stiffness=stiff,

@@ -47,7 +47,7 @@ from origami_sim.model.mjcf import (
 )
 from origami_sim.patterns import names
 from origami_sim.sim.lattice import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
-from origami_sim.sim.stepping import Ramp, Sample, StopReason, fold_loop
+from origami_sim.sim.stepping import LoopEnd, Ramp, Sample, StopReason, Timing, fold_loop
 
 Array = NDArray[np.float64]
 
@@ -312,15 +312,6 @@ def sheet_gravity_stiffness(
     return float(np.linalg.eigvals(-H).real.max())
 
 
-def _positive(what: str, v: object, allow_zero: bool = False) -> float:
-    bound = ">= 0" if allow_zero else "> 0"
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
-    if v < 0 or (v == 0 and not allow_zero):
-        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
-    return float(v)
-
-
 def _fold_end(mech: SheetMechanism, home_t: float, t_end: float | None) -> float:
     """The fold parameter to reach: the caller's, checked, else just before a lock, at a
     target or where a crease returns to flat, else just past the range end (plates meet)."""
@@ -462,63 +453,66 @@ def simulate_sheet(
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     rs = mech.rigid
     phys = (phys or Physical()).resolve(rs.n_plates)
-    settle = _positive("settle", settle, allow_zero=True)
-    sample_dt = _positive("sample_dt", sample_dt)
-    if rate is not None:
-        rate = _positive("rate", rate)
-    if duration is not None:
-        duration = _positive("duration", duration)
+    timing = Timing.checked(rate, duration, settle, sample_dt)
     desc = from_sheet(mech, HOME_FOLD)
-    path = mech.path
     t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
     mujoco.mj_forward(model, data)
     probe = SheetProbe(model, desc, layout, phys.side)
-    rate = quasi_static_rate(rs.n_plates) if rate is None else rate
-    ramp_ = _sheet_ramp(mech, desc, model, layout, data, t_end, rate, duration, settle, phys)
-    ramp = ramp_.ramp
+    speed = quasi_static_rate(rs.n_plates) if timing.rate is None else timing.rate
+    ramp = _sheet_ramp(
+        mech, desc, model, layout, data, t_end, speed, timing.duration, timing.settle, phys
+    )
     watch = _SheetWatch(mech, probe, desc.home_fold)
-    plate_names = watch.plate_names
     stiff = (
-        sheet_gravity_stiffness(model, layout, desc, ramp_.start, ramp_.hold)
+        sheet_gravity_stiffness(model, layout, desc, ramp.start, ramp.hold)
         if phys.gravity
         else math.nan
     )
-
     rec = _SheetRecord()
+    span = (desc.home_t, t_end)
 
     def record() -> None:
         xp, xm = data.xpos[probe.body_ids], data.xmat[probe.body_ids]
         s = watch.sample(xp, xm)  # measured once: the loop's own sample of this state reuses it
-        frac = min(data.time / ramp, 1.0) if ramp > 0 else 1.0
-        param = desc.home_t + (t_end - desc.home_t) * frac
+        frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
+        param = span[0] + (span[1] - span[0]) * frac
         ref = watch.reference(s.fold)
         rec.add(float(data.time), s, ref, int(data.ncon), param, probe.poses(xp, xm))
         if on_sample is not None:
             on_sample(model, data)
 
     end = fold_loop(
-        model,
-        data,
-        probe.body_ids,
-        watch,
-        ramp_,
-        fold_limit=phys.fold_limit,
-        sample_dt=sample_dt,
-        record=record,
-        stop_on_contact=stop_on_contact,
-    )
-    stop, detail, step = end.stop, end.detail, end.steps
-    if stiff >= 1.0 and stop in ("lock", "unsettled", "left_branch"):
+        model, data, probe.body_ids, watch, ramp, fold_limit=phys.fold_limit,
+        sample_dt=timing.sample_dt, record=record, stop_on_contact=stop_on_contact,
+    )  # fmt: skip
+    return _sheet_result(mech, desc, phys, rec, end, span, stiff, spec, watch, float(data.time))
+
+
+def _sheet_result(
+    mech: SheetMechanism,
+    desc: SheetDescription,
+    phys: Physical,
+    rec: _SheetRecord,
+    end: LoopEnd,
+    span: tuple[float, float],
+    stiff: float,
+    spec: mujoco.MjSpec,
+    watch: _SheetWatch,
+    sim_time: float,
+) -> SheetSimResult:
+    """The run as recorded, with the stop explained where gravity out-stiffs the servos."""
+    detail = end.detail
+    if stiff >= 1.0 and end.stop in ("lock", "unsettled", "left_branch"):
         detail = _fell_detail(mech, rec.folds, detail, stiff)
-    contact_plates = end.contact_names(plate_names)
+    rs, path = mech.rigid, mech.path
     return SheetSimResult(
         label=desc.label,
         crease_names=rs.names,
         driving=mech.driving_names,
-        stop_reason=stop,
+        stop_reason=end.stop,
         stop_detail=detail,
         time=np.array(rec.ts),
         fold=np.array(rec.folds),
@@ -526,16 +520,16 @@ def simulate_sheet(
         loop_gap=np.array(rec.gaps),
         ncontact=np.array(rec.ncons),
         fold_param=np.array(rec.params),
-        t_start=desc.home_t,
-        t_target=t_end,
-        steps=step,
+        t_start=span[0],
+        t_target=span[1],
+        steps=end.steps,
         wall_s=end.wall_s,
-        sim_time=float(data.time),
+        sim_time=sim_time,
         fold_limit=phys.fold_limit,
         range_end=path.end_t,
         range_end_reason=path.end_reason,
         plates=rs.n_plates,
-        contact_plates=contact_plates,
+        contact_plates=end.contact_names(watch.plate_names),
         xml=spec.to_xml(),
         poses_R=np.array(rec.Rs),
         poses_t=np.array(rec.tvecs),

@@ -35,6 +35,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.errors import OrigamiError
 from origami_sim.model import health
 
 Array = NDArray[np.float64]
@@ -70,6 +71,42 @@ SETTLE_MAX = 1.0
 LOOP_DIVERGED = 0.05
 #: A crease this close to the fold limit [rad] has reached it (the joint limit is soft).
 CREASE_LIMIT_TOL = math.radians(0.05)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """A fold's timing options, checked (every simulation takes them).
+
+    Attributes:
+        rate: the fastest drive's speed [rad/s] > 0, or None (the simulation's default).
+        duration: ramp time [s] > 0 (overrides rate), or None.
+        settle: time held at the target [s] >= 0.
+        sample_dt: measure every this much simulated time [s] > 0.
+    """
+
+    rate: float | None
+    duration: float | None
+    settle: float
+    sample_dt: float
+
+    @classmethod
+    def checked(cls, rate: object, duration: object, settle: object, sample_dt: object) -> Timing:
+        return cls(
+            None if rate is None else positive("rate", rate),
+            None if duration is None else positive("duration", duration),
+            positive("settle", settle, allow_zero=True),
+            positive("sample_dt", sample_dt),
+        )
+
+
+def positive(what: str, v: object, allow_zero: bool = False) -> float:
+    """``v`` as a finite float > 0 (>= 0 with allow_zero), else an OrigamiError naming it."""
+    bound = ">= 0" if allow_zero else "> 0"
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    if v < 0 or (v == 0 and not allow_zero):
+        raise OrigamiError(f"{what} must be a finite number {bound}, got {v!r}")
+    return float(v)
 
 
 @dataclass(frozen=True)
