@@ -514,6 +514,31 @@ class OrigamiEnv(
         from the actions taken (m, U) and the states measured after them, batched."""
         raise NotImplementedError
 
+    #: The keys ``reset(options=...)`` takes (a ValueError names the valid ones).
+    reset_keys: tuple[str, ...] = ()
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Array, dict[str, Any]]:
+        """Gymnasium's reset, the same steps in every env: seed, check the options, the
+        physics (:meth:`_reset_sim`), the task's own part (:meth:`_reset_task`: its target),
+        then the first observation and info (:meth:`_reset_return`)."""
+        super().reset(seed=seed)
+        opts = reset_options(options, self.reset_keys)
+        self._reset_sim()
+        self._reset_task(opts)
+        return self._reset_return(type(self).measure_batch([self]))
+
+    def _reset_task(self, opts: dict[str, Any]) -> None:
+        """The task's part of a reset, after the physics' (its target from ``opts``, else
+        drawn from the env's generator)."""
+
+    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+        """The first observation and info: the task's step code with an idle action."""
+        idle = np.zeros((1, *(self.action_space.shape or ())))
+        out = type(self).complete_batch([self], idle, meas)
+        return out.obs[0], info_row(out.info, 0)
+
     def _reset_sim(self) -> None:
         """This episode's physics (randomised), the home keyframe, joint velocities perturbed
         by N(0, reset_noise_scale²) (velocities only: perturbing positions would open the

@@ -19,7 +19,6 @@ from origami_sim.envs.base import (
     info_row,
     object_column,
     observed,
-    reset_options,
     shaped_reward,
 )
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
@@ -143,13 +142,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             axis=1,
         )
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        super().reset(seed=seed)
-        reset_options(options, ())
-        self._reset_sim()
-        meas = self.measure_batch([self])
+    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         area, height = self._shape_batch([self], meas)
         info = self._info_batch([self], meas)
         info.update(footprint=area, height=height)

@@ -28,11 +28,9 @@ from origami_sim.envs.base import (
     BatchStep,
     OrigamiEnv,
     checked_time_limit,
-    info_row,
     object_column,
     observed,
     reach_limit,
-    reset_options,
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
@@ -293,21 +291,15 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         ref = bh.hinge_angles(X, model.hinges)[model.creases]
         return float(angle_dist(fold, ref).max(initial=0.0))
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        super().reset(seed=seed)
-        opts = reset_options(options, ("target",))
-        self._reset_sim()
+    reset_keys: tuple[str, ...] = ("target",)
+
+    def _reset_task(self, opts: dict[str, Any]) -> None:
         if "target" in opts:
             self.target = _checked_percent(opts["target"], "options['target']")
         elif self.fixed_target is None:
             reach = reach_limit(self.max_rate, self.dt, self.time_limit)
             hi = max(0.05, min(0.9, HOME_PERCENT + reach))
             self.target = float(self.np_random.uniform(0.05, hi))
-        idle = np.zeros((1, 1))
-        out = self.complete_batch([self], idle, self.measure_batch([self]))
-        return out.obs[0], info_row(out.info, 0)
 
 
 def _the_sheet(

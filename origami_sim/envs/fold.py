@@ -23,7 +23,6 @@ from origami_sim.envs.base import (
     object_column,
     observed,
     reach_limit,
-    reset_options,
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
@@ -195,12 +194,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             axis=1,
         )
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        super().reset(seed=seed)
-        opts = reset_options(options, ("target",))
-        self._reset_sim()
+    reset_keys: tuple[str, ...] = ("target",)
+
+    def _reset_task(self, opts: dict[str, Any]) -> None:
         if "target" in opts:
             self.target = self._checked_target(opts["target"], "options['target']")
         elif self.fixed_target is None:
@@ -217,7 +213,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         else:
             self.target = self.fixed_target
         self._start_motion()
-        meas = self.measure_batch([self])
+
+    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         info = self._info_batch([self], meas)
         info["target"] = np.array([self.target])
         obs = observed([self], self._obs_batch([self], meas), self.obs_box)

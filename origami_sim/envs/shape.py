@@ -18,10 +18,8 @@ from origami_sim.envs.base import (
     checked_time_limit,
     contact_kinds,
     finish_batch,
-    info_row,
     object_column,
     reach_limit,
-    reset_options,
     shaped_reward,
 )
 from origami_sim.errors import OrigamiError
@@ -206,18 +204,11 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
 
     # -- Gymnasium API --------------------------------------------------------------------------
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        super().reset(seed=seed)
-        opts = reset_options(options, ("target",))
-        self._reset_sim()
+    reset_keys: tuple[str, ...] = ("target",)
+
+    def _reset_task(self, opts: dict[str, Any]) -> None:
         gaps = self._checked_gaps(opts["target"]) if "target" in opts else self._draw_target()
         self._set_target(gaps)
-        meas = self.measure_batch([self])
-        idle = np.zeros((1, self.model.nu))
-        out = self.complete_batch([self], idle, meas)
-        return out.obs[0], info_row(out.info, 0)
 
     @staticmethod
     def complete_batch(

@@ -25,7 +25,6 @@ from origami_sim.envs.base import (
     object_column,
     observed,
     reach_limit,
-    reset_options,
     shaped_reward,
     touch_kinds,
 )
@@ -258,20 +257,17 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
                 info["reference_error"] = angle_dist(meas.fold, ref).max(axis=1)
         return info
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        super().reset(seed=seed)
-        opts = reset_options(options, ("target",))
-        self._reset_sim()
+    reset_keys: tuple[str, ...] = ("target",)
+
+    def _reset_task(self, opts: dict[str, Any]) -> None:
         if "target" in opts:
             self.target = self._checked_target(opts["target"], "options['target']")
         elif self.fixed_target is None:
             lo, hi = self.desc.home_t, self._reachable_t()
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
         self._ref = self.mech.make_reference(self.desc.home_fold)
-        self._diverged = None
-        meas = self.measure_batch([self])
+
+    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         obs = observed([self], self._obs_batch([self], meas), self.obs_box)
         return obs[0], info_row(self._info_batch([self], meas), 0)
 

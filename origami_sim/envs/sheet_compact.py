@@ -14,7 +14,6 @@ from origami_sim.envs.base import (
     hull_area,
     object_column,
     observed,
-    reset_options,
     shaped_reward,
 )
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
@@ -64,11 +63,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
         self.observation_space = self.obs_box
         self.flat_area = hull_area(self.mech.rigid.vertices3[:, :2])
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        reset_options(options, ())
-        return super().reset(seed=seed)
+    reset_keys: tuple[str, ...] = ()
 
     @staticmethod
     def _shape_batch(envs: list[OrigamiSheetCompactEnv]) -> tuple[Array, Array]:

@@ -15,9 +15,8 @@ from origami_sim.angles import angle_dist
 from origami_sim.envs.base import (
     BatchMeasure,
     BatchStep,
-    info_row,
+    OrigamiEnv,
     observed,
-    reset_options,
 )
 from origami_sim.envs.shape import shape_reward
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
@@ -111,12 +110,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
                 return rho
         raise OrigamiError("no target shape found near the branch after 100 draws")
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Array, dict[str, Any]]:
-        gym.Env.reset(self, seed=seed)
-        opts = reset_options(options, ("target",))
-        self._reset_sim()
+    def _reset_task(self, opts: dict[str, Any]) -> None:
         if "target" in opts and isinstance(opts["target"], str | os.PathLike):
             self._set_target(self._target_from_fold(Path(opts["target"])))
         elif "target" in opts:
@@ -124,10 +118,9 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         else:
             self._set_target(self._draw_target())
         self._ref = self.mech.make_reference(self.desc.home_fold)
-        self._diverged = None
-        meas = self.measure_batch([self])
-        out = self.complete_batch([self], np.zeros((1, len(self.D))), meas)
-        return out.obs[0], info_row(out.info, 0)
+
+    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+        return OrigamiEnv._reset_return(self, meas)  # the task's step code, idle
 
     def _target_from_fold(self, path: Path) -> Array:
         """The target state given as a FOLD (or SVG) file of the same crease pattern (the
