@@ -2,9 +2,6 @@
 pattern with one line, and the generators' round trip (read back by npm fold too)."""
 
 import json
-import os
-import shutil
-import subprocess
 from pathlib import Path
 from typing import Any
 
@@ -16,8 +13,6 @@ from origami_sim import OrigamiError
 from origami_sim.app.cli import main
 from origami_sim.patterns.generators import miura, single_vertex
 from origami_sim.patterns.sheet import Sheet, read_fold
-
-FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 
 
 def _write(tmp: Path, doc: Any, name: str = "x.fold") -> Path:
@@ -63,25 +58,10 @@ def test_generators_round_trip(sheet: Sheet, tmp_path: Path) -> None:
     doc = json.loads(path.read_text())
     del doc["faces_vertices"]
     _same(read_fold(_write(tmp_path, doc, "nofaces.fold")), sheet)
-    if shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir():
-        js = (
-            "const F=require('fold');const d=JSON.parse(require('fs').readFileSync("
-            f"'{path}'));const g=F.convert.deepCopy(d);delete g.faces_vertices;"
-            "F.convert.edges_vertices_to_vertices_vertices_sorted(g);"
-            "F.convert.edges_vertices_to_faces_vertices_edges(g);"
-            "console.log(JSON.stringify([g.faces_vertices.length,"
-            "F.filter.mountainEdges(d).length,F.filter.valleyEdges(d).length]))"
-        )
-        out = subprocess.run(
-            ["node", "-e", js],
-            capture_output=True,
-            text=True,
-            check=True,
-            env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
-        )
-        faces, m, v = json.loads(out.stdout)
-        assert faces == len(sheet.faces)
-        assert (m, v) == (sheet.assignment.count("M"), sheet.assignment.count("V"))
+    # And the FOLD reference library rebuilds the same faces and reads the same M/V.
+    faces, m, v = fold_library_counts(path)
+    assert faces == len(sheet.faces)
+    assert (m, v) == (sheet.assignment.count("M"), sheet.assignment.count("V"))
 
 
 def test_miura_is_maekawa_at_every_interior_vertex() -> None:
