@@ -256,3 +256,60 @@ def test_a_crease_pattern_run_folder_plays(tmp_path: Path) -> None:
         assert np.abs(v.scene_vertices() / v.unit - X).max() < 1e-6
     finally:
         v.stop()
+
+
+def test_a_compliant_run_plays_with_strain_colours(tmp_path: Path) -> None:
+    """origami-sim view RUN on a run with compliant panels (a vertex that must bend): the
+    page draws the frames' triangles coloured by strain (viridis: the most strained panel
+    the brightest, the least the darkest), the frame slider moves through the run, the scene
+    holds each frame's nodes, and Export writes the frame with its strain."""
+    import io
+    import json
+
+    import imageio.v3 as iio
+    from playwright.sync_api import sync_playwright
+
+    from origami_sim.app.cli import _compliant_run, _sheet_run, main
+    from origami_sim.app.compliant_viewer import CompliantViewer
+    from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS
+    from origami_sim.patterns.sheet import read_fold
+
+    run = tmp_path / "run"
+    args = ["--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "compliant"]
+    assert main(["simulate", *args, "--fold-percent", "0.5", "--fold-steps", "5",
+                 "--no-video", "--quiet", "--out", str(run)]) == 0  # fmt: skip
+    assert _sheet_run(run) and _compliant_run(run)
+    v = CompliantViewer(run, port=_free_port())
+    try:
+        doc = json.loads((run / "fold.fold").read_text())
+        last = len(doc["file_frames"]) - 1
+        assert v.state.frame == last == v.scrub.value
+        X = np.array(doc["file_frames"][last]["vertices_coords"]) / v.unit
+        assert np.abs(v.scene_vertices() - X).max() < 1e-12
+        strain = np.array(doc["file_frames"][last]["origami_sim:vertices_strain"])
+        tri = strain[v.tris].mean(axis=1)
+        lum = v.state.colours.astype(float) @ [0.3, 0.6, 0.1]  # viridis brightens with strain
+        assert np.argmax(lum) == np.argmax(tri) and np.argmin(lum) == np.argmin(tri)
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
+            ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
+            pg = ctx.new_page()
+            pg.goto(v.url)
+            pg.get_by_text("Connected").wait_for(timeout=30000)
+            pg.get_by_text("compliant panels").first.wait_for(timeout=30000)
+            pg.wait_for_timeout(1500)
+            img = iio.imread(io.BytesIO(pg.screenshot())).astype(float)[..., :3]
+            # Viridis' purples to greens: blue above red, away from the grey background.
+            coloured = (img[..., 2] > img[..., 0] + 30) | (img[..., 1] > img[..., 0] + 40)
+            assert int(coloured.sum()) > 2000
+            browser.close()
+        v.show_frame(0)
+        assert v.state.frame == 0
+        X0 = np.array(doc["file_frames"][0]["vertices_coords"]) / v.unit
+        assert np.abs(v.scene_vertices() - X0).max() < 1e-12
+        path, _ = v.export(tmp_path / "exp")
+        back = json.loads(path.read_text())
+        assert "origami_sim:vertices_strain" in back["file_frames"][0]
+        assert read_fold(path).assignment == v.sheet.assignment
+    finally:
+        v.stop()

@@ -942,12 +942,13 @@ def _sheet_run(folder: Path) -> bool:
         s = json.loads((folder / "summary.json").read_text())
     except (OSError, ValueError) as e:
         raise OrigamiError(f"{folder} is not a run folder of origami-sim simulate ({e})") from None
-    if s.get("panels") == "compliant":
-        raise OrigamiError(
-            f"{folder} is a run with compliant panels: the viewer plays rigid runs only (its "
-            "fold.mp4 and final.png show the fold)"
-        )
     return s.get("n") is None
+
+
+def _compliant_run(folder: Path) -> bool:
+    """Whether a run folder is one with compliant panels (after :func:`_sheet_run`)."""
+    s = json.loads((folder / "summary.json").read_text())
+    return bool(s.get("panels") == "compliant")
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -972,6 +973,14 @@ def cmd_view(args: argparse.Namespace) -> int:
         make: Any = functools.partial(
             SheetViewer, sheet, spec, host=args.host, port=args.port, fast_render=args.fast_render
         )
+        pb = None
+    elif args.run is not None and _sheet_run(Path(args.run)) and _compliant_run(Path(args.run)):
+        from origami_sim.app.compliant_viewer import CompliantViewer
+
+        make = functools.partial(
+            CompliantViewer, Path(args.run), host=args.host, port=args.port,
+            fast_render=args.fast_render,
+        )  # fmt: skip
         pb = None
     elif args.run is not None and _sheet_run(Path(args.run)):
         from origami_sim.app.viewer import SheetViewer
