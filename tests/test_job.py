@@ -599,3 +599,14 @@ def test_progress_is_a_line_log_off_a_terminal(tmp_path: Path) -> None:
     assert "\r" not in r.stderr
     bars = [ln for ln in r.stderr.splitlines() if "folding [" in ln]
     assert 3 <= len(bars) <= 12 and "100%" in bars[-1] and "crease_limit" in bars[-1]
+
+
+def test_the_runs_fold_file_reads_back_as_the_lattice(nine_plate_run: Path) -> None:
+    """The run's fold.fold carries the producer's tag; read back, its pattern is the
+    lattice's (its crease order, its closed form as the reference)."""
+    from origami_sim.patterns.read import read_pattern
+    from origami_sim.patterns.trilattice import LatticeSource
+
+    doc = json.loads((nine_plate_run / "fold.fold").read_text())
+    assert doc["origami_sim:source"] == {"kind": "lattice", "n": 3, "pattern": 0}
+    assert read_pattern(nine_plate_run / "fold.fold").source == LatticeSource(n=3, pattern=0)

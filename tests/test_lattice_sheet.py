@@ -157,3 +157,40 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
     assert res.max_fold_angle_error < CROSS_CHECK_TOL
     theta = math.degrees(float(ClosedFormReference(mech.rigid).gaps(res.fold[-1]).mean()))
     assert theta == pytest.approx(26.0, abs=0.05)
+
+
+def test_a_lattice_file_reads_back_as_the_lattice(tmp_path: Path) -> None:
+    """FOLD written from the lattice's sheet (`pattern lattice`, Sheet.to_fold) or its export
+    (`simulate --plates` writes the same tag) carries origami_sim:source; the reader checks
+    the crease pattern against the lattice's before trusting it, and the sheet it returns
+    is the lattice's (its crease order and names) with the closed form as reference. A file
+    edited elsewhere (a vertex moved, an assignment flipped) reads as what it is."""
+    from origami_sim.outputs.export import lattice_fold_document
+    from origami_sim.patterns.read import read_pattern
+
+    f = tmp_path / "l.fold"
+    lattice_sheet(4, 5).write(f)
+    back = read_pattern(f)
+    assert back.source == LatticeSource(n=4, pattern=5)
+    assert isinstance(mechanism_of(back).make_reference(), ClosedFormReference)
+    # The export, in metres and in its own edge order, with its targets at 58°.
+    doc = lattice_fold_document(3, 1, np.radians([58.0]))
+    assert doc["origami_sim:source"] == {"kind": "lattice", "n": 3, "pattern": 1}
+    g = tmp_path / "export.fold"
+    g.write_text(json.dumps(doc))
+    sheet = read_pattern(g)
+    assert sheet.source == LatticeSource(n=3, pattern=1)
+    assert rigid.rigid_sheet(sheet).names == lattice(3).crease_pattern.crease_names
+    jg = sheet.edge_names.index("J-G")
+    target = forward(3, 1, np.radians([58.0])).fold[0][jg]  # the crease's, in its order
+    assert sheet.fold_angle[jg] == pytest.approx(math.degrees(target), abs=1e-4)
+    for edit in ("vertex", "assignment"):
+        d = json.loads(json.dumps(doc))
+        if edit == "vertex":
+            d["vertices_coords"][5][0] += 0.01
+        else:
+            k = d["edges_assignment"].index("M")
+            d["edges_assignment"][k] = "V"
+        h = tmp_path / f"{edit}.fold"
+        h.write_text(json.dumps(d))
+        assert read_pattern(h).source is None, edit

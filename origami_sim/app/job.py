@@ -407,7 +407,7 @@ def _write_files(
         write_fold,
     )
     from origami_sim.outputs.plot import fold_angles_figure
-    from origami_sim.patterns.trilattice import lattice_supports
+    from origami_sim.patterns.trilattice import LatticeSource, lattice_supports
 
     n, p = opt.n, opt.pattern
     meas = res.measured
@@ -447,6 +447,7 @@ def _write_files(
         side=opt.side,
         title=f"{n * n}-plate mechanism, pattern {p}",
         **lattice_supports(n),
+        source=LatticeSource(n=n, pattern=p).to_json(),
     )
     write_fold(stage / "fold.fold", doc)
     files["fold"] = "fold.fold"

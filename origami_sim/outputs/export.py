@@ -95,6 +95,7 @@ def fold_document(
     title: str = "",
     base_faces: tuple[int, ...] = (),
     held_face: int | None = None,
+    source: dict[str, Any] | None = None,
 ) -> tuple[dict[str, Any], int]:
     """A FOLD 1.1 document: crease pattern (frame 0) and folded frames (3D coordinates).
 
@@ -110,6 +111,8 @@ def fold_document(
         base_faces, held_face: plates held in the base plane and the one welded to the world
             (``origami_sim:base_faces`` / ``origami_sim:held_face``: with them the reader
             rebuilds the lattice's supports, so the file reads back as the same mechanism).
+        source: the producer's tag (``origami_sim:source``: the lattice's size and pattern,
+            by which the reader knows it for the lattice where its crease pattern is that).
 
     The crease pattern's assignment is the sign of each crease at the last frame (its fold
     target, ``edges_foldAngle`` of frame 0), which is ``mv`` unless the crease crossed flat
@@ -187,6 +190,8 @@ def fold_document(
         doc["origami_sim:base_faces"] = list(base_faces)
     if held_face is not None:
         doc["origami_sim:held_face"] = held_face
+    if source is not None:
+        doc["origami_sim:source"] = source
     return doc, off
 
 
@@ -207,6 +212,7 @@ def lattice_fold_document(n: int, pattern: int, thetas: Array) -> dict[str, Any]
         list(st.positions),
         title=f"{n * n}-plate mechanism, pattern {pattern}",
         **lattice_supports(n),
+        source={"kind": "lattice", "n": n, "pattern": pattern},
     )
     return doc
 

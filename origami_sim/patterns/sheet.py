@@ -58,6 +58,11 @@ class PatternSource:
 
     kind: str
 
+    def to_json(self) -> dict[str, Any]:
+        """What FOLD keeps of it (``origami_sim:source``; a reader checks the pattern against
+        the producer's before trusting it: :func:`origami_sim.patterns.read.read_pattern`)."""
+        return {"kind": self.kind}
+
 
 @dataclass(frozen=True, eq=False)
 class Sheet:
@@ -136,6 +141,8 @@ class Sheet:
             doc["origami_sim:base_faces"] = list(self.base_faces)
         if self.held_face is not None:
             doc["origami_sim:held_face"] = self.held_face
+        if self.source is not None:
+            doc["origami_sim:source"] = self.source.to_json()
         if np.isfinite(self.fold_angle).any():
             doc["edges_foldAngle"] = [
                 None if not math.isfinite(a) else float(a) for a in self.fold_angle

@@ -39,7 +39,7 @@ import math
 import numbers
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal, TypedDict
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -294,6 +294,9 @@ class LatticeSource(PatternSource):
     n: int = 0
     pattern: int = 0
 
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": self.kind, "n": self.n, "pattern": self.pattern}
+
 
 class Supports(TypedDict):
     """Plates held in the base plane and the one welded to the world (face indices)."""
@@ -338,6 +341,44 @@ def lattice_sheet(n: int, pattern: int = 0) -> Sheet:
         source=LatticeSource(n=lat.n, pattern=pattern),
         **lattice_supports(lat.n),
     )
+
+
+def recognised_lattice(sheet: Sheet, tag: Any) -> Sheet | None:
+    """The lattice's sheet that a file tagged ``origami_sim:source`` = ``tag`` holds, or None
+    where the tag is not the lattice's or the pattern is not that lattice's (a file edited
+    elsewhere is read as what it is): the same vertices (in plate sides, any scale), edges and
+    M/V assignment as :func:`lattice_sheet`. The lattice's sheet is returned (its crease order
+    and names), with the file's target fold angles and title."""
+    if not (isinstance(tag, dict) and tag.get("kind") == "lattice"):
+        return None
+    n, pattern = tag.get("n"), tag.get("pattern")
+    if not all(isinstance(v, int) and not isinstance(v, bool) for v in (n, pattern)):
+        return None
+    try:
+        ref = lattice_sheet(check_n(n), check_pattern(check_n(n), pattern))
+    except OrigamiError:
+        return None
+    if sheet.vertices.shape != ref.vertices.shape:
+        return None
+    e = sheet.edges
+    side = float(
+        np.median(np.linalg.norm(sheet.vertices[e[:, 1]] - sheet.vertices[e[:, 0]], axis=1))
+    )
+    if not np.allclose(sheet.vertices / side, ref.vertices, atol=1e-6):
+        return None
+    theirs = {frozenset(x): k for k, x in enumerate(sheet.edges.tolist())}
+    order = [theirs.get(frozenset(x)) for x in ref.edges.tolist()]
+    if None in order or len(theirs) != len(order):
+        return None
+    idx = np.array(order, dtype=np.intp)
+    if tuple(sheet.assignment[k] for k in idx) != ref.assignment:
+        return None
+    return Sheet(
+        vertices=ref.vertices, edges=ref.edges, assignment=ref.assignment,
+        fold_angle=np.asarray(sheet.fold_angle, dtype=float)[idx], faces=ref.faces,
+        edge_names=ref.edge_names, title=sheet.title or ref.title, base_faces=ref.base_faces,
+        held_face=ref.held_face, source=ref.source,
+    )  # fmt: skip
 
 
 _CACHE: dict[int, Lattice] = {}
