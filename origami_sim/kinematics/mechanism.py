@@ -2,8 +2,9 @@
 
 :func:`mechanism_of` builds the :class:`~origami_sim.kinematics.folding.SheetMechanism` of any
 :class:`~origami_sim.patterns.sheet.Sheet` (FOLD, SVG, a generator, the n² lattice) with what
-its producer hands the generic kinematics: for the lattice's sheet its own near-flat state as
-the branch search's start and its closed form as the runs' independent reference. This is the
+its producer hands the generic kinematics: for the lattice's sheet its closed form as the runs'
+independent reference and, where the sheet gives no folded state of its own (the in-memory
+sheet, M/V only), its own near-flat state as the branch search's start. This is the
 one module of the generic kinematics that may import a producer's references (the rule in
 tests/test_imports.py); everything downstream asks it, never a producer by name.
 
@@ -11,6 +12,8 @@ Pure NumPy/SciPy (no mujoco).
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.folding import SheetMechanism
@@ -30,11 +33,16 @@ def mechanism_of(
     """The mechanism of ``sheet``: model, branch, drive, path and reference (raises
     NotRigidlyFoldable, OrigamiError as :meth:`SheetMechanism.build`)."""
     if lattice_source(sheet) is not None:
+        # A file with the folded state's angles keeps the generic route to it (down from that
+        # state, along a curve where no straight drive keeps the signs); without them the
+        # producer's own near-flat state is the start (the n = 20 lattice's branches are not
+        # found from the assignment alone).
+        own = bool(np.isfinite(sheet.fold_angle[sheet.creases]).all())
         return SheetMechanism.build(
             sheet,
             fold_limit,
             drive_creases,
-            start=near_flat_fold(sheet),
+            start=None if own else near_flat_fold(sheet),
             independent=ClosedFormReference,
         )
     return SheetMechanism.build(sheet, fold_limit, drive_creases)
