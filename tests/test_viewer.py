@@ -2,6 +2,7 @@
 connects and draws the sheet; the page's own θ control moves the server's state and the
 scene's plates to the kinematics at the new drive (to 1e-9); a run folder plays."""
 
+import contextlib
 import importlib.util
 import math
 import shutil
@@ -24,6 +25,26 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+@contextlib.contextmanager
+def _connected_page(url: str) -> Iterator[object]:
+    """A headless Chromium page on ``url``, once viser says Connected (closed after)."""
+    from playwright.sync_api import sync_playwright
+
+    from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
+        # The machine's default locale makes viser's client throw "Invalid language tag".
+        ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
+        pg = ctx.new_page()
+        pg.goto(url)
+        pg.get_by_text("Connected").wait_for(timeout=30000)
+        try:
+            yield pg
+        finally:
+            browser.close()
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -41,20 +62,9 @@ def viewer() -> Iterator[object]:
 
 @pytest.fixture
 def page(viewer: object) -> Iterator[object]:
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS
-
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
-        # The machine's default locale makes viser's client throw "Invalid language tag".
-        ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
-        pg = ctx.new_page()
-        pg.goto(viewer.url)  # type: ignore[attr-defined]
-        pg.get_by_text("Connected").wait_for(timeout=30000)
-        pg.get_by_text("9-plate mechanism, pattern 0").wait_for(timeout=30000)
+    with _connected_page(viewer.url) as pg:  # type: ignore[attr-defined]
+        pg.get_by_text("9-plate mechanism, pattern 0").wait_for(timeout=30000)  # type: ignore[attr-defined]
         yield pg
-        browser.close()
 
 
 def _wait(pred, timeout: float = 20.0) -> bool:  # type: ignore[no-untyped-def]
@@ -175,21 +185,15 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
     """origami-sim view --fold: the page draws a Miura-ori, its fold slider moves the server's
     state and the scene's plates to the path follower's state (to 1e-9), clamped to the
     motion's range; Simulate plays MuJoCo's fold; Export writes a FOLD file we read back."""
-    from playwright.sync_api import sync_playwright
 
-    from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS, SheetViewer
+    from origami_sim.app.viewer import SheetViewer
     from origami_sim.kinematics import rigid
     from origami_sim.patterns.generators import miura
     from origami_sim.patterns.sheet import read_fold
 
     v = SheetViewer(miura(3, 3), port=_free_port())
     try:
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
-            ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
-            pg = ctx.new_page()
-            pg.goto(v.url)
-            pg.get_by_text("Connected").wait_for(timeout=30000)
+        with _connected_page(v.url) as pg:
             pg.get_by_text("rigidly foldable with its M/V assignment").wait_for(timeout=30000)
             pg.wait_for_timeout(1500)
             before = pg.screenshot()
@@ -206,7 +210,6 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
             box.fill("5")
             box.press("Enter")
             assert _wait(lambda: abs(v.state.fold - v.mech.path.end_t) < 1e-12)
-            browser.close()
         res = v.simulate()
         assert v.state.mode == "playback" and res.max_fold_angle_error < math.radians(0.1)
         v.show_frame(len(res.time) - 1)
@@ -267,11 +270,9 @@ def test_a_compliant_run_plays_with_strain_colours(tmp_path: Path) -> None:
     import json
 
     import imageio.v3 as iio
-    from playwright.sync_api import sync_playwright
 
     from origami_sim.app.cli import _compliant_run, _sheet_run, main
     from origami_sim.app.compliant_viewer import CompliantViewer
-    from origami_sim.app.viewer import HEADLESS_CHROMIUM_ARGS
     from origami_sim.patterns.sheet import read_fold
 
     run = tmp_path / "run"
@@ -290,19 +291,13 @@ def test_a_compliant_run_plays_with_strain_colours(tmp_path: Path) -> None:
         tri = strain[v.tris].mean(axis=1)
         lum = v.state.colours.astype(float) @ [0.3, 0.6, 0.1]  # viridis brightens with strain
         assert np.argmax(lum) == np.argmax(tri) and np.argmin(lum) == np.argmin(tri)
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=list(HEADLESS_CHROMIUM_ARGS))
-            ctx = browser.new_context(locale="en-US", viewport={"width": 1100, "height": 750})
-            pg = ctx.new_page()
-            pg.goto(v.url)
-            pg.get_by_text("Connected").wait_for(timeout=30000)
+        with _connected_page(v.url) as pg:
             pg.get_by_text("compliant panels").first.wait_for(timeout=30000)
             pg.wait_for_timeout(1500)
             img = iio.imread(io.BytesIO(pg.screenshot())).astype(float)[..., :3]
             # Viridis' purples to greens: blue above red, away from the grey background.
             coloured = (img[..., 2] > img[..., 0] + 30) | (img[..., 1] > img[..., 0] + 40)
             assert int(coloured.sum()) > 2000
-            browser.close()
         v.show_frame(0)
         assert v.state.frame == 0
         X0 = np.array(doc["file_frames"][0]["vertices_coords"]) / v.unit

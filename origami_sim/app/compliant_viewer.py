@@ -203,10 +203,4 @@ class CompliantViewer(_PlaybackControls):
         doc["file_frames"][0]["origami_sim:vertices_strain"] = pb.strain[k].tolist()
         path = folder / f"{stem}.fold"
         write_fold(path, doc)
-        png = None
-        if client is not None:
-            import imageio.v3 as iio
-
-            png = folder / f"{stem}.png"
-            iio.imwrite(png, client.get_render(height=720, width=960))
-        return path, png
+        return path, self._png(folder, stem, client)

@@ -212,6 +212,17 @@ class _PlaybackControls:
         self.play.value = False
         self.server.stop()
 
+    @staticmethod
+    def _png(folder: Path, stem: str, client: Any | None) -> Path | None:
+        """The client's view as ``folder/stem.png`` (960x720), or None without a client."""
+        if client is None:
+            return None
+        import imageio.v3 as iio
+
+        png = folder / f"{stem}.png"
+        iio.imwrite(png, client.get_render(height=720, width=960))
+        return png
+
     # Provided by each viewer.
     def _frames(self) -> int:
         raise NotImplementedError
@@ -855,10 +866,4 @@ class SheetViewer(_PlaybackControls):
         )
         path = folder / f"{stem}.fold"
         write_fold(path, doc)
-        png = None
-        if client is not None:
-            import imageio.v3 as iio
-
-            png = folder / f"{stem}.png"
-            iio.imwrite(png, client.get_render(height=720, width=960))
-        return path, png
+        return path, self._png(folder, stem, client)
