@@ -34,15 +34,12 @@ from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder, default_name
 from origami_sim.outputs.render import VideoSettings
 from origami_sim.patterns.sheet import Sheet
+from origami_sim.sim.compliant import MEMBRANE  # the reference's membrane, the envs' too
 
 Array = NDArray[np.float64]
 
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
 COMPLIANT_CHECK_TOL = math.radians(0.5)
-#: The reference's bars are this much stiffer than the sheet's membrane: MuJoCo's triangles are
-#: rigid and its loops close through stiff equalities, so its in-plane compliance is far below
-#: the sheet's (a flapping bird strains 2e-6 in MuJoCo, 1e-4 in the reference as it is).
-MEMBRANE = 30.0
 
 
 @dataclass

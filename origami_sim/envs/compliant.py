@@ -173,7 +173,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), [1.0, 1.0, np.inf]])
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
-        self._ref_model = bh.inextensible(model) if self.analytic_info else None
+        self._ref_model = bh.inextensible(model, cs.MEMBRANE) if self.analytic_info else None
         self._ref_X: Array | None = None
 
     # -- the model's own copy (its rest angles are model parameters) ---------------------------

@@ -45,6 +45,13 @@ from origami_sim.patterns import names
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
+#: The quasi-static reference a compliant MuJoCo run is checked against has its bars this much
+#: stiffer than the sheet's membrane (:func:`origami_sim.kinematics.compliant.inextensible`):
+#: MuJoCo's triangles are rigid and its loops close through stiff equalities, so its in-plane
+#: compliance is far below the sheet's (a flapping bird strains 2e-6 in MuJoCo, 1e-4 in the
+#: reference as it is). The job's cross-check and the envs' reference use it alike.
+MEMBRANE = 30.0
+
 
 @dataclass(frozen=True)
 class CompliantPhysics:
