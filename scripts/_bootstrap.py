@@ -67,7 +67,7 @@ def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
         )
         if _run(py, "-m", "pip", "install", "-q", "--upgrade", "pip", quiet=quiet) != 0:
             sys.exit("pip upgrade failed")
-        if "rl" in extras.split(",") and _run(py, "-c", "import torch", quiet=True) != 0:
+        if "rl" in extras.split(",") and not _has_torch(py):
             if _run(py, "-m", "pip", "install", "-q", TORCH, quiet=quiet) != 0:
                 sys.exit(f"installing {TORCH} (for the rl extra) failed")
         target = f".[{extras}]" if extras else "."
@@ -75,6 +75,13 @@ def ensure_env(extras: str = "test,dev", quiet: bool = False) -> Path:
             sys.exit("installing the project failed")
         stamp.touch()
     return py
+
+
+def _has_torch(py: Path) -> bool:
+    """Whether the venv's python finds torch (asked without importing it, so without a
+    traceback on a first run, when it is not there yet)."""
+    probe = "import importlib.util, sys; sys.exit(importlib.util.find_spec('torch') is None)"
+    return subprocess.call([str(py), "-c", probe], cwd=ROOT) == 0
 
 
 def has_modules(*modules: str) -> bool:

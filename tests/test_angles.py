@@ -8,10 +8,8 @@ import numpy as np
 import pytest
 
 from origami_sim.angles import angle_diff, angle_dist, max_angle_dist, wrap
-from origami_sim.kinematics.lattice.branches import lattice_mechanism
-from origami_sim.kinematics.lattice.continuation import follow
 from origami_sim.kinematics.lattice.forward import forward
-from origami_sim.paper.report import THETA_HF
+from origami_sim.paper.report import physical_path
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -42,8 +40,7 @@ def test_routes_meeting_at_180_degrees_agree_whichever_side_they_land() -> None:
     """The report's check (closed form vs path following, nine plates, pattern 0) at the
     end of the motion, where crease J-G sits at ±180°: each route is pushed to the other side
     of the wrap where it is within 1e-9 of it, as another machine's last bit may put it."""
-    path = follow(lattice_mechanism(3, 0), THETA_HF)
-    keep = path.drives[:, 0] >= THETA_HF
+    path, keep = physical_path()
     st = forward(3, 0, path.drives[keep], "free")
     fold = path.fold[keep]
     at_pi = np.abs(np.abs(fold) - math.pi) < 1e-6

@@ -24,6 +24,7 @@ from origami_sim.kinematics.lattice.branches import (
     lattice_mechanism,
     prove_branches,
 )
+from origami_sim.kinematics.lattice.continuation import Path as FoldPath
 from origami_sim.kinematics.lattice.continuation import follow
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import folding_range
@@ -258,13 +259,25 @@ class Fig6Data:
     stop_detail: str
 
 
+#: How far below the lock the path follower's last point may read its drive [rad]: it lands on
+#: the target to its Newton tolerance, and its drive is measured from the coordinates, so on
+#: one machine it reads THETA_HF and on another one bit below it.
+LOCK_READ_TOL = 1e-9
+
+
+def physical_path() -> tuple[FoldPath, NDArray[np.bool_]]:
+    """The path follower's nine-plate fold (pattern 0) to the lock, and which of its points
+    are physical (drive at or above THETA_HF, to :data:`LOCK_READ_TOL`)."""
+    path = follow(lattice_mechanism(3, 0), THETA_HF)
+    return path, path.drives[:, 0] >= THETA_HF - LOCK_READ_TOL
+
+
 def fig6_data() -> Fig6Data:
     """Closed form, path following and MuJoCo on the nine-plate fold (pattern 0)."""
     from origami_sim.kinematics.geometry import dihedral_angles
     from origami_sim.sim.lattice import simulate
 
-    path = follow(lattice_mechanism(3, 0), THETA_HF)
-    keep = path.drives[:, 0] >= THETA_HF
+    path, keep = physical_path()
     st = forward(3, 0, path.drives[keep], "free")
     err_num = max_angle_dist(st.fold, path.fold[keep])
     r = simulate(3, 0)
