@@ -274,7 +274,7 @@ def test_a_sweep_over_panels(tmp_path: Path) -> None:
     the same columns (strain and fold reached where they apply); a lattice point refuses it."""
     out = tmp_path / "s"
     code = main(["sweep", "--miura", "2x2", "--panels", "rigid,compliant", "--fold-percent", "0.3",
-                 "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
+                 "--fold-steps", "3", "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
     assert code == 0
     rows = {r["panels"]: r for r in _rows(out)}
     assert set(rows) == {"rigid", "compliant"}, rows
@@ -282,6 +282,11 @@ def test_a_sweep_over_panels(tmp_path: Path) -> None:
     c = rows["compliant"]
     assert c["status"] == "passed" and float(c["max_strain"]) < 1e-5
     assert 0.2 < float(c["fold_reached"]) < 0.4 and float(c["max_fold_angle_error_deg"]) < 0.1
+    assert 0 <= float(c["mean_strain"]) <= float(c["max_strain"]) and c["contacts"] == "0"
+    assert "fold_steps" in rows["rigid"]["reason"]  # the rigid row names both options
+    with (Path(c["folder"]) / "angles.csv").open() as f:
+        percents = [float(r["fold_percent"]) for r in csv.DictReader(f)]
+    assert percents == pytest.approx([0.1, 0.2, 0.3])  # --fold-steps 3 reached the job
     from origami_sim.app.sweep import run_point
 
     bad = run_point({"plates": 4, "panels": "compliant"}, str(tmp_path / "bad"))

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.app.viewer import _PlaybackControls
+from origami_sim.app.viewer import _PlaybackControls, frame_time
 from origami_sim.errors import OrigamiError
 
 Array = NDArray[np.float64]
@@ -35,6 +34,9 @@ class CompliantPlayback:
     nodes: Array
     strain: Array
     fold: Array
+
+    def __len__(self) -> int:
+        return len(self.time)
 
 
 def read_compliant_run(folder: Path) -> tuple[Any, CompliantPlayback]:
@@ -52,8 +54,7 @@ def read_compliant_run(folder: Path) -> tuple[Any, CompliantPlayback]:
     crease_edges = sheet.creases
     times, nodes, strain, fold = [], [], [], []
     for k, f in enumerate(frames):
-        title = str(f.get("frame_title", ""))
-        times.append(float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else k)
+        times.append(frame_time(f, k))
         nodes.append(np.array(f["vertices_coords"], dtype=float))
         strain.append(np.array(f["origami_sim:vertices_strain"], dtype=float))
         fold.append(np.radians(np.array(f["edges_foldAngle"], dtype=float)[crease_edges]))
@@ -77,12 +78,6 @@ class CompliantViewer(_PlaybackControls):
     def __init__(
         self, folder: Path, host: str = "127.0.0.1", port: int = 8080, fast_render: bool = False
     ) -> None:
-        try:
-            import viser
-        except ImportError:
-            raise OrigamiError(
-                "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
-            ) from None
         from origami_sim.kinematics.compliant import triangulate
 
         self.sheet, pb = read_compliant_run(Path(folder))
@@ -91,21 +86,13 @@ class CompliantViewer(_PlaybackControls):
         e = self.sheet.edges
         self.unit = float(np.median(np.linalg.norm(X[e[:, 1]] - X[e[:, 0]], axis=1)))
         self.top = float(pb.strain.max(initial=0.0))
-        self.fast_render = bool(fast_render)
-        self.server = viser.ViserServer(host=host, port=port, verbose=False)
-        self.lock = threading.RLock()
-        self._playing = False
-        self.state = CompliantState(playback=pb)
+        self._open_server(host, port, fast_render)
+        self.state = CompliantState()
         self._build_scene(pb)
         self._build_gui()
-        self.scrub.max = max(1, len(pb.time) - 1)
-        self.scrub.disabled = False
-        self.scrub.value = len(pb.time) - 1  # the settled sheet first, the slider with it
-        self.show_frame(len(pb.time) - 1)
-
-    @property
-    def url(self) -> str:
-        return f"http://{self.server.get_host()}:{self.server.get_port()}"
+        self.load_playback(pb)
+        self.scrub.value = len(pb) - 1  # the settled sheet first, the slider with it
+        self.show_frame(len(pb) - 1)
 
     def _build_scene(self, pb: CompliantPlayback) -> None:
         from origami_sim.model.mjcf import fit_camera
@@ -141,22 +128,19 @@ class CompliantViewer(_PlaybackControls):
         rgba = colormaps["viridis"](s / self.top if self.top > 0 else np.zeros(len(s)))
         return np.round(np.asarray(rgba)[:, :3] * 255).astype(np.uint8)
 
-    def show_frame(self, k: int) -> None:
+    def _show_playback(self, pb: CompliantPlayback, k: int) -> None:
         import trimesh
 
-        with self.lock:
-            pb = self.state.playback
-            k = int(min(max(k, 0), len(pb.time) - 1))
-            X = pb.nodes[k][self.tris].reshape(-1, 3) / self.unit  # a triangle's own corners
-            faces = np.arange(len(X)).reshape(-1, 3)
-            colours = self.colours(pb.strain[k])
-            both = np.vstack([faces, faces[:, ::-1]])  # both sides drawn
-            mesh = trimesh.Trimesh(
-                vertices=X, faces=both, face_colors=np.vstack([colours, colours]), process=False
-            )
-            self.server.scene.add_mesh_trimesh("/sheet", mesh)
-            self.state.frame, self.state.colours = k, colours
-            self._readout(k)
+        X = pb.nodes[k][self.tris].reshape(-1, 3) / self.unit  # a triangle's own corners
+        faces = np.arange(len(X)).reshape(-1, 3)
+        colours = self.colours(pb.strain[k])
+        both = np.vstack([faces, faces[:, ::-1]])  # both sides drawn
+        mesh = trimesh.Trimesh(
+            vertices=X, faces=both, face_colors=np.vstack([colours, colours]), process=False
+        )
+        self.server.scene.add_mesh_trimesh("/sheet", mesh)
+        self.state.colours = colours
+        self._readout(k)
 
     def scene_vertices(self) -> Array:
         """(V, 3) the sheet's nodes as the current frame draws them [plate sides]."""
@@ -177,9 +161,6 @@ class CompliantViewer(_PlaybackControls):
             for c, a in list(zip(names, pb.fold[k], strict=True))[:60]
         )
         self.angles.content = "| crease | fold [deg] |\n|---|---|\n" + rows
-
-    def _frames(self) -> int:
-        return len(self.state.playback.time)
 
     def simulate(self) -> Any:
         self.info.content += (

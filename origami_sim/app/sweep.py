@@ -68,6 +68,7 @@ PARAMETERS: dict[str, type] = {
     # fold percent compliant panels fold to.
     "panels": str,
     "fold_percent": float,
+    "fold_steps": int,
 }
 #: Columns of results.csv after the parameters.
 RESULT_COLUMNS = [
@@ -84,7 +85,9 @@ RESULT_COLUMNS = [
     "max_loop_gap",
     "panels",
     "max_strain",
+    "mean_strain",
     "fold_reached",
+    "contacts",
     "steps",
     "wall_s",
     "folder",
@@ -240,6 +243,7 @@ SHEET_PARAMETERS = (
     "seed",
     "panels",
     "fold_percent",
+    "fold_steps",
 )
 
 
@@ -269,6 +273,7 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     p.pop("seed", None)  # the pattern run starts at rest: the seed changes nothing
     panels = str(p.pop("panels", "rigid"))
     percent = p.pop("fold_percent", None)
+    steps = p.pop("fold_steps", None)
     if panels not in ("rigid", "compliant", "auto"):
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
     if panels == "auto":
@@ -281,9 +286,11 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
         except NotRigidlyFoldable:
             panels = "compliant"
     if panels == "compliant":
-        return _run_compliant_point(sheet, p, percent, folder)
-    if percent is not None:
-        raise OrigamiError("fold_percent applies to compliant panels only (panels=compliant)")
+        return _run_compliant_point(sheet, p, percent, steps, folder)
+    if percent is not None or steps is not None:
+        raise OrigamiError(
+            "fold_percent and fold_steps apply to compliant panels only (panels=compliant)"
+        )
     code, s = run_sheet_job(
         SheetJobOptions(
             sheet=sheet, out=Path(folder), quiet=True, video=bool(p.pop("video", False)), **p
@@ -302,7 +309,7 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
 
 
 def _run_compliant_point(
-    sheet: Any, p: dict[str, Any], percent: float | None, folder: str
+    sheet: Any, p: dict[str, Any], percent: float | None, steps: int | None, folder: str
 ) -> dict[str, Any]:
     """One crease-pattern point with compliant panels: run_compliant_job (plate side,
     thickness and density apply; the rigid servo and integrator options do not)."""
@@ -313,11 +320,12 @@ def _run_compliant_point(
     if bad:
         raise OrigamiError(
             f"{', '.join(bad)} do not apply to compliant panels; they take "
-            + ", ".join(sorted(takes | {"fold_percent"}))
+            + ", ".join(sorted(takes | {"fold_percent", "fold_steps"}))
         )
     code, s = run_compliant_job(
         CompliantJobOptions(
-            sheet=sheet, fold_end=1.0 if percent is None else float(percent), out=Path(folder),
+            sheet=sheet, fold_end=1.0 if percent is None else float(percent),
+            steps=CompliantJobOptions.steps if steps is None else int(steps), out=Path(folder),
             quiet=True, video=bool(p.pop("video", False)), **p,
         )
     )  # fmt: skip
@@ -328,7 +336,9 @@ def _run_compliant_point(
         "max_fold_angle_error_deg": s["max_fold_angle_error_deg"],
         "panels": "compliant",
         "max_strain": s["max_strain"],
+        "mean_strain": s["mean_strain"],
         "fold_reached": s["fold_reached"],
+        "contacts": s["contacts"],
         "steps": s["steps"],
     }
 

@@ -131,6 +131,9 @@ class Playback:
     error_deg: Array | None = None  # per frame: max |measured - closed form|
     label: str = ""
 
+    def __len__(self) -> int:
+        return len(self.times)
+
 
 @dataclass
 class ViewerState:
@@ -146,13 +149,64 @@ class ViewerState:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
+def frame_time(frame: dict[str, Any], k: int) -> float:
+    """A FOLD frame's time [s] from its title ("... t = 0.125 s ...") as our runs write it,
+    else its index."""
+    title = str(frame.get("frame_title", ""))
+    return float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else float(k)
+
+
 class _PlaybackControls:
-    """The Simulate / play / frame / Export controls both viewers share, and their loop."""
+    """What every viewer shares: its viser server, the Simulate / play / frame / Export
+    controls and their loop, and playing a run's frames (each viewer draws one with
+    ``_show_playback``)."""
 
     server: Any
     state: Any
+    lock: Any
     _playing: bool
     fast_render: bool = False
+
+    def _open_server(self, host: str, port: int, fast_render: bool) -> Any:
+        """Start the viser server (a one-line error without viser); returns viser."""
+        try:
+            import viser
+        except ImportError:
+            raise OrigamiError(
+                "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
+            ) from None
+        self.fast_render = bool(fast_render)
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.lock = threading.RLock()
+        self._playing = False
+        self._syncing = False
+        return viser
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.server.get_host()}:{self.server.get_port()}"
+
+    def load_playback(self, pb: Any) -> None:
+        """Play ``pb`` (a run's frames): the frame slider spans it, frame 0 shown."""
+        with self.lock:
+            self.state.playback = pb
+            self.scrub.max = max(1, len(pb) - 1)
+            self.scrub.disabled = False
+            self.show_frame(0)
+
+    def show_frame(self, k: int) -> None:
+        """Show frame ``k`` of the playback (clamped to it; nothing without one)."""
+        with self.lock:
+            pb = self.state.playback
+            if pb is None:
+                return
+            k = int(min(max(k, 0), len(pb) - 1))
+            self.state.mode, self.state.frame = "playback", k
+            self._show_playback(pb, k)
+
+    def _frames(self) -> int:
+        pb = self.state.playback
+        return 0 if pb is None else len(pb)
 
     def _apply_lighting(self) -> None:
         """Shadows and environment reflections, or neither (``fast_render``): in software
@@ -224,13 +278,10 @@ class _PlaybackControls:
         return png
 
     # Provided by each viewer.
-    def _frames(self) -> int:
+    def _show_playback(self, pb: Any, k: int) -> None:
         raise NotImplementedError
 
     def simulate(self) -> Any:
-        raise NotImplementedError
-
-    def show_frame(self, k: int) -> None:
         raise NotImplementedError
 
     def export(self, folder: Path, client: Any | None = None) -> tuple[Path, Path | None]:
@@ -248,27 +299,12 @@ class Viewer(_PlaybackControls):
         port: int = 8080,
         fast_render: bool = False,
     ) -> None:
-        try:
-            import viser
-        except ImportError:
-            raise OrigamiError(
-                "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
-            ) from None
         if n < 2:
             raise OrigamiError("plates must be >= 4 to view a fold (a single plate has no drive)")
-        self.viser = viser
-        self.fast_render = bool(fast_render)
-        self.server = viser.ViserServer(host=host, port=port, verbose=False)
-        self.lock = threading.RLock()
-        self._playing = False
-        self._syncing = False
+        self.viser = self._open_server(host, port, fast_render)
         self._set_mechanism(n, check_pattern(n, pattern), first=True)
 
     # -- mechanism and scene --------------------------------------------------------------
-
-    @property
-    def url(self) -> str:
-        return f"http://{self.server.get_host()}:{self.server.get_port()}"
 
     def _set_mechanism(self, n: int, pattern: int, first: bool = False) -> None:
         with self.lock:
@@ -461,29 +497,12 @@ class Viewer(_PlaybackControls):
 
     # -- playback -----------------------------------------------------------------------------
 
-    def load_playback(self, pb: Playback) -> None:
-        with self.lock:
-            self.state.playback = pb
-            self.scrub.max = max(1, len(pb.times) - 1)
-            self.scrub.disabled = False
-            self.show_frame(0)
+    def _show_playback(self, pb: Playback, k: int) -> None:
+        from origami_sim.kinematics.geometry import fold_angles
 
-    def show_frame(self, k: int) -> None:
-        with self.lock:
-            pb = self.state.playback
-            if pb is None:
-                return
-            k = int(min(max(k, 0), len(pb.times) - 1))
-            self.state.mode, self.state.frame = "playback", k
-            X = pb.positions[k]
-            self._show(X)
-            from origami_sim.kinematics.geometry import fold_angles
-
-            self._readout(fold_angles(self.lat.crease_pattern, X))
-
-    def _frames(self) -> int:
-        pb = self.state.playback
-        return 0 if pb is None else len(pb.times)
+        X = pb.positions[k]
+        self._show(X)
+        self._readout(fold_angles(self.lat.crease_pattern, X))
 
     def simulate(self) -> Playback:
         """Run MuJoCo on the current pattern (no video) and switch to playing it."""
@@ -508,10 +527,7 @@ class Viewer(_PlaybackControls):
         side = float(doc.get("origami_sim:side", 0.0)) or _side(doc)
         frames = doc.get("file_frames", [])
         X = np.array([f["vertices_coords"] for f in frames], dtype=float) / side
-        times = []
-        for k, f in enumerate(frames):
-            title = str(f.get("frame_title", ""))
-            times.append(float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else k)
+        times = [frame_time(f, k) for k, f in enumerate(frames)]
         return int(s["n"]), int(s["pattern"]), Playback(np.array(times), X, None, folder.name)
 
     def export(self, folder: Path, client: Any | None = None) -> tuple[Path, Path | None]:
@@ -523,14 +539,7 @@ class Viewer(_PlaybackControls):
         doc, _ = fold_document(self.lat.crease_pattern, self.mv, [self.state.positions], title=stem)
         fold_path = folder / f"{stem}.fold"
         write_fold(fold_path, doc)
-        png = None
-        if client is not None:
-            import imageio.v3 as iio
-
-            img = client.get_render(height=720, width=960)
-            png = folder / f"{stem}.png"
-            iio.imwrite(png, img)
-        return fold_path, png
+        return fold_path, self._png(folder, stem, client)
 
 
 def _side(doc: dict[str, Any]) -> float:
@@ -551,6 +560,9 @@ class SheetPlayback:
     poses_t: Array
     fold: Array
     error: Array
+
+    def __len__(self) -> int:
+        return len(self.time)
 
 
 def _fit_plates(rs: Any, X: Array) -> tuple[Array, Array]:
@@ -596,12 +608,6 @@ class SheetViewer(_PlaybackControls):
         port: int = 8080,
         fast_render: bool = False,
     ) -> None:
-        try:
-            import viser
-        except ImportError:
-            raise OrigamiError(
-                "the viewer needs viser: pip install -e '.[viewer]' (or pip install viser)"
-            ) from None
         from origami_sim.kinematics.mechanism import mechanism_of
 
         self.sheet = sheet
@@ -610,20 +616,12 @@ class SheetViewer(_PlaybackControls):
         X = rs.vertices3
         lengths = np.linalg.norm(X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]], axis=1)
         self.unit = float(np.median(lengths))  # file units per plate side
-        self.fast_render = bool(fast_render)
-        self.server = viser.ViserServer(host=host, port=port, verbose=False)
-        self.lock = threading.RLock()
-        self._playing = False
-        self._syncing = False
+        self._open_server(host, port, fast_render)
         t0 = 0.5 * self.mech.path.end_t
         self.state = SheetState(t0, np.zeros(rs.n_creases), np.zeros((0, 3, 3)), np.zeros((0, 3)))
         self._build_scene()
         self._build_gui()
         self.set_fold(t0)
-
-    @property
-    def url(self) -> str:
-        return f"http://{self.server.get_host()}:{self.server.get_port()}"
 
     def _build_scene(self) -> None:
         from origami_sim.kinematics import rigid
@@ -788,7 +786,9 @@ class SheetViewer(_PlaybackControls):
         from origami_sim.sim.sheet import simulate_sheet
 
         res = simulate_sheet(self.mech)
-        self.load_playback(res)
+        self.load_playback(
+            SheetPlayback(res.time, res.poses_R, res.poses_t, res.fold, np.asarray(res.error))
+        )
         return res
 
     @staticmethod
@@ -816,34 +816,16 @@ class SheetViewer(_PlaybackControls):
             fold = np.radians(np.array(f["edges_foldAngle"], dtype=float)[rs.crease_edge])
             ref = mech.reference(fold[mech.drive.creases])
             err = angle_dist(fold, ref) if ref is not None else np.full(len(fold), np.nan)
-            title = str(f.get("frame_title", ""))
             Rs.append(R)
             ts.append(t)
             folds.append(fold)
             errs.append(err)
-            times.append(float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else k)
+            times.append(frame_time(f, k))
         return SheetPlayback(np.array(times), np.array(Rs), np.array(ts), np.array(folds),
                              np.array(errs))  # fmt: skip
 
-    def load_playback(self, res: Any) -> None:
-        with self.lock:
-            self.state.playback = res
-            self.scrub.max = max(1, len(res.time) - 1)
-            self.scrub.disabled = False
-            self.show_frame(0)
-
-    def show_frame(self, k: int) -> None:
-        with self.lock:
-            res = self.state.playback
-            if res is None:
-                return
-            k = int(min(max(k, 0), len(res.time) - 1))
-            self.state.mode, self.state.frame = "playback", k
-            self._show(res.poses_R[k], res.poses_t[k] / self.unit, res.fold[k])
-
-    def _frames(self) -> int:
-        pb = self.state.playback
-        return 0 if pb is None else len(pb.time)
+    def _show_playback(self, pb: SheetPlayback, k: int) -> None:
+        self._show(pb.poses_R[k], pb.poses_t[k] / self.unit, pb.fold[k])
 
     def export(self, folder: Path, client: Any | None = None) -> tuple[Path, Path | None]:
         """The current state as FOLD (the pattern plus one folded frame) and a PNG of the
