@@ -3,6 +3,7 @@ signs refuses the sheet at once, and only then (never a rigidly foldable pattern
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import math
@@ -126,3 +127,26 @@ def test_the_flat_dof_of_a_large_sheet_matches_the_dense_route() -> None:
     flat = np.zeros(rs.n_creases)
     _, J = closure(rs, flat)
     assert rigid.dof(rs, flat) == mobility._null_dense(J, mobility.RANK_RTOL).shape[1] == 70
+
+
+def test_a_miura_drawn_to_a_few_digits_is_refused_with_the_reason() -> None:
+    """Origami Simulator's Miura-ori, read as drawn, has vertices 0.001 units (1e-5 of its
+    cells) off their rows where a line's end and the next line's start were rounded apart;
+    a Miura-ori is an over-constrained quad mesh, rigidly foldable only on its special
+    geometry, so as drawn it has no rigid motion (its rows made exact, it folds). The refusal
+    says that a drawing's rounding is the likely cause, and a design far from it is not
+    told so."""
+    exact = miura(3, 3, 80.0)
+    rigid.find_branch(rigid.rigid_sheet(exact))  # folds: the generator's geometry is exact
+    k = 4 * 2 + 2  # an interior vertex (row 2, column 2)
+
+    def moved(dy: float) -> rigid.RigidSheet:
+        V = exact.vertices.copy()
+        V[k, 1] += dy
+        return rigid.rigid_sheet(dataclasses.replace(exact, vertices=V))
+
+    with pytest.raises(rigid.NotRigidlyFoldable, match=r"flat-foldability.*drawing rounded"):
+        rigid.find_branch(moved(1e-5))
+    with pytest.raises(rigid.NotRigidlyFoldable) as e:
+        rigid.find_branch(moved(0.05))  # a different design: no such hint
+    assert "drawing rounded" not in str(e.value)

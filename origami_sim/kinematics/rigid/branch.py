@@ -27,7 +27,7 @@ from origami_sim.kinematics.rigid.drive import (
 from origami_sim.kinematics.rigid.mobility import DENSE_LIMIT, RANK_RTOL, null_space
 from origami_sim.kinematics.rigid.newton import CLOSE_TOL, _Follower
 from origami_sim.kinematics.rigid.structure import Array, NotRigidlyFoldable, RigidSheet
-from origami_sim.kinematics.rigid.vertices import degree4_refusal
+from origami_sim.kinematics.rigid.vertices import degree4_refusal, kawasaki_misses
 
 #: Smallest relative shrink step of the curved descent (:func:`_descend_curved`).
 CURVE_MIN_STEP = 1e-3
@@ -484,6 +484,16 @@ def _refusal(rs: RigidSheet, rho: Array, descent: Descent | None) -> NotRigidlyF
         R, _ = _loops(rs, rho)
         v = int(np.argmax(np.linalg.norm(R - np.eye(3), axis=(1, 2))))
         why = f"vertex {int(rs.interior[v])} cannot close with its creases' signs"
+        miss = kawasaki_misses(rs)
+        if miss.size:
+            # Say so: such a sheet is most likely a rigidly foldable design drawn to a few
+            # digits, and the user's remedy is the drawing's precision or panels that bend.
+            why += (
+                f"; {miss.size} of the sheet's degree-4 vertices miss flat-foldability (Kawasaki: "
+                f"α1 + α3 = 180°) by up to {math.degrees(float(miss.max())):.2g}°, as a "
+                "drawing rounded to a few digits does: exact coordinates may fold rigidly, "
+                "and --panels auto folds it as drawn with panels that bend"
+            )
     if descent is not None and descent.closes and descent.why is not None:
         # The file's folded state is rigid: the assignment is its signs, not the motion's.
         why += (

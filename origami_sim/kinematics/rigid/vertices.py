@@ -32,6 +32,10 @@ from origami_sim.kinematics.rigid.structure import Array, NotRigidlyFoldable, Ri
 FLAT_REL = 1e-9
 #: |α1 + α3 - π| below this [rad]: the vertex is flat-foldable.
 KAWASAKI_TOL = 1e-9
+#: ... and below this [rad] but above KAWASAKI_TOL it misses flat-foldability by what a drawing
+#: rounded to a few digits leaves (Origami Simulator's Miura-ori: rows 92 and 92.001 apart,
+#: 3.2e-6 rad), which can take a rigidly foldable tessellation just off its rigid motion.
+NEAR_KAWASAKI = 1e-4
 
 
 def _branches(alpha: Array) -> tuple[Array, Array] | None:
@@ -111,3 +115,13 @@ def degree4_refusal(rs: RigidSheet) -> NotRigidlyFoldable | None:
             "stays flat)"
         )
     return None
+
+
+def kawasaki_misses(rs: RigidSheet) -> Array:
+    """(n,) |α1 + α3 − π| [rad] of the degree-4 interior vertices that miss flat-foldability
+    by more than :data:`KAWASAKI_TOL` and less than :data:`NEAR_KAWASAKI` (a drawing's
+    rounding, not a design's intent)."""
+    deg4 = (rs.loop_crease >= 0).sum(axis=1) == 4
+    al = rs.loop_alpha[deg4]
+    miss = np.abs(al[:, 0] + al[:, 2] - math.pi) if len(al) else np.zeros(0)
+    return np.asarray(miss[(miss > KAWASAKI_TOL) & (miss < NEAR_KAWASAKI)])
