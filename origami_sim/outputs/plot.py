@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -103,90 +103,24 @@ def fold_angles_figure(
     grid = np.linspace(THETA_FLAT, ideal, 800)
     st = forward(n, pattern, grid)
     curves = st.fold if quantity == "fold" else st.dihedral
-    solid = grid >= lo
-    groups = _groups(n, curves)
     fig, ax = plt.subplots(figsize=(9.5, 5.0), dpi=130)
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    k = len(theta_measured)
-    pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
-    for i, (label, cs) in enumerate(groups[:10]):
-        col = colors[i % len(colors)]
-        ax.plot(
-            np.degrees(grid[solid]),
-            np.degrees(curves[solid, cs[0]]),
-            color=col,
-            lw=1.6,
-            label=label,
-        )
-        if not solid.all():
-            ax.plot(
-                np.degrees(grid[~solid]),
-                np.degrees(curves[~solid, cs[0]]),
-                color=col,
-                lw=0.8,
-                ls="--",
-            )
-        ax.plot(
-            np.degrees(theta_measured[pick]),
-            np.degrees(angles_measured[pick][:, cs[0]]),
-            "o",
-            color=col,
-            ms=3.5,
-            mfc="none",
-        )
-        if numerical is not None:
-            ax.plot(
-                np.degrees(numerical[0]), np.degrees(numerical[1][:, cs[0]]), "x", color=col, ms=4
-            )
-    if len(groups) > 10:
-        ax.plot([], [], " ", label=f"... {len(groups) - 10} more curves not drawn")
-    ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="measured in MuJoCo")
-    if numerical is not None:
-        ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
+    solid = _closed_form_curves(
+        ax, grid, curves, grid >= lo, _groups(n, curves), (theta_measured, angles_measured),
+        numerical,
+    )  # fmt: skip
     top = 183 if quantity == "dihedral" else 178
-    # Events on the drive axis: (θ, label, colour, line style, text side).
-    events = [
-        (interference, "interference", "k", "--", "left"),
-        (contact, "first contact", "tab:red", ":", "right"),
-        (lock, "lock", "tab:purple", "-.", "left"),
-        (crease_limit, "crease limit", "tab:brown", "--", "left"),
-    ]
-    for at, what, colour, style, side in events:
-        if at is None:
-            continue
-        ax.axvline(math.degrees(at), color=colour, ls=style, lw=1)
-        ax.text(
-            math.degrees(at),
-            top,
-            f"{what} {math.degrees(at):.2f}° ",
-            rotation=90,
-            va="top",
-            ha=side,
-            fontsize=8,
-            color=colour,
-        )
-    if not solid.all():
+    _drive_events(
+        ax, top,
+        [(interference, "interference", "k", "--", "left"),
+         (contact, "first contact", "tab:red", ":", "right"),
+         (lock, "lock", "tab:purple", "-.", "left"),
+         (crease_limit, "crease limit", "tab:brown", "--", "left")],
+    )  # fmt: skip
+    if not solid:
         ax.plot([], [], "--", color="0.4", lw=0.8, label="zero-thickness plates, beyond the limit")
     ax.set_xlim(60, max(0.0, math.degrees(ideal) - 2))
     ax.set_xlabel("driving angle θ [deg] (60 = flat)")
-    if quantity == "dihedral":
-        ax.set_ylim(0, 185)
-        ax.set_ylabel("interior dihedral angle [deg] (180 = flat)")
-        what = "dihedral angles"
-    else:
-        ax.set_ylim(-185, 185)
-        ax.set_ylabel("fold angle [deg] (FOLD: 0 flat, valley > 0, mountain < 0)")
-        what = "fold angles"
-        if fold_limit is not None:
-            for sgn in (1, -1):
-                ax.axhline(sgn * math.degrees(fold_limit), color="tab:brown", ls=":", lw=1)
-            ax.plot(
-                [],
-                [],
-                ":",
-                color="tab:brown",
-                label=f"fold limit ±{math.degrees(fold_limit):.2f}° (plate thickness)",
-            )
+    what = _angle_axis(ax, quantity, fold_limit)
     ax.set_title(title or f"{n * n}-plate mechanism, pattern {pattern}: {what}")
     ax.grid(alpha=0.3)
     # Beside the axes: every curve leaves the flat state at the left edge, where a legend
@@ -195,6 +129,75 @@ def fold_angles_figure(
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def _closed_form_curves(
+    ax: Any,
+    grid: Array,
+    curves: Array,
+    solid: NDArray[np.bool_],
+    groups: list[tuple[str, list[int]]],
+    measured: tuple[Array, Array],
+    numerical: tuple[Array, Array] | None,
+) -> bool:
+    """The closed form's curves over the drive ``grid`` (k,) (solid where ``solid``, dashed
+    beyond), the measured samples as circles (at most 30) and the path follower's as crosses,
+    for the first ten crease groups; whether every curve is solid."""
+    import matplotlib.pyplot as plt
+
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    theta_measured, angles_measured = measured
+    k = len(theta_measured)
+    pick = np.unique(np.linspace(0, k - 1, min(k, 30)).astype(int))
+    deg = np.degrees
+    for i, (label, cs) in enumerate(groups[:10]):
+        col = colors[i % len(colors)]
+        ax.plot(deg(grid[solid]), deg(curves[solid, cs[0]]), color=col, lw=1.6, label=label)
+        if not solid.all():
+            ax.plot(deg(grid[~solid]), deg(curves[~solid, cs[0]]), color=col, lw=0.8, ls="--")
+        ax.plot(
+            deg(theta_measured[pick]), deg(angles_measured[pick][:, cs[0]]), "o", color=col,
+            ms=3.5, mfc="none",
+        )  # fmt: skip
+        if numerical is not None:
+            ax.plot(deg(numerical[0]), deg(numerical[1][:, cs[0]]), "x", color=col, ms=4)
+    if len(groups) > 10:
+        ax.plot([], [], " ", label=f"... {len(groups) - 10} more curves not drawn")
+    ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="measured in MuJoCo")
+    if numerical is not None:
+        ax.plot([], [], "x", color="0.3", ms=4, label="numerical path following")
+    return bool(solid.all())
+
+
+def _drive_events(
+    ax: Any, top: float, events: list[tuple[float | None, str, str, str, str]]
+) -> None:
+    """Vertical lines at events on the drive axis: (θ [rad] or None, label, colour, line
+    style, text side), each labelled with its angle at height ``top``."""
+    for at, what, colour, style, side in events:
+        if at is None:
+            continue
+        ax.axvline(math.degrees(at), color=colour, ls=style, lw=1)
+        ax.text(
+            math.degrees(at), top, f"{what} {math.degrees(at):.2f}° ", rotation=90, va="top",
+            ha=side, fontsize=8, color=colour,
+        )  # fmt: skip
+
+
+def _angle_axis(ax: Any, quantity: str, fold_limit: float | None) -> str:
+    """The y axis for fold or dihedral angles (with the ±fold limit); what it shows."""
+    if quantity == "dihedral":
+        ax.set_ylim(0, 185)
+        ax.set_ylabel("interior dihedral angle [deg] (180 = flat)")
+        return "dihedral angles"
+    ax.set_ylim(-185, 185)
+    ax.set_ylabel("fold angle [deg] (FOLD: 0 flat, valley > 0, mountain < 0)")
+    if fold_limit is not None:
+        lim = math.degrees(fold_limit)
+        for sgn in (1, -1):
+            ax.axhline(sgn * lim, color="tab:brown", ls=":", lw=1)
+        ax.plot([], [], ":", color="tab:brown", label=f"fold limit ±{lim:.2f}° (plate thickness)")
+    return "fold angles"
 
 
 #: A crease-pattern plot draws at most this many creases (the driving ones first, then those
