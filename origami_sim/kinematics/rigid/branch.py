@@ -507,6 +507,34 @@ def _refusal(rs: RigidSheet, rho: Array, descent: Descent | None) -> NotRigidlyF
     )
 
 
+class _Attempts:
+    """Levenberg-Marquardt tries at a seed from starts in the seed's variables, scaled on
+    crease ``pin``; the best failures kept for the refusal's reason."""
+
+    def __init__(
+        self, rs: RigidSheet, eps: float, pin: int, ray: tuple[NDArray[np.intp], Array] | None
+    ) -> None:
+        self.rs, self.eps, self.pin, self.ray = rs, eps, pin, ray
+        self.signed = rs.mv != 0
+        self.best: list[tuple[float, Array]] = []
+
+    def __call__(self, u0: Array, iters: int = 100) -> Seed | None:
+        rs, C = self.rs, self.rs.n_creases
+        u0 = u0.copy()
+        u0[self.pin] = 0.0 if self.signed[self.pin] else 1.0
+        if self.ray is not None:
+            u0[C] = 0.0
+        rho_of, fun = _seed_system(rs, self.eps, self.pin, self.ray)
+        u, _cost = _lm(fun, u0, lambda u: closure_error(rs, rho_of(u)[0]) < CLOSE_TOL, iters)
+        rho, _ = rho_of(u)
+        err = closure_error(rs, rho)
+        ok = _signs_ok(rs, rho, self.eps)
+        if err < CLOSE_TOL and ok:
+            return Seed(rho, err)
+        self.best.append((err + (0.0 if ok else 1.0), rho))
+        return None
+
+
 def find_branch(
     rs: RigidSheet,
     ray: tuple[NDArray[np.intp], Array] | None = None,
@@ -529,38 +557,20 @@ def find_branch(
         raise refused
     C = rs.n_creases
     signed = rs.mv != 0
-    m = np.where(signed, rs.mv, 1).astype(float)
     # The scale is set on one crease (a sparse row: a dense one would fill the normal
     # equations in). First the crease nearest the sheet's centre (assigned ones first) and the
     # plain start u = 0: enough for 1-DOF tessellations, whose seed is isolated once scaled.
     mid = rs.vertices3[rs.crease_ends].mean(axis=1)
     dist = np.linalg.norm(mid - rs.vertices3.mean(axis=0), axis=1) + np.where(signed, 0, 1e9)
-    pin = int(np.argmin(dist))
-    n_u = C + (1 if ray is not None else 0)
-    best: list[tuple[float, Array]] = []
-
-    def attempt(u0: Array, iters: int = 100) -> Seed | None:
-        u0 = u0.copy()
-        u0[pin] = 0.0 if signed[pin] else 1.0
-        if ray is not None:
-            u0[C] = 0.0
-        rho_of, fun = _seed_system(rs, eps, pin, ray)
-        u, _cost = _lm(fun, u0, lambda u: closure_error(rs, rho_of(u)[0]) < CLOSE_TOL, iters)
-        rho, _ = rho_of(u)
-        err = closure_error(rs, rho)
-        ok = _signs_ok(rs, rho, eps)
-        if err < CLOSE_TOL and ok:
-            return Seed(rho, err)
-        best.append((err + (0.0 if ok else 1.0), rho))
-        return None
-
-    plain = np.zeros(n_u)
+    attempt = _Attempts(rs, eps, int(np.argmin(dist)), ray)
+    plain = np.zeros(C + (1 if ray is not None else 0))
     plain[:C] = np.where(signed, 0.0, 1.0)
     if start is not None and _signs_ok(rs, start, SEED_SPAN * eps):
         err = closure_error(rs, start)
         if ray is None and err < CLOSE_TOL:
             return Seed(np.array(start, dtype=float), err)  # a state of the branch already
         # A seed found before (without the ray): its magnitudes are a good start.
+        pin = attempt.pin
         scale = float(np.abs(start[pin])) if signed[pin] and start[pin] != 0 else 1.0
         got = attempt(_seed_variables(rs, start * (eps / scale), eps, plain))
         if got is not None:
@@ -573,37 +583,52 @@ def find_branch(
     descent = _descend(rs, known, eps, ray) if known is not None else None
     if descent is not None and descent.seed is not None:
         return Seed(descent.seed, closure_error(rs, descent.seed), descent.curve)
-    # Then from the flat state's second-order analysis (one order of fold angles near flat).
-    if ray is None and C <= DENSE_LIMIT:
-        guess = _second_order_seed(rs)
-        if guess is not None:
-            pin = int(np.argmax(np.abs(guess)))  # the scale on its largest crease
-            got = attempt(_seed_variables(rs, guess * (eps / abs(guess[pin])), eps, plain))
-            if got is not None:
-                return got
-    # Then, where dense linear algebra is affordable, the fastest crease of the first-order
-    # motion nearest the signs as the scale (so no other crease leaves the seed's scale), and
-    # a walk on the solution set into the signs' orthant (:func:`_orthant_walk`).
-    if C <= DENSE_LIMIT and signed.any():
-        N0 = null_space(rs, np.zeros(C))
-        d = N0 @ (N0.T @ np.where(signed, rs.mv, 0).astype(float))
-        if np.abs(d).max() > 0:
-            pin = int(np.argmax(np.where(signed, np.abs(d), -1.0)))
-            if ray is None:
-                walked = _orthant_walk(rs, eps, pin, _seed_weights(rs, eps))
-                if walked is not None:
-                    return Seed(walked, closure_error(rs, walked))
-            d = d / abs(d[pin])
-            mag = np.maximum(np.abs(d), 1e-3)
-            u0 = plain.copy()
-            u0[:C] = np.where(signed, np.where(d * m > 0, np.log(mag), np.log(1e-2)), d)
-            got = attempt(u0)
-            if got is not None:
-                return got
+    got = _from_flat_analysis(rs, eps, ray, plain, attempt) if C <= DENSE_LIMIT else None
+    if got is not None:
+        return got
     rng = np.random.default_rng(0)
     for _ in range(tries):
-        u0 = rng.normal(0.0, 1.0, n_u)
-        got = attempt(u0)
+        got = attempt(rng.normal(0.0, 1.0, len(plain)))
         if got is not None:
             return got
-    raise _refusal(rs, min(best, key=lambda b: b[0])[1], descent)
+    raise _refusal(rs, min(attempt.best, key=lambda b: b[0])[1], descent)
+
+
+def _from_flat_analysis(
+    rs: RigidSheet,
+    eps: float,
+    ray: tuple[NDArray[np.intp], Array] | None,
+    plain: Array,
+    attempt: _Attempts,
+) -> Seed | None:
+    """The seed searches that need dense linear algebra (sheets of up to DENSE_LIMIT
+    creases): from the flat state's second-order analysis; then the fastest crease of the
+    first-order motion nearest the signs as the scale (so no other crease leaves the seed's
+    scale), with a walk on the solution set into the signs' orthant
+    (:func:`_orthant_walk`)."""
+    C = rs.n_creases
+    signed = rs.mv != 0
+    if ray is None:
+        guess = _second_order_seed(rs)
+        if guess is not None:
+            attempt.pin = int(np.argmax(np.abs(guess)))  # the scale on its largest crease
+            got = attempt(_seed_variables(rs, guess * (eps / abs(guess[attempt.pin])), eps, plain))
+            if got is not None:
+                return got
+    if not signed.any():
+        return None
+    N0 = null_space(rs, np.zeros(C))
+    d = N0 @ (N0.T @ np.where(signed, rs.mv, 0).astype(float))
+    if np.abs(d).max() <= 0:
+        return None
+    pin = attempt.pin = int(np.argmax(np.where(signed, np.abs(d), -1.0)))
+    if ray is None:
+        walked = _orthant_walk(rs, eps, pin, _seed_weights(rs, eps))
+        if walked is not None:
+            return Seed(walked, closure_error(rs, walked))
+    d = d / abs(d[pin])
+    mag = np.maximum(np.abs(d), 1e-3)
+    m = np.where(signed, rs.mv, 1).astype(float)
+    u0 = plain.copy()
+    u0[:C] = np.where(signed, np.where(d * m > 0, np.log(mag), np.log(1e-2)), d)
+    return attempt(u0)
