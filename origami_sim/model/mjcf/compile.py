@@ -4,6 +4,7 @@ as into the spec, the checks that the home state closes its loops."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import mujoco
@@ -55,7 +56,6 @@ def compile_model(
     except ValueError as e:  # pragma: no cover - Physical's ranges keep MuJoCo content
         raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
-    w = 2 * math.pi * phys.servo_hz
     if isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout):
         qpos = sheet_qpos(model, layout, desc.home_fold)  # base carriers too
     else:
@@ -73,9 +73,32 @@ def compile_model(
     # Crease patterns only: the lattice's servo is overdamped by its hinges too (nine plates:
     # 1.27x critical), but its stop angles and tolerances are calibrated on these gains.
     dampings = constrained_damping(model, qpos, joints, basis) if sheet else [0.0] * len(joints)
+    kps = _set_servo_gains(spec, model, layout.actuators, inertias, dampings, phys)
+    # The home control holds against gravity: holding torque / kp (holding_ctrl; the torque
+    # does not depend on the gains, so the first compile serves).
+    torque = holding_torque(model, qpos, joints, basis)
+    ctrl = np.array([layout.home_qpos[j] for j in joints]) + torque / np.array(kps)
+    key.qpos, key.ctrl = qpos.tolist(), ctrl.tolist()
+    k = model.key(names.HOME_KEY).id
+    model.key_qpos[k], model.key_ctrl[k] = qpos, ctrl
+    return spec, model, layout
+
+
+def _set_servo_gains(
+    spec: mujoco.MjSpec,
+    model: mujoco.MjModel,
+    actuators: Sequence[str],
+    inertias: list[float],
+    dampings: list[float],
+    phys: Physical,
+) -> list[float]:
+    """Each servo's gains from its drive's inertia through the loops [kg m²] and the hinge
+    damping it moves [N m s]: kp = ω²·I, kv = 2ζω·I less that damping, within the explicit
+    step's cap; written into the spec and the compiled model alike. Returns the kps."""
+    w = 2 * math.pi * phys.servo_hz
     zeta = phys.servo_damping
     kps = []
-    for a, inertia, c in zip(layout.actuators, inertias, dampings, strict=True):
+    for a, inertia, c in zip(actuators, inertias, dampings, strict=True):
         # Near the flat state (large n lock soon after it) the loops make the drive's inertia
         # huge; the servo must still not outrun the explicit step on the joint's own inertia.
         # kp <= SERVO_STEP_CAP·I_own/dt², i.e. ω_own·dt <= √SERVO_STEP_CAP.
@@ -97,11 +120,4 @@ def compile_model(
         model.actuator_gainprm[i] = act.gainprm
         model.actuator_biasprm[i] = act.biasprm
         kps.append(kp)
-    # The home control holds against gravity: holding torque / kp (holding_ctrl; the torque
-    # does not depend on the gains, so the first compile serves).
-    torque = holding_torque(model, qpos, joints, basis)
-    ctrl = np.array([layout.home_qpos[j] for j in joints]) + torque / np.array(kps)
-    key.qpos, key.ctrl = qpos.tolist(), ctrl.tolist()
-    k = model.key(names.HOME_KEY).id
-    model.key_qpos[k], model.key_ctrl[k] = qpos, ctrl
-    return spec, model, layout
+    return kps

@@ -287,8 +287,7 @@ def build_sheet_spec(
     s = phys.side
     X = desc.vertices * s  # (V, 3) [m]
     faces = desc.mechanism.sheet.faces
-    crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
-    parent, via, left = _sheet_tree(desc)
+    parent = _sheet_tree(desc)[0]
     P = rs.n_plates
     centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(P)])  # [m]
     # Hinge damping as for the lattice: critical for a plate flapping at 30 Hz.
@@ -300,13 +299,50 @@ def build_sheet_spec(
     )
     plate_inertia = area * phys.thickness * phys.density * area / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
+    tree_creases = _sheet_bodies(spec, desc, phys, X, centres, damping)
+    loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
+    carriers = _sheet_bases(
+        spec, desc, phys, centres, float(area * phys.thickness * phys.density), float(plate_inertia)
+    )
+    driving, acts = _sheet_drive(spec, desc, tree_creases)
+    _sheet_excludes(spec, desc)
+    _add_sensors(spec, list(tree_creases.values()), None)
+    add_scene(spec, desc.vertices, desc.motion, phys)
+    home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
+    layout = SheetLayout(
+        bodies=tuple(names.body(plate_name(p)) for p in range(P)),
+        parent=tuple(parent),
+        tree_creases=tree_creases,
+        loop_creases=tuple(loops),
+        driving=driving,
+        actuators=tuple(acts),
+        centres=centres / s,
+        home_qpos=home,
+        carriers=carriers,
+    )
+    return spec, layout
+
+
+def _sheet_bodies(
+    spec: mujoco.MjSpec,
+    desc: SheetDescription,
+    phys: Physical,
+    X: Array,
+    centres: Array,
+    damping: float,
+) -> dict[int, str]:
+    """Every plate as a body on the spanning tree (parents first), its geoms, and the hinge
+    to its parent about their crease (damping [N m s], limited to the plates' fold limit);
+    X (V, 3) and centres (P, 3) in metres. Returns the tree's creases' joint names."""
+    rs = desc.mechanism.rigid
+    parent, via, left = _sheet_tree(desc)
+    crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
     limit = phys.fold_limit
     limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
-    order = sorted(range(P), key=lambda p: tree_depth(parent, p))
     bodies: dict[int, mujoco.MjsBody] = {}
     tree_creases: dict[int, str] = {}
     meshes: dict[bytes, str] = {}
-    for p in order:
+    for p in sorted(range(rs.n_plates), key=lambda p: tree_depth(parent, p)):
         pbody = spec.worldbody if parent[p] == -1 else bodies[parent[p]]
         pcen = np.zeros(3) if parent[p] == -1 else centres[parent[p]]
         b = pbody.add_body(name=names.body(plate_name(p)), pos=(centres[p] - pcen).tolist())
@@ -330,27 +366,7 @@ def build_sheet_spec(
             solref_limit=limit_solref,
         )
         tree_creases[c] = jn
-    loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
-    carriers = _sheet_bases(
-        spec, desc, phys, centres, float(area * phys.thickness * phys.density), float(plate_inertia)
-    )
-    driving, acts = _sheet_drive(spec, desc, tree_creases)
-    _sheet_excludes(spec, desc)
-    _add_sensors(spec, list(tree_creases.values()), None)
-    add_scene(spec, desc.vertices, desc.motion, phys)
-    home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
-    layout = SheetLayout(
-        bodies=tuple(names.body(plate_name(p)) for p in range(P)),
-        parent=tuple(parent),
-        tree_creases=tree_creases,
-        loop_creases=tuple(loops),
-        driving=driving,
-        actuators=tuple(acts),
-        centres=centres / s,
-        home_qpos=home,
-        carriers=carriers,
-    )
-    return spec, layout
+    return tree_creases
 
 
 def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
