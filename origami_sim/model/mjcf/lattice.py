@@ -8,9 +8,11 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.geometry import fold_angles
@@ -180,9 +182,6 @@ def _add_plates(
     area = math.sqrt(3) / 4 * s * s
     plate_inertia = area * phys.thickness * phys.density * s * s / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
-    limit = phys.fold_limit
-    limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
-
     bodies: dict[int, mujoco.MjsBody] = {}
     tree_creases: dict[int, str] = {}
     pivot_joints = [names.pivot_joint(vn[pv.vertex]) for pv in desc.pivots]
@@ -190,80 +189,103 @@ def _add_plates(
     local = np.zeros((cp.n_faces, 3, 3))
     meshes: dict[bytes, str] = {}  # plates of one shape (and bevels) share their meshes
     order = sorted(range(cp.n_faces), key=lambda f: tree_depth(parent, f))
+    hinge = {"damping": damping, "limit": phys.fold_limit,
+             "solref": [phys.eq_timeconst_steps * phys.dt, 1.0]}  # fmt: skip
     for f in order:
         pbody = spec.worldbody if parent[f] == -1 else bodies[parent[f]]
         pcen = np.zeros(3) if parent[f] == -1 else cen[parent[f]]
         b = pbody.add_body(name=names.body(plate_names[f]), pos=(cen[f] - pcen).tolist())
         bodies[f] = b
-        tri = V[cp.faces[f]] - cen[f]
-        local[f] = tri
-        key = np.round(tri, 12).tobytes() + bevelled[f].tobytes()
-        if key not in meshes:
-            base = names.mesh(str(len(meshes)))
-            meshes[key] = base
-            verts, faces = plate_solid(tri, phys.thickness, phys.bevel_width, bevelled[f])
-            spec.add_mesh(
-                name=base, uservert=verts.ravel().tolist(), userface=faces.ravel().tolist()
-            )
-            halves = plate_halves(tri, phys.thickness, phys.bevel_width, bevelled[f])
-            for side_name, (hv, hf) in zip(("front", "back"), halves, strict=True):
-                spec.add_mesh(
-                    name=f"{base}_{side_name}",
-                    uservert=hv.ravel().tolist(),
-                    userface=hf.ravel().tolist(),
-                )
-        mesh = meshes[key]
+        local[f] = V[cp.faces[f]] - cen[f]
+        mesh = _plate_meshes(spec, local[f], bevelled[f], phys, meshes)
         _add_plate_geoms(b, mesh, plate_names[f], f in held, phys.density)
-        kind, idx = how[f]
-        if kind == "root" and desc.fixed_plate is None and desc.root_pivot is not None:
-            rp = desc.pivots[desc.root_pivot]
-            gauge_name = names.gauge_joint(vn[rp.vertex])
-            # Turns the plate by half the held pivot's fold: ref = flat gap / 2, coord = gap / 2.
-            b.add_joint(
-                name=gauge_name,
-                type=mujoco.mjtJoint.mjJNT_HINGE,
-                pos=(V[rp.vertex] - cen[f]).tolist(),
-                axis=[0.0, 0.0, 1.0 if rp.left == f else -1.0],
-                ref=rp.flat_gap / 2,
-                damping=damping,
-            )
-        elif kind == "pivot":
-            pv = desc.pivots[idx]
-            # Closing the gap turns the right plate counter-clockwise relative to the left one
-            # by (flat gap - gap): axis -z on the right plate, +z on the left one.
-            b.add_joint(
-                name=pivot_joints[idx],
-                type=mujoco.mjtJoint.mjJNT_HINGE,
-                pos=(V[pv.vertex] - cen[f]).tolist(),
-                axis=[0.0, 0.0, -1.0 if pv.right == f else 1.0],
-                ref=pv.flat_gap,
-                damping=damping,
-                # The gap can neither close past zero (the plates would overlap in their plane)
-                # nor open past flat (no rhombus could close).
-                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                range=[0.0, pv.flat_gap],
-            )
-        elif kind == "crease":
-            a_, b_ = cp.creases[idx]
-            e = V[b_] - V[a_]
-            e /= np.linalg.norm(e)
-            child_is_left = cp.crease_faces[idx, 0] == f
-            jn = names.crease_joint(cp.crease_names[idx])
-            b.add_joint(
-                name=jn,
-                type=mujoco.mjtJoint.mjJNT_HINGE,
-                pos=(V[a_] - cen[f]).tolist(),
-                # About +ê a left child rises (valley > 0); a right child needs -ê.
-                axis=(e if child_is_left else -e).tolist(),
-                damping=damping,
-                # The bevelled plates meet face to face at ±fold_limit (loop creases, which
-                # have no joint, are watched by the simulation instead).
-                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                range=[-limit, limit],
-                solref_limit=limit_solref,
-            )
-            tree_creases[idx] = jn
+        joint = _add_plate_joint(b, f, how[f], desc, V, cen[f], pivot_joints, hinge)
+        if how[f][0] == "crease":
+            tree_creases[how[f][1]] = joint or ""
+        elif how[f][0] == "root" and joint is not None:
+            gauge_name = joint
     return _Plates(bodies, tree_creases, pivot_joints, gauge_name, local)
+
+
+def _plate_meshes(
+    spec: mujoco.MjSpec,
+    tri: Array,
+    bevelled: NDArray[np.bool_],
+    phys: Physical,
+    meshes: dict[bytes, str],
+) -> str:
+    """The mesh name of a plate of corners ``tri`` (3, 3) [m, about its centre] and bevels: its
+    solid and its front and back halves, added once per shape (``meshes`` remembers them)."""
+    key = np.round(tri, 12).tobytes() + bevelled.tobytes()
+    if key not in meshes:
+        base = names.mesh(str(len(meshes)))
+        meshes[key] = base
+        verts, faces = plate_solid(tri, phys.thickness, phys.bevel_width, bevelled)
+        spec.add_mesh(name=base, uservert=verts.ravel().tolist(), userface=faces.ravel().tolist())
+        halves = plate_halves(tri, phys.thickness, phys.bevel_width, bevelled)
+        for side_name, (hv, hf) in zip(("front", "back"), halves, strict=True):
+            spec.add_mesh(
+                name=f"{base}_{side_name}", uservert=hv.ravel().tolist(),
+                userface=hf.ravel().tolist(),
+            )  # fmt: skip
+    return meshes[key]
+
+
+def _add_plate_joint(
+    b: mujoco.MjsBody,
+    f: int,
+    how: tuple[str, int],
+    desc: ModelDescription,
+    V: Array,
+    centre: Array,
+    pivot_joints: list[str],
+    hinge: dict[str, Any],
+) -> str | None:
+    """Plate ``f``'s joint to its parent, as the tree says (``how``: a pivot, a crease or the
+    root's gauge where no plate is held): its name, or None (a held root). V (V, 3) and
+    ``centre`` (3,) [m]; ``hinge``: damping [N m s], the fold limit [rad] and its solref."""
+    cp = desc.pattern
+    kind, idx = how
+    if kind == "root" and desc.fixed_plate is None and desc.root_pivot is not None:
+        rp = desc.pivots[desc.root_pivot]
+        name = names.gauge_joint(cp.vertex_names[rp.vertex])
+        # Turns the plate by half the held pivot's fold: ref = flat gap / 2, coord = gap / 2.
+        b.add_joint(
+            name=name, type=mujoco.mjtJoint.mjJNT_HINGE, pos=(V[rp.vertex] - centre).tolist(),
+            axis=[0.0, 0.0, 1.0 if rp.left == f else -1.0], ref=rp.flat_gap / 2,
+            damping=hinge["damping"],
+        )  # fmt: skip
+        return name
+    if kind == "pivot":
+        pv = desc.pivots[idx]
+        # Closing the gap turns the right plate counter-clockwise relative to the left one
+        # by (flat gap - gap): axis -z on the right plate, +z on the left one. The gap can
+        # neither close past zero (the plates would overlap in their plane) nor open past flat
+        # (no rhombus could close).
+        b.add_joint(
+            name=pivot_joints[idx], type=mujoco.mjtJoint.mjJNT_HINGE,
+            pos=(V[pv.vertex] - centre).tolist(), axis=[0.0, 0.0, -1.0 if pv.right == f else 1.0],
+            ref=pv.flat_gap, damping=hinge["damping"], limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            range=[0.0, pv.flat_gap],
+        )  # fmt: skip
+        return pivot_joints[idx]
+    if kind == "crease":
+        a_, b_ = cp.creases[idx]
+        e = V[b_] - V[a_]
+        e /= np.linalg.norm(e)
+        child_is_left = cp.crease_faces[idx, 0] == f
+        name = names.crease_joint(cp.crease_names[idx])
+        # About +ê a left child rises (valley > 0); a right child needs -ê. The bevelled
+        # plates meet face to face at ±fold_limit (loop creases, which have no joint, are
+        # watched by the simulation instead).
+        b.add_joint(
+            name=name, type=mujoco.mjtJoint.mjJNT_HINGE, pos=(V[a_] - centre).tolist(),
+            axis=(e if child_is_left else -e).tolist(), damping=hinge["damping"],
+            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            range=[-hinge["limit"], hinge["limit"]], solref_limit=hinge["solref"],
+        )  # fmt: skip
+        return name
+    return None
 
 
 def _add_plate_geoms(
