@@ -117,56 +117,30 @@ def fold_document(
     The crease pattern's assignment is the sign of each crease at the last frame (its fold
     target, ``edges_foldAngle`` of frame 0), which is ``mv`` unless the crease crossed flat
     along the branch. A frame that is off the branch (no reference state, or a crease folded
-    against the reference's sign) carries ``origami_sim:off_branch`` with those edges.
-
-    Returns:
-        The document and the number of frames off the branch.
+    against the reference's sign) carries ``origami_sim:off_branch`` with those edges. Returns
+    the document and the number of frames off the branch.
     """
     cp = pattern
     edges = cp.edges.tolist()
     crease_of = {frozenset(e): i for i, e in enumerate(cp.creases.tolist())}
     edge_crease = [crease_of.get(frozenset(e)) for e in edges]
     folds = [fold_angles(cp, X) for X in frames]
-    final = np.array(mv, dtype=float)
-    if folds:
-        last = folds[-1] if reference is None else reference[-1]
-        last = np.where(np.isfinite(last), last, folds[-1])
-        final = np.where(np.abs(last) > FLAT_TOL, np.sign(last), final)
-    assignment = [
-        "B" if c is None else "V" if final[c] > 0 else "M" if final[c] < 0 else "F"
-        for c in edge_crease
-    ]
+    assignment = _assignment(edge_crease, mv, folds, reference)
 
     def edge_angles(fold: Array) -> list[float]:
         # FOLD: degrees, valley > 0; boundary edges 0.
         return [0 if c is None else round(math.degrees(float(fold[c])), 6) for c in edge_crease]
 
-    file_frames = []
+    file_frames = [
+        _folded_frame(k, X, edge_angles(fold), side, None if times is None else times[k])
+        for k, (X, fold) in enumerate(zip(frames, folds, strict=True))
+    ]
     off = 0
-    for k, (X, fold) in enumerate(zip(frames, folds, strict=True)):
-        against: list[int] = []
-        if reference is not None:
-            ref = reference[k]
-            against = [
-                e
-                for e, c in enumerate(edge_crease)
-                if c is not None
-                and (not np.isfinite(ref[c]) or (abs(ref[c]) > FLAT_TOL and fold[c] * ref[c] < 0))
-            ]
-        when = "" if times is None else f" at t = {times[k]:.3f} s"
-        frame: dict[str, Any] = {
-            "frame_title": f"folded state {k}{when}",
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D"],
-            "frame_parent": 0,
-            "frame_inherit": True,
-            "vertices_coords": [[round(float(c) * side, 9) for c in v] for v in X],
-            "edges_foldAngle": edge_angles(fold),
-        }
+    for k, (fold, ref) in enumerate(zip(folds, reference or [], strict=False)):
+        against = _against(edge_crease, fold, ref)
         if against:
-            frame["origami_sim:off_branch"] = against
+            file_frames[k]["origami_sim:off_branch"] = against
             off += 1
-        file_frames.append(frame)
     doc: dict[str, Any] = {
         "file_spec": 1.1,
         "file_creator": f"origami_sim {__version__}",
@@ -186,13 +160,56 @@ def fold_document(
         "faces_vertices": cp.faces.tolist(),
         "file_frames": file_frames,
     }
-    if base_faces:
-        doc["origami_sim:base_faces"] = list(base_faces)
-    if held_face is not None:
-        doc["origami_sim:held_face"] = held_face
-    if source is not None:
-        doc["origami_sim:source"] = source
+    extra = {"base_faces": list(base_faces) or None, "held_face": held_face, "source": source}
+    doc.update({f"origami_sim:{k}": v for k, v in extra.items() if v is not None})
     return doc, off
+
+
+def _assignment(
+    edge_crease: list[int | None],
+    mv: NDArray[np.int8],
+    folds: list[Array],
+    reference: list[Array] | None,
+) -> list[str]:
+    """Each edge's FOLD assignment: B off the creases; a crease's sign at the last frame (the
+    reference's where it has one), or ``mv``'s where it is flat there."""
+    final = np.array(mv, dtype=float)
+    if folds:
+        last = folds[-1] if reference is None else reference[-1]
+        last = np.where(np.isfinite(last), last, folds[-1])
+        final = np.where(np.abs(last) > FLAT_TOL, np.sign(last), final)
+    return [
+        "B" if c is None else "V" if final[c] > 0 else "M" if final[c] < 0 else "F"
+        for c in edge_crease
+    ]
+
+
+def _folded_frame(
+    k: int, X: Array, angles: list[float], side: float, t: float | None
+) -> dict[str, Any]:
+    """FOLD frame ``k``: the folded vertices X (V, 3) [plate sides] in metres, its edges'
+    fold angles [deg], the time [s] in its title."""
+    when = "" if t is None else f" at t = {t:.3f} s"
+    return {
+        "frame_title": f"folded state {k}{when}",
+        "frame_classes": ["foldedForm"],
+        "frame_attributes": ["3D"],
+        "frame_parent": 0,
+        "frame_inherit": True,
+        "vertices_coords": [[round(float(c) * side, 9) for c in v] for v in X],
+        "edges_foldAngle": angles,
+    }
+
+
+def _against(edge_crease: list[int | None], fold: Array, ref: Array) -> list[int]:
+    """The edges whose crease has no reference state (NaN) or is folded against the
+    reference's sign (fold (C,), ref (C,) [rad]): a frame off the branch."""
+    return [
+        e
+        for e, c in enumerate(edge_crease)
+        if c is not None
+        and (not np.isfinite(ref[c]) or (abs(ref[c]) > FLAT_TOL and fold[c] * ref[c] < 0))
+    ]
 
 
 def lattice_fold_document(n: int, pattern: int, thetas: Array) -> dict[str, Any]:
