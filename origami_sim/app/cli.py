@@ -1081,6 +1081,23 @@ def build_parser() -> argparse.ArgumentParser:
         "simulation checked against it, exports, envs and sweeps.",
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _add_analyze_parser(sub)
+    _add_angles_parser(sub)
+    s = sub.add_parser(
+        "simulate",
+        help="fold in MuJoCo, cross-check against the kinematics, write video, plot, exports",
+        formatter_class=_Help,
+    )
+    add_simulate_arguments(s)
+    s.set_defaults(func=cmd_simulate)
+    _add_sweep_parser(sub)
+    _add_pattern_parser(sub)
+    _add_view_parser(sub)
+    return p
+
+
+def _add_analyze_parser(sub: Any) -> None:
+    """``analyze``: DOF, patterns and ranges (lattice or crease pattern)."""
     a = sub.add_parser(
         "analyze", help="DOF, folding patterns and folding ranges", formatter_class=_Help
     )
@@ -1097,6 +1114,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_panels_arguments(a, percents="one")
     a.add_argument("--json", action="store_true", help="one JSON object on stdout")
     a.set_defaults(func=cmd_analyze)
+
+
+def _add_angles_parser(sub: Any) -> None:
+    """``angles``: states at given drive values."""
     g = sub.add_parser("angles", help="vertex positions and fold angles at given drive values")
     g.add_argument("--plates", default=None, help="plate count n² (1, 4, 9, ..., 400)")
     add_sheet_arguments(g)
@@ -1121,13 +1142,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_panels_arguments(g, percents="list")
     g.add_argument("--json", action="store_true", help="one JSON object on stdout")
     g.set_defaults(func=cmd_angles)
-    s = sub.add_parser(
-        "simulate",
-        help="fold in MuJoCo, cross-check against the kinematics, write video, plot, exports",
-        formatter_class=_Help,
-    )
-    add_simulate_arguments(s)
-    s.set_defaults(func=cmd_simulate)
+
+
+def _add_sweep_parser(sub: Any) -> None:
+    """``sweep``: simulate's options as grids, simulate's switches fixed."""
     w = sub.add_parser(
         "sweep",
         help="many simulate runs over a grid of options: one table, one figure",
@@ -1156,7 +1174,10 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, help="sweep folder (default: sweeps/sweep-<time>-<id>)")
     w.add_argument("--quiet", action="store_true", help="no progress")
     w.set_defaults(func=cmd_sweep)
-    _add_pattern_parser(sub)
+
+
+def _add_view_parser(sub: Any) -> None:
+    """``view``: the live web viewer (a pattern, or a run folder to play)."""
     v = sub.add_parser(
         "view", help="live web viewer: move the drive, play a simulation", formatter_class=_Help
     )
@@ -1173,7 +1194,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="no shadows or reflections (for a browser without GPU; also a checkbox on the page)",
     )
     v.set_defaults(func=cmd_view)
-    return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
