@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -62,7 +63,16 @@ def _small(x: float, nd: int = 3) -> str:
 
 
 def nine_plate_claims() -> list[Claim]:
+    """The paper's printed claims on the nine-plate mechanism, each checked: Table 1 and the
+    Jacobian, the closed forms (11)-(15), and where F meets H and the sheet's extents."""
     lat = lattice(3)
+    th = np.linspace(0.0, THETA_FLAT, 60001)
+    cf = npl.closed_form(0, th).interior
+    return _table_claims(lat) + _formula_claims(th, cf) + _meeting_claims(lat, cf)
+
+
+def _table_claims(lat: Any) -> list[Claim]:
+    """Table 1's coordinates and the Jacobian's size and null space (eqs. 2-7)."""
     out: list[Claim] = []
     # Table 1.
     worst = max(
@@ -89,9 +99,13 @@ def nine_plate_claims() -> list[Claim]:
             "holds when folded; the flat state is singular (3)",
         )
     )
-    # The formulas.
-    th = np.linspace(0.0, THETA_FLAT, 60001)
-    cf = npl.closed_form(0, th).interior
+    return out
+
+
+def _formula_claims(th: Array, cf: Array) -> list[Claim]:
+    """Eqs. (11)-(15) as printed (and as read) against the closed form ``cf`` (k, 9) [rad]
+    at the drives ``th`` (k,) [rad]."""
+    out: list[Claim] = []
     phys = th >= THETA_HF
     e11 = _eq11_as_printed(th[1:])
     ok11 = np.isfinite(e11)
@@ -138,7 +152,6 @@ def nine_plate_claims() -> list[Claim]:
     )
     e15 = npl.eq15_as_printed(th)
     d15 = np.abs(e15 - cf[:, 8])
-    zero15 = 2 * math.acos(1 / (2 * S3)) - 2 * math.pi / 3
     out.append(
         Claim(
             "Eq. (15): θ9",
@@ -149,6 +162,13 @@ def nine_plate_claims() -> list[Claim]:
             "wrong: cos(θ/2) frozen at √3/2",
         )
     )
+    return out
+
+
+def _meeting_claims(lat: Any, cf: Array) -> list[Claim]:
+    """Where plates F and H meet (the turning points of θ7, θ8), and the sheet's extents."""
+    out: list[Claim] = []
+    zero15 = 2 * math.acos(1 / (2 * S3)) - 2 * math.pi / 3  # where eq. (15)'s θ9 is zero
     # F and H, turning points.
     rng = folding_range(3, 0)
     th8 = cf[:, 7]
@@ -328,32 +348,44 @@ its diagonal.
 
 def build_report(figure: Path | None = None) -> str:
     """The report's Markdown; writes the Fig. 6 PNG to ``figure`` if given."""
-    claims = nine_plate_claims()
     eq1 = eq1_table()
-    dof = dof_rows()
-    rng = range_rows()
-    rng_thick = range_rows(fold_limit=DEFAULT_FOLD_LIMIT)
+    proof = eq1_proof_table()
     fig = fig6_data()
     if figure is not None:
-        from origami_sim.outputs.plot import fold_angles_figure
+        _fig6_figure(figure, fig)
+    lines = _claims_section(nine_plate_claims(), eq1, proof, fig)
+    lines += _eq1_section(eq1, proof)
+    lines += _fig6_and_dof_section(fig, dof_rows())
+    lines += _range_section(range_rows(), range_rows(fold_limit=DEFAULT_FOLD_LIMIT))
+    return "\n".join(lines)
 
-        fr = folding_range(3, 0, fold_limit=math.pi)
-        thick = folding_range(3, 0)
-        fold_angles_figure(
-            figure,
-            3,
-            0,
-            fig.theta_mj,
-            fig.dihedral_mj,
-            interference=fr.interference,
-            contact=fig.contact,
-            crease_limit=thick.crease_limit,
-            numerical=(fig.theta_num, fig.dihedral_num),
-            title="Fig. 6 redone: nine-plate mechanism, pattern 0",
-            quantity="dihedral",
-        )
+
+def _fig6_figure(figure: Path, fig: Fig6Data) -> None:
+    """Fig. 6 redone as a PNG: the closed form, the path follower and MuJoCo's dihedrals."""
+    from origami_sim.outputs.plot import fold_angles_figure
+
+    fr = folding_range(3, 0, fold_limit=math.pi)
+    thick = folding_range(3, 0)
+    fold_angles_figure(
+        figure,
+        3,
+        0,
+        fig.theta_mj,
+        fig.dihedral_mj,
+        interference=fr.interference,
+        contact=fig.contact,
+        crease_limit=thick.crease_limit,
+        numerical=(fig.theta_num, fig.dihedral_num),
+        title="Fig. 6 redone: nine-plate mechanism, pattern 0",
+        quantity="dihedral",
+    )
+
+
+def _claims_section(
+    claims: list[Claim], eq1: list[Any], proof: list[Any], fig: Fig6Data
+) -> list[str]:
+    """The title and the claims table: each printed claim, Eq. (1) and Fig. 6's errors."""
     eq1_ok = all(f == c for _, f, c, _, _ in eq1)
-    proof = eq1_proof_table()
     proof_ok = all(ok and f == c for _, f, c, ok, _ in proof)
     lines = [
         "# Paper reproduction: *A New Rigid Origami Mechanism and Motion Analysis*",
@@ -378,6 +410,13 @@ def build_report(figure: Path | None = None) -> str:
         f"path following {_small(fig.err_num, 5)}, vs MuJoCo {_small(fig.err_mj)} (max over "
         f"the fold) | redone below |",
         "",
+    ]
+    return lines
+
+
+def _eq1_section(eq1: list[Any], proof: list[Any]) -> list[str]:
+    """Eq. (1) by enumeration and by the first-order proof."""
+    lines = [
         "## Eq. (1), by enumeration",
         "",
         "Every choice of tent side for every rhombus is a candidate; it leaves the flat state if",
@@ -400,8 +439,12 @@ def build_report(figure: Path | None = None) -> str:
         "|---|---|---|---|---|",
     ]
     lines += [f"| {n} | {f} | {c} | {'yes' if ok else 'no'} | {k} |" for n, f, c, ok, k in proof]
-    lines += [
-        "",
+    return [*lines, ""]
+
+
+def _fig6_and_dof_section(fig: Fig6Data, dof: list[Any]) -> list[str]:
+    """Fig. 6 redone with the derivation of the closed forms, and the n² family's DOF."""
+    lines = [
         "## Fig. 6 redone",
         "",
         "![Fig. 6 redone](img/fig6.png)",
@@ -426,6 +469,13 @@ def build_report(figure: Path | None = None) -> str:
         "Folded: 1 under the symmetric drive and n − 1 under the free drive. Flat: n(n−1)/2, one",
         "out-of-plane motion per rhombus top, under both: the flat state is singular.",
         "",
+    ]
+    return lines
+
+
+def _range_section(rng: list[Any], rng_thick: list[Any]) -> list[str]:
+    """The folding range against n, zero-thickness and 2 mm plates."""
+    lines = [
         "## Folding range against n (symmetric drive)",
         "",
         "| n | patterns | branch locks before interfering | range ends between | widest "
@@ -448,4 +498,4 @@ def build_report(figure: Path | None = None) -> str:
         "every pattern.",
         "",
     ]
-    return "\n".join(lines)
+    return lines
