@@ -291,3 +291,26 @@ def test_a_sweep_over_panels(tmp_path: Path) -> None:
 
     bad = run_point({"plates": 4, "panels": "compliant"}, str(tmp_path / "bad"))
     assert bad["status"] == "invalid" and "crease pattern's" in bad["reason"]
+
+
+def test_an_auto_sweep_over_a_library_of_patterns(tmp_path: Path) -> None:
+    """--panels auto over patterns of both kinds (a user's library): the rigid one runs
+    rigid, its fold percent and steps ignored as simulate ignores them, the other compliant
+    with them; one table."""
+    import json
+
+    from origami_sim.patterns.generators import miura, single_vertex
+
+    files = []
+    for name, sheet in (("miura", miura(2, 2)), ("mmmv", single_vertex([90, 90, 90, 90], "MMMV"))):
+        f = tmp_path / f"{name}.fold"
+        f.write_text(json.dumps(sheet.to_fold()))
+        files.append(str(f))
+    out = tmp_path / "s"
+    code = main(["sweep", "--fold", ",".join(files), "--panels", "auto", "--fold-percent", "0.3",
+                 "--fold-steps", "2", "--no-video", "--quiet", "--out", str(out)])  # fmt: skip
+    assert code == 0
+    rows = {Path(r["fold"]).stem: r for r in _rows(out)}
+    assert rows["miura"]["status"] == "passed" and rows["miura"]["panels"] == "rigid"
+    assert rows["mmmv"]["status"] == "passed" and rows["mmmv"]["panels"] == "compliant"
+    assert 0 < float(rows["mmmv"]["fold_reached"]) < 0.4

@@ -282,7 +282,9 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
 
         try:
             mechanism_of(sheet)
-            panels = "rigid"
+            # Rigid: the compliant model's fold percent and steps do not apply, as simulate
+            # --panels auto ignores them (a sweep over a library of patterns gives them all).
+            panels, percent, steps = "rigid", None, None
         except NotRigidlyFoldable:
             panels = "compliant"
     if panels == "compliant":
