@@ -179,3 +179,35 @@ def test_bad_settings_and_patterns_are_one_line_errors() -> None:
     )  # fmt: skip
     with pytest.raises(OrigamiError, match="does not take cuts"):
         bh.bar_and_hinge(cut)
+
+
+def test_a_step_that_does_not_converge_is_halved(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where Newton does not converge over a fold-percent step (the library's hypar at 0.1),
+    the step is halved from the last converged state, and the first step from flat is made
+    smaller: here a solver that refuses steps of more than 0.06 still reaches 0.4, at the
+    state of a path in fine steps; without halving it cannot."""
+    m = bh.bar_and_hinge(miura(2, 2))
+    fine = bh.fold_static(m, np.linspace(0.05, 0.4, 8))
+    real = bh.solve
+    tmax = float(np.abs(m.target).max())
+    last = {"p": 0.0}
+
+    def picky(model: bh.BarHinge, rest: np.ndarray, X: np.ndarray, tol: float = 1e-7,
+              max_iter: int = 200) -> tuple[np.ndarray, int, float]:  # fmt: skip
+        p = float(np.abs(rest).max()) / tmax
+        stiff = model.k_bar is m.k_bar
+        if stiff and p - last["p"] > 0.06 + 1e-12:
+            raise OrigamiError("the quasi-static solver did not converge (test)")
+        out = real(model, rest, X, tol, max_iter)
+        if stiff:
+            last["p"] = p
+        return out
+
+    monkeypatch.setattr(bh, "solve", picky)
+    got = bh.fold_static(m, [0.4])
+    assert got.percent.tolist() == [0.4]
+    assert max_angle_dist(got.fold[-1], fine.fold[-1]) < 1e-6
+    last["p"] = 0.0
+    monkeypatch.setattr(bh, "SUBSTEP_DEPTH", 0)
+    with pytest.raises(OrigamiError, match="did not converge"):
+        bh.fold_static(m, [0.4])

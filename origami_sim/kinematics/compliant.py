@@ -602,40 +602,89 @@ class _Newton:
         raise OrigamiError(f"the quasi-static solver stalled (|gradient| {gmax:.3g} N)")
 
 
+#: A fold-percent step whose Newton solve does not converge is halved, at most this many times
+#: (1/64 of it), from the last converged state: where the equilibrium path turns steeply (the
+#: library's hypar at fold percent 0.1) a full step starts Newton too far from it.
+SUBSTEP_DEPTH = 6
+
+
 def fold_static(
     model: BarHinge, percents: Array | list[float], tol: float = 1e-7, strict: bool = True
 ) -> StaticPath:
-    """Equilibria at each fold percent (increasing, in (0, 1]), each solved from the last;
-    the first from :func:`flat_seed`. A step that does not converge raises, or with
+    """Equilibria at each fold percent (increasing, in (0, 1]), each solved from the last
+    (a step that does not converge is halved, :data:`SUBSTEP_DEPTH` times at most); the first
+    from :func:`flat_seed`. A step that still does not converge raises, or with
     ``strict=False`` ends the path there (the percents solved are ``percent``)."""
     ps = np.asarray(percents, dtype=float)
     if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
-    X = flat_seed(model)
-    # The nudge is not isometric (it stretches bars to second order in the tilt): against
-    # stiff bars that would snap the sheet back flat before the hinges pull. So the first
-    # step is solved first with bars a thousand times softer, which finds the branch state.
-    soft = dataclasses.replace(model, k_bar=model.k_bar * 1e-3)
-    X, it0, _ = solve(soft, model.rest(float(ps[0])), X, tol)
     out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
-    for p in ps.tolist():
-        rest = model.rest(p)
+    X, it, res = _first_state(model, float(ps[0]), tol)
+    _record_static(model, out, float(ps[0]), X, it, res)
+    for prev, p in zip(ps[:-1].tolist(), ps[1:].tolist(), strict=True):
         try:
-            X, it, res = solve(model, rest, X, tol)
+            X, it, res = _reach(model, X, prev, p, tol, SUBSTEP_DEPTH)
         except OrigamiError:
-            if strict or not out["percent"]:
+            if strict:
                 raise
             break
-        it, it0 = it + it0, 0
-        th = hinge_angles(X, model.hinges)
-        s = vertex_strain(model, X)
-        out["percent"].append(p)
-        out["X"].append(X)
-        out["fold"].append(th[model.creases])
-        out["facet_fold"].append(float(np.abs(th[model.facet]).max(initial=0.0)))
-        out["strain_max"].append(float(s.max()))
-        out["strain_mean"].append(float(s.mean()))
-        out["energy"].append(energy(model, X, rest))
-        out["iterations"].append(it)
-        out["residual"].append(res)
+        _record_static(model, out, p, X, it, res)
     return StaticPath(**{k: np.array(v) for k, v in out.items()})
+
+
+def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, float]:
+    """The equilibrium at fold percent ``p`` on the assignment's branch, from the nudged flat
+    sheet: (positions, Newton iterations, residual). The nudge is not isometric (it stretches
+    bars to second order in the tilt): against stiff bars that would snap the sheet back flat
+    before the hinges pull, so the state is solved first with bars a thousand times softer,
+    which finds the branch, then with the model's. Where that does not converge, from a
+    first step a quarter as large (at most SUBSTEP_DEPTH times), then on to ``p``."""
+    soft = dataclasses.replace(model, k_bar=model.k_bar * 1e-3)
+    q = p
+    for attempt in range(SUBSTEP_DEPTH + 1):
+        try:
+            Xs, it0, _ = solve(soft, model.rest(q), flat_seed(model), tol)
+            X, it1, res = solve(model, model.rest(q), Xs, tol)
+            break
+        except OrigamiError:
+            if attempt == SUBSTEP_DEPTH:
+                raise
+            q /= 4
+    if q == p:
+        return X, it0 + it1, res
+    X, it2, res = _reach(model, X, q, p, tol, SUBSTEP_DEPTH)
+    return X, it0 + it1 + it2, res
+
+
+def _reach(
+    model: BarHinge, X: Array, p0: float, p1: float, tol: float, depth: int
+) -> tuple[Array, int, float]:
+    """The equilibrium at fold percent ``p1`` from the one ``X`` at ``p0``: one Newton solve,
+    or where it does not converge two half steps (``depth`` more halvings at most)."""
+    try:
+        return solve(model, model.rest(p1), X, tol)
+    except OrigamiError:
+        if depth == 0:
+            raise
+    mid = 0.5 * (p0 + p1)
+    Xm, it_a, _ = _reach(model, X, p0, mid, tol, depth - 1)
+    X1, it_b, res = _reach(model, Xm, mid, p1, tol, depth - 1)
+    return X1, it_a + it_b, res
+
+
+def _record_static(
+    model: BarHinge, out: dict[str, list[object]], p: float, X: Array, it: int, res: float
+) -> None:
+    """One solved fold percent into the path's columns."""
+    rest = model.rest(p)
+    th = hinge_angles(X, model.hinges)
+    s = vertex_strain(model, X)
+    out["percent"].append(p)
+    out["X"].append(X)
+    out["fold"].append(th[model.creases])
+    out["facet_fold"].append(float(np.abs(th[model.facet]).max(initial=0.0)))
+    out["strain_max"].append(float(s.max()))
+    out["strain_mean"].append(float(s.mean()))
+    out["energy"].append(energy(model, X, rest))
+    out["iterations"].append(it)
+    out["residual"].append(res)
