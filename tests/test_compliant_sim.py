@@ -5,13 +5,14 @@ settled sheet against the reference at the same fold percent, and where the two 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
 import numpy as np
 import pytest
 
-from origami_sim.angles import angle_dist
+from origami_sim.angles import angle_dist, max_angle_dist
 from origami_sim.kinematics import compliant as bh
 from origami_sim.patterns.generators import hypar, miura, single_vertex
 from origami_sim.sim import compliant as cs
@@ -118,3 +119,21 @@ def test_stacking_layers_stop_where_they_meet(tmp_path: object) -> None:
     dist = np.array([c.dist for c in d.contact[: d.ncon]])
     assert d.ncon > 0 and dist.min() > -0.1 * t, dist
     assert np.abs(run.fold[-1]).max() > math.radians(150)  # stacked: folded nearly flat
+
+
+def test_facet_armature_keeps_the_equilibria_and_shortens_the_settle() -> None:
+    """Armature on the joints stiffer than the fastest crease (the facet hinges), from the
+    second fold-percent step on: the same settled sheet (armature is inertia, not weight),
+    in fewer steps (a larger step; measured 0.54x the steps here, 0.1x on Origami
+    Simulator's Miura-ori). The first step, a jump out of the nudged flat state, is the same."""
+    m = bh.bar_and_hinge(miura(3, 3))
+    ps = [0.025, 0.2, 0.4, 0.6]
+    quick = cs.build_compliant(m, NO_CONTACT)
+    plain = cs.build_compliant(m, dataclasses.replace(NO_CONTACT, facet_armature=False))
+    a, b = cs.fold_compliant(quick, ps), cs.fold_compliant(plain, ps)
+    assert quick.model.opt.timestep > plain.model.opt.timestep  # switched after the first
+    assert float(np.abs(quick.model.dof_armature).max()) > 0.0
+    assert max(float(max_angle_dist(x, y)) for x, y in zip(a.fold, b.fold, strict=True)) < (
+        math.radians(0.001)
+    )
+    assert a.steps[0] == b.steps[0] and a.steps[1:].sum() < 0.7 * b.steps[1:].sum()

@@ -30,6 +30,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -65,6 +66,14 @@ class CompliantPhysics:
         gravity: gravity on (the reference has none: off for the cross-check).
         contact: contacts between triangles that share no vertex.
         eq_solref_steps: the loop connects' time constant in steps (MuJoCo's floor is 2).
+        facet_armature: after the first fold-percent step, give each joint stiffer than
+            the fastest crease (the facet hinges: panel bending, 40-300x stiffer than
+            creases) armature, rotor inertia on its own DOF, that slows it to the fastest
+            crease's rate. The equilibria are those of the same energy (armature is inertia,
+            not weight), and the step that those stiff hinges set grows: 10x on Origami
+            Simulator's Miura-ori, 6x on its flapping bird, with the same settled angles
+            (docs/library.md). Not at the first step: the jump out of the nudged flat state
+            with slow facets left a 3x3 Miura-ori's branch.
     """
 
     density: float = 800.0
@@ -73,6 +82,7 @@ class CompliantPhysics:
     gravity: bool = False
     contact: bool = True
     eq_solref_steps: float = 2.0
+    facet_armature: bool = True
 
 
 @dataclass(eq=False)
@@ -101,6 +111,24 @@ class CompliantModel:
     right_body: IntArray
     xml: str = ""
     loop_rest: Array = field(default_factory=lambda: np.zeros(0))
+    #: (without armature, with it or None): the joints' stepping settings (_Stepping).
+    stepping: tuple[Any, Any] = (None, None)
+    dof_adr: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    phys_armature: bool = False  # fold_compliant switches to armature after its first step
+
+    def use_armature(self, on: bool) -> bool:
+        """Switch the joints to their armature settings (CompliantPhysics.facet_armature)
+        or back: armature, damping, the step and the contacts' time constant with it.
+        Whether armature is on (False where the model has none)."""
+        st = self.stepping[1] if on and self.stepping[1] is not None else self.stepping[0]
+        m = self.model
+        m.dof_armature[self.dof_adr] = st.armature
+        m.dof_damping[self.dof_adr] = st.damping
+        m.opt.timestep = st.timestep
+        # Contacts as stiff as the step allows (MuJoCo's default 20 ms time constant lets
+        # thin panels sink through each other at these time scales).
+        m.geom_solref[:] = [4 * st.timestep, 1.0]
+        return st is self.stepping[1]
 
     def set_percent(self, percent: float | Array) -> None:
         """Move every hinge's rest angle to fold ``percent`` (tree: qpos_spring; loops)."""
@@ -316,31 +344,68 @@ def _finish(
     inertia = np.diag(M)[dadr]
     k = model.k_hinge[jh]
     k_eff = np.where(k > 0, k, np.max(k, initial=1e-9) * 1e-3)
-    m.dof_damping[dadr] = 2.0 * phys.damping_ratio * np.sqrt(k_eff * inertia)
-    w = float(np.sqrt(np.max(k_eff / inertia, initial=1.0)))
-    # A loop spring is explicit: its hinge's lighter triangle turning about the axis alone
-    # (I = m h² / 6) must stay well within the step's stability limit (ω dt < 2).
-    if len(loops):
-        mass = m.body_mass[tri_body]
-        a, b = H[loops, 0], H[loops, 1]
-        L = np.linalg.norm(model.X0[b] - model.X0[a], axis=1)
-        for side in (left, right):
-            ts = side[loops]
-            h2 = (2 * 0.5 * np.abs(np.cross(
-                model.X0[tris[ts, 1]] - model.X0[tris[ts, 0]],
-                model.X0[tris[ts, 2]] - model.X0[tris[ts, 0]])[:, 2]) / L) ** 2  # fmt: skip
-            w = max(w, float(np.sqrt(np.max(model.k_hinge[loops] / (mass[ts] * h2 / 6)))))
-    m.opt.timestep = min(phys.timestep, 0.2 / w)
-    # Contacts as stiff as the step allows (MuJoCo's default 20 ms time constant lets thin
-    # panels sink through each other at these time scales).
-    m.geom_solref[:] = [4 * m.opt.timestep, 1.0]
+    w_loop = _loop_rate(model, m.body_mass[tri_body], loops, sides)
+    plain = _Stepping.of(k_eff, inertia, np.zeros(len(jh)), w_loop, phys)
+    quick = None
+    crease = np.isin(jh, model.creases)
+    if phys.facet_armature and crease.any():
+        # No joint faster than the fastest crease (CompliantPhysics.facet_armature): M's
+        # diagonal grows by exactly the armature.
+        cap2 = float(np.max(k_eff[crease] / inertia[crease]))
+        arm = np.where(crease, 0.0, np.maximum(0.0, k_eff / cap2 - inertia))
+        quick = _Stepping.of(k_eff, inertia, arm, w_loop, phys)
     m.geom_solimp[:] = [0.99, 0.999, 0.1 * model.thickness, 0.5, 2.0]
     m.geom_margin[:] = 0.0
     cm = CompliantModel(
         model, m, tri_body, jh, qadr, loops, axis, tri_body[left], tri_body[right],
     )  # fmt: skip
+    cm.stepping = (plain, quick)
+    cm.dof_adr = dadr
+    cm.phys_armature = quick is not None
+    cm.use_armature(False)
     cm.set_percent(0.0)
     return cm
+
+
+@dataclass(frozen=True)
+class _Stepping:
+    """One set of the joints' armature and damping [per DOF] and the step [s] that goes
+    with them."""
+
+    armature: Array
+    damping: Array
+    timestep: float
+
+    @classmethod
+    def of(
+        cls, k: Array, inertia: Array, arm: Array, w_loop: float, phys: CompliantPhysics
+    ) -> _Stepping:
+        """Each joint damped at ``phys.damping_ratio`` of critical for its stiffness ``k``
+        against its inertia plus armature; the step a fifth of the fastest period (the
+        joints' or, explicit, the loop springs' ``w_loop`` [rad/s]), at most phys.timestep."""
+        inertia = inertia + arm
+        damping = 2.0 * phys.damping_ratio * np.sqrt(k * inertia)
+        w = max(float(np.sqrt(np.max(k / inertia, initial=1.0))), w_loop)
+        return cls(arm, damping, min(phys.timestep, 0.2 / w))
+
+
+def _loop_rate(
+    model: bh.BarHinge, mass: Array, loops: IntArray, sides: tuple[IntArray, IntArray]
+) -> float:
+    """The fastest loop spring's rate [rad/s]: it is explicit, so its hinge's lighter
+    triangle turning about the axis alone (I = m h² / 6; ``mass`` (T,) [kg]) must stay well
+    within the step's stability limit (ω dt < 2). 0 without loops."""
+    if not len(loops):
+        return 0.0
+    H, X, tris = model.hinges, model.X0, model.tris
+    L = np.linalg.norm(X[H[loops, 1]] - X[H[loops, 0]], axis=1)
+    w = 0.0
+    for side in sides:
+        ts = side[loops]
+        h2 = (np.abs(np.cross(X[tris[ts, 1]] - X[tris[ts, 0]],
+                              X[tris[ts, 2]] - X[tris[ts, 0]])[:, 2]) / L) ** 2  # fmt: skip
+        w = max(w, float(np.sqrt(np.max(model.k_hinge[loops] / (mass[ts] * h2 / 6)))))
+    return w
 
 
 @dataclass(frozen=True, eq=False)
@@ -441,6 +506,8 @@ def fold_compliant(
             reason, detail = "diverged", str(e)
             break
         cm.set_percent(p)
+        if last is None and cm.phys_armature:
+            cm.use_armature(True)  # from the second step on (CompliantPhysics)
         last = p
         _record(cm, data, p, ok, steps, out)
         if stop_at_contact and data.ncon > 0:
