@@ -124,7 +124,7 @@ def test_stacking_layers_stop_where_they_meet(tmp_path: object) -> None:
 def test_facet_armature_keeps_the_equilibria_and_shortens_the_settle() -> None:
     """Armature on the joints stiffer than the fastest crease (the facet hinges), from the
     second fold-percent step on: the same settled sheet (armature is inertia, not weight),
-    in fewer steps (a larger step; measured 0.54x the steps here, 0.1x on Origami
+    in fewer steps (a larger step; measured 0.53x the steps here, 0.1x on Origami
     Simulator's Miura-ori). The first step, a jump out of the nudged flat state, is the same."""
     m = bh.bar_and_hinge(miura(3, 3))
     ps = [0.025, 0.2, 0.4, 0.6]

@@ -90,9 +90,8 @@ class CompliantViewer(_PlaybackControls):
         self.state = CompliantState()
         self._build_scene(pb)
         self._build_gui()
-        self.load_playback(pb)
-        self.scrub.value = len(pb) - 1  # the settled sheet first, the slider with it
-        self.show_frame(len(pb) - 1)
+        self.load_playback(pb, frame=len(pb) - 1)  # the settled sheet first
+        self.scrub.value = len(pb) - 1  # the slider with it
 
     def _build_scene(self, pb: CompliantPlayback) -> None:
         from origami_sim.model.mjcf import fit_camera

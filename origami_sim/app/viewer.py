@@ -186,13 +186,13 @@ class _PlaybackControls:
     def url(self) -> str:
         return f"http://{self.server.get_host()}:{self.server.get_port()}"
 
-    def load_playback(self, pb: Any) -> None:
-        """Play ``pb`` (a run's frames): the frame slider spans it, frame 0 shown."""
+    def load_playback(self, pb: Any, frame: int = 0) -> None:
+        """Play ``pb`` (a run's frames): the frame slider spans it, ``frame`` shown."""
         with self.lock:
             self.state.playback = pb
             self.scrub.max = max(1, len(pb) - 1)
             self.scrub.disabled = False
-            self.show_frame(0)
+            self.show_frame(frame)
 
     def show_frame(self, k: int) -> None:
         """Show frame ``k`` of the playback (clamped to it; nothing without one)."""

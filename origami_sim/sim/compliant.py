@@ -30,7 +30,6 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -111,16 +110,24 @@ class CompliantModel:
     right_body: IntArray
     xml: str = ""
     loop_rest: Array = field(default_factory=lambda: np.zeros(0))
-    #: (without armature, with it or None): the joints' stepping settings (_Stepping).
-    stepping: tuple[Any, Any] = (None, None)
+    #: The joints' stepping settings without armature and with it (None: the model has
+    #: none, CompliantPhysics.facet_armature); set by build_compliant.
+    stepping: tuple[_Stepping, _Stepping | None] | None = None
     dof_adr: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
-    phys_armature: bool = False  # fold_compliant switches to armature after its first step
 
-    def use_armature(self, on: bool) -> bool:
+    @property
+    def has_armature(self) -> bool:
+        """Whether fold_compliant switches to armature after its first step."""
+        return self.stepping is not None and self.stepping[1] is not None
+
+    def use_armature(self, on: bool) -> None:
         """Switch the joints to their armature settings (CompliantPhysics.facet_armature)
-        or back: armature, damping, the step and the contacts' time constant with it.
-        Whether armature is on (False where the model has none)."""
-        st = self.stepping[1] if on and self.stepping[1] is not None else self.stepping[0]
+        or back: armature, damping, the step and the contacts' time constant with it (the
+        settings without armature where the model has none)."""
+        if self.stepping is None:
+            raise OrigamiError("the compliant model has no stepping settings: build_compliant")
+        plain, quick = self.stepping
+        st = quick if on and quick is not None else plain
         m = self.model
         m.dof_armature[self.dof_adr] = st.armature
         m.dof_damping[self.dof_adr] = st.damping
@@ -128,7 +135,6 @@ class CompliantModel:
         # Contacts as stiff as the step allows (MuJoCo's default 20 ms time constant lets
         # thin panels sink through each other at these time scales).
         m.geom_solref[:] = [4 * st.timestep, 1.0]
-        return st is self.stepping[1]
 
     def set_percent(self, percent: float | Array) -> None:
         """Move every hinge's rest angle to fold ``percent`` (tree: qpos_spring; loops)."""
@@ -361,7 +367,6 @@ def _finish(
     )  # fmt: skip
     cm.stepping = (plain, quick)
     cm.dof_adr = dadr
-    cm.phys_armature = quick is not None
     cm.use_armature(False)
     cm.set_percent(0.0)
     return cm
@@ -506,7 +511,7 @@ def fold_compliant(
             reason, detail = "diverged", str(e)
             break
         cm.set_percent(p)
-        if last is None and cm.phys_armature:
+        if last is None and cm.has_armature:
             cm.use_armature(True)  # from the second step on (CompliantPhysics)
         last = p
         _record(cm, data, p, ok, steps, out)
