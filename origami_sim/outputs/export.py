@@ -135,12 +135,11 @@ def fold_document(
         _folded_frame(k, X, edge_angles(fold), side, None if times is None else times[k])
         for k, (X, fold) in enumerate(zip(frames, folds, strict=True))
     ]
-    off = 0
-    for k, (fold, ref) in enumerate(zip(folds, reference or [], strict=False)):
-        against = _against(edge_crease, fold, ref)
-        if against:
-            file_frames[k]["origami_sim:off_branch"] = against
-            off += 1
+    refs = reference if reference is not None else [None] * len(folds)
+    for frame, fold, ref in zip(file_frames, folds, refs, strict=True):
+        if ref is not None and (against := _against(edge_crease, fold, ref)):
+            frame["origami_sim:off_branch"] = against
+    off = sum("origami_sim:off_branch" in f for f in file_frames)
     doc: dict[str, Any] = {
         "file_spec": 1.1,
         "file_creator": f"origami_sim {__version__}",
