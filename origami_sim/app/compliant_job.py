@@ -38,6 +38,9 @@ from origami_sim.sim.compliant import MEMBRANE  # the reference's membrane, the 
 
 Array = NDArray[np.float64]
 
+#: What the compliant runs are checked against (the summary's ``reference``, the plot's legend).
+REFERENCE_LABEL = "quasi-static solver"
+
 #: The cross-check's limit for compliant panels [rad] (the reference's target is 0.1°).
 COMPLIANT_CHECK_TOL = math.radians(0.5)
 
@@ -167,7 +170,7 @@ def _outputs(
         "stop_detail": run.stop_detail,
         "contacts": int(run.contact[-1]),
         "contact_plates": None,
-        "reference": "quasi-static solver",
+        "reference": REFERENCE_LABEL,
         "max_fold_angle_error_deg": math.degrees(worst),
         "max_fold_angle_error_per_crease_deg": dict(
             zip(
@@ -259,8 +262,10 @@ def _write_files(
         drive_column="fold_percent", note="the quasi-static reference did not converge here",
     )  # fmt: skip
     sheet_fold_figure(
-        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, names,
+        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, (),
         fold_limit=math.pi, title=f"{title}: compliant panels",
+        reference_label=REFERENCE_LABEL,
+        x_label="fold percent (every crease's rest angle = percent × its target)",
     )  # fmt: skip
     scale = float(np.ptp(sheet.vertices, axis=0).max()) / float(np.ptp(cm.bh.X0, axis=0).max())
     centre = np.append(sheet.vertices.mean(axis=0), 0.0)

@@ -229,6 +229,7 @@ def _write_outputs(
         res.driving,
         fold_limit=res.fold_limit,
         title=f"{res.label}: fold angles",
+        reference_label=res.reference_label,
     )
     files["plot"] = "fold_angles.png"
     k = len(res.time)

@@ -215,13 +215,16 @@ def sheet_fold_figure(
     *,
     fold_limit: float | None = None,
     title: str = "",
+    reference_label: str = "path follower",
+    x_label: str = "fold parameter (0 flat, 1 at the drive's targets)",
 ) -> None:
-    """Fold angles of a simulated crease pattern against the fold parameter: the path
-    follower's reference as lines, MuJoCo's measured values as markers, and below them every
-    sample's largest |measured - reference| (PNG).
+    """Fold angles of a simulated crease pattern against the fold parameter: the reference
+    (``reference_label``: the path follower, the closed form, the quasi-static solver) as
+    lines, MuJoCo's measured values as markers, and below them every sample's largest
+    |measured - reference| (PNG).
 
     Args:
-        fold_param: (k,) fold parameter commanded at each sample.
+        fold_param: (k,) fold parameter commanded at each sample (``x_label`` says which).
         measured, reference: (k, C) fold angles [rad] (reference NaN where none).
         crease_names, driving: every crease's name and the driving creases'.
     """
@@ -256,7 +259,7 @@ def sheet_fold_figure(
             color=col,
             label=f"{crease_names[c]}{tag}",
         )
-    ax.plot([], [], "-", color="0.3", label="path follower (reference)")
+    ax.plot([], [], "-", color="0.3", label=f"{reference_label} (reference)")
     ax.plot([], [], "o", ms=3, color="0.3", label="MuJoCo (measured)")
     if fold_limit is not None:
         for sgn in (1, -1):
@@ -272,7 +275,7 @@ def sheet_fold_figure(
     err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
     ax2.semilogy(fold_param, np.maximum(err, 1e-9), "-", color="tab:red", lw=1)
     ax2.set_ylabel("max |error| [deg]")
-    ax2.set_xlabel("fold parameter (0 flat, 1 at the drive's targets)")
+    ax2.set_xlabel(x_label)
     ax2.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(path)
