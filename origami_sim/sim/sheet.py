@@ -38,8 +38,8 @@ from origami_sim.kinematics import rigid
 from origami_sim.kinematics.folding import SheetMechanism
 from origami_sim.model.description import HOME_FOLD, SheetDescription, from_sheet
 from origami_sim.model.mjcf import (
+    Layout,
     Physical,
-    SheetLayout,
     compile_model,
     holding_ctrl,
     sheet_basis,
@@ -67,7 +67,7 @@ class SheetProbe:
     """Plate poses, fold angles, loop gap and intersections from body poses."""
 
     def __init__(
-        self, model: mujoco.MjModel, desc: SheetDescription, layout: SheetLayout, side: float
+        self, model: mujoco.MjModel, desc: SheetDescription, layout: Layout, side: float
     ) -> None:
         self.rs = desc.mechanism.rigid
         self.body_ids = np.array([model.body(b).id for b in layout.bodies])
@@ -274,7 +274,7 @@ class _SheetWatch:
 
 def sheet_gravity_stiffness(
     model: mujoco.MjModel,
-    layout: SheetLayout,
+    layout: Layout,
     desc: SheetDescription,
     start: Array,
     hold: Array,
@@ -365,7 +365,7 @@ def _sheet_ramp(
     mech: SheetMechanism,
     desc: SheetDescription,
     model: mujoco.MjModel,
-    layout: SheetLayout,
+    layout: Layout,
     data: mujoco.MjData,
     t_end: float,
     rate: float,

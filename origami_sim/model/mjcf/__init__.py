@@ -30,7 +30,8 @@ constrained inertia and damping of a compiled model) and :mod:`.compile`
 from __future__ import annotations
 
 from origami_sim.model.mjcf.compile import compile_model
-from origami_sim.model.mjcf.lattice import Layout, build_spec, state_qpos, tree_depth
+from origami_sim.model.mjcf.lattice import build_spec, state_qpos, tree_depth
+from origami_sim.model.mjcf.layout import Layout, SheetLayout
 from origami_sim.model.mjcf.physical import (
     CARRIER_MASS_FRACTION,
     DENSITY_RANGE,
@@ -62,7 +63,7 @@ from origami_sim.model.mjcf.scene import (
     add_scene,
     fit_camera,
 )
-from origami_sim.model.mjcf.sheet import SheetLayout, build_sheet_spec, plate_name, sheet_qpos
+from origami_sim.model.mjcf.sheet import build_sheet_spec, plate_name, sheet_qpos
 
 __all__ = [
     "ASPECT",

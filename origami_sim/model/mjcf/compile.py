@@ -12,7 +12,8 @@ import numpy as np
 
 from origami_sim.errors import OrigamiError
 from origami_sim.model.description import ModelDescription, SheetDescription
-from origami_sim.model.mjcf.lattice import Layout, build_spec
+from origami_sim.model.mjcf.lattice import build_spec
+from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import SERVO_STEP_CAP, Physical
 from origami_sim.model.mjcf.queries import (
     actuated_joint,
@@ -21,7 +22,7 @@ from origami_sim.model.mjcf.queries import (
     holding_torque,
     sheet_basis,
 )
-from origami_sim.model.mjcf.sheet import SheetLayout, build_sheet_spec, sheet_qpos
+from origami_sim.model.mjcf.sheet import build_sheet_spec, sheet_qpos
 from origami_sim.patterns import names
 
 
@@ -36,7 +37,7 @@ def compile_model(
     left at its home control stays there. ``ctrl_min`` [rad] lowers the actuators' range below
     the mechanism's (to command a drive past a lock and see it stall).
     """
-    layout: Layout | SheetLayout
+    layout: Layout
     if isinstance(desc, SheetDescription):
         phys = (phys or Physical()).resolve(desc.n_plates)
         spec, layout = build_sheet_spec(desc, phys)
@@ -56,7 +57,7 @@ def compile_model(
     except ValueError as e:  # pragma: no cover - Physical's ranges keep MuJoCo content
         raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
-    if isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout):
+    if isinstance(desc, SheetDescription):
         qpos = sheet_qpos(model, layout, desc.home_fold)  # base carriers too
     else:
         qpos = model.qpos0.copy()
@@ -65,11 +66,11 @@ def compile_model(
     joints = [actuated_joint(model, a) for a in layout.actuators]
     basis = (
         sheet_basis(model, layout, desc, desc.home_fold)
-        if isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout)
+        if isinstance(desc, SheetDescription)
         else None
     )
     inertias = constrained_inertia(model, qpos, joints, basis)
-    sheet = isinstance(desc, SheetDescription) and isinstance(layout, SheetLayout)
+    sheet = isinstance(desc, SheetDescription)
     # Crease patterns only: the lattice's servo is overdamped by its hinges too (nine plates:
     # 1.27x critical), but its stop angles and tolerances are calibrated on these gains.
     dampings = constrained_damping(model, qpos, joints, basis) if sheet else [0.0] * len(joints)

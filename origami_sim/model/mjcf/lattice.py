@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -22,36 +22,10 @@ from origami_sim.kinematics.solids import (
     plate_solid,
 )
 from origami_sim.model.description import ModelDescription
+from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import Array, Physical
 from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
 from origami_sim.patterns import names
-
-
-@dataclass(frozen=True, eq=False)
-class Layout:
-    """How the description maps onto the model (names, tree), for measuring it.
-
-    Attributes:
-        bodies: body name per plate.
-        parent: parent plate per plate (-1: the world).
-        tree_creases: crease index -> joint name, for creases on the tree.
-        loop_creases: crease indices closed by equalities.
-        pivot_joints: joint name per pivot (coordinate = gap angle [rad]).
-        gauge_joint: name of the gauge hinge, if any.
-        actuators: actuator names, in ctrl order.
-        local_vertices: (F, 3, 3) each plate's vertices in its body frame [m].
-        home_qpos: {joint name: value} at home.
-    """
-
-    bodies: tuple[str, ...]
-    parent: tuple[int, ...]
-    tree_creases: dict[int, str]
-    loop_creases: tuple[int, ...]
-    pivot_joints: tuple[str, ...]
-    gauge_joint: str | None
-    actuators: tuple[str, ...]
-    local_vertices: Array
-    home_qpos: dict[str, float] = field(default_factory=dict)
 
 
 def tree_depth(parent: list[int], f: int) -> int:

@@ -7,14 +7,14 @@ import mujoco
 import numpy as np
 
 from origami_sim.model.description import SheetDescription
-from origami_sim.model.mjcf.lattice import Layout
+from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import Array
-from origami_sim.model.mjcf.sheet import SheetLayout, _sheet_state
+from origami_sim.model.mjcf.sheet import _sheet_state
 
 
 def holding_ctrl(
     model: mujoco.MjModel,
-    layout: Layout | SheetLayout,
+    layout: Layout,
     qpos: Array,
     basis: Array | None = None,
 ) -> Array:
@@ -142,7 +142,7 @@ def actuated_joint(model: mujoco.MjModel, actuator: str) -> str:
 
 
 def sheet_basis(
-    model: mujoco.MjModel, layout: SheetLayout, desc: SheetDescription, fold: Array
+    model: mujoco.MjModel, layout: Layout, desc: SheetDescription, fold: Array
 ) -> Array:
     """(nv, d) the sheet's motions at fold angles ``fold`` in joint velocities, from the
     kinematics (∂ρ/∂ρ_D of :func:`origami_sim.kinematics.rigid.motion_basis` on the tree

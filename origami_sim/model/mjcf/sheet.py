@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -19,39 +18,10 @@ from origami_sim.kinematics.solids import (
 )
 from origami_sim.model.description import SheetDescription
 from origami_sim.model.mjcf.lattice import _add_plate_geoms, tree_depth
+from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import CARRIER_MASS_FRACTION, Array, Physical
 from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
 from origami_sim.patterns import names
-
-
-@dataclass(frozen=True, eq=False)
-class SheetLayout:
-    """How a :class:`SheetDescription` maps onto the model.
-
-    Attributes:
-        bodies: body name per plate.
-        parent: parent plate per plate (-1: the world).
-        tree_creases: crease index -> joint name, for creases on the tree.
-        loop_creases: crease indices closed by equalities.
-        driving: crease indices of the actuated creases, in ctrl order.
-        actuators: actuator names, in ctrl order.
-        centres: (P, 3) each body's origin in the flat sheet [plate sides] (body frames are
-            world-parallel when flat, so a plate's pose is x = xmat·(x_flat - centre) + xpos).
-        home_qpos: {joint name: value} at home (the tree's hinges; carriers follow from them,
-            :func:`sheet_qpos`).
-    """
-
-    bodies: tuple[str, ...]
-    parent: tuple[int, ...]
-    tree_creases: dict[int, str]
-    loop_creases: tuple[int, ...]
-    driving: tuple[int, ...]
-    actuators: tuple[str, ...]
-    centres: Array
-    home_qpos: dict[str, float] = field(default_factory=dict)
-    #: Plates held in the base plane through a carrier (origami_sim:base_faces, the held
-    #: plate excepted): plate -> its carrier's joint names (slide x, slide y, turn z).
-    carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
 
 
 def plate_name(p: int) -> str:
@@ -270,7 +240,7 @@ def _sheet_excludes(spec: mujoco.MjSpec, desc: SheetDescription) -> None:
 
 def build_sheet_spec(
     desc: SheetDescription, phys: Physical | None = None
-) -> tuple[mujoco.MjSpec, SheetLayout]:
+) -> tuple[mujoco.MjSpec, Layout]:
     """The model of a crease pattern as an MjSpec: one body per plate (its faces as bevelled
     prisms, convex pieces for collision), hinges on a spanning tree holding the driving
     creases, connect equalities closing every other crease, a position servo per driving
@@ -309,7 +279,7 @@ def build_sheet_spec(
     _add_sensors(spec, list(tree_creases.values()), None)
     add_scene(spec, desc.vertices, desc.motion, phys)
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
-    layout = SheetLayout(
+    layout = Layout(
         bodies=tuple(names.body(plate_name(p)) for p in range(P)),
         parent=tuple(parent),
         tree_creases=tree_creases,
@@ -369,7 +339,7 @@ def _sheet_bodies(
     return tree_creases
 
 
-def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
+def sheet_qpos(model: mujoco.MjModel, layout: Layout, fold: Array) -> Array:
     """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, and each
     base carrier where its plate is (the plate's in-plane offset and turn from the flat
     sheet, read from the tree's forward kinematics)."""
@@ -378,7 +348,7 @@ def sheet_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array
     return _sheet_state(model, layout, fold)[0]
 
 
-def _tree_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array:
+def _tree_qpos(model: mujoco.MjModel, layout: Layout, fold: Array) -> Array:
     """qpos0 with the tree's hinges at fold angles ``fold``."""
     qpos = model.qpos0.copy()
     for c, jn in layout.tree_creases.items():
@@ -386,9 +356,7 @@ def _tree_qpos(model: mujoco.MjModel, layout: SheetLayout, fold: Array) -> Array
     return qpos
 
 
-def _sheet_state(
-    model: mujoco.MjModel, layout: SheetLayout, fold: Array
-) -> tuple[Array, mujoco.MjData]:
+def _sheet_state(model: mujoco.MjModel, layout: Layout, fold: Array) -> tuple[Array, mujoco.MjData]:
     """:func:`sheet_qpos` and MjData with the plates' poses there (mj_kinematics: the plates
     hang from the tree only, so the carriers do not move them)."""
     qpos = _tree_qpos(model, layout, fold)
