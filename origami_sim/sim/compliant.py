@@ -27,7 +27,6 @@ bifurcation is treated as there: the sheet starts from the same nudged flat stat
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -38,6 +37,7 @@ from numpy.typing import NDArray
 from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.solids import polygon_solid
 from origami_sim.model.mjcf import tree_depth
 from origami_sim.patterns import names
@@ -182,40 +182,15 @@ def _tree(model: bh.BarHinge) -> tuple[IntArray, IntArray, IntArray]:
     off-tree hinges carry their springs explicitly, so they should be the soft ones (creases,
     not facets), which keeps the time step large. Each triangle's parent (-1 root, the held
     triangle) and the hinge to it (-1 root), and the hinges off the tree."""
-    T = len(model.tris)
     left, right = _sides(model)
-    root_of = list(range(T))
-
-    def find(x: int) -> int:
-        while root_of[x] != x:
-            root_of[x] = root_of[root_of[x]]
-            x = root_of[x]
-        return x
-
-    nbrs: list[list[tuple[int, int]]] = [[] for _ in range(T)]
-    on_tree: set[int] = set()
-    for h in np.argsort(-model.k_hinge, kind="stable").tolist():
-        lt, rt = int(left[h]), int(right[h])
-        if find(lt) != find(rt):
-            root_of[find(lt)] = find(rt)
-            on_tree.add(h)
-            nbrs[lt].append((rt, h))
-            nbrs[rt].append((lt, h))
     held = set(model.held.tolist())
     root = next(t for t, tri in enumerate(model.tris.tolist()) if set(tri) == held)
-    parent = np.full(T, -2, dtype=np.intp)
-    via = np.full(T, -1, dtype=np.intp)
-    parent[root] = -1
-    queue = deque([root])
-    while queue:
-        t = queue.popleft()
-        for u, h in nbrs[t]:
-            if parent[u] == -2:
-                parent[u], via[u] = t, h
-                queue.append(u)
-    if (parent == -2).any():
+    order = np.argsort(-model.k_hinge, kind="stable")
+    tree = spanning_tree(len(model.tris), np.stack([left, right], axis=1), order, root)
+    if not tree.connected:
         raise OrigamiError("the triangulated sheet is not connected through its hinges")
-    loops = np.array([h for h in range(len(model.hinges)) if h not in on_tree], dtype=np.intp)
+    parent, via = tree.parent, tree.via
+    loops = np.nonzero(~tree.on_tree)[0].astype(np.intp)
     return parent, via, loops
 
 

@@ -5,12 +5,12 @@ carriers, loops closed by equalities, one servo per driving crease."""
 from __future__ import annotations
 
 import math
-from collections import deque
 
 import mujoco
 import numpy as np
 
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.solids import (
     convex_pieces,
     polygon_halves,
@@ -33,44 +33,19 @@ def _sheet_tree(desc: SheetDescription) -> tuple[list[int], list[int], list[bool
     breadth-first order from the held plate). Returns parent plate, crease to the parent and
     whether the plate is that crease's left plate, per plate."""
     rs = desc.mechanism.rigid
-    P = rs.n_plates
-    uf = list(range(P))
-
-    def find(a: int) -> int:
-        while uf[a] != a:
-            uf[a] = uf[uf[a]]
-            a = uf[a]
-        return a
-
     driving = [int(c) for c in desc.mechanism.drive.creases]
     bfs = [int(rs.via[p]) for p in rs.order if rs.via[p] >= 0]
-    chosen = []
-    for c in dict.fromkeys(driving + bfs + list(range(rs.n_creases))):
-        a, b = (find(int(x)) for x in rs.crease_plates[c])
-        if a == b:
-            if c in driving:
-                raise OrigamiError(
-                    f"driving creases {', '.join(rs.names[d] for d in driving)} close a loop of "
-                    "plates among themselves; pick creases that do not"
-                )
-            continue
-        uf[a] = b
-        chosen.append(c)
-    adj: list[list[tuple[int, int, bool]]] = [[] for _ in range(P)]
-    for c in chosen:
-        pl, pr = (int(x) for x in rs.crease_plates[c])
-        adj[pr].append((pl, c, True))
-        adj[pl].append((pr, c, False))
-    parent, via, left = [-2] * P, [-1] * P, [False] * P
-    root = desc.fixed_plate
-    parent[root] = -1
-    queue = deque([root])
-    while queue:
-        p = queue.popleft()
-        for q, c, is_left in adj[p]:
-            if parent[q] == -2:
-                parent[q], via[q], left[q] = p, c, is_left
-                queue.append(q)
+    ends = np.asarray(rs.crease_plates, dtype=np.intp)
+    tree = spanning_tree(
+        rs.n_plates, ends, driving + bfs + list(range(rs.n_creases)), desc.fixed_plate
+    )
+    if set(tree.skipped) & set(driving):
+        raise OrigamiError(
+            f"driving creases {', '.join(rs.names[d] for d in driving)} close a loop of "
+            "plates among themselves; pick creases that do not"
+        )
+    parent, via = tree.parent.tolist(), tree.via.tolist()
+    left = [v >= 0 and int(ends[v, 0]) == q for q, v in enumerate(via)]
     return parent, via, left
 
 
