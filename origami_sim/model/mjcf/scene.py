@@ -77,24 +77,19 @@ def fit_camera(
 
 def add_assets(spec: mujoco.MjSpec) -> None:
     """Sky, floor texture and the materials of the sheet's two sides."""
-    spec.add_texture(
-        name="sky",
-        type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-        rgb1=[0.80, 0.84, 0.90],
-        rgb2=[0.35, 0.40, 0.48],
-        width=256,
-        height=256,
-    )
-    spec.add_texture(
-        name="floor",
-        type=mujoco.mjtTexture.mjTEXTURE_2D,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-        rgb1=[0.62, 0.64, 0.66],
-        rgb2=[0.54, 0.56, 0.58],
-        width=256,
-        height=256,
-    )
+    for name, kind, builtin, rgb1, rgb2 in (
+        ("sky", "SKYBOX", "GRADIENT", [0.80, 0.84, 0.90], [0.35, 0.40, 0.48]),
+        ("floor", "2D", "CHECKER", [0.62, 0.64, 0.66], [0.54, 0.56, 0.58]),
+    ):
+        spec.add_texture(
+            name=name,
+            type=getattr(mujoco.mjtTexture, f"mjTEXTURE_{kind}"),
+            builtin=getattr(mujoco.mjtBuiltin, f"mjBUILTIN_{builtin}"),
+            rgb1=rgb1,
+            rgb2=rgb2,
+            width=256,
+            height=256,
+        )
     floor = spec.add_material(name="floor", texrepeat=[8, 8], reflectance=0.0)
     floor.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "floor"
     # Moderate specular and no emission: the shading stays visible on every face.
