@@ -23,6 +23,7 @@ from origami_sim.kinematics.solids import (
 )
 from origami_sim.model.description import ModelDescription
 from origami_sim.model.mjcf.layout import Layout
+from origami_sim.model.mjcf.loops import add_loop_equalities
 from origami_sim.model.mjcf.physical import Array, Physical
 from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
 from origami_sim.patterns import names
@@ -296,25 +297,16 @@ def _add_loops(
     cp = desc.pattern
     V = cp.vertices * phys.side
     cen = V[cp.faces].mean(axis=1)
-    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
-    loops = []
-    for c in range(cp.n_creases):
-        if c in tree_creases:
-            continue
-        loops.append(c)
-        f1, f2 = (int(x) for x in cp.crease_faces[c])
-        for v in cp.creases[c]:
-            eq = spec.add_equality(
-                name=names.loop_equality(cp.crease_names[c], cp.vertex_names[v]),
-                type=mujoco.mjtEq.mjEQ_CONNECT,
-                objtype=mujoco.mjtObj.mjOBJ_BODY,
-                name1=names.body(cp.face_names[f1]),
-                name2=names.body(cp.face_names[f2]),
-                solref=solref,
-                solimp=list(phys.eq_solimp),
-            )
-            eq.data[0:3] = (V[v] - cen[f1]).tolist()
-    return loops
+    f1 = cp.crease_faces[:, 0]
+    return add_loop_equalities(
+        spec,
+        phys,
+        tree_creases,
+        cp.crease_names,
+        [(names.body(cp.face_names[a]), names.body(cp.face_names[b])) for a, b in cp.crease_faces],
+        [(cp.vertex_names[a], cp.vertex_names[b]) for a, b in cp.creases],
+        V[cp.creases] - cen[f1][:, None, :],
+    )
 
 
 def _add_drive(

@@ -19,6 +19,7 @@ from origami_sim.kinematics.solids import (
 from origami_sim.model.description import SheetDescription
 from origami_sim.model.mjcf.lattice import _add_plate_geoms, tree_depth
 from origami_sim.model.mjcf.layout import Layout
+from origami_sim.model.mjcf.loops import add_loop_equalities
 from origami_sim.model.mjcf.physical import CARRIER_MASS_FRACTION, Array, Physical
 from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
 from origami_sim.patterns import names
@@ -104,25 +105,16 @@ def _sheet_loops(
 ) -> list[int]:
     """Every crease off the tree closes its loop: a connect equality at each of its ends."""
     rs = desc.mechanism.rigid
-    solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
-    loops = []
-    for c in range(rs.n_creases):
-        if c in tree_creases:
-            continue
-        loops.append(c)
-        pl, pr = (int(x) for x in rs.crease_plates[c])
-        for v in rs.crease_ends[c].tolist():
-            eq = spec.add_equality(
-                name=names.loop_equality(rs.names[c], f"v{v}"),
-                type=mujoco.mjtEq.mjEQ_CONNECT,
-                objtype=mujoco.mjtObj.mjOBJ_BODY,
-                name1=names.body(plate_name(pl)),
-                name2=names.body(plate_name(pr)),
-                solref=solref,
-                solimp=list(phys.eq_solimp),
-            )
-            eq.data[0:3] = (X[v] - centres[pl]).tolist()
-    return loops
+    pl = rs.crease_plates[:, 0]
+    return add_loop_equalities(
+        spec,
+        phys,
+        tree_creases,
+        rs.names,
+        [(names.body(plate_name(a)), names.body(plate_name(b))) for a, b in rs.crease_plates],
+        [(f"v{a}", f"v{b}") for a, b in rs.crease_ends.tolist()],
+        X[rs.crease_ends] - centres[pl][:, None, :],
+    )
 
 
 def _sheet_bases(
