@@ -314,20 +314,29 @@ def _fmt(x: float | None, nd: int = 2) -> str:
     return "-" if x is None else f"{x:.{nd}f}"
 
 
+def _pattern_or_compliant(args: argparse.Namespace, command: str) -> tuple[Any, int | None]:
+    """The crease pattern the arguments name (None: the lattice) and, where its panels are
+    compliant, ``command``'s answer for them already given (its exit status; else None)."""
+    sheet = sheet_from_args(args)
+    if sheet is None and args.plates is None:
+        raise OrigamiError(
+            f"{command} needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
+        )
+    if args.panels == "rigid":
+        return sheet, None
+    if sheet is None and args.panels == "auto":
+        _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
+        return sheet, None
+    return sheet, _compliant_analysis(args, sheet, command)
+
+
 def cmd_analyze(args: argparse.Namespace) -> int:
     from origami_sim.kinematics.contact import fold_limit
     from origami_sim.kinematics.lattice.analysis import analyze
 
-    sheet = sheet_from_args(args)
-    if sheet is None and args.plates is None:
-        raise OrigamiError(
-            "analyze needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
-        )
-    if args.panels != "rigid":
-        if sheet is None and args.panels == "auto":
-            _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
-        else:
-            return _compliant_analysis(args, sheet, "analyze")
+    sheet, compliant = _pattern_or_compliant(args, "analyze")
+    if compliant is not None:
+        return compliant
     if sheet is not None:
         return _analyze_sheet(args, sheet)
     n = n_from_plates(args.plates)
@@ -479,17 +488,10 @@ def _angles_sheet(args: argparse.Namespace, sheet: Any) -> int:
 def cmd_angles(args: argparse.Namespace) -> int:
     from origami_sim.kinematics.lattice.forward import forward
 
-    sheet = sheet_from_args(args)
-    if sheet is None and args.plates is None:
-        raise OrigamiError(
-            "angles needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
-        )
-    if args.panels != "rigid":
-        if sheet is None and args.panels == "auto":
-            _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
-        else:
-            return _compliant_analysis(args, sheet, "angles")
-    elif args.fold_percent is not None:
+    sheet, compliant = _pattern_or_compliant(args, "angles")
+    if compliant is not None:
+        return compliant
+    if args.panels == "rigid" and args.fold_percent is not None:
         raise OrigamiError(
             "--fold-percent is compliant panels' (--panels compliant); rigid "
             "panels take --at T (a pattern) or --theta / --gaps (the lattice)"
