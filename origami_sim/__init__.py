@@ -46,15 +46,10 @@ def _register_envs() -> None:
     register()  # OrigamiFold-v0, OrigamiCompact-v0, ...
 
 
-class _RegisterOnGymnasium(importlib.abc.MetaPathFinder):
+class _RegisterOnGymnasium(_moved.NameFinder):
     """Registers the envs right after gymnasium's own import finishes."""
 
-    def find_spec(
-        self,
-        name: str,
-        path: Sequence[str] | None,
-        target: ModuleType | None = None,
-    ) -> importlib.machinery.ModuleSpec | None:
+    def spec_for(self, name: str) -> importlib.machinery.ModuleSpec | None:
         if name != "gymnasium":
             return None
         sys.meta_path.remove(self)

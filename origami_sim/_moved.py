@@ -67,8 +67,8 @@ class _Alias(importlib.abc.Loader):
         module.__spec__ = self.spec
 
 
-class MovedFinder(importlib.abc.MetaPathFinder):
-    """Finds an old path of :data:`MOVED` as the module at its new path."""
+class NameFinder(importlib.abc.MetaPathFinder):
+    """A finder that decides on the module's full name alone (not its path or target)."""
 
     def find_spec(
         self,
@@ -76,6 +76,16 @@ class MovedFinder(importlib.abc.MetaPathFinder):
         path: Sequence[str] | None,
         target: ModuleType | None = None,
     ) -> importlib.machinery.ModuleSpec | None:
+        return self.spec_for(name)
+
+    def spec_for(self, name: str) -> importlib.machinery.ModuleSpec | None:
+        raise NotImplementedError
+
+
+class MovedFinder(NameFinder):
+    """Finds an old path of :data:`MOVED` as the module at its new path."""
+
+    def spec_for(self, name: str) -> importlib.machinery.ModuleSpec | None:
         old = name.removeprefix(PACKAGE + ".")
         if old == name or old not in MOVED:
             return None

@@ -479,9 +479,7 @@ def _angles_sheet(args: argparse.Namespace, sheet: Any) -> int:
             )
             continue
         print(f"fold {st['fold']:g} (loop gap {st['loop_gap']:.1e}):")
-        print(f"  {'crease':<9} {'fold [deg]':>11}")
-        for name, c in st["creases"].items():
-            print(f"  {name:<9} {c['fold_angle_deg']:>11.4f}")
+        _print_creases(st["creases"])
     return 0
 
 
@@ -543,10 +541,17 @@ def cmd_angles(args: argparse.Namespace) -> int:
         print(f"  {'vertex':<7} {'x':>9} {'y':>9} {'z':>9}")
         for name, (x, y, z) in s["vertices"].items():
             print(f"  {name:<7} {x:>9.5f} {y:>9.5f} {z:>9.5f}")
-        print(f"  {'crease':<9} {'fold [deg]':>11} {'dihedral [deg]':>15}")
-        for name, c in s["creases"].items():
-            print(f"  {name:<9} {c['fold_angle_deg']:>11.4f} {c['dihedral_deg']:>15.4f}")
+        _print_creases(s["creases"], dihedral=True)
     return 0
+
+
+def _print_creases(creases: dict[str, dict[str, float]], dihedral: bool = False) -> None:
+    """A state's crease table: each fold angle [deg] (and dihedral, with ``dihedral``)."""
+    extra = f" {'dihedral [deg]':>15}" if dihedral else ""
+    print(f"  {'crease':<9} {'fold [deg]':>11}{extra}")
+    for name, c in creases.items():
+        extra = f" {c['dihedral_deg']:>15.4f}" if dihedral else ""
+        print(f"  {name:<9} {c['fold_angle_deg']:>11.4f}{extra}")
 
 
 def _physical(args: argparse.Namespace) -> Any:
