@@ -16,7 +16,6 @@ either way.
 import importlib.abc
 import importlib.machinery
 import sys
-from collections.abc import Sequence
 from types import ModuleType
 
 from origami_sim.outputs.render import choose_gl_backend as _choose_gl_backend

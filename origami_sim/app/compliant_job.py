@@ -21,18 +21,17 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.app.job import _num, in_output_folder, print_result, write_summary
+from origami_sim.app.job import OutputOptions, _num, in_output_folder, print_result, write_summary
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
-from origami_sim.outputs.outdir import OutputFolder, default_name
-from origami_sim.outputs.render import VideoSettings
+from origami_sim.outputs.outdir import OutputFolder
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.sim.compliant import MEMBRANE  # the reference's membrane, the envs' too
 
@@ -46,7 +45,7 @@ COMPLIANT_CHECK_TOL = math.radians(0.5)
 
 
 @dataclass
-class CompliantJobOptions:
+class CompliantJobOptions(OutputOptions):
     """What a compliant run does (validated before anything is built or written)."""
 
     sheet: Sheet
@@ -56,16 +55,7 @@ class CompliantJobOptions:
     thickness: float = 5e-4  # [m]
     density: float = 800.0  # [kg/m³]
     gravity: bool = False
-    out: Path | None = None
-    video: bool = True
-    video_settings: VideoSettings = field(default_factory=VideoSettings)
-    quiet: bool = False
-    json: bool = False
-    name: str = "sheet"
     rigidly_foldable: bool | None = None
-
-    def out_dir(self) -> Path:
-        return self.out if self.out is not None else Path("runs") / default_name(self.name)
 
 
 def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:

@@ -97,8 +97,24 @@ class PhysicalOptions:
         )
 
 
+@dataclass(kw_only=True)
+class OutputOptions:
+    """Where and how every job writes and speaks: the output folder (None: a new one under
+    ``runs/`` named after ``name``), the video, and quiet or one JSON line."""
+
+    out: Path | None = None
+    video: bool = True
+    video_settings: VideoSettings = field(default_factory=VideoSettings)
+    quiet: bool = False
+    json: bool = False
+    name: str = "sheet"
+
+    def out_dir(self) -> Path:
+        return self.out if self.out is not None else Path("runs") / default_name(self.name)
+
+
 @dataclass
-class JobOptions(PhysicalOptions):
+class JobOptions(PhysicalOptions, OutputOptions):
     """What a run does (validated by :meth:`check` before anything is built or written)."""
 
     n: int
@@ -107,11 +123,6 @@ class JobOptions(PhysicalOptions):
     theta_end: float | None = None  # [rad]
     duration: float = 4.0  # ramp [s of simulated time]
     seed: int = 0
-    out: Path | None = None
-    video: bool = True
-    video_settings: VideoSettings = field(default_factory=VideoSettings)
-    quiet: bool = False
-    json: bool = False
 
     def check(self) -> None:
         if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2:

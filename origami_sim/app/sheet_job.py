@@ -15,13 +15,14 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from origami_sim.app.job import (
+    OutputOptions,
     PhysicalOptions,
     Progress,
     _num,
@@ -33,28 +34,18 @@ from origami_sim.app.job import (
     write_summary,
 )
 from origami_sim.errors import OrigamiError
-from origami_sim.outputs.outdir import OutputFolder, default_name
-from origami_sim.outputs.render import VideoSettings
+from origami_sim.outputs.outdir import OutputFolder
 from origami_sim.patterns.sheet import Sheet
 
 
 @dataclass
-class SheetJobOptions(PhysicalOptions):
+class SheetJobOptions(PhysicalOptions, OutputOptions):
     """What a crease-pattern run does (validated before anything is built or written)."""
 
     sheet: Sheet
     drive_creases: dict[str, float] | None = None  # {name: target [rad]}
     fold_end: float | None = None  # fold parameter to reach (default: the motion's end)
     duration: float | None = None  # ramp [s]; None: quasi-static rate
-    out: Path | None = None
-    video: bool = True
-    video_settings: VideoSettings = field(default_factory=VideoSettings)
-    quiet: bool = False
-    json: bool = False
-    name: str = "sheet"
-
-    def out_dir(self) -> Path:
-        return self.out if self.out is not None else Path("runs") / default_name(self.name)
 
 
 def run_sheet_job(opt: SheetJobOptions) -> tuple[int, dict[str, Any]]:
