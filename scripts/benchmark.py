@@ -1034,10 +1034,16 @@ def print_patterns(pt: dict[str, Any]) -> None:
         print(line)
 
 
-def bench_compliant(sizes: tuple[int, ...] = (3, 6, 10, 20), steps: int = 2000) -> dict[str, Any]:
+def bench_compliant(
+    sizes: tuple[int, ...] = (3, 6, 10, 20),
+    steps: int = 2000,
+    reference_sizes: tuple[int, ...] = (35, 50, 71),
+) -> dict[str, Any]:
     """Panels that bend: the compliant MuJoCo model's loop (its loop springs applied, then
     mj_step) against raw mj_step of the same model, interleaved; and the quasi-static
-    reference's cost per fold-percent step, on Miura-ori sheets of growing size."""
+    reference's cost per fold-percent step, on Miura-ori sheets of growing size (the
+    reference alone on ``reference_sizes``: up to 10,082 triangles, the size of a 75x75 box
+    pleat's 11,250), with the power law its cost grows by."""
     import mujoco
 
     from origami_sim.kinematics import compliant as bh
@@ -1080,7 +1086,24 @@ def bench_compliant(sizes: tuple[int, ...] = (3, 6, 10, 20), steps: int = 2000) 
                 "reference_newton_iterations": p.iterations.tolist(),
             }
         )
-    return {"rows": rows}
+    big = []
+    for n in reference_sizes:
+        m = bh.bar_and_hinge(miura(n, n))
+        t0 = time.perf_counter()
+        p = bh.fold_static(m, np.linspace(0.05, 0.15, 3))
+        big.append(
+            {
+                "cells": f"{n}x{n}",
+                "triangles": len(m.tris),
+                "reference_s_per_fold_step": (time.perf_counter() - t0) / 3,
+                "reference_newton_iterations": p.iterations.tolist(),
+            }
+        )
+    every = rows + big
+    tri = np.log([r["triangles"] for r in every])
+    cost = np.log([r["reference_s_per_fold_step"] for r in every])
+    exponent = float(np.polyfit(tri[-4:], cost[-4:], 1)[0])  # the largest four sizes
+    return {"rows": rows, "reference_rows": big, "reference_exponent": exponent}
 
 
 def print_compliant(res: dict[str, Any]) -> None:
@@ -1091,6 +1114,17 @@ def print_compliant(res: dict[str, Any]) -> None:
             f"hinges, dt {r['timestep_s']:.1e} s): MuJoCo loop {r['loop_steps_per_s']:.0f} "
             f"steps/s vs raw mj_step {r['raw_steps_per_s']:.0f} ({r['ratio']:.2f}x); reference "
             f"{r['reference_s_per_fold_step'] * 1e3:.0f} ms per fold-percent step"
+        )
+    for r in res.get("reference_rows", []):
+        print(
+            f"  {r['cells']:>5} ({r['triangles']:>5} triangles): reference "
+            f"{r['reference_s_per_fold_step']:.1f} s per fold-percent step (Newton iterations "
+            f"{r['reference_newton_iterations']})"
+        )
+    if "reference_exponent" in res:
+        print(
+            f"  the reference's cost grows as triangles^{res['reference_exponent']:.2f} "
+            "(the largest four sizes)"
         )
 
 
