@@ -194,3 +194,19 @@ def test_a_lattice_file_reads_back_as_the_lattice(tmp_path: Path) -> None:
         h = tmp_path / f"{edit}.fold"
         h.write_text(json.dumps(d))
         assert read_pattern(h).source is None, edit
+
+
+def test_the_crease_pattern_job_names_the_reference_it_checked_against(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`simulate --fold` of a lattice file says it checked against the closed form (its
+    summary's reference), not the path follower it names for other patterns."""
+    from origami_sim.app.cli import main
+
+    f = tmp_path / "l.fold"
+    lattice_sheet(2, 0).write(f)
+    out = tmp_path / "run"
+    assert main(["simulate", "--fold", str(f), "--no-video", "--out", str(out)]) == 0
+    said = capsys.readouterr().out
+    assert json.loads((out / "summary.json").read_text())["reference"] == "closed form"
+    assert "cross-check against the closed form, every crease" in said

@@ -275,7 +275,7 @@ def _report(s: dict[str, Any], res: Any) -> None:
     )
     err = s["max_fold_angle_error_deg"]
     print(
-        f"  cross-check against the path follower, every crease: max |error| {_num(err)}° "
+        f"  cross-check against the {s['reference']}, every crease: max |error| {_num(err)}° "
         f"(tolerance {s['cross_check_tol_deg']:g}°) — {s['status'].upper()}"
     )
     print(
