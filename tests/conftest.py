@@ -55,6 +55,24 @@ def same_infos() -> Callable[[dict[str, object], dict[str, object]], None]:
 FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 
 
+def fold_library_frames(path: Path) -> dict:  # type: ignore[type-arg]
+    """What the FOLD reference library (npm ``fold``) finds of a file's folded frames
+    (tests/js/fold_frames.js: each frame's fold angles from its own coordinates against its
+    edges_foldAngle, and the M/V/B counts); a pytest skip where node or the library is
+    missing (.ci/run installs them)."""
+    import shutil
+    import subprocess
+
+    if not (shutil.which("node") and (FOLDJS / "node_modules" / "fold").is_dir()):
+        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
+    p = subprocess.run(
+        ["node", str(ROOT / "tests" / "js" / "fold_frames.js"), str(path)],
+        capture_output=True, text=True, check=True,
+        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
+    )  # fmt: skip
+    return json.loads(p.stdout)  # type: ignore[no-any-return]
+
+
 def fold_library_counts(path: Path) -> list[int]:
     """What the FOLD reference library (npm ``fold``) reads of a crease pattern file: its
     faces rebuilt from the edges alone, and its mountain and valley edges (a pytest skip

@@ -4,11 +4,13 @@ strain), auto picks the model by rigid foldability, bad input leaves nothing."""
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import fold_library_frames
 
 from origami_sim.app.cli import main
 
@@ -48,6 +50,24 @@ def test_compliant_run_has_the_rigid_keys_and_its_own(
     last = [abs(a) for a in frames[-1]["edges_foldAngle"]]
     first = [abs(a) for a in frames[0]["edges_foldAngle"]]
     assert max(last) > 5 * max(first) > 0 and max(last) < 180 * 0.5 * 1.6
+    # Frame 0 is the pattern as drawn; the folded frames are the model's triangles (a bent
+    # quad is no planar face), diagonals as F edges: the FOLD reference library finds every
+    # frame's angles in its coordinates (to their 1e-9 m rounding), facets' bends included.
+    assert len(doc["faces_vertices"]) == 4
+    assert len(frames[-1]["faces_vertices"]) == 8
+    assert frames[-1]["edges_assignment"].count("F") == 4
+    js = fold_library_frames(tmp_path / "c" / "fold.fold")
+    assert js["frames"] == 5 and js["checked"] == 5 * (4 + 4)  # 4 creases, 4 diagonals
+    assert js["max_error_deg"] < 1e-4
+    # The creases' angles in the file are the simulated ones (the CSV's, to the loop gap).
+    with (tmp_path / "c" / "angles.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    names = doc["origami_sim:edges_name"]
+    for name in comp["driving_creases"]:
+        e = names.index(name)
+        assert frames[-1]["edges_foldAngle"][e] == pytest.approx(
+            float(rows[-1][f"{name}_fold_measured_deg"]), abs=1e-3
+        )
 
 
 def test_auto_chooses_by_rigid_foldability(

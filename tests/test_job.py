@@ -3,7 +3,6 @@
 import json
 import math
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -15,6 +14,7 @@ import mujoco
 import numpy as np
 import pytest
 import trimesh
+from conftest import fold_library_frames
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
@@ -286,8 +286,6 @@ def test_json_summary(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
 
 # -- FOLD frames read back ---------------------------------------------------------------------
 
-FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
-
 
 def _flatten(doc: dict, i: int) -> dict:  # type: ignore[type-arg]
     """FOLD frame i (0 = the key frame) with inheritance applied, as the spec defines it."""
@@ -313,27 +311,12 @@ def _frame_errors(doc: dict) -> float:  # type: ignore[type-arg]
     return worst
 
 
-def _foldjs(path: Path) -> dict | None:  # type: ignore[type-arg]
-    if shutil.which("node") is None or not (FOLDJS / "node_modules" / "fold").is_dir():
-        return None
-    p = subprocess.run(
-        ["node", str(ROOT / "tests" / "js" / "fold_frames.js"), str(path)],
-        capture_output=True,
-        text=True,
-        check=True,
-        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
-    )
-    return json.loads(p.stdout)  # type: ignore[no-any-return]
-
-
 def test_every_fold_frame_carries_its_own_fold_angles(nine_plate_run: Path) -> None:
     """Read with FOLD inheritance, each frame's edges_foldAngle is the fold of its own
     coordinates (to the 1e-9 m rounding), in Python and in the FOLD reference library."""
     doc = json.loads((nine_plate_run / "fold.fold").read_text())
     assert _frame_errors(doc) < 1e-4
-    js = _foldjs(nine_plate_run / "fold.fold")
-    if js is None:
-        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
+    js = fold_library_frames(nine_plate_run / "fold.fold")
     assert js["frames"] == len(doc["file_frames"]) and js["checked"] == 9 * js["frames"]
     assert js["max_error_deg"] < 1e-4
     assert (js["mountain"], js["valley"], js["boundary"]) == (3, 6, 9)
@@ -348,9 +331,7 @@ def test_the_frame_check_catches_inherited_angles(nine_plate_run: Path, tmp_path
     assert _frame_errors(doc) > 50
     bad = tmp_path / "inherited.fold"
     bad.write_text(json.dumps(doc))
-    js = _foldjs(bad)
-    if js is None:
-        pytest.skip(f"node or the npm package fold is missing ({FOLDJS})")
+    js = fold_library_frames(bad)
     assert js["max_error_deg"] > 50
 
 

@@ -7,7 +7,6 @@ import csv
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +14,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from conftest import fold_library_frames
 
 from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics import rigid
@@ -27,7 +27,6 @@ from origami_sim.patterns.sheet import read_fold
 from origami_sim.sim.sheet import simulate_sheet
 
 ROOT = Path(__file__).resolve().parents[1]
-FOLDJS = Path(os.environ.get("ORIGAMI_SIM_FOLDJS", Path.home() / ".cache/origami_sim/foldjs"))
 #: The issue's target for MuJoCo against the path follower [deg] (the CI floor is 0.1°).
 TARGET_DEG = 0.01
 
@@ -234,16 +233,7 @@ def test_fold_export_round_trips_to_the_same_mechanism(miura_cli_run: Path, tmp_
     assert a.dof() == b.dof()
     np.testing.assert_allclose(a.at(0.5), b.at(0.5), atol=1e-9)
     # Every folded frame read with FOLD inheritance by the reference library.
-    if shutil.which("node") is None or not (FOLDJS / "node_modules" / "fold").is_dir():
-        pytest.skip(f"node or the npm package fold is missing ({FOLDJS}); .ci/run installs it")
-    p = subprocess.run(
-        ["node", str(ROOT / "tests" / "js" / "fold_frames.js"), str(miura_cli_run / "fold.fold")],
-        capture_output=True,
-        text=True,
-        check=True,
-        env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
-    )
-    js = json.loads(p.stdout)
+    js = fold_library_frames(miura_cli_run / "fold.fold")
     assert js["frames"] > 10 and js["checked"] > 0
     assert js["max_error_deg"] < 1e-4  # 1e-9 rounding of the coordinates
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import fold_library_frames
 
 from origami_sim.kinematics.lattice.forward import forward
 
@@ -306,5 +307,8 @@ def test_a_compliant_run_plays_with_strain_colours(tmp_path: Path) -> None:
         back = json.loads(path.read_text())
         assert "origami_sim:vertices_strain" in back["file_frames"][0]
         assert read_fold(path).assignment == v.sheet.assignment
+        # The exported frame keeps the run's triangles: its angles are its coordinates'.
+        assert back["file_frames"][0]["faces_vertices"] == doc["file_frames"][0]["faces_vertices"]
+        assert fold_library_frames(path)["max_error_deg"] < 1e-4
     finally:
         v.stop()

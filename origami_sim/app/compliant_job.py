@@ -12,7 +12,8 @@ Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, `
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
 ``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
 strain) and ``fold.fold`` (a frame per fold percent with the
-simulated fold angles and ``origami_sim:vertices_strain``), ``fold.mp4`` / ``fold.gif`` (the
+simulated fold angles and ``origami_sim:vertices_strain``, on the model's own triangles:
+:func:`origami_sim.outputs.export.triangulate_frames`), ``fold.mp4`` / ``fold.gif`` (the
 panels coloured by how far their facets bend), ``final.stl`` / ``final.glb`` (every triangle
 at the settled state as a prism of the sheet's thickness [m], the GLB coloured by strain).
 """
@@ -262,6 +263,12 @@ def _write_files(
     doc, off = export.sheet_fold_document(
         sheet, sheet.creases, [x * scale + centre for x in run.nodes], list(run.fold),
         list(ref_fold), run.time.tolist(),
+    )  # fmt: skip
+    from origami_sim.kinematics.compliant import hinge_angles
+
+    export.triangulate_frames(
+        doc, list(sheet.edge_names), cm.bh.tris, cm.bh.hinges, cm.bh.edge,
+        np.array([hinge_angles(x, cm.bh.hinges) for x in run.nodes]),
     )  # fmt: skip
     for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
         frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]

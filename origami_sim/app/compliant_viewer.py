@@ -34,6 +34,9 @@ class CompliantPlayback:
     nodes: Array
     strain: Array
     fold: Array
+    #: Each frame's own faces, edges and angles as the run wrote them (the model's
+    #: triangles: :func:`origami_sim.outputs.export.triangulate_frames`), for the export.
+    topology: tuple[dict[str, Any], ...] = ()
 
     def __len__(self) -> int:
         return len(self.time)
@@ -58,7 +61,12 @@ def read_compliant_run(folder: Path) -> tuple[Any, CompliantPlayback]:
         nodes.append(np.array(f["vertices_coords"], dtype=float))
         strain.append(np.array(f["origami_sim:vertices_strain"], dtype=float))
         fold.append(np.radians(np.array(f["edges_foldAngle"], dtype=float)[crease_edges]))
-    pb = CompliantPlayback(np.array(times), np.array(nodes), np.array(strain), np.array(fold))
+    from origami_sim.outputs.export import FRAME_TOPOLOGY
+
+    topology = tuple({k: f[k] for k in FRAME_TOPOLOGY if k in f} for f in frames)
+    pb = CompliantPlayback(
+        np.array(times), np.array(nodes), np.array(strain), np.array(fold), topology
+    )
     return sheet, pb
 
 
@@ -180,7 +188,10 @@ class CompliantViewer(_PlaybackControls):
         doc, _ = sheet_fold_document(
             self.sheet, self.sheet.creases, [pb.nodes[k]], [pb.fold[k]], [nan], [pb.time[k]]
         )
-        doc["file_frames"][0]["origami_sim:vertices_strain"] = pb.strain[k].tolist()
+        frame = doc["file_frames"][0]
+        frame["origami_sim:vertices_strain"] = pb.strain[k].tolist()
+        if pb.topology:  # the run's triangles, so that the angles are the coordinates'
+            frame.update(pb.topology[k])
         path = folder / f"{stem}.fold"
         write_fold(path, doc)
         return path, self._png(folder, stem, client)

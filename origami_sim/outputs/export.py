@@ -350,6 +350,57 @@ def sheet_fold_document(
     return doc, off
 
 
+#: What :func:`triangulate_frames` gives each folded frame of its own.
+FRAME_TOPOLOGY = (
+    "edges_vertices",
+    "edges_assignment",
+    "edges_foldAngle",
+    "faces_vertices",
+    "origami_sim:edges_name",
+)
+
+
+def triangulate_frames(
+    doc: dict[str, Any],
+    edge_names: list[str],
+    tris: NDArray[np.intp],
+    hinges: NDArray[np.intp],
+    hinge_edge: NDArray[np.intp],
+    hinge_angles: Array,
+) -> None:
+    """Give every folded frame of ``doc`` (:func:`sheet_fold_document`) the faces of the
+    model that bent: its triangles, the diagonals it added as ``F`` edges after the sheet's
+    own, and every hinge's fold angle, so that a frame's angles are its coordinates' (a bent
+    panel is no planar polygon: its own normal is an average, off by degrees). Frame 0 stays
+    the crease pattern as drawn, so the file reads back as the same pattern. A facet's edge
+    keeps its fold angle (how far the panel bends there), though the FOLD spec gives an ``F``
+    edge of a crease pattern 0: it is the folded state's angle, not the pattern's.
+
+    Args:
+        edge_names: (E,) the sheet's edge names (``origami_sim:edges_name``).
+        tris: (T, 3) triangles over the sheet's vertices, counter-clockwise in the flat sheet.
+        hinges: (H, 2+) each hinge's axis nodes first; hinge_edge: (H,) its sheet edge (-1: a
+            diagonal).
+        hinge_angles: (k, H) every hinge's fold angle per folded frame [rad].
+    """
+    E = len(doc["edges_vertices"])
+    diagonal = np.nonzero(hinge_edge < 0)[0]
+    edge_of_hinge = np.where(hinge_edge < 0, 0, hinge_edge)
+    edge_of_hinge[diagonal] = E + np.arange(len(diagonal))
+    edges = [*doc["edges_vertices"], *hinges[diagonal, :2].tolist()]
+    assignment = [*doc["edges_assignment"], *["F"] * len(diagonal)]
+    names = [*edge_names, *(f"d{k}" for k in range(len(diagonal)))]
+    frames = doc.get("file_frames", [])
+    if len(frames) != len(hinge_angles):
+        raise ValueError(f"{len(frames)} frames but hinge angles for {len(hinge_angles)}")
+    for frame, th in zip(frames, hinge_angles, strict=True):
+        angles = [0.0] * len(edges)
+        for e, a in zip(edge_of_hinge.tolist(), np.degrees(th).tolist(), strict=True):
+            angles[e] = round(a, 6)
+        values = (edges, assignment, angles, tris.tolist(), names)
+        frame.update(dict(zip(FRAME_TOPOLOGY, values, strict=True)))
+
+
 def sheet_solids(
     rs: Any, R: Array, t: Array, scale: float, thickness: float, bevel: float
 ) -> PlateSolids:
