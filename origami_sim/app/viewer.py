@@ -156,6 +156,13 @@ def frame_time(frame: dict[str, Any], k: int) -> float:
     return float(title.rsplit("t = ", 1)[1].split()[0]) if "t = " in title else float(k)
 
 
+def _crease_line(scene: Any, path: str, seg: Array, sign: float) -> None:
+    """A crease drawn on its plate at ``path``: the segment (1, 2, 3) in the plate's frame,
+    red for a mountain (``sign`` < 0), blue for a valley."""
+    colour = np.array([MOUNTAIN if sign < 0 else VALLEY], dtype=np.uint8)
+    scene.add_line_segments(path, seg, np.repeat(colour[:, None, :], 2, axis=1), thickness=0.008)
+
+
 class _PlaybackControls:
     """What every viewer shares: its viser server, the Simulate / play / frame / Export
     controls and their loop, and playing a run's frames (each viewer draws one with
@@ -360,12 +367,8 @@ class Viewer(_PlaybackControls):
         for c, (a, b) in enumerate(cp.creases.tolist()):
             f = int(cp.crease_faces[c, 0])
             seg = (cp.vertices[[a, b]] - self._local_centres[f])[None, :, :]
-            colour = np.array([MOUNTAIN if self.mv[c] < 0 else VALLEY], dtype=np.uint8)
-            sc.add_line_segments(
-                f"/sheet/{cp.face_names[f]}/crease_{cp.crease_names[c]}",
-                seg,
-                np.repeat(colour[:, None, :], 2, axis=1),
-                thickness=0.008,
+            _crease_line(
+                sc, f"/sheet/{cp.face_names[f]}/crease_{cp.crease_names[c]}", seg, self.mv[c]
             )
 
     def _build_gui(self) -> None:
@@ -686,13 +689,7 @@ class SheetViewer(_PlaybackControls):
         for c in range(rs.n_creases):
             p = int(rs.crease_plates[c, 0])
             seg = X[rs.crease_ends[c]][None, :, :]
-            colour = np.array([MOUNTAIN if sign[c] < 0 else VALLEY], dtype=np.uint8)
-            sc.add_line_segments(
-                f"/sheet/p{p}/crease_{rs.names[c]}",
-                seg,
-                np.repeat(colour[:, None, :], 2, axis=1),
-                thickness=0.008,
-            )
+            _crease_line(sc, f"/sheet/p{p}/crease_{rs.names[c]}", seg, sign[c])
 
     def _build_gui(self) -> None:
         gui = self.server.gui

@@ -104,17 +104,11 @@ def fit_gaps(
 
 
 def distance_to_branch(
-    n: int,
-    pattern: int,
-    gaps: Array,
-    fold: Array,
-    iterations: int = 4,
-    h: float = 1e-7,
-    enough: float = 0.0,
+    n: int, pattern: int, gaps: Array, fold: Array, enough: float = 0.0
 ) -> float:
     """Max |fold - closed form| [rad] after fitting the gaps (P,) to the measured fold (C,)
     (the first fit within ``enough``, where that is all the caller asks: see fit_gaps)."""
-    return fit_gaps(n, pattern, gaps, fold, iterations, h, enough)[1]
+    return fit_gaps(n, pattern, gaps, fold, enough=enough)[1]
 
 
 #: A gap is an angle between two plate edges one plate side long whose ends are known to the

@@ -13,20 +13,22 @@ from origami_sim.kinematics.rigid.poses import plate_poses
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
 
 
-def _rx(a: Array) -> Array:
+def _turn(a: Array, axis: int) -> Array:
+    """(..., 3, 3) rotations by angles ``a`` (...) [rad] about coordinate axis ``axis``."""
+    i, j = (axis + 1) % 3, (axis + 2) % 3
     c, s = np.cos(a), np.sin(a)
     R = np.zeros((*a.shape, 3, 3))
-    R[..., 0, 0] = 1.0
-    R[..., 1, 1], R[..., 1, 2], R[..., 2, 1], R[..., 2, 2] = c, -s, s, c
+    R[..., axis, axis] = 1.0
+    R[..., i, i], R[..., i, j], R[..., j, i], R[..., j, j] = c, -s, s, c
     return R
+
+
+def _rx(a: Array) -> Array:
+    return _turn(a, 0)
 
 
 def _rz(a: Array) -> Array:
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros((*a.shape, 3, 3))
-    R[..., 2, 2] = 1.0
-    R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1] = c, -s, s, c
-    return R
+    return _turn(a, 2)
 
 
 def _vee_skew(M: Array) -> Array:
