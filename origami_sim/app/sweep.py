@@ -41,7 +41,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from origami_sim.errors import OrigamiError
+from origami_sim.errors import OrigamiError, finite_float
 
 #: The options a sweep may vary or fix, with their types (as on the simulate command line).
 PARAMETERS: dict[str, type] = {
@@ -154,13 +154,7 @@ def _convert(name: str, kind: type, value: Any) -> Any:
             raise OrigamiError(f"--fold {value}: no such file")
         return str(f.resolve())  # workers (a Ray cluster's too) need no working directory
     if kind is float:
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise OrigamiError(f"{flag} takes numbers, got {value!r}") from None
-        if not math.isfinite(v):
-            raise OrigamiError(f"{flag} takes finite numbers, got {value!r}")
-        return v
+        return finite_float(value, flag)
     return str(value)
 
 

@@ -22,7 +22,7 @@ from origami_sim.envs.base import (
     reset_options,
     shaped_reward,
 )
-from origami_sim.errors import OrigamiError
+from origami_sim.errors import OrigamiError, finite_float
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.lattice.compare import branch_distances
 from origami_sim.kinematics.lattice.interference import folding_range
@@ -182,7 +182,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
                 f"thickness) end the shallowest branch of n = {self.n} at "
                 f"{math.degrees(end):.2f}°, within 3° of flat: no depth to fold to"
             )
-        d = min(DEFAULT_DEPTH, most) if depth is None else _float(depth, "depth")
+        d = min(DEFAULT_DEPTH, most) if depth is None else finite_float(depth, "depth")
         if not 0.0 < d <= most:
             raise OrigamiError(
                 f"depth must be in (0, {math.degrees(most):.2f}°] of drive for n = {self.n} "
@@ -207,7 +207,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             m = float(self.model.body_mass[self.probe.body_ids].mean())
             g = float(np.linalg.norm(self.model.opt.gravity)) or 9.81
             return BIAS_WEIGHTS * m * g * self.phys.side
-        t = _float(torque, "bias_torque")
+        t = finite_float(torque, "bias_torque")
         if not t >= 0.0:
             raise OrigamiError(f"bias_torque must be >= 0 [N·m], got {torque!r}")
         return t
@@ -317,13 +317,3 @@ def shallowest_end(n: int, fold_limit: float) -> float:
     if fold_limit == DEFAULT_FOLD_LIMIT:
         return SHALLOWEST_END[n]
     return max(folding_range(n, p, fold_limit=fold_limit).end for p in range(pattern_count(n)))
-
-
-def _float(v: Any, what: str) -> float:
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        raise OrigamiError(f"{what} must be a number, got {v!r}") from None
-    if not math.isfinite(f):
-        raise OrigamiError(f"{what} must be finite, got {v!r}")
-    return f
