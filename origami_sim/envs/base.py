@@ -259,6 +259,15 @@ def info_row(info: dict[str, NDArray[Any]], k: int) -> dict[str, Any]:
     return out
 
 
+def lattice_observation(meas: BatchMeasure, *task: Array) -> Array:
+    """(m, 2C + P + ...) the lattice tasks' observation: fold angles (clipped to ±π), their
+    rates, pivot gaps (clipped to [0, 60°]), then the task's own columns ``task`` (m, ·)."""
+    return np.concatenate(
+        [np.clip(meas.fold, -np.pi, np.pi), meas.rates, np.clip(meas.gaps, 0.0, THETA_FLAT), *task],
+        axis=1,
+    )
+
+
 def finish_batch(
     obs: Array,
     reward: Array,

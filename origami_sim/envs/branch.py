@@ -18,6 +18,7 @@ from origami_sim.envs.base import (
     OrigamiBaseEnv,
     finish_batch,
     info_row,
+    lattice_observation,
     object_column,
     reset_options,
     shaped_reward,
@@ -297,15 +298,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             "failure": object_column(meas.failure),
         }
         signs = np.stack([e.target_signs() for e in envs])
-        obs = np.concatenate(
-            [
-                np.clip(meas.fold, -np.pi, np.pi),
-                meas.rates,
-                np.clip(meas.gaps, 0, THETA_FLAT),
-                signs,
-            ],
-            axis=1,
-        )
+        obs = lattice_observation(meas, signs)
         return finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 

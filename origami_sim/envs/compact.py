@@ -17,6 +17,7 @@ from origami_sim.envs.base import (
     finish_batch,
     hull_area,
     info_row,
+    lattice_observation,
     object_column,
     observed,
     shaped_reward,
@@ -131,16 +132,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     @staticmethod
     def _obs_batch(meas: BatchMeasure, area: Array, height: Array) -> Array:
         """(m, 2C + P + 2) observations (see the manual)."""
-        return np.concatenate(
-            [
-                np.clip(meas.fold, -np.pi, np.pi),
-                meas.rates,
-                np.clip(meas.gaps, 0.0, THETA_FLAT),
-                area[:, None],
-                height[:, None],
-            ],
-            axis=1,
-        )
+        return lattice_observation(meas, area[:, None], height[:, None])
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         area, height = self._shape_batch([self], meas)

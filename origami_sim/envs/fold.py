@@ -20,6 +20,7 @@ from origami_sim.envs.base import (
     checked_time_limit,
     finish_batch,
     info_row,
+    lattice_observation,
     object_column,
     observed,
     reach_limit,
@@ -184,15 +185,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     def _obs_batch(envs: list[OrigamiFoldEnv], meas: BatchMeasure) -> Array:
         """(m, 2C + P + 1) observations (see the manual)."""
         target = np.array([e.target for e in envs])[:, None]
-        return np.concatenate(
-            [
-                np.clip(meas.fold, -np.pi, np.pi),
-                meas.rates,
-                np.clip(meas.gaps, 0.0, THETA_FLAT),
-                target,
-            ],
-            axis=1,
-        )
+        return lattice_observation(meas, target)
 
     reset_keys: tuple[str, ...] = ("target",)
 

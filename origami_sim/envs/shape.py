@@ -18,6 +18,7 @@ from origami_sim.envs.base import (
     checked_time_limit,
     contact_kinds,
     finish_batch,
+    lattice_observation,
     object_column,
     reach_limit,
     shaped_reward,
@@ -222,13 +223,5 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         info["target_gaps"] = np.stack([e.target_gaps for e in envs])
         reward = shape_reward(first, rms, actions, meas, info)
         target = np.stack([e.target_fold for e in envs])
-        obs = np.concatenate(
-            [
-                np.clip(meas.fold, -np.pi, np.pi),
-                meas.rates,
-                np.clip(meas.gaps, 0, THETA_FLAT),
-                target,
-            ],
-            axis=1,
-        )
+        obs = lattice_observation(meas, target)
         return finish_batch(obs, reward, meas, info, first.obs_box, envs)
