@@ -95,3 +95,41 @@ def fold_library_counts(path: Path) -> list[int]:
         env={**os.environ, "NODE_PATH": str(FOLDJS / "node_modules")},
     )  # fmt: skip
     return list(json.loads(res.stdout))
+
+
+def native_and_sync(env_id: str, num_envs: int, **kw: object) -> tuple[object, object]:
+    """The same envs twice: the package's native vector env and Gymnasium's sync vector env
+    over separate envs."""
+    import gymnasium as gym
+
+    native = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kw)
+    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", **kw)
+    return native, sync
+
+
+def assert_same_rollout(
+    native: object,
+    sync: object,
+    seed: int,
+    steps: int,
+    rng_seed: int = 0,
+    infos: Callable[..., None] | None = None,
+) -> int:
+    """Reset both vector envs with ``seed`` and step both with the same uniform random
+    actions: every observation, reward, termination and truncation equal bit for bit (the
+    infos through ``infos``, where given). Returns how many envs were truncated."""
+    a_obs, _ = native.reset(seed=seed)  # type: ignore[attr-defined]
+    b_obs, _ = sync.reset(seed=seed)  # type: ignore[attr-defined]
+    assert np.array_equal(a_obs, b_obs)
+    rng = np.random.default_rng(rng_seed)
+    shape = native.action_space.shape  # type: ignore[attr-defined]
+    truncated = 0
+    for _ in range(steps):
+        act = rng.uniform(-1, 1, shape).astype(np.float32)
+        a, b = native.step(act), sync.step(act)  # type: ignore[attr-defined]
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert np.array_equal(x, y)
+        if infos is not None:
+            infos(a[4], b[4])
+        truncated += int(a[3].sum())
+    return truncated

@@ -7,6 +7,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import assert_same_rollout, native_and_sync
 
 import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
@@ -102,20 +103,10 @@ def test_observation_noise_leaves_info_true_and_obs_in_bounds() -> None:
 
 def test_vector_env_owns_a_model_per_env_and_matches_sync() -> None:
     kw = {"randomize": True, "analytic_info": False}
-    native = gym.make_vec(
-        "OrigamiFold-v0", num_envs=3, vectorization_mode="vector_entry_point", **kw
-    )
-    sync = gym.make_vec("OrigamiFold-v0", num_envs=3, vectorization_mode="sync", **kw)
+    native, sync = native_and_sync("OrigamiFold-v0", 3, **kw)
     envs = native.unwrapped.envs  # type: ignore[attr-defined]
     assert len({id(e.model) for e in envs}) == 3
-    a, _ = native.reset(seed=11)
-    b, _ = sync.reset(seed=11)
-    assert np.array_equal(a, b)
-    rng = np.random.default_rng(2)
-    for _ in range(15):
-        act = rng.uniform(-1, 1, native.action_space.shape).astype(np.float32)
-        for x, y in zip(native.step(act)[:4], sync.step(act)[:4], strict=True):
-            assert np.array_equal(x, y)
+    assert_same_rollout(native, sync, seed=11, steps=15, rng_seed=2)
     masses = {float(e.model.body_mass[e.probe.body_ids[0]]) for e in envs}
     assert len(masses) == 3
 

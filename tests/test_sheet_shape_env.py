@@ -4,6 +4,7 @@ targets that close, the scripted controller reaching them, the native vector env
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import assert_same_rollout, native_and_sync
 from gymnasium.utils.env_checker import check_env
 
 import origami_sim  # noqa: F401  (registers the envs)
@@ -44,17 +45,8 @@ def test_scripted_reaches_the_shape_and_zero_does_not() -> None:
 
 def test_vector_env_matches_sync() -> None:
     kw = {"sheet": VERTEX, "analytic_info": False}
-    mode = "vector_entry_point"
-    native = gym.make_vec("OrigamiShape-v0", num_envs=2, vectorization_mode=mode, **kw)
-    sync = gym.make_vec("OrigamiShape-v0", num_envs=2, vectorization_mode="sync", **kw)
-    a, _ = native.reset(seed=3)
-    b, _ = sync.reset(seed=3)
-    assert np.array_equal(a, b)
-    rng = np.random.default_rng(0)
-    for _ in range(10):
-        act = rng.uniform(-1, 1, native.action_space.shape).astype(np.float32)
-        for x, y in zip(native.step(act)[:4], sync.step(act)[:4], strict=True):
-            assert np.array_equal(x, y)
+    native, sync = native_and_sync("OrigamiShape-v0", 2, **kw)
+    assert_same_rollout(native, sync, seed=3, steps=10)
 
 
 def test_one_dof_and_bad_targets_are_refused() -> None:

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 import pytest
+from conftest import assert_same_rollout, native_and_sync
 from gymnasium.vector import AutoresetMode
 
 import origami_sim  # noqa: F401  (registers the envs)
@@ -43,21 +44,8 @@ def test_bit_identical_to_separate_envs(env_id: str, same_infos: Callable[..., N
     assert spec.max_episode_steps is not None
     n, steps = 3, spec.max_episode_steps + 20
     kw = {"analytic_info": False}
-    native = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
-    sync = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync", **kw)
-    a_obs, _ = native.reset(seed=7)
-    b_obs, _ = sync.reset(seed=7)
-    assert np.array_equal(a_obs, b_obs)
-    rng = np.random.default_rng(1)
-    truncated = 0
-    for _ in range(steps):
-        act = rng.uniform(-1, 1, native.action_space.shape).astype(np.float32)
-        a = native.step(act)
-        b = sync.step(act)
-        for x, y in zip(a[:4], b[:4], strict=True):
-            assert np.array_equal(x, y)
-        same_infos(a[4], b[4])
-        truncated += int(a[3].sum())
+    native, sync = native_and_sync(env_id, n, **kw)
+    truncated = assert_same_rollout(native, sync, seed=7, steps=steps, rng_seed=1, infos=same_infos)
     assert truncated == n  # every env hit the time limit once and was reset after it
     native.close()
     sync.close()
