@@ -117,6 +117,17 @@ def test_bad_arguments(kw: dict[str, object], needle: str) -> None:
         OrigamiFoldEnv(**kw)  # type: ignore[arg-type]
 
 
+@pytest.mark.parametrize("kw", [{}, {"fold": "miura"}, {"fold": "miura", "panels": "compliant"}])
+def test_an_unknown_option_is_named_with_every_env_option(kw: dict[str, object], tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Every env family takes the same options, checked in one place: a misspelt one is a
+    TypeError (as a keyword the signature lacks) that names it and lists the options."""
+    if "fold" in kw:
+        miura(2, 2).write(tmp_path / "m.fold")
+        kw = {**kw, "fold": str(tmp_path / "m.fold")}
+    with pytest.raises(TypeError, match=r"unknown option\(s\) frameskip: .*frame_skip, max_rate"):
+        gym.make("OrigamiFold-v0", frameskip=10, **kw)
+
+
 def test_info_and_episode_end_on_contact() -> None:
     env = gym.make("OrigamiFold-v0", target=math.radians(40))
     _, info = env.reset(seed=0)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, TypedDict
+from typing import Any, ClassVar, TypedDict, Unpack
 
 import gymnasium as gym
 import mujoco
@@ -361,8 +361,9 @@ class MujocoRendering:
 
 
 class EnvOptions(TypedDict, total=False):
-    """The keyword options every origami env takes, with the same meaning in each (defaults
-    in :class:`OrigamiBaseEnv` and :class:`~origami_sim.envs.sheet.OrigamiSheetFoldEnv`).
+    """The keyword options every origami env takes, with the same meaning in each, checked in
+    one place (:meth:`OrigamiEnv._setup_options`; defaults :attr:`OrigamiEnv.default_options`,
+    which a class may change: the compliant env's).
 
     Attributes:
         frame_skip: MuJoCo steps per env step (40 x 0.25 ms: a 10 ms control step).
@@ -404,25 +405,44 @@ class OrigamiEnv(
     #: The mechanism's probe of body poses (its ``body_ids`` are the plates'), set by its base.
     probe: Any
 
-    def _setup_options(
-        self,
-        frame_skip: int,
-        max_rate: float,
-        reset_noise_scale: float,
-        render_mode: str | None,
-        width: int,
-        height: int,
-        camera: str,
-        analytic_info: bool,
-    ) -> None:
-        """Check and keep the options every env takes (one-line errors naming the valid ones)."""
+    #: The options' defaults (a class may change some: the compliant env's step and rate).
+    default_options: ClassVar[EnvOptions] = {
+        "frame_skip": 40,
+        "max_rate": math.radians(30.0),
+        "reset_noise_scale": 1e-3,
+        "render_mode": None,
+        "width": 480,
+        "height": 480,
+        "camera": "overview",
+        "physical": None,
+        "analytic_info": True,
+        "randomize": None,
+    }
+
+    def _options(self, given: dict[str, Any]) -> dict[str, Any]:
+        """The options given over the class's defaults; an unknown one is a TypeError, as a
+        keyword the signature lacks would be."""
+        unknown = sorted(set(given) - set(self.default_options))
+        if unknown:
+            raise TypeError(
+                f"{type(self).__name__} got unknown option(s) {', '.join(unknown)}: the options "
+                f"every env takes are {', '.join(self.default_options)}"
+            )
+        return {**self.default_options, **given}
+
+    def _setup_options(self, opt: dict[str, Any]) -> None:
+        """Check and keep the options every env takes (one-line errors naming the valid ones):
+        ``opt`` from :meth:`_options`."""
+        frame_skip, max_rate, noise = opt["frame_skip"], opt["max_rate"], opt["reset_noise_scale"]
+        render_mode, width, height, camera = (
+            opt[k] for k in ("render_mode", "width", "height", "camera")
+        )
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
             raise OrigamiError(f"frame_skip must be a positive integer, got {frame_skip!r}")
         if not (isinstance(max_rate, (int, float)) and math.isfinite(max_rate) and max_rate > 0):
             raise OrigamiError(f"max_rate must be a positive rate [rad/s], got {max_rate!r}")
-        noise = reset_noise_scale
         if not (isinstance(noise, (int, float)) and math.isfinite(noise) and noise >= 0):
-            raise OrigamiError(f"reset_noise_scale must be >= 0, got {reset_noise_scale!r}")
+            raise OrigamiError(f"reset_noise_scale must be >= 0, got {noise!r}")
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise OrigamiError(
                 f"render_mode must be one of {', '.join(RENDER_MODES)} or None, got {render_mode!r}"
@@ -434,10 +454,10 @@ class OrigamiEnv(
                 raise OrigamiError(f"{what} must be a positive number of pixels, got {v!r}")
         self.frame_skip = frame_skip
         self.max_rate = float(max_rate)
-        self.reset_noise_scale = float(reset_noise_scale)
+        self.reset_noise_scale = float(noise)
         self.render_mode = render_mode
         self.width, self.height, self.camera = width, height, camera
-        self.analytic_info = bool(analytic_info)
+        self.analytic_info = bool(opt["analytic_info"])
 
     @staticmethod
     def _physical(physical: Any, plates: int) -> Physical:
@@ -586,31 +606,20 @@ class OrigamiBaseEnv(OrigamiEnv):
         plates: int = 9,
         pattern: int = 0,
         drive: Drive = "symmetric",
-        frame_skip: int = 40,
-        max_rate: float = math.radians(30.0),
-        reset_noise_scale: float = 1e-3,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = True,
-        randomize: Any = None,
+        **options: Unpack[EnvOptions],
     ) -> None:
+        opt = self._options(dict(options))
         self.n = n_from_plates(plates)
         if self.n < 2:
             raise OrigamiError("plates must be >= 4: a single plate has no drive")
         self.pattern = check_pattern(self.n, pattern)
         self.drive = check_drive(drive)
-        self._setup_options(
-            frame_skip, max_rate, reset_noise_scale, render_mode, width, height, camera,
-            analytic_info,
-        )  # fmt: skip
-        phys = self._physical(physical, self.n * self.n)
+        self._setup_options(opt)
+        phys = self._physical(opt["physical"], self.n * self.n)
         self.desc: ModelDescription = from_lattice(
             self.n, self.pattern, self.drive, fold_limit=phys.fold_limit
         )
-        self._setup_model(self.desc, phys, randomize)
+        self._setup_model(self.desc, phys, opt["randomize"])
         self.probe = Probe(self.model, self.desc, self.layout, phys.side)
         self.range = folding_range(self.n, self.pattern, fold_limit=phys.fold_limit)
         self.obs_box: Any = None  # the task's observation Box, set by each task

@@ -13,7 +13,7 @@ import dataclasses
 import math
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar, Unpack
 
 import gymnasium as gym
 import mujoco
@@ -26,6 +26,7 @@ from origami_sim.envs.base import (
     RENDER_MODES,
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiEnv,
     checked_time_limit,
     object_column,
@@ -37,7 +38,6 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.model import health
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.sim import compliant as cs
@@ -115,6 +115,14 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
     """
 
     metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 100}  # noqa: RUF012
+    #: The step follows the model's stiffest hinge (frame_skip None: the control period
+    #: nearest CONTROL_DT), the rate is the fold percent's [1/s], the reference costs a solve.
+    default_options: ClassVar[EnvOptions] = {
+        **OrigamiEnv.default_options,
+        "frame_skip": None,  # type: ignore[typeddict-item]
+        "max_rate": 0.5,
+        "analytic_info": False,
+    }
 
     def __init__(
         self,
@@ -124,36 +132,25 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         pattern: int = 0,
         panels: str = "compliant",
         target: float | None = None,
-        frame_skip: int | None = None,
-        max_rate: float = 0.5,
-        reset_noise_scale: float = 1e-3,
         ctrl_cost_weight: float = 0.01,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = False,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
-        randomize: Any = None,
+        **options: Unpack[EnvOptions],
     ) -> None:
+        opt = self._options(dict(options))
         if panels != "compliant":
             raise OrigamiError(
                 f"this env is the compliant panels' (panels='compliant'), got {panels!r}"
             )
         self.sheet = _the_sheet(fold, sheet, plates, pattern)
-        phys = self._physical(physical, len(self.sheet.plates()))
+        phys = self._physical(opt["physical"], len(self.sheet.plates()))
         model = bh.bar_and_hinge(
             self.sheet, bh.Compliance(thickness=phys.thickness, side=phys.side)
         )
         cm = cs.build_compliant(model, cs.CompliantPhysics(density=phys.density))
         step = float(cm.model.opt.timestep)
-        if frame_skip is None:
-            frame_skip = max(1, round(CONTROL_DT / step))
-        self._setup_options(
-            frame_skip, max_rate, reset_noise_scale, render_mode, width, height, camera,
-            analytic_info,
-        )  # fmt: skip
+        if opt["frame_skip"] is None:
+            opt["frame_skip"] = max(1, round(CONTROL_DT / step))
+        self._setup_options(opt)
         self.phys, self.cm, self.spec = phys, cm, None
         self.model, self.data = cm.model, mujoco.MjData(cm.model)
         self._diverged: str | None = None
@@ -161,7 +158,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         self.crease_names = tuple(self.sheet.edge_names[int(e)] for e in self.sheet.creases)
         C = len(cm.bh.creases)
         self.home_qpos = cs.fold_compliant(cm, [HOME_PERCENT]).qpos[-1].copy()
-        self._setup_randomization(randomize)
+        self._setup_randomization(opt["randomize"])
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.fixed_target = None if target is None else _checked_percent(target, "target")
         self.time_limit = checked_time_limit(time_limit)

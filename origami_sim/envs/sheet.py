@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
 import os
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import Any, Unpack
 
 import gymnasium as gym
 import numpy as np
@@ -19,6 +18,7 @@ from origami_sim.envs.base import (
     SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
+    EnvOptions,
     OrigamiEnv,
     checked_time_limit,
     info_row,
@@ -32,7 +32,6 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model.description import from_sheet
-from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.sim.sheet import SheetProbe
@@ -115,37 +114,26 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         fold: str | os.PathLike[str] | None = None,
         sheet: Sheet | None = None,
         drive_creases: dict[str, float] | None = None,
-        frame_skip: int = 40,
         target: float | None = None,
-        reset_noise_scale: float = 1e-3,
-        max_rate: float = math.radians(30.0),
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        render_mode: str | None = None,
-        width: int = 480,
-        height: int = 480,
-        camera: str = "overview",
-        physical: Physical | None = None,
-        analytic_info: bool = True,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
-        randomize: Any = None,
+        **options: Unpack[EnvOptions],
     ) -> None:
+        opt = self._options(dict(options))
         if (fold is None) == (sheet is None):
             raise OrigamiError("give a crease pattern as fold=PATH or sheet=Sheet (one of them)")
         if sheet is not None and not isinstance(sheet, Sheet):
             raise OrigamiError(
                 f"sheet must be an origami_sim.patterns.sheet.Sheet, got {type(sheet).__name__}"
             )
-        self._setup_options(
-            frame_skip, max_rate, reset_noise_scale, render_mode, width, height, camera,
-            analytic_info,
-        )  # fmt: skip
+        self._setup_options(opt)
         self.sheet = read_pattern(Path(fold)) if fold is not None else sheet
         assert self.sheet is not None
-        phys = self._physical(physical, len(self.sheet.plates()))
+        phys = self._physical(opt["physical"], len(self.sheet.plates()))
         self.mech = mechanism_of(self.sheet, phys.fold_limit, drive_creases)
         self.desc = from_sheet(self.mech)
-        self._setup_model(self.desc, phys, randomize)
+        self._setup_model(self.desc, phys, opt["randomize"])
         self.probe = SheetProbe(self.model, self.desc, self.layout, phys.side)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
