@@ -147,12 +147,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             raise OrigamiError(
                 f"OrigamiBranch-v0 takes plates = n² with n in 2..5 (4, 9, 16, 25), got {plates!r}"
             )
-        super().__init__(
-            plates=plates,
-            pattern=0,
-            drive=drive,
-            **options,
-        )
+        super().__init__(plates=plates, pattern=0, drive=drive, **options)
         self.depth_target = self._checked_depth(depth)
         self.n_branches = pattern_count(self.n)
         self.fixed_target = None if target is None else self._checked_branch(target, "target")

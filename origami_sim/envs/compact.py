@@ -96,12 +96,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         contact_penalty: float = 1.0,
         **options: Unpack[EnvOptions],
     ) -> None:
-        super().__init__(
-            plates=plates,
-            pattern=pattern,
-            drive=drive,
-            **options,
-        )
+        super().__init__(plates=plates, pattern=pattern, drive=drive, **options)
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)

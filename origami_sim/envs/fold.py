@@ -123,12 +123,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         target_motion: float = 0.0,
         **options: Unpack[EnvOptions],
     ) -> None:
-        super().__init__(
-            plates=plates,
-            pattern=pattern,
-            drive=drive,
-            **options,
-        )
+        super().__init__(plates=plates, pattern=pattern, drive=drive, **options)
         self.fixed_target = None if target is None else self._checked_target(target, "target")
         self.time_limit = checked_time_limit(time_limit)
         self.target_motion = _checked_motion(target_motion)

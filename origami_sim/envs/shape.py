@@ -123,12 +123,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         time_limit: int | None = DEFAULT_TIME_LIMIT,
         **options: Unpack[EnvOptions],
     ) -> None:
-        super().__init__(
-            plates=plates,
-            pattern=pattern,
-            drive="free",
-            **options,
-        )
+        super().__init__(plates=plates, pattern=pattern, drive="free", **options)
         if self.n < 3:
             raise OrigamiError(
                 "OrigamiShape-v0 needs plates >= 9 (n - 1 >= 2 pivots to coordinate); "
