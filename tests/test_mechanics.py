@@ -47,3 +47,46 @@ def test_miura_cell_and_in_plane_poisson_ratio(angle: float, a: float, b: float)
     nu_sg = -tan2 * np.cos(theta[k]) ** 2
     assert len(k) > 10 and np.all(nu < 0)
     assert np.abs(nu / nu_sg - 1).max() < 0.01
+
+
+def _stable(model: object, X: np.ndarray, rest: np.ndarray) -> float:
+    """The smallest eigenvalue of the energy's Hessian over the free coordinates [N/m]."""
+    from origami_sim.kinematics import compliant as bh
+
+    m = model
+    free = np.ones(m.n_dof, dtype=bool)  # type: ignore[attr-defined]
+    free[(3 * m.held[:, None] + np.arange(3)).ravel()] = False  # type: ignore[attr-defined]
+    H = bh.hessian(m, X, rest)[free][:, free].toarray()  # type: ignore[arg-type]
+    return float(np.linalg.eigvalsh(0.5 * (H + H.T))[0])
+
+
+def test_the_square_twist_is_bistable() -> None:
+    """The square twist is not rigidly foldable: its panels must bend to twist it flat, so
+    with every crease's rest angle at the same fold percent it has two stable states (Silverberg
+    et al., Nature Materials 14, 389 (2015)). The quasi-static solver finds both: folded from
+    flat it stays near flat (panels stiff, creases soft: the default compliance); from the
+    state a sheet of stiffer creases folds to (it snaps through, panels bending up to ~100°,
+    then flat-folds with no strain) it stays folded. Both are minima (positive-definite
+    Hessian), at 40 %, 70 % and 100 %; with the rest angles flat only the flat one is left."""
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.kinematics.compliant_analysis import reached
+    from origami_sim.patterns.generators import square_twist
+
+    sheet = square_twist(30.0, 3.0)
+    stiff_creases = bh.bar_and_hinge(sheet, bh.Compliance(crease_factor=0.1))
+    snap = bh.fold_static(stiff_creases, np.linspace(0.05, 1.0, 20))
+    assert np.degrees(snap.facet_fold.max()) > 60 and np.degrees(snap.facet_fold[-1]) < 1e-3
+    folded = snap.X[-1]
+    model = bh.bar_and_hinge(sheet)
+    path = bh.fold_static(model, np.linspace(0.05, 1.0, 20))
+    for p in (0.4, 0.7, 1.0):
+        rest = model.rest(p)
+        k = int(np.argmin(np.abs(path.percent - p)))
+        near, _, _ = bh.solve(model, rest, path.X[k])
+        far, _, _ = bh.solve(model, rest, folded)
+        r_near = float(reached(model, bh.hinge_angles(near, model.hinges)[model.creases]))
+        r_far = float(reached(model, bh.hinge_angles(far, model.hinges)[model.creases]))
+        assert r_near < 0.3 and r_far > 0.9, (p, r_near, r_far)
+        assert _stable(model, near, rest) > 0 and _stable(model, far, rest) > 0, p
+    flat, _, _ = bh.solve(model, model.rest(0.0), folded)
+    assert abs(float(reached(model, bh.hinge_angles(flat, model.hinges)[model.creases]))) < 1e-6

@@ -2,6 +2,7 @@
 pattern with one line, and the generators' round trip (read back by npm fold too)."""
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +12,7 @@ from conftest import fold_library_counts
 
 from origami_sim import OrigamiError
 from origami_sim.app.cli import main
-from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.patterns.generators import miura, single_vertex, square_twist
 from origami_sim.patterns.sheet import Sheet, read_fold
 
 
@@ -47,8 +48,13 @@ def _same(a: Sheet, b: Sheet) -> None:
 
 @pytest.mark.parametrize(
     "sheet",
-    [miura(4, 3, 70.0), miura(2, 5, 45.0, 1.5, 0.7), single_vertex([100, 80, 100, 80], "MMMV")],
-    ids=["miura4x3", "miura2x5", "vertex4"],
+    [
+        miura(4, 3, 70.0),
+        miura(2, 5, 45.0, 1.5, 0.7),
+        single_vertex([100, 80, 100, 80], "MMMV"),
+        square_twist(20.0, 2.5),
+    ],
+    ids=["miura4x3", "miura2x5", "vertex4", "square_twist"],
 )
 def test_generators_round_trip(sheet: Sheet, tmp_path: Path) -> None:
     path = tmp_path / "p.fold"
@@ -209,7 +215,12 @@ def test_pattern_cli_writes_and_checks(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["pattern", "miura", "--cols", "3", "--rows", "2", "-o", str(out), "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["faces"] == 6 and s["plates"] == 6 and s["face_sides"] == [4] and out.is_file()
+    for kind, faces in (("square-twist", 9), ("hypar", 16), ("map", 16)):
+        assert main(["pattern", kind, "--json"]) == 0
+        got = json.loads(capsys.readouterr().out)
+        assert got["faces"] == faces and got["title"], (kind, got)
     for args, needle in (
+        (["pattern", "square-twist", "--twist", "50"], "(0, 45)"),
         (["pattern", "miura", "--angle", "95"], "(0, 90)"),
         (["pattern", "vertex", "--sectors", "90,90,90"], "add up to 360"),
         (["pattern", "vertex", "--sectors", "90,90,90,90", "--assign", "MMQ"], "--assign"),
@@ -238,3 +249,40 @@ def test_pattern_lattice_writes_the_lattice_as_a_crease_pattern(
     assert "perfect square" in capsys.readouterr().err
     faces, m, v = fold_library_counts(out)
     assert faces == 16 and (m, v) == (int((mv < 0).sum()), int((mv > 0).sum()))
+
+
+@pytest.mark.parametrize("twist", [10.0, 30.0, 44.0])
+def test_the_square_twist_is_flat_foldable_at_every_vertex(twist: float) -> None:
+    """Every interior vertex has degree 4, sectors 90 - twist, 90, 90 + twist, 90 (Kawasaki:
+    the alternate sums are 180°), three mountains and a valley (Maekawa), and its smallest
+    sector lies between a mountain and a valley (big-little-big): flat-foldable vertex by
+    vertex, with the pleats leaving through the sheet's sides."""
+    s = square_twist(twist, 3.0)
+    P = s.vertices
+    star: dict[int, list[tuple[float, str]]] = {}
+    for (a, b), asg in zip(s.edges.tolist(), s.assignment, strict=True):
+        for u, w in ((a, b), (b, a)):
+            d = P[w] - P[u]
+            star.setdefault(u, []).append((math.atan2(d[1], d[0]), asg))
+    interior = {v: sorted(e) for v, e in star.items() if all(g != "B" for _, g in e)}
+    assert len(interior) == 4 and np.abs(P[list(interior)]).max() == pytest.approx(1.0)
+    for rays in interior.values():
+        ang = [r[0] for r in rays]
+        sectors = np.degrees(np.diff([*ang, ang[0] + 2 * math.pi]))
+        assert sorted(sectors) == pytest.approx(sorted([90 - twist, 90, 90 + twist, 90]))
+        assert sectors[0] + sectors[2] == pytest.approx(180.0)
+        kinds = [r[1] for r in rays]
+        assert sorted(kinds) == ["M", "M", "M", "V"]
+        k = int(np.argmin(sectors))
+        assert {kinds[k], kinds[(k + 1) % 4]} == {"M", "V"}
+    assert len(s.faces) == 9 and np.abs(P).max() == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize(
+    ("kw", "needle"),
+    [({"twist": 0.0}, "twist"), ({"twist": 45.0}, r"twist must be in \(0, 45\)"),
+     ({"size": 1.0}, "size must exceed")],
+)  # fmt: skip
+def test_bad_square_twists_are_refused(kw: dict[str, float], needle: str) -> None:
+    with pytest.raises(OrigamiError, match=needle):
+        square_twist(**kw)

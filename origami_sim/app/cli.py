@@ -885,7 +885,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_pattern(args: argparse.Namespace) -> int:
-    from origami_sim.patterns.generators import miura, single_vertex, waterbomb
+    from origami_sim.patterns.generators import (
+        hypar,
+        map_fold,
+        miura,
+        single_vertex,
+        square_twist,
+        waterbomb,
+    )
     from origami_sim.patterns.read import read_pattern
 
     if args.kind in ("check", "convert"):
@@ -902,6 +909,12 @@ def cmd_pattern(args: argparse.Namespace) -> int:
         sheet = miura(args.cols, args.rows, args.angle, args.a, args.b)
     elif args.kind == "waterbomb":
         sheet = waterbomb(args.cols, args.rows, args.angle)
+    elif args.kind == "square-twist":
+        sheet = square_twist(args.twist, args.size)
+    elif args.kind == "hypar":
+        sheet = hypar(args.rings)
+    elif args.kind == "map":
+        sheet = map_fold(args.cols, args.rows)
     elif args.kind == "lattice":
         from origami_sim.patterns.trilattice import lattice_sheet
 
@@ -1040,7 +1053,8 @@ def _add_pattern_parser(sub: Any) -> None:
     """``origami-sim pattern KIND``: one subcommand per generator, each with its own help."""
     t = sub.add_parser(
         "pattern",
-        help="crease patterns: generate one (miura, waterbomb, vertex, lattice), check or "
+        help="crease patterns: generate one (miura, waterbomb, square-twist, hypar, map, vertex, "
+        "lattice), check or "
         "convert a file",
         description="Generate a crease pattern, check a FOLD or SVG file, or convert one to "
         "FOLD. 'origami-sim pattern KIND --help' lists each kind's options.",
@@ -1063,6 +1077,14 @@ def _add_pattern_parser(sub: Any) -> None:
     w.add_argument("--cols", type=int, default=4, help="cells across")
     w.add_argument("--rows", type=int, default=4, help="cells up")
     w.add_argument("--angle", type=float, default=45.0, help="the diagonals' angle [deg]")
+    st = kind("square-twist", "a square twist: not rigidly foldable, bistable")
+    st.add_argument("--twist", type=float, default=30.0, help="the pleats' twist [deg], (0, 45)")
+    st.add_argument("--size", type=float, default=3.0, help="sheet half-side (central square 1)")
+    hy = kind("hypar", "the pleated hyperbolic paraboloid: concentric squares and diagonals")
+    hy.add_argument("--rings", type=int, default=4, help="concentric squares, the boundary's too")
+    mp = kind("map", "a map fold: a grid of square panels, not rigidly foldable")
+    mp.add_argument("--cols", type=int, default=4, help="panels across")
+    mp.add_argument("--rows", type=int, default=4, help="panels up")
     v = kind("vertex", "one vertex with the given sector angles")
     v.add_argument("--sectors", default=None, help="sector angles DEG,... (sum 360)")
     v.add_argument("--assign", default=None, help="one of M/V/U per crease, e.g. MMMV")
@@ -1075,7 +1097,7 @@ def _add_pattern_parser(sub: Any) -> None:
         k.add_argument("file", nargs="?", default=None, help="the FOLD or SVG file to read")
         k.add_argument("--frame", type=int, default=0, help="FOLD: the file frame to read")
         k.add_argument("--component", type=int, default=None, help="which piece of a sheet")
-    for k in (m, w, v, lat, c, cv):
+    for k in (m, w, st, hy, mp, v, lat, c, cv):
         k.add_argument("-o", "--output", default=None, help="write the pattern to this .fold file")
         k.add_argument("--json", action="store_true", help="one JSON object on stdout")
 

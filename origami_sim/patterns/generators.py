@@ -12,6 +12,8 @@ FOLD).
   each a triangular plate out to a rim at distance 1.
 * :func:`hypar` — the pleated hyperbolic paraboloid: concentric squares and their diagonals;
   not rigidly foldable (it folds by bending its panels), the classic test of compliant models.
+* :func:`square_twist` — the square twist: a central square and four pleats leaving it at a
+  twist angle; flat-foldable at every vertex, not rigidly foldable, bistable.
 * :func:`map_fold` — a map's fold: a ``cols`` x ``rows`` grid of square panels, straight
   creases one way alternating valley / mountain, the crossing lines alternating at every
   crease they cross (each vertex three of one kind, one of the other: flat-foldable). Folded
@@ -229,7 +231,55 @@ def hypar(rings: int = 4) -> Sheet:
     for (x, y), i in pts.items():
         P[i] = (x, y)
     fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
-    return sheet_from_graph(f"hypar {rings}", P, np.array(edges), asg, fold)
+    title = f"hypar, {rings} rings"
+    return sheet_from_graph(title, P, np.array(edges), asg, fold, title=title)
+
+
+def square_twist(twist: float = 30.0, size: float = 3.0) -> Sheet:
+    """The square twist: a central square (half-side 1) whose sides are mountains, and four
+    pleats, one leaving each side at ``twist`` degrees from its outward normal (counter-
+    clockwise): a valley line from the side's first corner and a mountain line from its
+    second, out to a square sheet of half-side ``size``. Every vertex is flat-foldable
+    (Kawasaki: its sectors are 90 - twist, 90, 90 + twist, 90; Maekawa; the smallest sector
+    between a valley and a mountain), and the whole is not rigidly foldable: it twists flat by
+    bending its panels, which makes it bistable (Silverberg et al., Nature Materials 14, 389
+    (2015)). Targets ±180°."""
+    tw = _positive("twist", twist)
+    size = _positive("size", size)
+    if not tw < 45.0:
+        raise OrigamiError(f"twist must be in (0, 45) degrees, got {twist!r}")
+    if not size > 1.0:  # (below 45° the pleats then leave through the sheet's sides)
+        raise OrigamiError(f"size must exceed the central square's half-side 1, got {size!r}")
+    a = math.radians(tw)
+
+    def turn(k: int, x: float, y: float) -> tuple[float, float]:
+        c, s = round(math.cos(k * math.pi / 2)), round(math.sin(k * math.pi / 2))
+        return c * x - s * y, s * x + c * y
+
+    corners = [turn(k, -1.0, -1.0) for k in range(4)]  # c_k: side k runs c_k -> c_(k+1)
+    P = [list(c) for c in corners]
+    edges: list[tuple[int, int]] = [(k, (k + 1) % 4) for k in range(4)]
+    asg = ["M"] * 4
+    for k in range(4):
+        dx, dy = turn(k, math.sin(a), -math.cos(a))
+        for end, kind in ((k, "V"), ((k + 1) % 4, "M")):
+            x, y = P[end]
+            tx = (math.copysign(size, dx) - x) / dx if dx else math.inf
+            ty = (math.copysign(size, dy) - y) / dy if dy else math.inf
+            reach = min(tx, ty)
+            P.append([x + reach * dx, y + reach * dy])
+            edges.append((end, len(P) - 1))
+            asg.append(kind)
+    rim = list(range(4, len(P)))
+    P += [[size, size], [-size, size], [-size, -size], [size, -size]]
+    rim += list(range(len(P) - 4, len(P)))
+    rim.sort(key=lambda i: math.atan2(P[i][1], P[i][0]))
+    for i, j in zip(rim, rim[1:] + rim[:1], strict=True):
+        edges.append((i, j))
+        asg.append("B")
+    fold = np.array([math.nan if g == "B" else (-180.0 if g == "M" else 180.0) for g in asg])
+    title = f"square twist, {tw:g}°"
+    return sheet_from_graph(title, np.array(P), np.array(edges), asg, fold, title=title)
 
 
 def map_fold(cols: int, rows: int, side: float = 1.0) -> Sheet:
@@ -258,4 +308,5 @@ def map_fold(cols: int, rows: int, side: float = 1.0) -> Sheet:
             edges.append((vid(i, j), vid(i, j + 1)))
             asg.append("B" if i in (0, cols) else "V" if i % 2 else "M")
     fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
-    return sheet_from_graph(f"map fold {cols}x{rows}", P, np.array(edges), asg, fold)
+    title = f"map fold {cols}x{rows}"
+    return sheet_from_graph(title, P, np.array(edges), asg, fold, title=title)
