@@ -219,9 +219,9 @@ def test_the_square_twist_folds_in_mujoco_as_the_reference_does(
 ) -> None:
     """The square twist (not rigidly foldable, bistable: `--panels auto` says so and picks
     compliant panels) folds to 90 % on its near-flat branch, its panels bending, and MuJoCo's
-    settled sheet matches the quasi-static reference at every step (measured 0.15°; the branch turns unstable in the
-    reference at 98.5 %, where it snaps to an asymmetric state that MuJoCo's sheet does not
-    take: see docs/library.md)."""
+    settled sheet matches the quasi-static reference at every step (measured 0.15°; the
+    branch turns unstable in the reference at 98.5 %, where it snaps to an asymmetric state
+    that MuJoCo's sheet does not take: see docs/library.md)."""
     from origami_sim.patterns.generators import square_twist
 
     f = tmp_path / "twist.fold"
