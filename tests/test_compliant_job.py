@@ -71,8 +71,20 @@ def test_compliant_run_has_the_rigid_keys_and_its_own(
 
 
 def test_auto_chooses_by_rigid_foldability(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """Rigid where the pattern is rigidly foldable (its mechanism, built to decide, is the
+    job's: built once), else compliant, saying why."""
+    import origami_sim.kinematics.mechanism as mechanism
+
+    built = []
+    real = mechanism.mechanism_of
+
+    def counted(*a: object, **k: object) -> object:
+        built.append(1)
+        return real(*a, **k)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(mechanism, "mechanism_of", counted)
     assert (
         main(
             [
@@ -89,6 +101,7 @@ def test_auto_chooses_by_rigid_foldability(
         == 0
     )
     assert "panels auto -> rigid" in capsys.readouterr().err
+    assert len(built) == 1
     vertex = ["--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "auto"]
     code = main(
         [

@@ -677,8 +677,7 @@ def _run_options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
-    from origami_sim.app.sheet_job import SheetJobOptions, run_sheet_job
-    from origami_sim.kinematics.folding import parse_drive_creases
+    from origami_sim.app.sheet_job import run_sheet_job
 
     if args.pattern != 0 or args.drive != "symmetric" or args.theta_end is not None:
         raise OrigamiError(
@@ -688,18 +687,29 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     panels = getattr(args, "panels", "rigid")
     if panels == "compliant":
         return _simulate_compliant(args, sheet, None)
+    opt = _sheet_job_options(args, sheet)
+    mech = None
     if panels == "auto":
         from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
-        try:
-            mechanism_of(sheet)
+        try:  # the job's own mechanism (fold limit, drive), so the job builds it once
+            mech = mechanism_of(sheet, opt.physical().fold_limit, opt.drive_creases)
         except NotRigidlyFoldable as e:
             if not (args.quiet or args.json):
                 print(f"origami-sim: panels auto -> compliant ({e})", file=sys.stderr)
             return _simulate_compliant(args, sheet, False)
         if not (args.quiet or args.json):
             print("origami-sim: panels auto -> rigid (rigidly foldable)", file=sys.stderr)
+    code, _ = run_sheet_job(opt, mech)
+    return code
+
+
+def _sheet_job_options(args: argparse.Namespace, sheet: Any) -> Any:
+    """The crease-pattern job's options from the simulate arguments."""
+    from origami_sim.app.sheet_job import SheetJobOptions
+    from origami_sim.kinematics.folding import parse_drive_creases
+
     fold_end = None
     if args.fold_end is not None:
         try:
@@ -711,7 +721,7 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     name = (
         Path(args.fold).stem if args.fold else (f"miura-{args.miura}" if args.miura else "vertex")
     )
-    opt = SheetJobOptions(
+    return SheetJobOptions(
         sheet=sheet,
         drive_creases=parse_drive_creases(args.drive_crease) if args.drive_crease else None,
         fold_end=fold_end,
@@ -719,8 +729,6 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
         **_run_options(args),
         name="".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name),
     )
-    code, _ = run_sheet_job(opt)
-    return code
 
 
 def _simulate_compliant(

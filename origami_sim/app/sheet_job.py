@@ -48,15 +48,18 @@ class SheetJobOptions(PhysicalOptions, OutputOptions):
     duration: float | None = None  # ramp [s]; None: quasi-static rate
 
 
-def run_sheet_job(opt: SheetJobOptions) -> tuple[int, dict[str, Any]]:
+def run_sheet_job(opt: SheetJobOptions, mech: Any = None) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input (including
-    a pattern that is not rigidly foldable with its assignment) before writing anything."""
+    a pattern that is not rigidly foldable with its assignment) before writing anything.
+    ``mech``: the pattern's mechanism where the caller has it already (built with the
+    options' fold limit and drive: ``--panels auto`` decides with it)."""
     from origami_sim.kinematics.mechanism import mechanism_of
 
     phys = opt.physical()
     if opt.duration is not None and not (math.isfinite(opt.duration) and opt.duration > 0):
         raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
-    mech = mechanism_of(opt.sheet, phys.fold_limit, opt.drive_creases)
+    if mech is None:
+        mech = mechanism_of(opt.sheet, phys.fold_limit, opt.drive_creases)
     out: list[Any] = []
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:

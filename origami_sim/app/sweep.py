@@ -270,12 +270,14 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     steps = p.pop("fold_steps", None)
     if panels not in ("rigid", "compliant", "auto"):
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
+    mech = None
     if panels == "auto":
         from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
-        try:
-            mechanism_of(sheet)
+        try:  # with the rigid job's fold limit, so that the job reuses it
+            limit = SheetJobOptions(sheet=sheet, **p).physical().fold_limit
+            mech = mechanism_of(sheet, limit)
             # Rigid: the compliant model's fold percent and steps do not apply, as simulate
             # --panels auto ignores them (a sweep over a library of patterns gives them all).
             panels, percent, steps = "rigid", None, None
@@ -290,7 +292,8 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     code, s = run_sheet_job(
         SheetJobOptions(
             sheet=sheet, out=Path(folder), quiet=True, video=bool(p.pop("video", False)), **p
-        )
+        ),
+        mech,
     )
     return {
         "status": "passed" if code == 0 else "failed",
