@@ -29,9 +29,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import mujoco
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_diff
@@ -82,6 +84,19 @@ class CompliantPhysics:
     contact: bool = True
     eq_solref_steps: float = 2.0
     facet_armature: bool = True
+
+
+@dataclass(frozen=True, eq=False)
+class _LoopSprings:
+    """The loop hinges' springs, gathered once: their triangles' bodies (K,), axes in the
+    left triangle's frame (K, 3), stiffness (K,) [N·m/rad], and the (bodies, K) map of each
+    hinge's torque onto its right (+1) and left (−1) triangle."""
+
+    left: IntArray
+    right: IntArray
+    axis: Array
+    k: Array
+    scatter: sp.csr_matrix
 
 
 @dataclass(eq=False)
@@ -165,16 +180,32 @@ class CompliantModel:
     def apply_loop_springs(self, data: mujoco.MjData) -> None:
         """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
         (a right triangle turns about −ê as θ grows), into ``data.xfrc_applied`` (pure
-        torques: MuJoCo maps them to joint forces in its own step)."""
+        torques: MuJoCo maps them to joint forces in its own step). It runs before every
+        step, so each quantity is computed once, from arrays gathered once (_LoopSprings)."""
         data.xfrc_applied[:] = 0.0
-        h = self.loop_hinge
-        if not len(h):
+        if not len(self.loop_hinge):
             return
-        tau = self.bh.k_hinge[h] * angle_diff(self.fold_angles(data, h), self.loop_rest)
+        ls = self._loop_springs
         R = data.xmat.reshape(-1, 3, 3)
-        t = tau[:, None] * np.einsum("kij,kj->ki", R[self.left_body[h]], self.axis_local[h])
-        np.add.at(data.xfrc_applied[:, 3:], self.right_body[h], t)
-        np.add.at(data.xfrc_applied[:, 3:], self.left_body[h], -t)
+        Rl, Rr = R[ls.left], R[ls.right]
+        e = np.einsum("kij,kj->ki", Rl, ls.axis)  # the axes in the world
+        n1, n2 = Rl[:, :, 2], Rr[:, :, 2]
+        theta = np.arctan2(
+            np.einsum("ki,ki->k", np.cross(n2, n1), e), np.einsum("ki,ki->k", n1, n2)
+        )
+        t = (ls.k * angle_diff(theta, self.loop_rest))[:, None] * e
+        data.xfrc_applied[:, 3:] = ls.scatter @ t
+
+    @cached_property
+    def _loop_springs(self) -> _LoopSprings:
+        h = self.loop_hinge
+        left, right = self.left_body[h], self.right_body[h]
+        scatter = np.zeros((self.model.nbody, len(h)))
+        np.add.at(scatter, (right, np.arange(len(h))), 1.0)
+        np.add.at(scatter, (left, np.arange(len(h))), -1.0)
+        return _LoopSprings(
+            left, right, self.axis_local[h], self.bh.k_hinge[h], sp.csr_matrix(scatter)
+        )
 
 
 def _tree(model: bh.BarHinge) -> tuple[IntArray, IntArray, IntArray]:
