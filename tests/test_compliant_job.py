@@ -6,12 +6,14 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 from conftest import fold_library_frames
 
+from origami_sim.angles import max_angle_dist
 from origami_sim.app.cli import main
 
 FAST = ["--fold-percent", "0.5", "--fold-steps", "5", "--no-video", "--json"]
@@ -227,22 +229,37 @@ def test_compliant_runs_write_meshes_coloured_by_strain(
     assert d.max() < 0.002
 
 
-def test_the_square_twist_folds_in_mujoco_as_the_reference_does(
+def test_the_square_twist_folds_in_mujoco_as_the_reference_does_until_it_snaps(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The square twist (not rigidly foldable, bistable: `--panels auto` says so and picks
-    compliant panels) folds to 90 % on its near-flat branch, its panels bending, and MuJoCo's
-    settled sheet matches the quasi-static reference at every step (measured 0.15°; the
-    branch turns unstable in the reference at 98.5 %, where it snaps to an asymmetric state
-    that MuJoCo's sheet does not take: see docs/library.md)."""
+    compliant panels) folds on its near-flat branch, its panels bending, and MuJoCo's settled
+    sheet matches the quasi-static reference at every step to 95 % (measured 0.30°). Between
+    95 % and 100 % the reference's symmetric state turns unstable and it snaps to an
+    asymmetric one, which MuJoCo's sheet does not take (docs/library.md): the run fails, and
+    its failure says where the snap is and what the error was before it."""
     from origami_sim.patterns.generators import square_twist
 
     f = tmp_path / "twist.fold"
     square_twist(30.0, 3.0).write(f)
-    args = ["simulate", "--fold", str(f), "--panels", "auto", "--fold-percent", "0.9",
-            "--fold-steps", "9", "--no-video", "--json", "--out", str(tmp_path / "r")]  # fmt: skip
-    assert main(args) == 0
+    out = tmp_path / "r"
+    args = ["simulate", "--fold", str(f), "--panels", "auto", "--fold-percent", "1",
+            "--fold-steps", "20", "--no-video", "--json", "--out", str(out)]  # fmt: skip
+    assert main(args) == 1
     s = _summary(capsys)
-    assert s["status"] == "passed" and s["rigidly_foldable"] is False
-    assert s["max_fold_angle_error_deg"] < 0.5
+    assert s["rigidly_foldable"] is False and s["stop_reason"] == "target"
+    (fail,) = s["failures"]
+    assert "the reference snaps" in fail and "from fold percent 0.950 to 1.000" in fail, fail
+    with (out / "angles.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    names = [c[: -len("_fold_measured_deg")] for c in rows[0] if c.endswith("_fold_measured_deg")]
+    for r in rows[:-1]:  # up to 95 %
+        err = max(
+            max_angle_dist(
+                math.radians(float(r[f"{n}_fold_measured_deg"])),
+                math.radians(float(r[f"{n}_fold_reference_deg"])),
+            )
+            for n in names
+        )
+        assert math.degrees(err) < 0.5, (r["fold_percent"], err)
     assert 0.1 < s["fold_reached"] < 0.2  # stiff panels: it twists only as far as they bend

@@ -224,8 +224,37 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
         failures.append(
             f"cross-check failed: {_num(math.degrees(worst))}° > "
             f"{math.degrees(COMPLIANT_CHECK_TOL):g}° from the quasi-static reference"
+            + _snap_note(run.percent, run.fold, ref_fold, err)
         )
     return ref_fold, err, worst, failures
+
+
+#: A crease turning more than this in one fold-percent step, where the other route's turns
+#: less than half as much, marks a snap one route takes and the other does not [rad].
+SNAP_TURN = math.radians(20.0)
+
+
+def _snap_note(percent: Array, fold: Array, ref: Array, err: Array) -> str:
+    """Where the disagreement starts with a snap (a limit point or a loss of stability) that
+    one route takes and the other does not, say so, and the error before it; else ''.
+    ``percent`` (k,); ``fold``, ``ref``, ``err`` (k, C) [rad]."""
+    from origami_sim.angles import angle_dist
+
+    run_turn = np.nanmax(angle_dist(fold[1:], fold[:-1]), axis=1, initial=0.0)
+    ref_turn = np.nanmax(np.nan_to_num(angle_dist(ref[1:], ref[:-1]), nan=0.0), axis=1)
+    for i in range(len(run_turn)):
+        for who, turn, other in (("reference", ref_turn, run_turn), ("MuJoCo", run_turn, ref_turn)):
+            if turn[i] > SNAP_TURN and other[i] < 0.5 * turn[i]:
+                before = err[: i + 1]
+                best = float(np.nanmax(before)) if np.isfinite(before).any() else math.nan
+                return (
+                    f" (it starts where the {who} snaps: a crease turns "
+                    f"{math.degrees(turn[i]):.0f}° from fold percent {percent[i]:.3f} to "
+                    f"{percent[i + 1]:.3f}, the other route's {math.degrees(other[i]):.1f}°: a "
+                    "limit point or a loss of stability that one model passes and the other "
+                    f"does not; up to {percent[i]:.3f} the error is {_num(math.degrees(best))}°)"
+                )
+    return ""
 
 
 def _write_files(
