@@ -733,25 +733,19 @@ def _triangulated_miura(cols: int, rows: int) -> Any:
     """A Miura-ori whose quads are split along a diagonal into two triangular plates, the
     diagonal an unassigned crease (2·cols·rows plates)."""
     from origami_sim.patterns.generators import miura
-    from origami_sim.patterns.sheet import Sheet
+    from origami_sim.patterns.sheet import sheet_from_graph
 
     m = miura(cols, rows)
     edges = [tuple(e) for e in m.edges.tolist()]
     asg = list(m.assignment)
-    faces = []
+    faces: list[tuple[int, ...]] = []
     for a, b, c, d in m.faces:
         faces += [(a, b, c), (a, c, d)]
         edges.append((a, c))
         asg.append("U")
-    return Sheet(
-        m.vertices,
-        np.array(edges, dtype=np.intp),
-        tuple(asg),
-        np.full(len(edges), np.nan),
-        tuple(faces),
-        tuple(f"e{k}" for k in range(len(edges))),
-        f"triangulated Miura-ori {cols}x{rows}",
-    )
+    title = f"triangulated Miura-ori {cols}x{rows}"
+    fold = np.full(len(edges), np.nan)  # the reader's checks too: the same faces, checked
+    return sheet_from_graph(title, m.vertices, np.array(edges), asg, fold, faces=faces, title=title)
 
 
 def bench_patterns(big: int = 75, mid: int = 20) -> dict[str, Any]:
