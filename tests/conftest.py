@@ -18,6 +18,10 @@ settings.load_profile("ci")
 
 ROOT = Path(__file__).resolve().parent.parent
 
+#: The quickest lattice run of the CLI (four plates, half a second of ramp, no video, quiet):
+#: add "--out", FOLDER.
+QUICK_LATTICE = ["simulate", "--plates", "4", "--no-video", "--quiet", "--duration", "0.5"]
+
 
 def _tree() -> set[str]:
     """What lies in the project's top folder and in runs/ (tests write only to tmp_path)."""

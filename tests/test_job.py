@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 import pytest
 import trimesh
-from conftest import fold_library_frames
+from conftest import QUICK_LATTICE, fold_library_frames
 
 from origami_sim import lattice
 from origami_sim.angles import max_angle_dist
@@ -554,19 +554,7 @@ def test_failed_cross_check_keeps_marked_evidence(
 
     monkeypatch.setattr(sim, "CROSS_CHECK_TOL", 0.0)
     out = tmp_path / "run"
-    code = main(
-        [
-            "simulate",
-            "--plates",
-            "4",
-            "--no-video",
-            "--quiet",
-            "--out",
-            str(out),
-            "--duration",
-            "0.5",
-        ]
-    )
+    code = main([*QUICK_LATTICE, "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 1 and "cross-check failed" in err and "evidence kept" in err
     s = json.loads((out / "summary.json").read_text())

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import fold_library_frames
+from conftest import QUICK_LATTICE, fold_library_frames
 
 from origami_sim.kinematics.lattice.forward import forward
 
@@ -121,22 +121,7 @@ def test_a_run_folder_plays(tmp_path: Path) -> None:
     from origami_sim.app.viewer import Viewer
 
     run = tmp_path / "run"
-    assert (
-        main(
-            [
-                "simulate",
-                "--plates",
-                "4",
-                "--no-video",
-                "--quiet",
-                "--out",
-                str(run),
-                "--duration",
-                "0.5",
-            ]
-        )
-        == 0
-    )
+    assert main([*QUICK_LATTICE, "--out", str(run)]) == 0
     n, pattern, pb = Viewer.run_playback(run)
     assert (n, pattern) == (2, 0) and len(pb.times) > 5
     v = Viewer(n, pattern, port=_free_port())
