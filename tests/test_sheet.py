@@ -286,3 +286,18 @@ def test_the_square_twist_is_flat_foldable_at_every_vertex(twist: float) -> None
 def test_bad_square_twists_are_refused(kw: dict[str, float], needle: str) -> None:
     with pytest.raises(OrigamiError, match=needle):
         square_twist(**kw)
+
+
+def test_the_square_twist_is_a_generator_flag_everywhere(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`--square-twist DEG` names the pattern wherever a crease pattern is accepted, as
+    `--miura` does, and only one pattern at a time."""
+    args = ["analyze", "--square-twist", "20", "--panels", "compliant", "--fold-percent", "0.2",
+            "--fold-steps", "2", "--json"]  # fmt: skip
+    assert main(args) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert "square twist, 20°" in json.dumps(got, ensure_ascii=False)
+    assert main(["simulate", "--square-twist", "30", "--miura", "2x2"]) == 2
+    err = capsys.readouterr().err
+    assert "give one crease pattern: --miura or --square-twist" in err

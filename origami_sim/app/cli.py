@@ -118,6 +118,13 @@ def add_sheet_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--waterbomb", default=None, help="a waterbomb tessellation of COLSxROWS bases, e.g. 3x3"
     )
+    p.add_argument(
+        "--square-twist",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help="a square twist of this twist angle, e.g. 30 (not rigidly foldable, bistable)",
+    )
     p.add_argument("--vertex", default=None, help="one vertex with sector angles DEG,... (sum 360)")
     p.add_argument("--assign", default=None, help="--vertex: one of M/V/U per crease, e.g. MMMV")
     p.add_argument(
@@ -129,21 +136,24 @@ def add_sheet_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def sheet_from_args(args: argparse.Namespace) -> Any:
-    """The Sheet the arguments name (--fold, --miura, --vertex), or None for the lattice."""
-    from origami_sim.patterns.generators import miura, single_vertex, waterbomb
+    """The Sheet the arguments name (--fold, --miura, --waterbomb, --square-twist, --vertex),
+    or None for the lattice."""
+    from origami_sim.patterns.generators import miura, single_vertex, square_twist, waterbomb
     from origami_sim.patterns.read import read_pattern
 
-    given = [
-        k for k in ("fold", "miura", "waterbomb", "vertex") if getattr(args, k, None) is not None
-    ]
+    kinds = ("fold", "miura", "waterbomb", "square_twist", "vertex")
+    given = [k for k in kinds if getattr(args, k, None) is not None]
+    flags = ["--" + k.replace("_", "-") for k in given]
     if len(given) > 1:
-        raise OrigamiError("give one crease pattern: --" + " or --".join(given) + ", not several")
+        raise OrigamiError("give one crease pattern: " + " or ".join(flags) + ", not several")
     if given and getattr(args, "plates", None) not in (None, "9"):
-        raise OrigamiError(f"--{given[0]} replaces --plates; give one of them")
+        raise OrigamiError(f"{flags[0]} replaces --plates; give one of them")
     if not given:
         return None
     if args.fold is not None:
         return read_pattern(Path(args.fold), frame=args.frame, component=args.component)
+    if getattr(args, "square_twist", None) is not None:
+        return square_twist(args.square_twist)
     for kind in ("miura", "waterbomb"):
         text = getattr(args, kind)
         if text is None:
@@ -155,6 +165,17 @@ def sheet_from_args(args: argparse.Namespace) -> Any:
             return miura(int(cols), int(rows), args.miura_angle)
         return waterbomb(int(cols), int(rows))
     return single_vertex(_degrees_list(args.vertex, "--vertex", hi=180.0), args.assign)
+
+
+def _generated_name(args: argparse.Namespace, default: str) -> str:
+    """A run folder's name for a generated pattern."""
+    if getattr(args, "miura", None):
+        return f"miura-{args.miura}"
+    if getattr(args, "waterbomb", None):
+        return f"waterbomb-{args.waterbomb}"
+    if getattr(args, "square_twist", None) is not None:
+        return f"square-twist-{args.square_twist:g}"
+    return default
 
 
 def sheet_mechanism(args: argparse.Namespace, sheet: Any, fold_limit: float) -> Any:
@@ -718,9 +739,7 @@ def _sheet_job_options(args: argparse.Namespace, sheet: Any) -> Any:
             raise OrigamiError(
                 f"--fold-end takes a fold parameter, got {args.fold_end!r}"
             ) from None
-    name = (
-        Path(args.fold).stem if args.fold else (f"miura-{args.miura}" if args.miura else "vertex")
-    )
+    name = Path(args.fold).stem if args.fold else _generated_name(args, "vertex")
     return SheetJobOptions(
         sheet=sheet,
         drive_creases=parse_drive_creases(args.drive_crease) if args.drive_crease else None,
@@ -747,11 +766,7 @@ def _simulate_compliant(
             "--fold-percent P (0..1] and --fold-steps N"
         )
     if name is None:
-        name = (
-            Path(args.fold).stem
-            if args.fold
-            else (f"miura-{args.miura}" if args.miura else "sheet")
-        )
+        name = Path(args.fold).stem if args.fold else _generated_name(args, "sheet")
     opt = CompliantJobOptions(
         sheet=sheet,
         fold_end=args.fold_percent,
