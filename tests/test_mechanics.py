@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.folding import SheetMechanism
 from origami_sim.patterns.generators import miura
@@ -49,14 +50,11 @@ def test_miura_cell_and_in_plane_poisson_ratio(angle: float, a: float, b: float)
     assert np.abs(nu / nu_sg - 1).max() < 0.01
 
 
-def _stable(model: object, X: np.ndarray, rest: np.ndarray) -> float:
+def _stable(m: bh.BarHinge, X: np.ndarray, rest: np.ndarray) -> float:
     """The smallest eigenvalue of the energy's Hessian over the free coordinates [N/m]."""
-    from origami_sim.kinematics import compliant as bh
-
-    m = model
-    free = np.ones(m.n_dof, dtype=bool)  # type: ignore[attr-defined]
-    free[(3 * m.held[:, None] + np.arange(3)).ravel()] = False  # type: ignore[attr-defined]
-    H = bh.hessian(m, X, rest)[free][:, free].toarray()  # type: ignore[arg-type]
+    free = np.ones(m.n_dof, dtype=bool)
+    free[(3 * m.held[:, None] + np.arange(3)).ravel()] = False
+    H = bh.hessian(m, X, rest)[free][:, free].toarray()
     return float(np.linalg.eigvalsh(0.5 * (H + H.T))[0])
 
 
@@ -68,7 +66,6 @@ def test_the_square_twist_is_bistable() -> None:
     state a sheet of stiffer creases folds to (it snaps through, panels bending up to ~100°,
     then flat-folds with no strain) it stays folded. Both are minima (positive-definite
     Hessian), at 40 %, 70 % and 100 %; with the rest angles flat only the flat one is left."""
-    from origami_sim.kinematics import compliant as bh
     from origami_sim.kinematics.compliant_analysis import reached
     from origami_sim.patterns.generators import square_twist
 

@@ -698,7 +698,7 @@ def _run_options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
-    from origami_sim.app.sheet_job import run_sheet_job
+    from origami_sim.app.sheet_job import job_mechanism, run_sheet_job
 
     if args.pattern != 0 or args.drive != "symmetric" or args.theta_end is not None:
         raise OrigamiError(
@@ -711,11 +711,10 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
     opt = _sheet_job_options(args, sheet)
     mech = None
     if panels == "auto":
-        from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
-        try:  # the job's own mechanism (fold limit, drive), so the job builds it once
-            mech = mechanism_of(sheet, opt.physical().fold_limit, opt.drive_creases)
+        try:
+            mech = job_mechanism(opt)
         except NotRigidlyFoldable as e:
             if not (args.quiet or args.json):
                 print(f"origami-sim: panels auto -> compliant ({e})", file=sys.stderr)

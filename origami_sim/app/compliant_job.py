@@ -240,8 +240,9 @@ def _snap_note(percent: Array, fold: Array, ref: Array, err: Array) -> str:
     ``percent`` (k,); ``fold``, ``ref``, ``err`` (k, C) [rad]."""
     from origami_sim.angles import angle_dist
 
-    run_turn = np.nanmax(angle_dist(fold[1:], fold[:-1]), axis=1, initial=0.0)
-    ref_turn = np.nanmax(np.nan_to_num(angle_dist(ref[1:], ref[:-1]), nan=0.0), axis=1)
+    run_turn = angle_dist(fold[1:], fold[:-1]).max(axis=1)
+    # (the reference has no state past where it stopped converging: no turn there)
+    ref_turn = np.nan_to_num(angle_dist(ref[1:], ref[:-1]), nan=0.0).max(axis=1)
     for i in range(len(run_turn)):
         for who, turn, other in (("reference", ref_turn, run_turn), ("MuJoCo", run_turn, ref_turn)):
             if turn[i] > SNAP_TURN and other[i] < 0.5 * turn[i]:
@@ -296,7 +297,7 @@ def _write_files(
     from origami_sim.kinematics.compliant import hinge_angles
 
     export.triangulate_frames(
-        doc, list(sheet.edge_names), cm.bh.tris, cm.bh.hinges, cm.bh.edge,
+        doc, cm.bh.tris, cm.bh.hinges, cm.bh.edge,
         np.array([hinge_angles(x, cm.bh.hinges) for x in run.nodes]),
     )  # fmt: skip
     for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):

@@ -48,18 +48,24 @@ class SheetJobOptions(PhysicalOptions, OutputOptions):
     duration: float | None = None  # ramp [s]; None: quasi-static rate
 
 
+def job_mechanism(opt: SheetJobOptions) -> Any:
+    """The mechanism the job folds: the pattern with the options' fold limit and drive.
+    Raises NotRigidlyFoldable where the pattern is not (``--panels auto`` decides by it and
+    hands the mechanism to :func:`run_sheet_job`, which then builds it no second time)."""
+    from origami_sim.kinematics.mechanism import mechanism_of
+
+    return mechanism_of(opt.sheet, opt.physical().fold_limit, opt.drive_creases)
+
+
 def run_sheet_job(opt: SheetJobOptions, mech: Any = None) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input (including
     a pattern that is not rigidly foldable with its assignment) before writing anything.
-    ``mech``: the pattern's mechanism where the caller has it already (built with the
-    options' fold limit and drive: ``--panels auto`` decides with it)."""
-    from origami_sim.kinematics.mechanism import mechanism_of
-
+    ``mech``: :func:`job_mechanism` of ``opt`` where the caller has it already."""
     phys = opt.physical()
     if opt.duration is not None and not (math.isfinite(opt.duration) and opt.duration > 0):
         raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
     if mech is None:
-        mech = mechanism_of(opt.sheet, phys.fold_limit, opt.drive_creases)
+        mech = job_mechanism(opt)
     out: list[Any] = []
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:

@@ -244,7 +244,7 @@ SHEET_PARAMETERS = (
 def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     """One crease-pattern point (``fold`` or ``miura``): run_sheet_job; raises OrigamiError
     for options that do not apply."""
-    from origami_sim.app.sheet_job import SheetJobOptions, run_sheet_job
+    from origami_sim.app.sheet_job import SheetJobOptions, job_mechanism, run_sheet_job
     from origami_sim.patterns.generators import miura
     from origami_sim.patterns.read import read_pattern
 
@@ -272,12 +272,10 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
     mech = None
     if panels == "auto":
-        from origami_sim.kinematics.mechanism import mechanism_of
         from origami_sim.kinematics.rigid import NotRigidlyFoldable
 
-        try:  # with the rigid job's fold limit, so that the job reuses it
-            limit = SheetJobOptions(sheet=sheet, **p).physical().fold_limit
-            mech = mechanism_of(sheet, limit)
+        try:
+            mech = job_mechanism(SheetJobOptions(sheet=sheet, **p))
             # Rigid: the compliant model's fold percent and steps do not apply, as simulate
             # --panels auto ignores them (a sweep over a library of patterns gives them all).
             panels, percent, steps = "rigid", None, None

@@ -362,7 +362,6 @@ FRAME_TOPOLOGY = (
 
 def triangulate_frames(
     doc: dict[str, Any],
-    edge_names: list[str],
     tris: NDArray[np.intp],
     hinges: NDArray[np.intp],
     hinge_edge: NDArray[np.intp],
@@ -377,7 +376,6 @@ def triangulate_frames(
     edge of a crease pattern 0: it is the folded state's angle, not the pattern's.
 
     Args:
-        edge_names: (E,) the sheet's edge names (``origami_sim:edges_name``).
         tris: (T, 3) triangles over the sheet's vertices, counter-clockwise in the flat sheet.
         hinges: (H, 2+) each hinge's axis nodes first; hinge_edge: (H,) its sheet edge (-1: a
             diagonal).
@@ -389,7 +387,8 @@ def triangulate_frames(
     edge_of_hinge[diagonal] = E + np.arange(len(diagonal))
     edges = [*doc["edges_vertices"], *hinges[diagonal, :2].tolist()]
     assignment = [*doc["edges_assignment"], *["F"] * len(diagonal)]
-    names = [*edge_names, *(f"d{k}" for k in range(len(diagonal)))]
+    names = [*doc["origami_sim:edges_name"], *(f"d{k}" for k in range(len(diagonal)))]
+    faces = tris.tolist()
     frames = doc.get("file_frames", [])
     if len(frames) != len(hinge_angles):
         raise ValueError(f"{len(frames)} frames but hinge angles for {len(hinge_angles)}")
@@ -397,7 +396,7 @@ def triangulate_frames(
         angles = [0.0] * len(edges)
         for e, a in zip(edge_of_hinge.tolist(), np.degrees(th).tolist(), strict=True):
             angles[e] = round(a, 6)
-        values = (edges, assignment, angles, tris.tolist(), names)
+        values = (edges, assignment, angles, faces, names)
         frame.update(dict(zip(FRAME_TOPOLOGY, values, strict=True)))
 
 
