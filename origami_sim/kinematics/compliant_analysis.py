@@ -42,7 +42,10 @@ def reached(model: bh.BarHinge, fold: Array) -> Array:
     f = np.asarray(fold)[..., mv]
     half = 0.5 * t[mv]
     f = half + angle_diff(f, half)
-    return np.asarray(f @ t[mv] / (t[mv] @ t[mv]))
+    # A product and a sum over the last axis, not ``f @ t``: BLAS sums a (m, C) @ (C,) in an
+    # order that depends on m and the CPU, so one env alone and the same env in a batch of m
+    # would differ in the last bit (seen on a fresh machine: 1 ulp in the vector env's reward).
+    return np.asarray((f * t[mv]).sum(axis=-1) / (t[mv] @ t[mv]))
 
 
 def percents(fold_end: float, steps: int) -> Array:
