@@ -545,6 +545,8 @@ class OrigamiEnv(
 
     #: The keys ``reset(options=...)`` takes (a ValueError names the valid ones).
     reset_keys: tuple[str, ...] = ()
+    #: The task's observation Box (each task sets it before its first reset).
+    obs_box: Any
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -567,6 +569,11 @@ class OrigamiEnv(
         idle = np.zeros((1, *(self.action_space.shape or ())))
         out = type(self).complete_batch([self], idle, meas)
         return out.obs[0], info_row(out.info, 0)
+
+    def _first(self, obs: Array, info: dict[str, NDArray[Any]]) -> tuple[Array, dict[str, Any]]:
+        """A one-env batch's observations (1, D) with this env's observation noise, and its
+        info columns, as reset returns them."""
+        return observed([self], obs, self.obs_box)[0], info_row(info, 0)
 
     def _reset_sim(self) -> None:
         """This episode's physics (randomised), the home keyframe, joint velocities perturbed
@@ -622,7 +629,7 @@ class OrigamiBaseEnv(OrigamiEnv):
         self._setup_model(self.desc, phys, opt["randomize"])
         self.probe = Probe(self.model, self.desc, self.layout, phys.side)
         self.range = folding_range(self.n, self.pattern, fold_limit=phys.fold_limit)
-        self.obs_box: Any = None  # the task's observation Box, set by each task
+        self.obs_box = None  # the task's observation Box, set by each task
 
     # -- physics queries ------------------------------------------------------------------------
 

@@ -16,10 +16,8 @@ from origami_sim.envs.base import (
     OrigamiBaseEnv,
     finish_batch,
     hull_area,
-    info_row,
     lattice_observation,
     object_column,
-    observed,
     shaped_reward,
 )
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
@@ -131,10 +129,8 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         area, height = self._shape_batch([self], meas)
-        info = self._info_batch([self], meas)
-        info.update(footprint=area, height=height)
-        obs = observed([self], self._obs_batch(meas, area, height), self.obs_box)
-        return obs[0], info_row(info, 0)
+        info = {**self._info_batch([self], meas), "footprint": area, "height": height}
+        return self._first(self._obs_batch(meas, area, height), info)
 
     @staticmethod
     def complete_batch(

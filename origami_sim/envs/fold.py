@@ -19,10 +19,8 @@ from origami_sim.envs.base import (
     OrigamiBaseEnv,
     checked_time_limit,
     finish_batch,
-    info_row,
     lattice_observation,
     object_column,
-    observed,
     reach_limit,
     shaped_reward,
 )
@@ -203,10 +201,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         self._start_motion()
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
-        info = self._info_batch([self], meas)
-        info["target"] = np.array([self.target])
-        obs = observed([self], self._obs_batch([self], meas), self.obs_box)
-        return obs[0], info_row(info, 0)
+        info = {**self._info_batch([self], meas), "target": np.array([self.target])}
+        return self._first(self._obs_batch([self], meas), info)
 
     @staticmethod
     def complete_batch(

@@ -21,7 +21,6 @@ from origami_sim.envs.base import (
     EnvOptions,
     OrigamiEnv,
     checked_time_limit,
-    info_row,
     object_column,
     observed,
     reach_limit,
@@ -256,8 +255,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         self._ref = self.mech.make_reference(self.desc.home_fold)
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
-        obs = observed([self], self._obs_batch([self], meas), self.obs_box)
-        return obs[0], info_row(self._info_batch([self], meas), 0)
+        return self._first(self._obs_batch([self], meas), self._info_batch([self], meas))
 
     # -- stepping (the base's protocol: check, set, physics, then these two batched) --------
 

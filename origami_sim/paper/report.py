@@ -9,6 +9,7 @@ report disagrees with the code. Numbers are rounded to what they are good for (a
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -381,6 +382,15 @@ def _fig6_figure(figure: Path, fig: Fig6Data) -> None:
     )
 
 
+def _table(columns: Sequence[str], rows: Iterable[Sequence[object]]) -> list[str]:
+    """A markdown table: the header, its rule and a line per row (each cell as ``str``)."""
+
+    def line(cells: Iterable[object]) -> str:
+        return "| " + " | ".join(str(c) for c in cells) + " |"
+
+    return [line(columns), "|" + "---|" * len(columns), *(line(r) for r in rows)]
+
+
 def _claims_section(
     claims: list[Claim], eq1: list[Any], proof: list[Any], fig: Fig6Data
 ) -> list[str]:
@@ -395,10 +405,11 @@ def _claims_section(
         "",
         "## Claims",
         "",
-        "| claim | paper | ours | verdict |",
-        "|---|---|---|---|",
+        *_table(
+            ("claim", "paper", "ours", "verdict"),
+            [(c.claim, c.paper, c.ours, c.verdict) for c in claims],
+        ),
     ]
-    lines += [f"| {c.claim} | {c.paper} | {c.ours} | {c.verdict} |" for c in claims]
     lines += [
         f"| Eq. (1): m = 2^(n-1) folding patterns | n = 2..10 | branches leaving the flat "
         f"state by pruned exhaustive search: "
@@ -422,11 +433,10 @@ def _eq1_section(eq1: list[Any], proof: list[Any]) -> list[str]:
         "Every choice of tent side for every rhombus is a candidate; it leaves the flat state if",
         "every rhombus can close at θ = 60° − ε (ε = 1e-2, 1e-3, 1e-4 rad, all agreeing).",
         "",
-        "| n | 2^(n-1) | branches found | candidates | one diagonal sign per row |",
-        "|---|---|---|---|---|",
-    ]
-    lines += [f"| {n} | {f} | {c} | {k} | {'yes' if u else 'no'} |" for n, f, c, k, u in eq1]
-    lines += [
+        *_table(
+            ("n", "2^(n-1)", "branches found", "candidates", "one diagonal sign per row"),
+            [(n, f, c, k, "yes" if u else "no") for n, f, c, k, u in eq1],
+        ),
         "",
         "The probe stops being exact at n = 15 (some branches lock within 0.6° of flat, so",
         "ε = 1e-2 is past their end). The first-order proof (`kinematics.branches`) decides",
@@ -435,11 +445,13 @@ def _eq1_section(eq1: list[Any], proof: list[Any]) -> list[str]:
         "row (rows below uniform) gives q < 0 at the rhombus resting on them, so nothing else",
         "leaves flat.",
         "",
-        "| n | 2^(n-1) | branches proved | proof closes | margins checked |",
-        "|---|---|---|---|---|",
+        *_table(
+            ("n", "2^(n-1)", "branches proved", "proof closes", "margins checked"),
+            [(n, f, c, "yes" if ok else "no", k) for n, f, c, ok, k in proof],
+        ),
+        "",
     ]
-    lines += [f"| {n} | {f} | {c} | {'yes' if ok else 'no'} | {k} |" for n, f, c, ok, k in proof]
-    return [*lines, ""]
+    return lines
 
 
 def _fig6_and_dof_section(fig: Fig6Data, dof: list[Any]) -> list[str]:
@@ -460,11 +472,7 @@ def _fig6_and_dof_section(fig: Fig6Data, dof: list[Any]) -> list[str]:
         "Null-space dimension of the constraint Jacobian (bars, bottom plates in their plane, the",
         "middle plate or pivot held); folded at half of pattern 0's range.",
         "",
-        "| n | symmetric, flat | symmetric, folded | free, flat | free, folded |",
-        "|---|---|---|---|---|",
-    ]
-    lines += [f"| {n} | {a} | {b} | {c} | {d} |" for n, a, b, c, d in dof]
-    lines += [
+        *_table(("n", "symmetric, flat", "symmetric, folded", "free, flat", "free, folded"), dof),
         "",
         "Folded: 1 under the symmetric drive and n − 1 under the free drive. Flat: n(n−1)/2, one",
         "out-of-plane motion per rhombus top, under both: the flat state is singular.",
@@ -475,20 +483,26 @@ def _fig6_and_dof_section(fig: Fig6Data, dof: list[Any]) -> list[str]:
 
 def _range_section(rng: list[Any], rng_thick: list[Any]) -> list[str]:
     """The folding range against n, zero-thickness and 2 mm plates."""
-    lines = [
+    columns = (
+        "n", "patterns", "branch locks before interfering", "range ends between",
+        "widest pattern", "earliest lock", "2 mm plates: range ends between",
+    )  # fmt: skip
+    rows = [
+        (
+            r.n,
+            r.patterns,
+            r.lock_first,
+            f"{_deg(r.end_max)} – {_deg(r.end_min)}",
+            r.widest,
+            "-" if r.earliest_lock is None else _deg(r.earliest_lock),
+            f"{_deg(t.end_max)} – {_deg(t.end_min)}",
+        )
+        for r, t in zip(rng, rng_thick, strict=True)
+    ]
+    return [
         "## Folding range against n (symmetric drive)",
         "",
-        "| n | patterns | branch locks before interfering | range ends between | widest "
-        "pattern | earliest lock | 2 mm plates: range ends between |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r, t in zip(rng, rng_thick, strict=True):
-        el = "-" if r.earliest_lock is None else _deg(r.earliest_lock)
-        lines.append(
-            f"| {r.n} | {r.patterns} | {r.lock_first} | {_deg(r.end_max)} – "
-            f"{_deg(r.end_min)} | {r.widest} | {el} | {_deg(t.end_max)} – {_deg(t.end_min)} |"
-        )
-    lines += [
+        *_table(columns, rows),
         "",
         "'Range ends' is the larger of lock and first interference (plates that share no vertex",
         "intersecting, plates that share one intersecting away from it, or two vertices",
@@ -498,4 +512,3 @@ def _range_section(rng: list[Any], rng_thick: list[Any]) -> list[str]:
         "every pattern.",
         "",
     ]
-    return lines
