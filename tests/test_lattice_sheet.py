@@ -141,10 +141,11 @@ def test_other_sheets_keep_the_path_follower_as_their_reference() -> None:
 
 
 def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_form() -> None:
-    """A third route: the lattice's sheet in the generic MuJoCo model (bases on carriers,
-    driven by creases) folds to the crease limit where the lattice's own model does (θ =
-    26.0°, the kinematics' 25.99°), and every crease stays within the cross-check's 0.1° of
-    the closed form at the pivot gaps it reached (measured 1.2e-4°)."""
+    """A third route: the lattice's sheet in the generic MuJoCo model (bottom plates joined
+    by in-plane hinges at their pivots, driven by creases) folds to the crease limit where
+    the lattice's own model does (θ = 26.0°, the kinematics' 25.99°), and every crease stays
+    within the cross-check's 0.1° of the closed form at the pivot gaps it reached (measured
+    2.3e-5°; 3.0e-5° with the bottom plates on carriers)."""
     from origami_sim.model.mjcf import Physical
     from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet

@@ -76,23 +76,31 @@ def _lattice_fold_file(n: int, pattern: int, path: Path) -> Path:
     return path
 
 
+@pytest.mark.parametrize("pivots", [True, False], ids=["pivots", "carriers"])
 @pytest.mark.parametrize(("n", "pattern"), [(4, 2), (6, 7)])
 def test_base_plates_are_held_in_their_plane_in_mujoco(
-    n: int, pattern: int, tmp_path: Path
+    n: int, pattern: int, pivots: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A file's base plates (the lattice's bottom row) slide and turn in the base plane in
     MuJoCo as in the kinematics: the model's loops and supports leave exactly the sheet's
-    DOF (without the carriers they left the flat state's 3(n - 1) more: the sheet sagged off
-    its branch within 60 steps), and the model follows the branch."""
+    DOF (without supports they left the flat state's 3(n - 1) more: the sheet sagged off
+    its branch within 60 steps), and the model follows the branch. Base plates that share
+    a vertex hang from each other by in-plane hinges (the lattice's pivots); where none do,
+    each rides a carrier (both routes here: the pivots switched off for the second)."""
+    from origami_sim.model.mjcf import sheet as sheet_builder
     from origami_sim.model.mjcf.queries import _null_space
 
+    if not pivots:
+        monkeypatch.setattr(sheet_builder, "sheet_pivots", lambda desc: [])
     sheet = read_fold(_lattice_fold_file(n, pattern, tmp_path / "lattice.fold"))
     assert len(sheet.base_faces) == n
     phys = Physical(gravity=False)
     mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
     desc = from_sheet(mech)
     _, model, layout = compile_model(desc, phys)
-    assert len(layout.carriers) == n - 1  # the held plate is one of the base plates
+    # The held plate is one of the base plates; the rest hang on pivots, else on carriers.
+    assert len(layout.pivots if pivots else layout.carriers) == n - 1
+    assert not (layout.carriers if pivots else layout.pivots)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
     _, N = _null_space(model, data.qpos.copy())
@@ -343,7 +351,7 @@ def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
     mech = SheetMechanism.build(sheet, fold_limit=phys.fold_limit)
     desc = from_sheet(mech)
     _, model, layout = compile_model(desc, phys)
-    q = sheet_qpos(model, layout, desc.home_fold)
+    q = sheet_qpos(model, layout, desc.home_fold, mech.rigid)
     basis = sheet_basis(model, layout, desc, desc.home_fold)
     joints = [actuated_joint(model, a) for a in layout.actuators]
     inertia = constrained_inertia(model, q, joints, basis)

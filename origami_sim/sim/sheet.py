@@ -306,7 +306,10 @@ def sheet_gravity_stiffness(
         else:
             return float("nan")
         h = holding_ctrl(
-            model, layout, sheet_qpos(model, layout, st), sheet_basis(model, layout, desc, st)
+            model,
+            layout,
+            sheet_qpos(model, layout, st, mech.rigid),
+            sheet_basis(model, layout, desc, st),
         )
         H[:, i] = (h - hold) / step
     return float(np.linalg.eigvals(-H).real.max())
@@ -386,7 +389,7 @@ def _sheet_ramp(
     hold_goal = holding_ctrl(
         model,
         layout,
-        sheet_qpos(model, layout, goal_state),
+        sheet_qpos(model, layout, goal_state, mech.rigid),
         sheet_basis(model, layout, desc, goal_state),
     )
     via = None

@@ -58,7 +58,7 @@ def compile_model(
         raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
     if isinstance(desc, SheetDescription):
-        qpos = sheet_qpos(model, layout, desc.home_fold)  # base carriers too
+        qpos = sheet_qpos(model, layout, desc.home_fold, desc.mechanism.rigid)  # carriers too
     else:
         qpos = model.qpos0.copy()
         for jn, v in layout.home_qpos.items():

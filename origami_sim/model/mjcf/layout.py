@@ -34,6 +34,9 @@ class Layout:
         carriers: plates held in the base plane through a carrier (``origami_sim:base_faces``,
             the held plate excepted): plate -> its carrier's joint names (slide x, slide y,
             turn z).
+        pivots: plates hung from an in-plane parent by an in-plane hinge at their shared
+            vertex (a crease pattern's pivots, :func:`origami_sim.model.mjcf.sheet.sheet_pivots`):
+            plate -> joint name (coordinate: the turn from flat about +z [rad]).
     """
 
     bodies: tuple[str, ...]
@@ -48,6 +51,7 @@ class Layout:
     local_vertices: Array = field(default_factory=lambda: np.zeros((0, 3, 3)))
     centres: Array = field(default_factory=lambda: np.zeros((0, 3)))
     carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
+    pivots: dict[int, str] = field(default_factory=dict)
 
 
 #: The crease-pattern builder's layout is the one Layout (its name before the two builders'

@@ -3,6 +3,8 @@ holds it, the inertia and damping the servos move through the loops."""
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -153,10 +155,12 @@ def sheet_basis(
     N = np.zeros((model.nv, T.shape[1]))
     for c, jn in layout.tree_creases.items():
         N[int(model.joint(jn).dofadr[0])] = T[c]
+    for p, rates in _pivot_rates(layout, desc, fold, T).items():
+        N[int(model.joint(layout.pivots[p]).dofadr[0])] = rates
     if layout.carriers:
         # Each carrier moves with its plate: the plate body's in-plane velocity at its origin
         # (where the carrier's is) and its turn rate, from the tree's Jacobian.
-        _, data = _sheet_state(model, layout, fold)
+        _, data = _sheet_state(model, layout, fold, desc.mechanism.rigid)
         mujoco.mj_comPos(model, data)
         jacp = np.zeros((3, model.nv))
         jacr = np.zeros((3, model.nv))
@@ -167,3 +171,26 @@ def sheet_basis(
             for jn, row in zip(joints, rows, strict=True):
                 N[int(model.joint(jn).dofadr[0])] = row
     return N
+
+
+def _pivot_rates(
+    layout: Layout, desc: SheetDescription, fold: Array, T: Array, h: float = 1e-6
+) -> dict[int, Array]:
+    """Each pivot's turn rate along the motions T (C, d) [rad per unit of each], by central
+    differences of the kinematics' plate poses (the turn is R_parent^T R_child = Rz(turn))."""
+    if not layout.pivots:
+        return {}
+    from origami_sim.kinematics.rigid.poses import plate_poses
+
+    rs = desc.mechanism.rigid
+
+    def turns(f: Array) -> Array:
+        R, _ = plate_poses(rs, f)
+        rel = [R[layout.parent[p]].T @ R[p] for p in layout.pivots]
+        return np.array([math.atan2(r[1, 0], r[0, 0]) for r in rel])
+
+    cols = [
+        (turns(fold + h * T[:, k]) - turns(fold - h * T[:, k])) / (2 * h) for k in range(T.shape[1])
+    ]
+    D = np.array(cols).T.reshape(len(layout.pivots), T.shape[1])
+    return {p: D[i] for i, p in enumerate(layout.pivots)}

@@ -11,6 +11,8 @@ import numpy as np
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.graph import spanning_tree
+from origami_sim.kinematics.rigid.poses import plate_poses
+from origami_sim.kinematics.rigid.structure import RigidSheet
 from origami_sim.kinematics.solids import (
     convex_pieces,
     polygon_halves,
@@ -29,24 +31,52 @@ def plate_name(p: int) -> str:
     return f"p{p}"
 
 
+def sheet_pivots(desc: SheetDescription) -> list[tuple[int, int, int]]:
+    """The pivots a crease pattern declares by its base plane: pairs of plates both held in
+    it (the held plate and ``origami_sim:base_faces``) that share one vertex and no crease,
+    as (plate, plate, vertex). About that vertex such plates can only turn in the plane, so
+    an in-plane hinge joins them exactly (the n² lattice's pivots, whose gaps drive it),
+    where a carrier's weld holds a plate in the plane only as stiffly as the equality solver
+    (the base plates' tilt under gravity showed in the fold angles: 1.2e-4° against 3.6e-6°
+    on nine plates)."""
+    rs = desc.mechanism.rigid
+    if not rs.base_plates.size:
+        return []
+    flat = sorted({desc.fixed_plate, *rs.base_plates.tolist()})
+    creased = {frozenset(int(x) for x in pq) for pq in rs.crease_plates}
+    out = []
+    for i, a in enumerate(flat):
+        for b in flat[i + 1 :]:
+            shared = set(rs.plate_vertices(a)) & set(rs.plate_vertices(b))
+            if len(shared) == 1 and frozenset((a, b)) not in creased:
+                out.append((a, b, shared.pop()))
+    return out
+
+
 def _sheet_tree(desc: SheetDescription) -> tuple[list[int], list[int], list[bool]]:
-    """Spanning tree of plates with every driving crease on it (those first, then the rest in
-    breadth-first order from the held plate). Returns parent plate, crease to the parent and
+    """Spanning tree of plates with every driving crease on it (those first), then the
+    pivots (:func:`sheet_pivots`), then the rest in breadth-first order from the held plate.
+    Returns parent plate, the edge to the parent (a crease index, or C + k for pivot k) and
     whether the plate is that crease's left plate, per plate."""
     rs = desc.mechanism.rigid
+    C = rs.n_creases
     driving = [int(c) for c in desc.mechanism.drive.creases]
+    pivots = sheet_pivots(desc)
     bfs = [int(rs.via[p]) for p in rs.order if rs.via[p] >= 0]
-    ends = np.asarray(rs.crease_plates, dtype=np.intp)
-    tree = spanning_tree(
-        rs.n_plates, ends, driving + bfs + list(range(rs.n_creases)), desc.fixed_plate
+    ends = np.vstack(
+        [np.asarray(rs.crease_plates, dtype=np.intp), np.array(pivots, dtype=np.intp)[:, :2]]
+        if pivots
+        else [np.asarray(rs.crease_plates, dtype=np.intp)]
     )
+    order = driving + list(range(C, C + len(pivots))) + bfs + list(range(C))
+    tree = spanning_tree(rs.n_plates, ends, order, desc.fixed_plate)
     if set(tree.skipped) & set(driving):
         raise OrigamiError(
             f"driving creases {', '.join(rs.names[d] for d in driving)} close a loop of "
             "plates among themselves; pick creases that do not"
         )
     parent, via = tree.parent.tolist(), tree.via.tolist()
-    left = [v >= 0 and int(ends[v, 0]) == q for q, v in enumerate(via)]
+    left = [0 <= v < C and int(ends[v, 0]) == q for q, v in enumerate(via)]
     return parent, via, left
 
 
@@ -124,19 +154,23 @@ def _sheet_bases(
     centres: Array,
     plate_mass: float,
     plate_inertia: float,
+    on_pivots: set[int],
 ) -> dict[int, tuple[str, str, str]]:
     """Hold every base plate in the base plane, free to slide and turn in it (the kinematics'
     base rows, :func:`origami_sim.kinematics.rigid.closure._base_rows`): a carrier body on the world
     with two slides and a turn about z, and the plate welded to it (6 rows against the
     carrier's 3 DOF: the plate's tilt and height). MuJoCo has no planar equality of its own.
     The carrier sits where the plate's body frame is in the flat sheet, so the weld's relative
-    pose (from qpos0) is the identity."""
+    pose (from qpos0) is the identity. Plates ``on_pivots`` hang from an in-plane plate by
+    an in-plane hinge: the plane holds them already."""
     rs = desc.mechanism.rigid
     solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
     mass = CARRIER_MASS_FRACTION * plate_mass
     inertia = max(CARRIER_MASS_FRACTION * plate_inertia, 1e-12)
     out: dict[int, tuple[str, str, str]] = {}
     for p in rs.base_plates.tolist():
+        if p in on_pivots:
+            continue
         plate = plate_name(p)
         carrier = spec.worldbody.add_body(name=names.base_carrier(plate), pos=centres[p].tolist())
         carrier.mass = mass
@@ -236,14 +270,13 @@ def build_sheet_spec(
     )
     plate_inertia = area * phys.thickness * phys.density * area / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
-    tree_creases = _sheet_bodies(spec, desc, phys, X, centres, damping)
+    tree_creases, pivots = _sheet_bodies(spec, desc, phys, X, centres, damping)
     loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
-    carriers = _sheet_bases(
-        spec, desc, phys, centres, float(area * phys.thickness * phys.density), float(plate_inertia)
-    )
+    mass = float(area * phys.thickness * phys.density)
+    carriers = _sheet_bases(spec, desc, phys, centres, mass, float(plate_inertia), set(pivots))
     driving, acts = _sheet_drive(spec, desc, tree_creases)
     _sheet_excludes(spec, desc)
-    _add_sensors(spec, list(tree_creases.values()), None)
+    _add_sensors(spec, [*tree_creases.values(), *pivots.values()], None)
     add_scene(spec, desc.vertices, desc.motion, phys)
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
     layout = Layout(
@@ -256,6 +289,7 @@ def build_sheet_spec(
         centres=centres / s,
         home_qpos=home,
         carriers=carriers,
+        pivots=pivots,
     )
     return spec, layout
 
@@ -267,17 +301,22 @@ def _sheet_bodies(
     X: Array,
     centres: Array,
     damping: float,
-) -> dict[int, str]:
+) -> tuple[dict[int, str], dict[int, str]]:
     """Every plate as a body on the spanning tree (parents first), its geoms, and the hinge
-    to its parent about their crease (damping [N m s], limited to the plates' fold limit);
-    X (V, 3) and centres (P, 3) in metres. Returns the tree's creases' joint names."""
+    to its parent: about their crease (damping [N m s], limited to the plates' fold limit),
+    or about +z at their pivot's vertex (:func:`sheet_pivots`; unlimited: a turn past
+    another plate is the intersection test's). X (V, 3) and centres (P, 3) in metres.
+    Returns the joint names of the tree's creases (by crease) and of its pivots (by child
+    plate)."""
     rs = desc.mechanism.rigid
     parent, via, left = _sheet_tree(desc)
+    pivots = sheet_pivots(desc)
     crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
     limit = phys.fold_limit
     limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
     bodies: dict[int, mujoco.MjsBody] = {}
     tree_creases: dict[int, str] = {}
+    pivot_joints: dict[int, str] = {}
     meshes: dict[bytes, str] = {}
     for p in sorted(range(rs.n_plates), key=lambda p: tree_depth(parent, p)):
         pbody = spec.worldbody if parent[p] == -1 else bodies[parent[p]]
@@ -288,6 +327,15 @@ def _sheet_bodies(
         if parent[p] == -1:
             continue
         c = via[p]
+        if c >= rs.n_creases:
+            v = pivots[c - rs.n_creases][2]
+            jn = names.pivot_joint(f"v{v}")
+            b.add_joint(
+                name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, pos=(X[v] - centres[p]).tolist(),
+                axis=[0.0, 0.0, 1.0], damping=damping,
+            )  # fmt: skip
+            pivot_joints[p] = jn
+            continue
         a_, b_ = (int(v) for v in rs.crease_ends[c])
         e = X[b_] - X[a_]
         e /= np.linalg.norm(e)
@@ -303,30 +351,43 @@ def _sheet_bodies(
             solref_limit=limit_solref,
         )
         tree_creases[c] = jn
-    return tree_creases
+    return tree_creases, pivot_joints
 
 
-def sheet_qpos(model: mujoco.MjModel, layout: Layout, fold: Array) -> Array:
-    """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, and each
-    base carrier where its plate is (the plate's in-plane offset and turn from the flat
-    sheet, read from the tree's forward kinematics)."""
+def sheet_qpos(
+    model: mujoco.MjModel, layout: Layout, fold: Array, rs: RigidSheet | None = None
+) -> Array:
+    """(nq,) the model's qpos at fold angles ``fold`` (C,) [rad]: the tree's hinges, its
+    pivots (the plates' turns, from the kinematics ``rs``, needed where the layout has
+    pivots) and each base carrier where its plate is (the plate's in-plane offset and turn
+    from the flat sheet, read from the tree's forward kinematics)."""
     if not layout.carriers:
-        return _tree_qpos(model, layout, fold)
-    return _sheet_state(model, layout, fold)[0]
+        return _tree_qpos(model, layout, fold, rs)
+    return _sheet_state(model, layout, fold, rs)[0]
 
 
-def _tree_qpos(model: mujoco.MjModel, layout: Layout, fold: Array) -> Array:
-    """qpos0 with the tree's hinges at fold angles ``fold``."""
+def _tree_qpos(model: mujoco.MjModel, layout: Layout, fold: Array, rs: RigidSheet | None) -> Array:
+    """qpos0 with the tree's hinges at fold angles ``fold``, and its pivots at the turns
+    that the kinematics' plate poses there give (R_parent^T R_child = Rz(turn))."""
     qpos = model.qpos0.copy()
     for c, jn in layout.tree_creases.items():
         qpos[model.joint(jn).qposadr[0]] = float(fold[c])
+    if layout.pivots:
+        if rs is None:
+            raise OrigamiError("the model has pivots: their turns need the sheet's kinematics")
+        R, _ = plate_poses(rs, fold)
+        for p, jn in layout.pivots.items():
+            rel = R[layout.parent[p]].T @ R[p]
+            qpos[model.joint(jn).qposadr[0]] = math.atan2(rel[1, 0], rel[0, 0])
     return qpos
 
 
-def _sheet_state(model: mujoco.MjModel, layout: Layout, fold: Array) -> tuple[Array, mujoco.MjData]:
+def _sheet_state(
+    model: mujoco.MjModel, layout: Layout, fold: Array, rs: RigidSheet | None = None
+) -> tuple[Array, mujoco.MjData]:
     """:func:`sheet_qpos` and MjData with the plates' poses there (mj_kinematics: the plates
     hang from the tree only, so the carriers do not move them)."""
-    qpos = _tree_qpos(model, layout, fold)
+    qpos = _tree_qpos(model, layout, fold, rs)
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
