@@ -115,9 +115,11 @@ def test_self_intersection_stops_the_run(monkeypatch: pytest.MonkeyPatch) -> Non
     real = Probe.intersecting
     calls = {"n": 0}
 
-    def late(self: Probe, xpos: np.ndarray, xmat: np.ndarray) -> list[tuple[int, int]]:
+    def late(
+        self: Probe, xpos: np.ndarray, xmat: np.ndarray, plates: np.ndarray | None = None
+    ) -> list[tuple[int, int]]:
         calls["n"] += 1
-        return [(0, 1)] if calls["n"] > 40 else real(self, xpos, xmat)
+        return [(0, 1)] if calls["n"] > 40 else real(self, xpos, xmat, plates)
 
     monkeypatch.setattr(Probe, "intersecting", late)
     r = simulate(3, 0)

@@ -177,6 +177,7 @@ class Lattice:
         self.rhombi = np.array(rhombi, dtype=np.intp).reshape(-1, 4)
         self.rhombus_row = np.array(rows, dtype=np.intp)
         self.pivots = np.array([nid(0, k) for k in range(1, n)], dtype=np.intp)
+        self._tents: dict[int, NDArray[np.int8]] = {}
 
     def node(self, r: int, k: int) -> int:
         """Vertex index of lattice node (r, k)."""
@@ -202,10 +203,16 @@ class Lattice:
         return (self.n - 1) // 2 if self.n % 2 else None
 
     def tents(self, pattern: int) -> NDArray[np.int8]:
-        """(R,) diagonal assignment per rhombus for pattern p: -1 mountain, +1 valley."""
-        p = check_pattern(self.n, pattern)
-        bits = (p >> self.rhombus_row) & 1
-        return np.where(bits == 1, VALLEY, MOUNTAIN).astype(np.int8)
+        """(R,) diagonal assignment per rhombus for pattern p: -1 mountain, +1 valley
+        (read-only: one array per pattern, kept, as every closed-form evaluation asks)."""
+        got = self._tents.get(pattern) if type(pattern) is int else None
+        if got is None:
+            p = check_pattern(self.n, pattern)
+            bits = (p >> self.rhombus_row) & 1
+            got = np.where(bits == 1, VALLEY, MOUNTAIN).astype(np.int8)
+            got.setflags(write=False)
+            self._tents[p] = got
+        return got
 
     @cached_property
     def crease_rhombus(self) -> tuple[NDArray[np.intp], NDArray[np.bool_]]:

@@ -310,9 +310,13 @@ class Probe:
         e = (R @ self._crease_dir[:, :, None])[..., 0]  # unit crease directions, world axes
         return dot(w[..., self.cf[:, 0], :] - w[..., self.cf[:, 1], :], e)
 
-    def intersecting(self, xpos: Array, xmat: Array) -> list[tuple[int, int]]:
-        """Plate pairs that share only a vertex and intersect away from it (mid-planes)."""
-        hits = vertex_pair_hits(self.vertices(xpos, xmat), self.vertex_pairs)
+    def intersecting(
+        self, xpos: Array, xmat: Array, plates: Array | None = None
+    ) -> list[tuple[int, int]]:
+        """Plate pairs that share only a vertex and intersect away from it (mid-planes)
+        (from their :meth:`vertices`, where the caller has them already)."""
+        P = self.vertices(xpos, xmat) if plates is None else plates
+        hits = vertex_pair_hits(P, self.vertex_pairs)
         return [tuple(p) for p in self.vertex_pairs.pairs[hits].tolist()]
 
     def measure(
@@ -415,13 +419,22 @@ class _LatticeWatch:
         self._last: Array | None = None  # the fold angles at the last sample
         self._bound = math.inf  # upper bound of their distance to the branch [rad]
         self._skipped = 0
+        self._plates: tuple[Array, Array, Array] | None = None
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
-        fold, gaps, loop = self.probe.measure(xpos, xmat)
+        # The loop asks for the same state's intersections next: its plates' corners kept.
+        P = self.probe.vertices(xpos, xmat)
+        self._plates = (xpos, xmat, P)
+        fold, gaps, loop = self.probe.measure(xpos, xmat, P)
         return Sample(fold, gaps, float(loop))
 
     def intersecting(self, xpos: Array, xmat: Array) -> tuple[int, int] | None:
-        hit = self.probe.intersecting(xpos, xmat)
+        kept = self._plates
+        if kept is not None and kept[0] is xpos and kept[1] is xmat:
+            P = kept[2]
+        else:
+            P = self.probe.vertices(xpos, xmat)
+        hit = self.probe.intersecting(xpos, xmat, P)
         return (int(hit[0][0]), int(hit[0][1])) if hit else None
 
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:

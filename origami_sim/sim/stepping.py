@@ -390,7 +390,8 @@ class _FoldLoop:
     def at_sample(self, step: int) -> LoopEnd | None:
         """Record the sample; the loop gap, fold limit, interference and branch tests."""
         self.record()
-        s = self.watch.sample(*self.poses())
+        poses = self.poses()
+        s = self.watch.sample(*poses)
         if s.loop > LOOP_DIVERGED:
             return LoopEnd("diverged", f"the loops came apart (gap {s.loop:.2g} plate sides)", step)
         peak = float(np.abs(s.fold).max())
@@ -399,7 +400,7 @@ class _FoldLoop:
         # Rising towards the limit fast enough to reach it within two samples?
         self.near_limit = peak + 2.0 * max(peak - self.last_peak, 0.0) >= self.limit
         self.last_peak = peak
-        hit = self.watch.intersecting(*self.poses())
+        hit = self.watch.intersecting(*poses)
         if hit is not None:
             names = self.watch.plate_names
             return LoopEnd(

@@ -79,6 +79,16 @@ def fit_gaps(
     g = np.array(gaps, dtype=float)
     P = g.size
     best, best_g = np.inf, g.copy()
+    if enough > 0:
+        # The yes/no question is most often settled at the measured gaps themselves: ask
+        # there alone first (one closed-form state, not the P + 1 of an iteration: at
+        # n = 20, 3.4 ms against 14 ms).
+        st = forward(n, pattern, g[None, :], "free")
+        if not st.exists[0]:
+            return best_g, float(best)
+        e = float(np.abs(wrap(fold - st.fold[0])).max())
+        if e <= enough:
+            return best_g, e
     for _ in range(iterations):
         probes = np.vstack([g, g + h * np.eye(P)])
         st = forward(n, pattern, probes, "free")

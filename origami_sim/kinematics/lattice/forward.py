@@ -28,6 +28,7 @@ Every plate edge keeps its length to rounding (checked in tests to 1e-12).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -148,9 +149,48 @@ def place_vertices_soa(lat: Lattice, gaps: Array, tents: NDArray[np.int8]) -> tu
         X[lat.node(1, k), :2] = X[left, :2] + apex[:, k]
     margin = np.zeros((lat.n_rhombi, m))
     side = -np.broadcast_to(np.asarray(tents, dtype=float), (m, lat.n_rhombi)).T
-    for i, (b, lft, rgt, top) in enumerate(lat.rhombi.tolist()):
-        margin[i] = place_top(X, side[i], b, lft, rgt, top)
+    # A row's rhombi rest only on rows below (row r+2's nodes are row r's tops): one row at
+    # a time, its rhombi together (the same arithmetic per rhombus: the same bits as one
+    # at a time, in n - 1 passes instead of n(n-1)/2).
+    for rows in _row_slices(lat):
+        b, lft, rgt, top = lat.rhombi[rows].T
+        margin[rows] = place_tops(X, side[rows], b, lft, rgt, top)
     return X, margin
+
+
+@functools.cache
+def _row_slices(lat: Lattice) -> list[slice]:
+    """The rhombi of each row, bottom up, as slices (the rhombi are listed row by row)."""
+    starts = np.flatnonzero(np.diff(lat.rhombus_row, prepend=-1)).tolist()
+    if not starts:  # n = 1: no rhombus
+        return []
+    return [slice(a, b) for a, b in zip(starts, [*starts[1:], lat.n_rhombi], strict=True)]
+
+
+def place_tops(
+    X: Array,
+    side: Array,
+    b: NDArray[np.intp],
+    lft: NDArray[np.intp],
+    rgt: NDArray[np.intp],
+    top: NDArray[np.intp],
+) -> Array:
+    """:func:`place_top` for k rhombi at once that do not rest on each other's tops: nodes
+    (k,) each, ``side`` (k, m); returns their sin²ψ, (k, m)."""
+    with np.errstate(invalid="ignore", divide="ignore"):  # a locked rhombus gives NaN: flagged
+        pb, pl, pr = X[b], X[lft], X[rgt]
+        mid = 0.5 * (pl + pr)
+        d = pr - pl
+        e2 = 1.0 - 0.25 * dot0(d, d)
+        e = np.sqrt(e2)[:, None, :]
+        u = (mid - pb) / e
+        nrm = cross0(pr - pb, pl - pb)
+        nrm /= np.sqrt(dot0(nrm, nrm))[:, None, :]
+        cpsi = 1.5 / e2 - 1.0
+        s2 = 1.0 - cpsi * cpsi
+        spsi = np.sqrt(np.clip(s2, 0.0, None))
+        X[top] = mid + e * (cpsi[:, None, :] * u + (side * spsi)[:, None, :] * nrm)
+        return np.where(np.isfinite(s2), s2, -np.inf)
 
 
 def place_vertices(lat: Lattice, gaps: Array, tents: NDArray[np.int8]) -> tuple[Array, Array]:
