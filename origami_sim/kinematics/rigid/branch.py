@@ -497,7 +497,8 @@ def _refusal(rs: RigidSheet, rho: Array, descent: Descent | None) -> NotRigidlyF
     if descent is not None and descent.closes and descent.why is not None:
         # The file's folded state is rigid: the assignment is its signs, not the motion's.
         why += (
-            f"; the file's folded state (edges_foldAngle) is rigid, but followed back "
+            f"; the pattern's folded state (its target fold angles, a FOLD file's "
+            f"edges_foldAngle) is rigid, but followed back "
             f"towards flat along the drive {descent.why}: the M/V assignment describes the "
             "folded state, not the motion to it"
         )

@@ -78,9 +78,10 @@ def curve_drive(rs: RigidSheet, seed: Seed) -> SheetDrive | None:
         D,
         W[-1].copy(),
         "file",
-        f"no straight drive from flat to the file's folded state (edges_foldAngle) keeps every "
-        f"crease's sign; the drive follows, through {len(W) - 1} waypoints, a rigid motion with "
-        "every sign found from the file's state back to flat",
+        f"no straight drive from flat to the pattern's folded state (its target fold angles, "
+        f"a FOLD file's edges_foldAngle) keeps every crease's sign; the drive follows, through "
+        f"{len(W) - 1} waypoints, a rigid motion with every sign found from that state back "
+        "to flat",
         T[:-1].copy(),
         W[:-1].copy(),
     )
