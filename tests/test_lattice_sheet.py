@@ -160,6 +160,29 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
     assert theta == pytest.approx(26.0, abs=0.05)
 
 
+def test_the_generic_model_of_the_lattice_is_as_close_to_the_closed_form_as_its_own() -> None:
+    """Past the ramp's start, the generic model of the nine-plate lattice (its bottom plates
+    on pivot hinges, driven by two creases) stays as close to the closed form as the
+    lattice's own model (pivot servos, the symmetric drive): measured 5.7e-6° against 6.9e-6°
+    under gravity (4.2e-5° with the bottom plates on carriers, whose welds give most at the
+    fold's end). Its larger maximum (8.6e-5°) is the ramp's start: the first 0.4% of the
+    run, 2° from flat, where the servos take up the ramp."""
+    from origami_sim.model.mjcf import Physical
+    from origami_sim.sim.lattice import simulate
+    from origami_sim.sim.sheet import simulate_sheet
+
+    phys = Physical()
+    mech = mechanism_of(lattice_sheet(3, 0), fold_limit=phys.resolve(9).fold_limit)
+    generic = np.nanmax(np.abs(simulate_sheet(mech, phys=phys).error), axis=1)
+    own = np.abs(simulate(3, 0, phys=phys).error).max(axis=1)
+
+    def past_start(e: np.ndarray) -> float:
+        return float(e[int(0.05 * len(e)) :].max())
+
+    assert past_start(generic) <= 1.5 * past_start(own)
+    assert past_start(own) < math.radians(1e-4)
+
+
 def test_a_lattice_file_reads_back_as_the_lattice(tmp_path: Path) -> None:
     """FOLD written from the lattice's sheet (`pattern lattice`, Sheet.to_fold) or its export
     (`simulate --plates` writes the same tag) carries origami_sim:source; the reader checks
