@@ -6,11 +6,11 @@ Every place that accepts a pattern file (``--fold`` / ``--svg`` of the CLI, swee
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
+from typing import Any
 
 from origami_sim.errors import OrigamiError
-from origami_sim.patterns.sheet import Sheet, read_fold
+from origami_sim.patterns.sheet import Sheet, fold_document, fold_sheet
 from origami_sim.patterns.svg import looks_like_svg, read_svg
 from origami_sim.patterns.trilattice import recognised_lattice
 
@@ -29,19 +29,14 @@ def read_pattern(path: Path, frame: int = 0, component: int | None = None) -> Sh
         if frame != 0:
             raise OrigamiError(f"{what} is an SVG drawing, which has no frames: give --frame 0")
         return read_svg(Path(path), component=component)
-    sheet = read_fold(Path(path), frame=frame, component=component)
-    return _producer(Path(path), sheet) if component is None else sheet
+    doc = fold_document(Path(path))  # read once: the sheet and its producer's tag
+    sheet = fold_sheet(doc, what, frame=frame, component=component)
+    return _producer(doc, sheet) if component is None else sheet
 
 
-def _producer(path: Path, sheet: Sheet) -> Sheet:
-    """``sheet`` as its producer made it, where the file says which (``origami_sim:source``)
-    and the pattern is that producer's (the n² lattice: its sheet, crease order and closed
-    form); else as read."""
-    data = path.read_bytes()
-    if b"origami_sim:source" not in data:
-        return sheet
-    try:
-        tag = json.loads(data).get("origami_sim:source")
-    except (ValueError, AttributeError):
-        return sheet
-    return recognised_lattice(sheet, tag) or sheet
+def _producer(doc: dict[str, Any], sheet: Sheet) -> Sheet:
+    """``sheet`` as its producer made it, where the document says which
+    (``origami_sim:source``) and the pattern is that producer's (the n² lattice: its sheet,
+    crease order and closed form); else as read."""
+    tag = doc.get("origami_sim:source")
+    return sheet if tag is None else recognised_lattice(sheet, tag) or sheet

@@ -255,6 +255,11 @@ def _to_plane(X: Array, what: str) -> Array:
 def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet:
     """The crease pattern of a FOLD file (see the module docstring); for FOLD or SVG by
     content, :func:`origami_sim.patterns.read.read_pattern`."""
+    return fold_sheet(fold_document(path), str(path), frame, component)
+
+
+def fold_document(path: Path) -> dict[str, Any]:
+    """A FOLD file's JSON object, read once (one-line errors naming what it is not)."""
     what = str(path)
     try:
         text = Path(path).read_text()
@@ -268,6 +273,14 @@ def read_fold(path: Path, frame: int = 0, component: int | None = None) -> Sheet
         raise OrigamiError(f"{what} is neither JSON nor SVG, so not a FOLD or SVG file") from None
     if not isinstance(doc, dict):
         raise OrigamiError(f"{what} is not a FOLD file (its JSON is not an object)")
+    return doc
+
+
+def fold_sheet(
+    doc: dict[str, Any], what: str, frame: int = 0, component: int | None = None
+) -> Sheet:
+    """The crease pattern of a FOLD document (:func:`fold_document`); ``what`` names it in
+    errors."""
     g = _flatten_frame(doc, frame, what)
     if "vertices_coords" not in g or "edges_vertices" not in g:
         raise OrigamiError(
