@@ -145,7 +145,7 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
     by in-plane hinges at their pivots, driven by creases) folds to the crease limit where
     the lattice's own model does (θ = 26.0°, the kinematics' 25.99°), and every crease stays
     within the cross-check's 0.1° of the closed form at the pivot gaps it reached (measured
-    2.3e-5°; 3.0e-5° with the bottom plates on carriers)."""
+    1.9e-7° without gravity, from the lattice's own home)."""
     from origami_sim.model.mjcf import Physical
     from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet
@@ -161,26 +161,27 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
 
 
 def test_the_generic_model_of_the_lattice_is_as_close_to_the_closed_form_as_its_own() -> None:
-    """Past the ramp's start, the generic model of the nine-plate lattice (its bottom plates
-    on pivot hinges, driven by two creases) stays as close to the closed form as the
-    lattice's own model (pivot servos, the symmetric drive): measured 5.7e-6° against 6.9e-6°
-    under gravity (4.2e-5° with the bottom plates on carriers, whose welds give most at the
-    fold's end). Its larger maximum (8.6e-5°) is the ramp's start: the first 0.4% of the
-    run, 2° from flat, where the servos take up the ramp."""
+    """The generic model of the nine-plate lattice, from its producer's sheet, folds the
+    lattice's own run (θ = 58° -> 26.0°, to the crease limit) closer to the closed form than
+    the lattice's own model (pivot servos, the symmetric drive): measured 8.1e-7° against
+    6.9e-6° under gravity. Two producer pieces make it so. Its home is the lattice's
+    (θ = 58°, the largest crease 39.85° folded; from a crease pattern's home 2° folded, near
+    flat where the closed form is ill conditioned, the ramp's start gave 8.6e-5°). Its bottom
+    plates hang on pivot hinges (on carriers, whose welds give most at the fold's end:
+    4.2e-5°)."""
     from origami_sim.model.mjcf import Physical
     from origami_sim.sim.lattice import simulate
     from origami_sim.sim.sheet import simulate_sheet
 
     phys = Physical()
     mech = mechanism_of(lattice_sheet(3, 0), fold_limit=phys.resolve(9).fold_limit)
-    generic = np.nanmax(np.abs(simulate_sheet(mech, phys=phys).error), axis=1)
-    own = np.abs(simulate(3, 0, phys=phys).error).max(axis=1)
-
-    def past_start(e: np.ndarray) -> float:
-        return float(e[int(0.05 * len(e)) :].max())
-
-    assert past_start(generic) <= 1.5 * past_start(own)
-    assert past_start(own) < math.radians(1e-4)
+    res = simulate_sheet(mech, phys=phys)
+    ref = ClosedFormReference(mech.rigid)
+    thetas = [math.degrees(float(ref.gaps(res.fold[k]).mean())) for k in (0, -1)]
+    assert thetas == pytest.approx([58.0, 26.0], abs=0.05)
+    assert res.stop_reason == "crease_limit"
+    own = simulate(3, 0, phys=phys)
+    assert res.max_fold_angle_error <= own.max_fold_angle_error < math.radians(1e-4)
 
 
 def test_a_lattice_file_reads_back_as_the_lattice(tmp_path: Path) -> None:

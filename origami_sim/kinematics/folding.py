@@ -29,6 +29,11 @@ from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.reference import FoldReference
 from origami_sim.patterns.sheet import Sheet
 
+#: Runs start this folded from flat [rad]: the largest crease's fold at a crease pattern's
+#: home, the pivot gaps' fold from flat at the n² lattice's (or less where the motion is
+#: shorter). A producer may declare its own home (:attr:`SheetMechanism.home_peak`).
+HOME_FOLD = math.radians(2.0)
+
 Array = NDArray[np.float64]
 
 
@@ -69,6 +74,8 @@ class SheetMechanism:
         fold_limit: the plates' crease limit [rad].
         independent: the producer's own reference (the lattice's closed form), made for a
             run from the rigid model; None: runs are checked against the path follower.
+        home_peak: the producer's home as the largest |fold angle| there [rad] (the
+            lattice's own home); None: :data:`HOME_FOLD`.
     """
 
     sheet: Sheet
@@ -78,6 +85,7 @@ class SheetMechanism:
     path: kin.SheetPath
     fold_limit: float
     independent: Callable[[kin.RigidSheet], FoldReference] | None = field(default=None, repr=False)
+    home_peak: float | None = None
     _dof: dict[str, int | None] = field(default_factory=dict, repr=False)
 
     @classmethod
@@ -89,14 +97,17 @@ class SheetMechanism:
         *,
         start: Array | None = None,
         independent: Callable[[kin.RigidSheet], FoldReference] | None = None,
+        home_peak: float | None = None,
     ) -> SheetMechanism:
         """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError).
 
         ``start``: (C,) a state near flat that the producer hands the branch search (its
         magnitudes and signs; the lattice's own), tried first. ``independent``: the
-        producer's reference (:attr:`independent`)."""
+        producer's reference (:attr:`independent`); ``home_peak``: its home
+        (:attr:`home_peak`)."""
         mech = cls._build(sheet, fold_limit, drive_creases, start)
         mech.independent = independent
+        mech.home_peak = home_peak
         return mech
 
     def make_reference(self, home: Array | None = None) -> FoldReference:

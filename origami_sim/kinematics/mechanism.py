@@ -3,8 +3,9 @@
 :func:`mechanism_of` builds the :class:`~origami_sim.kinematics.folding.SheetMechanism` of any
 :class:`~origami_sim.patterns.sheet.Sheet` (FOLD, SVG, a generator, the n² lattice) with what
 its producer hands the generic kinematics: for the lattice's sheet its closed form as the runs'
-independent reference and, where the sheet gives no folded state of its own (the in-memory
-sheet, M/V only), its own near-flat state as the branch search's start. This is the
+independent reference, its own home (where the lattice's runs start) and, where the sheet gives
+no folded state of its own (the in-memory sheet, M/V only), its own near-flat state as the
+branch search's start. This is the
 one module of the generic kinematics that may import a producer's references (the rule in
 tests/test_imports.py); everything downstream asks it, never a producer by name.
 
@@ -16,9 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
-from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.folding import HOME_FOLD, SheetMechanism
 from origami_sim.kinematics.lattice.reference import (
     ClosedFormReference,
+    home_peak,
     lattice_source,
     near_flat_fold,
 )
@@ -44,5 +46,6 @@ def mechanism_of(
             drive_creases,
             start=None if own else near_flat_fold(sheet),
             independent=ClosedFormReference,
+            home_peak=home_peak(sheet, HOME_FOLD, fold_limit),
         )
     return SheetMechanism.build(sheet, fold_limit, drive_creases)

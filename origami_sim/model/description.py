@@ -10,7 +10,6 @@ can be another.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,16 +17,13 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
-from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.folding import HOME_FOLD, SheetMechanism
 from origami_sim.kinematics.lattice.forward import forward
-from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.kinematics.lattice.interference import folding_range, home_theta
 from origami_sim.patterns.triangulated import CreasePattern
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive, check_drive, lattice
 
 Array = NDArray[np.float64]
-
-#: Home state: this far folded from flat [rad] (or less, if the range is shorter).
-HOME_FOLD = math.radians(2.0)
 
 
 @dataclass(frozen=True)
@@ -116,8 +112,7 @@ def from_lattice(
     )
     rng = folding_range(n, pattern, fold_limit=fold_limit) if n > 1 else None
     end = rng.end if rng is not None else 0.0
-    fold = min(home_fold, 0.25 * (THETA_FLAT - end)) if n > 1 else 0.0
-    theta = THETA_FLAT - fold
+    theta = home_theta(n, pattern, home_fold, fold_limit)
     state = forward(n, pattern, theta)
     if not state.exists[0]:  # pragma: no cover - the range check above prevents it
         raise OrigamiError(f"no home state for n = {n}, pattern {pattern}")
@@ -176,9 +171,12 @@ class SheetDescription:
         return self.mechanism.rigid.n_plates
 
 
-def from_sheet(mech: SheetMechanism, home_fold: float = HOME_FOLD) -> SheetDescription:
-    """The description of a crease pattern at home: its largest fold ``home_fold`` [rad] (or
-    a quarter of the motion, if that ends sooner)."""
+def from_sheet(mech: SheetMechanism, home_fold: float | None = None) -> SheetDescription:
+    """The description of a crease pattern at home: its largest fold ``home_fold`` [rad]
+    (default: the producer's home, :attr:`SheetMechanism.home_peak`, else HOME_FOLD; or a
+    quarter of the motion, if that ends sooner)."""
+    if home_fold is None:
+        home_fold = HOME_FOLD if mech.home_peak is None else mech.home_peak
     from origami_sim.kinematics import rigid
 
     rs = mech.rigid

@@ -36,7 +36,7 @@ from origami_sim.angles import angle_diff, max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.folding import SheetMechanism
-from origami_sim.model.description import HOME_FOLD, SheetDescription, from_sheet
+from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import (
     Layout,
     Physical,
@@ -457,7 +457,7 @@ def simulate_sheet(
     rs = mech.rigid
     phys = (phys or Physical()).resolve(rs.n_plates)
     timing = Timing.checked(rate, duration, settle, sample_dt)
-    desc = from_sheet(mech, HOME_FOLD)
+    desc = from_sheet(mech)
     t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)

@@ -291,3 +291,14 @@ def _golden(
             fd = fn(d)
     t = 0.5 * (a + b)
     return t, float(fn(t))
+
+
+def home_theta(
+    n: int, pattern: int, home_fold: float, fold_limit: float = DEFAULT_FOLD_LIMIT
+) -> float:
+    """The lattice's home drive [rad]: ``home_fold`` [rad] folded from flat, or a quarter of
+    the folding range where that is shorter (large n lock soon after flat); flat for n = 1."""
+    if n < 2:
+        return THETA_FLAT
+    end = folding_range(n, pattern, fold_limit=fold_limit).end
+    return THETA_FLAT - min(home_fold, 0.25 * (THETA_FLAT - end))

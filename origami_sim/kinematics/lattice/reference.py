@@ -24,6 +24,7 @@ from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.kinematics.lattice.branches import near_flat_state
 from origami_sim.kinematics.lattice.compare import distance_to_branch
 from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.interference import home_theta
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.patterns.trilattice import LatticeSource, lattice
 
@@ -59,6 +60,19 @@ def near_flat_fold(sheet: Sheet) -> Array:
         return np.asarray(st.fold[0])
     X = near_flat_state(src.n, src.pattern, NEAR_FLAT)
     return np.asarray(fold_angles(lattice(src.n).crease_pattern, X))
+
+
+def home_peak(sheet: Sheet, home_fold: float, fold_limit: float) -> float:
+    """The lattice's own home as the generic route asks for it: the largest |fold angle|
+    [rad] of the closed form's state at the lattice's home drive (``home_fold`` [rad] of pivot
+    gap from flat: :func:`~origami_sim.kinematics.lattice.interference.home_theta`). The
+    nine-plate home, θ = 58°, has its largest crease 39.85° folded, where a crease pattern's
+    home would be 2° folded: nearer flat the closed form is ill conditioned, and the start of
+    the ramp showed as a 12x larger error there."""
+    src = _source(sheet)
+    theta = home_theta(src.n, src.pattern, home_fold, fold_limit)
+    st = forward(src.n, src.pattern, np.array([theta]))
+    return float(np.abs(st.fold[0]).max()) if st.exists[0] else home_fold
 
 
 class ClosedFormReference:
