@@ -97,17 +97,14 @@ class SheetMechanism:
         *,
         start: Array | None = None,
         independent: Callable[[kin.RigidSheet], FoldReference] | None = None,
-        home_peak: float | None = None,
     ) -> SheetMechanism:
         """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError).
 
         ``start``: (C,) a state near flat that the producer hands the branch search (its
         magnitudes and signs; the lattice's own), tried first. ``independent``: the
-        producer's reference (:attr:`independent`); ``home_peak``: its home
-        (:attr:`home_peak`)."""
+        producer's reference (:attr:`independent`)."""
         mech = cls._build(sheet, fold_limit, drive_creases, start)
         mech.independent = independent
-        mech.home_peak = home_peak
         return mech
 
     def make_reference(self, home: Array | None = None) -> FoldReference:

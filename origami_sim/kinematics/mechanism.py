@@ -40,12 +40,14 @@ def mechanism_of(
         # producer's own near-flat state is the start (the n = 20 lattice's branches are not
         # found from the assignment alone).
         own = bool(np.isfinite(sheet.fold_angle[sheet.creases]).all())
-        return SheetMechanism.build(
+        mech = SheetMechanism.build(
             sheet,
             fold_limit,
             drive_creases,
             start=None if own else near_flat_fold(sheet),
             independent=ClosedFormReference,
-            home_peak=home_peak(sheet, HOME_FOLD, fold_limit),
         )
+        # The lattice's home, by its own rule on the path's end (no second range search).
+        mech.home_peak = home_peak(mech.rigid, mech.path.fold[-1], HOME_FOLD)
+        return mech
     return SheetMechanism.build(sheet, fold_limit, drive_creases)

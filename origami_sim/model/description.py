@@ -112,7 +112,7 @@ def from_lattice(
     )
     rng = folding_range(n, pattern, fold_limit=fold_limit) if n > 1 else None
     end = rng.end if rng is not None else 0.0
-    theta = home_theta(n, pattern, home_fold, fold_limit)
+    theta = home_theta(end, home_fold) if n > 1 else THETA_FLAT
     state = forward(n, pattern, theta)
     if not state.exists[0]:  # pragma: no cover - the range check above prevents it
         raise OrigamiError(f"no home state for n = {n}, pattern {pattern}")

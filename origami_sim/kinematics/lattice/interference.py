@@ -293,12 +293,8 @@ def _golden(
     return t, float(fn(t))
 
 
-def home_theta(
-    n: int, pattern: int, home_fold: float, fold_limit: float = DEFAULT_FOLD_LIMIT
-) -> float:
+def home_theta(end: float, home_fold: float) -> float:
     """The lattice's home drive [rad]: ``home_fold`` [rad] folded from flat, or a quarter of
-    the folding range where that is shorter (large n lock soon after flat); flat for n = 1."""
-    if n < 2:
-        return THETA_FLAT
-    end = folding_range(n, pattern, fold_limit=fold_limit).end
+    the folding range down to ``end`` [rad] where that is shorter (large n lock soon after
+    flat)."""
     return THETA_FLAT - min(home_fold, 0.25 * (THETA_FLAT - end))

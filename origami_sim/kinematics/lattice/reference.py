@@ -62,17 +62,18 @@ def near_flat_fold(sheet: Sheet) -> Array:
     return np.asarray(fold_angles(lattice(src.n).crease_pattern, X))
 
 
-def home_peak(sheet: Sheet, home_fold: float, fold_limit: float) -> float:
+def home_peak(rs: rigid.RigidSheet, end_fold: Array, home_fold: float) -> float | None:
     """The lattice's own home as the generic route asks for it: the largest |fold angle|
     [rad] of the closed form's state at the lattice's home drive (``home_fold`` [rad] of pivot
-    gap from flat: :func:`~origami_sim.kinematics.lattice.interference.home_theta`). The
-    nine-plate home, θ = 58°, has its largest crease 39.85° folded, where a crease pattern's
-    home would be 2° folded: nearer flat the closed form is ill conditioned, and the start of
-    the ramp showed as a 12x larger error there."""
-    src = _source(sheet)
-    theta = home_theta(src.n, src.pattern, home_fold, fold_limit)
-    st = forward(src.n, src.pattern, np.array([theta]))
-    return float(np.abs(st.fold[0]).max()) if st.exists[0] else home_fold
+    gap from flat, or a quarter of the range down to the path's end state ``end_fold`` (C,):
+    :func:`~origami_sim.kinematics.lattice.interference.home_theta`); None where the branch
+    has no state there. The nine-plate home, θ = 58°, has its largest crease 39.85° folded,
+    where a crease pattern's home would be 2° folded: nearer flat the closed form is ill
+    conditioned, and the start of the ramp showed as a 100x larger error there."""
+    ref = ClosedFormReference(rs)
+    theta = home_theta(float(ref.gaps(end_fold).mean()), home_fold)
+    st = forward(ref.n, ref.pattern, np.array([theta]))
+    return float(np.abs(st.fold[0]).max()) if st.exists[0] else None
 
 
 class ClosedFormReference:
