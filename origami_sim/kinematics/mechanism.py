@@ -5,9 +5,9 @@
 its producer hands the generic kinematics: for the lattice's sheet its closed form as the runs'
 independent reference, its own home (where the lattice's runs start) and, where the sheet gives
 no folded state of its own (the in-memory sheet, M/V only), its own near-flat state as the
-branch search's start. This is the
-one module of the generic kinematics that may import a producer's references (the rule in
-tests/test_imports.py); everything downstream asks it, never a producer by name.
+branch search's start. This is the one module of the generic kinematics that may import a
+producer's references (the rule in tests/test_imports.py); everything downstream asks it,
+never a producer by name.
 
 Pure NumPy/SciPy (no mujoco).
 """

@@ -175,8 +175,9 @@ def place_tops(
     rgt: NDArray[np.intp],
     top: NDArray[np.intp],
 ) -> Array:
-    """:func:`place_top` for k rhombi at once that do not rest on each other's tops: nodes
-    (k,) each, ``side`` (k, m); returns their sin²ψ, (k, m)."""
+    """Place k rhombi's top nodes in X (V, 3, m), in place (rhombi that do not rest on each
+    other's tops: one row): nodes (k,) each, ``side`` (k, m) +1 for a mountain diagonal (top
+    on the +n̂ side), -1 for a valley; returns their sin²ψ, (k, m)."""
     with np.errstate(invalid="ignore", divide="ignore"):  # a locked rhombus gives NaN: flagged
         pb, pl, pr = X[b], X[lft], X[rgt]
         mid = 0.5 * (pl + pr)
@@ -204,20 +205,8 @@ def place_top(X: Array, side: Array, b: int, lft: int, rgt: int, top: int) -> Ar
 
     ``side`` (m,) is +1 for a mountain diagonal (top on the +n̂ side), -1 for a valley.
     """
-    with np.errstate(invalid="ignore", divide="ignore"):  # a locked rhombus gives NaN: flagged
-        pb, pl, pr = X[b], X[lft], X[rgt]
-        mid = 0.5 * (pl + pr)
-        d = pr - pl
-        e2 = 1.0 - 0.25 * dot0(d, d)
-        e = np.sqrt(e2)
-        u = (mid - pb) / e
-        nrm = cross0(pr - pb, pl - pb)
-        nrm /= np.sqrt(dot0(nrm, nrm))
-        cpsi = 1.5 / e2 - 1.0
-        s2 = 1.0 - cpsi * cpsi
-        spsi = np.sqrt(np.clip(s2, 0.0, None))
-        X[top] = mid + e * (cpsi * u + (side * spsi) * nrm)
-        return np.where(np.isfinite(s2), s2, -np.inf)
+    idx = [np.array([v], dtype=np.intp) for v in (b, lft, rgt, top)]
+    return place_tops(X, np.asarray(side, dtype=float)[None, :], *idx)[0]
 
 
 def forward(

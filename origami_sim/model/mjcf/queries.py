@@ -3,15 +3,13 @@ holds it, the inertia and damping the servos move through the loops."""
 
 from __future__ import annotations
 
-import math
-
 import mujoco
 import numpy as np
 
 from origami_sim.model.description import SheetDescription
 from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import Array
-from origami_sim.model.mjcf.sheet import _sheet_state
+from origami_sim.model.mjcf.sheet import _sheet_state, pivot_turns
 
 
 def holding_ctrl(
@@ -177,20 +175,14 @@ def _pivot_rates(
     layout: Layout, desc: SheetDescription, fold: Array, T: Array, h: float = 1e-6
 ) -> dict[int, Array]:
     """Each pivot's turn rate along the motions T (C, d) [rad per unit of each], by central
-    differences of the kinematics' plate poses (the turn is R_parent^T R_child = Rz(turn))."""
+    differences of :func:`pivot_turns`."""
     if not layout.pivots:
         return {}
-    from origami_sim.kinematics.rigid.poses import plate_poses
-
     rs = desc.mechanism.rigid
-
-    def turns(f: Array) -> Array:
-        R, _ = plate_poses(rs, f)
-        rel = [R[layout.parent[p]].T @ R[p] for p in layout.pivots]
-        return np.array([math.atan2(r[1, 0], r[0, 0]) for r in rel])
-
     cols = [
-        (turns(fold + h * T[:, k]) - turns(fold - h * T[:, k])) / (2 * h) for k in range(T.shape[1])
+        (pivot_turns(layout, rs, fold + h * T[:, k]) - pivot_turns(layout, rs, fold - h * T[:, k]))
+        / (2 * h)
+        for k in range(T.shape[1])
     ]
     D = np.array(cols).T.reshape(len(layout.pivots), T.shape[1])
     return {p: D[i] for i, p in enumerate(layout.pivots)}

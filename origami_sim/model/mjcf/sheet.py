@@ -5,6 +5,7 @@ carriers, loops closed by equalities, one servo per driving crease."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -37,8 +38,8 @@ def sheet_pivots(desc: SheetDescription) -> list[tuple[int, int, int]]:
     as (plate, plate, vertex). About that vertex such plates can only turn in the plane, so
     an in-plane hinge joins them exactly (the n² lattice's pivots, whose gaps drive it),
     where a carrier's weld holds a plate in the plane only as stiffly as the equality solver
-    (the base plates' tilt under gravity showed in the fold angles: 1.2e-4° against 3.6e-6°
-    on nine plates)."""
+    (nine plates under gravity, past the ramp's start: 4.2e-5° from the closed form on
+    carriers, 5.7e-6° on pivots)."""
     rs = desc.mechanism.rigid
     if not rs.base_plates.size:
         return []
@@ -53,11 +54,27 @@ def sheet_pivots(desc: SheetDescription) -> list[tuple[int, int, int]]:
     return out
 
 
-def _sheet_tree(desc: SheetDescription) -> tuple[list[int], list[int], list[bool]]:
+@dataclass(frozen=True)
+class _Tree:
+    """The model's spanning tree of plates.
+
+    Attributes:
+        parent: parent plate per plate (-1: the held plate).
+        via: the edge to the parent per plate: a crease index, or C + k for pivot k.
+        left: whether the plate is that crease's left plate.
+        pivots: the sheet's pivots (:func:`sheet_pivots`).
+    """
+
+    parent: list[int]
+    via: list[int]
+    left: list[bool]
+    pivots: list[tuple[int, int, int]]
+
+
+def _sheet_tree(desc: SheetDescription) -> _Tree:
     """Spanning tree of plates with every driving crease on it (those first), then the
-    pivots (:func:`sheet_pivots`), then the rest in breadth-first order from the held plate.
-    Returns parent plate, the edge to the parent (a crease index, or C + k for pivot k) and
-    whether the plate is that crease's left plate, per plate."""
+    pivots (:func:`sheet_pivots`), then the rest in breadth-first order from the held
+    plate."""
     rs = desc.mechanism.rigid
     C = rs.n_creases
     driving = [int(c) for c in desc.mechanism.drive.creases]
@@ -77,7 +94,7 @@ def _sheet_tree(desc: SheetDescription) -> tuple[list[int], list[int], list[bool
         )
     parent, via = tree.parent.tolist(), tree.via.tolist()
     left = [0 <= v < C and int(ends[v, 0]) == q for q, v in enumerate(via)]
-    return parent, via, left
+    return _Tree(parent, via, left, pivots)
 
 
 def _sheet_plate_geoms(
@@ -258,7 +275,7 @@ def build_sheet_spec(
     s = phys.side
     X = desc.vertices * s  # (V, 3) [m]
     faces = desc.mechanism.sheet.faces
-    parent = _sheet_tree(desc)[0]
+    tree = _sheet_tree(desc)
     P = rs.n_plates
     centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(P)])  # [m]
     # Hinge damping as for the lattice: critical for a plate flapping at 30 Hz.
@@ -270,7 +287,7 @@ def build_sheet_spec(
     )
     plate_inertia = area * phys.thickness * phys.density * area / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
-    tree_creases, pivots = _sheet_bodies(spec, desc, phys, X, centres, damping)
+    tree_creases, pivots = _sheet_bodies(spec, desc, phys, tree, X, centres, damping)
     loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
     mass = float(area * phys.thickness * phys.density)
     carriers = _sheet_bases(spec, desc, phys, centres, mass, float(plate_inertia), set(pivots))
@@ -281,7 +298,7 @@ def build_sheet_spec(
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
     layout = Layout(
         bodies=tuple(names.body(plate_name(p)) for p in range(P)),
-        parent=tuple(parent),
+        parent=tuple(tree.parent),
         tree_creases=tree_creases,
         loop_creases=tuple(loops),
         driving=driving,
@@ -298,6 +315,7 @@ def _sheet_bodies(
     spec: mujoco.MjSpec,
     desc: SheetDescription,
     phys: Physical,
+    tree: _Tree,
     X: Array,
     centres: Array,
     damping: float,
@@ -309,8 +327,7 @@ def _sheet_bodies(
     Returns the joint names of the tree's creases (by crease) and of its pivots (by child
     plate)."""
     rs = desc.mechanism.rigid
-    parent, via, left = _sheet_tree(desc)
-    pivots = sheet_pivots(desc)
+    parent, via, left, pivots = tree.parent, tree.via, tree.left, tree.pivots
     crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
     limit = phys.fold_limit
     limit_solref = [phys.eq_timeconst_steps * phys.dt, 1.0]
@@ -375,11 +392,18 @@ def _tree_qpos(model: mujoco.MjModel, layout: Layout, fold: Array, rs: RigidShee
     if layout.pivots:
         if rs is None:
             raise OrigamiError("the model has pivots: their turns need the sheet's kinematics")
-        R, _ = plate_poses(rs, fold)
-        for p, jn in layout.pivots.items():
-            rel = R[layout.parent[p]].T @ R[p]
-            qpos[model.joint(jn).qposadr[0]] = math.atan2(rel[1, 0], rel[0, 0])
+        turns = pivot_turns(layout, rs, fold)
+        for jn, turn in zip(layout.pivots.values(), turns.tolist(), strict=True):
+            qpos[model.joint(jn).qposadr[0]] = turn
     return qpos
+
+
+def pivot_turns(layout: Layout, rs: RigidSheet, fold: Array) -> Array:
+    """(K,) each pivot's turn [rad] at fold angles ``fold`` (C,), in ``layout.pivots``'
+    order: from the kinematics' plate poses, R_parent^T R_child = Rz(turn)."""
+    R, _ = plate_poses(rs, fold)
+    rel = [R[layout.parent[p]].T @ R[p] for p in layout.pivots]
+    return np.array([math.atan2(r[1, 0], r[0, 0]) for r in rel])
 
 
 def _sheet_state(
