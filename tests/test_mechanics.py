@@ -2,6 +2,7 @@
 in-plane Poisson's ratio (Schenk & Guest, PNAS 110, 3276 (2013): eqs. 1-2), followed along
 the branch by the generic path follower on our generated crease pattern."""
 
+import functools
 import math
 
 import numpy as np
@@ -87,3 +88,84 @@ def test_the_square_twist_is_bistable() -> None:
         assert _stable(model, near, rest) > 0 and _stable(model, far, rest) > 0, p
     flat, _, _ = bh.solve(model, model.rest(0.0), folded)
     assert abs(float(reached(model, bh.hinge_angles(flat, model.hinges)[model.creases]))) < 1e-6
+
+
+@functools.cache
+def _miura_states(cols: int, angle: float) -> list[tuple[float, np.ndarray, float, float]]:
+    """(θ [rad], X [m] in the bar-and-hinge model's scale, ν_in measured, ν_in of Schenk &
+    Guest) at three states of a cols x cols Miura-ori's followed path (its second point,
+    2.4° from flat at 60°, the middle and θ ≈ 1.2 rad): ν_in = -ε_y/ε_x (x along the rows)
+    by central differences along the path, and 1/ν_LS of eq. 2."""
+    sheet = miura(cols, cols, angle)
+    mech = SheetMechanism.build(sheet)
+    P = np.asarray(sheet.vertices, dtype=float)
+    scale = bh.Compliance().side / float(np.ptp(P, axis=0).max())
+    al = math.radians(angle)
+    L, S = np.array([_cell(mech, cols, k) for k in range(len(mech.path.t))]).T
+    theta = np.arcsin(np.sqrt(np.clip(1 - L**2, 0, None)) / math.sin(al))
+    last = int(np.searchsorted(theta, 1.2))
+    out = []
+    for k in (1, last // 2, last):
+        nu = -(math.log(S[k + 1] / S[k - 1])) / math.log(L[k + 1] / L[k - 1])
+        nu_sg = -1.0 / (math.tan(al) ** 2 * math.cos(theta[k]) ** 2)
+        X = rigid.positions(mech.rigid, mech.path.fold[k]) * scale
+        out.append((float(theta[k]), X, nu, nu_sg))
+    return out
+
+
+@pytest.mark.parametrize(("cols", "angle"), [(32, 60.0), (24, 45.0)])
+def test_a_bent_miura_ori_is_a_saddle_with_the_opposite_poisson_ratio(
+    cols: int, angle: float
+) -> None:
+    """Schenk & Guest (PNAS 2013) and Wei et al. (PRL 2013): bent along one direction, a
+    Miura-ori sheet curves the other way across it, ν_b = -κ_across/κ_along = -ν_in, for
+    panels that bend and do not stretch. Bent by a pure moment along its rows and along its
+    zigzags, from 2.4° off flat to θ ≈ 1.2 rad, the bar-and-hinge model with bars 10⁶x
+    stiffer (panels that do not stretch) is a saddle with ν_b within 1.5% of -ν_in from the
+    kinematics in both directions (0.03-1.0% measured, the rest edge effects: 16 x 16 cells
+    give 2-3%), without twist."""
+    from origami_sim.kinematics.compliant_mechanics import pure_bending
+
+    model = bh.inextensible(bh.bar_and_hinge(miura(cols, cols, angle)), 1e6)
+    for theta, X, nu_in, nu_sg in _miura_states(cols, angle):
+        assert abs(nu_in / nu_sg - 1) < 0.01, theta  # the kinematics against eq. 2
+        along_x, along_y = pure_bending(model, X, 0), pure_bending(model, X, 1)
+        for b, nu in ((along_x, nu_in), (along_y, 1.0 / nu_in)):
+            assert b.poisson > 0 and nu < 0  # a saddle; the sheet is auxetic in its plane
+            assert abs(b.poisson / -nu - 1) < 0.015, (theta, b, nu)
+            assert abs(b.twist) < 1e-2 * abs(b.along) and b.fit_residual < 0.05
+
+
+def test_the_saddle_needs_panels_that_do_not_stretch() -> None:
+    """The equality is the isometric limit, and near flat the limit asks for stiffer
+    membranes. 2.4° from flat, bent along its zigzags, the 32 x 32 Miura-ori's ν_b is 2.48
+    against -ν_in = 2.99 with bars 10³x stiffer than a 0.5 mm sheet's (17% short, measured)
+    and 2.984 at 10⁶x (0.2%); with the sheet's own membrane (0.5 mm panels on 3 mm cells)
+    it is 0.011: the bend is nearly cylindrical."""
+    from origami_sim.kinematics.compliant_mechanics import pure_bending
+
+    theta, X, nu_in, _ = _miura_states(32, 60.0)[0]
+    own = bh.bar_and_hinge(miura(32, 32, 60.0))
+    errs = [
+        abs(pure_bending(bh.inextensible(own, k), X, 1).poisson * -nu_in - 1)
+        for k in (1.0, 1e3, 1e6)
+    ]
+    assert theta < math.radians(3)
+    assert errs[0] > errs[1] > 0.1 > 0.015 > errs[2], errs
+
+
+def test_bending_refuses_what_it_cannot_measure() -> None:
+    from origami_sim.errors import OrigamiError
+    from origami_sim.kinematics.compliant_mechanics import linear_response, pure_bending
+
+    model = bh.bar_and_hinge(miura(4, 4, 60.0))
+    with pytest.raises(OrigamiError, match="axis must be 0"):
+        pure_bending(model, model.X0, 2)
+    with pytest.raises(OrigamiError, match="margin must be in"):
+        pure_bending(model, model.X0, 0, margin=0.5)
+    with pytest.raises(OrigamiError, match="end is flat"):
+        pure_bending(model, model.X0, 0)  # a flat sheet: no corrugation to carry a moment
+    push = np.zeros_like(model.X0)
+    push[0, 2] = 1.0
+    with pytest.raises(OrigamiError, match="not self-equilibrated"):
+        linear_response(model, model.X0, push)
