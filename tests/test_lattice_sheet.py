@@ -75,46 +75,82 @@ def test_the_lattice_sheet_equals_its_fold_export_read_back(tmp_path: Path) -> N
 
 @pytest.mark.parametrize("n", [2, 3, 4, 5, 6])
 def test_the_generic_follower_equals_the_closed_form_on_every_pattern(n: int) -> None:
-    """Every folding pattern of n = 2..6 (31) through the generic kinematics (branch search
-    from the producer's start, the default drive, the path follower to the range end), and
-    at every point of its path the closed form at that point's own pivot gaps: the same
-    fold angles for every crease."""
+    """Every folding pattern of n = 2..6 (63) through the generic kinematics on the lattice's
+    own drive (its pivots coupled: branch search from the producer's start, the path
+    follower to the range end): every pivot gap equal at every point, the closed form at
+    that point's own gaps the same fold angles for every crease, and the path ends where
+    the lattice's own folding range ends (its reason, θ within 1e-6°: 7.5e-8° measured).
+    Within 1e-3° of a lock (a limit point of the drive, where the fold angles go as the
+    square root of the distance to it) the two states with the same gaps can differ by
+    the square root of the solves' tolerance: up to 1e-6 rad there (3.8e-7 measured)."""
+    from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
+    from origami_sim.kinematics.lattice.interference import folding_range
+
+    reasons = {"crease limit": "crease_limit", "lock": "lock", "plates": "self_intersection"}
     for pattern in range(pattern_count(n)):
         mech = mechanism_of(lattice_sheet(n, pattern))
+        assert mech.drive.pivots is not None and mech.drive.coupled
         ref = mech.make_reference()
         assert isinstance(ref, ClosedFormReference)
         assert len(mech.path.t) > 10
-        worst = 0.0
-        for fold in mech.path.fold:
+        closing = mech.path_drive  # (k, n - 1)
+        assert np.ptp(closing, axis=1).max() < 1e-12
+        theta = math.pi / 3 - closing[:, 0]
+        rng = folding_range(n, pattern, fold_limit=DEFAULT_FOLD_LIMIT)
+        assert mech.path.end_reason == reasons[rng.end_reason], (n, pattern)
+        assert abs(math.degrees(theta[-1] - rng.end)) < 1e-6, (n, pattern)
+        near_lock = (mech.path.end_reason == "lock") & (
+            np.abs(theta - theta[-1]) < math.radians(1e-3)
+        )
+        for fold, at_lock in zip(mech.path.fold, near_lock, strict=True):
             at = ref.at(fold)
             assert at is not None, (n, pattern)
-            worst = max(worst, max_angle_dist(fold, at))
-        assert worst < AGREE, (n, pattern, worst)
-        # Where a crease crosses flat along the lattice's motion (n = 5 patterns 4, 7, 8, 11)
-        # the assignment's branch ends there: the closed form has it flat too.
-        end = mech.path.end_reason
-        assert end in ("crease_limit", "contact", "lock", "self_intersection", "crease_flat")
-        if end == "crease_flat":
-            at = ref.at(mech.path.fold[-1])
-            assert at is not None and np.abs(at).min() < 1e-6
+            assert max_angle_dist(fold, at) < (1e-6 if at_lock else AGREE), (n, pattern)
 
 
-@pytest.mark.parametrize(("n", "pattern"), [(15, 2916), (20, 441991)])
+@pytest.mark.parametrize(("n", "pattern"), [(15, 2916), (20, 441991), (20, 0)])
 def test_large_lattices_find_their_branch_from_the_producers_start(n: int, pattern: int) -> None:
     """The n = 20 lattice's pattern 441991 has no seed the branch search finds from its
     assignment alone (66 s, refused: its branch leaves flat in a sliver); with the state
     its producer hands the search (the closed form 0.006° from flat) it is found at once,
-    and the generic path follows the closed form at every point to where a crease first
-    returns to flat (0.3° from flat at n = 20)."""
+    and the generic path on the lattice's drive follows the closed form at every point. At
+    n = 15 it ends at the lattice's own range end (the crease limit, θ = 54.31°); n = 20
+    pattern 0 locks where the lattice does, 0.19° from flat (its Newton steps solve least
+    squares without the normal equations, whose squared conditioning there left them
+    wandering at 1e-3 rad); pattern 441991 ends at the crease limit (52.41°), past the
+    lattice's end (56.18°, where two plates that share no vertex meet: the generic test of
+    distant plates covers sheets of up to DISTANT_MAX_PLATES plates, and this one has 400)."""
+    from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
+    from origami_sim.kinematics.lattice.interference import folding_range
+
     sheet = lattice_sheet(n, pattern)
     mech = mechanism_of(sheet)
     start = near_flat_fold(sheet)
-    assert max_angle_dist(mech.seed.fold, start) == 0.0  # the start was a state: kept
+    assert max_angle_dist(mech.seed.fold, start) < 1e-6  # the start, moved onto the drive
     ref = mech.make_reference()
-    worst = max(max_angle_dist(x, at) for x in mech.path.fold if (at := ref.at(x)) is not None)
-    assert worst < AGREE
-    assert mech.path.end_reason == "crease_flat"
-    assert math.degrees(ref.gaps(mech.path.fold[-1]).mean()) < 59.8
+    thetas = np.degrees(math.pi / 3 - mech.path_drive.mean(axis=1))
+    theta = float(thetas[-1])
+    # Pattern 0 folds only 0.19° before it locks: every state is near flat, where the fold
+    # angles go as the square root of the gaps' closing (the n = 20 tangent is 3.7e3 rad
+    # per rad there), and the two routes agree to 2.1e-7 rad (measured), then within 1e-3°
+    # of the lock as the square root of the distance to it (1.2e-4 rad at 1e-6°).
+    tol = AGREE if pattern else 1e-6
+    away = (mech.path.end_reason != "lock") | (np.abs(thetas - theta) > 1e-3)
+    worst = max(
+        max_angle_dist(x, at)
+        for x, ok in zip(mech.path.fold, away, strict=True)
+        if ok and (at := ref.at(x)) is not None
+    )
+    assert worst < tol
+    rng = folding_range(n, pattern, fold_limit=DEFAULT_FOLD_LIMIT)
+    if pattern == 441991:
+        assert mech.path.end_reason == "crease_limit"
+        assert rng.end_reason == "plates" and theta < math.degrees(rng.end) - 3
+    else:
+        assert mech.path.end_reason == {"crease limit": "crease_limit"}.get(
+            rng.end_reason, rng.end_reason
+        )
+        assert theta == pytest.approx(math.degrees(rng.end), abs=1e-6)
 
 
 def test_the_closed_form_reference_sees_a_state_off_the_branch() -> None:
@@ -142,10 +178,11 @@ def test_other_sheets_keep_the_path_follower_as_their_reference() -> None:
 
 def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_form() -> None:
     """A third route: the lattice's sheet in the generic MuJoCo model (bottom plates joined
-    by in-plane hinges at their pivots, driven by creases) folds to the crease limit where
-    the lattice's own model does (θ = 26.0°, the kinematics' 25.99°), and every crease stays
-    within the cross-check's 0.1° of the closed form at the pivot gaps it reached (measured
-    1.9e-7° without gravity, from the lattice's own home)."""
+    by in-plane hinges at their pivots, driven there: one servo and the other gaps coupled
+    to it, the lattice's symmetric drive) folds to the crease limit where the lattice's own
+    model does (θ = 26.0°, the kinematics' 25.99°), and every crease stays within the
+    cross-check's 0.1° of the closed form at the pivot gaps it reached (measured 1.3e-6°
+    without gravity, from the lattice's own home)."""
     from origami_sim.model.mjcf import Physical
     from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet
@@ -161,14 +198,14 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
 
 
 def test_the_generic_model_of_the_lattice_is_as_close_to_the_closed_form_as_its_own() -> None:
-    """The generic model of the nine-plate lattice, from its producer's sheet, folds the
-    lattice's own run (θ = 58° -> 26.0°, to the crease limit) closer to the closed form than
-    the lattice's own model (pivot servos, the symmetric drive): measured 8.1e-7° against
-    6.9e-6° under gravity. Two producer pieces make it so. Its home is the lattice's
-    (θ = 58°, the largest crease 39.85° folded; from a crease pattern's home 2° folded, near
-    flat where the closed form is ill conditioned, the ramp's start gave 8.6e-5°). Its bottom
-    plates hang on pivot hinges (on carriers, whose welds give most at the fold's end:
-    4.2e-5°)."""
+    """The generic model of the nine-plate lattice, from its producer's sheet and on its
+    drive (the coupled pivots), folds the lattice's own run (θ = 58° -> 26.0°, to the crease
+    limit) closer to the closed form than the lattice's own model: measured 2.0e-6° against
+    6.9e-6° under gravity (driven by two creases instead, 8.1e-7°). Its home is the
+    lattice's (θ = 58°, the largest crease 39.85° folded; from a crease pattern's home 2°
+    folded, near flat where the closed form is ill conditioned, the ramp's start gave
+    8.6e-5°). Its bottom plates hang on pivot hinges (on carriers, whose welds give most at
+    the fold's end: 4.2e-5°)."""
     from origami_sim.model.mjcf import Physical
     from origami_sim.sim.lattice import simulate
     from origami_sim.sim.sheet import simulate_sheet

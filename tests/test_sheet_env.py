@@ -147,9 +147,11 @@ def test_a_diverged_env_in_a_batch_ends_alone(miura_file: Path) -> None:
 
 @unbounded
 def test_a_curved_drive_sets_the_envs_targets_on_its_polyline(tmp_path: Path) -> None:
-    """The n = 6 lattice's FOLD export, pattern 4, drives through waypoints: the env's goal
-    for the driving creases (observed, and what the reward tracks) is the polyline's value at
-    the target fold parameter, not the targets scaled; the env passes the checker."""
+    """The n = 6 lattice's FOLD export, pattern 4, read as a plain crease pattern (its
+    producer's tag removed: the lattice drives its pivots) drives through waypoints: the
+    env's goal for the driving creases (observed, and what the reward tracks) is the
+    polyline's value at the target fold parameter, not the targets scaled; the env passes
+    the checker."""
     from origami_sim.kinematics.lattice.interference import folding_range
     from origami_sim.outputs.export import lattice_fold_document, write_fold
 
@@ -157,7 +159,9 @@ def test_a_curved_drive_sets_the_envs_targets_on_its_polyline(tmp_path: Path) ->
     end = folding_range(n, pattern).end
     thetas = np.linspace(math.radians(58.0), end + math.radians(1.0), 4)
     f = tmp_path / "lattice.fold"
-    write_fold(f, lattice_fold_document(n, pattern, thetas))
+    doc = lattice_fold_document(n, pattern, thetas)
+    del doc["origami_sim:source"]
+    write_fold(f, doc)
     env = gym.make("OrigamiFold-v0", fold=str(f), target=0.3)
     u = env.unwrapped
     drive = u.mech.drive  # type: ignore[attr-defined]
@@ -293,7 +297,8 @@ def test_every_env_takes_its_common_options_through_one_base(
 
 def test_the_lattice_sheet_in_the_crease_pattern_env_reports_the_closed_form() -> None:
     """`sheet=lattice_sheet(n, p)`: the lattice as one crease pattern among others in the
-    crease-pattern env; its info's reference is the closed form at the measured pivot gaps,
+    crease-pattern env, on its own drive (one action: the coupled pivots, the paper's θ,
+    as `plates=9`); its info's reference is the closed form at the measured pivot gaps,
     which the folded sheet stays on."""
     from origami_sim.patterns.trilattice import lattice_sheet
 
@@ -301,7 +306,8 @@ def test_the_lattice_sheet_in_the_crease_pattern_env_reports_the_closed_form() -
     _, info = env.reset(seed=0)
     u = env.unwrapped
     assert type(u._ref).__name__ == "ClosedFormReference"  # type: ignore[attr-defined]
-    act = np.sign(u.mech.drive.targets).astype(np.float32)  # type: ignore[attr-defined]
+    assert env.action_space.shape == (1,)
+    act = np.ones(1, dtype=np.float32)  # close the gaps
     for _ in range(30):
         _, _, term, _, info = env.step(act)
         assert not term

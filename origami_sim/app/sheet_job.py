@@ -116,7 +116,8 @@ def _run(
         if recorder is not None:
             recorder(model, data)
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-        frac = float(np.max(np.abs(data.qpos[qadr]) / np.abs(mech.drive.targets)))
+        goal = mech.drive.controls(mech.drive.targets)
+        frac = float(np.max(np.abs(data.qpos[qadr]) / np.abs(goal)))
         progress(frac, float(data.time))
 
     res = run_with_progress(
@@ -185,12 +186,11 @@ def _recorder(opt: SheetJobOptions, mech: Any, phys: Any) -> Any:
             rgba.reshape(-1, 4),
             0.6 * opt.thickness,
         )
-        d0 = int(mech.drive.creases[0])
-        jn = names.crease_joint(rs.names[d0])
 
         def label(model: Any, data: Any) -> str:
-            q = float(data.qpos[model.joint(jn).qposadr[0]])
-            return f"{rs.names[d0]} = {math.degrees(q):7.2f}°"
+            # The first servo's joint: the first drive coordinate (a coupled drive's one).
+            q = float(data.qpos[model.jnt_qposadr[model.actuator_trnid[0, 0]]])
+            return mech.drive.describe(rs, np.array([q]))
 
         recorder = FrameRecorder(opt.video_settings, creases=lines, label=label)
     return recorder

@@ -811,7 +811,7 @@ class SheetViewer(_PlaybackControls):
             X = np.array(f["vertices_coords"], dtype=float)
             R, t = _fit_plates(rs, X)
             fold = np.radians(np.array(f["edges_foldAngle"], dtype=float)[rs.crease_edge])
-            ref = mech.reference(fold[mech.drive.creases])
+            ref = mech.reference(mech.drive.read(rs, fold))
             err = angle_dist(fold, ref) if ref is not None else np.full(len(fold), np.nan)
             Rs.append(R)
             ts.append(t)
@@ -835,7 +835,7 @@ class SheetViewer(_PlaybackControls):
         )
         X = self.scene_vertices() * self.unit
         ref = (
-            self.mech.reference(self.state.angles[self.mech.drive.creases])
+            self.mech.reference(self.mech.drive.read(self.mech.rigid, self.state.angles))
             if self.state.mode == "playback"
             else self.state.angles
         )

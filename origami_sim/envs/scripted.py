@@ -137,7 +137,7 @@ class _ShapeController:
 def _fold_sheet(env: OrigamiSheetFoldEnv, obs: Array) -> NDArray[np.float32]:
     """OrigamiFold-v0 on a crease pattern: each driving crease to its target (both in the
     observation)."""
-    C, d = env.mech.rigid.n_creases, len(env.D)
+    C, d = env.mech.rigid.n_creases, env.mech.drive.n_controls
     now, target = obs[2 * C : 2 * C + d], obs[2 * C + d : 2 * C + 2 * d]
     return _servo_step(target, now, _step(env)).astype(np.float32)
 

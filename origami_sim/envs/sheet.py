@@ -137,15 +137,20 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
         self.crease_names = self.mech.names
-        self.D = self.mech.drive.creases
-        d, C = len(self.D), self.mech.rigid.n_creases
+        self.D = self.mech.drive.creases  # the driving creases (none for a pivot drive)
+        # The servos' joints: the drive's controls are their coordinates (a driving crease's
+        # fold angle, a pivot's gap closing; one for a coupled drive).
+        m = self.model
+        self._act_qadr = np.asarray(m.jnt_qposadr[m.actuator_trnid[:, 0]], dtype=np.intp)
+        d, C = len(self._act_qadr), self.mech.rigid.n_creases
         t_hi = self.mech.path.end_t
         self.fixed_target = None if target is None else self._checked_target(target, "target")
         self.time_limit = checked_time_limit(time_limit)
         self.target = self.fixed_target if self.fixed_target is not None else 0.5 * t_hi
         # The drive's values along its range, to find what an episode can reach.
         self._t_grid = np.linspace(self.desc.home_t, 0.98 * t_hi, 200)
-        self._drive_grid = np.stack([np.asarray(self.mech.drive.at(t)) for t in self._t_grid])
+        drive = self.mech.drive
+        self._drive_grid = np.stack([drive.controls(drive.at(t)) for t in self._t_grid])
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(2 * d, -np.pi)])
         hi = -lo
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
@@ -208,7 +213,15 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         return float(self._t_grid[within[-1]])
 
     def _targets(self) -> Array:
-        return np.asarray(self.mech.drive.at(self.target), dtype=float)
+        """(A,) the controls' goals: the drive's at the target fold parameter."""
+        drive = self.mech.drive
+        return np.asarray(drive.controls(drive.at(self.target)), dtype=float)
+
+    @staticmethod
+    def driving_batch(envs: list[OrigamiSheetFoldEnv]) -> Array:
+        """(m, A) the drive's controls now, env by env: the servos' joint coordinates."""
+        qadr = envs[0]._act_qadr
+        return np.stack([e.data.qpos[qadr] for e in envs])
 
     @staticmethod
     def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> Array:
@@ -216,7 +229,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
         obs = np.concatenate(
-            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, meas.fold[:, first.D], targets],
+            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, first.driving_batch(envs), targets],
             axis=1,
         )
         obs = np.where(np.isfinite(obs), obs, 0.0)
@@ -229,7 +242,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         first = envs[0]
         info: dict[str, Any] = {
             "fold_param_target": np.array([e.target for e in envs]),
-            "driving": meas.fold[:, first.D],
+            "driving": first.driving_batch(envs),
             "loop_gap": meas.loop,
             "contact": object_column(meas.contact),
         }
@@ -293,7 +306,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         """The task's part of a step, batched: rewards, observations, info."""
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
-        err = angle_dist(meas.fold[:, first.D], targets)
+        err = angle_dist(first.driving_batch(envs), targets)
         track = err.mean(axis=1) / np.pi
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
         reward, ctrl = shaped_reward(1.0 - track, actions, first.ctrl_cost_weight, penalty)

@@ -56,7 +56,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
     def __init__(self, height_weight: float = 0.5, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.height_weight = float(height_weight)
-        C, d = self.mech.rigid.n_creases, len(self.D)
+        C, d = self.mech.rigid.n_creases, len(self._act_qadr)
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(d, -np.pi), [0, 0]])
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), np.full(d, np.pi), [2, 2]])
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
@@ -83,7 +83,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
         first: Any = envs[0]
         area, height = OrigamiSheetCompactEnv._shape_batch(envs)  # type: ignore[arg-type]
         obs = np.concatenate(
-            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, meas.fold[:, first.D],
+            [np.clip(meas.fold, -np.pi, np.pi), meas.rates, first.driving_batch(envs),
              area[:, None], height[:, None]],
             axis=1,
         )  # fmt: skip

@@ -67,6 +67,13 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         d, C = len(self.D), self.mech.rigid.n_creases
+        if self.mech.drive.pivots is not None:
+            raise OrigamiError(
+                "OrigamiShape-v0 on a crease pattern drives creases, and this pattern's own "
+                "drive is its pivots (the n² lattice's): name >= 2 driving creases "
+                "(drive_creases={name: target, ...}), or take the lattice's own task "
+                "(OrigamiShape-v0 with plates=N)"
+            )
         if d < 2:
             raise OrigamiError(
                 f"OrigamiShape-v0 needs a crease pattern driven by >= 2 creases (drive_creases="

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -97,15 +98,39 @@ class SheetMechanism:
         *,
         start: Array | None = None,
         independent: Callable[[kin.RigidSheet], FoldReference] | None = None,
+        drive: Callable[[kin.RigidSheet], kin.SheetDrive] | None = None,
+        cross_flat: bool = False,
     ) -> SheetMechanism:
         """Model, branch, drive and path (raises NotRigidlyFoldable, OrigamiError).
 
         ``start``: (C,) a state near flat that the producer hands the branch search (its
         magnitudes and signs; the lattice's own), tried first. ``independent``: the
-        producer's reference (:attr:`independent`)."""
-        mech = cls._build(sheet, fold_limit, drive_creases, start)
+        producer's reference (:attr:`independent`). ``drive``: the producer's own drive of
+        its rigid model (the lattice's coupled pivots), taken where the user names no
+        driving creases. ``cross_flat``: creases may pass flat along the branch
+        (:func:`~origami_sim.kinematics.rigid.follow`)."""
+        if drive is not None and drive_creases is None:
+            mech = cls._build_driven(sheet, fold_limit, drive, start, cross_flat)
+        else:
+            mech = cls._build(sheet, fold_limit, drive_creases, start)
         mech.independent = independent
         return mech
+
+    @classmethod
+    def _build_driven(
+        cls,
+        sheet: Sheet,
+        fold_limit: float,
+        drive: Callable[[kin.RigidSheet], kin.SheetDrive],
+        start: Array | None,
+        cross_flat: bool,
+    ) -> SheetMechanism:
+        """The mechanism on a producer's drive: its branch from ``start`` and its path."""
+        rs = kin.rigid_sheet(sheet)
+        seed = kin.find_branch(rs, start=start)
+        dr = drive(rs)
+        path = kin.follow(rs, drive=dr, seed=seed, fold_limit=fold_limit, cross_flat=cross_flat)
+        return cls(sheet, rs, path.seed, dr, path, fold_limit)
 
     def make_reference(self, home: Array | None = None) -> FoldReference:
         """A fresh reference for one run: the producer's own where it has one, else the path
@@ -166,7 +191,23 @@ class SheetMechanism:
 
     @property
     def driving_names(self) -> tuple[str, ...]:
-        return tuple(self.rigid.names[int(c)] for c in self.drive.creases)
+        """A name per drive coordinate: the driving creases', or the pivots'."""
+        return self.drive.labels(self.rigid)
+
+    @cached_property
+    def path_drive(self) -> Array:
+        """(k, d) the drive's coordinates at every path point [rad]."""
+        return np.array([self.drive.read(self.rigid, x) for x in self.path.fold])
+
+    def producer_keys(self) -> dict[str, Any]:
+        """What the summaries say of the producer where one made the sheet (the n² lattice's
+        ``n`` and folding-pattern index ``pattern``:
+        :meth:`~origami_sim.patterns.sheet.PatternSource.summary_keys`) and, for a pivot
+        drive, ``drive``: "symmetric" (coupled gaps, the lattice's) or "free"."""
+        out = {} if self.sheet.source is None else dict(self.sheet.source.summary_keys())
+        if self.drive.pivots is not None:
+            out["drive"] = "symmetric" if self.drive.coupled else "free"
+        return out
 
     def dof(self) -> dict[str, int | None]:
         """DOF at the flat state and at the path's middle (a folded state)."""
@@ -197,12 +238,13 @@ class SheetMechanism:
         return x
 
     def reference(self, driving: Array, guess: Array | None = None) -> Array | None:
-        """(C,) the branch's fold angles with the driving creases at ``driving`` (d,) [rad],
-        or None where the branch has no such state."""
+        """(C,) the branch's fold angles with the drive's coordinates at ``driving`` (d,)
+        [rad] (the driving creases', or a pivot drive's gap closings), or None where the
+        branch has no such state."""
         driving = np.asarray(driving, dtype=float)
         if guess is None:
-            # The nearest path point in the driving creases.
-            d = np.linalg.norm(self.path.fold[:, self.drive.creases] - driving, axis=1)
+            # The nearest path point in the drive's coordinates.
+            d = np.linalg.norm(self.path_drive - driving, axis=1)
             guess = self.path.fold[int(np.argmin(d))]
         return kin.reference_at(self.rigid, self.drive, driving, guess)
 
@@ -257,13 +299,13 @@ class PathReference:
 
     def __init__(self, mech: SheetMechanism, home: Array | None = None) -> None:
         self.mech = mech
-        self.D = mech.drive.creases
+        self.drive, self.rs = mech.drive, mech.rigid
         self._last: Array | None = home
         self._before: Array | None = None  # the answer before the last
         self._cache: tuple[bytes, Array | None] | None = None
 
     def at(self, fold: Array) -> Array | None:
-        drive = np.asarray(fold, dtype=float)[self.D]
+        drive = self.drive.read(self.rs, np.asarray(fold, dtype=float))
         key = drive.tobytes()
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
@@ -277,16 +319,17 @@ class PathReference:
 
     def _guess(self, drive: Array) -> Array | None:
         """Newton's start: the secant through the last two answers, projected onto the
-        drive's step, else the last answer. (An answer holds its driving creases at their
-        measured values: its drive is ref[D].)"""
+        drive's step, else the last answer. (An answer holds the drive at its measured
+        values: its drive coordinates are the measured ones.)"""
         last, before = self._last, self._before
         if before is None or last is None:
             return last
-        step = last[self.D] - before[self.D]
+        at_last = self.drive.read(self.rs, last)
+        step = at_last - self.drive.read(self.rs, before)
         norm = float(step @ step)
         if norm <= 0.0:
             return last
-        return last + float((drive - last[self.D]) @ step) / norm * (last - before)
+        return last + float((drive - at_last) @ step) / norm * (last - before)
 
     def distance(self, fold: Array) -> float:
         ref = self.at(fold)

@@ -2,10 +2,10 @@
 
 :func:`mechanism_of` builds the :class:`~origami_sim.kinematics.folding.SheetMechanism` of any
 :class:`~origami_sim.patterns.sheet.Sheet` (FOLD, SVG, a generator, the n² lattice) with what
-its producer hands the generic kinematics: for the lattice's sheet its closed form as the runs'
-independent reference, its own home (where the lattice's runs start) and, where the sheet gives
-no folded state of its own (the in-memory sheet, M/V only), its own near-flat state as the
-branch search's start. This is the one module of the generic kinematics that may import a
+its producer hands the generic kinematics: for the lattice's sheet its own drive (the pivots,
+coupled: the paper's driving angle θ), its closed form as the runs' independent reference, its
+own home (where the lattice's runs start) and its own near-flat state as the branch search's
+start. This is the one module of the generic kinematics that may import a
 producer's references (the rule in tests/test_imports.py); everything downstream asks it,
 never a producer by name.
 
@@ -24,6 +24,7 @@ from origami_sim.kinematics.lattice.reference import (
     lattice_source,
     near_flat_fold,
 )
+from origami_sim.kinematics.rigid import pivot_drive
 from origami_sim.patterns.sheet import Sheet
 
 
@@ -35,18 +36,31 @@ def mechanism_of(
     """The mechanism of ``sheet``: model, branch, drive, path and reference (raises
     NotRigidlyFoldable, OrigamiError as :meth:`SheetMechanism.build`)."""
     if lattice_source(sheet) is not None:
-        # A file with the folded state's angles keeps the generic route to it (down from that
-        # state, along a curve where no straight drive keeps the signs); without them the
-        # producer's own near-flat state is the start (the n = 20 lattice's branches are not
-        # found from the assignment alone).
-        own = bool(np.isfinite(sheet.fold_angle[sheet.creases]).all())
-        mech = SheetMechanism.build(
-            sheet,
-            fold_limit,
-            drive_creases,
-            start=None if own else near_flat_fold(sheet),
-            independent=ClosedFormReference,
-        )
+        if drive_creases is None:
+            # The lattice's own drive: its pivots, coupled (the paper's θ), from its own state
+            # near flat, along its branch whatever a crease's sign does past flat (its
+            # pattern is named by the signs out of flat): the closed form's motion exactly.
+            mech = SheetMechanism.build(
+                sheet,
+                fold_limit,
+                start=near_flat_fold(sheet),
+                independent=ClosedFormReference,
+                drive=pivot_drive,
+                cross_flat=True,
+            )
+        else:
+            # Driving creases named by the user: a file with the folded state's angles keeps
+            # the generic route to it (down from that state, along a curve where no straight
+            # drive keeps the signs); without them the producer's own near-flat state is the
+            # start (the n = 20 lattice's branches are not found from the assignment alone).
+            own = bool(np.isfinite(sheet.fold_angle[sheet.creases]).all())
+            mech = SheetMechanism.build(
+                sheet,
+                fold_limit,
+                drive_creases,
+                start=None if own else near_flat_fold(sheet),
+                independent=ClosedFormReference,
+            )
         # The lattice's home, by its own rule on the path's end (no second range search).
         mech.home_peak = home_peak(mech.rigid, mech.path.fold[-1], HOME_FOLD)
         return mech

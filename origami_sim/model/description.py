@@ -186,10 +186,13 @@ def from_sheet(mech: SheetMechanism, home_fold: float | None = None) -> SheetDes
     path = mech.path
     peak = np.abs(path.fold).max(axis=1)
     # The fold parameter where the largest crease reaches home_fold (the path is monotone
-    # in the driving creases; interpolate, then solve there exactly).
+    # in the driving creases: interpolated, then refined on the branch).
     t_end = path.end_t
-    t_home = float(np.interp(home_fold, peak, path.t)) if peak[-1] > home_fold else 0.25 * t_end
-    fold = mech.at(t_home)
+    if peak[-1] > home_fold:
+        t_home, fold = _home_on_path(mech, peak, home_fold)
+    else:
+        t_home = 0.25 * t_end
+        fold = mech.at(t_home)
     ts = np.linspace(t_home, t_end, 13)
     motion = np.array([rigid.positions(rs, mech.at(float(t))) for t in ts]) / unit
     return SheetDescription(
@@ -202,3 +205,21 @@ def from_sheet(mech: SheetMechanism, home_fold: float | None = None) -> SheetDes
         label=mech.sheet.title or "crease pattern",
         fold_limit=mech.fold_limit,
     )
+
+
+def _home_on_path(mech: SheetMechanism, peak: Array, home_fold: float) -> tuple[float, Array]:
+    """(t, state) where the branch's largest |fold angle| is ``home_fold`` [rad]: the path's
+    interpolation, refined by secant steps on exact states (the lattice's home is then
+    θ = 58.000°, not the 57.994° a linear interpolation between path points gave)."""
+    path = mech.path
+    t = float(np.interp(home_fold, peak, path.t))
+    k = int(np.clip(np.searchsorted(path.t, t), 1, len(path.t) - 1))
+    ta, fa = float(path.t[k - 1]), float(peak[k - 1]) - home_fold
+    fold = mech.at(t)
+    for _ in range(4):
+        f = float(np.abs(fold).max()) - home_fold
+        if abs(f) < 1e-12 or f == fa:
+            break
+        t, ta, fa = t - f * (t - ta) / (f - fa), t, f
+        fold = mech.at(t)
+    return t, fold

@@ -226,7 +226,8 @@ def sheet_fold_figure(
     Args:
         fold_param: (k,) fold parameter commanded at each sample (``x_label`` says which).
         measured, reference: (k, C) fold angles [rad] (reference NaN where none).
-        crease_names, driving: every crease's name and the driving creases'.
+        crease_names, driving: every crease's name and the drive's (driving creases, or
+            pivots, which have no curve here).
     """
     import matplotlib
 
@@ -240,7 +241,8 @@ def sheet_fold_figure(
     for c in range(C):
         k = tuple(np.round(np.degrees(ref[:: max(1, len(ref) // 8), c]), 1).tolist())
         keys.setdefault(k, c)
-    order = [crease_names.index(d) for d in driving]
+    # The driving creases first (a pivot drive drives no crease: its pivots are not curves).
+    order = [crease_names.index(d) for d in driving if d in crease_names]
     order += [c for c in keys.values() if c not in order]
     shown = order[:SHEET_CURVES]
     fig, (ax, ax2) = plt.subplots(

@@ -63,6 +63,11 @@ class PatternSource:
         the producer's before trusting it: :func:`origami_sim.patterns.read.read_pattern`)."""
         return {"kind": self.kind}
 
+    def summary_keys(self) -> dict[str, Any]:
+        """What a run's summary says of the producer, in the one schema's keys
+        (:data:`origami_sim.outputs.summary.KEYS`; none by default)."""
+        return {}
+
 
 @dataclass(frozen=True, eq=False)
 class Sheet:

@@ -304,6 +304,10 @@ class LatticeSource(PatternSource):
     def to_json(self) -> dict[str, Any]:
         return {"kind": self.kind, "n": self.n, "pattern": self.pattern}
 
+    def summary_keys(self) -> dict[str, Any]:
+        """``n`` and the folding-pattern index ``pattern``, as the lattice's own runs say."""
+        return {"n": self.n, "pattern": self.pattern}
+
 
 class Supports(TypedDict):
     """Plates held in the base plane and the one welded to the world (face indices)."""

@@ -157,6 +157,12 @@ class SheetSimResult:
     gravity_stiffness: float = float("nan")
     #: What ``reference`` is ("path follower", "closed form").
     reference_label: str = "path follower"
+    #: A pivot drive's gaps: (k,) their mean at every sample, and at the fold parameter
+    #: commanded last [rad] (the lattice's θ); empty / NaN for a crease drive.
+    gap: Array = field(repr=False, default_factory=lambda: np.zeros(0))
+    gap_target: float = float("nan")
+    #: The producer's own keys for the summary (the lattice's ``n``, ``pattern``, ``drive``).
+    producer: dict[str, Any] = field(default_factory=dict)
 
     @property
     def error(self) -> Array:
@@ -182,8 +188,19 @@ class SheetSimResult:
         def fin(x: float) -> float | None:
             return x if math.isfinite(x) else None
 
+        gaps = (
+            {
+                "theta_start_deg": deg(float(self.gap[0])),
+                "theta_end_deg": deg(float(self.gap[-1])),
+                "theta_target_deg": fin(deg(self.gap_target)),
+            }
+            if self.gap.size
+            else {}
+        )
         return {
             "pattern": self.label,
+            **self.producer,
+            **gaps,
             "plates": self.plates,
             "creases": len(self.crease_names),
             "driving_creases": list(self.driving),
@@ -223,7 +240,8 @@ class _SheetWatch:
         self.ref = mech.make_reference(home)
         self.crease_names = mech.names
         self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
-        self.D = mech.drive.creases
+        self.drive, self.rs = mech.drive, mech.rigid
+        self.labels = mech.driving_names
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
 
@@ -243,7 +261,7 @@ class _SheetWatch:
         if self._sampled is not None and self._sampled[0] == key:
             return self._sampled[1]
         fold, loop = self.probe.measure(xpos, xmat)
-        out = Sample(fold, fold[self.D], loop)
+        out = Sample(fold, self.drive.read(self.rs, fold), loop)
         self._sampled = (key, out)
         return out
 
@@ -269,7 +287,7 @@ class _SheetWatch:
         return None
 
     def where(self, s: Sample) -> str:
-        return f"{self.crease_names[int(self.D[0])]} = {math.degrees(float(s.drive[0])):.2f}°"
+        return self.drive.describe(self.rs, s.drive)
 
 
 def sheet_gravity_stiffness(
@@ -292,15 +310,16 @@ def sheet_gravity_stiffness(
     ramp's: the n = 5 lattice read back from FOLD raises two driving creases and lowers two.)
     """
     mech = desc.mechanism
-    D = mech.drive.creases
+    drive = mech.drive
     home = desc.home_fold
-    A = len(D)
+    u0 = drive.controls(drive.read(mech.rigid, home))
+    A = len(u0)
     H = np.zeros((A, A))
     for i in range(A):
         for step in (GRAVITY_PROBE_STEP, -GRAVITY_PROBE_STEP):
-            v = home[D].copy()
-            v[i] += step
-            st = mech.reference(v, home)
+            u = u0.copy()
+            u[i] += step
+            st = mech.reference(drive.control_map @ u, home)  # coupled: in their ratio
             if st is not None:
                 break
         else:
@@ -383,7 +402,7 @@ def _sheet_ramp(
     act_jnt = [int(model.actuator(a).trnid[0]) for a in layout.actuators]
     start = np.array(data.qpos[model.jnt_qposadr[act_jnt]], dtype=float)
     hold = np.array(data.ctrl, dtype=float) - start
-    goal = drive.at(t_end)
+    goal = drive.controls(drive.at(t_end))
     # The gravity hold at the goal, where the branch has a state there.
     goal_state = mech.at(min(t_end, mech.path.end_t))
     hold_goal = holding_ctrl(
@@ -399,11 +418,11 @@ def _sheet_ramp(
         # A curved drive (waypoints): the targets follow it, t uniform in time, so that its
         # fastest segment moves at the rate; home's servo offset fades out along the ramp.
         span = (t_end - desc.home_t) * drive.speed
-        offset = start - drive.at(desc.home_t)
+        offset = start - drive.controls(drive.at(desc.home_t))
         t_home, t_span = desc.home_t, t_end - desc.home_t
 
         def via(frac: float) -> Array:
-            return drive.at(t_home + t_span * frac) + offset * (1.0 - frac)
+            return drive.controls(drive.at(t_home + t_span * frac)) + offset * (1.0 - frac)
 
     ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
     return Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0)
@@ -411,14 +430,14 @@ def _sheet_ramp(
 
 def _fell_detail(mech: SheetMechanism, folds: list[Array], detail: str, stiff: float) -> str:
     """A stop's sentence where the sheet's weight beats its servos' hold (``stiff`` >= 1):
-    which driving crease fell back, and what to change."""
-    D, rs = mech.drive.creases, mech.rigid
-    back = np.abs(folds[-1][D]) < np.abs(folds[0][D]) - math.radians(0.01)
+    which driving crease (or pivot) fell back, and what to change."""
+    first, last = (mech.drive.read(mech.rigid, f) for f in (folds[0], folds[-1]))
+    back = np.abs(last) < np.abs(first) - math.radians(0.01)
     fell = None
     if back.any():
-        c = int(D[np.argmax(back)])
+        k = int(np.argmax(back))
         fell = (
-            f"{rs.names[c]} {math.degrees(folds[0][c]):.2f}° -> {math.degrees(folds[-1][c]):.2f}°"
+            f"{mech.driving_names[k]} {math.degrees(first[k]):.2f}° -> {math.degrees(last[k]):.2f}°"
         )
     return unstable_hold(
         detail, stiff, fell, "--no-gravity or lighter plates (--density, --thickness)"
@@ -511,6 +530,7 @@ def _sheet_result(
     if stiff >= 1.0 and end.stop in ("lock", "unsettled", "left_branch"):
         detail = _fell_detail(mech, rec.folds, detail, stiff)
     rs, path = mech.rigid, mech.path
+    gap, gap_target = _gaps(mech, rec.folds, span[1])
     return SheetSimResult(
         label=desc.label,
         crease_names=rs.names,
@@ -538,4 +558,18 @@ def _sheet_result(
         poses_t=np.array(rec.tvecs),
         gravity_stiffness=stiff,
         reference_label=watch.ref.label,
+        gap=gap,
+        gap_target=gap_target,
+        producer=mech.producer_keys(),
     )
+
+
+def _gaps(mech: SheetMechanism, folds: list[Array], t_target: float) -> tuple[Array, float]:
+    """A pivot drive's mean gap at every sample [rad] and at the target fold parameter
+    (empty, NaN for a crease drive)."""
+    piv = mech.drive.pivots
+    if piv is None:
+        return np.zeros(0), math.nan
+    closing = np.array([mech.drive.read(mech.rigid, f) for f in folds])
+    target = mech.drive.at(t_target)
+    return piv.flat.mean() - closing.mean(axis=1), float(np.mean(piv.flat - target))

@@ -49,7 +49,11 @@ hole and are refused (:func:`rigid_sheet` says so).
   ρ_D(t) = t·ρ*_D (or along the waypoints of a curved drive), towards their targets ρ*_D
   (the file's ``edges_foldAngle``, else the seed's direction scaled so that the largest
   reaches 180°); the other creases follow from the closure conditions (Gauss-Newton on the
-  sparse normal equations, SuperLU). t = 1 is the target.
+  sparse normal equations, SuperLU). t = 1 is the target. A producer may drive its pivots
+  instead (:func:`pivot_drive`: the gaps between base plates that share a vertex close as
+  δ(t) = t·δ*, coupled for the lattice's symmetric drive), and the follower then solves the
+  closure and the gaps together; a producer whose M/V labels its branch near flat only (the
+  lattice) lets creases pass flat along it (``follow(cross_flat=True)``).
 * The range ends at the target, where a crease reaches the plates' fold limit, where two plates
   that share only a vertex meet (the exact sector test of
   :func:`~origami_sim.kinematics.contact.vertex_pair_hits`), where plates that share no
@@ -65,6 +69,7 @@ The package, one module per concern (each imports only those before it):
 * :mod:`.poses` -- plate poses, vertex positions, loop gap, plate interference;
 * :mod:`.closure` -- the vertex conditions and their sparse Jacobian;
 * :mod:`.mobility` -- null space and DOF;
+* :mod:`.pivots` -- base plates that turn about a shared vertex, their gaps and Jacobian;
 * :mod:`.drive` -- :class:`Seed`, :class:`SheetDrive`, :class:`SheetPath`, the sign tests;
 * :mod:`.newton` -- the closing Gauss-Newton solve with the driving creases held;
 * :mod:`.branch` -- :func:`find_branch`: the branch of the M/V assignment at flat;
@@ -93,6 +98,7 @@ from origami_sim.kinematics.rigid.drives import (
     curve_drive,
     curve_seed,
     default_drive,
+    pivot_drive,
     user_drive,
 )
 from origami_sim.kinematics.rigid.follow import (
@@ -112,6 +118,7 @@ from origami_sim.kinematics.rigid.mobility import (
     null_space,
 )
 from origami_sim.kinematics.rigid.newton import CLOSE_TOL, DENSE_FOLLOW
+from origami_sim.kinematics.rigid.pivots import Pivots, gap_closing, gap_jacobian, sheet_pivots
 from origami_sim.kinematics.rigid.poses import (
     DISTANT_MAX_PLATES,
     corner_pair_hits,
@@ -146,6 +153,7 @@ __all__ = [
     "SEED_SPAN",
     "Descent",
     "NotRigidlyFoldable",
+    "Pivots",
     "RigidSheet",
     "Seed",
     "SheetDrive",
@@ -163,11 +171,14 @@ __all__ = [
     "find_branch",
     "fold_angles_from_positions",
     "follow",
+    "gap_closing",
+    "gap_jacobian",
     "loop_gap",
     "loop_gap_of_poses",
     "loop_gaps_of_poses",
     "motion_basis",
     "null_space",
+    "pivot_drive",
     "plate_poses",
     "positions",
     "reference_at",
@@ -175,6 +186,7 @@ __all__ = [
     "rigid_sheet",
     "self_intersections",
     "self_intersections_of_poses",
+    "sheet_pivots",
     "user_drive",
     "vertex_copies",
     "vertex_copies_of_poses",

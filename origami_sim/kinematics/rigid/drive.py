@@ -4,12 +4,14 @@ and the sign tests on fold angles that the branch search and the follower share.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.kinematics.rigid.pivots import Pivots, gap_closing
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
 
 #: Fold scale of the branch seed [rad] (geometric mean of the assigned |fold angles|).
@@ -59,14 +61,22 @@ class SheetDrive:
     t·targets, or, with waypoints, the polyline from flat through ``via`` at ``via_t`` to the
     targets at t = 1 (past t = 1, on along the last segment).
 
+    A *pivot drive* (``pivots`` set, ``creases`` empty) drives pivot gaps instead of creases:
+    its coordinates are how far each gap has closed from flat, δ (:mod:`.pivots`), moving as
+    δ(t) = t·targets; equal targets couple the gaps (the n² lattice's symmetric drive, every
+    gap at θ = 60° - δ). :meth:`read` gives any drive's coordinates of a state.
+
     Attributes:
-        creases: (d,) crease indices.
+        creases: (d,) crease indices (empty for a pivot drive).
         targets: (d,) target fold angles [rad], the driving creases' values at t = 1.
         source: "file" (edges_foldAngle), "user" (--drive-crease) or "branch" (the seed's
             direction, the largest reaching 180°).
         note: why this drive, where it is not the documented default (else "").
         via_t: (K,) fold parameters of the waypoints, increasing in (0, 1), or None.
         via: (K, d) the driving creases' values there [rad], or None.
+        pivots: the driven pivots of a pivot drive, else None.
+        coupled: a pivot drive whose gaps stay equal (equal targets: one servo in MuJoCo,
+            the others coupled to it, as the lattice's symmetric drive).
     """
 
     creases: NDArray[np.intp]
@@ -75,11 +85,60 @@ class SheetDrive:
     note: str = ""
     via_t: Array | None = None
     via: Array | None = None
+    pivots: Pivots | None = None
+    coupled: bool = False
+
+    @property
+    def size(self) -> int:
+        """d, the number of drive coordinates."""
+        return len(self.targets)
+
+    def read(self, rs: RigidSheet, rho: Array) -> Array:
+        """(d,) the drive's coordinates of the state ``rho`` (C,) [rad]: the driving creases'
+        fold angles, or the pivots' gap closings δ."""
+        if self.pivots is not None:
+            return gap_closing(rs, rho, self.pivots)
+        return np.asarray(np.asarray(rho)[self.creases])
+
+    @property
+    def n_controls(self) -> int:
+        """A, the servos that move the drive: one for a coupled drive, else one per
+        coordinate."""
+        return 1 if self.coupled else self.size
+
+    @property
+    def control_map(self) -> Array:
+        """(d, A) the drive's coordinates per unit of each control: the identity, or for a
+        coupled drive the column of target ratios (the first coordinate is the control)."""
+        if self.coupled:
+            return np.asarray(self.targets / self.targets[0])[:, None]
+        return np.eye(self.size)
+
+    def controls(self, values: Array) -> Array:
+        """(A,) the controls of drive coordinates ``values`` (d,): all of them, or the first
+        of a coupled drive's."""
+        v = np.asarray(values, dtype=float)
+        return v[:1].copy() if self.coupled else v
+
+    def describe(self, rs: RigidSheet, values: Array, k: int = 0) -> str:
+        """Drive coordinate ``k`` of ``values`` (d,) for people: ``J-G = 34.00°`` for a
+        driving crease, ``the gap at v1 = 26.00°`` for a pivot (its gap, the lattice's θ)."""
+        v = float(np.asarray(values)[k])
+        if self.pivots is not None:
+            gap = float(self.pivots.flat[k]) - v
+            return f"the gap at v{int(self.pivots.apex[k])} = {math.degrees(gap):.2f}°"
+        return f"{rs.names[int(self.creases[k])]} = {math.degrees(v):.2f}°"
+
+    def labels(self, rs: RigidSheet) -> tuple[str, ...]:
+        """A name per drive coordinate: the driving creases', or ``pivot_v<apex>``."""
+        if self.pivots is not None:
+            return self.pivots.names()
+        return tuple(rs.names[int(c)] for c in self.creases)
 
     @cached_property
     def _knots(self) -> tuple[Array, Array]:
         """(K + 2,) fold parameters and (K + 2, d) values of the polyline's corners."""
-        d = len(self.creases)
+        d = self.size
         if self.via_t is None or self.via is None:
             return np.array([0.0, 1.0]), np.vstack([np.zeros(d), self.targets])
         return (

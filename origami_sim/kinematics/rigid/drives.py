@@ -13,6 +13,7 @@ from origami_sim.kinematics.rigid.branch import _descend_curved, _known_fold
 from origami_sim.kinematics.rigid.closure import closure_dense, closure_error
 from origami_sim.kinematics.rigid.drive import SEED_EPS, Seed, SheetDrive, _pivots
 from origami_sim.kinematics.rigid.mobility import RANK_RTOL, null_space
+from origami_sim.kinematics.rigid.pivots import sheet_pivots
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
 
 
@@ -142,3 +143,29 @@ def user_drive(rs: RigidSheet, seed: Seed, spec: dict[str, float]) -> SheetDrive
                 f"{math.degrees(targets[0]):g}° has the other sign"
             )
     return SheetDrive(D, targets, "user")
+
+
+def pivot_drive(
+    rs: RigidSheet, targets: Array | None = None, source: str = "pivots", note: str = ""
+) -> SheetDrive:
+    """The sheet's pivots (:func:`~.pivots.sheet_pivots`) as its drive: each gap closing by
+    ``targets`` (P,) [rad] at t = 1, or, by default, every gap closing together to zero (the
+    symmetric drive: gaps coupled, equal targets = their flat gaps, which must be equal)."""
+    piv = sheet_pivots(rs)
+    if not len(piv):
+        raise OrigamiError("the sheet declares no pivots (base plates sharing one vertex)")
+    if targets is None:
+        if np.ptp(piv.flat) > 1e-9:
+            raise OrigamiError(
+                "a coupled pivot drive needs equal gaps at flat, got "
+                f"{np.degrees(piv.flat).round(6).tolist()}°"
+            )
+        return SheetDrive(
+            np.zeros(0, dtype=np.intp), piv.flat.copy(), source, note, pivots=piv, coupled=True
+        )
+    tgt = np.asarray(targets, dtype=float)
+    if tgt.shape != (len(piv),) or not (np.isfinite(tgt).all() and (tgt > 0).all()):
+        raise OrigamiError(
+            f"a pivot drive takes {len(piv)} positive gap closings, got {np.shape(tgt)}"
+        )
+    return SheetDrive(np.zeros(0, dtype=np.intp), tgt, source, note, pivots=piv)

@@ -15,7 +15,7 @@ from origami_sim.kinematics.contact import (
 from origami_sim.kinematics.rigid.branch import find_branch
 from origami_sim.kinematics.rigid.drive import Seed, SheetDrive, SheetPath, _against
 from origami_sim.kinematics.rigid.drives import default_drive
-from origami_sim.kinematics.rigid.newton import _Follower
+from origami_sim.kinematics.rigid.newton import _Follower, _PivotFollower, follower
 from origami_sim.kinematics.rigid.poses import (
     DISTANT_MAX_PLATES,
     distant_intersections,
@@ -36,13 +36,17 @@ def follow(
     fold_limit: float = DEFAULT_FOLD_LIMIT,
     t_end: float = 1.0,
     min_step: float = 1e-9,
+    cross_flat: bool = False,
 ) -> SheetPath:
     """Follow the assignment's branch from near flat along ``drive`` (default
-    :func:`default_drive`) to ``t_end`` or the end of the motion (module docstring)."""
+    :func:`default_drive`) to ``t_end`` or the end of the motion (module docstring).
+    ``cross_flat``: an assigned crease may pass flat and fold on with the other sign (a
+    producer whose assignment labels its branch near flat only: the n² lattice, whose
+    patterns are named by their signs out of flat); else the motion ends there."""
     seed = find_branch(rs) if seed is None else seed
     drive = default_drive(rs, seed) if drive is None else drive
     seed, t = _on_the_drive(rs, drive, seed)
-    fol = _Follower(rs, drive)
+    fol = follower(rs, drive)
     x = fol.solve(seed.fold, drive.at(t))
     if x is None:  # pragma: no cover - the seed is on the ray
         raise OrigamiError("the path follower could not start from the branch seed")
@@ -72,11 +76,15 @@ def follow(
                 detail = f"the drive cannot advance past t = {t:.6f}: the branch turns back"
                 break
             continue
-        hit = _range_end(rs, y, fold_limit)
+        hit = _range_end(rs, y, fold_limit, cross_flat)
         if hit is not None:
-            end = _at_the_limit(rs, fol, t, x, y, fold_limit) if hit[0] == "crease_limit" else None
+            end = (
+                _at_the_limit(rs, fol, t, x, y, fold_limit, cross_flat)
+                if hit[0] == "crease_limit"
+                else None
+            )
             if end is None:
-                end = _bisect_end(rs, fol, t, x, h, tau, fold_limit)
+                end = _bisect_end(rs, fol, t, x, h, tau, fold_limit, cross_flat)
             ts.append(end[0])
             xs.append(end[1])
             reason, detail = hit
@@ -93,6 +101,8 @@ def _on_the_drive(rs: RigidSheet, drive: SheetDrive, seed: Seed) -> tuple[Seed, 
     """The seed moved onto the drive's first segment (where it is not on it already) and its
     fold parameter there. Refuses a drive that cannot start: a zero target on an assigned
     crease, targets whose signs the branch does not take."""
+    if drive.pivots is not None:
+        return _on_the_pivot_drive(rs, drive, seed)
     D, tgt = drive.creases, drive.first  # out of flat: along the first segment
     # A zero target holds an unassigned crease flat; an assigned one must fold.
     zero = tgt == 0
@@ -116,6 +126,29 @@ def _on_the_drive(rs: RigidSheet, drive: SheetDrive, seed: Seed) -> tuple[Seed, 
     return seed, float(np.mean(ratios))
 
 
+def _on_the_pivot_drive(rs: RigidSheet, drive: SheetDrive, seed: Seed) -> tuple[Seed, float]:
+    """A pivot drive's start: the seed's state with its gaps moved onto the drive's line at
+    the seed's mean closing (a Newton solve: the seed is near flat on the branch), checked to
+    keep every crease's sign."""
+    tgt = drive.first
+    if not (np.isfinite(tgt).all() and (tgt > 0).all()):
+        raise OrigamiError(
+            f"a pivot drive closes every gap: its targets must be positive, got {tgt.tolist()}"
+        )
+    closing = drive.read(rs, seed.fold)
+    t = float(np.mean(closing / tgt))
+    if t <= 0:
+        raise OrigamiError("the branch seed opens the pivots' gaps: it is not on this drive")
+    x = follower(rs, drive).solve(seed.fold, drive.at(t))
+    if x is None or _against(rs, x).size:
+        raise OrigamiError(
+            "no state of the branch near its seed has the pivot drive's gaps "
+            f"(closings {np.degrees(closing).round(4).tolist()}° against targets in the ratio "
+            f"{(tgt / tgt.max()).round(4).tolist()})"
+        )
+    return Seed(x, seed.residual, seed.curve), t
+
+
 def _predict(ts: list[float], xs: list[Array], x: Array, tau: Array, t: float, h: float) -> Array:
     """The corrector's starting guess at t + h: quadratic extrapolation through the last three
     path points where there are three (the corrector then needs one or two Newton steps, each a
@@ -130,9 +163,11 @@ def _predict(ts: list[float], xs: list[Array], x: Array, tau: Array, t: float, h
     return x + h * tau
 
 
-def _range_end(rs: RigidSheet, y: Array, fold_limit: float) -> tuple[str, str] | None:
+def _range_end(
+    rs: RigidSheet, y: Array, fold_limit: float, cross_flat: bool = False
+) -> tuple[str, str] | None:
     """(reason, detail) where the state ``y`` is past the end of the motion, else None."""
-    back = _against(rs, y)
+    back = _against(rs, y) if not cross_flat else np.zeros(0, dtype=np.intp)
     if back.size:
         c = int(back[0])
         return "crease_flat", (
@@ -158,7 +193,13 @@ def _range_end(rs: RigidSheet, y: Array, fold_limit: float) -> tuple[str, str] |
 
 
 def _at_the_limit(
-    rs: RigidSheet, fol: _Follower, t: float, x: Array, y: Array, fold_limit: float
+    rs: RigidSheet,
+    fol: _Follower | _PivotFollower,
+    t: float,
+    x: Array,
+    y: Array,
+    fold_limit: float,
+    cross_flat: bool = False,
 ) -> tuple[float, Array] | None:
     """(t, state) where the crease that passed the fold limit in ``y`` reaches it exactly:
     Newton on t along the path from ``x`` at ``t`` (few solves); None where that does not
@@ -177,7 +218,7 @@ def _at_the_limit(
         if abs(abs(xc[c]) - fold_limit) < 1e-12:
             break
     on_limit = abs(abs(xc[c]) - fold_limit) < 1e-9
-    if (_range_end(rs, xc, fold_limit) is None or on_limit) and float(
+    if (_range_end(rs, xc, fold_limit, cross_flat) is None or on_limit) and float(
         np.abs(xc).max()
     ) <= fold_limit + 1e-9:
         return tc, xc
@@ -185,7 +226,14 @@ def _at_the_limit(
 
 
 def _bisect_end(
-    rs: RigidSheet, fol: _Follower, t: float, x: Array, h: float, tau: Array, fold_limit: float
+    rs: RigidSheet,
+    fol: _Follower | _PivotFollower,
+    t: float,
+    x: Array,
+    h: float,
+    tau: Array,
+    fold_limit: float,
+    cross_flat: bool = False,
 ) -> tuple[float, Array]:
     """(t, state) of the last state before the end of the motion in (t, t + h], by bisection
     to 1e-9 in t."""
@@ -195,7 +243,7 @@ def _bisect_end(
         z = fol.solve(xlo + (mid - lo) * tau, fol.drive.at(mid))
         if z is None:
             break
-        if _range_end(rs, z, fold_limit) is None:
+        if _range_end(rs, z, fold_limit, cross_flat) is None:
             lo, xlo = mid, z
         else:
             hi = mid
@@ -203,9 +251,15 @@ def _bisect_end(
 
 
 def motion_basis(rs: RigidSheet, drive: SheetDrive, rho: Array) -> Array:
-    """(C, d) ∂ρ/∂ρ_D at ``rho``: how every crease moves per unit of each driving crease
-    (identity rows on the driving creases), a basis of the first-order motions."""
-    fol = _Follower(rs, drive)
+    """(C, d) how every crease moves per unit of each drive coordinate at ``rho``, a basis of
+    the first-order motions: ∂ρ/∂ρ_D (identity rows on the driving creases), or ∂ρ/∂δ for a
+    pivot drive."""
+    fol = follower(rs, drive)
+    if isinstance(fol, _PivotFollower):
+        B = fol.basis(np.asarray(rho, dtype=float))
+        if B is None:
+            raise OrigamiError("the pivots' gaps do not fix the sheet's motion here (singular)")
+        return B
     f = fol.factor(np.asarray(rho, dtype=float))
     if f is None:
         raise OrigamiError("the driving creases do not fix the sheet's motion here (singular)")
@@ -219,16 +273,17 @@ def motion_basis(rs: RigidSheet, drive: SheetDrive, rho: Array) -> Array:
 
 
 def reference_at(rs: RigidSheet, drive: SheetDrive, values: Array, guess: Array) -> Array | None:
-    """The branch state with the driving creases at ``values`` [rad], from ``guess`` (a state
-    of the branch): Newton directly, else along a straight line of driving values from the
-    guess's (in more and more steps), or None where the branch has no such state."""
-    fol = _Follower(rs, drive)
+    """The branch state with the drive's coordinates at ``values`` [rad] (the driving
+    creases' fold angles, or a pivot drive's gap closings), from ``guess`` (a state of the
+    branch): Newton directly, else along a straight line of drive values from the guess's
+    (in more and more steps), or None where the branch has no such state."""
+    fol = follower(rs, drive)
     guess = np.asarray(guess, float)
     values = np.asarray(values, float)
     x = fol.solve(guess, values)
     if x is not None:
         return x
-    g0 = guess[drive.creases]
+    g0 = drive.read(rs, guess)
     for k in (4, 16, 64):
         y: Array | None = guess
         for s in np.linspace(0.0, 1.0, k + 1)[1:]:

@@ -1,15 +1,18 @@
 """The closing solve every route shares: with the driving creases held, Gauss-Newton on the
-closure conditions for the others (dense or sparse Cholesky of the normal equations)."""
+closure conditions for the others (dense or sparse Cholesky of the normal equations); with a
+pivot drive, on the closure conditions and the gaps together."""
 
 from __future__ import annotations
 
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from origami_sim.kinematics.rigid.closure import closure, closure_dense, residual
 from origami_sim.kinematics.rigid.drive import SheetDrive
+from origami_sim.kinematics.rigid.pivots import gap_jacobian
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
 
 #: Closure residual [rad] at which a state counts as folded exactly.
@@ -103,3 +106,105 @@ class _Follower:
         d[self.drive.creases] = sl
         d[self.others] = lu.solve(-(Jo.T @ (Jd @ sl)))
         return (d, lu) if np.isfinite(d).all() else None
+
+
+class _LeastSquares:
+    """Least-squares solves of A·x ≈ b for one (m, C) matrix A of full column rank, without
+    forming AᵀA (whose squared conditioning left Newton wandering at 1e-3 rad on the n = 20
+    lattice near flat): dense QR for small sheets, else SuperLU of the augmented system
+    [[I, A], [Aᵀ, 0]]·[s; x] = [b; 0]. ``None`` from :meth:`of` where A is singular."""
+
+    def __init__(self, A: Any, dense: bool) -> None:
+        self.m, self.n = A.shape
+        self.dense = dense
+        if dense:
+            self.Q, self.R = np.linalg.qr(np.asarray(A))
+            d = np.abs(np.diag(self.R))
+            if d.min(initial=np.inf) <= 1e-14 * max(float(d.max(initial=0.0)), 1e-300):
+                raise np.linalg.LinAlgError("rank deficient")
+        else:
+            K = sp.bmat([[sp.identity(self.m), A], [A.T, None]], format="csc")
+            self.lu = spla.splu(K, permc_spec="MMD_AT_PLUS_A")
+
+    @classmethod
+    def of(cls, A: Any, dense: bool) -> _LeastSquares | None:
+        try:
+            return cls(A, dense)
+        except (np.linalg.LinAlgError, RuntimeError):
+            return None
+
+    def solve(self, b: Array) -> Array:
+        """(C,) or (C, k): the least-squares solution for b (m,) or (m, k)."""
+        if self.dense:
+            return np.asarray(np.linalg.solve(self.R, self.Q.T @ b))
+        pad = np.zeros((self.n, *b.shape[1:]))
+        return np.asarray(self.lu.solve(np.concatenate([b, pad]))[self.m :])
+
+
+class _PivotFollower:
+    """Newton on the closure conditions and a pivot drive's gaps, δ(ρ) = values, over every
+    crease: Gauss-Newton on the stacked rows A = [closure; δ - values] (full column rank
+    where the gaps fix the motion), each step a least-squares solve (:class:`_LeastSquares`).
+    The twin of :class:`_Follower` for a drive that holds no crease."""
+
+    def __init__(self, rs: RigidSheet, drive: SheetDrive) -> None:
+        if drive.pivots is None:
+            raise ValueError("a pivot follower needs a pivot drive")
+        self.rs, self.drive, self.pivots = rs, drive, drive.pivots
+        self.dense = rs.n_creases <= DENSE_FOLLOW
+        self.others = np.arange(rs.n_creases)  # every crease follows
+
+    def _rows(self, rho: Array) -> tuple[Array, Array, _LeastSquares | None]:
+        """(closure residual, δ, the least-squares solver of [J; G]) at ``rho``."""
+        if self.dense:
+            r, J = closure_dense(self.rs, rho)
+        else:
+            r, J = closure(self.rs, rho)
+        d, G = gap_jacobian(self.rs, rho, self.pivots)
+        A = np.vstack([J, G]) if self.dense else sp.vstack([J, sp.csr_matrix(G)]).tocsc()
+        return r, d, _LeastSquares.of(A, self.dense)
+
+    def solve(
+        self, rho: Array, values: Array, tol: float = CLOSE_TOL, iters: int = 8
+    ) -> Array | None:
+        """The state with δ = values nearest ``rho`` (Gauss-Newton), or None."""
+        x = np.asarray(rho, dtype=float).copy()
+        values = np.asarray(values, dtype=float)
+        for _ in range(iters + 1):
+            r, d, ls = self._rows(x)
+            e = d - values
+            if max(float(np.abs(r).max(initial=0.0)), float(np.abs(e).max())) < tol:
+                return x
+            if ls is None:
+                return None
+            step = ls.solve(-np.concatenate([r, e]))
+            if not np.isfinite(step).all() or np.abs(step).max() > 0.5:
+                return None
+            x += step
+        return None
+
+    def _motion(self, rho: Array, rhs: Array) -> Array | None:
+        """dρ with the closure held and the gaps closing by ``rhs`` (P,) or (P, k)."""
+        r, _, ls = self._rows(np.asarray(rho, dtype=float))
+        if ls is None:
+            return None
+        zero = np.zeros((len(r), *rhs.shape[1:]))
+        out = ls.solve(np.concatenate([zero, rhs]))
+        return out if np.isfinite(out).all() else None
+
+    def tangent(self, rho: Array, slope: Array | None = None) -> tuple[Array, Any] | None:
+        """dρ/dt at ``rho`` with the gaps closing at ``slope`` (P,) (default the straight
+        drive's targets): the closure held (J dρ = 0) and G dρ = slope."""
+        sl = self.drive.targets if slope is None else slope
+        d = self._motion(rho, np.asarray(sl, dtype=float))
+        return None if d is None else (d, None)
+
+    def basis(self, rho: Array) -> Array | None:
+        """(C, P) ∂ρ/∂δ at ``rho``: every crease's motion per unit closing of each gap."""
+        return self._motion(rho, np.eye(len(self.pivots)))
+
+
+def follower(rs: RigidSheet, drive: SheetDrive) -> _Follower | _PivotFollower:
+    """The closing solve for ``drive``: driving creases eliminated, or a pivot drive's gaps
+    as rows."""
+    return _PivotFollower(rs, drive) if drive.pivots is not None else _Follower(rs, drive)

@@ -36,7 +36,9 @@ class Layout:
             turn z).
         pivots: plates hung from an in-plane parent by an in-plane hinge at their shared
             vertex (a crease pattern's pivots, :func:`origami_sim.model.mjcf.sheet.sheet_pivots`):
-            plate -> joint name (coordinate: the turn from flat about +z [rad]).
+            plate -> joint name (coordinate: its gap's closing from flat, δ [rad], the
+            pivot drive's coordinate: the joint turns about +z or -z, ``pivot_signs``).
+        pivot_signs: plate -> +1 or -1, the axis of its pivot joint (±z).
     """
 
     bodies: tuple[str, ...]
@@ -52,6 +54,7 @@ class Layout:
     centres: Array = field(default_factory=lambda: np.zeros((0, 3)))
     carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
     pivots: dict[int, str] = field(default_factory=dict)
+    pivot_signs: dict[int, float] = field(default_factory=dict)
 
 
 #: The crease-pattern builder's layout is the one Layout (its name before the two builders'

@@ -144,12 +144,14 @@ def actuated_joint(model: mujoco.MjModel, actuator: str) -> str:
 def sheet_basis(
     model: mujoco.MjModel, layout: Layout, desc: SheetDescription, fold: Array
 ) -> Array:
-    """(nv, d) the sheet's motions at fold angles ``fold`` in joint velocities, from the
-    kinematics (∂ρ/∂ρ_D of :func:`origami_sim.kinematics.rigid.motion_basis` on the tree
-    hinges): the null space of the loop constraints without a dense SVD of their Jacobian."""
+    """(nv, A) the sheet's motions at fold angles ``fold`` in joint velocities, one per servo,
+    from the kinematics (∂ρ/∂ρ_D of :func:`origami_sim.kinematics.rigid.motion_basis` on the
+    tree hinges; a coupled pivot drive's gaps moving together, as its joint equalities hold
+    them): the null space of the loop constraints without a dense SVD of their Jacobian."""
     from origami_sim.kinematics.rigid import motion_basis
 
-    T = motion_basis(desc.mechanism.rigid, desc.mechanism.drive, fold)
+    drive = desc.mechanism.drive
+    T = motion_basis(desc.mechanism.rigid, drive, fold) @ drive.control_map
     N = np.zeros((model.nv, T.shape[1]))
     for c, jn in layout.tree_creases.items():
         N[int(model.joint(jn).dofadr[0])] = T[c]

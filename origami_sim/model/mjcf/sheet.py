@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import rigid
 from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.rigid.poses import plate_poses
 from origami_sim.kinematics.rigid.structure import RigidSheet
@@ -33,25 +34,37 @@ def plate_name(p: int) -> str:
 
 
 def sheet_pivots(desc: SheetDescription) -> list[tuple[int, int, int]]:
-    """The pivots a crease pattern declares by its base plane: pairs of plates both held in
-    it (the held plate and ``origami_sim:base_faces``) that share one vertex and no crease,
-    as (plate, plate, vertex). About that vertex such plates can only turn in the plane, so
-    an in-plane hinge joins them exactly (the n² lattice's pivots, whose gaps drive it),
-    where a carrier's weld holds a plate in the plane only as stiffly as the equality solver
-    (nine plates under gravity, past the ramp's start: 4.2e-5° from the closed form on
-    carriers, 5.7e-6° on pivots)."""
-    rs = desc.mechanism.rigid
-    if not rs.base_plates.size:
-        return []
-    flat = sorted({desc.fixed_plate, *rs.base_plates.tolist()})
-    creased = {frozenset(int(x) for x in pq) for pq in rs.crease_plates}
-    out = []
-    for i, a in enumerate(flat):
-        for b in flat[i + 1 :]:
-            shared = set(rs.plate_vertices(a)) & set(rs.plate_vertices(b))
-            if len(shared) == 1 and frozenset((a, b)) not in creased:
-                out.append((a, b, shared.pop()))
-    return out
+    """The pivots a crease pattern declares by its base plane
+    (:func:`origami_sim.kinematics.rigid.sheet_pivots`) as (plate, plate, vertex): pairs of
+    plates both held in it that share one vertex and no crease. About that vertex such plates
+    can only turn in the plane, so an in-plane hinge joins them exactly (the n² lattice's
+    pivots, whose gaps drive it), where a carrier's weld holds a plate in the plane only as
+    stiffly as the equality solver (nine plates under gravity, past the ramp's start: 4.2e-5°
+    from the closed form on carriers, 5.7e-6° on pivots)."""
+    piv = rigid.sheet_pivots(desc.mechanism.rigid)
+    return [
+        (int(a), int(b), int(v)) for a, b, v in zip(piv.plate_a, piv.plate_b, piv.apex, strict=True)
+    ]
+
+
+def _pivot_sign(rs: RigidSheet, parent: int, child: int, vertex: int) -> float:
+    """+1 where the child's turn about +z at ``vertex`` closes the pivot's gap (δ grows), -1
+    where it opens it: the pivot joint's axis is that sign times z, so that its coordinate is
+    the gap's closing δ (:func:`origami_sim.kinematics.rigid.gap_closing`)."""
+    piv = rigid.sheet_pivots(rs)
+    X = rs.vertices3
+    for k in range(len(piv)):
+        if int(piv.apex[k]) == vertex and {int(piv.plate_a[k]), int(piv.plate_b[k])} == {
+            parent,
+            child,
+        }:
+            u = X[piv.a[k]] - X[vertex]
+            w = X[piv.b[k]] - X[vertex]
+            ccw = float(np.cross(u, w)[2]) > 0  # b lies counter-clockwise of a
+            child_is_a = int(piv.plate_a[k]) == child
+            # Turning b counter-clockwise away from a opens the gap; turning a towards b closes.
+            return 1.0 if ccw == child_is_a else -1.0
+    raise OrigamiError(f"no pivot joins plates p{parent} and p{child} at vertex v{vertex}")
 
 
 @dataclass(frozen=True)
@@ -222,24 +235,70 @@ def _sheet_bases(
 
 
 def _sheet_drive(
-    spec: mujoco.MjSpec, desc: SheetDescription, tree_creases: dict[int, str]
+    spec: mujoco.MjSpec,
+    desc: SheetDescription,
+    phys: Physical,
+    tree_creases: dict[int, str],
+    pivot_joints: dict[int, str],
 ) -> tuple[tuple[int, ...], list[str]]:
-    """A position servo on each driving crease's hinge (gains set in compile_model)."""
+    """A position servo on each driving crease's hinge, or on each driven pivot's (a pivot
+    drive; coupled: one servo on the first pivot and joint equalities holding every other
+    gap's closing in the targets' ratio to it, the lattice's symmetric drive). Gains are set
+    in compile_model. Returns the driving creases (none for a pivot drive) and the servos."""
     rs = desc.mechanism.rigid
-    driving = tuple(int(c) for c in desc.mechanism.drive.creases)
+    drive = desc.mechanism.drive
+    driving = tuple(int(c) for c in drive.creases)
+    if drive.pivots is None:
+        joints = [(rs.names[c], tree_creases[c]) for c in driving]
+    else:
+        joints = _pivot_servo_joints(spec, desc, phys, pivot_joints)
     acts = []
-    for c in driving:
-        an = names.actuator(rs.names[c])
+    for label, jn in joints:
+        an = names.actuator(label)
         act = spec.add_actuator(
             name=an,
             trntype=mujoco.mjtTrn.mjTRN_JOINT,
-            target=tree_creases[c],
+            target=jn,
             ctrlrange=[-math.pi, math.pi],
             ctrllimited=True,
         )
         act.set_to_position(kp=1.0, kv=0.0)  # gains set in compile_model from the inertia
         acts.append(an)
     return driving, acts
+
+
+def _pivot_servo_joints(
+    spec: mujoco.MjSpec, desc: SheetDescription, phys: Physical, pivot_joints: dict[int, str]
+) -> list[tuple[str, str]]:
+    """(label, joint) of each servo of a pivot drive; a coupled drive's couplings added."""
+    drive = desc.mechanism.drive
+    piv = drive.pivots
+    assert piv is not None
+    on_tree = set(pivot_joints.values())
+    joints = []
+    for k in range(len(piv)):
+        jn = names.pivot_joint(f"v{int(piv.apex[k])}")
+        if jn not in on_tree:
+            raise OrigamiError(
+                f"pivot {piv.names()[k]} is not on the model's tree (it closes a loop of plates)"
+            )
+        joints.append(jn)
+    labels = list(piv.names())
+    if not drive.coupled:
+        return list(zip(labels, joints, strict=True))
+    ratio = drive.control_map[:, 0]
+    for k in range(1, len(piv)):
+        eq = spec.add_equality(
+            name=names.coupling_equality(f"v{int(piv.apex[k])}"),
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            name1=joints[k],
+            name2=joints[0],
+            solref=[phys.eq_timeconst_steps * phys.dt, 1.0],
+            solimp=list(phys.eq_solimp),
+        )
+        eq.data[0:5] = [0.0, float(ratio[k]), 0.0, 0.0, 0.0]
+    return [("pivots", joints[0])]
 
 
 def _sheet_excludes(spec: mujoco.MjSpec, desc: SheetDescription) -> None:
@@ -287,15 +346,19 @@ def build_sheet_spec(
     )
     plate_inertia = area * phys.thickness * phys.density * area / 12
     damping = 2 * 1.0 * (2 * math.pi * 30) * plate_inertia
-    tree_creases, pivots = _sheet_bodies(spec, desc, phys, tree, X, centres, damping)
+    tree_creases, pivots, pivot_signs = _sheet_bodies(spec, desc, phys, tree, X, centres, damping)
     loops = _sheet_loops(spec, desc, phys, X, centres, tree_creases)
     mass = float(area * phys.thickness * phys.density)
     carriers = _sheet_bases(spec, desc, phys, centres, mass, float(plate_inertia), set(pivots))
-    driving, acts = _sheet_drive(spec, desc, tree_creases)
+    driving, acts = _sheet_drive(spec, desc, phys, tree_creases, pivots)
     _sheet_excludes(spec, desc)
     _add_sensors(spec, [*tree_creases.values(), *pivots.values()], None)
     add_scene(spec, desc.vertices, desc.motion, phys)
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
+    if pivots:
+        shown = Layout((), tuple(tree.parent), {}, (), (), pivots=pivots, pivot_signs=pivot_signs)
+        turns = pivot_turns(shown, rs, desc.home_fold)
+        home.update(zip(pivots.values(), turns.tolist(), strict=True))
     layout = Layout(
         bodies=tuple(names.body(plate_name(p)) for p in range(P)),
         parent=tuple(tree.parent),
@@ -307,6 +370,7 @@ def build_sheet_spec(
         home_qpos=home,
         carriers=carriers,
         pivots=pivots,
+        pivot_signs=pivot_signs,
     )
     return spec, layout
 
@@ -319,13 +383,14 @@ def _sheet_bodies(
     X: Array,
     centres: Array,
     damping: float,
-) -> tuple[dict[int, str], dict[int, str]]:
+) -> tuple[dict[int, str], dict[int, str], dict[int, float]]:
     """Every plate as a body on the spanning tree (parents first), its geoms, and the hinge
     to its parent: about their crease (damping [N m s], limited to the plates' fold limit),
-    or about +z at their pivot's vertex (:func:`sheet_pivots`; unlimited: a turn past
-    another plate is the intersection test's). X (V, 3) and centres (P, 3) in metres.
-    Returns the joint names of the tree's creases (by crease) and of its pivots (by child
-    plate)."""
+    or about ±z at their pivot's vertex, the sign that makes its coordinate the gap's
+    closing (:func:`sheet_pivots`, :func:`_pivot_sign`; unlimited: a turn past another
+    plate is the intersection test's). X (V, 3) and centres (P, 3) in metres. Returns the
+    joint names of the tree's creases (by crease) and of its pivots (by child plate), and
+    the pivots' axis signs (by child plate)."""
     rs = desc.mechanism.rigid
     parent, via, left, pivots = tree.parent, tree.via, tree.left, tree.pivots
     crease_edges = {frozenset(rs.crease_ends[c].tolist()) for c in range(rs.n_creases)}
@@ -334,6 +399,7 @@ def _sheet_bodies(
     bodies: dict[int, mujoco.MjsBody] = {}
     tree_creases: dict[int, str] = {}
     pivot_joints: dict[int, str] = {}
+    pivot_signs: dict[int, float] = {}
     meshes: dict[bytes, str] = {}
     for p in sorted(range(rs.n_plates), key=lambda p: tree_depth(parent, p)):
         pbody = spec.worldbody if parent[p] == -1 else bodies[parent[p]]
@@ -347,11 +413,13 @@ def _sheet_bodies(
         if c >= rs.n_creases:
             v = pivots[c - rs.n_creases][2]
             jn = names.pivot_joint(f"v{v}")
+            sign = _pivot_sign(rs, parent[p], p, v)  # the coordinate: the gap's closing δ
             b.add_joint(
                 name=jn, type=mujoco.mjtJoint.mjJNT_HINGE, pos=(X[v] - centres[p]).tolist(),
-                axis=[0.0, 0.0, 1.0], damping=damping,
+                axis=[0.0, 0.0, sign], damping=damping,
             )  # fmt: skip
             pivot_joints[p] = jn
+            pivot_signs[p] = sign
             continue
         a_, b_ = (int(v) for v in rs.crease_ends[c])
         e = X[b_] - X[a_]
@@ -368,7 +436,7 @@ def _sheet_bodies(
             solref_limit=limit_solref,
         )
         tree_creases[c] = jn
-    return tree_creases, pivot_joints
+    return tree_creases, pivot_joints, pivot_signs
 
 
 def sheet_qpos(
@@ -399,11 +467,17 @@ def _tree_qpos(model: mujoco.MjModel, layout: Layout, fold: Array, rs: RigidShee
 
 
 def pivot_turns(layout: Layout, rs: RigidSheet, fold: Array) -> Array:
-    """(K,) each pivot's turn [rad] at fold angles ``fold`` (C,), in ``layout.pivots``'
-    order: from the kinematics' plate poses, R_parent^T R_child = Rz(turn)."""
+    """(K,) each pivot joint's coordinate [rad] at fold angles ``fold`` (C,), in
+    ``layout.pivots``' order: the turn about its axis ±z from the kinematics' plate poses,
+    R_parent^T R_child = Rz(sign·q) (q is the gap's closing)."""
     R, _ = plate_poses(rs, fold)
     rel = [R[layout.parent[p]].T @ R[p] for p in layout.pivots]
-    return np.array([math.atan2(r[1, 0], r[0, 0]) for r in rel])
+    return np.array(
+        [
+            layout.pivot_signs.get(p, 1.0) * math.atan2(r[1, 0], r[0, 0])
+            for p, r in zip(layout.pivots, rel, strict=True)
+        ]
+    )
 
 
 def _sheet_state(
