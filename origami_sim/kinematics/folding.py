@@ -264,6 +264,8 @@ class SheetMechanism:
             "flat_singular": d["folded"] is not None and d["flat"] != d["folded"],
             "rigidly_foldable": True,
             "drive": {
+                "kind": "creases" if self.drive.pivots is None else "pivots",
+                "coupled": self.drive.coupled,
                 "creases": list(self.driving_names),
                 "targets_deg": [math.degrees(float(v)) for v in self.drive.targets],
                 "source": self.drive.source,

@@ -160,6 +160,10 @@ def pivot_drive(
                 "a coupled pivot drive needs equal gaps at flat, got "
                 f"{np.degrees(piv.flat).round(6).tolist()}°"
             )
+        note = note or (
+            "the pivots' gaps close together from flat (coupled: one servo drives them all; "
+            "targets are gap closings, each gap = its flat angle minus the closing)"
+        )
         return SheetDrive(
             np.zeros(0, dtype=np.intp), piv.flat.copy(), source, note, pivots=piv, coupled=True
         )
