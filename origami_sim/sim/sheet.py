@@ -261,7 +261,12 @@ class _SheetWatch:
         if self._sampled is not None and self._sampled[0] == key:
             return self._sampled[1]
         fold, loop = self.probe.measure(xpos, xmat)
-        out = Sample(fold, self.drive.read(self.rs, fold), loop)
+        piv = self.drive.pivots
+        if piv is None:
+            drive = self.drive.read(self.rs, fold)
+        else:  # the gaps of the measured poses, not placed again from the fold angles
+            drive = rigid.gap_closing_of_poses(self.rs, *self.probe.poses(xpos, xmat), piv)
+        out = Sample(fold, drive, loop)
         self._sampled = (key, out)
         return out
 

@@ -118,7 +118,13 @@ from origami_sim.kinematics.rigid.mobility import (
     null_space,
 )
 from origami_sim.kinematics.rigid.newton import CLOSE_TOL, DENSE_FOLLOW
-from origami_sim.kinematics.rigid.pivots import Pivots, gap_closing, gap_jacobian, sheet_pivots
+from origami_sim.kinematics.rigid.pivots import (
+    Pivots,
+    gap_closing,
+    gap_closing_of_poses,
+    gap_jacobian,
+    sheet_pivots,
+)
 from origami_sim.kinematics.rigid.poses import (
     DISTANT_MAX_PLATES,
     corner_pair_hits,
@@ -172,6 +178,7 @@ __all__ = [
     "fold_angles_from_positions",
     "follow",
     "gap_closing",
+    "gap_closing_of_poses",
     "gap_jacobian",
     "loop_gap",
     "loop_gap_of_poses",

@@ -118,7 +118,12 @@ def _paths(rs: RigidSheet, plates: IntArray) -> list[IntArray]:
 def gap_closing(rs: RigidSheet, rho: Array, piv: Pivots) -> Array:
     """(P,) δ = gap_flat - gap at the state ``rho`` (C,) [rad]: how far each pivot's gap has
     closed from flat."""
-    R, t = plate_poses(rs, rho)
+    return gap_closing_of_poses(rs, *plate_poses(rs, rho), piv)
+
+
+def gap_closing_of_poses(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> Array:
+    """(P,) δ at plate poses R (P, 3, 3), t (P, 3) [file units] (measured ones: a
+    simulation's, read without placing the plates again)."""
     return piv.flat - _gaps(rs, R, t, piv)[0]
 
 
