@@ -113,13 +113,13 @@ def test_large_lattices_find_their_branch_from_the_producers_start(n: int, patte
     """The n = 20 lattice's pattern 441991 has no seed the branch search finds from its
     assignment alone (66 s, refused: its branch leaves flat in a sliver); with the state
     its producer hands the search (the closed form 0.006° from flat) it is found at once,
-    and the generic path on the lattice's drive follows the closed form at every point. At
-    n = 15 it ends at the lattice's own range end (the crease limit, θ = 54.31°); n = 20
-    pattern 0 locks where the lattice does, 0.19° from flat (its Newton steps solve least
-    squares without the normal equations, whose squared conditioning there left them
-    wandering at 1e-3 rad); pattern 441991 ends at the crease limit (52.41°), past the
-    lattice's end (56.18°, where two plates that share no vertex meet: the generic test of
-    distant plates covers sheets of up to DISTANT_MAX_PLATES plates, and this one has 400)."""
+    and the generic path on the lattice's drive follows the closed form at every point and
+    ends where the lattice's range ends, for the same reason: n = 15 at the crease limit
+    (θ = 54.31°), n = 20 pattern 441991 where two plates that share no vertex meet (56.18°:
+    with the distant-plate test on sheets of up to 150 plates it passed through them to the
+    crease limit at 52.41°), and n = 20 pattern 0 at its lock, 0.19° from flat (its Newton
+    steps solve least squares without the normal equations, whose squared conditioning
+    there left them wandering at 1e-3 rad)."""
     from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
     from origami_sim.kinematics.lattice.interference import folding_range
 
@@ -143,14 +143,9 @@ def test_large_lattices_find_their_branch_from_the_producers_start(n: int, patte
     )
     assert worst < tol
     rng = folding_range(n, pattern, fold_limit=DEFAULT_FOLD_LIMIT)
-    if pattern == 441991:
-        assert mech.path.end_reason == "crease_limit"
-        assert rng.end_reason == "plates" and theta < math.degrees(rng.end) - 3
-    else:
-        assert mech.path.end_reason == {"crease limit": "crease_limit"}.get(
-            rng.end_reason, rng.end_reason
-        )
-        assert theta == pytest.approx(math.degrees(rng.end), abs=1e-6)
+    reasons = {"crease limit": "crease_limit", "lock": "lock", "plates": "self_intersection"}
+    assert mech.path.end_reason == reasons[rng.end_reason]
+    assert theta == pytest.approx(math.degrees(rng.end), abs=1e-6)
 
 
 def test_the_closed_form_reference_sees_a_state_off_the_branch() -> None:

@@ -146,8 +146,10 @@ def corner_pair_hits(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.bool_]:
 
 #: Sheets of at most this many plates also test plates that share no vertex along the path
 #: (above it the kinematic range leaves them to MuJoCo's contacts: the pair count of a
-#: compactly folded sheet grows too fast).
-DISTANT_MAX_PLATES = 150
+#: compactly folded sheet grows too fast). 450 takes the n² lattice up to n = 21: its n = 20
+#: pattern 441991 ends where two plates that share no vertex meet (θ = 56.18°, 18-70 ms a
+#: test at 400 plates), and with 150 the path passed through them to 52.41°.
+DISTANT_MAX_PLATES = 450
 
 
 def _triangles(
