@@ -262,6 +262,46 @@ def test_compact_on_a_crease_pattern() -> None:
     v.close()
 
 
+@unbounded
+def test_the_lattice_sheet_on_its_pivots_in_the_compact_task_and_the_vector_env() -> None:
+    """The lattice's sheet in the crease-pattern tasks drives its coupled pivots: the
+    Compact task passes Gymnasium's checker with one action, observes the pivots' closing
+    (the servo's joint), folding shrinks the footprint, and the native vector env gives the
+    single env's steps bit for bit."""
+    from origami_sim.patterns.trilattice import lattice_sheet
+
+    sheet = lattice_sheet(3, 0)
+    env = gym.make("OrigamiCompact-v0", sheet=sheet)
+    u = env.unwrapped
+    check_env(u, skip_render_check=True)
+    assert env.action_space.shape == (1,)
+    obs, _ = env.reset(seed=0)
+    C = u.mech.rigid.n_creases  # type: ignore[attr-defined]
+    closing = obs[2 * C]  # the driving coordinate: the first pivot's gap closing [rad]
+    assert closing == pytest.approx(math.radians(2.0), abs=1e-3)  # home: θ = 58°
+    info: dict = {}
+    for _ in range(150):
+        obs, _r, term, _t, info = env.step(np.ones(1, dtype=np.float32))
+        if term:
+            break
+    assert obs[2 * C] > closing + math.radians(10.0) and info["footprint"] < 0.95
+    v = gym.make_vec(
+        "OrigamiCompact-v0", num_envs=2, vectorization_mode="vector_entry_point", sheet=sheet
+    )
+    o, _ = v.reset(seed=[1, 2])
+    single = [gym.make("OrigamiCompact-v0", sheet=sheet) for _ in range(2)]
+    s0 = [e.reset(seed=s)[0] for e, s in zip(single, (1, 2), strict=True)]
+    assert np.array_equal(o, np.stack(s0))
+    acts = np.array([[1.0], [-0.5]], dtype=np.float32)
+    for _ in range(5):
+        o, r, _te, _tr, _ = v.step(acts)
+        outs = [e.step(a) for e, a in zip(single, acts, strict=True)]
+        assert np.array_equal(o, np.stack([x[0] for x in outs]))
+        assert np.array_equal(r, np.array([x[1] for x in outs]))
+    for e in (env, v, *single):
+        e.close()
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [

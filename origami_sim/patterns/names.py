@@ -81,7 +81,7 @@ def crease_joint(crease: str) -> str:
 
 def pivot_joint(vertex: str) -> str:
     """In-plane hinge of a pivot: its coordinate is the gap angle [rad] in the lattice's
-    model, the turn from flat in a crease pattern's (``mjcf.sheet.sheet_pivots``)."""
+    model, the gap's closing from flat in a crease pattern's (``mjcf.sheet.sheet_pivots``)."""
     return f"pivot_{vertex}"
 
 
