@@ -220,9 +220,11 @@ def _write_outputs(
         note="no branch state at these driving-crease angles (past the end of the motion)",
     )
     files["angles"] = "angles.csv"
+    # A pivot drive's plot runs along its gaps (the lattice's θ), a crease drive's along t.
+    x = np.degrees(res.gap) if res.gap.size else res.fold_param
     sheet_fold_figure(
         stage / "fold_angles.png",
-        res.fold_param,
+        x,
         res.fold,
         res.reference,
         res.crease_names,
@@ -230,6 +232,7 @@ def _write_outputs(
         fold_limit=res.fold_limit,
         title=f"{res.label}: fold angles",
         reference_label=res.reference_label,
+        **({"x_label": "θ, the pivots' mean gap [deg] (60° flat)"} if res.gap.size else {}),
     )
     files["plot"] = "fold_angles.png"
     k = len(res.time)

@@ -224,7 +224,9 @@ def sheet_fold_figure(
     |measured - reference| (PNG).
 
     Args:
-        fold_param: (k,) fold parameter commanded at each sample (``x_label`` says which).
+        fold_param: (k,) the drive at each sample (``x_label`` says which: the fold
+            parameter commanded, a pivot drive's mean gap [deg]; one that runs down is drawn
+            with its axis reversed).
         measured, reference: (k, C) fold angles [rad] (reference NaN where none).
         crease_names, driving: every crease's name and the drive's (driving creases, or
             pivots, which have no curve here).
@@ -267,6 +269,8 @@ def sheet_fold_figure(
         for sgn in (1, -1):
             ax.axhline(sgn * math.degrees(fold_limit), color="tab:brown", ls=":", lw=1)
     ax.set_ylim(-185, 185)
+    if len(fold_param) > 1 and fold_param[-1] < fold_param[0]:
+        ax.invert_xaxis()  # a drive that runs down (a gap closing): folding still runs right
     ax.set_ylabel("fold angle [deg] (FOLD: valley > 0)")
     extra = f" ({len(shown)} of {len(keys)} distinct motions)" if len(keys) > len(shown) else ""
     ax.set_title((title or "crease pattern") + extra, fontsize=10)
