@@ -241,7 +241,6 @@ class _SheetWatch:
         self.crease_names = mech.names
         self.plate_names = tuple(f"p{p}" for p in range(mech.rigid.n_plates))
         self.drive, self.rs = mech.drive, mech.rigid
-        self.labels = mech.driving_names
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
 

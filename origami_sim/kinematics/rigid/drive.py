@@ -69,8 +69,8 @@ class SheetDrive:
     Attributes:
         creases: (d,) crease indices (empty for a pivot drive).
         targets: (d,) target fold angles [rad], the driving creases' values at t = 1.
-        source: "file" (edges_foldAngle), "user" (--drive-crease) or "branch" (the seed's
-            direction, the largest reaching 180°).
+        source: "file" (edges_foldAngle), "user" (--drive-crease), "branch" (the seed's
+            direction, the largest reaching 180°) or "pivots" (a producer's pivot drive).
         note: why this drive, where it is not the documented default (else "").
         via_t: (K,) fold parameters of the waypoints, increasing in (0, 1), or None.
         via: (K, d) the driving creases' values there [rad], or None.

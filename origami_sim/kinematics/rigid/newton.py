@@ -152,7 +152,6 @@ class _PivotFollower:
             raise ValueError("a pivot follower needs a pivot drive")
         self.rs, self.drive, self.pivots = rs, drive, drive.pivots
         self.dense = rs.n_creases <= DENSE_FOLLOW
-        self.others = np.arange(rs.n_creases)  # every crease follows
 
     def _rows(self, rho: Array) -> tuple[Array, Array, _LeastSquares | None]:
         """(closure residual, δ, the least-squares solver of [J; G]) at ``rho``."""

@@ -355,10 +355,6 @@ def build_sheet_spec(
     _add_sensors(spec, [*tree_creases.values(), *pivots.values()], None)
     add_scene(spec, desc.vertices, desc.motion, phys)
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
-    if pivots:
-        shown = Layout((), tuple(tree.parent), {}, (), (), pivots=pivots, pivot_signs=pivot_signs)
-        turns = pivot_turns(shown, rs, desc.home_fold)
-        home.update(zip(pivots.values(), turns.tolist(), strict=True))
     layout = Layout(
         bodies=tuple(names.body(plate_name(p)) for p in range(P)),
         parent=tuple(tree.parent),
@@ -372,6 +368,9 @@ def build_sheet_spec(
         pivots=pivots,
         pivot_signs=pivot_signs,
     )
+    # The pivots' home (a pivot drive's servo starts there): their closings at home.
+    turns = pivot_turns(layout, rs, desc.home_fold) if pivots else np.zeros(0)
+    home.update(zip(pivots.values(), turns.tolist(), strict=True))
     return spec, layout
 
 
