@@ -101,3 +101,30 @@ def test_the_models_pivot_joints_read_the_gaps_closing(n: int) -> None:
     assert len(layout.actuators) == 1 and layout.driving == ()
     couplings = [model.equality(i).name for i in range(model.neq)]
     assert sum(c.startswith("couple_") for c in couplings) == n - 2
+
+
+def test_a_free_pivot_drive_in_mujoco_keeps_its_ratios_and_the_closed_form() -> None:
+    """One servo per pivot (the free drive, gaps closing 1 : 0.8 : 0.9, n = 4 under gravity):
+    the sheet folds to the crease limit with its gaps in those ratios (0.7992, 0.9002
+    measured) and every crease within the cross-check's 0.1° of the closed form at the
+    measured gaps (4.3e-3° measured)."""
+    from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.lattice.reference import near_flat_fold
+    from origami_sim.model.mjcf import Physical
+    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.sim.sheet import simulate_sheet
+
+    sheet = lattice_sheet(4, 2)
+    targets = np.radians([60.0, 48.0, 54.0])
+    mech = SheetMechanism.build(
+        sheet,
+        start=near_flat_fold(sheet),
+        independent=ClosedFormReference,
+        drive=lambda rs: rigid.pivot_drive(rs, targets),
+        cross_flat=True,
+    )
+    res = simulate_sheet(mech, phys=Physical())
+    assert res.stop_reason == "crease_limit" and res.summary()["drive"] == "free"
+    assert res.max_fold_angle_error < CROSS_CHECK_TOL
+    closing = mech.drive.read(mech.rigid, res.fold[-1])
+    assert closing / closing[0] == pytest.approx([1.0, 0.8, 0.9], abs=0.005)
