@@ -1126,20 +1126,19 @@ def bench_loop(repeat: int = 3) -> dict[str, Any]:
     """The fold loop against raw ``mj_step`` on the same model, interleaved, best of
     ``repeat``: nine plates (the closed-form branch check at each sample), the nine-plate
     lattice's sheet through the generic simulation (its coupled pivots, the closed form as
-    reference) and a 3x3 Miura-ori (the path follower's reference at each sample). The loop's rate is steps / wall time of
-    the simulation's loop (the lattice's cross-check runs after it, the crease pattern's
-    reference inside it, at every sample)."""
+    reference) and a 3x3 Miura-ori (the path follower's reference at each sample). The
+    loop's rate is steps / wall time of the simulation's loop (the lattice's cross-check
+    runs after it, the crease pattern's reference inside it, at every sample)."""
     import mujoco
 
     from origami_sim.kinematics.folding import SheetMechanism
+    from origami_sim.kinematics.mechanism import mechanism_of
     from origami_sim.model.description import from_lattice, from_sheet
     from origami_sim.model.mjcf import compile_model
     from origami_sim.patterns.generators import miura
+    from origami_sim.patterns.trilattice import lattice_sheet
     from origami_sim.sim.lattice import simulate
     from origami_sim.sim.sheet import simulate_sheet
-
-    from origami_sim.kinematics.mechanism import mechanism_of
-    from origami_sim.patterns.trilattice import lattice_sheet
 
     mech = SheetMechanism.build(miura(3, 3))
     nine = mechanism_of(lattice_sheet(3, 0))  # the one pipeline, on the lattice's drive
