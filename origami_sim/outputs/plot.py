@@ -243,8 +243,7 @@ def sheet_fold_figure(
     for c in range(C):
         k = tuple(np.round(np.degrees(ref[:: max(1, len(ref) // 8), c]), 1).tolist())
         keys.setdefault(k, c)
-    # The driving creases first (a pivot drive drives no crease: its pivots are not curves).
-    order = [crease_names.index(d) for d in driving if d in crease_names]
+    order = [crease_names.index(d) for d in driving if d in crease_names]  # pivots: no curve
     order += [c for c in keys.values() if c not in order]
     shown = order[:SHEET_CURVES]
     fig, (ax, ax2) = plt.subplots(
