@@ -167,7 +167,10 @@ def test_every_run_writes_one_summary_schema(
         keys[name] = set(s)
     assert keys["lattice"] == keys["miura"] == set(KEYS)
     lat = json.loads((tmp_path / "lattice" / "summary.json").read_text())
-    assert lat["panels"] == "rigid" and lat["fold_start"] is None and lat["n"] == 2
+    # The lattice runs in the one pipeline: its pivot drive's fold parameter t is there too,
+    # with θ = 60° (1 - t) (θ and t of one run).
+    assert lat["panels"] == "rigid" and lat["n"] == 2 and lat["pattern"] == 0
+    assert lat["theta_start_deg"] == pytest.approx(60.0 * (1.0 - lat["fold_start"]), abs=1e-6)
     assert lat["label"] == "4-plate lattice, pattern 0"
 
 

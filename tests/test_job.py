@@ -217,12 +217,12 @@ def test_unwritable_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
 
 
 def test_interrupted_run_leaves_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import origami_sim.sim.lattice as sim
+    import origami_sim.sim.sheet as sim
 
     def interrupt(*_: object, **__: object) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(sim, "simulate", interrupt)
+    monkeypatch.setattr(sim, "simulate_sheet", interrupt)
     out = tmp_path / "run"
     assert main(["simulate", "--out", str(out), "--quiet", "--no-video"]) == 130
     assert list(tmp_path.iterdir()) == []
@@ -534,12 +534,12 @@ def test_bad_out_targets_are_refused_before_any_work(
 
         monkeypatch.setattr(os, "rename", refuse)
         needle = "cannot be replaced"
-    import origami_sim.sim.lattice as sim
+    import origami_sim.sim.sheet as sim
 
     def never(*_: object, **__: object) -> None:
         raise AssertionError("the simulation ran")
 
-    monkeypatch.setattr(sim, "simulate", never)
+    monkeypatch.setattr(sim, "simulate_sheet", never)
     before = sorted(p.name for p in tmp_path.iterdir())
     code = main(["simulate", "--plates", "4", "--no-video", "--quiet", "--out", str(out)])
     err = capsys.readouterr().err

@@ -267,3 +267,47 @@ def test_the_crease_pattern_job_names_the_reference_it_checked_against(
     said = capsys.readouterr().out
     assert json.loads((out / "summary.json").read_text())["reference"] == "closed form"
     assert "cross-check against the closed form, every crease" in said
+
+
+def test_the_closed_form_refits_only_within_the_measurements_uncertainty() -> None:
+    """n = 10 near flat: fold angles 1e-6 rad off an exact state place gaps whose closed form
+    is 0.05° away (the drive's conditioning, not the state's distance); the gaps that fit best
+    lie 2.5e-7 rad off and fit to 2e-4°. The refit is taken within twice the loop gap, and
+    refused where the loop gap is too small to allow that shift. The path follower's reading
+    of its driving creases is exact: it never refits."""
+    n = 10
+    rs = rigid.rigid_sheet(lattice_sheet(n, 0))
+    ref = ClosedFormReference(rs)
+    exact = forward(n, 0, np.array([math.radians(58.5)])).fold[0]
+    fold = exact + np.random.default_rng(1).normal(0.0, 1e-6, exact.size)
+    at = ref.at(fold)
+    assert at is not None and max_angle_dist(fold, at) > math.radians(0.01)
+    got = ref.refit(fold, 1e-5)
+    assert got is not None
+    refit, shift = got
+    assert max_angle_dist(fold, refit) < 0.01 * max_angle_dist(fold, at)
+    assert 0 < shift <= 2 * 1e-5
+    assert ref.refit(fold, 0.1 * shift) is None  # a shift past 2 x the loop gap is refused
+    path = PathReference(mechanism_of(lattice_sheet(2, 0)))
+    assert path.refit(np.zeros(len(path.rs.names)), 1.0) is None
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_the_generic_model_hangs_each_plate_from_its_nearest_pivot(n: int) -> None:
+    """The generic builder walks pivots with creases from the held plate, as the lattice's
+    own does: the drive's servo joint carries the same plates, so it sees the same inertia and
+    gets the same (step-capped) stiffness. Walking creases alone, it carried one base plate:
+    3.8x less inertia at n = 10, and gravity beat the servo (8.4x its stiffness, against
+    2.2x in the lattice's own model)."""
+    from origami_sim.model.description import from_lattice, from_sheet
+    from origami_sim.model.mjcf import Physical, compile_model
+
+    phys = Physical().resolve(n * n)
+    own = compile_model(from_lattice(n, 0, "symmetric", fold_limit=phys.fold_limit), phys)
+    gen = compile_model(from_sheet(mechanism_of(lattice_sheet(n, 0), phys.fold_limit)), phys)
+    (_, m_own, l_own), (_, m_gen, l_gen) = own, gen
+    a_own, a_gen = m_own.actuator(l_own.actuators[0]), m_gen.actuator(l_gen.actuators[0])
+    assert a_gen.acc0[0] == pytest.approx(a_own.acc0[0], rel=1e-3)
+    assert m_gen.actuator_gainprm[a_gen.id, 0] == pytest.approx(
+        m_own.actuator_gainprm[a_own.id, 0], rel=1e-3
+    )

@@ -75,7 +75,7 @@ def test_the_coupled_drive_is_one_control() -> None:
     assert drive.coupled and drive.size == 3 and drive.n_controls == 1
     assert drive.control_map.shape == (3, 1) and np.allclose(drive.control_map, 1.0)
     assert drive.controls(np.array([0.1, 0.1, 0.1])).tolist() == [0.1]
-    assert drive.describe(rs, np.radians([34.0, 34.0, 34.0])) == "the gap at v1 = 26.00°"
+    assert drive.describe(rs, np.radians([34.0, 34.0, 34.0])) == "θ ≈ 26.00°"
     assert drive.labels(rs) == ("pivot_v1", "pivot_v2", "pivot_v3")
 
 

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.app.job import OutputOptions, _num, in_output_folder, print_result, write_summary
+from origami_sim.app.runs import OutputOptions, _num, in_output_folder, print_result, write_summary
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder
@@ -142,7 +142,7 @@ def _outputs(
     names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
     ref_fold, err, worst, failures = _cross_check(run, ref)
     files, off = _write_files(opt, cm, run, ref_fold, names, folder.stage)
-    from origami_sim.app.job import encode_video
+    from origami_sim.app.runs import encode_video
 
     video_note, encode_s = encode_video(recorder, folder.stage, opt.video_settings.fps, files)
     steps = int(run.steps.sum())

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from origami_sim.app.job import (
+from origami_sim.app.runs import (
     OutputOptions,
     PhysicalOptions,
     Progress,
@@ -108,7 +108,7 @@ def _run(
     )
     if mech.drive.note:
         _say(opt, f"  ({mech.drive.note})")
-    recorder = _recorder(opt, mech, phys)
+    recorder = recorder_of(opt, mech, phys)
     stream = None if (opt.quiet or opt.json) else sys.stderr
     progress = Progress(stream, 0.0, mech.path.end_t, what="fold", degrees=False)
 
@@ -160,7 +160,7 @@ def _run(
     return (1 if failures else 0), summary, res
 
 
-def _recorder(opt: SheetJobOptions, mech: Any, phys: Any) -> Any:
+def recorder_of(opt: Any, mech: Any, phys: Any) -> Any:
     """A FrameRecorder with the crease lines and the first driving crease in the caption,
     or None without video."""
     from origami_sim.model.mjcf import MOUNTAIN_RGBA, VALLEY_RGBA, plate_name

@@ -337,6 +337,10 @@ class PathReference:
         ref = self.at(fold)
         return np.inf if ref is None else max_angle_dist(fold, ref)
 
+    def refit(self, fold: Array, loop: float) -> tuple[Array, float] | None:
+        # The driving creases are read from the fold angles themselves: no uncertainty.
+        return None
+
 
 def not_foldable_summary(sheet: Sheet, err: kin.NotRigidlyFoldable) -> dict[str, Any]:
     """What ``analyze --json`` reports for a pattern with no rigid motion of its assignment."""

@@ -24,7 +24,7 @@ from origami_sim.kinematics.lattice.reference import (
     lattice_source,
     near_flat_fold,
 )
-from origami_sim.kinematics.rigid import pivot_drive
+from origami_sim.kinematics.rigid import RigidSheet, SheetDrive, pivot_drive, sheet_pivots
 from origami_sim.patterns.sheet import Sheet
 
 
@@ -32,9 +32,12 @@ def mechanism_of(
     sheet: Sheet,
     fold_limit: float = DEFAULT_FOLD_LIMIT,
     drive_creases: dict[str, float] | None = None,
+    coupled: bool = True,
 ) -> SheetMechanism:
     """The mechanism of ``sheet``: model, branch, drive, path and reference (raises
-    NotRigidlyFoldable, OrigamiError as :meth:`SheetMechanism.build`)."""
+    NotRigidlyFoldable, OrigamiError as :meth:`SheetMechanism.build`). A producer that
+    declares pivots (the lattice) is driven by them, ``coupled`` (one control: the symmetric
+    drive) or not (one servo per pivot, equal targets: the lattice's free drive)."""
     if lattice_source(sheet) is not None:
         if drive_creases is None:
             # The lattice's own drive: its pivots, coupled (the paper's θ), from its own state
@@ -45,7 +48,7 @@ def mechanism_of(
                 fold_limit,
                 start=near_flat_fold(sheet),
                 independent=ClosedFormReference,
-                drive=pivot_drive,
+                drive=pivot_drive if coupled else _free_pivots,
                 cross_flat=True,
             )
         else:
@@ -65,3 +68,9 @@ def mechanism_of(
         mech.home_peak = home_peak(mech.rigid, mech.path.fold[-1], HOME_FOLD)
         return mech
     return SheetMechanism.build(sheet, fold_limit, drive_creases)
+
+
+def _free_pivots(rs: RigidSheet) -> SheetDrive:
+    """Every pivot its own control, each gap closing to zero at t = 1 (the lattice's free
+    drive with equal targets)."""
+    return pivot_drive(rs, sheet_pivots(rs).flat.copy(), note="free pivots: one servo each")

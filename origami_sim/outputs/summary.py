@@ -2,8 +2,8 @@
 
 ``origami-sim simulate --json`` and ``summary.json`` carry every key of :data:`KEYS` in every
 run, in this order, so that tables of runs (sweeps, a user's own) have the same columns for
-every pattern: a key that does not apply to a run is null (the lattice has no fold parameter,
-a crease pattern no pivot gap θ, rigid panels no strain). What each run adds beyond it stays
+every pattern: a key that does not apply to a run is null (a crease pattern driven by
+creases has no pivot gap θ, rigid panels no strain). What each run adds beyond it stays
 after them. ``pattern`` stays what it was (the lattice's folding-pattern index, a crease
 pattern's title); ``label`` is the human-readable name of every run.
 """

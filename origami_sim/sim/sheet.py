@@ -36,6 +36,7 @@ from origami_sim.angles import angle_diff, max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.reference import FoldReference
 from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import (
     Layout,
@@ -46,7 +47,7 @@ from origami_sim.model.mjcf import (
     sheet_qpos,
 )
 from origami_sim.patterns import names
-from origami_sim.sim.lattice import BRANCH_TOL, GRAVITY_PROBE_STEP, unstable_hold
+from origami_sim.sim.lattice import BRANCH_TOL, CROSS_CHECK_TOL, GRAVITY_PROBE_STEP, unstable_hold
 from origami_sim.sim.stepping import LoopEnd, Ramp, Sample, StopReason, Timing, fold_loop
 
 Array = NDArray[np.float64]
@@ -163,6 +164,11 @@ class SheetSimResult:
     gap_target: float = float("nan")
     #: The producer's own keys for the summary (the lattice's ``n``, ``pattern``, ``drive``).
     producer: dict[str, Any] = field(default_factory=dict)
+    #: (k,) the drive shift each sample's reference was refitted by within the measurement's
+    #: uncertainty [rad] (0: at the measured drive; FoldReference.refit), and (k,) the largest
+    #: |error| at the measured drive itself [rad] (inf where the reference has no state there).
+    drive_shift: Array = field(repr=False, default_factory=lambda: np.zeros(0))
+    error_at_measured: Array = field(repr=False, default_factory=lambda: np.zeros(0))
 
     @property
     def error(self) -> Array:
@@ -226,6 +232,10 @@ class SheetSimResult:
             "wall_s": self.wall_s,
             "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
             "gravity_to_servo_stiffness": fin(self.gravity_stiffness),
+            "max_fold_angle_error_at_measured_gaps_deg": fin(
+                deg(float(np.max(self.error_at_measured, initial=0.0)))
+            ),
+            "max_gap_shift_rad": float(np.max(self.drive_shift, initial=0.0)),
         }
 
 
@@ -351,11 +361,14 @@ def _fold_end(mech: SheetMechanism, home_t: float, t_end: float | None) -> float
         else:
             t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
     t_end = float(t_end)
-    hi = path.end_t + 2 * DEFAULT_OVERSHOOT / speed_per_t
+    # Up to the drive's targets (t = 1) or just past the end of the motion, whichever is
+    # farther: a drive commanded past a lock or where plates meet stalls there, and the run
+    # says so (the lattice's lock test).
+    hi = max(path.end_t + 2 * DEFAULT_OVERSHOOT / speed_per_t, 1.0)
     if not (math.isfinite(t_end) and home_t <= t_end <= hi):
         raise OrigamiError(
             f"the fold parameter to reach must be in [{home_t:.4f}, {hi:.4f}] (from home "
-            f"to just past the end of the motion), got {t_end:g}"
+            f"to the drive's targets or just past the end of the motion), got {t_end:g}"
         )
     return t_end
 
@@ -459,6 +472,8 @@ def simulate_sheet(
     sample_dt: float = 0.005,
     stop_on_contact: bool = True,
     on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
+    qvel_noise: float = 0.0,
+    rng: np.random.Generator | None = None,
 ) -> SheetSimResult:
     """Fold ``mech`` from home to fold parameter ``t_end`` and cross-check every crease.
 
@@ -474,17 +489,24 @@ def simulate_sheet(
         sample_dt: measure every this much simulated time [s].
         stop_on_contact: stop at the first plate-plate contact.
         on_sample: called with (model, data) at each sample.
+        qvel_noise: std of a Gaussian perturbation of the initial joint velocities [rad/s,
+            m/s] (reset noise) >= 0, drawn from ``rng`` (default: seed 0); 0 starts at rest.
     """
     if phys is not None and not isinstance(phys, Physical):
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     rs = mech.rigid
     phys = (phys or Physical()).resolve(rs.n_plates)
     timing = Timing.checked(rate, duration, settle, sample_dt)
+    if not (math.isfinite(qvel_noise) and qvel_noise >= 0):
+        raise OrigamiError(f"qvel_noise must be a number >= 0 [rad/s], got {qvel_noise}")
     desc = from_sheet(mech)
     t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    if qvel_noise > 0:
+        gen = rng if rng is not None else np.random.default_rng(0)
+        data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
     mujoco.mj_forward(model, data)
     probe = SheetProbe(model, desc, layout, phys.side)
     speed = quasi_static_rate(rs.n_plates) if timing.rate is None else timing.rate
@@ -535,6 +557,7 @@ def _sheet_result(
         detail = _fell_detail(mech, rec.folds, detail, stiff)
     rs, path = mech.rigid, mech.path
     gap, gap_target = _gaps(mech, rec.folds, span[1])
+    refs, shift, at_measured = _refit(watch.ref, rec)
     return SheetSimResult(
         label=desc.label,
         crease_names=rs.names,
@@ -543,7 +566,7 @@ def _sheet_result(
         stop_detail=detail,
         time=np.array(rec.ts),
         fold=np.array(rec.folds),
-        reference=np.array(rec.refs),
+        reference=refs,
         loop_gap=np.array(rec.gaps),
         ncontact=np.array(rec.ncons),
         fold_param=np.array(rec.params),
@@ -565,7 +588,25 @@ def _sheet_result(
         gap=gap,
         gap_target=gap_target,
         producer=mech.producer_keys(),
+        drive_shift=shift,
+        error_at_measured=at_measured,
     )
+
+
+def _refit(ref: FoldReference, rec: _SheetRecord) -> tuple[Array, Array, Array]:
+    """The references (k, C) [rad], each refitted (:meth:`FoldReference.refit`) where its
+    error at the measured drive exceeds a tenth of the cross-check's tolerance and the refit
+    fits better; the drive shifts used (k,) and the errors at the measured drive (k,) [rad]."""
+    fold, refs = np.array(rec.folds), np.array(rec.refs)
+    k = len(fold)
+    err = np.abs(angle_diff(fold, refs)).reshape(k, -1)
+    at_measured = np.where(np.isfinite(err).all(axis=1), err.max(axis=1, initial=0.0), np.inf)
+    shift = np.zeros(k)
+    for i in np.nonzero(at_measured > 0.1 * CROSS_CHECK_TOL)[0].tolist():
+        got = ref.refit(fold[i], rec.gaps[i])
+        if got is not None and max_angle_dist(fold[i], got[0]) < at_measured[i]:
+            refs[i], shift[i] = got
+    return refs, shift, at_measured
 
 
 def _gaps(mech: SheetMechanism, folds: list[Array], t_target: float) -> tuple[Array, float]:

@@ -22,7 +22,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.kinematics.lattice.branches import near_flat_state
-from origami_sim.kinematics.lattice.compare import distance_to_branch
+from origami_sim.kinematics.lattice.compare import GAP_UNCERTAINTY, distance_to_branch, fit_gaps
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import home_theta
 from origami_sim.patterns.sheet import Sheet
@@ -105,3 +105,16 @@ class ClosedFormReference:
 
     def distance(self, fold: Array) -> float:
         return float(distance_to_branch(self.n, self.pattern, self.gaps(fold), fold))
+
+    def refit(self, fold: Array, loop: float) -> tuple[Array, float] | None:
+        """The closed form at the gaps that fit ``fold`` best, if they lie within
+        GAP_UNCERTAINTY x ``loop`` [plate sides] of those ``fold`` places, and their shift
+        [rad] (:func:`~origami_sim.kinematics.lattice.compare.error_within_uncertainty`'s rule
+        for the lattice's own runs)."""
+        g0 = self.gaps(fold)
+        g, e = fit_gaps(self.n, self.pattern, g0, fold)
+        shift = float(np.abs(g - g0).max(initial=0.0))
+        if not math.isfinite(e) or shift > GAP_UNCERTAINTY * float(loop):
+            return None
+        st = forward(self.n, self.pattern, g[None, :], "free")
+        return (np.asarray(st.fold[0]), shift) if st.exists[0] else None

@@ -122,8 +122,12 @@ class SheetDrive:
 
     def describe(self, rs: RigidSheet, values: Array, k: int = 0) -> str:
         """Drive coordinate ``k`` of ``values`` (d,) for people: ``J-G = 34.00°`` for a
-        driving crease, ``the gap at v1 = 26.00°`` for a pivot (its gap, the lattice's θ)."""
+        driving crease, ``the gap at v1 = 26.00°`` for a pivot, ``θ ≈ 26.00°`` for coupled
+        pivots (their mean gap: the lattice's driving angle)."""
         v = float(np.asarray(values)[k])
+        if self.pivots is not None and self.coupled:
+            gap = float(np.mean(self.pivots.flat - np.asarray(values, dtype=float)))
+            return f"θ ≈ {math.degrees(gap):.2f}°"
         if self.pivots is not None:
             gap = float(self.pivots.flat[k]) - v
             return f"the gap at v{int(self.pivots.apex[k])} = {math.degrees(gap):.2f}°"

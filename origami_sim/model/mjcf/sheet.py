@@ -5,10 +5,12 @@ carriers, loops closed by equalities, one servo per driving crease."""
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
@@ -86,19 +88,31 @@ class _Tree:
 
 def _sheet_tree(desc: SheetDescription) -> _Tree:
     """Spanning tree of plates with every driving crease on it (those first), then the
-    pivots (:func:`sheet_pivots`), then the rest in breadth-first order from the held
-    plate."""
+    edges of a breadth-first walk from the held plate over pivots (:func:`sheet_pivots`,
+    first at each plate) and creases, as the lattice's own builder grows its tree.
+
+    Coupled pivots (one servo, the lattice's symmetric drive): walking the pivots with the
+    creases hangs each plate from the nearest base, so the servo's joint drives the plates
+    above its base, as in the lattice's model, rather than one base plate alone (n = 10: the
+    joint saw 3.8x less inertia, its stiffness, capped by the explicit step on that inertia,
+    was 3.8x lower, and gravity beat it). Otherwise (driving creases, or a servo per pivot)
+    the creases follow in the kinematics' breadth-first order over creases alone: with a
+    servo per pivot, a pivot carrying the next pivot's base and its plates got servo gains
+    that left the branch under RK4 (n = 4, pattern 2, gaps closing 1 : 0.8 : 0.9)."""
     rs = desc.mechanism.rigid
     C = rs.n_creases
     driving = [int(c) for c in desc.mechanism.drive.creases]
     pivots = sheet_pivots(desc)
-    bfs = [int(rs.via[p]) for p in rs.order if rs.via[p] >= 0]
     ends = np.vstack(
         [np.asarray(rs.crease_plates, dtype=np.intp), np.array(pivots, dtype=np.intp)[:, :2]]
         if pivots
         else [np.asarray(rs.crease_plates, dtype=np.intp)]
     )
-    order = driving + list(range(C, C + len(pivots))) + bfs + list(range(C))
+    if pivots and desc.mechanism.drive.coupled:
+        bfs = _walk(rs.n_plates, ends, C, desc.fixed_plate)
+    else:
+        bfs = list(range(C, C + len(pivots))) + [int(rs.via[p]) for p in rs.order if rs.via[p] >= 0]
+    order = driving + bfs + list(range(C))
     tree = spanning_tree(rs.n_plates, ends, order, desc.fixed_plate)
     if set(tree.skipped) & set(driving):
         raise OrigamiError(
@@ -108,6 +122,27 @@ def _sheet_tree(desc: SheetDescription) -> _Tree:
     parent, via = tree.parent.tolist(), tree.via.tolist()
     left = [0 <= v < C and int(ends[v, 0]) == q for q, v in enumerate(via)]
     return _Tree(parent, via, left, pivots)
+
+
+def _walk(n: int, ends: NDArray[np.intp], first: int, root: int) -> list[int]:
+    """The edges (E, 2 plates) by which a breadth-first walk from ``root`` reaches each
+    plate, edges ``first`` and above (the pivots) taken before the others at each plate."""
+    adj: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for e, (a, b) in enumerate(ends.tolist()):
+        key = e - first if e >= first else len(ends) + e
+        adj[a].append((key, e))
+        adj[b].append((key, e))
+    seen, out, queue = {root}, [], deque([root])
+    while queue:
+        p = queue.popleft()
+        for _, e in sorted(adj[p]):
+            a, b = (int(x) for x in ends[e])
+            q = b if a == p else a
+            if q not in seen:
+                seen.add(q)
+                out.append(e)
+                queue.append(q)
+    return out
 
 
 def _sheet_plate_geoms(
