@@ -273,23 +273,32 @@ def test_the_closed_form_refits_only_within_the_measurements_uncertainty() -> No
     """n = 10 near flat: fold angles 1e-6 rad off an exact state place gaps whose closed form
     is 0.05° away (the drive's conditioning, not the state's distance); the gaps that fit best
     lie 2.5e-7 rad off and fit to 2e-4°. The refit is taken within twice the loop gap, and
-    refused where the loop gap is too small to allow that shift. The path follower's reading
-    of its driving creases is exact: it never refits."""
+    refused where the loop gap is too small to allow that shift; the batched fit is the
+    one-sample fit's. The path follower's reading of its driving creases is exact: it never
+    refits."""
+    from origami_sim.kinematics.lattice.compare import fit_gaps
+
     n = 10
     rs = rigid.rigid_sheet(lattice_sheet(n, 0))
     ref = ClosedFormReference(rs)
-    exact = forward(n, 0, np.array([math.radians(58.5)])).fold[0]
-    fold = exact + np.random.default_rng(1).normal(0.0, 1e-6, exact.size)
-    at = ref.at(fold)
-    assert at is not None and max_angle_dist(fold, at) > math.radians(0.01)
-    got = ref.refit(fold, 1e-5)
-    assert got is not None
-    refit, shift = got
-    assert max_angle_dist(fold, refit) < 0.01 * max_angle_dist(fold, at)
-    assert 0 < shift <= 2 * 1e-5
-    assert ref.refit(fold, 0.1 * shift) is None  # a shift past 2 x the loop gap is refused
+    exact = forward(n, 0, np.radians([58.5, 58.3])).fold  # (the lock: 58.07°)
+    fold = exact + np.random.default_rng(1).normal(0.0, 1e-6, exact.shape)
+    at = [ref.at(f) for f in fold]
+    for f, a in zip(fold, at, strict=True):
+        assert a is not None and max_angle_dist(f, a) > math.radians(0.01)
+    refit, shift = ref.refit(fold, np.array([1e-5, 1e-5]))
+    for i in range(2):
+        assert max_angle_dist(fold[i], refit[i]) < 0.01 * max_angle_dist(fold[i], at[i])
+        g, e = fit_gaps(n, 0, ref.gaps(fold[i]), fold[i])
+        assert max_angle_dist(fold[i], refit[i]) == pytest.approx(e, rel=1e-6)
+        assert np.abs(g - ref.gaps(fold[i])).max() == pytest.approx(shift[i], rel=1e-6)
+    assert (shift > 0).all() and (shift <= 2 * 1e-5).all()
+    # A shift past 2 x the loop gap is refused (the first sample), the other kept.
+    refit2, shift2 = ref.refit(fold, np.array([0.1 * shift[0], 1e-5]))
+    assert np.isnan(refit2[0]).all() and shift2[0] == 0 and np.isfinite(refit2[1]).all()
     path = PathReference(mechanism_of(lattice_sheet(2, 0)))
-    assert path.refit(np.zeros(len(path.rs.names)), 1.0) is None
+    got, moved = path.refit(np.zeros((3, len(path.rs.names))), np.ones(3))
+    assert np.isnan(got).all() and not moved.any()
 
 
 @pytest.mark.parametrize("n", [3, 6])

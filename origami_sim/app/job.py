@@ -240,19 +240,6 @@ def _lattice_keys(mech: Any, res: Any, rng: Any) -> dict[str, Any]:
     }
 
 
-def _poses_vertices(mech: Any, res: Any, i: int) -> Any:
-    """(V, 3) every vertex at sample ``i`` [plate sides] from the measured plate poses (any
-    plate's copy: they agree to the loop gap)."""
-    from origami_sim.kinematics import rigid
-
-    rs = mech.rigid
-    R, t = res.poses_R[i], res.poses_t[i]
-    pl, vs = rigid.vertex_copies(rs)
-    out = np.zeros_like(rs.vertices3)
-    out[vs] = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
-    return out
-
-
 def _write_files(
     opt: JobOptions, mech: Any, res: Any, rng: Any, stage: Path, recorder: Any
 ) -> tuple[dict[str, str], dict[str, Any]]:
@@ -269,6 +256,7 @@ def _write_files(
     )
     from origami_sim.outputs.plot import fold_angles_figure
     from origami_sim.patterns.trilattice import LatticeSource, lattice, lattice_supports
+    from origami_sim.sim.sheet import sample_vertices
 
     n, p = opt.n, opt.pattern
     lat = lattice(n)
@@ -289,7 +277,7 @@ def _write_files(
     doc, violations = fold_document(
         lat.crease_pattern,
         lat.mv_assignment(p),
-        [_poses_vertices(mech, res, k) for k in pick.tolist()],
+        [sample_vertices(mech.rigid, res, k) for k in pick.tolist()],
         reference=[res.reference[k] for k in pick],
         times=[float(res.time[k]) for k in pick],
         side=opt.side,
@@ -299,7 +287,7 @@ def _write_files(
     )
     write_fold(stage / "fold.fold", doc)
     files["fold"] = "fold.fold"
-    last = _poses_vertices(mech, res, len(res.time) - 1)
+    last = sample_vertices(mech.rigid, res, len(res.time) - 1)
     plates = last[np.asarray(lat.crease_pattern.faces)]  # (F, 3, 3) [plate sides]
     solids = plates_solids(
         lat.crease_pattern, plates * opt.side, opt.thickness, opt.physical().bevel_width

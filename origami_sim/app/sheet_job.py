@@ -200,9 +200,9 @@ def _write_outputs(
     opt: SheetJobOptions, mech: Any, phys: Any, res: Any, recorder: Any, stage: Path
 ) -> tuple[dict[str, str], dict[str, Any]]:
     """Every output file into ``stage``: {key: file name} (written and not empty) and notes."""
-    from origami_sim.kinematics import rigid
     from origami_sim.outputs import export
     from origami_sim.outputs.plot import sheet_fold_figure
+    from origami_sim.sim.sheet import sample_vertices
 
     rs = mech.rigid
     files: dict[str, str] = {}
@@ -238,18 +238,10 @@ def _write_outputs(
     k = len(res.time)
     pick = np.unique(np.linspace(0, k - 1, min(k, 40)).astype(int))
 
-    def frame(i: int) -> Any:
-        R, t = res.poses_R[i], res.poses_t[i]
-        pl, vs = rigid.vertex_copies(rs)
-        Xc = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
-        out = np.zeros_like(rs.vertices3)
-        out[vs] = Xc  # any plate's copy (they agree to the loop gap)
-        return out
-
     doc, off = export.sheet_fold_document(
         opt.sheet,
         rs.crease_edge,
-        [frame(i) for i in pick],
+        [sample_vertices(rs, res, int(i)) for i in pick],
         [res.fold[i] for i in pick],
         [res.reference[i] for i in pick],
         [float(res.time[i]) for i in pick],

@@ -337,9 +337,9 @@ class PathReference:
         ref = self.at(fold)
         return np.inf if ref is None else max_angle_dist(fold, ref)
 
-    def refit(self, fold: Array, loop: float) -> tuple[Array, float] | None:
+    def refit(self, fold: Array, loop: Array) -> tuple[Array, Array]:
         # The driving creases are read from the fold angles themselves: no uncertainty.
-        return None
+        return np.full(np.shape(fold), np.nan), np.zeros(len(fold))
 
 
 def not_foldable_summary(sheet: Sheet, err: kin.NotRigidlyFoldable) -> dict[str, Any]:

@@ -43,13 +43,14 @@ class FoldReference(Protocol):
         creases; inf where there is no state to compare with)."""
         ...
 
-    def refit(self, fold: Array, loop: float) -> tuple[Array, float] | None:
-        """(C,) the branch's fold angles [rad] at the drive, within the measurement's own
-        uncertainty (a multiple of its loop gap ``loop`` [plate sides]) of the one ``fold``
-        reached, that fits ``fold`` best, and how far that drive is from the measured one
-        [rad]; None where the reference does not refit (its reading of the drive is exact)
-        or no drive within the uncertainty has a state. The simulation asks it only at
-        samples whose error at the measured drive is large against the cross-check's
-        tolerance: where the drive is ill conditioned (the n² lattice near flat at large n),
-        the error at the measured drive is the drive's conditioning, not the physics'."""
+    def refit(self, fold: Array, loop: Array) -> tuple[Array, Array]:
+        """The branch's fold angles (k, C) [rad] at the drive, within the measurement's own
+        uncertainty (a multiple of its loop gap ``loop`` (k,) [plate sides]) of the one each
+        sample's fold angles ``fold`` (k, C) reached, that fits them best, and how far that
+        drive is from the measured one (k,) [rad]; NaN rows where the reference does not
+        refit (its reading of the drive is exact) or no drive within the uncertainty has a
+        state. The simulation asks it after the run for the samples whose error at the
+        measured drive is large against the cross-check's tolerance: where the drive is ill
+        conditioned (the n² lattice near flat at large n), that error is the drive's
+        conditioning, not the physics'."""
         ...

@@ -194,6 +194,7 @@ class SheetSimResult:
         def fin(x: float) -> float | None:
             return x if math.isfinite(x) else None
 
+        has_state = np.isfinite(self.error_at_measured)
         gaps = (
             {
                 "theta_start_deg": deg(float(self.gap[0])),
@@ -233,7 +234,7 @@ class SheetSimResult:
             "steps_per_s": self.steps / self.wall_s if self.wall_s > 0 else None,
             "gravity_to_servo_stiffness": fin(self.gravity_stiffness),
             "max_fold_angle_error_at_measured_gaps_deg": fin(
-                deg(float(np.max(self.error_at_measured, initial=0.0)))
+                deg(float(np.max(self.error_at_measured, initial=0.0, where=has_state)))
             ),
             "max_gap_shift_rad": float(np.max(self.drive_shift, initial=0.0)),
         }
@@ -286,7 +287,7 @@ class _SheetWatch:
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
         ref = self.reference(s.fold)
         if not np.isfinite(ref).all():
-            return "lock", "the drive passed the end of the branch"
+            return "lock", f"the drive passed the end of the branch at {self.where(s)}"
         dist = max_angle_dist(s.fold, ref)
         if dist > BRANCH_TOL:
             # Far at the measured drive: is it off the branch, or is the drive's reading
@@ -386,6 +387,7 @@ class _SheetRecord:
         self.params: list[float] = []
         self.Rs: list[Array] = []
         self.tvecs: list[Array] = []
+        self.drives: list[Array] = []  # the drive as measured (a pivot's from the poses)
 
     def add(
         self, time: float, s: Sample, ref: Array, ncon: int, param: float, pose: tuple[Array, Array]
@@ -398,6 +400,7 @@ class _SheetRecord:
         self.params.append(param)
         self.Rs.append(pose[0].copy())
         self.tvecs.append(pose[1].copy())
+        self.drives.append(s.drive)
 
 
 def _sheet_ramp(
@@ -556,7 +559,7 @@ def _sheet_result(
     if stiff >= 1.0 and end.stop in ("lock", "unsettled", "left_branch"):
         detail = _fell_detail(mech, rec.folds, detail, stiff)
     rs, path = mech.rigid, mech.path
-    gap, gap_target = _gaps(mech, rec.folds, span[1])
+    gap, gap_target = _gaps(mech, rec.drives, span[1])
     refs, shift, at_measured = _refit(watch.ref, rec)
     return SheetSimResult(
         label=desc.label,
@@ -602,19 +605,32 @@ def _refit(ref: FoldReference, rec: _SheetRecord) -> tuple[Array, Array, Array]:
     err = np.abs(angle_diff(fold, refs)).reshape(k, -1)
     at_measured = np.where(np.isfinite(err).all(axis=1), err.max(axis=1, initial=0.0), np.inf)
     shift = np.zeros(k)
-    for i in np.nonzero(at_measured > 0.1 * CROSS_CHECK_TOL)[0].tolist():
-        got = ref.refit(fold[i], rec.gaps[i])
-        if got is not None and max_angle_dist(fold[i], got[0]) < at_measured[i]:
-            refs[i], shift[i] = got
+    ask = np.nonzero(at_measured > 0.1 * CROSS_CHECK_TOL)[0]
+    if ask.size:
+        got, moved = ref.refit(fold[ask], np.asarray(rec.gaps)[ask])
+        e = np.abs(angle_diff(fold[ask], got)).max(axis=1, initial=0.0)
+        better = np.isfinite(e) & (e < at_measured[ask])
+        refs[ask[better]], shift[ask[better]] = got[better], moved[better]
     return refs, shift, at_measured
 
 
-def _gaps(mech: SheetMechanism, folds: list[Array], t_target: float) -> tuple[Array, float]:
-    """A pivot drive's mean gap at every sample [rad] and at the target fold parameter
-    (empty, NaN for a crease drive)."""
+def sample_vertices(rs: rigid.RigidSheet, res: SheetSimResult, i: int) -> Array:
+    """(V, 3) every vertex at sample ``i`` of ``res`` [file units] from the measured plate
+    poses (any plate's copy: they agree to the loop gap)."""
+    R, t = res.poses_R[i], res.poses_t[i]
+    pl, vs = rigid.vertex_copies(rs)
+    out = np.zeros_like(rs.vertices3)
+    out[vs] = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
+    return out
+
+
+def _gaps(mech: SheetMechanism, drives: list[Array], t_target: float) -> tuple[Array, float]:
+    """A pivot drive's mean gap at every sample [rad] (from the closings measured on the
+    poses, ``drives`` (k,) of (P,)) and at the target fold parameter (empty, NaN for a crease
+    drive)."""
     piv = mech.drive.pivots
     if piv is None:
         return np.zeros(0), math.nan
-    closing = np.array([mech.drive.read(mech.rigid, f) for f in folds])
+    closing = np.array(drives)
     target = mech.drive.at(t_target)
     return piv.flat.mean() - closing.mean(axis=1), float(np.mean(piv.flat - target))

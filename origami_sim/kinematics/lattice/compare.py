@@ -113,6 +113,50 @@ def fit_gaps(
     return best_g, float(best)
 
 
+def fit_gaps_many(
+    n: int, pattern: int, gaps: Array, fold: Array, iterations: int = 4, h: float = 1e-7
+) -> tuple[Array, Array]:
+    """:func:`fit_gaps` of k samples at once: gaps (k, P) and measured fold (k, C) [rad] ->
+    the best-fitting gaps (k, P) and their fit's max |error| (k,) [rad] (inf where the branch
+    has no state at the measured gaps). Every Gauss-Newton iteration is one closed-form call
+    for all the samples still moving (k (P + 1) rows), and each step a least-squares solve
+    (a pseudo-inverse, as lstsq's default cut-off): 818 samples of an n = 10 run in 0.4 s,
+    where one call per sample took 5.4 s."""
+    g = np.array(gaps, dtype=float)
+    fold = np.asarray(fold, dtype=float)
+    k, P = g.shape
+    C = fold.shape[1]
+    best, best_g = np.full(k, np.inf), g.copy()
+    active = np.ones(k, dtype=bool)
+    offsets = np.vstack([np.zeros(P), h * np.eye(P)])  # (P + 1, P)
+    for _ in range(iterations):
+        idx = np.nonzero(active)[0]
+        if not idx.size:
+            break
+        st = forward(n, pattern, (g[idx, None, :] + offsets).reshape(-1, P), "free")
+        exists = st.exists.reshape(len(idx), P + 1)
+        F = st.fold.reshape(len(idx), P + 1, C)
+        r = wrap(fold[idx] - F[:, 0])
+        e = np.where(exists[:, 0], np.abs(r).max(axis=1, initial=0.0), np.inf)
+        better = e < best[idx]
+        best[idx[better]], best_g[idx[better]] = e[better], g[idx[better]]
+        # As fit_gaps: no state at the gaps, or a probe past the branch's edge: no step.
+        moving = exists.all(axis=1)
+        step = np.zeros((len(idx), P))
+        if moving.any():
+            J = np.swapaxes(F[moving, 1:] - F[moving, :1], 1, 2) / h  # (m, C, P)
+            pinv = np.linalg.pinv(J, rcond=np.finfo(float).eps * max(C, P))
+            step[moving] = np.einsum("mpc,mc->mp", pinv, r[moving])
+        g[idx[moving]] += step[moving]
+        still = moving & (np.abs(step).max(axis=1, initial=0.0) >= 1e-13)
+        active[idx[~still]] = False
+    st = forward(n, pattern, g, "free")
+    e = np.where(st.exists, np.abs(wrap(fold - st.fold)).max(axis=1, initial=0.0), np.inf)
+    better = e < best
+    best[better], best_g[better] = e[better], g[better]
+    return best_g, best
+
+
 def distance_to_branch(
     n: int, pattern: int, gaps: Array, fold: Array, enough: float = 0.0
 ) -> float:

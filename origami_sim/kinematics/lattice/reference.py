@@ -22,7 +22,11 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.geometry import fold_angles
 from origami_sim.kinematics.lattice.branches import near_flat_state
-from origami_sim.kinematics.lattice.compare import GAP_UNCERTAINTY, distance_to_branch, fit_gaps
+from origami_sim.kinematics.lattice.compare import (
+    GAP_UNCERTAINTY,
+    distance_to_branch,
+    fit_gaps_many,
+)
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import home_theta
 from origami_sim.patterns.sheet import Sheet
@@ -88,12 +92,22 @@ class ClosedFormReference:
         self.n, self.pattern, self.rs = src.n, src.pattern, rs
         lat = lattice(src.n)
         self._pab = np.array([(d.apex, d.a, d.b) for d in lat.drives()], dtype=np.intp)
+        self._gaps: dict[bytes, Array] = {}
         if rs.names != lat.crease_pattern.crease_names:
             raise OrigamiError("the lattice sheet's creases are not in the closed form's order")
 
     def gaps(self, fold: Array) -> Array:
-        """(P,) the pivot gaps [rad] of the state that ``fold`` (C,) places."""
-        X = rigid.positions(self.rs, np.asarray(fold, dtype=float))
+        """(P,) the pivot gaps [rad] of the state that ``fold`` (C,) places (kept for the
+        run's samples: the refit after the run asks for the same ones again)."""
+        fold = np.asarray(fold, dtype=float)
+        key = fold.tobytes()
+        got = self._gaps.get(key)
+        if got is None:
+            got = self._gaps[key] = self._place_gaps(fold)
+        return got
+
+    def _place_gaps(self, fold: Array) -> Array:
+        X = rigid.positions(self.rs, fold)
         p, a, b = self._pab.T
         u, v = X[a] - X[p], X[b] - X[p]
         cos = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
@@ -106,15 +120,19 @@ class ClosedFormReference:
     def distance(self, fold: Array) -> float:
         return float(distance_to_branch(self.n, self.pattern, self.gaps(fold), fold))
 
-    def refit(self, fold: Array, loop: float) -> tuple[Array, float] | None:
-        """The closed form at the gaps that fit ``fold`` best, if they lie within
-        GAP_UNCERTAINTY x ``loop`` [plate sides] of those ``fold`` places, and their shift
-        [rad] (:func:`~origami_sim.kinematics.lattice.compare.error_within_uncertainty`'s rule
-        for the lattice's own runs)."""
-        g0 = self.gaps(fold)
-        g, e = fit_gaps(self.n, self.pattern, g0, fold)
-        shift = float(np.abs(g - g0).max(initial=0.0))
-        if not math.isfinite(e) or shift > GAP_UNCERTAINTY * float(loop):
-            return None
-        st = forward(self.n, self.pattern, g[None, :], "free")
-        return (np.asarray(st.fold[0]), shift) if st.exists[0] else None
+    def refit(self, fold: Array, loop: Array) -> tuple[Array, Array]:
+        """The closed form (k, C) at the gaps that fit each sample's ``fold`` (k, C) best,
+        where they lie within GAP_UNCERTAINTY x its ``loop`` (k,) [plate sides] of those its
+        fold angles place (NaN rows elsewhere), and their shifts (k,) [rad]
+        (:func:`~origami_sim.kinematics.lattice.compare.error_within_uncertainty`'s rule for
+        the lattice's own runs), all samples in one batched fit."""
+        fold = np.asarray(fold, dtype=float).reshape(-1, len(self.rs.names))
+        g0 = np.array([self.gaps(f) for f in fold]).reshape(len(fold), -1)
+        g, err = fit_gaps_many(self.n, self.pattern, g0, fold)
+        shift = np.abs(g - g0).max(axis=1, initial=0.0)
+        ok = np.isfinite(err) & (shift <= GAP_UNCERTAINTY * np.asarray(loop, dtype=float))
+        out = np.full(fold.shape, np.nan)
+        if ok.any():
+            st = forward(self.n, self.pattern, g[ok], "free")
+            out[ok] = st.fold
+        return out, np.where(ok, shift, 0.0)
