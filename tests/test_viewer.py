@@ -141,6 +141,28 @@ def test_a_run_folder_plays(tmp_path: Path) -> None:
         v.stop()
 
 
+def test_simulate_plays_the_one_pipelines_run() -> None:
+    """Simulate in the lattice's viewer runs what `simulate --plates N` runs (the lattice's
+    sheet through the generic simulation) and plays its measured vertices: the scene shows
+    the last frame, and the frames' fold angles are the run's, within the cross-check."""
+    from origami_sim.app.viewer import Viewer
+    from origami_sim.kinematics.geometry import fold_angles
+
+    v = Viewer(2, 0, port=_free_port())
+    try:
+        pb = v.simulate()
+        assert v.state.mode == "playback" and pb.error_deg is not None
+        assert float(np.max(pb.error_deg)) < 0.1 and len(pb.times) > 5
+        cp = v.lat.crease_pattern
+        last = len(pb.times) - 1
+        v.show_frame(last)
+        assert np.abs(v.scene_vertices() - pb.positions[last][cp.faces]).max() < 1e-9
+        # The frame's own fold angles: the lattice's crease order, folded well away from flat.
+        assert np.abs(fold_angles(cp, pb.positions[last])).max() > math.radians(60)
+    finally:
+        v.stop()
+
+
 def test_export_writes_a_fold_file(viewer: object, tmp_path: Path) -> None:
     import json
 
