@@ -152,8 +152,7 @@ def _theta(mech: Any, closing: Any) -> float:
 
 
 def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
-    from origami_sim.app.sheet_job import recorder_of
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.app.sheet_job import recorder_of, run_keys
     from origami_sim.sim.sheet import simulate_sheet
 
     t_all = time.perf_counter()
@@ -182,36 +181,16 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         progress,
         recorder,
     )  # fmt: skip
-    summary = res.summary()
     failures = simulation_failures(
         res.stop_reason, res.stop_detail, res.max_fold_angle_error, "closed-form"
     )
     t0 = time.perf_counter()
     files, notes = _write_files(opt, mech, res, rng, folder.stage, recorder)
-    t_export = time.perf_counter() - t0 - notes["encode"]
+    export_s = time.perf_counter() - t0 - notes["encode"]
+    summary = res.summary()
+    summary.update(run_keys(mech, res, failures, recorder, folder, files, notes, export_s))
     summary.update(_lattice_keys(mech, res, rng))
-    summary.update(
-        {
-            "status": "failed" if failures else "passed",
-            "failures": failures,
-            "cross_check_tol_deg": math.degrees(CROSS_CHECK_TOL),
-            "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
-            "dof": mech.dof(),
-            "drive_source": mech.drive.source,
-            "video": notes["video"],
-            "seed": opt.seed,
-            "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
-            "timing_s": {
-                "simulate": res.wall_s - (recorder.render_s if recorder else 0.0),
-                "render": recorder.render_s if recorder else 0.0,
-                "encode": notes["encode"],
-                "export": t_export,
-            },
-            "out": str(folder.out),
-            "files": {k: str(folder.out / v) for k, v in files.items()},
-            "frames_off_branch": notes["violations"],
-        }
-    )
+    summary["seed"] = opt.seed
     summary["timing_s"]["total"] = time.perf_counter() - t_all
     summary = write_summary(
         folder, summary, f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}"
@@ -296,7 +275,7 @@ def _write_files(
     solids.write_glb(stage / "final.glb")
     files["stl"], files["glb"] = "final.stl", "final.glb"
     video_note, encode = encode_video(recorder, stage, opt.video_settings.fps, files)
-    return files, {"video": video_note, "encode": encode, "violations": violations}
+    return files, {"video": video_note, "encode": encode, "off": violations}
 
 
 def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:

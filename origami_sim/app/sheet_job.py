@@ -86,7 +86,6 @@ def _say(opt: SheetJobOptions, text: str) -> None:
 def _run(
     opt: SheetJobOptions, mech: Any, phys: Any, folder: OutputFolder
 ) -> tuple[int, dict[str, Any], Any]:
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet
 
     t_all = time.perf_counter()
@@ -127,37 +126,54 @@ def _run(
         progress,
         recorder,
     )
-    summary = res.summary()
     failures = simulation_failures(
         res.stop_reason, res.stop_detail, res.max_fold_angle_error, "branch"
     )
     files, notes = _write_outputs(opt, mech, phys, res, recorder, folder.stage)
-    encode, video_note, off, t0 = notes["encode"], notes["video"], notes["off"], notes["t0"]
-    summary.update(
-        {
-            "status": "failed" if failures else "passed",
-            "failures": failures,
-            "cross_check_tol_deg": math.degrees(CROSS_CHECK_TOL),
-            "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
-            "dof": mech.dof(),
-            "rigidly_foldable": True,
-            "drive_source": mech.drive.source,
-            "video": video_note,
-            "frames_off_branch": off,
-            "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
-            "timing_s": {
-                "simulate": res.wall_s - (recorder.render_s if recorder else 0.0),
-                "render": recorder.render_s if recorder else 0.0,
-                "encode": encode,
-                "export": time.perf_counter() - t0 - encode,
-            },
-            "out": str(folder.out),
-            "files": {key: str(folder.out / v) for key, v in files.items()},
-        }
-    )
+    export_s = time.perf_counter() - notes["t0"] - notes["encode"]
+    summary = res.summary()
+    summary.update(run_keys(mech, res, failures, recorder, folder, files, notes, export_s))
+    summary["rigidly_foldable"] = True
     summary["timing_s"]["total"] = time.perf_counter() - t_all
     summary = write_summary(folder, summary, opt.sheet.title or opt.name)
     return (1 if failures else 0), summary, res
+
+
+def run_keys(
+    mech: Any,
+    res: Any,
+    failures: list[str],
+    recorder: Any,
+    folder: OutputFolder,
+    files: dict[str, str],
+    notes: dict[str, Any],
+    export_s: float,
+) -> dict[str, Any]:
+    """The summary keys every rigid run's job adds to its simulation's: the verdict, the
+    drive, the video, timings and files (``notes``: the writer's ``encode`` [s], ``video``
+    and ``off``, the frames off the branch)."""
+    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+
+    render = recorder.render_s if recorder else 0.0
+    return {
+        "status": "failed" if failures else "passed",
+        "failures": failures,
+        "cross_check_tol_deg": math.degrees(CROSS_CHECK_TOL),
+        "cross_check_passed": not any(f.startswith("cross-check") for f in failures),
+        "dof": mech.dof(),
+        "drive_source": mech.drive.source,
+        "video": notes["video"],
+        "frames_off_branch": notes["off"],
+        "real_time_factor": res.sim_time / res.wall_s if res.wall_s > 0 else None,
+        "timing_s": {
+            "simulate": res.wall_s - render,
+            "render": render,
+            "encode": notes["encode"],
+            "export": export_s,
+        },
+        "out": str(folder.out),
+        "files": {key: str(folder.out / v) for key, v in files.items()},
+    }
 
 
 def recorder_of(opt: Any, mech: Any, phys: Any) -> Any:
