@@ -298,6 +298,8 @@ class PathReference:
     closes the vertices, against two or three from the last answer alone)."""
 
     label = "path follower"
+    #: Each solve starts from the last: asked sample by sample, during the run.
+    batched = False
 
     def __init__(self, mech: SheetMechanism, home: Array | None = None) -> None:
         self.mech = mech
@@ -336,6 +338,13 @@ class PathReference:
     def distance(self, fold: Array) -> float:
         ref = self.at(fold)
         return np.inf if ref is None else max_angle_dist(fold, ref)
+
+    def at_all(self, fold: Array) -> Array:
+        # In order: each solve starts from the secant of the last two answers.
+        rows = [self.at(f) for f in np.asarray(fold, dtype=float)]
+        return np.array(
+            [np.full(len(f), np.nan) if r is None else r for f, r in zip(fold, rows, strict=True)]
+        ).reshape(np.shape(fold))
 
     def refit(self, fold: Array, loop: Array) -> tuple[Array, Array]:
         # The driving creases are read from the fold angles themselves: no uncertainty.

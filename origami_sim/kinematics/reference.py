@@ -27,15 +27,24 @@ class FoldReference(Protocol):
 
     Attributes:
         label: what it is, for summaries and messages ("path follower", "closed form").
+        batched: see below.
     """
 
     label: str
+    #: Whether :meth:`at_all` is cheaper than :meth:`at` sample by sample: the simulation
+    #: then asks it after the run, and in the loop only where its branch check needs it.
+    batched: bool
 
     def at(self, fold: Array) -> Array | None:
         """(C,) the branch's fold angles [rad] at the drive the measured fold angles ``fold``
         (C,) [rad] reached, in the sheet's crease order, or None where the branch has no
         state there. Called with successive samples of one run (a reference may start each
         solve from the last)."""
+        ...
+
+    def at_all(self, fold: Array) -> Array:
+        """(k, C) :meth:`at` of k samples' fold angles ``fold`` (k, C) [rad], NaN rows where
+        the branch has no state (asked once after a run: a reference may batch them)."""
         ...
 
     def distance(self, fold: Array) -> float:

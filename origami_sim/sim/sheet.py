@@ -47,7 +47,13 @@ from origami_sim.model.mjcf import (
     sheet_qpos,
 )
 from origami_sim.patterns import names
-from origami_sim.sim.lattice import BRANCH_TOL, CROSS_CHECK_TOL, GRAVITY_PROBE_STEP, unstable_hold
+from origami_sim.sim.lattice import (
+    BRANCH_TOL,
+    CROSS_CHECK_TOL,
+    GRAVITY_PROBE_STEP,
+    SKIP_MAX,
+    unstable_hold,
+)
 from origami_sim.sim.stepping import LoopEnd, Ramp, Sample, StopReason, Timing, fold_loop
 
 Array = NDArray[np.float64]
@@ -254,6 +260,15 @@ class _SheetWatch:
         self.drive, self.rs = mech.drive, mech.rigid
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
+        # A reference that batches (the closed form) is asked for every sample after the
+        # run, and in the loop only where the branch check needs it: a distance to a set
+        # moves no faster than the state, so while the last check's distance plus the
+        # largest fold change since stays under half the tolerance the check waits (at most
+        # SKIP_MAX samples), as the lattice's own loop does.
+        self.batched = bool(getattr(self.ref, "batched", False))
+        self._last: Array | None = None
+        self._bound = math.inf
+        self._skipped = 0
 
     def reference(self, fold: Array) -> Array:
         """(C,) the reference's fold angles at the drive ``fold`` reached (NaN: none)."""
@@ -284,22 +299,45 @@ class _SheetWatch:
         hit = self.probe.intersecting(xpos, xmat)
         return (int(hit[0][0]), int(hit[0][1])) if len(hit) else None
 
+    def record_reference(self, fold: Array) -> Array | None:
+        """The reference a sample keeps: now, or None where it is asked after the run."""
+        return None if self.batched else self.reference(fold)
+
+    def references(self, folds: Array, kept: list[Array | None]) -> Array:
+        """(k, C) every sample's reference: those kept, the others in one batch."""
+        if not self.batched:
+            return np.array(kept).reshape(folds.shape)
+        return np.asarray(self.ref.at_all(folds)).reshape(folds.shape)
+
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
+        if self.batched and self._last is not None and self._skipped < SKIP_MAX:
+            self._bound += float(np.abs(angle_diff(s.fold, self._last)).max())
+            self._last = s.fold
+            if self._bound < 0.5 * BRANCH_TOL:
+                self._skipped += 1
+                return None
+        off, self._bound = self._check(s)
+        self._last, self._skipped = s.fold, 0
+        return off
+
+    def _check(self, s: Sample) -> tuple[tuple[StopReason, str] | None, float]:
+        """The branch check at a sample and the state's distance to the branch [rad]."""
         ref = self.reference(s.fold)
         if not np.isfinite(ref).all():
-            return "lock", f"the drive passed the end of the branch at {self.where(s)}"
+            return ("lock", f"the drive passed the end of the branch at {self.where(s)}"), math.inf
         dist = max_angle_dist(s.fold, ref)
         if dist > BRANCH_TOL:
             # Far at the measured drive: is it off the branch, or is the drive's reading
             # ill conditioned here (the reference's own distance, which may refit the drive)?
             dist = self.ref.distance(s.fold)
         if dist > BRANCH_TOL:
-            return "left_branch", (
+            return (
+                "left_branch",
                 f"the sheet left its branch at {self.where(s)} (fold angles "
                 f"{math.degrees(dist):.1f}° from the branch's at the measured drive, loop gap "
-                f"{s.loop:.1e})"
-            )
-        return None
+                f"{s.loop:.1e})",
+            ), dist
+        return None, dist
 
     def where(self, s: Sample) -> str:
         return self.drive.describe(self.rs, s.drive)
@@ -381,7 +419,7 @@ class _SheetRecord:
     def __init__(self) -> None:
         self.ts: list[float] = []
         self.folds: list[Array] = []
-        self.refs: list[Array] = []
+        self.refs: list[Array | None] = []
         self.gaps: list[float] = []
         self.ncons: list[int] = []
         self.params: list[float] = []
@@ -390,7 +428,13 @@ class _SheetRecord:
         self.drives: list[Array] = []  # the drive as measured (a pivot's from the poses)
 
     def add(
-        self, time: float, s: Sample, ref: Array, ncon: int, param: float, pose: tuple[Array, Array]
+        self,
+        time: float,
+        s: Sample,
+        ref: Array | None,
+        ncon: int,
+        param: float,
+        pose: tuple[Array, Array],
     ) -> None:
         self.ts.append(time)
         self.folds.append(s.fold)
@@ -530,7 +574,7 @@ def simulate_sheet(
         s = watch.sample(xp, xm)  # measured once: the loop's own sample of this state reuses it
         frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
         param = span[0] + (span[1] - span[0]) * frac
-        ref = watch.reference(s.fold)
+        ref = watch.record_reference(s.fold)
         rec.add(float(data.time), s, ref, int(data.ncon), param, probe.poses(xp, xm))
         if on_sample is not None:
             on_sample(model, data)
@@ -560,7 +604,7 @@ def _sheet_result(
         detail = _fell_detail(mech, rec.folds, detail, stiff)
     rs, path = mech.rigid, mech.path
     gap, gap_target = _gaps(mech, rec.drives, span[1])
-    refs, shift, at_measured = _refit(watch.ref, rec)
+    refs, shift, at_measured = _refit(watch, rec)
     return SheetSimResult(
         label=desc.label,
         crease_names=rs.names,
@@ -596,11 +640,13 @@ def _sheet_result(
     )
 
 
-def _refit(ref: FoldReference, rec: _SheetRecord) -> tuple[Array, Array, Array]:
+def _refit(watch: _SheetWatch, rec: _SheetRecord) -> tuple[Array, Array, Array]:
     """The references (k, C) [rad], each refitted (:meth:`FoldReference.refit`) where its
     error at the measured drive exceeds a tenth of the cross-check's tolerance and the refit
     fits better; the drive shifts used (k,) and the errors at the measured drive (k,) [rad]."""
-    fold, refs = np.array(rec.folds), np.array(rec.refs)
+    fold = np.array(rec.folds)
+    refs = watch.references(fold, rec.refs)
+    ref: FoldReference = watch.ref
     k = len(fold)
     err = np.abs(angle_diff(fold, refs)).reshape(k, -1)
     at_measured = np.where(np.isfinite(err).all(axis=1), err.max(axis=1, initial=0.0), np.inf)

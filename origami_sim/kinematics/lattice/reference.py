@@ -86,6 +86,8 @@ class ClosedFormReference:
     fitting the gaps (:func:`~origami_sim.kinematics.lattice.compare.distance_to_branch`)."""
 
     label = "closed form"
+    #: at_all is one closed-form call: the simulation asks it after the run.
+    batched = True
 
     def __init__(self, rs: rigid.RigidSheet) -> None:
         src = _source(rs.sheet)
@@ -116,6 +118,14 @@ class ClosedFormReference:
     def at(self, fold: Array) -> Array | None:
         st = forward(self.n, self.pattern, self.gaps(fold)[None, :], "free")
         return np.asarray(st.fold[0]) if st.exists[0] else None
+
+    def at_all(self, fold: Array) -> Array:
+        """:meth:`at` of k samples in one closed-form call (the gaps placed per sample)."""
+        fold = np.asarray(fold, dtype=float).reshape(-1, len(self.rs.names))
+        if not len(fold):
+            return fold.copy()
+        g = np.array([self.gaps(f) for f in fold])
+        return np.asarray(forward(self.n, self.pattern, g, "free").fold)
 
     def distance(self, fold: Array) -> float:
         return float(distance_to_branch(self.n, self.pattern, self.gaps(fold), fold))
