@@ -374,3 +374,28 @@ def test_servos_count_the_hinge_damping_they_move(tmp_path: Path) -> None:
     run = simulate_sheet(mech, phys=phys, t_end=0.2)
     assert run.stop_reason == "target"
     assert run.max_fold_angle_error < math.radians(TARGET_DEG)
+
+
+def test_the_default_end_stops_short_of_a_lock_near_home() -> None:
+    """The run stops 0.2° of drive before a lock, or a quarter of the way from home where the
+    lock is nearer (the n = 20 lattice locks 0.14° of θ from its home: the margin alone put
+    the target behind home, and the run was refused). A target up to the drive's own t = 1 is
+    taken: past a lock the drive stalls there (the lattice's lock test)."""
+    from types import SimpleNamespace
+    from typing import Any
+
+    from origami_sim.errors import OrigamiError
+    from origami_sim.sim.sheet import LOCK_STOP_MARGIN, _fold_end
+
+    speed = math.radians(60.0)  # the lattice's pivots: 60° of closing per unit of t
+
+    def mech(end_t: float) -> Any:
+        path = SimpleNamespace(end_t=end_t, end_reason="lock")
+        return SimpleNamespace(path=path, drive=SimpleNamespace(speed=speed))
+
+    assert _fold_end(mech(0.5), 0.03, None) == pytest.approx(0.5 - LOCK_STOP_MARGIN / speed)
+    near = mech(0.0031)
+    assert _fold_end(near, 0.0008, None) == pytest.approx(0.0031 - 0.25 * (0.0031 - 0.0008))
+    assert _fold_end(near, 0.0008, 1.0) == 1.0
+    with pytest.raises(OrigamiError, match="fold parameter to reach must be in"):
+        _fold_end(near, 0.0008, 1.01)

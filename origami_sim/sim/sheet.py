@@ -393,7 +393,10 @@ def _fold_end(mech: SheetMechanism, home_t: float, t_end: float | None) -> float
     path, speed_per_t = mech.path, mech.drive.speed
     if t_end is None:
         if path.end_reason == "lock":
-            t_end = path.end_t - LOCK_STOP_MARGIN / speed_per_t
+            # Before the lock by the margin, or by a quarter of the way from home where the
+            # lock is nearer than that (the n = 20 lattice: 0.14° from its home).
+            margin = min(LOCK_STOP_MARGIN / speed_per_t, 0.25 * max(path.end_t - home_t, 0.0))
+            t_end = path.end_t - margin
         elif path.end_reason in ("target", "crease_flat"):
             # Nothing physical stops the sheet where a crease returns to flat: stop there.
             t_end = path.end_t
