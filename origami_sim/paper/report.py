@@ -296,21 +296,27 @@ def physical_path() -> tuple[FoldPath, NDArray[np.bool_]]:
 def fig6_data() -> Fig6Data:
     """Closed form, path following and MuJoCo on the nine-plate fold (pattern 0)."""
     from origami_sim.kinematics.geometry import dihedral_angles
-    from origami_sim.sim.lattice import simulate
+    from origami_sim.kinematics.mechanism import mechanism_of
+    from origami_sim.model.mjcf import Physical
+    from origami_sim.patterns.trilattice import lattice_sheet
+    from origami_sim.sim.sheet import simulate_sheet
 
     path, keep = physical_path()
     st = forward(3, 0, path.drives[keep], "free")
     err_num = max_angle_dist(st.fold, path.fold[keep])
-    r = simulate(3, 0)
+    # MuJoCo as `simulate --plates 9` runs it: the lattice's sheet in the one pipeline.
+    phys = Physical()
+    r = simulate_sheet(mechanism_of(lattice_sheet(3, 0), phys.resolve(9).fold_limit), phys=phys)
+    hit = np.nonzero(r.ncontact > 0)[0]
     return Fig6Data(
-        theta_mj=r.measured.gaps.mean(axis=1),
-        dihedral_mj=dihedral_angles(r.measured.fold),
+        theta_mj=r.gap,
+        dihedral_mj=dihedral_angles(r.fold),
         theta_num=path.drives[keep, 0],
         dihedral_num=dihedral_angles(path.fold[keep]),
         err_num=err_num,
         err_mj=r.max_fold_angle_error,
-        contact=r.contact_theta,
-        stop_theta=r.theta_end,
+        contact=float(r.gap[hit[0]]) if hit.size else None,
+        stop_theta=float(r.gap[-1]),
         stop_detail=r.stop_detail,
     )
 
