@@ -1,12 +1,14 @@
-"""The main job: analyse, simulate, render and export one fold into an output folder.
+"""The main job: analyse, simulate, render and export one fold of the n² lattice.
 
-``python scripts/simulate.py --plates 9`` and ``origami-sim simulate`` both run
-:func:`run_job`. The output folder's contract (:mod:`origami_sim.outputs.outdir`): files are written
-into a hidden staging folder beside the target and renamed into place only when every file is
-complete, so bad input, a crash or an interruption (Ctrl-C, SIGTERM, SIGHUP) leaves nothing.
-A run that completes but fails its cross-check or diverges keeps its folder as evidence, marked
-unmistakably: ``summary.json`` has ``"status": "failed"`` with the reasons, a ``FAILED.txt``
-says why, and the exit status is 1.
+``python scripts/simulate.py --plates 9`` and ``origami-sim simulate --plates N`` both run
+:func:`run_job`. The fold is the one pipeline's (:mod:`origami_sim.sim.sheet`): the lattice's
+sheet (:func:`origami_sim.patterns.trilattice.lattice_sheet`) through ``mechanism_of``, its
+pivots as the drive and its closed form as the reference, as a crease pattern from a file is
+folded (:mod:`.sheet_job`). What this job adds is the lattice's own: its analysis (DOF, the
+folding patterns, the folding range), its summary keys (θ, lock, interference, crease limit)
+and its output formats (θ along ``angles.csv`` and the figure, the lattice's FOLD document).
+The output folder's contract is every job's (:mod:`.runs`): complete or absent, a failed run
+kept and marked (``summary.json`` status, ``FAILED.txt``, exit status 1).
 """
 
 from __future__ import annotations
