@@ -14,15 +14,6 @@ from origami_sim.kinematics.contact import (
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
 
 
-def _axis_rot(e: Array, a: Array) -> Array:
-    """(m, 3, 3) rotations by a (m,) about unit axes e (m, 3) (Rodrigues)."""
-    K = np.zeros((len(a), 3, 3))
-    K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -e[:, 2], e[:, 1], -e[:, 0]
-    K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = e[:, 2], -e[:, 1], e[:, 0]
-    s, c = np.sin(a)[:, None, None], np.cos(a)[:, None, None]
-    return np.eye(3) + s * K + (1 - c) * (K @ K)
-
-
 def plate_poses(rs: RigidSheet, rho: Array) -> tuple[Array, Array]:
     """Each plate's pose (R (P, 3, 3), t (P, 3)) with the root plate held: x = R·x_flat + t."""
     rho = np.asarray(rho, dtype=float)
@@ -30,18 +21,46 @@ def plate_poses(rs: RigidSheet, rho: Array) -> tuple[Array, Array]:
     R = np.zeros((n, 3, 3))
     t = np.zeros((n, 3))
     R[rs.root] = np.eye(3)
-    X = rs.vertices3
-    for lev in rs.levels:
-        c = rs.via[lev]
-        a = X[rs.crease_ends[c, 0]]
-        e = X[rs.crease_ends[c, 1]] - a
-        e /= np.linalg.norm(e, axis=1, keepdims=True)
-        # A left child turns about +ê by ρ relative to its parent (valley > 0), a right one -ê.
-        Q = _axis_rot(np.where(rs.left[lev][:, None], e, -e), rho[c])
-        Rp, tp = R[rs.parent[lev]], t[rs.parent[lev]]
-        R[lev] = Rp @ Q
-        t[lev] = np.einsum("mij,mj->mi", Rp, a - np.einsum("mij,mj->mi", Q, a)) + tp
+    for lv in _levels(rs):
+        # Rodrigues about the level's signed axes: Q = I + sin·K + (1 - cos)·K², and the
+        # child turns about its crease's point a, so t = R_p (a - Q a) + t_p.
+        a_ = rho[lv.creases]
+        s, c1 = np.sin(a_), 1.0 - np.cos(a_)
+        Q = np.eye(3) + s[:, None, None] * lv.K + c1[:, None, None] * lv.KK
+        Rp, tp = R[lv.parent], t[lv.parent]
+        R[lv.plates] = Rp @ Q
+        shift = -(s[:, None] * lv.Ka + c1[:, None] * lv.KKa)  # a - Q a
+        t[lv.plates] = np.einsum("mij,mj->mi", Rp, shift) + tp
     return R, t
+
+
+class _Level:
+    """One level of the plates' tree, what placing it needs that does not change with the
+    fold: its plates (m,), their parents and creases (m,), each crease's point a (m, 3) and
+    the cross-product matrix K of its axis signed by side (a left child turns about +ê by
+    ρ, valley > 0, a right one about -ê) with K² = êêᵀ - I (m, 3, 3), and K a, K² a (m, 3)."""
+
+    def __init__(self, rs: RigidSheet, lev: NDArray[np.intp]) -> None:
+        X = rs.vertices3
+        self.plates, self.creases, self.parent = lev, rs.via[lev], rs.parent[lev]
+        a = X[rs.crease_ends[self.creases, 0]]
+        e = X[rs.crease_ends[self.creases, 1]] - a
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        e = np.where(rs.left[lev][:, None], e, -e)
+        K = np.zeros((len(lev), 3, 3))
+        K[:, 0, 1], K[:, 0, 2], K[:, 1, 2] = -e[:, 2], e[:, 1], -e[:, 0]
+        K[:, 1, 0], K[:, 2, 0], K[:, 2, 1] = e[:, 2], -e[:, 1], e[:, 0]
+        self.K, self.KK = K, K @ K
+        self.Ka = np.einsum("mij,mj->mi", K, a)
+        self.KKa = np.einsum("mij,mj->mi", self.KK, a)
+
+
+def _levels(rs: RigidSheet) -> list[_Level]:
+    """The tree's levels as :class:`_Level` (computed once per sheet)."""
+    got = rs._cache.get("levels")
+    if got is None:
+        got = rs._cache["levels"] = [_Level(rs, lev) for lev in rs.levels]
+    return got  # type: ignore[return-value]
 
 
 def vertex_copies(rs: RigidSheet) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
