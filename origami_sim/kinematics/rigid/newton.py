@@ -153,15 +153,15 @@ class _PivotFollower:
         self.rs, self.drive, self.pivots = rs, drive, drive.pivots
         self.dense = rs.n_creases <= DENSE_FOLLOW
 
-    def _rows(self, rho: Array) -> tuple[Array, Array, _LeastSquares | None]:
-        """(closure residual, δ, the least-squares solver of [J; G]) at ``rho``."""
+    def _rows(self, rho: Array) -> tuple[Array, Array, Any]:
+        """(closure residual, δ, the stacked Jacobian [J; G]) at ``rho``."""
         if self.dense:
             r, J = closure_dense(self.rs, rho)
         else:
             r, J = closure(self.rs, rho)
         d, G = gap_jacobian(self.rs, rho, self.pivots)
         A = np.vstack([J, G]) if self.dense else sp.vstack([J, sp.csr_matrix(G)]).tocsc()
-        return r, d, _LeastSquares.of(A, self.dense)
+        return r, d, A
 
     def solve(
         self, rho: Array, values: Array, tol: float = CLOSE_TOL, iters: int = 8
@@ -170,10 +170,11 @@ class _PivotFollower:
         x = np.asarray(rho, dtype=float).copy()
         values = np.asarray(values, dtype=float)
         for _ in range(iters + 1):
-            r, d, ls = self._rows(x)
+            r, d, A = self._rows(x)
             e = d - values
             if max(float(np.abs(r).max(initial=0.0)), float(np.abs(e).max())) < tol:
-                return x
+                return x  # (converged: no factorisation of the last iterate)
+            ls = _LeastSquares.of(A, self.dense)
             if ls is None:
                 return None
             step = ls.solve(-np.concatenate([r, e]))
@@ -184,7 +185,8 @@ class _PivotFollower:
 
     def _motion(self, rho: Array, rhs: Array) -> Array | None:
         """dρ with the closure held and the gaps closing by ``rhs`` (P,) or (P, k)."""
-        r, _, ls = self._rows(np.asarray(rho, dtype=float))
+        r, _, A = self._rows(np.asarray(rho, dtype=float))
+        ls = _LeastSquares.of(A, self.dense)
         if ls is None:
             return None
         zero = np.zeros((len(r), *rhs.shape[1:]))
