@@ -205,13 +205,12 @@ def _lattice_keys(mech: Any, res: Any, rng: Any) -> dict[str, Any]:
     """The summary's lattice keys: the folding range in θ, the first contact's θ, the
     largest distance to the branch (at up to 50 samples spread over the run)."""
     deg = math.degrees
-    hit = np.nonzero(res.ncontact > 0)[0]
     ref = mech.make_reference()
     k = len(res.time)
     picks = np.unique(np.linspace(0, k - 1, min(k, 50)).astype(int))
     branch = max(ref.distance(res.fold[i]) for i in picks.tolist())
     return {
-        "contact_theta_deg": deg(float(res.gap[hit[0]])) if hit.size else None,
+        "contact_theta_deg": None if res.contact_theta is None else deg(res.contact_theta),
         "lock_deg": None if rng.lock is None else deg(rng.lock),
         "interference_deg": None if rng.interference is None else deg(rng.interference),
         "crease_limit_deg": None if rng.crease_limit is None else deg(rng.crease_limit),
@@ -247,10 +246,9 @@ def _write_files(
     write_angles_csv(stage / "angles.csv", res.crease_names, res.time, res.gap, res.fold,
                      res.reference)  # fmt: skip
     files["angles"] = "angles.csv"
-    hit = np.nonzero(res.ncontact > 0)[0]
     fold_angles_figure(
         stage / "fold_angles.png", n, p, res.gap, res.fold, interference=rng.interference,
-        contact=float(res.gap[hit[0]]) if hit.size else None, lock=rng.lock,
+        contact=res.contact_theta, lock=rng.lock,
         crease_limit=rng.crease_limit, fold_limit=res.fold_limit,
     )  # fmt: skip
     files["plot"] = "fold_angles.png"

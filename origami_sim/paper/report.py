@@ -307,7 +307,6 @@ def fig6_data() -> Fig6Data:
     # MuJoCo as `simulate --plates 9` runs it: the lattice's sheet in the one pipeline.
     phys = Physical()
     r = simulate_sheet(mechanism_of(lattice_sheet(3, 0), phys.resolve(9).fold_limit), phys=phys)
-    hit = np.nonzero(r.ncontact > 0)[0]
     return Fig6Data(
         theta_mj=r.gap,
         dihedral_mj=dihedral_angles(r.fold),
@@ -315,7 +314,7 @@ def fig6_data() -> Fig6Data:
         dihedral_num=dihedral_angles(path.fold[keep]),
         err_num=err_num,
         err_mj=r.max_fold_angle_error,
-        contact=float(r.gap[hit[0]]) if hit.size else None,
+        contact=r.contact_theta,
         stop_theta=float(r.gap[-1]),
         stop_detail=r.stop_detail,
     )

@@ -40,7 +40,6 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import VertexPairs, vertex_pair_hits
 from origami_sim.kinematics.geometry import cross, dot
@@ -63,6 +62,7 @@ from origami_sim.sim.stepping import (
     SETTLE_SPEED,
     SETTLE_TOL,
     STOP_REASONS,
+    CheckSkip,
     LoopEnd,
     Ramp,
     Sample,
@@ -416,9 +416,7 @@ class _LatticeWatch:
         self.n, self.pattern, self.probe = n, pattern, probe
         self.crease_names = desc.pattern.crease_names
         self.plate_names = desc.pattern.face_names
-        self._last: Array | None = None  # the fold angles at the last sample
-        self._bound = math.inf  # upper bound of their distance to the branch [rad]
-        self._skipped = 0
+        self._skip = CheckSkip(BRANCH_TOL, SKIP_MAX)
         self._plates: tuple[Array, Array, Array] | None = None
 
     def sample(self, xpos: Array, xmat: Array) -> Sample:
@@ -438,19 +436,11 @@ class _LatticeWatch:
         return (int(hit[0][0]), int(hit[0][1])) if hit else None
 
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
-        # A distance to a set moves no faster than the state: d(now) <= d(checked) + the
-        # largest fold change since (max norm). Where that bound stays below half the
-        # tolerance the sample cannot have left the branch, and the closed-form check (most
-        # of a sample's cost) waits, at most SKIP_MAX samples (a lock is then found within
-        # them; near one the fold angles move fast, and the bound runs out sooner).
-        if self._last is not None and self._skipped < SKIP_MAX:
-            self._bound += float(np.abs(angle_diff(s.fold, self._last)).max())
-            self._last = s.fold
-            if self._bound < 0.5 * BRANCH_TOL:
-                self._skipped += 1
-                return None
+        # The closed-form check waits where the distance bound allows (CheckSkip).
+        if self._skip.may_wait(s.fold):
+            return None
         off, dist = _branch_check(self.n, self.pattern, s.fold, s.drive, s.loop)
-        self._last, self._bound, self._skipped = s.fold, dist, 0
+        self._skip.checked(s.fold, dist)
         return off
 
     def where(self, s: Sample) -> str:

@@ -54,7 +54,15 @@ from origami_sim.sim.lattice import (
     SKIP_MAX,
     unstable_hold,
 )
-from origami_sim.sim.stepping import LoopEnd, Ramp, Sample, StopReason, Timing, fold_loop
+from origami_sim.sim.stepping import (
+    CheckSkip,
+    LoopEnd,
+    Ramp,
+    Sample,
+    StopReason,
+    Timing,
+    fold_loop,
+)
 
 Array = NDArray[np.float64]
 
@@ -177,6 +185,13 @@ class SheetSimResult:
     error_at_measured: Array = field(repr=False, default_factory=lambda: np.zeros(0))
 
     @property
+    def contact_theta(self) -> float | None:
+        """A pivot drive's mean gap at the first sample with a contact [rad] (the lattice's
+        θ there), or None (no contact, or a crease drive)."""
+        hit = np.nonzero(self.ncontact > 0)[0]
+        return float(self.gap[hit[0]]) if hit.size and self.gap.size else None
+
+    @property
     def error(self) -> Array:
         """(k, C) measured - reference [rad]."""
         return angle_diff(self.fold, self.reference)
@@ -261,14 +276,10 @@ class _SheetWatch:
         self._cache: tuple[bytes, Array] | None = None
         self._sampled: tuple[bytes, Sample] | None = None
         # A reference that batches (the closed form) is asked for every sample after the
-        # run, and in the loop only where the branch check needs it: a distance to a set
-        # moves no faster than the state, so while the last check's distance plus the
-        # largest fold change since stays under half the tolerance the check waits (at most
-        # SKIP_MAX samples), as the lattice's own loop does.
-        self.batched = bool(getattr(self.ref, "batched", False))
-        self._last: Array | None = None
-        self._bound = math.inf
-        self._skipped = 0
+        # run, and in the loop only where the branch check needs it (CheckSkip, the
+        # lattice's own loop's rule); the path follower at every sample, in order.
+        self.batched = self.ref.batched
+        self._skip = CheckSkip(BRANCH_TOL, SKIP_MAX)
 
     def reference(self, fold: Array) -> Array:
         """(C,) the reference's fold angles at the drive ``fold`` reached (NaN: none)."""
@@ -310,14 +321,10 @@ class _SheetWatch:
         return np.asarray(self.ref.at_all(folds)).reshape(folds.shape)
 
     def off_branch(self, s: Sample) -> tuple[StopReason, str] | None:
-        if self.batched and self._last is not None and self._skipped < SKIP_MAX:
-            self._bound += float(np.abs(angle_diff(s.fold, self._last)).max())
-            self._last = s.fold
-            if self._bound < 0.5 * BRANCH_TOL:
-                self._skipped += 1
-                return None
-        off, self._bound = self._check(s)
-        self._last, self._skipped = s.fold, 0
+        if self.batched and self._skip.may_wait(s.fold):
+            return None
+        off, dist = self._check(s)
+        self._skip.checked(s.fold, dist)
         return off
 
     def _check(self, s: Sample) -> tuple[tuple[StopReason, str] | None, float]:
@@ -495,10 +502,11 @@ def _sheet_ramp(
     return Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0)
 
 
-def _fell_detail(mech: SheetMechanism, folds: list[Array], detail: str, stiff: float) -> str:
+def _fell_detail(mech: SheetMechanism, drives: list[Array], detail: str, stiff: float) -> str:
     """A stop's sentence where the sheet's weight beats its servos' hold (``stiff`` >= 1):
-    which driving crease (or pivot) fell back, and what to change."""
-    first, last = (mech.drive.read(mech.rigid, f) for f in (folds[0], folds[-1]))
+    which driving crease (or pivot) fell back, from the drive measured at the first and last
+    samples (``drives``), and what to change."""
+    first, last = drives[0], drives[-1]
     back = np.abs(last) < np.abs(first) - math.radians(0.01)
     fell = None
     if back.any():
@@ -604,7 +612,7 @@ def _sheet_result(
     """The run as recorded, with the stop explained where gravity out-stiffs the servos."""
     detail = end.detail
     if stiff >= 1.0 and end.stop in ("lock", "unsettled", "left_branch"):
-        detail = _fell_detail(mech, rec.folds, detail, stiff)
+        detail = _fell_detail(mech, rec.drives, detail, stiff)
     rs, path = mech.rigid, mech.path
     gap, gap_target = _gaps(mech, rec.drives, span[1])
     refs, shift, at_measured = _refit(watch, rec)
@@ -666,10 +674,9 @@ def _refit(watch: _SheetWatch, rec: _SheetRecord) -> tuple[Array, Array, Array]:
 def sample_vertices(rs: rigid.RigidSheet, res: SheetSimResult, i: int) -> Array:
     """(V, 3) every vertex at sample ``i`` of ``res`` [file units] from the measured plate
     poses (any plate's copy: they agree to the loop gap)."""
-    R, t = res.poses_R[i], res.poses_t[i]
-    pl, vs = rigid.vertex_copies(rs)
+    _, vs = rigid.vertex_copies(rs)
     out = np.zeros_like(rs.vertices3)
-    out[vs] = np.einsum("kij,kj->ki", R[pl], rs.vertices3[vs]) + t[pl]
+    out[vs] = rigid.vertex_copies_of_poses(rs, res.poses_R[i], res.poses_t[i])
     return out
 
 

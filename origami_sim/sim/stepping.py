@@ -35,6 +35,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.model import health
 
@@ -123,6 +124,36 @@ class Sample:
     fold: Array
     drive: Array
     loop: float
+
+
+class CheckSkip:
+    """When a watch's branch check may wait (the check is most of a sample's cost): a
+    distance to a set moves no faster than the state, d(now) <= d(checked) + the largest fold
+    change since (max norm), so while that bound stays below half the tolerance ``tol`` [rad]
+    the sample cannot have left the branch; at most ``most`` samples in a row wait (a lock is
+    then found within them; near one the fold angles move fast, and the bound runs out
+    sooner)."""
+
+    def __init__(self, tol: float, most: int) -> None:
+        self.tol, self.most = tol, most
+        self._last: Array | None = None  # the fold angles at the last sample
+        self._bound = math.inf  # upper bound of their distance to the branch [rad]
+        self._skipped = 0
+
+    def may_wait(self, fold: Array) -> bool:
+        """Whether the check at the sample with fold angles ``fold`` (C,) may wait."""
+        if self._last is None or self._skipped >= self.most:
+            return False
+        self._bound += float(np.abs(angle_diff(fold, self._last)).max())
+        self._last = fold
+        if self._bound < 0.5 * self.tol:
+            self._skipped += 1
+            return True
+        return False
+
+    def checked(self, fold: Array, distance: float) -> None:
+        """The check ran at ``fold``: the state's distance to the branch there [rad]."""
+        self._last, self._bound, self._skipped = fold, distance, 0
 
 
 class Watch(Protocol):
