@@ -41,7 +41,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.solids import polygon_solid
-from origami_sim.model.mjcf import tree_depth
+from origami_sim.model.mjcf import sheet_scene, tree_depth
 from origami_sim.patterns import names
 
 Array = NDArray[np.float64]
@@ -296,26 +296,11 @@ def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) ->
             )  # fmt: skip
             eq.data[0:3] = (X[v] - cen[tl]).tolist()
     _excludes(spec, tris)
-    _scene(spec, X, thick)
+    sheet_scene(spec, X, thick)
     m = spec.compile()
     cm = _finish(model, m, joint_hinge, loops, (left, right), phys)
     cm.xml = spec.to_xml()
     return cm
-
-
-def _scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
-    """The rigid models' scene (floor, light, the overview / top / side cameras fitted to the
-    sheet), for video."""
-    from origami_sim.model.mjcf import Physical, add_assets, add_scene
-
-    add_assets(spec)
-    # add_scene reads positions in plate sides x side: metres here, side 1.
-    # The cameras fit everything the sheet can reach: the flat sheet lifted and lowered by its
-    # own size (a folded sheet stands up from its held triangle).
-    size = float(np.ptp(X, axis=0).max())
-    lift = np.array([0.0, 0.0, 0.6 * size])
-    reach = np.stack([X + lift, X - lift])
-    add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
 
 
 def _excludes(spec: mujoco.MjSpec, tris: IntArray) -> None:

@@ -62,6 +62,7 @@ from origami_sim.model.mjcf.scene import (
     add_assets,
     add_scene,
     fit_camera,
+    sheet_scene,
 )
 from origami_sim.model.mjcf.sheet import build_sheet_spec, plate_name, sheet_qpos
 
@@ -98,6 +99,7 @@ __all__ = [
     "plate_name",
     "sheet_basis",
     "sheet_qpos",
+    "sheet_scene",
     "state_qpos",
     "tree_depth",
 ]

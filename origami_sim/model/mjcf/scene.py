@@ -159,3 +159,16 @@ def add_scene(spec: mujoco.MjSpec, flat: Array, motion: Array | None, phys: Phys
         specular=[0.1, 0.1, 0.1],
         ambient=[0.1, 0.1, 0.1],
     )
+
+
+def sheet_scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
+    """The rigid models' scene (floor, light, the overview / top / side cameras) for a sheet
+    of flat node positions X (V, 3) [m], fitted to everything it can reach: the flat sheet
+    lifted and lowered by its own size (a folded sheet stands up from its held triangle).
+    The compliant models' scene, for video."""
+    add_assets(spec)
+    # add_scene reads positions in plate sides x side: metres here, side 1.
+    size = float(np.ptp(X, axis=0).max())
+    lift = np.array([0.0, 0.0, 0.6 * size])
+    reach = np.stack([X + lift, X - lift])
+    add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
