@@ -774,6 +774,8 @@ def _simulate_compliant(
         thickness=args.thickness,
         density=args.density,
         gravity=False,
+        formulation=args.compliant_model,
+        stiffness=args.stiffness,
         out=None if args.out is None else Path(args.out),
         quiet=args.quiet,
         json=args.json,
@@ -807,6 +809,21 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     )
     s.add_argument(
         "--fold-steps", type=int, default=20, help="compliant panels: fold-percent steps"
+    )
+    s.add_argument(
+        "--compliant-model",
+        choices=("panels", "nodes"),
+        default="panels",
+        help="compliant panels in MuJoCo: rigid triangles on spring hinges (panels), or "
+        "Origami Simulator's formulation, nodes as bodies and bars as springs (nodes: "
+        "linear cost per step, for large sheets; best with --stiffness origami-simulator)",
+    )
+    s.add_argument(
+        "--stiffness",
+        choices=("sheet", "origami-simulator"),
+        default="sheet",
+        help="compliant panels' stiffness: from the sheet's thickness and modulus, or "
+        "Origami Simulator's default axial / crease / panel settings (its units)",
     )
     s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
     s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")

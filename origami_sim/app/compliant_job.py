@@ -57,6 +57,17 @@ class CompliantJobOptions(OutputOptions):
     density: float = 800.0  # [kg/m³]
     gravity: bool = False
     rigidly_foldable: bool | None = None
+    #: "panels": rigid triangles on spring hinges, loops closed by equalities
+    #: (:mod:`origami_sim.sim.compliant`); "nodes": Origami Simulator's formulation, nodes
+    #: as bodies and bars as springs (:mod:`origami_sim.sim.compliant_nodes`).
+    formulation: str = "panels"
+    #: "sheet": stiffness from the thickness and modulus (``Compliance``); "origami-simulator":
+    #: Origami Simulator's default axial / crease / panel settings in its normalised units.
+    stiffness: str = "sheet"
+
+
+FORMULATIONS = ("panels", "nodes")
+STIFFNESS = ("sheet", "origami-simulator")
 
 
 def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
@@ -68,21 +79,39 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
         raise OrigamiError(f"--fold-percent must be in (0, 1], got {opt.fold_end}")
     if not 1 <= opt.steps <= 1000:
         raise OrigamiError(f"--fold-steps must be in 1..1000, got {opt.steps}")
-    model = bh.bar_and_hinge(opt.sheet, bh.Compliance(thickness=opt.thickness, side=opt.side))
+    if opt.formulation not in FORMULATIONS:
+        raise OrigamiError(
+            f"--compliant-model must be one of {', '.join(FORMULATIONS)}, got {opt.formulation!r}"
+        )
+    if opt.stiffness not in STIFFNESS:
+        raise OrigamiError(
+            f"--stiffness must be one of {', '.join(STIFFNESS)}, got {opt.stiffness!r}"
+        )
+    compliance = (
+        bh.Compliance.origami_simulator()
+        if opt.stiffness == "origami-simulator"
+        else bh.Compliance(thickness=opt.thickness, side=opt.side)
+    )
+    model = bh.bar_and_hinge(opt.sheet, compliance)
     percents = np.linspace(opt.fold_end / opt.steps, opt.fold_end, opt.steps)
+    nodes = opt.formulation == "nodes"
+    phys = (cs.NodePhysics if nodes else cs.CompliantPhysics)(
+        density=opt.density, gravity=opt.gravity
+    )
+    # The panel model's triangles are rigid: its reference has stiffened bars (MEMBRANE);
+    # the node model is the bar-and-hinge energy itself: its reference is the model as it is.
+    ref_model = model if nodes else bh.inextensible(model, MEMBRANE)
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         t0 = time.perf_counter()
-        cm = cs.build_compliant(
-            model, cs.CompliantPhysics(density=opt.density, gravity=opt.gravity)
-        )
+        cm = cs.build_compliant(model, phys)
         recorder = _recorder(opt, cm)
         run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
         if recorder is not None:
             recorder.close()
         wall = time.perf_counter() - t0
         t1 = time.perf_counter()
-        ref = bh.fold_static(bh.inextensible(model, MEMBRANE), run.percent, strict=False)
+        ref = bh.fold_static(ref_model, run.percent, strict=False)
         return _outputs(opt, cm, run, ref, folder, wall, time.perf_counter() - t1, recorder)
 
     code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
@@ -110,6 +139,15 @@ def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
     from origami_sim.outputs.render import FrameRecorder
 
     creases = cm.bh.creases
+    if not hasattr(cm, "tri_body"):  # the node model: one flex, one colour
+
+        def caption(model: Any, data: Any) -> str:
+            th = cm.fold_angles(data)
+            p = float(fold_reached(cm.bh, th[creases]))
+            bend = np.degrees(np.abs(th[cm.bh.facet]).max(initial=0.0))
+            return f"fold {p:5.3f} of the targets, facets bent up to {bend:4.1f}°"
+
+        return FrameRecorder(opt.video_settings, label=caption)
     body_tri = {int(b): t for t, b in enumerate(cm.tri_body.tolist())}
     tri_hinges: list[list[int]] = [[] for _ in range(len(cm.bh.tris))]
     for h in np.nonzero(cm.bh.facet)[0].tolist():
@@ -150,6 +188,8 @@ def _outputs(
     summary: dict[str, Any] = {
         "pattern": opt.sheet.title or opt.name,
         "panels": "compliant",
+        "compliant_model": opt.formulation,
+        "stiffness": opt.stiffness,
         "plates": len(cm.bh.tris),
         "creases": len(names),
         "driving_creases": list(names),
@@ -318,13 +358,16 @@ def _write_meshes(cm: Any, run: Any, stage: Path) -> dict[str, str]:
 
     from origami_sim.outputs.export import triangle_solids
 
-    data = mujoco.MjData(cm.model)
-    data.qpos[:] = run.qpos[-1]
-    mujoco.mj_kinematics(cm.model, data)
     tris = cm.bh.tris
-    flat = cm.bh.X0[tris] - cm.bh.X0[tris].mean(axis=1, keepdims=True)  # body frames
-    R = data.xmat[cm.tri_body].reshape(-1, 3, 3)
-    corners = data.xpos[cm.tri_body][:, None, :] + np.einsum("tij,tkj->tki", R, flat)
+    if hasattr(cm, "tri_body"):
+        data = mujoco.MjData(cm.model)
+        data.qpos[:] = run.qpos[-1]
+        mujoco.mj_kinematics(cm.model, data)
+        flat = cm.bh.X0[tris] - cm.bh.X0[tris].mean(axis=1, keepdims=True)  # body frames
+        R = data.xmat[cm.tri_body].reshape(-1, 3, 3)
+        corners = data.xpos[cm.tri_body][:, None, :] + np.einsum("tij,tkj->tki", R, flat)
+    else:  # the node model: the triangles are its nodes
+        corners = run.nodes[-1][tris]
     solids = triangle_solids(corners, cm.bh.thickness, run.vertex_strain[-1][tris].mean(axis=1))
     solids.write_stl(stage / "final.stl")
     solids.write_glb(stage / "final.glb")

@@ -30,6 +30,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import overload
 
 import mujoco
 import numpy as np
@@ -43,6 +44,7 @@ from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.solids import polygon_solid
 from origami_sim.model.mjcf import sheet_scene, tree_depth
 from origami_sim.patterns import names
+from origami_sim.sim.compliant_nodes import NodeModel, NodePhysics, build_nodes
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -129,6 +131,8 @@ class CompliantModel:
     #: none, CompliantPhysics.facet_armature); set by build_compliant.
     stepping: tuple[_Stepping, _Stepping | None] | None = None
     dof_adr: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    #: Settled when every joint is slower than this [rad/s].
+    vel_tol: float = 1e-5
 
     @property
     def has_armature(self) -> bool:
@@ -176,6 +180,32 @@ class CompliantModel:
         e = np.einsum("hij,hj->hi", R[self.left_body[h]], self.axis_local[h])
         w = data.cvel[:, :3]
         return np.asarray(np.einsum("hi,hi->h", w[self.left_body[h]] - w[self.right_body[h]], e))
+
+    # -- what the fold loop asks of a compliant model (NodeModel answers the same) ----------
+
+    def apply_springs(self, data: mujoco.MjData) -> None:
+        """The forces MuJoCo does not apply itself, before each step: the loop springs."""
+        self.apply_loop_springs(data)
+
+    def is_settled(self, data: mujoco.MjData, rates: object = None) -> bool:
+        """Whether every joint is slower than ``vel_tol`` [rad/s]."""
+        return float(np.abs(data.qvel).max()) < self.vel_tol
+
+    def settle_seconds(self, max_time: float) -> float:
+        """How long a fold-percent step may take to settle [s]: ``max_time``."""
+        return max_time
+
+    def ramp_seconds(self, dp: float, rate: float) -> float:
+        """How long a fold-percent step of ``dp`` ramps [s]: at ``rate`` [1/s]."""
+        return dp / rate
+
+    def seed(self) -> Array:
+        """(nq,) the nudged flat state (:func:`seed_qpos`)."""
+        return seed_qpos(self)
+
+    def nodes(self, data: mujoco.MjData) -> Array:
+        """(V, 3) node positions [m] (:func:`node_positions`)."""
+        return node_positions(self, data)
 
     def apply_loop_springs(self, data: mujoco.MjData) -> None:
         """The loop hinges' springs as torques ±k(θ − θ_rest)·ê on their two triangles
@@ -237,8 +267,17 @@ def _sides(model: bh.BarHinge) -> tuple[IntArray, IntArray]:
     return left, right
 
 
-def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) -> CompliantModel:
-    """The compliant MuJoCo model of ``model`` (see the module docstring)."""
+@overload
+def build_compliant(model: bh.BarHinge, phys: NodePhysics) -> NodeModel: ...
+@overload
+def build_compliant(model: bh.BarHinge, phys: CompliantPhysics | None = None) -> CompliantModel: ...
+def build_compliant(
+    model: bh.BarHinge, phys: CompliantPhysics | NodePhysics | None = None
+) -> CompliantModel | NodeModel:
+    """The compliant MuJoCo model of ``model``: the panel model (see the module docstring),
+    or with :class:`~origami_sim.sim.compliant_nodes.NodePhysics` the node model."""
+    if isinstance(phys, NodePhysics):
+        return build_nodes(model, phys)
     phys = phys or CompliantPhysics()
     X = model.X0
     tris = model.tris
@@ -443,36 +482,36 @@ def seed_qpos(cm: CompliantModel) -> Array:
 
 
 def settle(
-    cm: CompliantModel,
+    cm: CompliantModel | NodeModel,
     data: mujoco.MjData,
     max_time: float = 2.0,
-    vel_tol: float = 1e-5,
     ramp: tuple[float, float, float] | None = None,
     on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
 ) -> tuple[bool, int]:
-    """Step until every joint is slower than ``vel_tol`` [rad/s] (after at least 20 steps and
-    the ramp) or ``max_time`` [s] of simulated time: (settled, steps). ``ramp`` = (from, to,
-    seconds) moves the fold percent linearly first (folding, not a jump: a jump of the rest
-    angles can throw a non-rigid sheet onto another equilibrium)."""
+    """Step until the sheet has settled (``cm.is_settled``, tested every 10 steps after at
+    least 20 and the ramp) or ``max_time`` [s] of simulated time (the model's own
+    ``settle_seconds``): (settled, steps). ``ramp`` = (from, to, seconds) moves the fold
+    percent linearly first (folding, not a jump: a jump of the rest angles can throw a
+    non-rigid sheet onto another equilibrium)."""
     m = cm.model
-    n = int(max_time / m.opt.timestep)
+    n = int(cm.settle_seconds(max_time) / m.opt.timestep)
     n_ramp = 0 if ramp is None else max(1, int(ramp[2] / m.opt.timestep))
     for k in range(1, n + 1):
         if ramp is not None and k <= n_ramp:
             cm.set_percent(ramp[0] + (ramp[1] - ramp[0]) * k / n_ramp)
-        cm.apply_loop_springs(data)
+        rates = cm.apply_springs(data)
         mujoco.mj_step(m, data)
         if on_sample is not None:
             on_sample(m, data)
         if not np.isfinite(data.qpos).all():
             raise OrigamiError(f"the compliant simulation diverged after {k} steps")
-        if k >= max(20, n_ramp) and k % 10 == 0 and float(np.abs(data.qvel).max()) < vel_tol:
+        if k >= max(20, n_ramp) and k % 10 == 0 and cm.is_settled(data, rates):
             return True, k
     return False, n
 
 
 def fold_compliant(
-    cm: CompliantModel,
+    cm: CompliantModel | NodeModel,
     percents: Array | list[float],
     max_time: float = 2.0,
     rate: float = 1.0,
@@ -485,7 +524,7 @@ def fold_compliant(
     sheet settles at each: the fold angles, strain and contacts there. With
     ``stop_at_contact`` the fold ends at the first percent where triangles touch."""
     data = mujoco.MjData(cm.model)
-    data.qpos[:] = seed_qpos(cm)
+    data.qpos[:] = cm.seed()
     mujoco.mj_forward(cm.model, data)
     out: dict[str, list[object]] = {
         k: [] for k in CompliantRun.__dataclass_fields__ if k not in ("stop_reason", "stop_detail")
@@ -495,7 +534,7 @@ def fold_compliant(
     for p in np.asarray(percents, dtype=float).tolist():
         if last is None:
             cm.set_percent(p)
-        ramp = None if last is None else (last, p, abs(p - last) / rate)
+        ramp = None if last is None else (last, p, cm.ramp_seconds(abs(p - last), rate))
         try:
             ok, steps = settle(cm, data, max_time, ramp=ramp, on_sample=on_sample)
         except OrigamiError as e:
@@ -510,7 +549,8 @@ def fold_compliant(
             reason, detail = "contact", f"{data.ncon} contacts between panels at fold {p:.3f}"
             break
         if not ok:
-            reason, detail = "unsettled", f"still moving {max_time:g} s after fold {p:.3f}"
+            reason = "unsettled"
+            detail = f"still moving {cm.settle_seconds(max_time):.3g} s after fold {p:.3f}"
             break
     if not out["percent"]:
         raise OrigamiError(f"the compliant simulation failed at its first step: {detail}")
@@ -519,11 +559,11 @@ def fold_compliant(
 
 
 def _record(
-    cm: CompliantModel, data: mujoco.MjData, p: float, ok: bool, steps: int,
+    cm: CompliantModel | NodeModel, data: mujoco.MjData, p: float, ok: bool, steps: int,
     out: dict[str, list[object]],
 ) -> None:  # fmt: skip
     th = cm.fold_angles(data)
-    nodes = node_positions(cm, data)
+    nodes = cm.nodes(data)
     s = bh.vertex_strain(cm.bh, nodes)
     for key, value in (
         ("percent", p), ("fold", th[cm.bh.creases]),

@@ -1,0 +1,119 @@
+"""The node model (Origami Simulator's formulation in MuJoCo: nodes as bodies, bars as tendon
+springs, hinges from NumPy): its hinge forces are the gradient of the hinge energy, it
+conserves energy undamped (springs read from the state being stepped, not the last one), and
+its settled states are the quasi-static reference's, which is the same energy."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from origami_sim.angles import angle_dist
+from origami_sim.kinematics import compliant as bh
+from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.sim import compliant as cs
+from origami_sim.sim import compliant_nodes as cn
+
+OS = bh.Compliance.origami_simulator()
+
+
+def _state(nm: cn.NodeModel, scale: float, seed: int) -> mujoco.MjData:
+    d = mujoco.MjData(nm.model)
+    rng = np.random.default_rng(seed)
+    d.qpos[:] = nm.seed() + scale * rng.standard_normal(nm.model.nq)
+    mujoco.mj_forward(nm.model, d)
+    return d
+
+
+def test_hinge_terms_are_the_reference_geometry() -> None:
+    """The one-pass kernel gives the reference's fold angles and gradients."""
+    m = bh.bar_and_hinge(miura(3, 2), OS)
+    X = m.X0 + 0.05 * np.random.default_rng(1).standard_normal(m.X0.shape)
+    th, G = cn.hinge_terms(X, m.hinges)
+    assert np.allclose(th, bh.hinge_angles(X, m.hinges), atol=1e-12)
+    assert np.allclose(G, bh.hinge_gradients(X, m.hinges), atol=1e-9)
+
+
+def test_hinge_forces_are_minus_the_gradient_of_the_hinge_energy() -> None:
+    """At rest (no damping force), the applied forces are -∂U_hinges/∂q by central
+    differences on the free nodes' slide joints, at a random state."""
+    m = bh.bar_and_hinge(miura(2, 2), OS)
+    nm = cs.build_compliant(m, cs.NodePhysics(contact=False))
+    nm.set_percent(0.4)
+    d = _state(nm, 0.03, 2)
+    d.qvel[:] = 0.0
+    nm.apply_springs(d)
+    no_bars = bh.BarHinge(**{**m.__dict__, "k_bar": 0.0 * m.k_bar})
+
+    def energy(q: np.ndarray) -> float:
+        d.qpos[:] = q
+        return bh.energy(no_bars, nm.positions(d), nm.rest_angle)
+
+    q0 = d.qpos.copy()
+    h = 1e-6
+    grad = np.array([(energy(q0 + h * e) - energy(q0 - h * e)) / (2 * h) for e in np.eye(len(q0))])
+    d.qpos[:] = q0
+    assert np.abs(d.qfrc_applied + grad).max() < 1e-6 * np.abs(grad).max()
+
+
+def test_undamped_energy_stays_where_it_was() -> None:
+    """With every damping off, 2000 steps from a perturbed state keep the total energy within
+    5 % (springs computed from the bodies' frames after mj_step, a step late, pumped it up
+    18x)."""
+    m = bh.bar_and_hinge(miura(3, 3), OS)
+    nm = cs.build_compliant(m, cs.NodePhysics(contact=False, hinge_damping=0.0))
+    nm.model.dof_damping[:] = 0.0
+    nm.set_percent(0.1)
+    d = _state(nm, 1e-3, 0)
+    mass = np.repeat(cn.lumped_mass(m, nm.phys.density)[nm.free], 3)
+
+    def total() -> float:
+        kinetic = 0.5 * float(np.sum(mass * d.qvel[nm.dof.ravel()] ** 2))
+        return bh.energy(m, nm.positions(d), nm.rest_angle) + kinetic
+
+    e0 = total()
+    for _ in range(2000):
+        nm.apply_springs(d)
+        mujoco.mj_step(nm.model, d)
+    assert abs(total() / e0 - 1.0) < 0.05
+
+
+@pytest.mark.parametrize(
+    "sheet",
+    [miura(3, 3), single_vertex([90, 90, 90, 90], "MMMV")],
+    ids=["miura3x3", "vertex-MMMV"],
+)
+def test_settled_nodes_are_the_quasi_static_reference(sheet: object) -> None:
+    """A Miura-ori (rigidly foldable) and a degree-4 vertex that must bend to fold, in Origami
+    Simulator's units: at every fold percent each crease of the settled MuJoCo sheet is within
+    0.01° of the reference of the same energy (measured: 9e-5° on the Miura-ori)."""
+    m = bh.bar_and_hinge(sheet, OS)  # type: ignore[arg-type]
+    ps = np.array([0.2, 0.4, 0.6])
+    ref = bh.fold_static(m, ps)
+    run = cs.fold_compliant(cs.build_compliant(m, cs.NodePhysics(contact=False)), ps)
+    assert run.settled.all(), run.steps
+    err = max(float(angle_dist(run.fold[k], ref.fold[k]).max()) for k in range(len(ps)))
+    assert math.degrees(err) < 0.01, math.degrees(err)
+    assert np.abs(run.fold[-1]).max() > math.radians(50), "the sheet did not fold"
+
+
+def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> None:
+    """The job with ``formulation="nodes"``: a Miura-ori folded to 100 % checks against the
+    reference where no contact acts and stops where its layers meet (flex self-collision)."""
+    from pathlib import Path
+
+    from origami_sim.app.compliant_job import CompliantJobOptions, run_compliant_job
+
+    opt = CompliantJobOptions(
+        sheet=miura(3, 3), steps=5, formulation="nodes", stiffness="origami-simulator",
+        out=Path(str(tmp_path)) / "run", quiet=True, video=False,
+    )  # fmt: skip
+    code, s = run_compliant_job(opt)
+    assert code == 0 and s["status"] == "passed", s["failures"]
+    assert s["compliant_model"] == "nodes" and s["stiffness"] == "origami-simulator"
+    assert s["max_fold_angle_error_deg"] < 0.01
+    assert s["stop_reason"] == "contact" and s["fold_reached"] > 0.95
+    assert (Path(s["files"]["stl"])).stat().st_size > 0
