@@ -69,6 +69,10 @@ PARAMETERS: dict[str, type] = {
     "panels": str,
     "fold_percent": float,
     "fold_steps": int,
+    # Compliant panels' MuJoCo model (panels or nodes) and stiffness (sheet or
+    # origami-simulator), as simulate --compliant-model / --stiffness.
+    "compliant_model": str,
+    "stiffness": str,
 }
 #: Columns of results.csv after the parameters.
 RESULT_COLUMNS = [
@@ -238,6 +242,8 @@ SHEET_PARAMETERS = (
     "panels",
     "fold_percent",
     "fold_steps",
+    "compliant_model",
+    "stiffness",
 )
 
 
@@ -268,6 +274,7 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     panels = str(p.pop("panels", "rigid"))
     percent = p.pop("fold_percent", None)
     steps = p.pop("fold_steps", None)
+    own = {k: p.pop(k) for k in ("compliant_model", "stiffness") if k in p}
     if panels not in ("rigid", "compliant", "auto"):
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
     mech = None
@@ -278,14 +285,15 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
             mech = job_mechanism(SheetJobOptions(sheet=sheet, **p))
             # Rigid: the compliant model's fold percent and steps do not apply, as simulate
             # --panels auto ignores them (a sweep over a library of patterns gives them all).
-            panels, percent, steps = "rigid", None, None
+            panels, percent, steps, own = "rigid", None, None, {}
         except NotRigidlyFoldable:
             panels = "compliant"
     if panels == "compliant":
-        return _run_compliant_point(sheet, p, percent, steps, folder)
-    if percent is not None or steps is not None:
+        return _run_compliant_point(sheet, {**p, **own}, percent, steps, folder)
+    if percent is not None or steps is not None or own:
         raise OrigamiError(
-            "fold_percent and fold_steps apply to compliant panels only (panels=compliant)"
+            "fold_percent, fold_steps, compliant_model and stiffness apply to compliant "
+            "panels only (panels=compliant)"
         )
     code, s = run_sheet_job(
         SheetJobOptions(
@@ -312,7 +320,7 @@ def _run_compliant_point(
     thickness and density apply; the rigid servo and integrator options do not)."""
     from origami_sim.app.compliant_job import CompliantJobOptions, run_compliant_job
 
-    takes = {"side", "thickness", "density", "gravity", "video"}
+    takes = {"side", "thickness", "density", "gravity", "video", "compliant_model", "stiffness"}
     bad = [k for k in p if k not in takes]
     if bad:
         raise OrigamiError(
@@ -323,7 +331,8 @@ def _run_compliant_point(
         CompliantJobOptions(
             sheet=sheet, fold_end=1.0 if percent is None else float(percent),
             steps=CompliantJobOptions.steps if steps is None else int(steps), out=Path(folder),
-            quiet=True, video=bool(p.pop("video", False)), **p,
+            quiet=True, video=bool(p.pop("video", False)),
+            formulation=str(p.pop("compliant_model", "panels")), **p,
         )
     )  # fmt: skip
     return {

@@ -47,6 +47,7 @@ import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 
 import mujoco
 import numpy as np
@@ -118,7 +119,6 @@ class NodeModel:
     hinge_c: Array | None = None
     xml: str = ""
     rest_angle: Array | None = None
-    _gather: sp.csr_matrix | None = None
 
     has_armature = False
 
@@ -147,15 +147,20 @@ class NodeModel:
         """The hinges' springs as generalized forces on the free nodes' slide joints, into
         ``data.qfrc_applied`` (before each step); returns (H,) the fold-angle rates θ̇
         [rad/s] at this state, for the settle test."""
-        X = self.positions(data)
-        th, G = hinge_terms(X, self.bh.hinges)
-        assert self.rest_angle is not None
-        v = np.zeros_like(X)
-        v[self.free] = data.qvel[self.dof]
-        rate = np.einsum("hkj,hkj->h", G, v[self.bh.hinges])
+        V = len(self.bh.X0)
+        Xt = self._xt.copy()  # (3, V)
+        Xt[:, self.free] += data.qpos[self.qadr].T
+        vt = np.zeros((3, V))
+        vt[:, self.free] = data.qvel[self.dof].T
+        ht = self._ht
+        th, G = hinge_terms_t(Xt, ht)  # (H,), (4, 3, H)
+        assert self.rest_angle is not None and self.hinge_c is not None
+        rate = (G * vt[:, ht].transpose(1, 0, 2)).sum(axis=(0, 1))  # θ̇ = Σ ∇θ·v (H,)
         tau = self.bh.k_hinge * angle_diff(th, self.rest_angle) + self.hinge_c * rate  # [N·m]
-        F = self._scatter @ (tau[:, None, None] * G).reshape(-1, 3)  # (V, 3) ∂U/∂X
-        data.qfrc_applied[self.dof] = -F[self.free]
+        W = (tau * G).transpose(1, 0, 2).reshape(3, -1)  # (3, 4H): ∂U/∂X per hinge node
+        idx = ht.ravel()
+        F = np.array([np.bincount(idx, weights=w, minlength=V) for w in W])  # (3, V)
+        data.qfrc_applied[self.dof] = -F[:, self.free].T
         return np.asarray(rate)
 
     # -- what the fold loop asks (sim.compliant.fold_compliant; the panel model the same) --
@@ -184,23 +189,31 @@ class NodeModel:
         """(V, 3) node positions [m]."""
         return self.positions(data)
 
-    @property
-    def _scatter(self) -> sp.csr_matrix:
-        if self._gather is None:
-            H = self.bh.hinges
-            V = len(self.bh.X0)
-            self._gather = sp.csr_matrix(
-                (np.ones(H.size), (H.ravel(), np.arange(H.size))), shape=(V, H.size)
-            )
-        return self._gather
+    @cached_property
+    def _xt(self) -> Array:
+        """(3, V) the flat node positions, transposed."""
+        return np.ascontiguousarray(self.bh.X0.T)
+
+    @cached_property
+    def _ht(self) -> IntArray:
+        """(4, H) the hinges' nodes, transposed."""
+        return np.ascontiguousarray(self.bh.hinges.T)
 
 
 def hinge_terms(X: Array, hinges: IntArray) -> tuple[Array, Array]:
     """(H,) fold angles [rad] and (H, 4, 3) their gradients [rad/m] at node positions X
     (V, 3): :func:`~origami_sim.kinematics.compliant.hinge_angles` and
-    :func:`~origami_sim.kinematics.compliant.hinge_gradients` in one pass, component by
-    component (NumPy's ``cross`` costs more than the arithmetic on arrays this size)."""
-    a, b, c, d = (X[hinges[:, k]].T for k in range(4))  # each (3, H)
+    :func:`~origami_sim.kinematics.compliant.hinge_gradients` (:func:`hinge_terms_t`)."""
+    th, G = hinge_terms_t(np.ascontiguousarray(X.T), np.ascontiguousarray(hinges.T))
+    return th, G.transpose(2, 0, 1)
+
+
+def hinge_terms_t(Xt: Array, ht: IntArray) -> tuple[Array, Array]:
+    """:func:`hinge_terms` on transposed, contiguous arrays, as the step needs it: node
+    positions Xt (3, V), hinges ht (4, H); returns θ (H,) and the gradients (4, 3, H). Each
+    quantity is a (3, H) block computed component by component: NumPy's ``cross`` and
+    strided (H, 3) views cost several times the arithmetic on arrays this size."""
+    a, b, c, d = (Xt[:, ht[k]] for k in range(4))  # each (3, H), contiguous
     e = b - a
     ca, db = c - a, d - b
     n1 = _cross(e, ca)
@@ -215,11 +228,11 @@ def hinge_terms(X: Array, hinges: IntArray) -> tuple[Array, Array]:
     s_cb = ((c - b) * ee).sum(axis=0)
     s_da = ((d - a) * ee).sum(axis=0)
     s_db = (db * ee).sum(axis=0)
-    G = np.empty((len(th), 4, 3))
-    G[:, 0] = (s_cb * u1 + s_db * u2).T
-    G[:, 1] = -(s_ca * u1 + s_da * u2).T
-    G[:, 2] = (le * u1).T
-    G[:, 3] = (le * u2).T
+    G = np.empty((4, 3, len(th)))
+    G[0] = s_cb * u1 + s_db * u2
+    G[1] = -(s_ca * u1 + s_da * u2)
+    G[2] = le * u1
+    G[3] = le * u2
     return th, G
 
 
