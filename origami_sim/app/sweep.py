@@ -274,7 +274,7 @@ def _run_sheet_point(p: dict[str, Any], folder: str) -> dict[str, Any]:
     panels = str(p.pop("panels", "rigid"))
     percent = p.pop("fold_percent", None)
     steps = p.pop("fold_steps", None)
-    own = {k: p.pop(k) for k in ("compliant_model", "stiffness") if k in p}
+    own: dict[str, Any] = {k: p.pop(k) for k in ("compliant_model", "stiffness") if k in p}
     if panels not in ("rigid", "compliant", "auto"):
         raise OrigamiError(f"panels must be rigid, compliant or auto, got {panels!r}")
     mech = None
