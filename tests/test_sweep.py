@@ -3,6 +3,7 @@ rows on the local pool and on a local Ray instance."""
 
 import csv
 import importlib.util
+import json
 from pathlib import Path
 from typing import Any
 
@@ -291,6 +292,25 @@ def test_a_sweep_over_panels(tmp_path: Path) -> None:
 
     bad = run_point({"plates": 4, "panels": "compliant"}, str(tmp_path / "bad"))
     assert bad["status"] == "invalid" and "crease pattern's" in bad["reason"]
+
+
+def test_a_sweep_over_the_compliant_model(tmp_path: Path) -> None:
+    """compliant_model and stiffness are sweep parameters of compliant points (the node
+    model, Origami Simulator's units: checked against the reference as it is); a rigid point
+    refuses them by name."""
+    from origami_sim.app.sweep import run_point
+
+    row = run_point(
+        {"miura": "2x2", "panels": "compliant", "compliant_model": "nodes",
+         "stiffness": "origami-simulator", "fold_percent": 0.4, "fold_steps": 2},
+        str(tmp_path / "n"),
+    )  # fmt: skip
+    assert row["status"] == "passed", row["reason"]
+    assert float(row["max_fold_angle_error_deg"]) < 0.01 and 0.3 < row["fold_reached"] < 0.5
+    summary = json.loads((tmp_path / "n" / "summary.json").read_text())
+    assert summary["compliant_model"] == "nodes"
+    rigid = run_point({"miura": "2x2", "compliant_model": "nodes"}, str(tmp_path / "r"))
+    assert rigid["status"] == "invalid" and "compliant_model" in rigid["reason"]
 
 
 def test_an_auto_sweep_over_a_library_of_patterns(tmp_path: Path) -> None:
