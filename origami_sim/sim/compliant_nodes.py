@@ -155,12 +155,12 @@ class NodeModel:
         ht = self._ht
         th, G = hinge_terms_t(Xt, ht)  # (H,), (4, 3, H)
         assert self.rest_angle is not None and self.hinge_c is not None
-        rate = (G * vt[:, ht].transpose(1, 0, 2)).sum(axis=(0, 1))  # θ̇ = Σ ∇θ·v (H,)
+        rate = sum(_dot(G[k], vt[:, ht[k]]) for k in range(4))  # θ̇ = Σ ∇θ·v (H,)
         tau = self.bh.k_hinge * angle_diff(th, self.rest_angle) + self.hinge_c * rate  # [N·m]
-        W = (tau * G).transpose(1, 0, 2).reshape(3, -1)  # (3, 4H): ∂U/∂X per hinge node
+        W = tau * G  # (4, 3, H): ∂U/∂X on each hinge's nodes
         idx = ht.ravel()
-        F = np.array([np.bincount(idx, weights=w, minlength=V) for w in W])  # (3, V)
-        data.qfrc_applied[self.dof] = -F[:, self.free].T
+        F = np.array([np.bincount(idx, weights=W[:, j].ravel(), minlength=V) for j in range(3)])
+        data.qfrc_applied[self.dof] = -F[:, self.free].T  # (3, V) -> the free nodes' DOF
         return np.asarray(rate)
 
     # -- what the fold loop asks (sim.compliant.fold_compliant; the panel model the same) --
@@ -218,22 +218,27 @@ def hinge_terms_t(Xt: Array, ht: IntArray) -> tuple[Array, Array]:
     ca, db = c - a, d - b
     n1 = _cross(e, ca)
     n2 = _cross(a - b, db)
-    le = np.sqrt((e * e).sum(axis=0))
-    n1n, n2n = (n1 * n1).sum(axis=0), (n2 * n2).sum(axis=0)
-    sin = (_cross(n2, n1) * e).sum(axis=0) / le
-    th = np.arctan2(sin, (n1 * n2).sum(axis=0))
+    le = np.sqrt(_dot(e, e))
+    n1n, n2n = _dot(n1, n1), _dot(n2, n2)
+    sin = _dot(_cross(n2, n1), e) / le
+    th = np.arctan2(sin, _dot(n1, n2))
     u1, u2 = n1 / n1n, n2 / n2n
     ee = e / le  # the unit axis
-    s_ca = (ca * ee).sum(axis=0)  # lever arms along the axis
-    s_cb = ((c - b) * ee).sum(axis=0)
-    s_da = ((d - a) * ee).sum(axis=0)
-    s_db = (db * ee).sum(axis=0)
+    s_ca = _dot(ca, ee)  # lever arms along the axis
+    s_cb = _dot(c - b, ee)
+    s_da = _dot(d - a, ee)
+    s_db = _dot(db, ee)
     G = np.empty((4, 3, len(th)))
     G[0] = s_cb * u1 + s_db * u2
     G[1] = -(s_ca * u1 + s_da * u2)
     G[2] = le * u1
     G[3] = le * u2
     return th, G
+
+
+def _dot(u: Array, v: Array) -> Array:
+    """Dot products of (3, n) columns (a third of ``(u * v).sum(axis=0)``'s time here)."""
+    return np.asarray(u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 
 
 def _cross(u: Array, v: Array) -> Array:
