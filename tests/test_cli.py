@@ -112,6 +112,8 @@ def test_angles_free_drive(capsys: pytest.CaptureFixture[str]) -> None:
         (["angles", "--plates", "9"], "--theta"),
         (["angles", "--plates", "16", "--drive", "free", "--gaps", "40,40"], "3 value(s)"),
         (["angles", "--plates", "9", "--gaps", "40,40"], "--drive free"),
+        (["simulate", "--miura", "2x2", "--compliant-model", "nodes"], "compliant panels'"),
+        (["simulate", "--stiffness", "origami-simulator", "--no-video"], "compliant panels'"),
     ],
 )
 def test_bad_input(capsys: pytest.CaptureFixture[str], args: list[str], needle: str) -> None:

@@ -639,6 +639,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     choose_gl_backend()  # before mujoco is imported: headless EGL, else OSMesa
     from origami_sim.app.job import JobOptions, run_job
 
+    if getattr(args, "panels", "rigid") == "rigid" and (
+        args.compliant_model != "panels" or args.stiffness != "sheet"
+    ):
+        raise OrigamiError(
+            "--compliant-model and --stiffness are compliant panels' (--panels compliant or "
+            "auto); rigid panels take --thickness, --side and --density"
+        )
     sheet = sheet_from_args(args)
     if sheet is not None:
         return _simulate_sheet(args, sheet)
