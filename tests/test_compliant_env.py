@@ -12,9 +12,12 @@ from gymnasium.utils.env_checker import check_env
 
 import origami_sim  # noqa: F401  (registers the envs)
 from origami_sim import OrigamiError
+from origami_sim.angles import angle_dist
 from origami_sim.envs.base import OrigamiEnv
 from origami_sim.envs.compliant import OrigamiCompliantFoldEnv
+from origami_sim.kinematics import compliant as bh
 from origami_sim.patterns.generators import miura, single_vertex
+from origami_sim.sim.compliant_nodes import NodeModel
 
 unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 
@@ -99,6 +102,42 @@ def test_the_reference_in_info_where_the_sheet_has_settled() -> None:
     assert info["reference_error"] < math.radians(0.1)
 
 
+@unbounded
+def test_origami_simulators_formulation_settles_on_its_reference() -> None:
+    """compliant_model="nodes" (nodes on slide joints, bars as tendon springs, Origami
+    Simulator's stiffness): the checker passes; commanded to fold percent 0.2 and held, the
+    sheet settles on the quasi-static reference of the same energy (solved here, not by the
+    env), every crease within 0.1°; the native vector env gives each env its own model and
+    matches single envs bit for bit."""
+    kw = {"sheet": miura(2, 2), "compliant_model": "nodes", "stiffness": "origami-simulator"}
+    env = OrigamiCompliantFoldEnv(target=0.2, **kw)
+    assert isinstance(env.cm, NodeModel)
+    check_env(env, skip_render_check=True)
+    env.reset(seed=0)
+    for _ in range(250):  # 5 s: a dozen of the sheet's slowest time constants
+        a = np.clip((0.2 - env.percent) / (env.max_rate * env.dt), -1, 1)
+        _, _, term, _, info = env.step(np.array([a], dtype=np.float32))
+        assert not term
+    assert info["fold_percent"] == pytest.approx(0.2)
+    ref = bh.fold_static(env.cm.bh, [0.05, 0.1, 0.15, 0.2])
+    assert angle_dist(info["fold_angles"], ref.fold[-1]).max() < math.radians(0.1)
+    assert info["strain_max"] > 1e-3  # Origami Simulator's bars stretch: not rigid panels
+    acts = np.random.default_rng(1).uniform(-1, 1, (6, 2, 1)).astype(np.float32)
+    venv = gym.make_vec("OrigamiFold-v0", num_envs=2, vectorization_mode="vector_entry_point",
+                        panels="compliant", **kw)  # fmt: skip
+    singles = [gym.make("OrigamiFold-v0", panels="compliant", **kw) for _ in range(2)]
+    vobs, _ = venv.reset(seed=5)
+    np.testing.assert_array_equal(
+        vobs, np.stack([e.reset(seed=5 + i)[0] for i, e in enumerate(singles)])
+    )
+    for a in acts:
+        vo = venv.step(a)[0]
+        np.testing.assert_array_equal(
+            vo, np.stack([e.step(a[i])[0] for i, e in enumerate(singles)])
+        )
+    venv.close()
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
@@ -107,6 +146,14 @@ def test_the_reference_in_info_where_the_sheet_has_settled() -> None:
         ({"sheet": miura(2, 2), "max_rate": 0.0}, "max_rate must be a positive rate"),
         ({}, "give one crease pattern"),
         ({"sheet": miura(2, 2), "plates": 9}, "give one crease pattern"),
+        (
+            {"sheet": miura(2, 2), "compliant_model": "mesh"},
+            "compliant_model must be one of panels, nodes",
+        ),
+        (
+            {"sheet": miura(2, 2), "stiffness": "soft"},
+            "stiffness must be one of sheet, origami-simulator",
+        ),
     ],
 )
 def test_compliant_env_errors(kwargs: dict, match: str) -> None:

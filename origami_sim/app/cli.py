@@ -819,7 +819,7 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     )
     s.add_argument(
         "--compliant-model",
-        choices=("panels", "nodes"),
+        choices=names.COMPLIANT_MODELS,
         default="panels",
         help="compliant panels in MuJoCo: rigid triangles on spring hinges (panels), or "
         "Origami Simulator's formulation, nodes as bodies and bars as springs (nodes: "
@@ -827,7 +827,7 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
     )
     s.add_argument(
         "--stiffness",
-        choices=("sheet", "origami-simulator"),
+        choices=names.STIFFNESS,
         default="sheet",
         help="compliant panels' stiffness: from the sheet's thickness and modulus, or "
         "Origami Simulator's default axial / crease / panel settings (its units)",

@@ -5,8 +5,8 @@ place when complete, nothing left by bad input, a run that fails its cross-check
 kept and marked failed (exit status 1). It folds the compliant MuJoCo model
 (:mod:`origami_sim.sim.compliant`) to a fold percent in steps, settling at each, and checks
 every crease at every step without contact against the quasi-static reference of the same
-energy with panels stiffened in-plane as MuJoCo's are
-(:func:`origami_sim.kinematics.compliant.inextensible`, ``MEMBRANE``).
+energy (:func:`origami_sim.sim.compliant.reference_model`: the node model's energy as it is,
+the panel model's with its panels stiffened in-plane as MuJoCo's are).
 
 Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, ``max_strain``,
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
@@ -33,8 +33,8 @@ from origami_sim.app.runs import OutputOptions, _num, in_output_folder, print_re
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder
+from origami_sim.patterns import names
 from origami_sim.patterns.sheet import Sheet
-from origami_sim.sim.compliant import MEMBRANE  # the reference's membrane, the envs' too
 
 Array = NDArray[np.float64]
 
@@ -66,10 +66,6 @@ class CompliantJobOptions(OutputOptions):
     stiffness: str = "sheet"
 
 
-FORMULATIONS = ("panels", "nodes")
-STIFFNESS = ("sheet", "origami-simulator")
-
-
 def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input first."""
     from origami_sim.kinematics import compliant as bh
@@ -79,28 +75,18 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
         raise OrigamiError(f"--fold-percent must be in (0, 1], got {opt.fold_end}")
     if not 1 <= opt.steps <= 1000:
         raise OrigamiError(f"--fold-steps must be in 1..1000, got {opt.steps}")
-    if opt.formulation not in FORMULATIONS:
+    if opt.formulation not in names.COMPLIANT_MODELS:
         raise OrigamiError(
-            f"--compliant-model must be one of {', '.join(FORMULATIONS)}, got {opt.formulation!r}"
+            f"--compliant-model must be one of {', '.join(names.COMPLIANT_MODELS)}, "
+            f"got {opt.formulation!r}"
         )
-    if opt.stiffness not in STIFFNESS:
+    if opt.stiffness not in names.STIFFNESS:
         raise OrigamiError(
-            f"--stiffness must be one of {', '.join(STIFFNESS)}, got {opt.stiffness!r}"
+            f"--stiffness must be one of {', '.join(names.STIFFNESS)}, got {opt.stiffness!r}"
         )
-    compliance = (
-        bh.Compliance.origami_simulator()
-        if opt.stiffness == "origami-simulator"
-        else bh.Compliance(thickness=opt.thickness, side=opt.side)
-    )
-    model = bh.bar_and_hinge(opt.sheet, compliance)
+    model = bh.bar_and_hinge(opt.sheet, bh.named_compliance(opt.stiffness, opt.thickness, opt.side))
     percents = np.linspace(opt.fold_end / opt.steps, opt.fold_end, opt.steps)
-    nodes = opt.formulation == "nodes"
-    phys = (cs.NodePhysics if nodes else cs.CompliantPhysics)(
-        density=opt.density, gravity=opt.gravity
-    )
-    # The panel model's triangles are rigid: its reference has stiffened bars (MEMBRANE);
-    # the node model is the bar-and-hinge energy itself: its reference is the model as it is.
-    ref_model = model if nodes else bh.inextensible(model, MEMBRANE)
+    phys = cs.physics_of(opt.formulation, opt.density, opt.gravity)
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         t0 = time.perf_counter()
@@ -111,7 +97,7 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
             recorder.close()
         wall = time.perf_counter() - t0
         t1 = time.perf_counter()
-        ref = bh.fold_static(ref_model, run.percent, strict=False)
+        ref = bh.fold_static(cs.reference_model(cm), run.percent, strict=False)
         return _outputs(opt, cm, run, ref, folder, wall, time.perf_counter() - t1, recorder)
 
     code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
@@ -177,9 +163,9 @@ def _outputs(
     recorder: Any,
 ) -> tuple[int, dict[str, Any]]:
     """Every output file, and the summary."""
-    names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
+    crease_names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
     ref_fold, err, worst, failures = _cross_check(run, ref)
-    files, off = _write_files(opt, cm, run, ref_fold, names, folder.stage)
+    files, off = _write_files(opt, cm, run, ref_fold, crease_names, folder.stage)
     from origami_sim.app.runs import encode_video
 
     video_note, encode_s = encode_video(recorder, folder.stage, opt.video_settings.fps, files)
@@ -191,8 +177,8 @@ def _outputs(
         "compliant_model": opt.formulation,
         "stiffness": opt.stiffness,
         "plates": len(cm.bh.tris),
-        "creases": len(names),
-        "driving_creases": list(names),
+        "creases": len(crease_names),
+        "driving_creases": list(crease_names),
         "fold_start": 0.0,
         "fold_target": opt.fold_end,
         "fold_end": float(run.percent[-1]),
@@ -205,7 +191,7 @@ def _outputs(
         "max_fold_angle_error_deg": math.degrees(worst),
         "max_fold_angle_error_per_crease_deg": dict(
             zip(
-                names,
+                crease_names,
                 np.degrees(np.nanmax(np.where(np.isfinite(err), err, -1.0), axis=0)).tolist(),
                 strict=True,
             )
@@ -303,7 +289,7 @@ def _write_files(
     cm: Any,
     run: Any,
     ref_fold: Array,
-    names: tuple[str, ...],
+    crease_names: tuple[str, ...],
     stage: Path,
 ) -> tuple[dict[str, str], int]:
     """model.xml, angles.csv, fold_angles.png, final.png, fold.fold and the meshes into
@@ -319,11 +305,11 @@ def _write_files(
     )  # fmt: skip
     (stage / "model.xml").write_text(cm.xml)
     export.write_angles_csv(
-        stage / "angles.csv", names, run.time, run.percent, run.fold, ref_fold,
+        stage / "angles.csv", crease_names, run.time, run.percent, run.fold, ref_fold,
         drive_column="fold_percent", note="the quasi-static reference did not converge here",
     )  # fmt: skip
     sheet_fold_figure(
-        stage / "fold_angles.png", run.percent, run.fold, ref_fold, names, (),
+        stage / "fold_angles.png", run.percent, run.fold, ref_fold, crease_names, (),
         fold_limit=math.pi, title=f"{title}: compliant panels",
         reference_label=REFERENCE_LABEL,
         x_label="fold percent (every crease's rest angle = percent × its target)",

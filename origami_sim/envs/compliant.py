@@ -3,7 +3,8 @@ foldable or not, on the bar-and-hinge model in MuJoCo.
 
 The physics is :mod:`origami_sim.sim.compliant`'s (rigid triangles on spring hinges, the loops
 closed by equalities carrying their springs as torques, contact between triangles that share
-no vertex), on the one env base (:class:`~origami_sim.envs.base.OrigamiEnv`): the same
+no vertex) or, with ``compliant_model="nodes"``, Origami Simulator's formulation
+(:mod:`origami_sim.sim.compliant_nodes`), on the one env base (:class:`~origami_sim.envs.base.OrigamiEnv`): the same
 options, checks, stepping protocol, native vector env and randomisation as every other env.
 """
 
@@ -38,6 +39,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.model import health
+from origami_sim.patterns import names
 from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.sim import compliant as cs
@@ -102,12 +104,19 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
 
     ## Arguments
     `gym.make("OrigamiFold-v0", panels="compliant", fold=... | sheet=... | plates=N,
-    pattern=0, target=None, frame_skip=None, max_rate=0.5, reset_noise_scale=1e-3,
+    pattern=0, compliant_model="panels", stiffness="sheet", target=None, frame_skip=None,
+    max_rate=0.5, reset_noise_scale=1e-3,
     ctrl_cost_weight=0.01, physical=None, analytic_info=False, render_mode=None, width=480,
     height=480, camera="overview", time_limit=300, randomize=None)`. ``physical``: the
     sheet's side, thickness and density (:class:`~origami_sim.model.mjcf.Physical`; the
     compliant model runs without gravity, as its reference). ``frame_skip`` None: the
     control period nearest 10 ms (the model's step is set by its stiffest hinge).
+    ``compliant_model="nodes"``: Origami Simulator's own formulation
+    (:mod:`origami_sim.sim.compliant_nodes`: nodes on slide joints, bars as tendon springs,
+    the hinges applied each step), whose cost per step grows linearly with the sheet; its
+    bars are explicit springs, so it suits ``stiffness="origami-simulator"`` (Origami
+    Simulator's default axial / crease / panel stiffness; "sheet": from the thickness and
+    modulus, whose stiff bars need a step of microseconds).
     ``analytic_info=True`` adds ``reference_error``: every crease against the quasi-static
     reference at the commanded percent (a Newton solve each step, from the last: ~50 ms on
     a 3x3 Miura-ori; it measures the equilibrium, so it is small only where the sheet has
@@ -131,6 +140,8 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         plates: int | None = None,
         pattern: int = 0,
         panels: str = "compliant",
+        compliant_model: str = "panels",
+        stiffness: str = "sheet",
         target: float | None = None,
         ctrl_cost_weight: float = 0.01,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
@@ -141,12 +152,18 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
             raise OrigamiError(
                 f"this env is the compliant panels' (panels='compliant'), got {panels!r}"
             )
+        _checked_choice(compliant_model, "compliant_model", names.COMPLIANT_MODELS)
+        _checked_choice(stiffness, "stiffness", names.STIFFNESS)
         self.sheet = _the_sheet(fold, sheet, plates, pattern)
         phys = self._physical(opt["physical"], len(self.sheet.plates()))
         model = bh.bar_and_hinge(
-            self.sheet, bh.Compliance(thickness=phys.thickness, side=phys.side)
+            self.sheet, bh.named_compliance(stiffness, phys.thickness, phys.side)
         )
-        cm = cs.build_compliant(model, cs.CompliantPhysics(density=phys.density))
+        cm = cs.build_compliant(model, cs.physics_of(compliant_model, phys.density))
+        self.compliant_model, self.stiffness = compliant_model, stiffness
+        # Home first: the fold loop leaves the model on the step it runs on from its second
+        # fold percent (the panel model's facet armature), which frame_skip is measured in.
+        home_qpos = cs.fold_compliant(cm, [HOME_PERCENT]).qpos[-1].copy()
         step = float(cm.model.opt.timestep)
         if opt["frame_skip"] is None:
             opt["frame_skip"] = max(1, round(CONTROL_DT / step))
@@ -157,7 +174,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         self._renderer, self._render_error, self._human = None, None, None
         self.crease_names = tuple(self.sheet.edge_names[int(e)] for e in self.sheet.creases)
         C = len(cm.bh.creases)
-        self.home_qpos = cs.fold_compliant(cm, [HOME_PERCENT]).qpos[-1].copy()
+        self.home_qpos = home_qpos
         self._setup_randomization(opt["randomize"])
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.fixed_target = None if target is None else _checked_percent(target, "target")
@@ -170,7 +187,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), [1.0, 1.0, np.inf]])
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
-        self._ref_model = bh.inextensible(model, cs.MEMBRANE) if self.analytic_info else None
+        self._ref_model = cs.reference_model(cm) if self.analytic_info else None
         self._ref_X: Array | None = None
 
     # -- the model's own copy (its rest angles are model parameters) ---------------------------
@@ -195,14 +212,15 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         self.cm.set_percent(self.percent)
 
     def _physics(self) -> None:
-        """frame_skip MuJoCo steps, the loop hinges' springs applied before each (they are
-        torques from the poses: MuJoCo has no spring on an equality-closed hinge)."""
+        """frame_skip MuJoCo steps, the forces MuJoCo does not apply itself before each: the
+        panel model's loop springs (torques from the poses: MuJoCo has no spring on an
+        equality-closed hinge), the node model's hinges (from the node positions)."""
         cm, m, d = self.cm, self.model, self.data
-        if not len(cm.loop_hinge):
+        if isinstance(cm, cs.CompliantModel) and not len(cm.loop_hinge):
             mujoco.mj_step(m, d, nstep=self.frame_skip)
         else:
             for _ in range(self.frame_skip):
-                cm.apply_loop_springs(d)
+                cm.apply_springs(d)
                 mujoco.mj_step(m, d)
         self._diverged = health.diverged(d)
 
@@ -229,9 +247,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         creases = envs[0].cm.bh.creases
         fold = np.stack([e.cm.fold_angles(e.data, creases) for e in envs])
         rates = np.stack([e.cm.fold_rates(e.data, creases) for e in envs])
-        strain = np.stack(
-            [bh.vertex_strain(e.cm.bh, cs.node_positions(e.cm, e.data)) for e in envs]
-        )
+        strain = np.stack([bh.vertex_strain(e.cm.bh, e.cm.nodes(e.data)) for e in envs])
         failure = [e._diverged for e in envs]
         contact = ["contact" if e.data.ncon > 0 else None for e in envs]
         gaps = np.zeros((len(envs), 0))
@@ -321,6 +337,11 @@ def _the_sheet(
 
     n = n_from_plates(plates, min_n=2)
     return lattice_sheet(n, check_pattern(n, pattern))
+
+
+def _checked_choice(value: Any, what: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise OrigamiError(f"{what} must be one of {', '.join(choices)}, got {value!r}")
 
 
 def _checked_percent(value: Any, what: str) -> float:

@@ -61,6 +61,7 @@ from numpy.typing import NDArray
 
 from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
+from origami_sim.patterns import names
 from origami_sim.patterns.sheet import Sheet
 
 Array = NDArray[np.float64]
@@ -118,6 +119,18 @@ class Compliance:
     def bending_rigidity(self) -> float:
         """D = E·t³ / (12 (1 − ν²)) [N·m]."""
         return self.modulus * self.thickness**3 / (12.0 * (1.0 - self.poisson**2))
+
+
+def named_compliance(stiffness: str, thickness: float, side: float) -> Compliance:
+    """The :class:`Compliance` a stiffness name gives (``names.STIFFNESS``), for a sheet of
+    this thickness and side [m]; an OrigamiError naming the choices for any other name."""
+    if stiffness not in names.STIFFNESS:
+        raise OrigamiError(
+            f"stiffness must be one of {', '.join(names.STIFFNESS)}, got {stiffness!r}"
+        )
+    if stiffness == "origami-simulator":
+        return Compliance.origami_simulator()
+    return Compliance(thickness=thickness, side=side)
 
 
 @dataclass(frozen=True, eq=False)

@@ -50,6 +50,12 @@ def plate_name(vertex_names: tuple[str, str, str] | list[str]) -> str:
 CAMERAS = ("overview", "top", "side")
 #: MuJoCo integrators a run may use (mjcf maps them to mjtIntegrator).
 INTEGRATORS = ("rk4", "implicitfast", "implicit", "euler")
+#: The compliant MuJoCo models (``--compliant-model``, the envs' ``compliant_model=``): "panels"
+#: rigid triangles on spring hinges, "nodes" Origami Simulator's formulation.
+COMPLIANT_MODELS = ("panels", "nodes")
+#: The sheet's stiffness by name (``--stiffness``, the envs' ``stiffness=``): "sheet" from its
+#: thickness and modulus, "origami-simulator" Origami Simulator's defaults in its units.
+STIFFNESS = ("sheet", "origami-simulator")
 HOME_KEY = "home"
 FLOOR = "floor"
 

@@ -267,6 +267,28 @@ def _sides(model: bh.BarHinge) -> tuple[IntArray, IntArray]:
     return left, right
 
 
+def physics_of(
+    formulation: str, density: float, gravity: bool = False
+) -> CompliantPhysics | NodePhysics:
+    """The default physics of a compliant model by name (``names.COMPLIANT_MODELS``: "panels"
+    this module's, "nodes" :mod:`~origami_sim.sim.compliant_nodes`'); an OrigamiError naming
+    the choices for any other name."""
+    if formulation not in names.COMPLIANT_MODELS:
+        raise OrigamiError(
+            f"compliant model must be one of {', '.join(names.COMPLIANT_MODELS)}, "
+            f"got {formulation!r}"
+        )
+    kind = NodePhysics if formulation == "nodes" else CompliantPhysics
+    return kind(density=density, gravity=gravity)
+
+
+def reference_model(cm: CompliantModel | NodeModel) -> bh.BarHinge:
+    """The quasi-static model a MuJoCo run of ``cm`` is checked against: the node model is the
+    bar-and-hinge energy itself; the panel model's triangles are rigid, so its reference's
+    bars are stiffened (:data:`MEMBRANE`)."""
+    return cm.bh if isinstance(cm, NodeModel) else bh.inextensible(cm.bh, MEMBRANE)
+
+
 @overload
 def build_compliant(model: bh.BarHinge, phys: NodePhysics) -> NodeModel: ...
 @overload

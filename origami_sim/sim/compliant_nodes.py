@@ -143,6 +143,18 @@ class NodeModel:
         H = self.bh.hinges if which is None else self.bh.hinges[which]
         return bh.hinge_angles(self.positions(data), H)
 
+    def fold_rates(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
+        """(H,) every hinge's fold rate θ̇ = Σ ∇θ·v [rad/s], or of the hinges ``which``."""
+        ht = self._ht if which is None else np.ascontiguousarray(self.bh.hinges[which].T)
+        Xt = self._xt.copy()  # (3, V)
+        Xt[:, self.free] += data.qpos[self.qadr].T
+        vt = np.zeros_like(Xt)
+        vt[:, self.free] = data.qvel[self.dof].T
+        _, G = hinge_terms_t(Xt, ht)  # (4, 3, h)
+        # Elementwise, in a fixed order (an einsum's sum depends on the arrays' alignment,
+        # and a vector env's envs must match single ones bit for bit).
+        return np.asarray(sum(_dot(G[k], vt[:, ht[k]]) for k in range(4)))
+
     def apply_springs(self, data: mujoco.MjData) -> Array:
         """The hinges' springs as generalized forces on the free nodes' slide joints, into
         ``data.qfrc_applied`` (before each step); returns (H,) the fold-angle rates θ̇
@@ -377,7 +389,10 @@ def rates(model: bh.BarHinge, mass: Array) -> tuple[float, float]:
         h = bh._mean_heights(model.X0, model.hinges, Lh)[model.creases]
         floor = 0.01 * math.sqrt(float((kc[kc > 0] / h[kc > 0] ** 2).min() / mass.max()))
     try:
-        lam = spla.eigsh(Kf, k=1, M=Mf, sigma=-(floor**2) - 1e-12, which="LM",
+        # A fixed start vector: ARPACK's default is random, and ω_s sets the damping and
+        # the settle test, so two builds of one sheet would step differently in the last bit.
+        v0 = np.ones(Kf.shape[0])
+        lam = spla.eigsh(Kf, k=1, M=Mf, sigma=-(floor**2) - 1e-12, which="LM", v0=v0,
                          return_eigenvectors=False)  # fmt: skip
         slow = math.sqrt(max(float(lam[0]), 0.0))
     except (RuntimeError, spla.ArpackNoConvergence):  # pragma: no cover - a solver failure
