@@ -117,3 +117,29 @@ def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> No
     assert s["max_fold_angle_error_deg"] < 0.01
     assert s["stop_reason"] == "contact" and s["fold_reached"] > 0.95
     assert (Path(s["files"]["stl"])).stat().st_size > 0
+
+
+def test_the_sheet_is_drawn_in_strain_colours() -> None:
+    """colour_by: the flex is drawn through viridis by per-node values (texture coordinates
+    set at run time), so the video shows strain: all nodes at 0 draw the sheet viridis' dark
+    violet, all at the top its yellow; and model.xml (no texture in MJCF) still loads."""
+    nm = cs.build_compliant(bh.bar_and_hinge(miura(2, 2), OS), cs.NodePhysics())
+    d = _state(nm, 0.0, 0)
+    r = mujoco.Renderer(nm.model, 120, 160)
+    seg = mujoco.Renderer(nm.model, 120, 160)
+    seg.enable_segmentation_rendering()
+    seg.update_scene(d, camera="top")
+    ids = seg.render()
+    sheet = ids[..., 1] == int(mujoco.mjtObj.mjOBJ_FLEX)
+    assert sheet.mean() > 0.1, "the top camera does not see the sheet"
+    means = []
+    for value in (0.0, 1.0):
+        nm.colour_by(np.full(len(nm.bh.X0), value), 1.0)
+        r.update_scene(d, camera="top")
+        means.append(r.render()[sheet].astype(float).mean(axis=0))
+    low, high = means
+    assert low[2] > low[1] and low[2] > low[0]  # violet: blue above green and red
+    assert high[0] > high[2] + 60 and high[1] > high[2] + 60  # yellow
+    mujoco.MjModel.from_xml_string(nm.xml)
+    r.close()
+    seg.close()

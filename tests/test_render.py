@@ -103,3 +103,28 @@ def test_floor_and_shadow() -> None:
     assert floor.contype[0] == 0 and floor.conaffinity[0] == 0  # visual only
     assert floor.pos[2] < desc.motion.reshape(-1, 3)[:, 2].min() * 0.1  # type: ignore[union-attr]
     assert model.light_castshadow[0] == 1
+
+
+def test_a_long_run_becomes_a_time_lapse_of_at_most_max_frames() -> None:
+    """max_frames: the recorder keeps the states (every 1/fps of simulated time) and renders
+    at most max_frames of them after the run, evenly spaced from the first to the last."""
+    desc = from_lattice(2, 0)
+    _, model, _ = compile_model(desc)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    times: list[float] = []
+    rec = FrameRecorder(
+        VideoSettings(64, 48, 10, "overview"), max_frames=7,
+        label=lambda m, d: times.append(float(d.time)) or "",
+        before_render=lambda states: times.append(-len(states)),
+    )  # fmt: skip
+    for _ in range(int(3.0 / model.opt.timestep)):  # 3 s: 31 states at 10 fps, 0 .. 3 s
+        mujoco.mj_step(model, data)
+        rec(model, data)
+    assert not rec.frames and not times  # nothing rendered while the run goes
+    rec.render_states(model)
+    rec.close()
+    assert rec.error is None and len(rec.frames) == 7 and times[0] == -7
+    t = np.array(times[1:])
+    assert t[0] < 0.01 and t[-1] == pytest.approx(3.0, abs=0.01)  # the first and last
+    assert np.diff(t) == pytest.approx(np.full(6, np.diff(t).mean()), abs=0.06)

@@ -14,8 +14,9 @@ Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, `
 strain) and ``fold.fold`` (a frame per fold percent with the
 simulated fold angles and ``origami_sim:vertices_strain``, on the model's own triangles:
 :func:`origami_sim.outputs.export.triangulate_frames`), ``fold.mp4`` / ``fold.gif`` (the
-panels coloured by how far their facets bend), ``final.stl`` / ``final.glb`` (every triangle
-at the settled state as a prism of the sheet's thickness [m], the GLB coloured by strain).
+panel model's panels coloured by how far their facets bend, the node model's nodes by
+strain), ``final.stl`` / ``final.glb`` (every triangle at the settled state as a prism of the
+sheet's thickness [m], the GLB coloured by strain).
 """
 
 from __future__ import annotations
@@ -66,6 +67,11 @@ class CompliantJobOptions(OutputOptions):
     stiffness: str = "sheet"
 
 
+#: The video's frames at most (rendered after the run from its states every 1/fps): 5 s at
+#: 30 fps, a time-lapse where the sheet's slow modes take longer (Mesa renders ~0.13 s a frame).
+MAX_FRAMES = 150
+
+
 def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input first."""
     from origami_sim.kinematics import compliant as bh
@@ -94,6 +100,7 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
         recorder = _recorder(opt, cm)
         run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
         if recorder is not None:
+            recorder.render_states(cm.model)
             recorder.close()
         wall = time.perf_counter() - t0
         t1 = time.perf_counter()
@@ -117,23 +124,37 @@ def _report(s: dict[str, Any]) -> None:
 
 def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
     """A FrameRecorder captioned with the fold reached, the panels coloured by how far their
-    facets bend (0 .. 10°, viridis), or None without video."""
+    facets bend (0 .. 10°, viridis; the node model: its nodes by strain, 0 .. the largest
+    of its frames), or None without video."""
     if not opt.video:
         return None
+    import mujoco
     from matplotlib import colormaps
 
+    from origami_sim.kinematics import compliant as bh
     from origami_sim.outputs.render import FrameRecorder
 
     creases = cm.bh.creases
-    if not hasattr(cm, "tri_body"):  # the node model: one flex, one colour
+    if not hasattr(cm, "tri_body"):  # the node model: its nodes coloured by strain
+        scale = [0.0]  # 0 .. the largest strain of the frames, as final.png and the viewer
+
+        def strain(qpos: Array) -> Array:
+            data = mujoco.MjData(cm.model)
+            data.qpos[:] = qpos
+            return np.asarray(bh.vertex_strain(cm.bh, cm.nodes(data)))
+
+        def measure(states: list[tuple[float, Array]]) -> None:
+            scale[0] = max(float(strain(q).max(initial=0.0)) for _, q in states)
 
         def caption(model: Any, data: Any) -> str:
             th = cm.fold_angles(data)
             p = float(fold_reached(cm.bh, th[creases]))
-            bend = np.degrees(np.abs(th[cm.bh.facet]).max(initial=0.0))
-            return f"fold {p:5.3f} of the targets, facets bent up to {bend:4.1f}°"
+            cm.colour_by(bh.vertex_strain(cm.bh, cm.nodes(data)), scale[0])
+            return f"fold {p:5.3f} of the targets, strain 0 .. {scale[0]:.2g} (viridis)"
 
-        return FrameRecorder(opt.video_settings, label=caption)
+        return FrameRecorder(
+            opt.video_settings, label=caption, max_frames=MAX_FRAMES, before_render=measure
+        )
     body_tri = {int(b): t for t, b in enumerate(cm.tri_body.tolist())}
     tri_hinges: list[list[int]] = [[] for _ in range(len(cm.bh.tris))]
     for h in np.nonzero(cm.bh.facet)[0].tolist():
@@ -149,7 +170,7 @@ def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
         p = float(fold_reached(cm.bh, th[creases]))
         return f"fold {p:5.3f} of the targets, facets bent up to {np.degrees(bend.max()):4.1f}°"
 
-    return FrameRecorder(opt.video_settings, label=label)
+    return FrameRecorder(opt.video_settings, label=label, max_frames=MAX_FRAMES)
 
 
 def _outputs(

@@ -180,7 +180,11 @@ class FrameRecorder:
     """Renders a frame every 1/fps of simulated time (plug into ``simulate(on_sample=...)``).
 
     ``creases`` draws the crease lines; every frame carries the drive angle and time.
-    ``error`` says why there is no video when rendering could not start.
+    ``error`` says why there is no video when rendering could not start. With
+    ``max_frames`` the run keeps only its states (qpos, every 1/fps) and
+    :meth:`render_states` renders at most that many of them, evenly spaced, after it: a
+    time-lapse where the run is long (a compliant sheet's slow modes can take minutes of
+    simulated time), at a bounded cost.
     """
 
     settings: VideoSettings
@@ -190,14 +194,45 @@ class FrameRecorder:
     frames: list[Frame] = field(default_factory=list)
     render_s: float = 0.0
     error: str | None = None
+    max_frames: int | None = None
+    #: Called with the (time, qpos) states to render before the first is (max_frames): a
+    #: label's scale over the whole run, say.
+    before_render: Any = None
     _renderer: Any = None
     _next: float = 0.0
+    _states: list[tuple[float, Any]] = field(default_factory=list)
 
     def __call__(self, model: Any, data: Any) -> None:
-        import time
-
         if self.error is not None or data.time + 1e-12 < self._next:
             return
+        self._next += 1.0 / self.settings.fps
+        if self.max_frames is not None:
+            self._states.append((float(data.time), data.qpos.copy()))
+            return
+        self._render(model, data)
+
+    def render_states(self, model: Any) -> None:
+        """Render the kept states (``max_frames``): at most max_frames, evenly spaced."""
+        import mujoco
+
+        if not self._states or self.max_frames is None:
+            return
+        n = len(self._states)
+        pick = np.unique(np.round(np.linspace(0, n - 1, min(n, self.max_frames))).astype(int))
+        if self.before_render is not None:
+            self.before_render([self._states[k] for k in pick.tolist()])
+        data = mujoco.MjData(model)
+        for k in pick.tolist():
+            data.time, data.qpos[:] = self._states[k]
+            mujoco.mj_forward(model, data)
+            self._render(model, data)
+            if self.error is not None:
+                break
+        self._states.clear()
+
+    def _render(self, model: Any, data: Any) -> None:
+        import time
+
         t0 = time.perf_counter()
         if self._renderer is None:
             try:
@@ -211,16 +246,17 @@ class FrameRecorder:
             except Exception as e:  # no GL context: run on without video
                 self.error = f"offscreen rendering unavailable ({type(e).__name__}: {e})"
                 return
-        self._renderer.update_scene(data, camera=self.settings.camera)
-        if self.creases is not None:
-            self.creases.add_to(model, data, self._renderer.scene)
+        # The caption first: a label may colour the model (geom_rgba, texture coordinates),
+        # which update_scene then copies into this frame, not the next.
         if self.label is not None:
             text = f"{self.label(model, data)}   t = {data.time:5.2f} s"
         else:
             theta = math.degrees(drive_angle(model, data))
             text = f"θ = {theta:6.2f}°   t = {data.time:5.2f} s"
+        self._renderer.update_scene(data, camera=self.settings.camera)
+        if self.creases is not None:
+            self.creases.add_to(model, data, self._renderer.scene)
         self.frames.append(caption(self._renderer.render(), text))
-        self._next += 1.0 / self.settings.fps
         self.render_s += time.perf_counter() - t0
 
     def close(self) -> None:

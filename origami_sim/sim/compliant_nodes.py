@@ -64,6 +64,11 @@ from origami_sim.patterns import names
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
+#: The colour-map texture the sheet is drawn with, and the texture coordinates of its two
+#: ends (the centres of the first and last texels: no wrap to the other end).
+STRAIN_TEXTURE = "strain"
+TEX_LO, TEX_HI = 0.5 / 256, 1.0 - 0.5 / 256
+
 
 @dataclass(frozen=True)
 class NodePhysics:
@@ -128,6 +133,13 @@ class NodeModel:
     def set_percent(self, percent: float | Array) -> None:
         """Move every hinge's rest angle to fold ``percent`` (a number or (C,) per crease)."""
         self.rest_angle = self.bh.rest(percent)
+
+    def colour_by(self, values: Array, top: float) -> None:
+        """Draw the sheet coloured by (V,) per-node ``values`` on viridis, 0 .. ``top``
+        (the flex's texture coordinates, read at the next ``update_scene``)."""
+        u = np.clip(np.asarray(values, dtype=float) / max(top, 1e-300), 0.0, 1.0)
+        adr = int(self.model.flex_texcoordadr[0])
+        self.model.flex_texcoord[adr : adr + len(u), 0] = TEX_LO + (TEX_HI - TEX_LO) * u
 
     def positions(self, data: mujoco.MjData) -> Array:
         """(V, 3) node positions [m], from ``qpos`` itself: after ``mj_step`` the bodies'
@@ -280,6 +292,9 @@ def build_nodes(model: bh.BarHinge, phys: NodePhysics | None = None) -> NodeMode
     spec = mujoco.MjSpec()
     spec.modelname = "compliant_sheet_nodes"
     spec.compiler.degree = False
+    # The nodes' masses are explicit (no geoms): without this to_xml drops them and
+    # model.xml would not load ("mass and inertia of moving bodies must be larger than ...").
+    spec.compiler.saveinertial = True
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.gravity = [0.0, 0.0, -9.81 if phys.gravity else 0.0]
     for i in range(V):
@@ -303,18 +318,22 @@ def build_nodes(model: bh.BarHinge, phys: NodePhysics | None = None) -> NodeMode
         )  # fmt: skip
         t.wrap_site(f"node{i}")
         t.wrap_site(f"node{j}")
-    _flex(spec, model, phys)
+    flex = _flex(spec, model, phys)
     sheet_scene(spec, X, model.thickness)
     with warnings.catch_warnings():
         # MuJoCo warns that the flex has no forces of its own: its bars are the tendons and
         # its hinges are applied from NumPy (the flex only draws and collides).
         warnings.filterwarnings("ignore", "flex 'sheet' is not rigid", UserWarning)
-        m = spec.compile()
+        spec.compile()
+        # The MJCF first: MuJoCo writes no texture given as pixels, so model.xml draws the
+        # sheet in one colour and the colour map is added to the model in memory only.
         xml = spec.to_xml()
+        _strain_texture(spec, flex, len(X))
+        m = spec.compile()
     return _finish(model, m, mass, phys, xml)
 
 
-def _flex(spec: mujoco.MjSpec, model: bh.BarHinge, phys: NodePhysics) -> None:
+def _flex(spec: mujoco.MjSpec, model: bh.BarHinge, phys: NodePhysics) -> mujoco.MjsFlex:
     """The sheet's triangles as one 2D flex over the node bodies: drawn, and colliding with
     itself where contact is on."""
     V = len(model.X0)
@@ -331,6 +350,28 @@ def _flex(spec: mujoco.MjSpec, model: bh.BarHinge, phys: NodePhysics) -> None:
     f.selfcollide = (
         mujoco.mjtFlexSelf.mjFLEXSELF_AUTO if phys.contact else mujoco.mjtFlexSelf.mjFLEXSELF_NONE
     )
+    return f
+
+
+def _strain_texture(spec: mujoco.MjSpec, flex: mujoco.MjsFlex, V: int) -> None:
+    """Draw the flex through a colour-map texture (viridis along u, for
+    :meth:`NodeModel.colour_by`): a flex has one colour, but its per-vertex texture
+    coordinates can change at run time."""
+    tex = spec.add_texture(name=STRAIN_TEXTURE, type=mujoco.mjtTexture.mjTEXTURE_2D,
+                           width=256, height=1, nchannel=3)  # fmt: skip
+    tex.data = _viridis_texels(256)
+    mat = spec.add_material(name=STRAIN_TEXTURE)
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = STRAIN_TEXTURE
+    flex.material = STRAIN_TEXTURE
+    flex.texcoord = [TEX_LO, 0.5] * V
+
+
+def _viridis_texels(n: int) -> bytes:
+    """n RGB texels of matplotlib's viridis, 0 .. 1 left to right."""
+    from matplotlib import colormaps
+
+    rgb = colormaps["viridis"](np.linspace(0.0, 1.0, n))[:, :3]
+    return bytes(np.round(rgb * 255).astype(np.uint8).tobytes())
 
 
 def _finish(
