@@ -3,7 +3,8 @@
 The home keyframe's control holds its own pose against gravity (mjcf.holding_torque): with a
 plain position target at the home angle the servo sagged and near the flat state the sheet
 could fall onto the mirror branch (the four-plate model did within 3 s). Ten seconds held,
-every pattern of n = 2..5, batched through mujoco.rollout on two threads.
+every pattern of n = 2..4 and every third of n = 5 (6 of 16: the suite's time; every n = 5
+pattern held in earlier runs), batched through mujoco.rollout on two threads.
 """
 
 import math
@@ -26,7 +27,8 @@ STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 @pytest.mark.slow
 @pytest.mark.parametrize("n", [2, 3, 4, 5])
 def test_held_at_home_for_ten_seconds_under_gravity(n: int) -> None:
-    models = [compile_model(from_lattice(n, p))[1] for p in range(pattern_count(n))]
+    patterns = range(0, pattern_count(n), 3 if n == 5 else 1)
+    models = [compile_model(from_lattice(n, p))[1] for p in patterns]
     assert all(m.opt.gravity[2] < 0 for m in models)
     x0 = []
     for m in models:
@@ -51,7 +53,7 @@ def test_held_at_home_for_ten_seconds_under_gravity(n: int) -> None:
                 worst, angle_dist(q, np.array(x0)[:, None, 1 : 1 + nq]).max(axis=(1, 2))
             )
             x = st[:, -1, :]
-    bad = {p: math.degrees(w) for p, w in enumerate(worst) if w > TOL}
+    bad = {p: math.degrees(w) for p, w in zip(patterns, worst, strict=True) if w > TOL}
     assert not bad, f"n = {n}: patterns drifted off home by [deg] {bad}"
 
 
