@@ -1,16 +1,10 @@
-"""The committed paper reproduction report agrees with the code."""
+"""The committed paper reproduction report says what it should. That it agrees with the code
+(built afresh, byte for byte) is checked once, by ``scripts/reproduce_paper.py --check`` run as
+the README gives it (``tests/test_hygiene.py``): building it costs seconds."""
 
 from pathlib import Path
 
-from origami_sim.paper.report import build_report
-
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def test_report_is_current() -> None:
-    committed = (ROOT / "docs" / "paper_reproduction.md").read_text()
-    fresh = build_report()
-    assert committed == fresh, "docs/paper_reproduction.md is stale: run scripts/reproduce_paper.py"
 
 
 def test_report_headlines() -> None:
