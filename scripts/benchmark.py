@@ -1093,11 +1093,49 @@ def bench_compliant(
                 "reference_newton_iterations": p.iterations.tolist(),
             }
         )
+    nodes = [_bench_nodes(n, steps) for n in sizes]
     every = rows + big
     tri = np.log([r["triangles"] for r in every])
     cost = np.log([r["reference_s_per_fold_step"] for r in every])
     exponent = float(np.polyfit(tri[-4:], cost[-4:], 1)[0])  # the largest four sizes
-    return {"rows": rows, "reference_rows": big, "reference_exponent": exponent}
+    return {"rows": rows, "reference_rows": big, "reference_exponent": exponent, "node_rows": nodes}
+
+
+def _bench_nodes(n: int, steps: int) -> dict[str, Any]:
+    """The node model (Origami Simulator's formulation and stiffness) on an n x n Miura-ori:
+    its loop (the hinges applied from NumPy, then mj_step) against raw mj_step of the same
+    model (best of three each), with and without the flex's self-collision."""
+    import mujoco
+
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.patterns.generators import miura
+    from origami_sim.sim import compliant as cs
+
+    m = bh.bar_and_hinge(miura(n, n), bh.Compliance.origami_simulator())
+    row: dict[str, Any] = {"cells": f"{n}x{n}", "triangles": len(m.tris)}
+    for contact in (True, False):
+        nm = cs.build_compliant(m, cs.NodePhysics(contact=contact))
+        d = mujoco.MjData(nm.model)
+        d.qpos[:] = nm.seed()
+        mujoco.mj_forward(nm.model, d)
+        nm.set_percent(0.2)
+
+        def loop(k: int = steps, d: Any = d, nm: Any = nm) -> None:
+            for _ in range(k):
+                nm.apply_springs(d)
+                mujoco.mj_step(nm.model, d)
+
+        def raw(k: int = steps, d: Any = d, nm: Any = nm) -> None:
+            for _ in range(k):
+                mujoco.mj_step(nm.model, d)
+
+        t_loop, t_raw = best_of(loop, 3), best_of(raw, 3)
+        key = "contact" if contact else "no_contact"
+        row[f"loop_steps_per_s_{key}"] = steps / t_loop
+        row[f"raw_steps_per_s_{key}"] = steps / t_raw
+        row[f"ratio_{key}"] = t_raw / t_loop
+        row["timestep_s"] = float(nm.model.opt.timestep)
+    return row
 
 
 def print_compliant(res: dict[str, Any]) -> None:
@@ -1114,6 +1152,16 @@ def print_compliant(res: dict[str, Any]) -> None:
             f"  {r['cells']:>5} ({r['triangles']:>5} triangles): reference "
             f"{r['reference_s_per_fold_step']:.1f} s per fold-percent step (Newton iterations "
             f"{r['reference_newton_iterations']})"
+        )
+    if res.get("node_rows"):
+        print("  the node model (Origami Simulator's formulation and stiffness):")
+    for r in res.get("node_rows", []):
+        print(
+            f"  {r['cells']:>5} ({r['triangles']:>4} triangles, dt {r['timestep_s']:.1e} s): "
+            f"loop {r['loop_steps_per_s_contact']:.0f} steps/s vs raw mj_step "
+            f"{r['raw_steps_per_s_contact']:.0f} ({r['ratio_contact']:.2f}x); without "
+            f"self-collision {r['loop_steps_per_s_no_contact']:.0f} vs "
+            f"{r['raw_steps_per_s_no_contact']:.0f} ({r['ratio_no_contact']:.2f}x)"
         )
     if "reference_exponent" in res:
         print(

@@ -164,6 +164,14 @@ def test_compliant_env_errors(kwargs: dict, match: str) -> None:
 def test_tasks_without_compliant_panels_say_so() -> None:
     with pytest.raises(OrigamiError, match="panels must be one of rigid, compliant, auto"):
         gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="soft")
+    with pytest.raises(
+        OrigamiError, match=r"compliant_model: options of compliant panels only \(panels='rigid'\)"
+    ):
+        gym.make("OrigamiFold-v0", sheet=miura(2, 2), compliant_model="nodes")
+    with pytest.raises(
+        OrigamiError, match=r"stiffness: options of compliant panels only .*folds rigidly"
+    ):
+        gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="auto", stiffness="sheet")
     with pytest.raises(OrigamiError, match="OrigamiBranch-v0 has rigid panels only"):
         gym.make("OrigamiBranch-v0", plates=9, panels="compliant")
     env = OrigamiCompliantFoldEnv(sheet=miura(2, 2))

@@ -28,6 +28,8 @@ CLASSES: dict[str, tuple[str, str | None]] = {
 #: Every task's class with compliant panels (``panels="compliant"``), where it has one.
 COMPLIANT: dict[str, str] = {FOLD_ID: "compliant:OrigamiCompliantFoldEnv"}
 PANELS = ("rigid", "compliant", "auto")
+#: The options only compliant panels take (refused, in one line, where the panels are rigid).
+COMPLIANT_OPTIONS = ("compliant_model", "stiffness")
 
 
 def task_class(env_id: str, kwargs: dict[str, Any]) -> Any:
@@ -38,8 +40,17 @@ def task_class(env_id: str, kwargs: dict[str, Any]) -> Any:
     panels = kwargs.pop("panels", "rigid")
     if panels not in PANELS:
         raise OrigamiError(f"panels must be one of {', '.join(PANELS)}, got {panels!r}")
+    asked = panels
     if panels == "auto":
         panels = "compliant" if _not_rigid(kwargs) else "rigid"
+    given = [k for k in COMPLIANT_OPTIONS if k in kwargs]
+    if panels == "rigid" and given:
+        why = (
+            "panels='auto' chose rigid ones: the pattern folds rigidly"
+            if asked == "auto"
+            else f"panels={asked!r}"
+        )
+        raise OrigamiError(f"{', '.join(given)}: options of compliant panels only ({why})")
     if panels == "compliant":
         if env_id not in COMPLIANT:
             raise OrigamiError(
