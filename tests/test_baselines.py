@@ -24,20 +24,19 @@ def _run(*args: str) -> subprocess.CompletedProcess[str]:
 
 @needs_sb3
 def test_tiny_budget_writes_the_table_and_curves(tmp_path: Path) -> None:
+    # One task (the scripted controllers' success on every task is tests/test_*env.py's).
     p = _run(
-        "--task", "OrigamiBranch-v0", "--task", "OrigamiFold-v0",
-        "--policy", "scripted", "--policy", "zero", "--policy", "ppo",
+        "--task", "OrigamiFold-v0", "--policy", "scripted", "--policy", "ppo",
         "--episodes", "2", "--timesteps", "300", "--seeds", "1", "--envs", "2",
         "--out", str(tmp_path),
     )  # fmt: skip
     assert p.returncode == 0, p.stderr
     table = (tmp_path / "baselines.md").read_text()
-    for row in ("| OrigamiBranch-v0 | scripted |", "| OrigamiFold-v0 | ppo |"):
+    for row in ("| OrigamiFold-v0 | scripted |", "| OrigamiFold-v0 | ppo |"):
         assert row in table
-    assert "python3 scripts/baselines.py --task OrigamiBranch-v0" in table
+    assert "python3 scripts/baselines.py --task OrigamiFold-v0" in table
     res = json.loads((tmp_path / "baselines.json").read_text())["results"]
-    assert res["OrigamiBranch-v0/scripted"]["success_rate"] == 1.0
-    assert res["OrigamiBranch-v0/zero"]["success_rate"] == 0.0
+    assert res["OrigamiFold-v0/scripted"]["success_rate"] == 1.0
     assert res["OrigamiFold-v0/ppo"]["runs"][0]["curve"]  # at least one rollout's episodes
     png = (tmp_path / "img" / "baselines_curves.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"

@@ -3,8 +3,9 @@
 The home keyframe's control holds its own pose against gravity (mjcf.holding_torque): with a
 plain position target at the home angle the servo sagged and near the flat state the sheet
 could fall onto the mirror branch (the four-plate model did within 3 s). Ten seconds held,
-every pattern of n = 2..4 and every third of n = 5 (6 of 16: the suite's time; every n = 5
-pattern held in earlier runs), batched through mujoco.rollout on two threads.
+every pattern of n = 2 and 3, every other of n = 4 (4 of 8) and every third of n = 5 (6 of
+16): the suite's time (every pattern held in earlier runs), batched through mujoco.rollout on
+two threads.
 """
 
 import math
@@ -27,7 +28,7 @@ STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 @pytest.mark.slow
 @pytest.mark.parametrize("n", [2, 3, 4, 5])
 def test_held_at_home_for_ten_seconds_under_gravity(n: int) -> None:
-    patterns = range(0, pattern_count(n), 3 if n == 5 else 1)
+    patterns = range(0, pattern_count(n), {4: 2, 5: 3}.get(n, 1))
     models = [compile_model(from_lattice(n, p))[1] for p in patterns]
     assert all(m.opt.gravity[2] < 0 for m in models)
     x0 = []

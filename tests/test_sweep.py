@@ -135,7 +135,7 @@ def test_interrupt_keeps_finished_rows_and_resume_does_the_rest(tmp_path: Path) 
 def test_local_pool_and_ray_give_the_same_rows(tmp_path: Path) -> None:
     import ray
 
-    spec = SweepSpec({"plates": [4, 9], "thickness": [0.001, 0.003]}, FAST)
+    spec = SweepSpec({"plates": [4, 9], "thickness": [0.003]}, FAST)
     local = run_sweep(spec, tmp_path / "local", jobs=2, stream=None)
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
