@@ -1038,7 +1038,6 @@ def bench_compliant(
     reference's cost per fold-percent step, on Miura-ori sheets of growing size (the
     reference alone on ``reference_sizes``: up to 10,082 triangles, the size of a 75x75 box
     pleat's 11,250), with the power law its cost grows by."""
-    import mujoco
 
     from origami_sim.kinematics import compliant as bh
     from origami_sim.patterns.generators import miura
@@ -1048,22 +1047,8 @@ def bench_compliant(
     for n in sizes:
         m = bh.bar_and_hinge(miura(n, n))
         cm = cs.build_compliant(m, cs.CompliantPhysics(contact=False))
-        d = mujoco.MjData(cm.model)
-        d.qpos[:] = cs.seed_qpos(cm)
-        mujoco.mj_forward(cm.model, d)
-        cm.set_percent(0.2)
         k = max(50, steps // max(1, len(m.tris) // 50))
-
-        def loop(k: int = k, d: Any = d, cm: Any = cm) -> None:
-            for _ in range(k):
-                cm.apply_loop_springs(d)
-                mujoco.mj_step(cm.model, d)
-
-        def raw(k: int = k, d: Any = d, cm: Any = cm) -> None:
-            for _ in range(k):
-                mujoco.mj_step(cm.model, d)
-
-        t_loop, t_raw = best_of(loop, 3), best_of(raw, 3)
+        t_loop, t_raw = _loop_and_raw(cm, k)
         t0 = time.perf_counter()
         p = bh.fold_static(m, np.linspace(0.05, 0.3, 6))
         ref_s = (time.perf_counter() - t0) / 6
@@ -1101,11 +1086,33 @@ def bench_compliant(
     return {"rows": rows, "reference_rows": big, "reference_exponent": exponent, "node_rows": nodes}
 
 
+def _loop_and_raw(cm: Any, steps: int) -> tuple[float, float]:
+    """Best-of-three wall times [s] of ``steps`` steps of a compliant model's loop (the forces
+    MuJoCo does not apply itself, then mj_step) and of raw mj_step of the same model, from
+    its nudged flat state at fold percent 0.2."""
+    import mujoco
+
+    d = mujoco.MjData(cm.model)
+    d.qpos[:] = cm.seed()
+    mujoco.mj_forward(cm.model, d)
+    cm.set_percent(0.2)
+
+    def loop() -> None:
+        for _ in range(steps):
+            cm.apply_springs(d)
+            mujoco.mj_step(cm.model, d)
+
+    def raw() -> None:
+        for _ in range(steps):
+            mujoco.mj_step(cm.model, d)
+
+    return best_of(loop, 3), best_of(raw, 3)
+
+
 def _bench_nodes(n: int, steps: int) -> dict[str, Any]:
     """The node model (Origami Simulator's formulation and stiffness) on an n x n Miura-ori:
     its loop (the hinges applied from NumPy, then mj_step) against raw mj_step of the same
     model (best of three each), with and without the flex's self-collision."""
-    import mujoco
 
     from origami_sim.kinematics import compliant as bh
     from origami_sim.patterns.generators import miura
@@ -1115,21 +1122,7 @@ def _bench_nodes(n: int, steps: int) -> dict[str, Any]:
     row: dict[str, Any] = {"cells": f"{n}x{n}", "triangles": len(m.tris)}
     for contact in (True, False):
         nm = cs.build_compliant(m, cs.NodePhysics(contact=contact))
-        d = mujoco.MjData(nm.model)
-        d.qpos[:] = nm.seed()
-        mujoco.mj_forward(nm.model, d)
-        nm.set_percent(0.2)
-
-        def loop(k: int = steps, d: Any = d, nm: Any = nm) -> None:
-            for _ in range(k):
-                nm.apply_springs(d)
-                mujoco.mj_step(nm.model, d)
-
-        def raw(k: int = steps, d: Any = d, nm: Any = nm) -> None:
-            for _ in range(k):
-                mujoco.mj_step(nm.model, d)
-
-        t_loop, t_raw = best_of(loop, 3), best_of(raw, 3)
+        t_loop, t_raw = _loop_and_raw(nm, steps)
         key = "contact" if contact else "no_contact"
         row[f"loop_steps_per_s_{key}"] = steps / t_loop
         row[f"raw_steps_per_s_{key}"] = steps / t_raw
