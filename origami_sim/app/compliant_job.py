@@ -34,7 +34,6 @@ from origami_sim.app.runs import OutputOptions, _num, in_output_folder, print_re
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.outputs.outdir import OutputFolder
-from origami_sim.patterns import names
 from origami_sim.patterns.sheet import Sheet
 
 Array = NDArray[np.float64]
@@ -81,18 +80,10 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
         raise OrigamiError(f"--fold-percent must be in (0, 1], got {opt.fold_end}")
     if not 1 <= opt.steps <= 1000:
         raise OrigamiError(f"--fold-steps must be in 1..1000, got {opt.steps}")
-    if opt.formulation not in names.COMPLIANT_MODELS:
-        raise OrigamiError(
-            f"--compliant-model must be one of {', '.join(names.COMPLIANT_MODELS)}, "
-            f"got {opt.formulation!r}"
-        )
-    if opt.stiffness not in names.STIFFNESS:
-        raise OrigamiError(
-            f"--stiffness must be one of {', '.join(names.STIFFNESS)}, got {opt.stiffness!r}"
-        )
-    model = bh.bar_and_hinge(opt.sheet, bh.named_compliance(opt.stiffness, opt.thickness, opt.side))
+    phys = cs.physics_of(opt.formulation, opt.density, opt.gravity, what="--compliant-model")
+    compliance = bh.named_compliance(opt.stiffness, opt.thickness, opt.side, what="--stiffness")
+    model = bh.bar_and_hinge(opt.sheet, compliance)
     percents = np.linspace(opt.fold_end / opt.steps, opt.fold_end, opt.steps)
-    phys = cs.physics_of(opt.formulation, opt.density, opt.gravity)
 
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         t0 = time.perf_counter()
@@ -133,18 +124,19 @@ def _recorder(opt: CompliantJobOptions, cm: Any) -> Any:
 
     from origami_sim.kinematics import compliant as bh
     from origami_sim.outputs.render import FrameRecorder
+    from origami_sim.sim.compliant_nodes import NodeModel
 
     creases = cm.bh.creases
-    if not hasattr(cm, "tri_body"):  # the node model: its nodes coloured by strain
+    if isinstance(cm, NodeModel):  # its nodes coloured by strain
         scale = [0.0]  # 0 .. the largest strain of the frames, as final.png and the viewer
+        data = mujoco.MjData(cm.model)
 
-        def strain(qpos: Array) -> Array:
-            data = mujoco.MjData(cm.model)
+        def strain(qpos: Array) -> float:
             data.qpos[:] = qpos
-            return np.asarray(bh.vertex_strain(cm.bh, cm.nodes(data)))
+            return float(bh.vertex_strain(cm.bh, cm.nodes(data)).max(initial=0.0))
 
         def measure(states: list[tuple[float, Array]]) -> None:
-            scale[0] = max(float(strain(q).max(initial=0.0)) for _, q in states)
+            scale[0] = max(strain(q) for _, q in states)
 
         def caption(model: Any, data: Any) -> str:
             th = cm.fold_angles(data)
@@ -364,9 +356,10 @@ def _write_meshes(cm: Any, run: Any, stage: Path) -> dict[str, str]:
     import mujoco
 
     from origami_sim.outputs.export import triangle_solids
+    from origami_sim.sim.compliant_nodes import NodeModel
 
     tris = cm.bh.tris
-    if hasattr(cm, "tri_body"):
+    if not isinstance(cm, NodeModel):
         data = mujoco.MjData(cm.model)
         data.qpos[:] = run.qpos[-1]
         mujoco.mj_kinematics(cm.model, data)

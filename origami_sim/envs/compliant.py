@@ -4,8 +4,9 @@ foldable or not, on the bar-and-hinge model in MuJoCo.
 The physics is :mod:`origami_sim.sim.compliant`'s (rigid triangles on spring hinges, the loops
 closed by equalities carrying their springs as torques, contact between triangles that share
 no vertex) or, with ``compliant_model="nodes"``, Origami Simulator's formulation
-(:mod:`origami_sim.sim.compliant_nodes`), on the one env base (:class:`~origami_sim.envs.base.OrigamiEnv`): the same
-options, checks, stepping protocol, native vector env and randomisation as every other env.
+(:mod:`origami_sim.sim.compliant_nodes`), on the one env base
+(:class:`~origami_sim.envs.base.OrigamiEnv`): the same options, checks, stepping protocol,
+native vector env and randomisation as every other env.
 """
 
 from __future__ import annotations
@@ -39,7 +40,6 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
 from origami_sim.model import health
-from origami_sim.patterns import names
 from origami_sim.patterns.read import read_pattern
 from origami_sim.patterns.sheet import Sheet
 from origami_sim.sim import compliant as cs
@@ -152,8 +152,6 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
             raise OrigamiError(
                 f"this env is the compliant panels' (panels='compliant'), got {panels!r}"
             )
-        _checked_choice(compliant_model, "compliant_model", names.COMPLIANT_MODELS)
-        _checked_choice(stiffness, "stiffness", names.STIFFNESS)
         self.sheet = _the_sheet(fold, sheet, plates, pattern)
         phys = self._physical(opt["physical"], len(self.sheet.plates()))
         model = bh.bar_and_hinge(
@@ -337,11 +335,6 @@ def _the_sheet(
 
     n = n_from_plates(plates, min_n=2)
     return lattice_sheet(n, check_pattern(n, pattern))
-
-
-def _checked_choice(value: Any, what: str, choices: tuple[str, ...]) -> None:
-    if value not in choices:
-        raise OrigamiError(f"{what} must be one of {', '.join(choices)}, got {value!r}")
 
 
 def _checked_percent(value: Any, what: str) -> float:

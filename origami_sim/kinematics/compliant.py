@@ -121,13 +121,14 @@ class Compliance:
         return self.modulus * self.thickness**3 / (12.0 * (1.0 - self.poisson**2))
 
 
-def named_compliance(stiffness: str, thickness: float, side: float) -> Compliance:
+def named_compliance(
+    stiffness: str, thickness: float, side: float, what: str = "stiffness"
+) -> Compliance:
     """The :class:`Compliance` a stiffness name gives (``names.STIFFNESS``), for a sheet of
-    this thickness and side [m]; an OrigamiError naming the choices for any other name."""
+    this thickness and side [m]; for any other name an OrigamiError naming ``what`` (the
+    option as its caller spells it) and the choices."""
     if stiffness not in names.STIFFNESS:
-        raise OrigamiError(
-            f"stiffness must be one of {', '.join(names.STIFFNESS)}, got {stiffness!r}"
-        )
+        raise OrigamiError(f"{what} must be one of {', '.join(names.STIFFNESS)}, got {stiffness!r}")
     if stiffness == "origami-simulator":
         return Compliance.origami_simulator()
     return Compliance(thickness=thickness, side=side)

@@ -268,15 +268,14 @@ def _sides(model: bh.BarHinge) -> tuple[IntArray, IntArray]:
 
 
 def physics_of(
-    formulation: str, density: float, gravity: bool = False
+    formulation: str, density: float, gravity: bool = False, what: str = "compliant_model"
 ) -> CompliantPhysics | NodePhysics:
     """The default physics of a compliant model by name (``names.COMPLIANT_MODELS``: "panels"
-    this module's, "nodes" :mod:`~origami_sim.sim.compliant_nodes`'); an OrigamiError naming
-    the choices for any other name."""
+    this module's, "nodes" :mod:`~origami_sim.sim.compliant_nodes`'); for any other name an
+    OrigamiError naming ``what`` (the option as its caller spells it) and the choices."""
     if formulation not in names.COMPLIANT_MODELS:
         raise OrigamiError(
-            f"compliant model must be one of {', '.join(names.COMPLIANT_MODELS)}, "
-            f"got {formulation!r}"
+            f"{what} must be one of {', '.join(names.COMPLIANT_MODELS)}, got {formulation!r}"
         )
     kind = NodePhysics if formulation == "nodes" else CompliantPhysics
     return kind(density=density, gravity=gravity)

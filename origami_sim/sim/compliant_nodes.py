@@ -158,24 +158,26 @@ class NodeModel:
     def fold_rates(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
         """(H,) every hinge's fold rate θ̇ = Σ ∇θ·v [rad/s], or of the hinges ``which``."""
         ht = self._ht if which is None else np.ascontiguousarray(self.bh.hinges[which].T)
-        Xt = self._xt.copy()  # (3, V)
-        Xt[:, self.free] += data.qpos[self.qadr].T
-        vt = np.zeros_like(Xt)
-        vt[:, self.free] = data.qvel[self.dof].T
+        Xt, vt = self._state_t(data)
         _, G = hinge_terms_t(Xt, ht)  # (4, 3, h)
         # Elementwise, in a fixed order (an einsum's sum depends on the arrays' alignment,
         # and a vector env's envs must match single ones bit for bit).
         return np.asarray(sum(_dot(G[k], vt[:, ht[k]]) for k in range(4)))
+
+    def _state_t(self, data: mujoco.MjData) -> tuple[Array, Array]:
+        """(3, V) node positions [m] and velocities [m/s], transposed, from qpos and qvel."""
+        Xt = self._xt.copy()
+        Xt[:, self.free] += data.qpos[self.qadr].T
+        vt = np.zeros_like(Xt)
+        vt[:, self.free] = data.qvel[self.dof].T
+        return Xt, vt
 
     def apply_springs(self, data: mujoco.MjData) -> Array:
         """The hinges' springs as generalized forces on the free nodes' slide joints, into
         ``data.qfrc_applied`` (before each step); returns (H,) the fold-angle rates θ̇
         [rad/s] at this state, for the settle test."""
         V = len(self.bh.X0)
-        Xt = self._xt.copy()  # (3, V)
-        Xt[:, self.free] += data.qpos[self.qadr].T
-        vt = np.zeros((3, V))
-        vt[:, self.free] = data.qvel[self.dof].T
+        Xt, vt = self._state_t(data)
         ht = self._ht
         th, G = hinge_terms_t(Xt, ht)  # (H,), (4, 3, H)
         assert self.rest_angle is not None and self.hinge_c is not None
