@@ -143,3 +143,21 @@ def test_the_sheet_is_drawn_in_strain_colours() -> None:
     mujoco.MjModel.from_xml_string(nm.xml)
     r.close()
     seg.close()
+
+
+def test_a_sheet_that_overflows_mujocos_memory_is_diverged_not_a_traceback() -> None:
+    """MuJoCo's arena overflowing (a crumpled sheet's thousands of contacts) ends the fold as
+    "diverged" with a one-line reason naming the contacts, after the percents that settled."""
+    import dataclasses
+
+    nm = cn.build_nodes(bh.bar_and_hinge(miura(3, 3), OS))
+    small = mujoco.MjModel.from_xml_string(
+        nm.xml.replace("<option", '<size memory="30K"/><option', 1)
+    )
+    small.opt.timestep = nm.model.opt.timestep
+    small.dof_damping[:] = nm.model.dof_damping
+    small.flex_solref[:] = nm.model.flex_solref
+    run = cs.fold_compliant(dataclasses.replace(nm, model=small), [0.5, 1.0])
+    assert run.stop_reason == "diverged"
+    assert "contacts between panels" in run.stop_detail and "out of memory" in run.stop_detail
+    assert "\n" not in run.stop_detail and run.percent.tolist() == [0.5]

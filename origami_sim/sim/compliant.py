@@ -521,7 +521,15 @@ def settle(
         if ramp is not None and k <= n_ramp:
             cm.set_percent(ramp[0] + (ramp[1] - ramp[0]) * k / n_ramp)
         rates = cm.apply_springs(data)
-        mujoco.mj_step(m, data)
+        try:
+            mujoco.mj_step(m, data)
+        except mujoco.FatalError as e:
+            # A sheet that crumples makes thousands of contacts and overflows MuJoCo's arena
+            # (measured: the Huffman waterbomb set to 100 % at once, 14,481 contacts).
+            raise OrigamiError(
+                f"the compliant simulation failed after {k} steps with {data.ncon} contacts "
+                f"between panels (MuJoCo: {str(e).splitlines()[0]})"
+            ) from e
         if on_sample is not None:
             on_sample(m, data)
         if not np.isfinite(data.qpos).all():
