@@ -266,3 +266,26 @@ def test_the_square_twist_folds_in_mujoco_as_the_reference_does_until_it_snaps(
         )
         assert math.degrees(err) < 0.5, (r["fold_percent"], err)
     assert 0.1 < s["fold_reached"] < 0.2  # stiff panels: it twists only as far as they bend
+
+
+def test_a_reference_that_stops_short_leaves_the_check_incomplete_only_without_contact() -> None:
+    """The reference has no contact, so the check is made wherever no contact acts: a
+    reference that stops before a percent where panels touch leaves nothing unchecked (the
+    flapping bird: its reference stops at 0.28, the run touches at 0.3), one that stops
+    before a percent without contact makes the run fail "incomplete"."""
+    from types import SimpleNamespace
+
+    from origami_sim.app.compliant_job import _cross_check
+
+    fold = np.radians([[10.0, -10.0], [20.0, -20.0], [30.0, -30.0]])
+    ref = SimpleNamespace(percent=np.array([0.1, 0.2]), fold=fold[:2] + 1e-6)
+    for contact, incomplete in (([0, 0, 9], False), ([0, 0, 0], True)):
+        run = SimpleNamespace(percent=np.array([0.1, 0.2, 0.3]), fold=fold, stop_reason="contact",
+                              contact=np.array(contact))  # fmt: skip
+        _, err, worst, failures = _cross_check(run, ref)
+        assert math.isclose(worst, 1e-6, rel_tol=1e-6) and np.isnan(err[2]).all()
+        assert [f.startswith("cross-check incomplete") for f in failures] == (
+            [True] if incomplete else []
+        ), failures
+        if incomplete:
+            assert "reached 0.300 without contact" in failures[0]

@@ -252,10 +252,14 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
     err[run.contact > 0] = np.nan
     worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
     failures = []
-    if len(ref.percent) < k:
+    # Where panels touch there is nothing to compare (the reference has no contact), so a
+    # reference that stops short only leaves the check incomplete at a percent without it.
+    short = (np.arange(k) >= len(ref.percent)) & (run.contact == 0)
+    if short.any():
         failures.append(
             f"cross-check incomplete: the quasi-static reference did not converge past fold "
-            f"percent {ref.percent[-1]:.3f} (the run reached {run.percent[-1]:.3f})"
+            f"percent {ref.percent[-1]:.3f}, and the run reached {run.percent[short][0]:.3f} "
+            "without contact"
         )
     if run.stop_reason == "diverged":
         failures.append(f"the simulation diverged: {run.stop_detail}")
