@@ -178,3 +178,34 @@ def test_tasks_without_compliant_panels_say_so() -> None:
     env.reset(seed=0)
     with pytest.raises(ValueError, match=r"unknown reset option.*'goal'; valid: target"):
         env.reset(options={"goal": 0.3})
+
+
+def test_a_step_that_overflows_mujocos_memory_ends_the_episode_as_diverged() -> None:
+    """A MuJoCo error inside a step (its arena overflowing: a crumpled sheet's thousands of
+    contacts) terminates the episode with the reason in info["failure"], not a traceback
+    in the agent's loop; the next reset starts clean."""
+    import dataclasses
+
+    import mujoco
+
+    env = OrigamiCompliantFoldEnv(sheet=miura(3, 3), compliant_model="nodes",
+                                  stiffness="origami-simulator")  # fmt: skip
+    small = mujoco.MjModel.from_xml_string(
+        env.cm.xml.replace("<option", '<size memory="30K"/><option', 1)
+    )
+    for f in ("dof_damping", "flex_solref"):
+        getattr(small, f)[:] = getattr(env.model, f)
+    small.opt.timestep = env.model.opt.timestep
+    env.model, env.data = small, mujoco.MjData(small)
+    env.cm = dataclasses.replace(env.cm, model=small)
+    env.reset(seed=0)
+    env.percent = 0.9  # far from where the sheet is: it folds hard, and its layers meet
+    for _ in range(200):
+        obs, _, term, trunc, info = env.step(np.array([1.0], dtype=np.float32))
+        if term or trunc:
+            break
+    assert term and "MuJoCo error with" in info["failure"], info["failure"]
+    assert "out of memory" in info["failure"] and np.isfinite(obs).all()
+    env.reset(seed=1)
+    _, _, term, _, info = env.step(np.array([0.0], dtype=np.float32))
+    assert not term and info["failure"] is None

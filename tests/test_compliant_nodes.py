@@ -159,5 +159,5 @@ def test_a_sheet_that_overflows_mujocos_memory_is_diverged_not_a_traceback() -> 
     small.flex_solref[:] = nm.model.flex_solref
     run = cs.fold_compliant(dataclasses.replace(nm, model=small), [0.5, 1.0])
     assert run.stop_reason == "diverged"
-    assert "contacts between panels" in run.stop_detail and "out of memory" in run.stop_detail
+    assert "MuJoCo error with" in run.stop_detail and "out of memory" in run.stop_detail
     assert "\n" not in run.stop_detail and run.percent.tolist() == [0.5]

@@ -273,3 +273,43 @@ def test_moving_target_stays_in_range_at_its_speed_and_is_tracked() -> None:
         assert 0.5 * 0.8 * env.max_rate < speed <= 0.8 * env.max_rate + 1e-9
         success.append(info["is_success"])
     assert all(success)
+
+
+@pytest.mark.parametrize("kw", [{"plates": 4}, {"sheet": miura(2, 2)}], ids=["lattice", "sheet"])
+def test_a_mujoco_error_in_a_step_ends_the_episode_as_diverged(
+    kw: dict, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A MuJoCo error inside a step (mj_step raising, as when its arena overflows: a real
+    overflow is tests/test_compliant_env.py's) terminates the episode with the reason in
+    info, not a traceback in the agent's loop; the next reset starts clean."""
+    import mujoco
+
+    env = gym.make("OrigamiFold-v0", **kw)
+    env.reset(seed=0)
+    step = mujoco.mj_step
+
+    def overflow(*args: object, **kwargs: object) -> None:
+        raise mujoco.FatalError("mj_stackAlloc: out of memory, stack overflow\n  max = 1")
+
+    monkeypatch.setattr(mujoco, "mj_step", overflow)
+    obs, _, term, _, info = env.step(env.action_space.sample())
+    why = info["diverged"] if "diverged" in info else info["failure"]
+    assert term and why.startswith("MuJoCo error with") and "\n" not in why, why
+    assert np.isfinite(obs).all()
+    monkeypatch.setattr(mujoco, "mj_step", step)
+    env.reset(seed=1)
+    _, _, term, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+    assert not term
+
+
+def test_the_mujoco_spec_leaves_gymnasiums_spec_alone() -> None:
+    """The model's MjSpec is ``mj_spec``: ``spec`` is Gymnasium's EnvSpec, which gym.make
+    sets and wrappers copy (with the MjSpec there, a wrapper's ``spec`` warned that it
+    cannot pickle it, and gym.make threw the MjSpec away)."""
+    import mujoco
+
+    made = gym.make("OrigamiFold-v0", plates=4)
+    assert made.spec is not None and made.spec.id == "OrigamiFold-v0"
+    assert isinstance(made.unwrapped.mj_spec, mujoco.MjSpec)  # type: ignore[attr-defined]
+    direct = OrigamiFoldEnv(plates=4)
+    assert direct.spec is None and gym.wrappers.TimeLimit(direct, 10).spec is None

@@ -472,7 +472,8 @@ class OrigamiEnv(
         """Compile ``desc`` with ``phys`` (resolved), make its data and randomisation, and the
         action space (one entry per actuator)."""
         self.phys = phys
-        self.spec, self.model, self.layout = compile_model(desc, phys)
+        # Not "spec": Gymnasium keeps the EnvSpec there (gym.make sets it, wrappers copy it).
+        self.mj_spec, self.model, self.layout = compile_model(desc, phys)
         self.data = mujoco.MjData(self.model)
         self._setup_randomization(randomize)
         self._home = self.model.key(names.HOME_KEY).id
@@ -515,7 +516,11 @@ class OrigamiEnv(
         One call of frame_skip steps, as Gymnasium's MuJoCo envs step: a Python loop of single
         steps (to stop at the first contact) cost the vector env a fifth of its physics time
         in GIL hand-offs. A step that makes contact ends the episode either way."""
-        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        try:
+            mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        except mujoco.FatalError as e:  # an error, not a warning (its arena overflowing)
+            self._diverged = health.fatal(e, self.data)
+            return
         # MuJoCo counts its warnings (and resets a blown-up state itself): checking once per
         # control step sees every one of them.
         self._diverged = health.diverged(self.data)

@@ -166,7 +166,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         if opt["frame_skip"] is None:
             opt["frame_skip"] = max(1, round(CONTROL_DT / step))
         self._setup_options(opt)
-        self.phys, self.cm, self.spec = phys, cm, None
+        self.phys, self.cm, self.mj_spec = phys, cm, None
         self.model, self.data = cm.model, mujoco.MjData(cm.model)
         self._diverged: str | None = None
         self._renderer, self._render_error, self._human = None, None, None
@@ -214,12 +214,16 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         panel model's loop springs (torques from the poses: MuJoCo has no spring on an
         equality-closed hinge), the node model's hinges (from the node positions)."""
         cm, m, d = self.cm, self.model, self.data
-        if isinstance(cm, cs.CompliantModel) and not len(cm.loop_hinge):
-            mujoco.mj_step(m, d, nstep=self.frame_skip)
-        else:
-            for _ in range(self.frame_skip):
-                cm.apply_springs(d)
-                mujoco.mj_step(m, d)
+        try:
+            if isinstance(cm, cs.CompliantModel) and not len(cm.loop_hinge):
+                mujoco.mj_step(m, d, nstep=self.frame_skip)
+            else:
+                for _ in range(self.frame_skip):
+                    cm.apply_springs(d)
+                    mujoco.mj_step(m, d)
+        except mujoco.FatalError as e:  # a crumpled sheet's contacts overflow MuJoCo's arena
+            self._diverged = health.fatal(e, d)
+            return
         self._diverged = health.diverged(d)
 
     def _reset_sim(self) -> None:

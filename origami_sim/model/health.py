@@ -46,6 +46,13 @@ def first_warning(d: mujoco.MjData) -> str | None:
     return None  # pragma: no cover - a counter outside mjtWarning
 
 
+def fatal(e: mujoco.FatalError, d: mujoco.MjData) -> str:
+    """A one-line reason for a MuJoCo error raised by a step: its first line, with the
+    contact count (a sheet that crumples makes thousands of contacts and overflows MuJoCo's
+    arena: measured on the Huffman waterbomb set to 100 % at once, 14,481 contacts)."""
+    return f"MuJoCo error with {d.ncon} contacts: {str(e).splitlines()[0] if str(e) else e!r}"
+
+
 def diverged(d: mujoco.MjData) -> str | None:
     """Why ``d`` has diverged (a MuJoCo warning or a non-finite state), or None."""
     bad = first_warning(d)

@@ -42,6 +42,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.graph import spanning_tree
 from origami_sim.kinematics.solids import polygon_solid
+from origami_sim.model import health
 from origami_sim.model.mjcf import sheet_scene, tree_depth
 from origami_sim.patterns import names
 from origami_sim.sim.compliant_nodes import NodeModel, NodePhysics, build_nodes
@@ -524,11 +525,8 @@ def settle(
         try:
             mujoco.mj_step(m, data)
         except mujoco.FatalError as e:
-            # A sheet that crumples makes thousands of contacts and overflows MuJoCo's arena
-            # (measured: the Huffman waterbomb set to 100 % at once, 14,481 contacts).
             raise OrigamiError(
-                f"the compliant simulation failed after {k} steps with {data.ncon} contacts "
-                f"between panels (MuJoCo: {str(e).splitlines()[0]})"
+                f"the compliant simulation failed after {k} steps: {health.fatal(e, data)}"
             ) from e
         if on_sample is not None:
             on_sample(m, data)
