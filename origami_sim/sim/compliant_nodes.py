@@ -313,7 +313,9 @@ def build_nodes(model: bh.BarHinge, phys: NodePhysics | None = None) -> NodeMode
     for k, (i, j) in enumerate(model.bars.tolist()):
         # Undamped: with tendon damping (critical per bar) the Huffman waterbomb diverged
         # within 300 steps of its first fold step, and without it it folds to 100 %; the
-        # bars' ringing dies in the nodes' and hinges' damping.
+        # bars' ringing dies in the nodes' and hinges' damping. (MuJoCo's implicit damping
+        # keeps only the mass matrix's sparsity, each node's own block: a tendon's coupling
+        # of its two nodes stays explicit, so a bar's damping is bounded as its spring is.)
         t = spec.add_tendon(
             name=f"bar{k}", stiffness=float(model.k_bar[k]),
             springlength=[float(model.L0[k])] * 2,
