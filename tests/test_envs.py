@@ -293,7 +293,7 @@ def test_a_mujoco_error_in_a_step_ends_the_episode_as_diverged(
 
     monkeypatch.setattr(mujoco, "mj_step", overflow)
     obs, _, term, _, info = env.step(env.action_space.sample())
-    why = info["diverged"] if "diverged" in info else info["failure"]
+    why = info["failure"]  # every env family's key (the lattice's "diverged" as well)
     assert term and why.startswith("MuJoCo error with") and "\n" not in why, why
     assert np.isfinite(obs).all()
     monkeypatch.setattr(mujoco, "mj_step", step)
