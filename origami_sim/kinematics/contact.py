@@ -23,10 +23,6 @@ triangles (both normals, the 9 edge-edge cross products and the 6 in-plane edge 
 cover the coplanar case); touching counts as intersecting. Vertex coincidence is a point event
 (two vertices pass through each other), so it is found as a local minimum of a vertex-vertex
 distance that refines to below ``COINCIDENCE_TOL``.
-
-Triangle-triangle intersection uses the separating-axis test with the 17 candidate axes of two
-triangles (both normals, the 9 edge-edge cross products and the 6 in-plane edge normals, which
-cover the coplanar case); touching counts as intersecting.
 """
 
 from __future__ import annotations
@@ -121,11 +117,9 @@ def _cones_apart(S: Array, len2: Array) -> NDArray[np.bool_]:
     with np.errstate(divide="ignore", invalid="ignore"):
         u = S / np.sqrt(len2)[..., None]
         b = u[..., 0, :] + u[..., 1, :]  # (..., K, 2, 3): bisectors, |b| = 2 cos(φ/2)
-        bb = np.einsum("...i,...i->...", b, b)
+        bb = dot(b, b)
         half = np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
-        cos_g = np.einsum("...i,...i->...", b[..., 0, :], b[..., 1, :]) / np.sqrt(
-            bb[..., 0] * bb[..., 1]
-        )
+        cos_g = dot(b[..., 0, :], b[..., 1, :]) / np.sqrt(bb[..., 0] * bb[..., 1])
         gap = np.arccos(np.clip(cos_g, -1.0, 1.0)) - half
     return np.asarray(gap > SCREEN_MARGIN)
 

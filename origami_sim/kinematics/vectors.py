@@ -27,6 +27,15 @@ def dot(a: Array, b: Array) -> Array:
     return np.asarray(a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2])
 
 
+def rotate(R: Array, v: Array) -> Array:
+    """R @ v for rotations R (..., M, 3, 3) and vectors v (M, 3) -> (..., M, 3), as sums of
+    elementwise products: the same bits whatever the batch's shape (a vector env's envs
+    must match single ones), at a fraction of einsum's cost on one state's small arrays."""
+    return np.asarray(
+        R[..., 0] * v[:, 0, None] + R[..., 1] * v[:, 1, None] + R[..., 2] * v[:, 2, None]
+    )
+
+
 def cross0(a: Array, b: Array) -> Array:
     """Cross product over the component axis -2 of the (..., 3, m) layout."""
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))

@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 from origami_sim.kinematics.rigid.closure import _child_of
 from origami_sim.kinematics.rigid.poses import plate_poses
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
+from origami_sim.kinematics.vectors import cross, dot, rotate
 
 IntArray = NDArray[np.intp]
 
@@ -58,7 +59,8 @@ class Pivots:
 
 def _angle(u: Array, w: Array) -> Array:
     """(P,) the angles between vectors u and w (P, 3) [rad], in [0, π]."""
-    return np.asarray(np.arctan2(np.linalg.norm(np.cross(u, w), axis=-1), (u * w).sum(-1)))
+    c = cross(u, w)
+    return np.asarray(np.arctan2(np.sqrt(dot(c, c)), dot(u, w)))
 
 
 def sheet_pivots(rs: RigidSheet) -> Pivots:
@@ -130,12 +132,10 @@ def gap_closing_of_poses(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> Arr
 def _gaps(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> tuple[Array, Array, Array]:
     """(P,) the gaps [rad] for plate poses R, t, and the two edges u, w (P, 3)."""
     X = rs.vertices3
-
-    def place(p: IntArray, v: IntArray) -> Array:
-        return np.asarray(np.einsum("pij,pj->pi", R[p], X[v]) + t[p])
-
-    u = place(piv.plate_a, piv.a) - place(piv.plate_a, piv.apex)
-    w = place(piv.plate_b, piv.b) - place(piv.plate_b, piv.apex)
+    # Edges of one plate each: the plate's translation cancels (t is not needed), and the
+    # rotation of the flat edge is a few elementwise products (measured at every sample).
+    u = rotate(R[piv.plate_a], X[piv.a] - X[piv.apex])
+    w = rotate(R[piv.plate_b], X[piv.b] - X[piv.apex])
     return _angle(u, w), u, w
 
 

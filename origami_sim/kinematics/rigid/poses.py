@@ -12,6 +12,7 @@ from origami_sim.kinematics.contact import (
     vertex_pair_hits,
 )
 from origami_sim.kinematics.rigid.structure import Array, RigidSheet
+from origami_sim.kinematics.vectors import cross, dot, rotate
 
 
 def plate_poses(rs: RigidSheet, rho: Array) -> tuple[Array, Array]:
@@ -131,10 +132,12 @@ def fold_angles_from_positions(rs: RigidSheet, R: Array) -> Array:
     X = rs.vertices3
     e = X[rs.crease_ends[:, 1]] - X[rs.crease_ends[:, 0]]
     Rl, Rr = R[..., rs.crease_plates[:, 0], :, :], R[..., rs.crease_plates[:, 1], :, :]
-    ew = np.einsum("...cij,cj->...ci", Rl, e)
+    # Elementwise products (vectors.*): every sample and env step measures this, and
+    # np.cross / einsum / norm cost several times the arithmetic on one state's arrays.
+    ew = rotate(Rl, e)
     n1, n2 = Rl[..., :, 2], Rr[..., :, 2]
-    sin = np.einsum("...i,...i->...", np.cross(n2, n1), ew)
-    cos = np.einsum("...i,...i->...", n1, n2) * np.linalg.norm(ew, axis=-1)
+    sin = dot(cross(n2, n1), ew)
+    cos = dot(n1, n2) * np.sqrt(dot(ew, ew))
     return np.asarray(np.arctan2(sin, cos))
 
 
@@ -156,8 +159,12 @@ def corner_pair_hits(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.bool_]:
     if rs.corner_pairs.pairs.size == 0:
         return np.zeros((*R.shape[:-3], 0), dtype=bool)
     plate = _corner_plate(rs)
+    Rk, V = R[..., plate, None, :, :], rs.vertices3[rs.corner_tris]  # (..., K, 1, 3, 3), (K, 3, 3)
+    # R @ each corner, as elementwise products (tested on every sample and env step).
     Xc = (
-        np.einsum("...kij,kmj->...kmi", R[..., plate, :, :], rs.vertices3[rs.corner_tris])
+        Rk[..., 0] * V[..., 0, None]
+        + Rk[..., 1] * V[..., 1, None]
+        + Rk[..., 2] * V[..., 2, None]
         + t[..., plate, None, :]
     )
     return vertex_pair_hits(Xc, rs.corner_pairs)
