@@ -68,7 +68,7 @@ def test_undamped_energy_stays_where_it_was() -> None:
     nm.model.dof_damping[:] = 0.0
     nm.set_percent(0.1)
     d = _state(nm, 1e-3, 0)
-    mass = np.repeat(cn.lumped_mass(m, nm.phys.density)[nm.free], 3)
+    mass = np.repeat(cn.node_masses(m, nm.phys.density)[nm.free], 3)
 
     def total() -> float:
         kinetic = 0.5 * float(np.sum(mass * d.qvel[nm.dof.ravel()] ** 2))
@@ -161,3 +161,24 @@ def test_a_sheet_that_overflows_mujocos_memory_is_diverged_not_a_traceback() -> 
     assert run.stop_reason == "diverged"
     assert "MuJoCo error with" in run.stop_detail and "out of memory" in run.stop_detail
     assert "\n" not in run.stop_detail and run.percent.tolist() == [0.5]
+
+
+def test_origami_simulators_settings_give_its_equal_node_masses() -> None:
+    """With Origami Simulator's stiffness the nodes weigh alike, as in Origami Simulator (the
+    lumped sheet's mass shared evenly); with the sheet's own stiffness they are lumped. Equal
+    masses narrow the span of rates the step has to cross (on a waterbomb tessellation, whose
+    triangles differ in size)."""
+    from origami_sim.patterns.generators import waterbomb
+
+    sheet = waterbomb(2, 2)
+    os_units = bh.bar_and_hinge(sheet, OS)
+    lumped = cn.lumped_mass(os_units, 800.0)
+    equal = cn.node_masses(os_units, 800.0)
+    assert np.ptp(equal) == 0 and equal.sum() == pytest.approx(lumped.sum()) and np.ptp(lumped) > 0
+    nm = cn.build_nodes(os_units)
+    assert np.allclose(nm.model.body_mass[nm.node_body], equal)
+    fast_l, slow_l = cn.rates(os_units, lumped)
+    fast_e, slow_e = cn.rates(os_units, equal)
+    assert fast_e / slow_e < fast_l / slow_l
+    si = bh.bar_and_hinge(sheet, bh.Compliance())
+    assert np.array_equal(cn.node_masses(si, 800.0), cn.lumped_mass(si, 800.0))

@@ -155,6 +155,8 @@ class BarHinge:
         tri_of_face: (T,) the sheet face of each triangle.
         thickness: the sheet's thickness [m] (Compliance.thickness; 1e-3 in Origami
             Simulator's normalised units).
+        normalized: whether the stiffness is Origami Simulator's normalised settings
+            (``Compliance.origami_simulator``), not the sheet's physical one.
     """
 
     sheet: Sheet
@@ -173,6 +175,7 @@ class BarHinge:
     tri_of_face: IntArray
     thickness: float = 5e-4
     _adjacent: list[IntArray] = field(default_factory=list, repr=False)
+    normalized: bool = False
 
     @property
     def n_dof(self) -> int:
@@ -295,6 +298,7 @@ def bar_and_hinge(sheet: Sheet, compliance: Compliance | None = None) -> BarHing
     return BarHinge(
         sheet, X0, tris, bars, L0, k_bar, H, k_hinge, target, edge_arr, facet_arr, creases,
         held, owner, comp.thickness if comp.normalized is None else 1e-3, adjacent,
+        normalized=comp.normalized is not None,
     )  # fmt: skip
 
 

@@ -7,8 +7,9 @@ DOF, so beyond about a hundred triangles a step costs milliseconds (the Huffman 
 (:mod:`origami_sim.kinematics.compliant`), with nothing made rigid:
 
 * every node of the triangulated sheet is a body of its lumped mass (a third of each triangle
-  on it, from the sheet's density and thickness) on three slide joints; the held triangle's
-  three nodes are fixed (bodies without joints), as the reference holds them;
+  on it, from the sheet's density and thickness; with Origami Simulator's settings its
+  masses, all equal: :func:`node_masses`) on three slide joints; the held triangle's three
+  nodes are fixed (bodies without joints), as the reference holds them;
 * every bar is a spatial tendon between its two nodes with the bar's stiffness k_b about its
   rest length: MuJoCo's own passive spring (undamped: tendon damping at each bar's critical
   rate made the Huffman waterbomb diverge, in ``implicitfast`` as explicit);
@@ -274,6 +275,18 @@ def _cross(u: Array, v: Array) -> Array:
     )
 
 
+def node_masses(model: bh.BarHinge, density: float) -> Array:
+    """(V,) the node bodies' masses [kg]: lumped (:func:`lumped_mass`) with the sheet's own
+    stiffness; with Origami Simulator's normalised settings its own choice, every node
+    alike (its ``Node.getSimMass`` is 1), here the lumped sheet's mass shared evenly, so the
+    time scale stays the sheet's. The equilibria do not depend on the masses; the span of
+    rates does: the fastest rate is a small triangle's light node's, so equal masses cut the
+    steps per slowest time constant (measured: the library's hypar 19,030 -> 9,251, flapping
+    bird 201 -> 75, Huffman waterbomb 1,128 -> 1,034)."""
+    mass = lumped_mass(model, density)
+    return np.full_like(mass, mass.mean()) if model.normalized else mass
+
+
 def lumped_mass(model: bh.BarHinge, density: float) -> Array:
     """(V,) each node's mass [kg]: a third of every triangle on it (density × thickness ×
     area)."""
@@ -289,7 +302,7 @@ def build_nodes(model: bh.BarHinge, phys: NodePhysics | None = None) -> NodeMode
     phys = phys or NodePhysics()
     X = model.X0
     V = len(X)
-    mass = lumped_mass(model, phys.density)
+    mass = node_masses(model, phys.density)
     held = set(model.held.tolist())
     spec = mujoco.MjSpec()
     spec.modelname = "compliant_sheet_nodes"
