@@ -77,6 +77,18 @@ def _wait(pred, timeout: float = 20.0) -> bool:  # type: ignore[no-untyped-def]
     return False
 
 
+def _shot_until(pg, pred, timeout: float = 30.0) -> bytes:  # type: ignore[no-untyped-def]
+    """A screenshot of the page once ``pred(png)`` holds, or the last one after ``timeout``
+    [s]: software WebGL draws late when the machine is busy (a fixed 1.5 s wait saw a
+    quarter of the sheet with the suite's other worker running)."""
+    end = time.time() + timeout
+    while True:
+        shot = pg.screenshot()
+        if pred(shot) or time.time() > end:
+            return bytes(shot)
+        pg.wait_for_timeout(250)
+
+
 def _sheet_pixels(png: bytes) -> int:
     import io
 
@@ -94,8 +106,7 @@ def _sheet_pixels(png: bytes) -> int:
 
 def test_page_draws_the_sheet_and_the_slider_drives_it(viewer: object, page: object) -> None:
     v, pg = viewer, page
-    pg.wait_for_timeout(1500)  # type: ignore[attr-defined]
-    before = pg.screenshot()  # type: ignore[attr-defined]
+    before = _shot_until(pg, lambda png: _sheet_pixels(png) > 3000)
     assert _sheet_pixels(before) > 3000
     # The θ control's number box shows the current drive; type a new one as a user would.
     box = pg.locator("input[type=text]").first  # type: ignore[attr-defined]
@@ -108,7 +119,7 @@ def test_page_draws_the_sheet_and_the_slider_drives_it(viewer: object, page: obj
     assert np.abs(v.scene_vertices() - X[cp.faces]).max() < 1e-9  # type: ignore[attr-defined]
     assert np.abs(v.state.positions - X).max() < 1e-12  # type: ignore[attr-defined]
     pg.get_by_text("θ = 40.00°").wait_for(timeout=10000)  # type: ignore[attr-defined]
-    after = pg.screenshot()  # type: ignore[attr-defined]
+    after = _shot_until(pg, lambda png: png != before and _sheet_pixels(png) > 3000)
     assert _sheet_pixels(after) > 3000 and after != before
     # Clamped to the pattern's range: below its end the sheet stops at the end.
     box.fill("10")
@@ -203,8 +214,7 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
     try:
         with _connected_page(v.url) as pg:
             pg.get_by_text("rigidly foldable with its M/V assignment").wait_for(timeout=30000)
-            pg.wait_for_timeout(1500)
-            before = pg.screenshot()
+            before = _shot_until(pg, lambda png: _sheet_pixels(png) > 3000)
             box = pg.locator("input[type=text]").first
             assert float(box.input_value()) == pytest.approx(v.state.fold, abs=1e-4)
             box.fill("0.3")
@@ -213,7 +223,7 @@ def test_a_crease_pattern_folds_in_the_browser(tmp_path: Path) -> None:
             X = rigid.positions(v.mech.rigid, v.mech.at(0.3)) / v.unit
             assert np.abs(v.scene_vertices() - X).max() < 1e-9
             pg.get_by_text("fold = 0.3000").wait_for(timeout=10000)
-            after = pg.screenshot()
+            after = _shot_until(pg, lambda png: png != before)
             assert after != before
             box.fill("5")
             box.press("Enter")
@@ -235,8 +245,7 @@ def test_fast_rendering_checkbox(viewer: object, page: object) -> None:
     assert v.fast_render is False  # type: ignore[attr-defined]
     pg.get_by_text("fast rendering").click()  # type: ignore[attr-defined]
     assert _wait(lambda: v.fast_render is True)  # type: ignore[attr-defined]
-    pg.wait_for_timeout(1000)  # type: ignore[attr-defined]
-    assert _sheet_pixels(pg.screenshot()) > 3000  # type: ignore[attr-defined]
+    assert _sheet_pixels(_shot_until(pg, lambda png: _sheet_pixels(png) > 3000)) > 3000
     pg.get_by_text("fast rendering").click()  # type: ignore[attr-defined]
     assert _wait(lambda: v.fast_render is False)  # type: ignore[attr-defined]
 
@@ -301,11 +310,14 @@ def test_a_compliant_run_plays_with_strain_colours(tmp_path: Path) -> None:
         assert np.argmax(lum) == np.argmax(tri) and np.argmin(lum) == np.argmin(tri)
         with _connected_page(v.url) as pg:
             pg.get_by_text("compliant panels").first.wait_for(timeout=30000)
-            pg.wait_for_timeout(1500)
-            img = iio.imread(io.BytesIO(pg.screenshot())).astype(float)[..., :3]
-            # Viridis' purples to greens: blue above red, away from the grey background.
-            coloured = (img[..., 2] > img[..., 0] + 30) | (img[..., 1] > img[..., 0] + 40)
-            assert int(coloured.sum()) > 2000
+
+            def coloured(png: bytes) -> int:
+                img = iio.imread(io.BytesIO(png)).astype(float)[..., :3]
+                # Viridis' purples to greens: blue above red, away from the grey background.
+                mask = (img[..., 2] > img[..., 0] + 30) | (img[..., 1] > img[..., 0] + 40)
+                return int(mask.sum())
+
+            assert coloured(_shot_until(pg, lambda png: coloured(png) > 2000)) > 2000
         v.show_frame(0)
         assert v.state.frame == 0
         X0 = np.array(doc["file_frames"][0]["vertices_coords"]) / v.unit
