@@ -413,9 +413,11 @@ def test_a_target_held_by_another_run_is_refused(tmp_path: Path) -> None:
         cwd=tmp_path,
     )
     lock = tmp_path / ".run.lock"
-    for _ in range(300):
-        if lock.exists():
-            break
+    # As long as the first run lives (loaded, as under the parallel suite, it can take well
+    # over 15 s to import and analyse before it takes the lock).
+    deadline = time.monotonic() + 300
+    while not lock.exists():
+        assert first.poll() is None and time.monotonic() < deadline, "the run never took its lock"
         time.sleep(0.05)
     second = _job("--out", str(out), "--quiet", cwd=tmp_path)
     assert second.returncode == 2 and "being written by another run" in second.stderr
