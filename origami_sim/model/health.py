@@ -50,7 +50,8 @@ def fatal(e: mujoco.FatalError, d: mujoco.MjData) -> str:
     """A one-line reason for a MuJoCo error raised by a step: its first line, with the
     contact count (a sheet that crumples makes thousands of contacts and overflows MuJoCo's
     arena: measured on the Huffman waterbomb set to 100 % at once, 14,481 contacts)."""
-    return f"MuJoCo error with {d.ncon} contacts: {str(e).splitlines()[0] if str(e) else e!r}"
+    lines = str(e).splitlines()
+    return f"MuJoCo error with {d.ncon} contacts: {lines[0] if lines else repr(e)}"
 
 
 def diverged(d: mujoco.MjData) -> str | None:

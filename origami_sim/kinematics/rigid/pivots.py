@@ -126,14 +126,15 @@ def gap_closing(rs: RigidSheet, rho: Array, piv: Pivots) -> Array:
 def gap_closing_of_poses(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> Array:
     """(P,) δ at plate poses R (P, 3, 3), t (P, 3) [file units] (measured ones: a
     simulation's, read without placing the plates again)."""
-    return piv.flat - _gaps(rs, R, t, piv)[0]
+    return piv.flat - _gaps(rs, R, piv)[0]
 
 
-def _gaps(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> tuple[Array, Array, Array]:
-    """(P,) the gaps [rad] for plate poses R, t, and the two edges u, w (P, 3)."""
+def _gaps(rs: RigidSheet, R: Array, piv: Pivots) -> tuple[Array, Array, Array]:
+    """(P,) the gaps [rad] at plate rotations R (P, 3, 3) (the translations cancel), and the
+    two edges u, w (P, 3)."""
     X = rs.vertices3
-    # Edges of one plate each: the plate's translation cancels (t is not needed), and the
-    # rotation of the flat edge is a few elementwise products (measured at every sample).
+    # Edges of one plate each, so its translation cancels; rotating the flat edge is a few
+    # elementwise products (measured at every sample).
     u = rotate(R[piv.plate_a], X[piv.a] - X[piv.apex])
     w = rotate(R[piv.plate_b], X[piv.b] - X[piv.apex])
     return _angle(u, w), u, w
@@ -142,8 +143,8 @@ def _gaps(rs: RigidSheet, R: Array, t: Array, piv: Pivots) -> tuple[Array, Array
 def gap_jacobian(rs: RigidSheet, rho: Array, piv: Pivots) -> tuple[Array, Array]:
     """(δ (P,), ∂δ/∂ρ (P, C)) at ``rho`` (C,) [rad] (module docstring). Vectorised over
     every (pivot, side, crease on that side's tree path), built once per sheet."""
-    R, t = plate_poses(rs, rho)
-    gap, u, w = _gaps(rs, R, t, piv)
+    R, _ = plate_poses(rs, rho)
+    gap, u, w = _gaps(rs, R, piv)
     T = _jacobian_terms(rs, piv)
     om = np.einsum("mij,mj->mi", R[T.parent], T.axis)  # (M, 3) crease axes, world
     k, side = T.pivot, T.side
