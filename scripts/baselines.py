@@ -123,6 +123,7 @@ def train(task: str, algo: str, seed: int, timesteps: int, envs: int) -> tuple[A
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import VecMonitor
 
     from origami_sim.envs.sb3 import sb3_vec_env
@@ -156,6 +157,9 @@ def train(task: str, algo: str, seed: int, timesteps: int, envs: int) -> tuple[A
             "MlpPolicy", venv, seed=seed, learning_starts=min(1000, timesteps // 4),
             gamma=0.98, verbose=0, device="cpu", train_freq=envs, gradient_steps=1,
         )  # fmt: skip
+    # A logger with no outputs: SB3's default makes an empty folder in the system's temp
+    # directory on every learn().
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(total_timesteps=timesteps, callback=Curve())
     wall = time.perf_counter() - t0
     adapter: Any = venv.venv  # VecMonitor -> the SB3 adapter -> the native vector env

@@ -77,6 +77,7 @@ def main() -> int:
     try:
         import torch
         from stable_baselines3 import PPO
+        from stable_baselines3.common.logger import Logger
     except ImportError:
         print(
             "train.py needs the 'rl' extra: pip install -e '.[rl]' (stable-baselines3, torch)",
@@ -84,11 +85,11 @@ def main() -> int:
         )
         return 2
     torch.set_num_threads(2)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    if args.envs < 1:
+    if args.envs < 1:  # before anything is written
         print(f"train.py: --envs must be >= 1, got {args.envs}", file=sys.stderr)
         return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     if args.envs > 1:
         from origami_sim.envs.sb3 import sb3_vec_env
 
@@ -106,6 +107,8 @@ def main() -> int:
         verbose=0,
         device="cpu",
     )
+    # No log outputs: SB3's default logger makes an empty folder in the temp directory.
+    model.set_logger(Logger(folder=None, output_formats=[]))
     t0 = time.perf_counter()
     model.learn(total_timesteps=args.timesteps)
     train_s = time.perf_counter() - t0

@@ -39,11 +39,13 @@ def test_same_step_reset_with_the_terminal_observation() -> None:
 
 def test_ppo_learns_on_it() -> None:
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import Logger
 
     from origami_sim.envs.sb3 import sb3_vec_env
 
     venv = sb3_vec_env("OrigamiFold-v0", 2, seed=0, analytic_info=False)
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu", verbose=0)
+    model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default makes a temp dir
     model.learn(total_timesteps=256)
     assert model.num_timesteps >= 256
     venv.close()
