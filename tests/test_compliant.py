@@ -184,8 +184,9 @@ def test_bad_settings_and_patterns_are_one_line_errors() -> None:
 def test_a_step_that_does_not_converge_is_halved(monkeypatch: pytest.MonkeyPatch) -> None:
     """Where Newton does not converge over a fold-percent step (the library's hypar at 0.1),
     the step is halved from the last converged state, and the first step from flat is made
-    smaller: here a solver that refuses steps of more than 0.06 still reaches 0.4, at the
-    state of a path in fine steps; without halving it cannot."""
+    smaller: here a solver that refuses steps of more than 0.02 (below the solver's own
+    largest step, MAX_PERCENT_STEP) still reaches 0.4, at the state of a path in fine steps;
+    without halving it cannot."""
     m = bh.bar_and_hinge(miura(2, 2))
     fine = bh.fold_static(m, np.linspace(0.05, 0.4, 8))
     real = bh.solve
@@ -196,7 +197,7 @@ def test_a_step_that_does_not_converge_is_halved(monkeypatch: pytest.MonkeyPatch
               max_iter: int = 200) -> tuple[np.ndarray, int, float]:  # fmt: skip
         p = float(np.abs(rest).max()) / tmax
         stiff = model.k_bar is m.k_bar
-        if stiff and p - last["p"] > 0.06 + 1e-12:
+        if stiff and p - last["p"] > 0.02 + 1e-12:
             raise OrigamiError("the quasi-static solver did not converge (test)")
         out = real(model, rest, X, tol, max_iter)
         if stiff:
@@ -211,3 +212,30 @@ def test_a_step_that_does_not_converge_is_halved(monkeypatch: pytest.MonkeyPatch
     monkeypatch.setattr(bh, "SUBSTEP_DEPTH", 0)
     with pytest.raises(OrigamiError, match="did not converge"):
         bh.fold_static(m, [0.4])
+
+
+def test_the_path_does_not_depend_on_the_percents_asked_for(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A fold asked for in quarters visits the same states as one in twentieths: the solver
+    passes through the same grid of fold percents (MAX_PERCENT_STEP) from the same first
+    state (FIRST_PERCENT). Solved from one asked-for percent to the next alone, a 4-ring
+    hypar's quarters landed 12-22° from its twentieths (other equilibria)."""
+    m = bh.bar_and_hinge(hypar(4))
+    steps: list[tuple[float, float]] = []
+    real = bh._reach
+
+    def reach(model: bh.BarHinge, X: np.ndarray, p0: float, p1: float, tol: float,
+              depth: int) -> tuple[np.ndarray, int, float]:  # fmt: skip
+        steps.append((p0, p1))
+        return real(model, X, p0, p1, tol, depth)
+
+    monkeypatch.setattr(bh, "_reach", reach)
+    quarters = bh.fold_static(m, [0.25, 0.5, 0.75, 1.0])
+    assert max(b - a for a, b in steps) <= bh.MAX_PERCENT_STEP + 1e-12
+    assert steps[0][0] == bh.FIRST_PERCENT
+    fine = bh.fold_static(m, np.linspace(0.05, 1.0, 20))
+    for k, p in enumerate(quarters.percent):
+        j = int(np.argmin(np.abs(fine.percent - p)))
+        assert max_angle_dist(quarters.fold[k], fine.fold[j]) < 1e-6, p
+    assert np.abs(quarters.fold[-1]).max() > math.radians(15), "the hypar did not fold"

@@ -59,6 +59,33 @@ def test_hinge_forces_are_minus_the_gradient_of_the_hinge_energy() -> None:
     assert np.abs(d.qfrc_applied + grad).max() < 1e-6 * np.abs(grad).max()
 
 
+def test_the_compiled_hinge_kernel_is_the_numpy_formulation() -> None:
+    """apply_springs' compiled pass (sim/hinge_kernel.py) gives, at a random moving state,
+    the NumPy formulation's fold rates and damped forces −(k·(θ − θ_rest) + c·θ̇)·∇θ, also
+    for rest angles across the ±180° wrap from the fold angles (a plain difference there
+    would be a 360° spring)."""
+    m = bh.bar_and_hinge(miura(3, 2), OS)
+    nm = cs.build_compliant(m, cs.NodePhysics(contact=False))
+    d = _state(nm, 0.05, 3)
+    d.qvel[:] = np.random.default_rng(4).standard_normal(nm.model.nv)
+    X = nm.positions(d)
+    th, G = cn.hinge_terms(X, m.hinges)  # NumPy: (H,), (H, 4, 3)
+    rest = th + np.random.default_rng(5).uniform(-0.3, 0.3, len(th))
+    rest[:4] = np.where(th[:4] > 0, th[:4] - 2 * math.pi + 0.01, th[:4] + 2 * math.pi - 0.01)
+    rest = (rest + math.pi) % (2 * math.pi) - math.pi  # every rest angle in [-π, π)
+    nm.rest_angle = rest
+    rate = nm.apply_springs(d)
+    assert np.allclose(rate, nm.fold_rates(d), rtol=1e-12, atol=1e-12)
+    dth = np.array([math.remainder(a - b, 2 * math.pi) for a, b in zip(th, rest, strict=True)])
+    assert np.abs(dth[:4]).max() < 0.02  # the wrapped ones: 0.01 rad apart, not 2π
+    tau = m.k_hinge * dth + nm.hinge_c * rate
+    F = np.zeros_like(X)
+    np.add.at(F, m.hinges.ravel(), (-tau[:, None, None] * G).reshape(-1, 3))
+    want = F[nm.free]
+    got = d.qfrc_applied[nm.dof]
+    assert np.abs(got - want).max() < 1e-12 * np.abs(want).max()
+
+
 def test_undamped_energy_stays_where_it_was() -> None:
     """With every damping off, 2000 steps from a perturbed state keep the total energy within
     5 % (springs computed from the bodies' frames after mj_step, a step late, pumped it up

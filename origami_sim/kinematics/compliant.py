@@ -41,8 +41,12 @@ triangle are fixed. The flat state is a bifurcation point (every crease can leav
 down): the first step is taken from a flat sheet perturbed out of plane by a tenth of a degree
 in the direction the assignment folds (each crease's wings lifted by the sign of its target),
 which selects the assignment's branch, solved first with bars a thousand times softer (the
-nudge stretches bars to second order, which stiff bars would answer by snapping flat); later
-steps start from the last solution.
+nudge stretches bars to second order, which stiff bars would answer by snapping flat), at a
+small fold percent (:data:`FIRST_PERCENT`). From there the solver follows the fold, each step
+from the last solution, through every multiple of :data:`MAX_PERCENT_STEP` and the percents
+asked for (those are recorded). A sheet may have several equilibria at one fold
+percent (the Huffman waterbomb has two at 25 %), and a large step can land on another than the
+slow fold reaches; followed this way the path does not depend on the percents asked for.
 
 Pure NumPy/SciPy (no mujoco): an independent reference for the MuJoCo simulation of the same
 energy.
@@ -625,38 +629,77 @@ class _Newton:
 #: library's hypar at fold percent 0.1) a full step starts Newton too far from it.
 SUBSTEP_DEPTH = 6
 
+#: The largest fold percent of the first state [0..1], solved from the nudged flat sheet;
+#: larger first percents are followed to from there. Small, so that the soft-bar solve
+#: converges (Origami Simulator's Huffman waterbomb at 25 %: two solves of 200 iterations,
+#: 57 s, failed before a sixteenth of it converged), and not much smaller, since the nudge
+#: and the rest angles pick the branch together: from 1/256 the inextensible hypar (3 rings)
+#: took another branch, 0.5° away at 2.5 %.
+FIRST_PERCENT = 0.025
+
+#: The solver's grid of fold percents [0..1]: it passes through every multiple of this on
+#: its way to the percents asked for. Measured, solved from one percent to the next alone:
+#: Origami Simulator's Huffman waterbomb asked for 25, 50, 75 and 100 % landed 5.6-11.7° from
+#: the slow fold's states at 25-75 % (other equilibria), its hypar (the sheet's stiffness)
+#: asked for tenths 32-179° from the fold in twentieths, and the generator's hypar(4) 12-22°.
+MAX_PERCENT_STEP = 0.05
+
 
 def fold_static(
     model: BarHinge, percents: Array | list[float], tol: float = 1e-7, strict: bool = True
 ) -> StaticPath:
-    """Equilibria at each fold percent (increasing, in (0, 1]), each solved from the last
-    (a step that does not converge is halved, :data:`SUBSTEP_DEPTH` times at most); the first
-    from :func:`flat_seed`. A step that still does not converge raises, or with
-    ``strict=False`` ends the path there (the percents solved are ``percent``)."""
+    """Equilibria at each fold percent (increasing, in (0, 1]): the first state at
+    :data:`FIRST_PERCENT` (or the first percent, if smaller), then followed to each percent in
+    steps (:func:`follow`). A step that does not converge raises, or with ``strict=False``
+    ends the path there (the percents solved are ``percent``)."""
     ps = np.asarray(percents, dtype=float)
     if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
     out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
-    X, it, res = _first_state(model, float(ps[0]), tol)
-    _record_static(model, out, float(ps[0]), X, it, res)
-    for prev, p in zip(ps[:-1].tolist(), ps[1:].tolist(), strict=True):
+    p0 = min(float(ps[0]), FIRST_PERCENT)
+    X, it, res = _first_state(model, p0, tol)
+    last, done = p0, 0
+    for p in ps.tolist():
         try:
-            X, it, res = _reach(model, X, prev, p, tol, SUBSTEP_DEPTH)
+            X, more, res = follow(model, X, last, p, tol)
         except OrigamiError:
             if strict:
                 raise
             break
+        it, last = it + more, p
         _record_static(model, out, p, X, it, res)
+        it = 0
+        done += 1
+    if not done:  # strict=False and the first percent not reached
+        raise OrigamiError(f"the quasi-static solver could not reach fold percent {ps[0]:g}")
     return StaticPath(**{k: np.array(v) for k, v in out.items()})
 
 
+def follow(
+    model: BarHinge, X: Array, p0: float, p1: float, tol: float = 1e-7
+) -> tuple[Array, int, float]:
+    """The equilibrium at fold percent ``p1`` followed from the one ``X`` (V, 3) at ``p0``:
+    through every multiple of :data:`MAX_PERCENT_STEP` between them, each solved from the
+    last (:func:`_reach`, halving where Newton does not converge); (positions, Newton
+    iterations, residual). On that fixed grid a fold visits the same states whatever
+    percents are asked for. ``p1 == p0`` returns X as it is."""
+    its, res, p = 0, 0.0, p0
+    while p < p1:
+        q = (math.floor(p / MAX_PERCENT_STEP + 1e-6) + 1) * MAX_PERCENT_STEP
+        q = p1 if q > p1 - 1e-9 else q
+        X, it, res = _reach(model, X, p, q, tol, SUBSTEP_DEPTH)
+        its, p = its + it, q
+    return X, its, res
+
+
 def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, float]:
-    """The equilibrium at fold percent ``p`` on the assignment's branch, from the nudged flat
-    sheet: (positions, Newton iterations, residual). The nudge is not isometric (it stretches
-    bars to second order in the tilt): against stiff bars that would snap the sheet back flat
-    before the hinges pull, so the state is solved first with bars a thousand times softer,
-    which finds the branch, then with the model's. Where that does not converge, from a
-    first step a quarter as large (at most SUBSTEP_DEPTH times), then on to ``p``."""
+    """The equilibrium at fold percent ``p`` (at most :data:`FIRST_PERCENT`) on the
+    assignment's branch, from the nudged flat sheet: (positions, Newton iterations,
+    residual). The nudge is not isometric (it stretches bars to second order in the tilt):
+    against stiff bars that would snap the sheet back flat before the hinges pull, so the
+    state is solved first with bars a thousand times softer, which finds the branch, then
+    with the model's. Where that does not converge, from a first step a quarter as large (at
+    most SUBSTEP_DEPTH times), then on to ``p``."""
     soft = dataclasses.replace(model, k_bar=model.k_bar * 1e-3)
     q = p
     for attempt in range(SUBSTEP_DEPTH + 1):

@@ -537,6 +537,15 @@ def settle(
     return False, n
 
 
+#: The largest fold percent set at once from the nudged flat state [0..1]; a larger first
+#: percent is ramped to from here. Set at once, 10 % leaves every library pattern on the
+#: slow fold's branch (docs/library.md); a ramp from much nearer flat let the panel model's
+#: 3x3 Miura-ori leave its branch (its loops' equalities give way while the hinges pull
+#: weakly), and a jump to 50 % put Origami Simulator's Huffman waterbomb on another
+#: equilibrium, 11.7° from the slow fold's.
+FIRST_JUMP = 0.1
+
+
 def fold_compliant(
     cm: CompliantModel | NodeModel,
     percents: Array | list[float],
@@ -545,10 +554,10 @@ def fold_compliant(
     stop_at_contact: bool = False,
     on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
 ) -> CompliantRun:
-    """Fold percent by percent from the nudged flat state: the first percent is set at once
-    (as the reference's first step; keep it small), later ones are ramped to at ``rate``
-    [1/s] (a ramp from 0 would let the nudge relax back to flat, off the branch), and the
-    sheet settles at each: the fold angles, strain and contacts there. With
+    """Fold percent by percent from the nudged flat state: the rest angles are set at once
+    to the first percent, at most :data:`FIRST_JUMP` (a ramp from 0 would let the nudge
+    relax back to flat, off the branch), then ramped at ``rate`` [1/s] to each percent in
+    turn, and the sheet settles at each: the fold angles, strain and contacts there. With
     ``stop_at_contact`` the fold ends at the first percent where triangles touch."""
     data = mujoco.MjData(cm.model)
     data.qpos[:] = cm.seed()
@@ -559,9 +568,10 @@ def fold_compliant(
     last: float | None = None
     reason, detail = "target", "reached the last fold percent"
     for p in np.asarray(percents, dtype=float).tolist():
+        start = min(p, FIRST_JUMP) if last is None else last
         if last is None:
-            cm.set_percent(p)
-        ramp = None if last is None else (last, p, cm.ramp_seconds(abs(p - last), rate))
+            cm.set_percent(start)
+        ramp = None if start == p else (start, p, cm.ramp_seconds(abs(p - start), rate))
         try:
             ok, steps = settle(cm, data, max_time, ramp=ramp, on_sample=on_sample)
         except OrigamiError as e:

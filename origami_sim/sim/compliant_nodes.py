@@ -56,11 +56,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.model.mjcf import sheet_scene
 from origami_sim.patterns import names
+from origami_sim.sim.hinge_kernel import hinge_forces
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -176,19 +176,17 @@ class NodeModel:
     def apply_springs(self, data: mujoco.MjData) -> Array:
         """The hinges' springs as generalized forces on the free nodes' slide joints, into
         ``data.qfrc_applied`` (before each step); returns (H,) the fold-angle rates θ̇
-        [rad/s] at this state, for the settle test."""
-        V = len(self.bh.X0)
-        Xt, vt = self._state_t(data)
-        ht = self._ht
-        th, G = hinge_terms_t(Xt, ht)  # (H,), (4, 3, H)
+        [rad/s] at this state, for the settle test. Compiled
+        (:func:`~origami_sim.sim.hinge_kernel.hinge_forces`): a pass over the hinges."""
         assert self.rest_angle is not None and self.hinge_c is not None
-        rate = sum(_dot(G[k], vt[:, ht[k]]) for k in range(4))  # θ̇ = Σ ∇θ·v (H,)
-        tau = self.bh.k_hinge * angle_diff(th, self.rest_angle) + self.hinge_c * rate  # [N·m]
-        W = tau * G  # (4, 3, H): ∂U/∂X on each hinge's nodes
-        idx = ht.ravel()
-        F = np.array([np.bincount(idx, weights=W[:, j].ravel(), minlength=V) for j in range(3)])
-        data.qfrc_applied[self.dof] = -F[:, self.free].T  # (3, V) -> the free nodes' DOF
-        return np.asarray(rate)
+        X = self.positions(data)
+        V = np.zeros_like(X)
+        V[self.free] = data.qvel[self.dof]
+        F = np.zeros_like(X)
+        rate = np.empty(len(self.bh.hinges))
+        hinge_forces(X, V, self._h, self.bh.k_hinge, self.hinge_c, self.rest_angle, F, rate)
+        data.qfrc_applied[self.dof] = F[self.free]
+        return rate
 
     # -- what the fold loop asks (sim.compliant.fold_compliant; the panel model the same) --
 
@@ -220,6 +218,11 @@ class NodeModel:
     def _xt(self) -> Array:
         """(3, V) the flat node positions, transposed."""
         return np.ascontiguousarray(self.bh.X0.T)
+
+    @cached_property
+    def _h(self) -> IntArray:
+        """(H, 4) the hinges' nodes, contiguous, as the compiled kernel takes them."""
+        return np.ascontiguousarray(self.bh.hinges, dtype=np.intp)
 
     @cached_property
     def _ht(self) -> IntArray:
