@@ -239,3 +239,34 @@ def test_the_path_does_not_depend_on_the_percents_asked_for(
         j = int(np.argmin(np.abs(fine.percent - p)))
         assert max_angle_dist(quarters.fold[k], fine.fold[j]) < 1e-6, p
     assert np.abs(quarters.fold[-1]).max() > math.radians(15), "the hypar did not fold"
+
+
+def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The first state's soft-bar solve is for a sheet's own membrane (bars 1e5 times the
+    creases); Origami Simulator's bars (about 30 times) softened a thousandfold are softer
+    than the creases and the sheet crumples: on a 2x2 waterbomb that solve does not
+    converge at 2.5 %, while the model's own bars give the state in a few iterations."""
+    sheet = waterbomb(2, 2)
+    own = bh.bar_and_hinge(sheet)
+    os_units = bh.bar_and_hinge(sheet, bh.Compliance.origami_simulator())
+    assert bh.bar_hinge_ratio(own) > 1e4 and bh.bar_hinge_ratio(os_units) < 100
+    calls: list[tuple[float, float]] = []
+    real = bh.solve
+
+    def solve(model: bh.BarHinge, rest: np.ndarray, X: np.ndarray, tol: float = 1e-7,
+              max_iter: int = 200) -> tuple[np.ndarray, int, float]:  # fmt: skip
+        calls.append((float(model.k_bar.max()), float(np.abs(rest).max())))
+        return real(model, rest, X, tol, max_iter)
+
+    monkeypatch.setattr(bh, "solve", solve)
+    _, it, _ = bh._first_state(os_units, bh.FIRST_PERCENT, 1e-7)
+    assert [k for k, _ in calls] == [float(os_units.k_bar.max())]  # one solve, its own bars
+    assert it < 20
+    calls.clear()
+    bh._first_state(own, bh.FIRST_PERCENT, 1e-7)
+    assert calls[0][0] == pytest.approx(1e-3 * float(own.k_bar.max()))  # softened first
+    soft = bh.BarHinge(**{**os_units.__dict__, "k_bar": 1e-3 * os_units.k_bar})
+    with pytest.raises(OrigamiError, match=r"did not converge|stalled"):
+        real(soft, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)

@@ -289,3 +289,21 @@ def test_a_reference_that_stops_short_leaves_the_check_incomplete_only_without_c
         ), failures
         if incomplete:
             assert "reached 0.300 without contact" in failures[0]
+
+
+def test_a_run_with_contact_at_every_percent_is_not_passed_unchecked() -> None:
+    """Where panels touch at every settled percent (Origami Simulator's Huffman waterbomb in
+    one fold step: contact at 100 %), nothing was compared with the reference, and the run
+    says so ("cross-check incomplete") instead of passing with no error measured."""
+    from types import SimpleNamespace
+
+    from origami_sim.app.compliant_job import _cross_check
+
+    fold = np.radians([[10.0, -10.0], [20.0, -20.0]])
+    ref = SimpleNamespace(percent=np.array([0.5, 1.0]), fold=fold + 1e-6)
+    for contact, unchecked in (([3, 3], True), ([0, 3], False)):
+        run = SimpleNamespace(percent=np.array([0.5, 1.0]), fold=fold, stop_reason="contact",
+                              contact=np.array(contact))  # fmt: skip
+        _, _, worst, failures = _cross_check(run, ref)
+        assert math.isnan(worst) == unchecked
+        assert any("touch at every fold percent" in f for f in failures) == unchecked, failures

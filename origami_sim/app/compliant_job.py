@@ -261,6 +261,12 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
             f"percent {ref.percent[-1]:.3f}, and the run reached {run.percent[short][0]:.3f} "
             "without contact"
         )
+    if not short.any() and (run.contact > 0).all():
+        failures.append(
+            "cross-check incomplete: panels touch at every fold percent the run settled, so "
+            "none was compared with the quasi-static reference (which has no contact); fold "
+            "in more steps (--fold-steps) to check the percents before they touch"
+        )
     if run.stop_reason == "diverged":
         failures.append(f"the simulation diverged: {run.stop_detail}")
     if not worst <= COMPLIANT_CHECK_TOL and math.isfinite(worst):

@@ -40,9 +40,10 @@ Hessian is not positive definite, and an Armijo line search; the three corners o
 triangle are fixed. The flat state is a bifurcation point (every crease can leave it up or
 down): the first step is taken from a flat sheet perturbed out of plane by a tenth of a degree
 in the direction the assignment folds (each crease's wings lifted by the sign of its target),
-which selects the assignment's branch, solved first with bars a thousand times softer (the
-nudge stretches bars to second order, which stiff bars would answer by snapping flat), at a
-small fold percent (:data:`FIRST_PERCENT`). From there the solver follows the fold, each step
+which selects the assignment's branch, at a small fold percent (:data:`FIRST_PERCENT`);
+where the bars are far stiffer than the creases (a sheet's own membrane) it is solved first
+with bars a thousand times softer (the nudge stretches bars to second order, which stiff
+bars would answer by snapping flat). From there the solver follows the fold, each step
 from the last solution, through every multiple of :data:`MAX_PERCENT_STEP` and the percents
 asked for (those are recorded). A sheet may have several equilibria at one fold
 percent (the Huffman waterbomb has two at 25 %), and a large step can land on another than the
@@ -696,16 +697,24 @@ def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, flo
     """The equilibrium at fold percent ``p`` (at most :data:`FIRST_PERCENT`) on the
     assignment's branch, from the nudged flat sheet: (positions, Newton iterations,
     residual). The nudge is not isometric (it stretches bars to second order in the tilt):
-    against stiff bars that would snap the sheet back flat before the hinges pull, so the
-    state is solved first with bars a thousand times softer, which finds the branch, then
-    with the model's. Where that does not converge, from a first step a quarter as large (at
-    most SUBSTEP_DEPTH times), then on to ``p``."""
+    against bars far stiffer than the hinges (a sheet's own membrane: 5e4-4e5 times, per
+    :func:`bar_hinge_ratio`) that would snap the sheet back flat before the hinges pull, so
+    there the state is solved first with bars a thousand times softer, which finds the
+    branch, then with the model's. Bars within :data:`SOFT_BARS_ABOVE` of the hinges (Origami
+    Simulator's settings: 13-53 times) are solved as they are: softened a thousandfold they
+    are the softer and the sheet crumples (the Huffman waterbomb's soft solve at 2.5 %: no
+    convergence in 200 iterations, 30 s; as they are: 6 iterations). Where that does not
+    converge, from a first step a quarter as large (at most SUBSTEP_DEPTH times), then on
+    to ``p``."""
+    soften = bar_hinge_ratio(model) > SOFT_BARS_ABOVE
     soft = dataclasses.replace(model, k_bar=model.k_bar * 1e-3)
     q = p
     for attempt in range(SUBSTEP_DEPTH + 1):
         try:
-            Xs, it0, _ = solve(soft, model.rest(q), flat_seed(model), tol)
-            X, it1, res = solve(model, model.rest(q), Xs, tol)
+            X, it0 = flat_seed(model), 0
+            if soften:
+                X, it0, _ = solve(soft, model.rest(q), X, tol)
+            X, it1, res = solve(model, model.rest(q), X, tol)
             break
         except OrigamiError:
             if attempt == SUBSTEP_DEPTH:
@@ -715,6 +724,23 @@ def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, flo
         return X, it0 + it1, res
     X, it2, res = _reach(model, X, q, p, tol, SUBSTEP_DEPTH)
     return X, it0 + it1 + it2, res
+
+
+#: Bars stiffer than this many times the creases (:func:`bar_hinge_ratio`) are softened for
+#: the first state's first solve (:func:`_first_state`).
+SOFT_BARS_ABOVE = 1e3
+
+
+def bar_hinge_ratio(model: BarHinge) -> float:
+    """How much stiffer the bars are than the creases: the median bar stiffness [N/m] over
+    the median crease's k / L² [N/m] (its stiffness against a wing tip one crease length
+    away). 1 with no creases."""
+    c = model.creases
+    if not len(c) or not len(model.k_bar):
+        return 1.0
+    H = model.hinges[c]
+    L = np.linalg.norm(model.X0[H[:, 1]] - model.X0[H[:, 0]], axis=1)
+    return float(np.median(model.k_bar) / np.median(model.k_hinge[c] / L**2))
 
 
 def _reach(
