@@ -5,6 +5,11 @@ import os
 
 # Before anything imports mujoco: render offscreen through EGL (Mesa) as the CLI does.
 os.environ.setdefault("MUJOCO_GL", "egl")
+# Numba's compiled kernels in the system's temp folder (shared by the workers and the CLI
+# processes the tests start), not in the user's cache or the tree.
+os.environ.setdefault(
+    "NUMBA_CACHE_DIR", os.path.join(__import__("tempfile").gettempdir(), "origami_sim-test-numba")
+)
 
 from collections.abc import Callable, Iterator
 from pathlib import Path

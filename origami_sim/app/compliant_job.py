@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.app.reference import Reference
 from origami_sim.app.runs import OutputOptions, _num, in_output_folder, print_result, write_summary
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
@@ -88,15 +89,19 @@ def run_compliant_job(opt: CompliantJobOptions) -> tuple[int, dict[str, Any]]:
     def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
         t0 = time.perf_counter()
         cm = cs.build_compliant(model, phys)
-        recorder = _recorder(opt, cm)
-        run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
-        if recorder is not None:
-            recorder.render_states(cm.model)
-            recorder.close()
-        wall = time.perf_counter() - t0
-        t1 = time.perf_counter()
-        ref = bh.fold_static(cs.reference_model(cm), run.percent, strict=False)
-        return _outputs(opt, cm, run, ref, folder, wall, time.perf_counter() - t1, recorder)
+        # The reference on a second core while MuJoCo folds (app/reference.py).
+        reference = Reference.start(cs.reference_model(cm), percents.tolist())
+        try:
+            recorder = _recorder(opt, cm)
+            run = cs.fold_compliant(cm, percents, stop_at_contact=True, on_sample=recorder)
+            if recorder is not None:
+                recorder.render_states(cm.model)
+                recorder.close()
+            wall = time.perf_counter() - t0
+            ref = reference.path(len(run.percent))
+        finally:
+            reference.close()
+        return _outputs(opt, cm, run, ref, folder, wall, reference, recorder)
 
     code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
     print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary))
@@ -172,7 +177,7 @@ def _outputs(
     ref: Any,
     folder: OutputFolder,
     wall: float,
-    ref_s: float,
+    reference: Reference,
     recorder: Any,
 ) -> tuple[int, dict[str, Any]]:
     """Every output file, and the summary."""
@@ -229,7 +234,8 @@ def _outputs(
             "simulate": wall - render_s,
             "render": render_s,
             "encode": encode_s,
-            "reference": ref_s,
+            "reference": reference.seconds,
+            "reference_on_second_core": reference.background,
         },
         "out": str(folder.out),
         "files": {k: str(folder.out / v) for k, v in files.items()},

@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -652,27 +653,47 @@ def fold_static(
     """Equilibria at each fold percent (increasing, in (0, 1]): the first state at
     :data:`FIRST_PERCENT` (or the first percent, if smaller), then followed to each percent in
     steps (:func:`follow`). A step that does not converge raises, or with ``strict=False``
-    ends the path there (the percents solved are ``percent``)."""
+    ends the path there (the percents solved are ``percent``). The path of
+    :func:`static_states`, gathered (:func:`static_path`)."""
+    return static_path(model, list(static_states(model, percents, tol, strict)))
+
+
+#: One solved fold percent: (percent, node positions (V, 3) [m], Newton iterations since the
+#: last one, residual [N]).
+StaticState = tuple[float, Array, int, float]
+
+
+def static_states(
+    model: BarHinge, percents: Array | list[float], tol: float = 1e-7, strict: bool = True
+) -> Iterator[StaticState]:
+    """:func:`fold_static`'s states one by one, as each is solved (a caller may stop early,
+    or hand them on from another process: ``origami_sim.app.reference``)."""
     ps = np.asarray(percents, dtype=float)
     if ps.ndim != 1 or not len(ps) or (np.diff(ps) <= 0).any() or ps[0] <= 0 or ps[-1] > 1:
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
-    out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
     p0 = min(float(ps[0]), FIRST_PERCENT)
     X, it, res = _first_state(model, p0, tol)
-    last, done = p0, 0
-    for p in ps.tolist():
+    last = p0
+    for k, p in enumerate(ps.tolist()):
         try:
             X, more, res = follow(model, X, last, p, tol)
         except OrigamiError:
             if strict:
                 raise
-            break
-        it, last = it + more, p
+            if k == 0:  # not even the first percent
+                raise OrigamiError(
+                    f"the quasi-static solver could not reach fold percent {p:g}"
+                ) from None
+            return
+        yield p, X, it + more, res
+        it, last = 0, p
+
+
+def static_path(model: BarHinge, states: list[StaticState]) -> StaticPath:
+    """The :class:`StaticPath` of solved states (:func:`static_states`), in their order."""
+    out: dict[str, list[object]] = {k: [] for k in StaticPath.__dataclass_fields__}
+    for p, X, it, res in states:
         _record_static(model, out, p, X, it, res)
-        it = 0
-        done += 1
-    if not done:  # strict=False and the first percent not reached
-        raise OrigamiError(f"the quasi-static solver could not reach fold percent {ps[0]:g}")
     return StaticPath(**{k: np.array(v) for k, v in out.items()})
 
 

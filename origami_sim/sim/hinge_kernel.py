@@ -16,6 +16,12 @@ angle difference θ − θ_rest is taken in (−π, π], as :func:`origami_sim.a
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
+
+# Numba keeps the compiled kernel between runs (2-3 s to compile) in the user's cache, not in
+# the package's folder, unless NUMBA_CACHE_DIR says otherwise (read when numba is imported).
+os.environ.setdefault("NUMBA_CACHE_DIR", str(Path.home() / ".cache" / "origami_sim" / "numba"))
 
 import numba
 import numpy as np
@@ -25,7 +31,7 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 
-@numba.njit(cache=False, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def hinge_forces(
     X: Array, V: Array, hinges: IntArray, k: Array, c: Array, rest: Array, F: Array, rate: Array
 ) -> None:  # pragma: no cover - compiled (its Python body runs under NUMBA_DISABLE_JIT)
