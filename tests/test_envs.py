@@ -313,3 +313,62 @@ def test_the_mujoco_spec_leaves_gymnasiums_spec_alone() -> None:
     assert isinstance(made.unwrapped.mj_spec, mujoco.MjSpec)  # type: ignore[attr-defined]
     direct = OrigamiFoldEnv(plates=4)
     assert direct.spec is None and gym.wrappers.TimeLimit(direct, 10).spec is None
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs"),
+    [
+        ("OrigamiFold-v0", {"plates": 4}),
+        ("OrigamiCompact-v0", {"plates": 4}),
+        ("OrigamiBranch-v0", {"plates": 4}),
+        ("OrigamiShape-v0", {"plates": 9}),
+        ("OrigamiFold-v0", {"sheet": "miura"}),
+        ("OrigamiCompact-v0", {"sheet": "miura"}),
+        ("OrigamiShape-v0", {"sheet": "vertex"}),
+        ("OrigamiFold-v0", {"sheet": "miura", "panels": "compliant"}),
+    ],
+    ids=[
+        "fold",
+        "compact",
+        "branch",
+        "shape",
+        "sheet-fold",
+        "sheet-compact",
+        "sheet-shape",
+        "compliant",
+    ],
+)
+def test_every_env_family_gives_the_common_info_keys(env_id: str, kwargs: dict) -> None:
+    """The lattice's, any crease pattern's and the compliant sheet's envs all give
+    base.COMMON_INFO at reset and at every step, with the same meaning: (C,) fold angles, the
+    measured drive, MuJoCo's contact count, the failure and divergence (None here); with
+    analytic_info the reference error, and the goal tasks' steps is_success. The lattice
+    keeps its older names (drive_angles, analytic_error) as aliases."""
+    from origami_sim.envs.base import COMMON_INFO
+    from origami_sim.patterns.generators import miura, single_vertex
+
+    sheets = {"miura": miura(2, 2), "vertex": single_vertex([70, 60, 80, 50, 100], "MVMVV")}
+    if "sheet" in kwargs:
+        kwargs = {**kwargs, "sheet": sheets[kwargs["sheet"]]}
+    env = gym.make(env_id, **kwargs)
+    _, info = env.reset(seed=0)
+    infos = [info]
+    for _ in range(3):
+        infos.append(env.step(env.action_space.sample())[4])
+    for k, info in enumerate(infos):
+        assert set(COMMON_INFO) <= set(info), sorted(set(COMMON_INFO) - set(info))
+        if k and "Compact" not in env_id:  # a goal task's step
+            assert isinstance(info["is_success"], bool | np.bool_)
+        base = env.unwrapped
+        assert np.shape(info["fold_angles"]) == np.shape(infos[0]["fold_angles"])
+        assert np.ndim(info["fold_angles"]) == 1 and len(info["fold_angles"]) >= 3
+        assert np.ndim(info["driving"]) == 1 and len(info["driving"]) >= 1
+        assert int(info["contacts"]) == base.data.ncon
+        assert info["failure"] is None and info["diverged"] is None
+        if base.analytic_info or "Branch" in env_id:
+            assert np.ndim(info["reference_error"]) == 0
+        if "analytic_error" in info:  # the lattice's older names
+            assert np.array_equal(info["drive_angles"], info["driving"])
+            if "reference_error" in info:
+                assert np.array_equal(info["analytic_error"], info["reference_error"])
+    env.close()

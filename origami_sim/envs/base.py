@@ -197,6 +197,31 @@ def object_column(values: list[Any]) -> NDArray[Any]:
     return out
 
 
+#: The info keys every env of every family gives at every reset and step, with one meaning:
+#: ``fold_angles`` (C,) every crease's fold angle [rad] (FOLD sign); ``driving`` (d,) what
+#: drives the fold as measured (the lattice's pivot gaps [rad], a crease pattern's driving
+#: creases [rad], a compliant sheet's fold percent); ``contacts`` MuJoCo's contact count;
+#: ``failure`` why the simulation failed, or None; ``diverged`` MuJoCo's divergence, or None.
+#: With ``analytic_info`` every family adds ``reference_error``, the largest |fold-angle
+#: error| against its reference [rad] (NaN where the reference has no state there; the
+#: Branch task's is its distance to the nearest branch, always given); the goal tasks (Fold,
+#: Branch, Shape) add ``is_success`` at every step. (A NaN where no reference was asked for
+#: would make Gymnasium's checker find two equal steps unequal.) A family's own keys come beside these (the lattice's ``drive_angles`` and
+#: ``analytic_error`` are its older names of ``driving`` and ``reference_error``).
+COMMON_INFO = ("fold_angles", "driving", "contacts", "failure", "diverged")
+
+
+def common_info(envs: list[Any], meas: BatchMeasure, driving: Array) -> dict[str, Any]:
+    """The columns of :data:`COMMON_INFO` that come from the measurement, for m envs:
+    ``driving`` (m, d); the task adds ``failure``."""
+    return {
+        "fold_angles": meas.fold,
+        "driving": driving,
+        "contacts": np.array([e.data.ncon for e in envs]),
+        "diverged": object_column([e._diverged for e in envs]),
+    }
+
+
 @dataclass(frozen=True, eq=False)
 class BatchMeasure:
     """What a step measures in m states of one model, in one batch (m = 1 for a single env;
@@ -575,9 +600,13 @@ class OrigamiEnv(
         out = type(self).complete_batch([self], idle, meas)
         return out.obs[0], info_row(out.info, 0)
 
-    def _first(self, obs: Array, info: dict[str, NDArray[Any]]) -> tuple[Array, dict[str, Any]]:
+    def _first(
+        self, obs: Array, info: dict[str, NDArray[Any]], meas: BatchMeasure
+    ) -> tuple[Array, dict[str, Any]]:
         """A one-env batch's observations (1, D) with this env's observation noise, and its
-        info columns, as reset returns them."""
+        info columns, as reset returns them, with the measurement's ``failure``
+        (:data:`COMMON_INFO`)."""
+        info = {"failure": object_column(meas.failure), **info}
         return observed([self], obs, self.obs_box)[0], info_row(info, 0)
 
     def _reset_sim(self) -> None:
@@ -692,14 +721,16 @@ class OrigamiBaseEnv(OrigamiEnv):
             analytic, err = error_at_gaps(first.n, first.pattern, meas.gaps, meas.fold)
             ok = np.isfinite(analytic).all(axis=1)
             error[ok] = np.abs(err[ok]).max(axis=1)
-        return {
-            "drive_angles": meas.gaps,
-            "fold_angles": meas.fold,
+        info = {
+            **common_info(envs, meas, meas.gaps),
+            "drive_angles": meas.gaps,  # the older name of "driving"
             "loop_gap": meas.loop,
             "contact": meas.touching,
-            "analytic_error": error,
-            "diverged": object_column([e._diverged for e in envs]),
+            "analytic_error": error,  # the older name of "reference_error" (NaN without it)
         }
+        if first.analytic_info:
+            info["reference_error"] = error
+        return info
 
     # -- helpers --------------------------------------------------------------------------------
 

@@ -16,6 +16,7 @@ from origami_sim.envs.base import (
     BatchStep,
     EnvOptions,
     OrigamiBaseEnv,
+    common_info,
     finish_batch,
     info_row,
     lattice_observation,
@@ -276,12 +277,12 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         reward, ctrl = shaped_reward(depth * on_target, actions, first.ctrl_cost_weight, penalty)
         ok = ~meas.touching & ~meas.failed
         info = {
-            "drive_angles": meas.gaps,
-            "fold_angles": meas.fold,
+            **common_info(envs, meas, meas.gaps),
+            "reference_error": dist.min(axis=1),  # to the nearest branch
+            "drive_angles": meas.gaps,  # the older name of "driving"
             "loop_gap": meas.loop,
             "contact": meas.touching,
-            "analytic_error": dist.min(axis=1),
-            "diverged": object_column([e._diverged for e in envs]),
+            "analytic_error": dist.min(axis=1),  # the older name of "reference_error"
             "target": target,
             "branch": nearest,
             "branch_distance": to_target,

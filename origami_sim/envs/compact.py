@@ -130,7 +130,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         area, height = self._shape_batch([self], meas)
         info = {**self._info_batch([self], meas), "footprint": area, "height": height}
-        return self._first(self._obs_batch(meas, area, height), info)
+        return self._first(self._obs_batch(meas, area, height), info, meas)
 
     @staticmethod
     def complete_batch(

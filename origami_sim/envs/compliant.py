@@ -31,6 +31,7 @@ from origami_sim.envs.base import (
     EnvOptions,
     OrigamiEnv,
     checked_time_limit,
+    common_info,
     object_column,
     observed,
     reach_limit,
@@ -274,13 +275,13 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         obs = np.where(np.isfinite(obs), obs, 0.0)
         obs = observed(envs, np.clip(obs, first.obs_box.low, first.obs_box.high), first.obs_box)
         info: dict[str, Any] = {
+            **common_info(envs, meas, percent[:, None]),
             "fold_reached": reached,
             "fold_percent": percent,
             "target": targets,
             "fold_angles": meas.fold,
             "strain_max": meas.loop,
             "strain_mean": meas.strain.mean(axis=1) if meas.strain is not None else meas.loop,
-            "contacts": np.array([e.data.ncon for e in envs]),
             "reward_tracking": 1.0 - miss,
             "reward_ctrl": ctrl,
             "is_success": (miss < PERCENT_TOL) & ~meas.failed,

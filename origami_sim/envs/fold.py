@@ -202,7 +202,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
         info = {**self._info_batch([self], meas), "target": np.array([self.target])}
-        return self._first(self._obs_batch([self], meas), info)
+        return self._first(self._obs_batch([self], meas), info, meas)
 
     @staticmethod
     def complete_batch(

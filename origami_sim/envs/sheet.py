@@ -21,6 +21,7 @@ from origami_sim.envs.base import (
     EnvOptions,
     OrigamiEnv,
     checked_time_limit,
+    common_info,
     object_column,
     observed,
     reach_limit,
@@ -241,8 +242,8 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         Newton solve each, warm-started from its last, or the closed form)."""
         first = envs[0]
         info: dict[str, Any] = {
+            **common_info(envs, meas, first.driving_batch(envs)),
             "fold_param_target": np.array([e.target for e in envs]),
-            "driving": first.driving_batch(envs),
             "loop_gap": meas.loop,
             "contact": object_column(meas.contact),
         }
@@ -268,7 +269,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         self._ref = self.mech.make_reference(self.desc.home_fold)
 
     def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
-        return self._first(self._obs_batch([self], meas), self._info_batch([self], meas))
+        return self._first(self._obs_batch([self], meas), self._info_batch([self], meas), meas)
 
     # -- stepping (the base's protocol: check, set, physics, then these two batched) --------
 
