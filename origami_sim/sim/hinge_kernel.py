@@ -5,7 +5,7 @@ hinge's dihedral angle θ, its gradient ∇θ on the hinge's four nodes, the fol
 and the damped spring's forces −(k·(θ − θ_rest) + c·θ̇)·∇θ scattered onto the nodes. In NumPy
 that is some sixty array operations on (3, H) blocks and three bincounts: 0.45-1.1 ms a step
 on Origami Simulator's Huffman waterbomb (1,157 hinges), as much as MuJoCo's own step (0.83
-ms with the flex's self-collision). Numba compiles the loop below to 0.03 ms there.
+ms with the flex's self-collision). Numba compiles the loop below to 0.13 ms there.
 
 The formulas are those of :func:`origami_sim.sim.compliant_nodes.hinge_terms_t` and of the
 reference (:func:`origami_sim.kinematics.compliant.hinge_angles` / ``hinge_gradients``), term
@@ -31,6 +31,14 @@ Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _cross(u: Array, v: Array, out: Array) -> None:  # pragma: no cover - compiled
+    """out = u × v, for 3-vectors."""
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def hinge_forces(
     X: Array, V: Array, hinges: IntArray, k: Array, c: Array, rest: Array, F: Array, rate: Array
@@ -39,57 +47,52 @@ def hinge_forces(
     hinge's −(k·(θ − rest) + c·θ̇)·∇θ [N] to its nodes' rows of F (N, 3), and writes θ̇
     [rad/s] into rate (H,). hinges (H, 4): the crease's two ends a, b and its wing tips c, d
     (FOLD sign: θ > 0 a valley); k (H,) [N·m/rad], c (H,) [N·m·s/rad], rest (H,) [rad]."""
-    two_pi = 2.0 * math.pi
+    e, ca, db, ba = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    n1, n2, s21 = np.empty(3), np.empty(3), np.empty(3)
+    G = np.empty((4, 3))  # ∇θ on the hinge's four nodes
     for h in range(hinges.shape[0]):
-        a, b, w1, w2 = hinges[h, 0], hinges[h, 1], hinges[h, 2], hinges[h, 3]
-        ex, ey, ez = X[b, 0] - X[a, 0], X[b, 1] - X[a, 1], X[b, 2] - X[a, 2]
-        cax, cay, caz = X[w1, 0] - X[a, 0], X[w1, 1] - X[a, 1], X[w1, 2] - X[a, 2]
-        dbx, dby, dbz = X[w2, 0] - X[b, 0], X[w2, 1] - X[b, 1], X[w2, 2] - X[b, 2]
-        # n1 = e × (c − a), n2 = (a − b) × (d − b) = −e × (d − b)
-        n1x, n1y, n1z = ey * caz - ez * cay, ez * cax - ex * caz, ex * cay - ey * cax
-        n2x, n2y, n2z = -(ey * dbz - ez * dby), -(ez * dbx - ex * dbz), -(ex * dby - ey * dbx)
-        le = math.sqrt(ex * ex + ey * ey + ez * ez)
+        nodes = (hinges[h, 0], hinges[h, 1], hinges[h, 2], hinges[h, 3])
+        a, b, w1, w2 = nodes
+        for j in range(3):
+            e[j], ca[j] = X[b, j] - X[a, j], X[w1, j] - X[a, j]
+            db[j], ba[j] = X[w2, j] - X[b, j], X[a, j] - X[b, j]
+        _cross(e, ca, n1)  # the wings' normals
+        _cross(ba, db, n2)
+        _cross(n2, n1, s21)
+        le = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
         inv_le = 1.0 / le  # reciprocals once: divisions dominate the loop's latency
-        inv1 = 1.0 / (n1x * n1x + n1y * n1y + n1z * n1z)
-        inv2 = 1.0 / (n2x * n2x + n2y * n2y + n2z * n2z)
+        inv1 = 1.0 / (n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2])
+        inv2 = 1.0 / (n2[0] * n2[0] + n2[1] * n2[1] + n2[2] * n2[2])
         # sin θ·|n1||n2| = (n2 × n1)·e / |e|; cos θ·|n1||n2| = n1·n2
-        sx, sy, sz = n2y * n1z - n2z * n1y, n2z * n1x - n2x * n1z, n2x * n1y - n2y * n1x
-        th = math.atan2((sx * ex + sy * ey + sz * ez) * inv_le, n1x * n2x + n1y * n2y + n1z * n2z)
-        u1x, u1y, u1z = n1x * inv1, n1y * inv1, n1z * inv1
-        u2x, u2y, u2z = n2x * inv2, n2y * inv2, n2z * inv2
-        eex, eey, eez = ex * inv_le, ey * inv_le, ez * inv_le
-        # Lever arms of the wing tips along the axis.
-        s_ca = cax * eex + cay * eey + caz * eez
-        s_cb = (X[w1, 0] - X[b, 0]) * eex + (X[w1, 1] - X[b, 1]) * eey + (X[w1, 2] - X[b, 2]) * eez
-        s_da = (X[w2, 0] - X[a, 0]) * eex + (X[w2, 1] - X[a, 1]) * eey + (X[w2, 2] - X[a, 2]) * eez
-        s_db = dbx * eex + dby * eey + dbz * eez
-        g0x, g0y, g0z = s_cb * u1x + s_db * u2x, s_cb * u1y + s_db * u2y, s_cb * u1z + s_db * u2z
-        g1x = -(s_ca * u1x + s_da * u2x)
-        g1y = -(s_ca * u1y + s_da * u2y)
-        g1z = -(s_ca * u1z + s_da * u2z)
-        g2x, g2y, g2z = le * u1x, le * u1y, le * u1z
-        g3x, g3y, g3z = le * u2x, le * u2y, le * u2z
-        r = (g0x * V[a, 0] + g0y * V[a, 1] + g0z * V[a, 2]
-             + g1x * V[b, 0] + g1y * V[b, 1] + g1z * V[b, 2]
-             + g2x * V[w1, 0] + g2y * V[w1, 1] + g2z * V[w1, 2]
-             + g3x * V[w2, 0] + g3y * V[w2, 1] + g3z * V[w2, 2])  # fmt: skip
+        th = math.atan2(
+            (s21[0] * e[0] + s21[1] * e[1] + s21[2] * e[2]) * inv_le,
+            n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2],
+        )
+        s_ca = s_cb = s_da = s_db = 0.0  # the wing tips' lever arms along the axis
+        for j in range(3):
+            ee = e[j] * inv_le
+            s_ca += ca[j] * ee
+            s_cb += (X[w1, j] - X[b, j]) * ee
+            s_da += (X[w2, j] - X[a, j]) * ee
+            s_db += db[j] * ee
+        for j in range(3):
+            u1, u2 = n1[j] * inv1, n2[j] * inv2
+            G[0, j] = s_cb * u1 + s_db * u2
+            G[1, j] = -(s_ca * u1 + s_da * u2)
+            G[2, j] = le * u1
+            G[3, j] = le * u2
+        r = 0.0  # θ̇ = Σ ∇θ·v
+        for i in range(4):
+            for j in range(3):
+                r += G[i, j] * V[nodes[i], j]
         rate[h] = r
         # (θ − rest) in (−π, π] (θ and rest both lie in [−π, π]: one turn at most)
         d = th - rest[h]
         if d > math.pi:
-            d -= two_pi
+            d -= 2.0 * math.pi
         elif d <= -math.pi:
-            d += two_pi
+            d += 2.0 * math.pi
         tau = k[h] * d + c[h] * r
-        F[a, 0] -= tau * g0x
-        F[a, 1] -= tau * g0y
-        F[a, 2] -= tau * g0z
-        F[b, 0] -= tau * g1x
-        F[b, 1] -= tau * g1y
-        F[b, 2] -= tau * g1z
-        F[w1, 0] -= tau * g2x
-        F[w1, 1] -= tau * g2y
-        F[w1, 2] -= tau * g2z
-        F[w2, 0] -= tau * g3x
-        F[w2, 1] -= tau * g3y
-        F[w2, 2] -= tau * g3z
+        for i in range(4):
+            for j in range(3):
+                F[nodes[i], j] -= tau * G[i, j]
