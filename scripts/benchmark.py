@@ -1034,7 +1034,8 @@ def bench_compliant(
     reference_sizes: tuple[int, ...] = (35, 50, 71),
 ) -> dict[str, Any]:
     """Panels that bend: the compliant MuJoCo model's loop (its loop springs applied, then
-    mj_step) against raw mj_step of the same model, interleaved; and the quasi-static
+    mj_step) against its mj_step calls alone in that loop (:func:`_loop_and_raw`); and the
+    quasi-static
     reference's cost per fold-percent step, on Miura-ori sheets of growing size (the
     reference alone on ``reference_sizes``: up to 10,082 triangles, the size of a 75x75 box
     pleat's 11,250), with the power law its cost grows by."""
@@ -1088,30 +1089,37 @@ def bench_compliant(
 
 def _loop_and_raw(cm: Any, steps: int) -> tuple[float, float]:
     """Best-of-three wall times [s] of ``steps`` steps of a compliant model's loop (the forces
-    MuJoCo does not apply itself, then mj_step) and of raw mj_step of the same model, from
-    its nudged flat state at fold percent 0.2."""
+    MuJoCo does not apply itself, then mj_step) and of its mj_step calls alone in that same
+    loop, from its nudged flat state at fold percent 0.2 (each run from that state). Raw
+    mj_step on its own would step another sheet: without the loop's forces, or with stale
+    ones, the sheet folds elsewhere (under held forces a 20x20 node sheet crumpled into its
+    self-collision's candidates at 34 steps/s, against 1,194 in the loop)."""
     import mujoco
 
     d = mujoco.MjData(cm.model)
     d.qpos[:] = cm.seed()
     mujoco.mj_forward(cm.model, d)
     cm.set_percent(0.2)
-
-    def loop() -> None:
+    start = (d.qpos.copy(), d.qvel.copy())
+    best_loop = best_step = math.inf
+    for _ in range(3):
+        d.qpos[:], d.qvel[:] = start
+        mujoco.mj_forward(cm.model, d)
+        in_step = 0.0
+        t0 = time.perf_counter()
         for _ in range(steps):
             cm.apply_springs(d)
+            t1 = time.perf_counter()
             mujoco.mj_step(cm.model, d)
-
-    def raw() -> None:
-        for _ in range(steps):
-            mujoco.mj_step(cm.model, d)
-
-    return best_of(loop, 3), best_of(raw, 3)
+            in_step += time.perf_counter() - t1
+        best_loop = min(best_loop, time.perf_counter() - t0)
+        best_step = min(best_step, in_step)
+    return best_loop, best_step
 
 
 def _bench_nodes(n: int, steps: int) -> dict[str, Any]:
     """The node model (Origami Simulator's formulation and stiffness) on an n x n Miura-ori:
-    its loop (the hinges applied from NumPy, then mj_step) against raw mj_step of the same
+    its loop (the compiled hinges, then mj_step) against raw mj_step of the same
     model (best of three each), with and without the flex's self-collision."""
 
     from origami_sim.kinematics import compliant as bh
@@ -1137,8 +1145,8 @@ def print_compliant(res: dict[str, Any]) -> None:
         print(
             f"  {r['cells']:>5} ({r['triangles']:>4} triangles, {r['loop_hinges']:>3} loop "
             f"hinges, dt {r['timestep_s']:.1e} s): MuJoCo loop {r['loop_steps_per_s']:.0f} "
-            f"steps/s vs raw mj_step {r['raw_steps_per_s']:.0f} ({r['ratio']:.2f}x); reference "
-            f"{r['reference_s_per_fold_step'] * 1e3:.0f} ms per fold-percent step"
+            f"steps/s vs its mj_step alone {r['raw_steps_per_s']:.0f} ({r['ratio']:.2f}x); "
+            f"reference {r['reference_s_per_fold_step'] * 1e3:.0f} ms per fold-percent step"
         )
     for r in res.get("reference_rows", []):
         print(
@@ -1151,7 +1159,7 @@ def print_compliant(res: dict[str, Any]) -> None:
     for r in res.get("node_rows", []):
         print(
             f"  {r['cells']:>5} ({r['triangles']:>4} triangles, dt {r['timestep_s']:.1e} s): "
-            f"loop {r['loop_steps_per_s_contact']:.0f} steps/s vs raw mj_step "
+            f"loop {r['loop_steps_per_s_contact']:.0f} steps/s vs its mj_step alone "
             f"{r['raw_steps_per_s_contact']:.0f} ({r['ratio_contact']:.2f}x); without "
             f"self-collision {r['loop_steps_per_s_no_contact']:.0f} vs "
             f"{r['raw_steps_per_s_no_contact']:.0f} ({r['ratio_no_contact']:.2f}x)"
