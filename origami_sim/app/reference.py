@@ -27,7 +27,10 @@ POLL_S = 0.5
 
 
 def _solve(model: bh.BarHinge, percents: list[float], out: Connection) -> None:
-    """The solver's process: each state down the pipe, then None; or ("error", message)."""
+    """The solver's process: each state down the pipe, then None; or ("error", message). At
+    a lower priority: on a busy machine it takes the cores' idle time, not MuJoCo's."""
+    if hasattr(os, "nice"):
+        os.nice(10)
     try:
         for state in bh.static_states(model, percents, strict=False):
             out.send(state)
@@ -63,8 +66,11 @@ class Reference:
 
     @classmethod
     def start(cls, model: bh.BarHinge, percents: list[float]) -> Reference:
-        """In a second process where this machine has two cores or more."""
-        return cls(model, percents, background=(os.cpu_count() or 1) >= 2)
+        """In a second process where this machine has two cores or more, unless the
+        environment's ``ORIGAMI_SIM_REFERENCE_PROCESS`` is "0"."""
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 1
+        wanted = os.environ.get("ORIGAMI_SIM_REFERENCE_PROCESS", "1") != "0"
+        return cls(model, percents, background=wanted and cores >= 2)
 
     def path(self, upto: int) -> bh.StaticPath:
         """The reference's states at the first ``upto`` percents (fewer where the solver
