@@ -28,15 +28,6 @@ def _state(nm: cn.NodeModel, scale: float, seed: int) -> mujoco.MjData:
     return d
 
 
-def test_hinge_terms_are_the_reference_geometry() -> None:
-    """The one-pass kernel gives the reference's fold angles and gradients."""
-    m = bh.bar_and_hinge(miura(3, 2), OS)
-    X = m.X0 + 0.05 * np.random.default_rng(1).standard_normal(m.X0.shape)
-    th, G = cn.hinge_terms(X, m.hinges)
-    assert np.allclose(th, bh.hinge_angles(X, m.hinges), atol=1e-12)
-    assert np.allclose(G, bh.hinge_gradients(X, m.hinges), atol=1e-9)
-
-
 def test_hinge_forces_are_minus_the_gradient_of_the_hinge_energy() -> None:
     """At rest (no damping force), the applied forces are -∂U_hinges/∂q by central
     differences on the free nodes' slide joints, at a random state."""
@@ -59,26 +50,34 @@ def test_hinge_forces_are_minus_the_gradient_of_the_hinge_energy() -> None:
     assert np.abs(d.qfrc_applied + grad).max() < 1e-6 * np.abs(grad).max()
 
 
-def test_the_compiled_hinge_kernel_is_the_numpy_formulation() -> None:
-    """apply_springs' compiled pass (sim/hinge_kernel.py) gives, at a random moving state,
-    the NumPy formulation's fold rates and damped forces −(k·(θ − θ_rest) + c·θ̇)·∇θ, also
-    for rest angles across the ±180° wrap from the fold angles (a plain difference there
-    would be a 360° spring)."""
+def test_the_compiled_hinge_kernel_is_the_references_geometry() -> None:
+    """apply_springs' and fold_rates' compiled pass (sim/hinge_kernel.py) gives, at a random
+    moving state, the reference's fold angles and gradients (kinematics/compliant.py, NumPy):
+    its rates Σ ∇θ·v and damped forces −(k·(θ − θ_rest) + c·θ̇)·∇θ, also for rest angles
+    across the ±180° wrap from the fold angles (a plain difference there would be a 360°
+    spring)."""
     m = bh.bar_and_hinge(miura(3, 2), OS)
     nm = cs.build_compliant(m, cs.NodePhysics(contact=False))
     d = _state(nm, 0.05, 3)
     d.qvel[:] = np.random.default_rng(4).standard_normal(nm.model.nv)
     X = nm.positions(d)
-    th, G = cn.hinge_terms(X, m.hinges)  # NumPy: (H,), (H, 4, 3)
+    th, G = bh.hinge_angles(X, m.hinges), bh.hinge_gradients(X, m.hinges)  # (H,), (H, 4, 3)
+    V = np.zeros_like(X)
+    V[nm.free] = d.qvel[nm.dof]
+    want_rate = np.einsum("hkj,hkj->h", G, V[m.hinges])
     rest = th + np.random.default_rng(5).uniform(-0.3, 0.3, len(th))
     rest[:4] = np.where(th[:4] > 0, th[:4] - 2 * math.pi + 0.01, th[:4] + 2 * math.pi - 0.01)
     rest = (rest + math.pi) % (2 * math.pi) - math.pi  # every rest angle in [-π, π)
     nm.rest_angle = rest
     rate = nm.apply_springs(d)
-    assert np.allclose(rate, nm.fold_rates(d), rtol=1e-12, atol=1e-12)
+    scale = np.abs(want_rate).max()
+    assert np.abs(rate - want_rate).max() < 1e-12 * scale
+    assert np.abs(nm.fold_rates(d) - want_rate).max() < 1e-12 * scale
+    some = np.array([0, 3, 5])
+    assert np.abs(nm.fold_rates(d, some) - want_rate[some]).max() < 1e-12 * scale
     dth = np.array([math.remainder(a - b, 2 * math.pi) for a, b in zip(th, rest, strict=True)])
     assert np.abs(dth[:4]).max() < 0.02  # the wrapped ones: 0.01 rad apart, not 2π
-    tau = m.k_hinge * dth + nm.hinge_c * rate
+    tau = m.k_hinge * dth + nm.hinge_c * want_rate
     F = np.zeros_like(X)
     np.add.at(F, m.hinges.ravel(), (-tau[:, None, None] * G).reshape(-1, 3))
     want = F[nm.free]

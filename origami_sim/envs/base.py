@@ -206,8 +206,9 @@ def object_column(values: list[Any]) -> NDArray[Any]:
 #: error| against its reference [rad] (NaN where the reference has no state there; the
 #: Branch task's is its distance to the nearest branch, always given); the goal tasks (Fold,
 #: Branch, Shape) add ``is_success`` at every step. (A NaN where no reference was asked for
-#: would make Gymnasium's checker find two equal steps unequal.) A family's own keys come beside these (the lattice's ``drive_angles`` and
-#: ``analytic_error`` are its older names of ``driving`` and ``reference_error``).
+#: would make Gymnasium's checker find two equal steps unequal.) A family's own keys come
+#: beside these (the lattice's ``drive_angles`` and ``analytic_error`` are its older names of
+#: ``driving`` and ``reference_error``).
 COMMON_INFO = ("fold_angles", "driving", "contacts", "failure", "diverged")
 
 

@@ -279,7 +279,6 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
             "fold_reached": reached,
             "fold_percent": percent,
             "target": targets,
-            "fold_angles": meas.fold,
             "strain_max": meas.loop,
             "strain_mean": meas.strain.mean(axis=1) if meas.strain is not None else meas.loop,
             "reward_tracking": 1.0 - miss,

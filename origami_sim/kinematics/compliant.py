@@ -639,6 +639,11 @@ SUBSTEP_DEPTH = 6
 #: took another branch, 0.5° away at 2.5 %.
 FIRST_PERCENT = 0.025
 
+#: Bars stiffer than this many times the creases (:func:`bar_hinge_ratio`) are softened for
+#: the first state's first solve (:func:`_first_state`).
+SOFT_BARS_ABOVE = 1e3
+
+
 #: The solver's grid of fold percents [0..1]: it passes through every multiple of this on
 #: its way to the percents asked for. Measured, solved from one percent to the next alone:
 #: Origami Simulator's Huffman waterbomb asked for 25, 50, 75 and 100 % landed 5.6-11.7° from
@@ -745,11 +750,6 @@ def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, flo
         return X, it0 + it1, res
     X, it2, res = _reach(model, X, q, p, tol, SUBSTEP_DEPTH)
     return X, it0 + it1 + it2, res
-
-
-#: Bars stiffer than this many times the creases (:func:`bar_hinge_ratio`) are softened for
-#: the first state's first solve (:func:`_first_state`).
-SOFT_BARS_ABOVE = 1e3
 
 
 def bar_hinge_ratio(model: BarHinge) -> float:

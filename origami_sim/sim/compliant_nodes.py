@@ -14,8 +14,9 @@ DOF, so beyond about a hundred triangles a step costs milliseconds (the Huffman 
   rest length: MuJoCo's own passive spring (undamped: tendon damping at each bar's critical
   rate made the Huffman waterbomb diverge, in ``implicitfast`` as explicit);
 * every hinge (crease and facet) is the spring ½·k·(θ − θ_rest)² on its dihedral angle,
-  applied each step from NumPy as the generalized forces −k·(θ − θ_rest)·∇θ on its four nodes
-  (MuJoCo has no dihedral spring; :meth:`NodeModel.apply_springs`);
+  applied each step as the generalized forces −k·(θ − θ_rest)·∇θ on its four nodes by a
+  compiled pass (MuJoCo has no dihedral spring; :meth:`NodeModel.apply_springs`,
+  :mod:`~origami_sim.sim.hinge_kernel`);
 * the triangles are one 2D flex of the sheet's thickness (radius t/2) over the node bodies:
   it draws the sheet, and where contact is on, its triangles that share no vertex collide
   (MuJoCo's flex self-collision).
@@ -157,21 +158,20 @@ class NodeModel:
         return bh.hinge_angles(self.positions(data), H)
 
     def fold_rates(self, data: mujoco.MjData, which: IntArray | None = None) -> Array:
-        """(H,) every hinge's fold rate θ̇ = Σ ∇θ·v [rad/s], or of the hinges ``which``."""
-        ht = self._ht if which is None else np.ascontiguousarray(self.bh.hinges[which].T)
-        Xt, vt = self._state_t(data)
-        _, G = hinge_terms_t(Xt, ht)  # (4, 3, h)
-        # Elementwise, in a fixed order (an einsum's sum depends on the arrays' alignment,
-        # and a vector env's envs must match single ones bit for bit).
-        return np.asarray(sum(_dot(G[k], vt[:, ht[k]]) for k in range(4)))
+        """(H,) every hinge's fold rate θ̇ = Σ ∇θ·v [rad/s], or of the hinges ``which``
+        (the compiled pass of :meth:`apply_springs`, its forces discarded)."""
+        h = self._h if which is None else np.ascontiguousarray(self.bh.hinges[which])
+        X, V = self._state(data)
+        zero = np.zeros(len(h))
+        rate = np.empty(len(h))
+        hinge_forces(X, V, h, zero, zero, zero, np.zeros_like(X), rate)
+        return rate
 
-    def _state_t(self, data: mujoco.MjData) -> tuple[Array, Array]:
-        """(3, V) node positions [m] and velocities [m/s], transposed, from qpos and qvel."""
-        Xt = self._xt.copy()
-        Xt[:, self.free] += data.qpos[self.qadr].T
-        vt = np.zeros_like(Xt)
-        vt[:, self.free] = data.qvel[self.dof].T
-        return Xt, vt
+    def _state(self, data: mujoco.MjData) -> tuple[Array, Array]:
+        """(V, 3) node positions [m] and velocities [m/s], from qpos and qvel."""
+        V = np.zeros(self.bh.X0.shape)
+        V[self.free] = data.qvel[self.dof]
+        return self.positions(data), V
 
     def apply_springs(self, data: mujoco.MjData) -> Array:
         """The hinges' springs as generalized forces on the free nodes' slide joints, into
@@ -179,9 +179,7 @@ class NodeModel:
         [rad/s] at this state, for the settle test. Compiled
         (:func:`~origami_sim.sim.hinge_kernel.hinge_forces`): a pass over the hinges."""
         assert self.rest_angle is not None and self.hinge_c is not None
-        X = self.positions(data)
-        V = np.zeros_like(X)
-        V[self.free] = data.qvel[self.dof]
+        X, V = self._state(data)
         F = np.zeros_like(X)
         rate = np.empty(len(self.bh.hinges))
         hinge_forces(X, V, self._h, self.bh.k_hinge, self.hinge_c, self.rest_angle, F, rate)
@@ -215,67 +213,9 @@ class NodeModel:
         return self.positions(data)
 
     @cached_property
-    def _xt(self) -> Array:
-        """(3, V) the flat node positions, transposed."""
-        return np.ascontiguousarray(self.bh.X0.T)
-
-    @cached_property
     def _h(self) -> IntArray:
         """(H, 4) the hinges' nodes, contiguous, as the compiled kernel takes them."""
         return np.ascontiguousarray(self.bh.hinges, dtype=np.intp)
-
-    @cached_property
-    def _ht(self) -> IntArray:
-        """(4, H) the hinges' nodes, transposed."""
-        return np.ascontiguousarray(self.bh.hinges.T)
-
-
-def hinge_terms(X: Array, hinges: IntArray) -> tuple[Array, Array]:
-    """(H,) fold angles [rad] and (H, 4, 3) their gradients [rad/m] at node positions X
-    (V, 3): :func:`~origami_sim.kinematics.compliant.hinge_angles` and
-    :func:`~origami_sim.kinematics.compliant.hinge_gradients` (:func:`hinge_terms_t`)."""
-    th, G = hinge_terms_t(np.ascontiguousarray(X.T), np.ascontiguousarray(hinges.T))
-    return th, G.transpose(2, 0, 1)
-
-
-def hinge_terms_t(Xt: Array, ht: IntArray) -> tuple[Array, Array]:
-    """:func:`hinge_terms` on transposed, contiguous arrays, as the step needs it: node
-    positions Xt (3, V), hinges ht (4, H); returns θ (H,) and the gradients (4, 3, H). Each
-    quantity is a (3, H) block computed component by component: NumPy's ``cross`` and
-    strided (H, 3) views cost several times the arithmetic on arrays this size."""
-    a, b, c, d = (Xt[:, ht[k]] for k in range(4))  # each (3, H), contiguous
-    e = b - a
-    ca, db = c - a, d - b
-    n1 = _cross(e, ca)
-    n2 = _cross(a - b, db)
-    le = np.sqrt(_dot(e, e))
-    n1n, n2n = _dot(n1, n1), _dot(n2, n2)
-    sin = _dot(_cross(n2, n1), e) / le
-    th = np.arctan2(sin, _dot(n1, n2))
-    u1, u2 = n1 / n1n, n2 / n2n
-    ee = e / le  # the unit axis
-    s_ca = _dot(ca, ee)  # lever arms along the axis
-    s_cb = _dot(c - b, ee)
-    s_da = _dot(d - a, ee)
-    s_db = _dot(db, ee)
-    G = np.empty((4, 3, len(th)))
-    G[0] = s_cb * u1 + s_db * u2
-    G[1] = -(s_ca * u1 + s_da * u2)
-    G[2] = le * u1
-    G[3] = le * u2
-    return th, G
-
-
-def _dot(u: Array, v: Array) -> Array:
-    """Dot products of (3, n) columns (a third of ``(u * v).sum(axis=0)``'s time here)."""
-    return np.asarray(u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
-
-
-def _cross(u: Array, v: Array) -> Array:
-    """Cross products of (3, n) columns."""
-    return np.array(
-        [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-    )
 
 
 def node_masses(model: bh.BarHinge, density: float) -> Array:
@@ -342,7 +282,7 @@ def build_nodes(model: bh.BarHinge, phys: NodePhysics | None = None) -> NodeMode
     sheet_scene(spec, X, model.thickness)
     with warnings.catch_warnings():
         # MuJoCo warns that the flex has no forces of its own: its bars are the tendons and
-        # its hinges are applied from NumPy (the flex only draws and collides).
+        # its hinges are applied by the compiled kernel (the flex only draws and collides).
         warnings.filterwarnings("ignore", "flex 'sheet' is not rigid", UserWarning)
         spec.compile()
         # The MJCF first: MuJoCo writes no texture given as pixels, so model.xml draws the
@@ -422,7 +362,7 @@ def _hinge_damping(model: bh.BarHinge, mass: Array, ratio: float, dt: float) -> 
     of it is scaled down where needed to keep dt·λ_max(M⁻¹C) ≤ 1 (Gershgorin, as for the
     step): beyond 2 it diverges (measured on the Huffman waterbomb within 40 steps)."""
     X = bh.flat_seed(model)
-    _, G = hinge_terms(X, model.hinges)
+    G = bh.hinge_gradients(X, model.hinges)  # (H, 4, 3)
     m_theta = 1.0 / np.einsum("hkj,hkj,hk->h", G, G, 1.0 / mass[model.hinges])
     c = 2.0 * ratio * np.sqrt(model.k_hinge * m_theta)
     C = stiffness(dataclasses.replace(model, k_bar=0.0 * model.k_bar, k_hinge=c), X)
@@ -475,7 +415,7 @@ def stiffness(model: bh.BarHinge, X: Array) -> sp.csr_matrix:
     for i, si in ((0, -1.0), (1, 1.0)):
         for j, sj in ((0, -1.0), (1, 1.0)):
             bh._block(rows, cols, vals, model.bars[:, i], model.bars[:, j], si * sj * Kb)
-    _, G = hinge_terms(X, model.hinges)
+    G = bh.hinge_gradients(X, model.hinges)  # (H, 4, 3)
     for i in range(4):
         for j in range(4):
             blk = model.k_hinge[:, None, None] * G[:, i, :, None] * G[:, j, None, :]

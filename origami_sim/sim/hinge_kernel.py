@@ -7,9 +7,9 @@ that is some sixty array operations on (3, H) blocks and three bincounts: 0.45-1
 on Origami Simulator's Huffman waterbomb (1,157 hinges), as much as MuJoCo's own step (0.83
 ms with the flex's self-collision). Numba compiles the loop below to 0.13 ms there.
 
-The formulas are those of :func:`origami_sim.sim.compliant_nodes.hinge_terms_t` and of the
-reference (:func:`origami_sim.kinematics.compliant.hinge_angles` / ``hinge_gradients``), term
-for term (the tests check the forces against both and against −∇U by finite differences); the
+The formulas are the reference's (:func:`origami_sim.kinematics.compliant.hinge_angles` /
+``hinge_gradients``), term for term (the tests check the rates and forces against them and
+against −∇U by finite differences); the
 angle difference θ − θ_rest is taken in (−π, π], as :func:`origami_sim.angles.angle_diff`.
 """
 
