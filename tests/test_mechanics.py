@@ -122,7 +122,7 @@ def test_a_bent_miura_ori_is_a_saddle_with_the_opposite_poisson_ratio(
     panels that bend and do not stretch. Bent by a pure moment along its rows and along its
     zigzags, from 2.4° off flat to θ ≈ 1.2 rad, the bar-and-hinge model with bars 10⁶x
     stiffer (panels that do not stretch) is a saddle with ν_b within 1.5% of -ν_in from the
-    kinematics in both directions (0.03-1.0% measured, the rest edge effects: 16 x 16 cells
+    kinematics in both directions (0.07-0.99% measured, the rest edge effects: 16 x 16 cells
     give 2-3%), without twist."""
     from origami_sim.kinematics.compliant_mechanics import pure_bending
 
@@ -152,6 +152,41 @@ def test_the_saddle_needs_panels_that_do_not_stretch() -> None:
     ]
     assert theta < math.radians(3)
     assert errs[0] > errs[1] > 0.1 > 0.015 > errs[2], errs
+
+
+def test_the_bending_fit_does_not_hang_on_the_last_bits() -> None:
+    """Which nodes carry the moment, which are fitted and which side of the mean plane each
+    lies on must not hang on rounding, or the figures change from machine to machine (a
+    24 x 24 Miura-ori's test failed on one by its fit's residual). A 12 x 12 Miura-ori has a
+    line of nodes on the fitted middle's edge, and its nodes sit at two heights, 91 and 78 of
+    them. Under 1e-15 m of noise on every node ν_b moves by the stiff solve's rounding only
+    (1e-4, measured; 0.4 % when the edge's line went in or out by its last bits), and a node
+    in the middle moved within its level's rounding onto the heights' median (where the split
+    was once taken, giving it no side) changes nothing (the residual once went from 0.038 to
+    0.118)."""
+    from origami_sim.kinematics.compliant_mechanics import pure_bending, sheet_frame
+
+    model = bh.inextensible(bh.bar_and_hinge(miura(12, 12, 45.0)), 1e6)
+    _, X, _, _ = _miura_states(12, 45.0)[1]
+    F = sheet_frame(model, X)
+    Y = (X - X.mean(axis=0)) @ F.T
+    z = Y[:, 2]
+    upper = z > 0
+    assert int(upper.sum()) != int((~upper).sum())  # two levels, their counts differ
+    big = upper if upper.sum() > (~upper).sum() else ~upper
+    mid = np.linalg.norm(Y[:, :2], axis=1)
+    i = int(np.flatnonzero(big)[np.argmin(mid[big])])  # that level's node nearest the middle
+    Y2 = Y.copy()
+    Y2[i, 2] = np.median(z)
+    assert np.median(Y2[:, 2]) == Y2[i, 2] and abs(Y2[i, 2] - z[i]) < 1e-12 * float(np.ptp(z))
+    noisy = X + 1e-15 * np.random.default_rng(0).normal(size=X.shape)
+    for axis in (0, 1):
+        a = pure_bending(model, X, axis)
+        for other in (Y2 @ F + X.mean(axis=0), noisy):
+            b = pure_bending(model, other, axis)
+            assert b.nodes == a.nodes
+            assert b.poisson == pytest.approx(a.poisson, rel=1e-3)
+            assert b.fit_residual == pytest.approx(a.fit_residual, rel=0.02)
 
 
 def test_bending_refuses_what_it_cannot_measure() -> None:

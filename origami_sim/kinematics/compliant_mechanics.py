@@ -127,10 +127,19 @@ def pure_bending(model: bh.BarHinge, X: Array, axis: int, margin: float = 0.25) 
     u = linear_response(model, Y, f) @ np.eye(3)  # in the sheet's frame already
     keep = np.ones(len(Y), dtype=bool)
     for d in (0, 1):
+        # A line of nodes may lie on the margin itself (a Miura-ori of 4k cells at 25 %):
+        # it is taken in by a tolerance far above rounding, so which nodes are fitted does
+        # not hang on the last bits (measured: ν_b moved 0.4 % under 1e-15 m of noise).
         a, b = float(Y[:, d].min()), float(Y[:, d].max())
-        keep &= (Y[:, d] > a + margin * (b - a)) & (Y[:, d] < b - margin * (b - a))
+        tol = 1e-9 * (b - a)
+        keep &= (Y[:, d] > a + margin * (b - a) - tol) & (Y[:, d] < b - margin * (b - a) + tol)
     x, y, w = Y[keep, 0], Y[keep, 1], u[keep, 2]
-    s = np.sign(Y[keep, 2] - np.median(Y[:, 2]))
+    # Either side of the mean plane (Y is centred on the nodes' mean). Not the median: a
+    # corrugation's nodes sit at two heights, the median on one of them when their counts
+    # differ, and its nodes' signs were then rounding noise (measured: a 24x24 Miura-ori at
+    # 45 deg, 313 nodes on the upper level split 312/1 by the last bits: the fit's residual
+    # 0.057 on one machine, under 0.02 on another).
+    s = np.sign(Y[keep, 2])
     A = np.column_stack([np.ones_like(x), x, y, x * x / 2, y * y / 2, x * y, s])
     if keep.sum() < 2 * A.shape[1]:
         raise OrigamiError(f"only {int(keep.sum())} nodes in the sheet's middle: too few to fit")
