@@ -128,3 +128,37 @@ def test_a_long_run_becomes_a_time_lapse_of_at_most_max_frames() -> None:
     t = np.array(times[1:])
     assert t[0] < 0.01 and t[-1] == pytest.approx(3.0, abs=0.01)  # the first and last
     assert np.diff(t) == pytest.approx(np.full(6, np.diff(t).mean()), abs=0.06)
+
+
+def test_the_fold_plot_leaves_out_the_percents_where_panels_touch(
+    tmp_path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The compliant path compares nothing where panels touch (its reference has no contact):
+    the error panel draws no error there, and both panels shade those percents, so a figure
+    never shows a contact percent's difference as the cross-check's error."""
+    import matplotlib.pyplot as plt
+
+    from origami_sim.outputs.plot import sheet_fold_figure
+
+    figs = []
+    close = plt.close
+    monkeypatch.setattr(plt, "close", lambda fig=None: figs.append(fig))
+    p = np.linspace(0.0, 1.0, 11)
+    ref = np.outer(p, [1.0, -2.0])
+    meas = ref + 1e-5
+    meas[-2:] += 0.05  # where the panels touch, the states differ
+    touch = p > 0.85
+    sheet_fold_figure(tmp_path / "f.png", p, meas, ref, ("a", "b"), (), unchecked=touch)
+    assert (tmp_path / "f.png").stat().st_size > 0
+    ax, ax2 = figs[0].axes[:2]
+    err = ax2.get_lines()[0].get_ydata()
+    assert np.isnan(err[touch]).all() and np.isfinite(err[~touch]).all()
+    assert err[~touch].max() < 1e-3  # degrees: only the checked samples' 1e-5 rad
+    for a in (ax, ax2):
+        (span,) = a.patches  # one run of touching percents: one span
+        lo = span.get_x()
+        assert 0.8 < lo < 0.9 and lo + span.get_width() == pytest.approx(1.0)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "panels touch: not compared" in labels
+    for f in figs:
+        close(f)

@@ -342,6 +342,7 @@ def _write_files(
         fold_limit=math.pi, title=f"{title}: compliant panels",
         reference_label=REFERENCE_LABEL,
         x_label="fold percent (every crease's rest angle = percent × its target)",
+        unchecked=run.contact > 0,
     )  # fmt: skip
     scale = float(np.ptp(sheet.vertices, axis=0).max()) / float(np.ptp(cm.bh.X0, axis=0).max())
     centre = np.append(sheet.vertices.mean(axis=0), 0.0)

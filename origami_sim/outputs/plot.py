@@ -217,6 +217,8 @@ def sheet_fold_figure(
     title: str = "",
     reference_label: str = "path follower",
     x_label: str = "fold parameter (0 flat, 1 at the drive's targets)",
+    unchecked: NDArray[np.bool_] | None = None,
+    unchecked_label: str = "panels touch: not compared",
 ) -> None:
     """Fold angles of a simulated crease pattern against the fold parameter: the reference
     (``reference_label``: the path follower, the closed form, the quasi-static solver) as
@@ -230,6 +232,9 @@ def sheet_fold_figure(
         measured, reference: (k, C) fold angles [rad] (reference NaN where none).
         crease_names, driving: every crease's name and the drive's (driving creases, or
             pivots, which have no curve here).
+        unchecked: (k,) samples the cross-check leaves out (the compliant path's percents
+            where panels touch: its reference has no contact). They are shaded and labelled
+            ``unchecked_label``, and the error panel draws no error there.
     """
     import matplotlib
 
@@ -278,13 +283,36 @@ def sheet_fold_figure(
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     diff = angle_dist(measured, reference)
     err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
-    ax2.semilogy(fold_param, np.maximum(err, 1e-9), "-", color="tab:red", lw=1)
+    err = np.maximum(err, 1e-9)
+    if unchecked is not None and unchecked.any():
+        err = np.where(unchecked, np.nan, err)  # a gap in the line: nothing was compared
+        _shade(fold_param, unchecked, (ax, ax2), unchecked_label)
+    ax2.semilogy(fold_param, err, ".-", color="tab:red", lw=1, ms=3)
     ax2.set_ylabel("max |error| [deg]")
     ax2.set_xlabel(x_label)
     ax2.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def _shade(x: Array, mask: NDArray[np.bool_], axes: tuple[Any, ...], label: str) -> None:
+    """Shade every run of samples where ``mask`` holds on each of ``axes``, from half way to
+    the sample before to half way to the one after; one legend entry (on the first axes)."""
+    edges = np.concatenate(([x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]))
+    k = len(mask)
+    starts = [i for i in range(k) if mask[i] and (i == 0 or not mask[i - 1])]
+    for s in starts:
+        e = s
+        while e + 1 < k and mask[e + 1]:
+            e += 1
+        lo, hi = edges[s], edges[e + 1]
+        if hi == lo:  # a single sample at the end: give it a visible width
+            lo = lo - 0.01 * float(np.ptp(x) or 1.0)
+        for j, a in enumerate(axes):
+            a.axvspan(lo, hi, color="0.6", alpha=0.25, lw=0,
+                      label=label if (j == 0 and s == starts[0]) else None)  # fmt: skip
+    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
 def strain_figure(
