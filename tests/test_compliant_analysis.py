@@ -51,6 +51,37 @@ def test_analyze_a_rigidly_foldable_pattern_with_compliant_panels(
     assert res["solved_to"] == pytest.approx(1.0)
 
 
+def test_the_quasi_static_answer_takes_the_stiffness_simulate_takes(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """analyze and angles take --stiffness as simulate does: Origami Simulator's settings give
+    its model (the same stiffness as the bar-and-hinge model built with them), not the
+    sheet's; with rigid panels it is refused."""
+    import numpy as np
+
+    from origami_sim.patterns.generators import miura
+
+    base = ["analyze", "--miura", "3x3", "--panels", "compliant", "--fold-steps", "2", "--json"]
+    got = {}
+    for name in ("sheet", "origami-simulator"):
+        assert main([*base, "--stiffness", name]) == 0
+        got[name] = _json(capsys)["stiffness"]
+    os_model = bh.bar_and_hinge(miura(3, 3), bh.Compliance.origami_simulator())
+    assert got["origami-simulator"]["crease_median_Nm_per_rad"] == pytest.approx(
+        float(np.median(os_model.k_hinge[os_model.creases]))
+    )
+    assert got["origami-simulator"]["bar_median_N_per_m"] == pytest.approx(
+        float(np.median(os_model.k_bar))
+    )
+    assert got["sheet"] != got["origami-simulator"]
+    assert main(["angles", "--miura", "3x3", "--panels", "compliant", "--stiffness",
+                 "origami-simulator", "--fold-percent", "0.5", "--json"]) == 0  # fmt: skip
+    assert _json(capsys)["states"][0]["solved"]
+    assert main(["analyze", "--miura", "3x3", "--stiffness", "origami-simulator"]) == 2
+    err = capsys.readouterr().err
+    assert "--stiffness is compliant panels'" in err and err.count("\n") == 1
+
+
 def test_angles_of_a_pattern_that_must_bend(capsys: pytest.CaptureFixture[str]) -> None:
     """auto on a degree-4 vertex MMMV with right angles (no rigid motion of those signs):
     compliant, said so; it folds its one straight line of mountains (c0, c2) with their rest

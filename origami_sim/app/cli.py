@@ -262,7 +262,7 @@ def _compliant_analysis(args: argparse.Namespace, sheet: Any, command: str) -> i
             )
     if args.thickness <= 0:
         raise OrigamiError("compliant panels need a sheet thickness > 0 (--thickness [m])")
-    compliance = bh.Compliance(thickness=args.thickness, side=args.side)
+    compliance = bh.named_compliance(args.stiffness, args.thickness, args.side, "--stiffness")
     if command == "analyze":
         res = compliant_summary(sheet, compliance, args.fold_percent, args.fold_steps)
     else:
@@ -344,6 +344,11 @@ def _pattern_or_compliant(args: argparse.Namespace, command: str) -> tuple[Any, 
             f"{command} needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
         )
     if args.panels == "rigid":
+        if args.stiffness != "sheet":
+            raise OrigamiError(
+                f"--stiffness is compliant panels' (--panels compliant or auto); {command} "
+                "with rigid panels takes none"
+            )
         return sheet, None
     if sheet is None and args.panels == "auto":
         _say(args, "panels auto -> rigid (every lattice pattern folds rigidly)")
@@ -594,10 +599,22 @@ def _add_panels_option(p: argparse.ArgumentParser, compliant: str) -> None:
     )
 
 
+def _add_stiffness_option(p: argparse.ArgumentParser) -> None:
+    """--stiffness, the same for MuJoCo's compliant runs and the quasi-static solution."""
+    p.add_argument(
+        "--stiffness",
+        choices=names.STIFFNESS,
+        default="sheet",
+        help="compliant panels' stiffness: from the sheet's thickness and modulus, or "
+        "Origami Simulator's default axial / crease / panel settings (its units)",
+    )
+
+
 def _add_panels_arguments(p: argparse.ArgumentParser, percents: str) -> None:
     """--panels, and the fold percent(s) of compliant panels (``analyze``: one, with steps;
     ``angles``: a list)."""
     _add_panels_option(p, "the quasi-static bar-and-hinge solution")
+    _add_stiffness_option(p)
     if percents == "one":
         p.add_argument(
             "--fold-percent", type=float, default=1.0,
@@ -825,13 +842,7 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         "Origami Simulator's formulation, nodes as bodies and bars as springs (nodes: "
         "linear cost per step, for large sheets; best with --stiffness origami-simulator)",
     )
-    s.add_argument(
-        "--stiffness",
-        choices=names.STIFFNESS,
-        default="sheet",
-        help="compliant panels' stiffness: from the sheet's thickness and modulus, or "
-        "Origami Simulator's default axial / crease / panel settings (its units)",
-    )
+    _add_stiffness_option(s)
     s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
     s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")
     s.add_argument(
