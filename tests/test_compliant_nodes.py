@@ -173,7 +173,8 @@ def test_the_sheet_is_drawn_in_strain_colours() -> None:
 
 def test_a_sheet_that_overflows_mujocos_memory_is_diverged_not_a_traceback() -> None:
     """MuJoCo's arena overflowing (a crumpled sheet's thousands of contacts) ends the fold as
-    "diverged" with a one-line reason naming the contacts, after the percents that settled."""
+    "diverged" with a one-line reason naming the contacts, the fold percent and the fastest
+    DOF's speed, after the percents that settled."""
     import dataclasses
 
     nm = cn.build_nodes(bh.bar_and_hinge(miura(3, 3), OS))
@@ -187,6 +188,9 @@ def test_a_sheet_that_overflows_mujocos_memory_is_diverged_not_a_traceback() -> 
     assert run.stop_reason == "diverged"
     assert "MuJoCo error with" in run.stop_detail and "out of memory" in run.stop_detail
     assert "\n" not in run.stop_detail and run.percent.tolist() == [0.5]
+    # where: on the ramp from 0.5 to 1.0, and how fast the sheet moved (a snap, a crumple)
+    at = float(run.stop_detail.split("at fold percent ")[1].split()[0])
+    assert 0.5 < at <= 1.0 and "fastest DOF" in run.stop_detail
 
 
 def test_origami_simulators_settings_give_its_equal_node_masses() -> None:

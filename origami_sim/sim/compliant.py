@@ -526,7 +526,8 @@ def settle(
             mujoco.mj_step(m, data)
         except mujoco.FatalError as e:
             raise OrigamiError(
-                f"the compliant simulation failed after {k} steps: {health.fatal(e, data)}"
+                f"the compliant simulation failed after {k} steps{_where(ramp, k, n_ramp, data)}: "
+                f"{health.fatal(e, data)}"
             ) from e
         if on_sample is not None:
             on_sample(m, data)
@@ -535,6 +536,19 @@ def settle(
         if k >= max(20, n_ramp) and k % 10 == 0 and cm.is_settled(data, rates):
             return True, k
     return False, n
+
+
+def _where(
+    ramp: tuple[float, float, float] | None, k: int, n_ramp: int, data: mujoco.MjData
+) -> str:
+    """Where a step failed: the fold percent then (on a ramp) and the fastest DOF's speed
+    (a sheet that snaps through a limit point moves orders of magnitude faster than it
+    folds, and what it piles into overflows MuJoCo's arena: Origami Simulator's box pleat
+    "cross" at 40 %, nodes at 27 m/s, 15,927 contacts)."""
+    at = ""
+    if ramp is not None:
+        at = f" at fold percent {ramp[0] + (ramp[1] - ramp[0]) * min(k, n_ramp) / n_ramp:.3f}"
+    return f"{at} (fastest DOF {float(np.abs(data.qvel).max(initial=0.0)):.3g} per s)"
 
 
 #: The largest fold percent set at once from the nudged flat state [0..1]; a larger first
