@@ -307,3 +307,24 @@ def test_a_run_with_contact_at_every_percent_is_not_passed_unchecked() -> None:
         _, _, worst, failures = _cross_check(run, ref)
         assert math.isnan(worst) == unchecked
         assert any("touch at every fold percent" in f for f in failures) == unchecked, failures
+
+
+def test_an_error_at_a_percent_that_never_settled_is_named_so() -> None:
+    """A sheet near a limit point barely stops moving (the slowest mode loses its
+    stiffness): its last state is not an equilibrium, and a disagreement there is said to be
+    at a percent MuJoCo had not settled at, with the error where it had."""
+    from types import SimpleNamespace
+
+    from origami_sim.app.compliant_job import _cross_check
+
+    fold = np.radians([[10.0, -10.0], [20.0, -20.0]])
+    ref = SimpleNamespace(percent=np.array([0.25, 0.375]), fold=fold + np.radians([[1e-4], [1.6]]))
+    for settled, named in (([True, False], True), ([True, True], False)):
+        run = SimpleNamespace(percent=np.array([0.25, 0.375]), fold=fold, stop_reason="unsettled",
+                              contact=np.array([0, 0]), settled=np.array(settled))  # fmt: skip
+        _, _, worst, failures = _cross_check(run, ref)
+        assert math.degrees(worst) == pytest.approx(1.6)
+        (fail,) = failures
+        assert fail.startswith("cross-check failed: 1.6")
+        assert ("at fold percent 0.375, where MuJoCo's sheet had not settled" in fail) == named
+        assert ("where it settled, 1.00e-04°" in fail) == named, fail

@@ -279,9 +279,29 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
         failures.append(
             f"cross-check failed: {_num(math.degrees(worst))}° > "
             f"{math.degrees(COMPLIANT_CHECK_TOL):g}° from the quasi-static reference"
+            + _unsettled_note(run, err)
             + _snap_note(run.percent, run.fold, ref_fold, err)
         )
     return ref_fold, err, worst, failures
+
+
+def _unsettled_note(run: Any, err: Array) -> str:
+    """Where the largest error is at a fold percent MuJoCo's sheet had not settled at, say
+    so (a sheet near a limit point barely stops: the slowest mode there loses its stiffness;
+    measured on Origami Simulator's box pleat "cross" at 37.5 %, 1.6° while still moving,
+    before it snaps at 40 %), and the error where it had; else ''."""
+    worst_at = np.nanmax(np.where(np.isfinite(err), err, -1.0), axis=1)
+    k = int(np.argmax(worst_at))
+    if bool(run.settled[k]):
+        return ""
+    ok = run.settled.astype(bool) & (worst_at >= 0)
+    before = (
+        f"; where it settled, {_num(math.degrees(float(worst_at[ok].max())))}°" if ok.any() else ""
+    )
+    return (
+        f" at fold percent {run.percent[k]:.3f}, where MuJoCo's sheet had not settled (still "
+        f"moving: near a limit point the slowest mode loses its stiffness){before}"
+    )
 
 
 #: A crease turning more than this in one fold-percent step, where the other route's turns
