@@ -217,7 +217,7 @@ def _write_outputs(
 ) -> tuple[dict[str, str], dict[str, Any]]:
     """Every output file into ``stage``: {key: file name} (written and not empty) and notes."""
     from origami_sim.outputs import export
-    from origami_sim.outputs.plot import sheet_fold_figure
+    from origami_sim.outputs.plot import FOLD_PARAMETER_LABEL, sheet_fold_figure
     from origami_sim.sim.sheet import sample_vertices
 
     rs = mech.rigid
@@ -248,7 +248,9 @@ def _write_outputs(
         fold_limit=res.fold_limit,
         title=f"{res.label}: fold angles",
         reference_label=res.reference_label,
-        **({"x_label": "θ, the pivots' mean gap [deg] (60° flat)"} if res.gap.size else {}),
+        x_label="θ, the pivots' mean gap [deg] (60° flat)"
+        if res.gap.size
+        else FOLD_PARAMETER_LABEL,
     )
     files["plot"] = "fold_angles.png"
     k = len(res.time)

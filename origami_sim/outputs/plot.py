@@ -200,6 +200,9 @@ def _angle_axis(ax: Any, quantity: str, fold_limit: float | None) -> str:
     return "fold angles"
 
 
+#: The x axis of a crease pattern's plot driven by its fold parameter.
+FOLD_PARAMETER_LABEL = "fold parameter (0 flat, 1 at the drive's targets)"
+
 #: A crease-pattern plot draws at most this many creases (the driving ones first, then those
 #: with the most distinct motions).
 SHEET_CURVES = 12
@@ -216,7 +219,7 @@ def sheet_fold_figure(
     fold_limit: float | None = None,
     title: str = "",
     reference_label: str = "path follower",
-    x_label: str = "fold parameter (0 flat, 1 at the drive's targets)",
+    x_label: str = FOLD_PARAMETER_LABEL,
     unchecked: NDArray[np.bool_] | None = None,
     unchecked_label: str = "panels touch: not compared",
 ) -> None:
@@ -241,16 +244,7 @@ def sheet_fold_figure(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    C = measured.shape[1]
-    # Creases with distinct motions: one per group of (nearly) equal reference curves.
-    ref = np.where(np.isfinite(reference), reference, measured)
-    keys: dict[tuple[float, ...], int] = {}
-    for c in range(C):
-        k = tuple(np.round(np.degrees(ref[:: max(1, len(ref) // 8), c]), 1).tolist())
-        keys.setdefault(k, c)
-    order = [crease_names.index(d) for d in driving if d in crease_names]  # pivots: no curve
-    order += [c for c in keys.values() if c not in order]
-    shown = order[:SHEET_CURVES]
+    shown, distinct = _distinct_curves(measured, reference, crease_names, driving)
     fig, (ax, ax2) = plt.subplots(
         2, 1, figsize=(9.5, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
@@ -276,24 +270,46 @@ def sheet_fold_figure(
     if len(fold_param) > 1 and fold_param[-1] < fold_param[0]:
         ax.invert_xaxis()  # a drive that runs down (a gap closing): folding still runs right
     ax.set_ylabel("fold angle [deg] (FOLD: valley > 0)")
-    extra = f" ({len(shown)} of {len(keys)} distinct motions)" if len(keys) > len(shown) else ""
+    extra = f" ({len(shown)} of {distinct} distinct motions)" if distinct > len(shown) else ""
     ax.set_title((title or "crease pattern") + extra, fontsize=10)
     ax.grid(alpha=0.3)
     # Beside the axes: every curve starts at 0 on the left, where a legend inside would sit.
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    diff = angle_dist(measured, reference)
-    err = np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1))
-    err = np.maximum(err, 1e-9)
+    _error_panel(ax2, fold_param, angle_dist(measured, reference), x_label, unchecked)
     if unchecked is not None and unchecked.any():
-        err = np.where(unchecked, np.nan, err)  # a gap in the line: nothing was compared
         _shade(fold_param, unchecked, (ax, ax2), unchecked_label)
-    ax2.semilogy(fold_param, err, ".-", color="tab:red", lw=1, ms=3)
-    ax2.set_ylabel("max |error| [deg]")
-    ax2.set_xlabel(x_label)
-    ax2.grid(alpha=0.3, which="both")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def _distinct_curves(
+    measured: Array, reference: Array, crease_names: tuple[str, ...], driving: tuple[str, ...]
+) -> tuple[list[int], int]:
+    """The creases to draw, at most SHEET_CURVES: the driving ones first, then one per group
+    of (nearly) equal reference curves (0.1° at 8 samples); and how many groups there are."""
+    ref = np.where(np.isfinite(reference), reference, measured)
+    keys: dict[tuple[float, ...], int] = {}
+    for c in range(measured.shape[1]):
+        keys.setdefault(tuple(np.round(np.degrees(ref[:: max(1, len(ref) // 8), c]), 1)), c)
+    order = [crease_names.index(d) for d in driving if d in crease_names]  # pivots: no curve
+    order += [c for c in keys.values() if c not in order]
+    return order[:SHEET_CURVES], len(keys)
+
+
+def _error_panel(
+    ax: Any, x: Array, diff: Array, x_label: str, unchecked: NDArray[np.bool_] | None
+) -> None:
+    """Every sample's largest |measured - reference| [deg] on a log axis; ``diff`` (k, C)
+    [rad], NaN where there is no reference; none drawn where ``unchecked`` (k,) holds (a gap
+    in the line: nothing was compared there)."""
+    err = np.maximum(np.degrees(np.where(np.isfinite(diff), diff, 0.0).max(axis=1)), 1e-9)
+    if unchecked is not None:
+        err = np.where(unchecked, np.nan, err)
+    ax.semilogy(x, err, ".-", color="tab:red", lw=1, ms=3)
+    ax.set_ylabel("max |error| [deg]")
+    ax.set_xlabel(x_label)
+    ax.grid(alpha=0.3, which="both")
 
 
 def _shade(x: Array, mask: NDArray[np.bool_], axes: tuple[Any, ...], label: str) -> None:
