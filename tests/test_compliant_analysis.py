@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -79,7 +80,47 @@ def test_the_quasi_static_answer_takes_the_stiffness_simulate_takes(
     assert _json(capsys)["states"][0]["solved"]
     assert main(["analyze", "--miura", "3x3", "--stiffness", "origami-simulator"]) == 2
     err = capsys.readouterr().err
-    assert "--stiffness is compliant panels'" in err and err.count("\n") == 1
+    assert "--stiffness and --crease-target are compliant panels'" in err and err.count("\n") == 1
+
+
+def test_per_crease_targets(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """--crease-target sets a crease's own target in place of the file's. The MMMV vertex's
+    straight line of mountains c0, c2 folds as one line: with c0's target -90° and c2's
+    -180° their rest angles at percent 0.5 are -45° and -90°, and two equal springs on one
+    straight crease meet half way, at -67.5°, in the reference and in MuJoCo; the FOLD file
+    the run writes keeps the target it was given. Bad names, signs and forms are refused."""
+    base = ["--vertex", "90,90,90,90", "--assign", "MMMV", "--panels", "compliant"]
+    assert main(["angles", *base, "--fold-percent", "0.5", "--crease-target", "c0=-90",
+                 "--json"]) == 0  # fmt: skip
+    cr = _json(capsys)["states"][0]["creases"]
+    assert cr["c0"]["fold_angle_deg"] == pytest.approx(-67.5, abs=0.05)
+    assert cr["c2"]["fold_angle_deg"] == pytest.approx(cr["c0"]["fold_angle_deg"], abs=1e-4)
+    out = tmp_path / "run"
+    run = ["simulate", *base, "--fold-percent", "0.5", "--fold-steps", "2", "--crease-target"]
+    assert main([*run, "c0=-90", "--no-video", "--json", "--out", str(out)]) == 0
+    assert _json(capsys)["status"] == "passed"
+    import csv
+
+    with (out / "angles.csv").open() as f:
+        last = list(csv.DictReader(f))[-1]
+    assert float(last["c0_fold_measured_deg"]) == pytest.approx(-67.5, abs=0.1)
+    doc = json.loads((out / "fold.fold").read_text())
+    names = doc.get("origami_sim:edges_name") or [
+        f"e{i}" for i in range(len(doc["edges_vertices"]))
+    ]
+    assert doc["edges_foldAngle"][names.index("c0")] == pytest.approx(-90.0)
+    for args, needle in (
+        (["--crease-target", "c9=-90"], "no crease named 'c9'"),
+        (["--crease-target", "c0=90"], "c0 is a mountain: its target must be <= 0"),
+        (["--crease-target", "c0"], "takes NAME=DEG"),
+        (["--crease-target", "c0=-200"], "in [-180, 180]"),
+    ):
+        assert main(["angles", *base, "--fold-percent", "0.5", *args]) == 2, args
+        err = capsys.readouterr().err
+        assert needle in err and err.count("\n") == 1, err
+    assert main(["angles", "--vertex", "90,90,90,90", "--assign", "MMMV", "--fold-percent",
+                 "0.5", "--crease-target", "c0=-90"]) == 2  # fmt: skip
+    assert "are compliant panels'" in capsys.readouterr().err
 
 
 def test_angles_of_a_pattern_that_must_bend(capsys: pytest.CaptureFixture[str]) -> None:

@@ -263,6 +263,7 @@ def _compliant_analysis(args: argparse.Namespace, sheet: Any, command: str) -> i
     if args.thickness <= 0:
         raise OrigamiError("compliant panels need a sheet thickness > 0 (--thickness [m])")
     compliance = bh.named_compliance(args.stiffness, args.thickness, args.side, "--stiffness")
+    sheet = _with_crease_targets(args, sheet)
     if command == "analyze":
         res = compliant_summary(sheet, compliance, args.fold_percent, args.fold_steps)
     else:
@@ -344,10 +345,10 @@ def _pattern_or_compliant(args: argparse.Namespace, command: str) -> tuple[Any, 
             f"{command} needs --plates N² or a crease pattern (--fold, --miura, --vertex)"
         )
     if args.panels == "rigid":
-        if args.stiffness != "sheet":
+        if args.stiffness != "sheet" or args.crease_target is not None:
             raise OrigamiError(
-                f"--stiffness is compliant panels' (--panels compliant or auto); {command} "
-                "with rigid panels takes none"
+                f"--stiffness and --crease-target are compliant panels' (--panels compliant or "
+                f"auto); {command} with rigid panels takes neither"
             )
         return sheet, None
     if sheet is None and args.panels == "auto":
@@ -600,7 +601,8 @@ def _add_panels_option(p: argparse.ArgumentParser, compliant: str) -> None:
 
 
 def _add_stiffness_option(p: argparse.ArgumentParser) -> None:
-    """--stiffness, the same for MuJoCo's compliant runs and the quasi-static solution."""
+    """--stiffness and --crease-target, the same for MuJoCo's compliant runs and the
+    quasi-static solution."""
     p.add_argument(
         "--stiffness",
         choices=names.STIFFNESS,
@@ -608,6 +610,22 @@ def _add_stiffness_option(p: argparse.ArgumentParser) -> None:
         help="compliant panels' stiffness: from the sheet's thickness and modulus, or "
         "Origami Simulator's default axial / crease / panel settings (its units)",
     )
+    p.add_argument(
+        "--crease-target",
+        default=None,
+        metavar="NAME=DEG[,...]",
+        help="compliant panels: per-crease target fold angles [deg, valley > 0] in place of "
+        "the file's (each crease's rest angle is the fold percent x its target)",
+    )
+
+
+def _with_crease_targets(args: argparse.Namespace, sheet: Any) -> Any:
+    """``sheet`` with --crease-target's targets, where given."""
+    if getattr(args, "crease_target", None) is None:
+        return sheet
+    from origami_sim.kinematics.folding import parse_named_angles
+
+    return sheet.with_fold_angles(parse_named_angles(args.crease_target, "--crease-target", True))
 
 
 def _add_panels_arguments(p: argparse.ArgumentParser, percents: str) -> None:
@@ -657,11 +675,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from origami_sim.app.job import JobOptions, run_job
 
     if getattr(args, "panels", "rigid") == "rigid" and (
-        args.compliant_model != "panels" or args.stiffness != "sheet"
+        args.compliant_model != "panels" or args.stiffness != "sheet" or args.crease_target
     ):
         raise OrigamiError(
-            "--compliant-model and --stiffness are compliant panels' (--panels compliant or "
-            "auto); rigid panels take --thickness, --side and --density"
+            "--compliant-model, --stiffness and --crease-target are compliant panels' (--panels "
+            "compliant or auto); rigid panels take --thickness, --side and --density"
         )
     sheet = sheet_from_args(args)
     if sheet is not None:
@@ -743,6 +761,12 @@ def _simulate_sheet(args: argparse.Namespace, sheet: Any) -> int:
             if not (args.quiet or args.json):
                 print(f"origami-sim: panels auto -> compliant ({e})", file=sys.stderr)
             return _simulate_compliant(args, sheet, False)
+        if args.crease_target is not None:
+            raise OrigamiError(
+                "--crease-target is compliant panels': this pattern is rigidly foldable, so "
+                "--panels auto folds it rigidly (driven by --drive-crease NAME=DEG); "
+                "--panels compliant folds it with panels that bend to your targets"
+            )
         if not (args.quiet or args.json):
             print("origami-sim: panels auto -> rigid (rigidly foldable)", file=sys.stderr)
     code, _ = run_sheet_job(opt, mech)
@@ -788,6 +812,7 @@ def _simulate_compliant(
             "--drive and --theta-end are the rigid lattice's; compliant panels take "
             "--fold-percent P (0..1] and --fold-steps N"
         )
+    sheet = _with_crease_targets(args, sheet)
     if name is None:
         name = Path(args.fold).stem if args.fold else _generated_name(args, "sheet")
     opt = CompliantJobOptions(

@@ -39,26 +39,34 @@ Array = NDArray[np.float64]
 
 
 def parse_drive_creases(text: str) -> dict[str, float]:
-    """``NAME=DEG,NAME=DEG`` -> {name: target [rad]} (one-line errors)."""
+    """``NAME=DEG,NAME=DEG`` -> {name: target [rad]} (one-line errors; a target of 0 is no
+    drive)."""
+    return {k: math.radians(v) for k, v in parse_named_angles(text, "--drive-crease").items()}
+
+
+def parse_named_angles(text: str, option: str, zero: bool = False) -> dict[str, float]:
+    """``NAME=DEG,NAME=DEG`` -> {name: angle [deg]} in [-180, 180] (0 too where ``zero``),
+    or a one-line error naming ``option``."""
     out: dict[str, float] = {}
     for part in text.split(","):
         name, eq, value = part.strip().partition("=")
         if not eq or not name:
             raise OrigamiError(
-                f"--drive-crease takes NAME=DEG[,NAME=DEG...], e.g. e12=90; got {part.strip()!r}"
+                f"{option} takes NAME=DEG[,NAME=DEG...], e.g. e12=90; got {part.strip()!r}"
             )
         try:
             deg = float(value)
         except ValueError:
-            raise OrigamiError(f"--drive-crease {name}: {value!r} is not a number") from None
-        if not (math.isfinite(deg) and 0 < abs(deg) <= 180):
+            raise OrigamiError(f"{option} {name}: {value!r} is not a number") from None
+        if not (math.isfinite(deg) and abs(deg) <= 180 and (zero or deg != 0)):
             raise OrigamiError(
-                f"--drive-crease {name}: target must be in [-180, 180] degrees and not 0, "
-                f"got {value}"
+                f"{option} {name}: target must be in [-180, 180] degrees"
+                + ("" if zero else " and not 0")
+                + f", got {value}"
             )
         if name in out:
-            raise OrigamiError(f"--drive-crease names {name} twice")
-        out[name] = math.radians(deg)
+            raise OrigamiError(f"{option} names {name} twice")
+        out[name] = deg
     return out
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -105,6 +105,35 @@ class Sheet:
     def creases(self) -> NDArray[np.intp]:
         """Indices of the edges that fold (M, V, U)."""
         return np.array([i for i, a in enumerate(self.assignment) if a in "MVU"], dtype=np.intp)
+
+    def with_fold_angles(self, targets: dict[str, float]) -> Sheet:
+        """This sheet with other target fold angles [deg, FOLD sign: valley > 0] for the
+        creases named in ``targets`` (the rest keep theirs): what a fold percent scales, per
+        crease. Each must be a crease of the sheet (M, V or U), within [-180, 180], and of
+        its assignment's sign (a mountain's <= 0, a valley's >= 0); else an OrigamiError
+        naming it."""
+        angle = self.fold_angle.copy()
+        index = {name: i for i, name in enumerate(self.edge_names)}
+        for name, deg in targets.items():
+            e = index.get(name)
+            if e is None or self.assignment[e] not in "MVU":
+                some = ", ".join(self.edge_names[int(c)] for c in self.creases[:8])
+                more = ", ..." if len(self.creases) > 8 else ""
+                raise OrigamiError(f"no crease named {name!r} (this sheet's creases: {some}{more})")
+            if not (isinstance(deg, int | float) and math.isfinite(deg) and -180 <= deg <= 180):
+                raise OrigamiError(
+                    f"crease {name}'s target must be in [-180, 180] deg, got {deg!r}"
+                )
+            a = self.assignment[e]
+            if (a == "M" and deg > 0) or (a == "V" and deg < 0):
+                sign = "<= 0" if a == "M" else ">= 0"
+                kind = "mountain" if a == "M" else "valley"
+                raise OrigamiError(
+                    f"crease {name} is a {kind}: its target must be {sign} deg (FOLD sign, "
+                    f"valley > 0), got {deg:g}"
+                )
+            angle[e] = float(deg)
+        return replace(self, fold_angle=angle)
 
     def plates(self) -> list[list[int]]:
         """Groups of faces that move as one rigid plate (joined by F edges)."""
