@@ -126,6 +126,35 @@ def test_settled_nodes_are_the_quasi_static_reference(sheet: object) -> None:
     assert np.abs(run.fold[-1]).max() > math.radians(50), "the sheet did not fold"
 
 
+def test_the_damping_follows_the_settled_states_slowest_rate() -> None:
+    """After each fold-percent step the node model damps for the settled state's own
+    slowest rate (never below the flat one's): a 6x6 Miura-ori in Origami Simulator's units
+    stiffens as it folds (its rate 1.95x the flat one's at 60 %), so its later steps settle
+    sooner (4,460 steps against 5,630, measured) to the same states (4e-4°, within the
+    settle's tolerance) and to the reference; the nodes' damping is 2·m·ω_s at the rate it
+    ends on; with ``retune`` off nothing moves."""
+    import dataclasses
+
+    m = bh.bar_and_hinge(miura(6, 6), OS)
+    ps = [0.2, 0.4, 0.6, 0.8]
+    runs, models = {}, {}
+    for on in (False, True):
+        nm = cn.build_nodes(m, dataclasses.replace(cn.NodePhysics(), retune=on))
+        runs[on], models[on] = cs.fold_compliant(nm, ps), nm
+    fixed, tuned = models[False], models[True]
+    assert fixed.slow_rate == fixed.flat_rate
+    assert tuned.flat_rate == fixed.flat_rate and tuned.slow_rate > 1.2 * tuned.flat_rate
+    mass = tuned.model.body_mass[tuned.node_body[tuned.free]]
+    np.testing.assert_allclose(
+        tuned.model.dof_damping[tuned.dof], 2.0 * mass[:, None] * tuned.slow_rate * np.ones(3)
+    )
+    assert runs[True].settled.all() and runs[False].settled.all()
+    assert runs[True].steps.sum() < 0.9 * runs[False].steps.sum(), runs[True].steps
+    assert math.degrees(float(angle_dist(runs[True].fold, runs[False].fold).max())) < 0.002
+    ref = bh.fold_static(m, ps)
+    assert math.degrees(float(angle_dist(runs[True].fold, ref.fold).max())) < 0.01
+
+
 def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> None:
     """The job with ``formulation="nodes"``: a Miura-ori folded to 100 % checks against the
     reference where no contact acts and stops where its layers meet (flex self-collision)."""

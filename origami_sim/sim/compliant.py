@@ -196,6 +196,9 @@ class CompliantModel:
         """How long a fold-percent step may take to settle [s]: ``max_time``."""
         return max_time
 
+    def retune(self, data: mujoco.MjData, percent: float) -> None:
+        """Nothing: the panel model's damping is its joints' own (the node model retunes)."""
+
     def ramp_seconds(self, dp: float, rate: float) -> float:
         """How long a fold-percent step of ``dp`` ramps [s]: at ``rate`` [1/s]."""
         return dp / rate
@@ -581,7 +584,8 @@ def fold_compliant(
     }
     last: float | None = None
     reason, detail = "target", "reached the last fold percent"
-    for p in np.asarray(percents, dtype=float).tolist():
+    ps = np.asarray(percents, dtype=float).tolist()
+    for p in ps:
         start = min(p, FIRST_JUMP) if last is None else last
         if last is None:
             cm.set_percent(start)
@@ -603,6 +607,8 @@ def fold_compliant(
             reason = "unsettled"
             detail = f"still moving {cm.settle_seconds(max_time):.3g} s after fold {p:.3f}"
             break
+        if p < ps[-1]:
+            cm.retune(data, p)  # the next step's damping, for the state it starts from
     if not out["percent"]:
         raise OrigamiError(f"the compliant simulation failed at its first step: {detail}")
     run = {k: np.array(v) for k, v in out.items()}

@@ -90,6 +90,9 @@ class NodePhysics:
             constants (folding, not a jump).
         max_constants: a fold-percent step that has not settled after this many slow time
             constants is "unsettled".
+        retune: after each fold-percent step, the nodes' damping and the settle's time scale
+            follow the settled state's own slowest rate (:meth:`NodeModel.retune`), never
+            below the flat state's.
     """
 
     density: float = 800.0
@@ -100,6 +103,7 @@ class NodePhysics:
     settle_tol: float = 2e-6
     ramp_constants: float = 3.0
     max_constants: float = 400.0
+    retune: bool = True
 
 
 @dataclass(eq=False)
@@ -112,7 +116,8 @@ class NodeModel:
         node_body: (V,) body id of each node; free: (F,) the nodes that move;
         dof: (F, 3) their slide joints' DOF addresses; qadr: (F, 3) their qpos addresses.
         rest_angle: (H,) every hinge's rest angle now [rad] (:meth:`set_percent`).
-        slow_rate: ω_s [rad/s], the sheet's slowest rate (the damping and settle scale).
+        slow_rate: ω_s [rad/s], the sheet's slowest rate (the damping and settle scale):
+            the flat state's (``flat_rate``) until :meth:`retune` moves it.
     """
 
     bh: bh.BarHinge
@@ -126,6 +131,7 @@ class NodeModel:
     hinge_c: Array | None = None
     xml: str = ""
     rest_angle: Array | None = None
+    flat_rate: float = 0.0
 
     has_armature = False
 
@@ -135,6 +141,26 @@ class NodeModel:
     def set_percent(self, percent: float | Array) -> None:
         """Move every hinge's rest angle to fold ``percent`` (a number or (C,) per crease)."""
         self.rest_angle = self.bh.rest(percent)
+
+    def retune(self, data: mujoco.MjData, percent: float) -> None:
+        """Damp the nodes for the settled state's slowest rate (``phys.retune``): the
+        smallest eigenvalue of M⁻¹H with the reference's full Hessian H at this state and
+        fold ``percent``, never below the flat state's rate (a state near a limit point,
+        softer than flat, keeps the flat rate). Mass-proportional damping makes every mode
+        decay as e^(−ω_s·t), so the flat sheet's rate, its softest (measured on the Huffman
+        waterbomb: 0.78 rad/s flat, 0.97, 1.18, 1.30 and 1.91 at 25-100 %), made every
+        later step settle slower than it need: its four steps take 62,130 steps with it,
+        49,020 retuned, the same states to 1e-4°."""
+        if not self.phys.retune:
+            return
+        X = self.positions(data)
+        H = bh.hessian(self.bh, X, self.bh.rest(percent))
+        mass = self.model.body_mass[self.node_body]
+        rate = _slowest_rate(H, mass, self.bh.held, 0.0)
+        self.slow_rate = max(self.flat_rate, rate)
+        self.model.dof_damping[self.dof.ravel()] = np.repeat(
+            2.0 * mass[self.free] * self.slow_rate, 3
+        )
 
     def colour_by(self, values: Array, top: float) -> None:
         """Draw the sheet coloured by (V,) per-node ``values`` on viridis, 0 .. ``top``
@@ -350,7 +376,7 @@ def _finish(
     # Contacts as stiff as the step allows (a 20 ms default would let thin layers sink).
     m.flex_solref[:] = [4 * m.opt.timestep, 1.0]
     c = _hinge_damping(model, mass, phys.hinge_damping, m.opt.timestep)
-    nm = NodeModel(model, m, node_body, free, dof, qadr, slow, phys, c, xml)
+    nm = NodeModel(model, m, node_body, free, dof, qadr, slow, phys, c, xml, flat_rate=slow)
     nm.set_percent(0.0)
     return nm
 
@@ -379,29 +405,35 @@ def rates(model: bh.BarHinge, mass: Array) -> tuple[float, float]:
     rowsum = np.asarray(abs(K).sum(axis=1)).ravel()
     minv = np.repeat(1.0 / mass, 3)
     fast = math.sqrt(float((rowsum * minv).max()))
-    free = np.ones(3 * len(mass), dtype=bool)
-    free[(3 * model.held[:, None] + np.arange(3)).ravel()] = False
-    Kf = K[free][:, free].tocsc()
-    Mf = sp.diags(np.repeat(mass, 3)[free]).tocsc()
     floor = 0.0
     kc = model.k_hinge[model.creases]
     if (kc > 0).any():
         Lh = np.linalg.norm(model.X0[model.hinges[:, 1]] - model.X0[model.hinges[:, 0]], axis=1)
         h = bh._mean_heights(model.X0, model.hinges, Lh)[model.creases]
         floor = 0.01 * math.sqrt(float((kc[kc > 0] / h[kc > 0] ** 2).min() / mass.max()))
+    slow = max(_slowest_rate(K, mass, model.held, floor), floor)
+    if not slow > 0:
+        raise OrigamiError("the node model's sheet has no stiffness to fold it (every crease U?)")
+    return fast, slow
+
+
+def _slowest_rate(K: sp.spmatrix, mass: Array, held: IntArray, floor: float) -> float:
+    """√(the smallest eigenvalue of M⁻¹K) over the free nodes' DOF [rad/s] (K (3V, 3V), mass
+    (V,) [kg]); 0 where it is not positive or the solver fails. ``floor`` [rad/s] sets the
+    shift the eigensolver looks near."""
+    free = np.ones(3 * len(mass), dtype=bool)
+    free[(3 * held[:, None] + np.arange(3)).ravel()] = False
+    Kf = K[free][:, free].tocsc()
+    Mf = sp.diags(np.repeat(mass, 3)[free]).tocsc()
     try:
         # A fixed start vector: ARPACK's default is random, and ω_s sets the damping and
         # the settle test, so two builds of one sheet would step differently in the last bit.
         v0 = np.ones(Kf.shape[0])
         lam = spla.eigsh(Kf, k=1, M=Mf, sigma=-(floor**2) - 1e-12, which="LM", v0=v0,
                          return_eigenvectors=False)  # fmt: skip
-        slow = math.sqrt(max(float(lam[0]), 0.0))
     except (RuntimeError, spla.ArpackNoConvergence):  # pragma: no cover - a solver failure
-        slow = 0.0
-    slow = max(slow, floor)
-    if not slow > 0:
-        raise OrigamiError("the node model's sheet has no stiffness to fold it (every crease U?)")
-    return fast, slow
+        return 0.0
+    return math.sqrt(max(float(lam[0]), 0.0))
 
 
 def stiffness(model: bh.BarHinge, X: Array) -> sp.csr_matrix:
