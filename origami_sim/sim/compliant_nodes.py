@@ -38,9 +38,10 @@ node's rate (a Gershgorin bound of M⁻¹K over bars and hinges): dt = ``step_sa
 slowest rate (the smallest eigenvalue of M⁻¹K at the flat state, from SciPy's sparse
 eigensolver; floored at 1 % of the softest crease's node rate for a sheet with a mechanism):
 every mode then decays at least as fast as e^(−ω_s·t), the slowest one critically; the bars
-ring down in those and in the hinges' own damping (``hinge_damping``). The sheet has
-settled when no hinge would turn more than ``settle_tol`` [rad] in one slow time constant
-(|θ̇| / ω_s).
+ring down in those and in the hinges' own damping (``hinge_damping``). After each
+fold-percent step ω_s is the settled state's own slowest rate, never below the flat one's
+(:meth:`NodeModel.retune`): a folded sheet is stiffer. The sheet has settled when no hinge
+would turn more than ``settle_tol`` [rad] in one slow time constant (|θ̇| / ω_s).
 """
 
 from __future__ import annotations
