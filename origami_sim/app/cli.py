@@ -840,15 +840,8 @@ def _simulate_compliant(
 DEFAULT_DURATION = 4.0
 
 
-def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
-    """The main job's options (shared with scripts/simulate.py)."""
-    s.add_argument("--plates", default="9", help="plate count n²: 4, 9, 16, ..., 400")
-    add_sheet_arguments(s)
-    s.add_argument(
-        "--fold-end",
-        default=None,
-        help="a crease pattern's fold parameter to reach (default: the end of its motion)",
-    )
+def _add_compliant_run_options(s: argparse.ArgumentParser) -> None:
+    """--panels and the compliant panels' options of a MuJoCo run."""
     _add_panels_option(s, "the bar-and-hinge model in MuJoCo")
     s.add_argument(
         "--fold-percent",
@@ -868,6 +861,18 @@ def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
         "linear cost per step, for large sheets; best with --stiffness origami-simulator)",
     )
     _add_stiffness_option(s)
+
+
+def add_simulate_arguments(s: argparse.ArgumentParser) -> None:
+    """The main job's options (shared with scripts/simulate.py)."""
+    s.add_argument("--plates", default="9", help="plate count n²: 4, 9, 16, ..., 400")
+    add_sheet_arguments(s)
+    s.add_argument(
+        "--fold-end",
+        default=None,
+        help="a crease pattern's fold parameter to reach (default: the end of its motion)",
+    )
+    _add_compliant_run_options(s)
     s.add_argument("--pattern", type=int, default=0, help="folding pattern 0..2^(n-1)-1")
     s.add_argument("--drive", choices=DRIVES, default="symmetric", help="driving mode")
     s.add_argument(

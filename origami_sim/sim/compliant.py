@@ -547,7 +547,7 @@ def _where(
     """Where a step failed: the fold percent then (on a ramp) and the fastest DOF's speed
     (a sheet that snaps through a limit point moves orders of magnitude faster than it
     folds, and what it piles into overflows MuJoCo's arena: Origami Simulator's box pleat
-    "cross" at 40 %, nodes at 27 m/s, 15,927 contacts)."""
+    "cross" at 40 %: 1.2e4 m/s and 14,443 contacts when the arena overflowed)."""
     at = ""
     if ramp is not None:
         at = f" at fold percent {ramp[0] + (ramp[1] - ramp[0]) * min(k, n_ramp) / n_ramp:.3f}"
