@@ -75,6 +75,12 @@ def test_the_quasi_static_answer_takes_the_stiffness_simulate_takes(
         float(np.median(os_model.k_bar))
     )
     assert got["sheet"] != got["origami-simulator"]
+    assert main([*base, "--stiffness", "origami-simulator"]) == 0
+    assert _json(capsys)["units"] == "origami-simulator"  # its energies are in its units
+    assert main([*base]) == 0
+    assert _json(capsys)["units"] == "SI"
+    assert main([*base[:-1], "--stiffness", "origami-simulator"]) == 0
+    assert "energy [OS]" in capsys.readouterr().out
     assert main(["angles", "--miura", "3x3", "--panels", "compliant", "--stiffness",
                  "origami-simulator", "--fold-percent", "0.5", "--json"]) == 0  # fmt: skip
     assert _json(capsys)["states"][0]["solved"]

@@ -306,8 +306,9 @@ def _print_compliant(res: dict[str, Any], command: str) -> None:
             f"triangles, {res['bars']} bars, {res['creases']} creases, "
             f"{res['facet_hinges']} facet hinges"
         )
+        energy = "energy [J]" if res.get("units", "SI") == "SI" else "energy [OS]"
         print(f"  {'percent':>8} {'reached':>8} {'max strain':>11} {'mean strain':>12} "
-              f"{'facet bend [deg]':>17} {'energy [J]':>11}")  # fmt: skip
+              f"{'facet bend [deg]':>17} {energy:>11}")  # fmt: skip
         for st in res["steps"]:
             print(
                 f"  {st['fold_percent']:>8.3f} {st['fold_reached']:>8.3f} "

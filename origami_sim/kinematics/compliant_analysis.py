@@ -81,6 +81,9 @@ def compliant_summary(
             "crease_median_Nm_per_rad": float(np.median(k_crease)) if len(k_crease) else None,
             "facet_median_Nm_per_rad": float(np.median(k_facet)) if len(k_facet) else None,
         },
+        # Origami Simulator's settings are in its own normalised units: its energies too
+        # (the steps' "energy_J" is in joules only with the sheet's stiffness).
+        "units": "origami-simulator" if model.normalized else "SI",
         "fold_target": fold_end,
         "solved_to": float(path.percent[-1]),
         "steps": [
