@@ -154,11 +154,31 @@ def test_origami_simulators_formulation_settles_on_its_reference() -> None:
             {"sheet": miura(2, 2), "stiffness": "soft"},
             "stiffness must be one of sheet, origami-simulator",
         ),
+        ({"sheet": miura(2, 2), "crease_targets": {"nope": -90}}, "no crease named 'nope'"),
+        ({"sheet": miura(2, 2), "crease_targets": [("e2", -90)]}, "crease_targets must be a dict"),
     ],
 )
 def test_compliant_env_errors(kwargs: dict, match: str) -> None:
     with pytest.raises(OrigamiError, match=match):
         OrigamiCompliantFoldEnv(**kwargs)
+
+
+def test_per_crease_targets_move_the_rest_angles() -> None:
+    """``crease_targets`` sets a crease's own target in place of the file's: its rest angle
+    is the fold percent times it; the other creases keep theirs. Refused with rigid panels."""
+    sheet = single_vertex([90, 90, 90, 90], "MMMV")
+    plain = OrigamiCompliantFoldEnv(sheet=sheet)
+    env = gym.make("OrigamiFold-v0", sheet=sheet, panels="compliant", crease_targets={"c0": -90})
+    own = env.unwrapped
+    c = list(own.crease_names).index("c0")
+    assert math.degrees(own.cm.bh.target[own.cm.bh.creases][c]) == pytest.approx(-90.0)
+    assert math.degrees(plain.cm.bh.target[plain.cm.bh.creases][c]) == pytest.approx(-180.0)
+    others = [k for k in range(len(own.crease_names)) if k != c]
+    np.testing.assert_array_equal(
+        own.cm.bh.target[own.cm.bh.creases][others], plain.cm.bh.target[plain.cm.bh.creases][others]
+    )
+    with pytest.raises(OrigamiError, match=r"crease_targets: options of compliant panels only"):
+        gym.make("OrigamiFold-v0", sheet=miura(2, 2), crease_targets={"e2": -90})
 
 
 def test_tasks_without_compliant_panels_say_so() -> None:

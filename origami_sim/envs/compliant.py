@@ -105,8 +105,8 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
 
     ## Arguments
     `gym.make("OrigamiFold-v0", panels="compliant", fold=... | sheet=... | plates=N,
-    pattern=0, compliant_model="panels", stiffness="sheet", target=None, frame_skip=None,
-    max_rate=0.5, reset_noise_scale=1e-3,
+    pattern=0, compliant_model="panels", stiffness="sheet", crease_targets=None, target=None,
+    frame_skip=None, max_rate=0.5, reset_noise_scale=1e-3,
     ctrl_cost_weight=0.01, physical=None, analytic_info=False, render_mode=None, width=480,
     height=480, camera="overview", time_limit=300, randomize=None)`. ``physical``: the
     sheet's side, thickness and density (:class:`~origami_sim.model.mjcf.Physical`; the
@@ -117,7 +117,9 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
     the hinges applied each step), whose cost per step grows linearly with the sheet; its
     bars are explicit springs, so it suits ``stiffness="origami-simulator"`` (Origami
     Simulator's default axial / crease / panel stiffness; "sheet": from the thickness and
-    modulus, whose stiff bars need a step of microseconds).
+    modulus, whose stiff bars need a step of microseconds). ``crease_targets``: {crease
+    name: target fold angle [deg]} in place of the file's, as ``--crease-target``
+    (:meth:`~origami_sim.patterns.sheet.Sheet.with_fold_angles`).
     ``analytic_info=True`` adds ``reference_error``: every crease against the quasi-static
     reference at the commanded percent (a Newton solve each step, from the last: ~50 ms on
     a 3x3 Miura-ori; it measures the equilibrium, so it is small only where the sheet has
@@ -143,6 +145,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         panels: str = "compliant",
         compliant_model: str = "panels",
         stiffness: str = "sheet",
+        crease_targets: dict[str, float] | None = None,
         target: float | None = None,
         ctrl_cost_weight: float = 0.01,
         time_limit: int | None = DEFAULT_TIME_LIMIT,
@@ -154,6 +157,13 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
                 f"this env is the compliant panels' (panels='compliant'), got {panels!r}"
             )
         self.sheet = _the_sheet(fold, sheet, plates, pattern)
+        if crease_targets is not None:
+            if not isinstance(crease_targets, dict):
+                raise OrigamiError(
+                    "crease_targets must be a dict {crease name: target [deg]}, got "
+                    f"{type(crease_targets).__name__}"
+                )
+            self.sheet = self.sheet.with_fold_angles(crease_targets)
         phys = self._physical(opt["physical"], len(self.sheet.plates()))
         model = bh.bar_and_hinge(
             self.sheet, bh.named_compliance(stiffness, phys.thickness, phys.side)

@@ -29,7 +29,7 @@ CLASSES: dict[str, tuple[str, str | None]] = {
 COMPLIANT: dict[str, str] = {FOLD_ID: "compliant:OrigamiCompliantFoldEnv"}
 PANELS = ("rigid", "compliant", "auto")
 #: The options only compliant panels take (refused, in one line, where the panels are rigid).
-COMPLIANT_OPTIONS = ("compliant_model", "stiffness")
+COMPLIANT_OPTIONS = ("compliant_model", "stiffness", "crease_targets")
 
 
 def task_class(env_id: str, kwargs: dict[str, Any]) -> Any:
