@@ -132,7 +132,7 @@ def test_the_damping_follows_the_settled_states_slowest_rate() -> None:
     stiffens as it folds (its rate 1.95x the flat one's at 60 %), so its later steps settle
     sooner (4,460 steps against 5,630, measured) to the same states (4e-4°, within the
     settle's tolerance) and to the reference; the nodes' damping is 2·m·ω_s at the rate it
-    ends on; with ``retune`` off nothing moves."""
+    ends on; with ``retune`` off nothing moves; a second fold starts from the flat rate."""
     import dataclasses
 
     m = bh.bar_and_hinge(miura(6, 6), OS)
@@ -153,6 +153,11 @@ def test_the_damping_follows_the_settled_states_slowest_rate() -> None:
     assert math.degrees(float(angle_dist(runs[True].fold, runs[False].fold).max())) < 0.002
     ref = bh.fold_static(m, ps)
     assert math.degrees(float(angle_dist(runs[True].fold, ref.fold).max())) < 0.01
+    # A second fold on the same model starts from flat again, with the flat state's
+    # damping, not the rate the first one ended on: the same steps, the same states.
+    again = cs.fold_compliant(tuned, ps)
+    assert again.steps.tolist() == runs[True].steps.tolist()
+    np.testing.assert_array_equal(again.fold, runs[True].fold)
 
 
 def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> None:

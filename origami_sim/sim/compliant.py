@@ -196,7 +196,7 @@ class CompliantModel:
         """How long a fold-percent step may take to settle [s]: ``max_time``."""
         return max_time
 
-    def retune(self, data: mujoco.MjData, percent: float) -> None:
+    def retune(self, data: mujoco.MjData, percent: float | None) -> None:
         """Nothing: the panel model's damping is its joints' own (the node model retunes)."""
 
     def ramp_seconds(self, dp: float, rate: float) -> float:
@@ -579,6 +579,7 @@ def fold_compliant(
     data = mujoco.MjData(cm.model)
     data.qpos[:] = cm.seed()
     mujoco.mj_forward(cm.model, data)
+    cm.retune(data, None)  # from flat: the flat state's damping, whatever a last fold left
     out: dict[str, list[object]] = {
         k: [] for k in CompliantRun.__dataclass_fields__ if k not in ("stop_reason", "stop_detail")
     }

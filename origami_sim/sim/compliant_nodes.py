@@ -143,7 +143,7 @@ class NodeModel:
         """Move every hinge's rest angle to fold ``percent`` (a number or (C,) per crease)."""
         self.rest_angle = self.bh.rest(percent)
 
-    def retune(self, data: mujoco.MjData, percent: float) -> None:
+    def retune(self, data: mujoco.MjData, percent: float | None) -> None:
         """Damp the nodes for the settled state's slowest rate (``phys.retune``): the
         smallest eigenvalue of M⁻¹H with the reference's full Hessian H at this state and
         fold ``percent``, never below the flat state's rate (a state near a limit point,
@@ -151,17 +151,21 @@ class NodeModel:
         decay as e^(−ω_s·t), so the flat sheet's rate, its softest (measured on the Huffman
         waterbomb: 0.78 rad/s flat, 0.97, 1.18, 1.30 and 1.91 at 25-100 %), made every
         later step settle slower than it need: its four steps take 62,130 steps with it,
-        49,020 retuned, the same states to 1e-4°."""
-        if not self.phys.retune:
-            return
-        X = self.positions(data)
-        H = bh.hessian(self.bh, X, self.bh.rest(percent))
-        mass = self.model.body_mass[self.node_body]
-        rate = _slowest_rate(H, mass, self.bh.held, 0.0)
-        self.slow_rate = max(self.flat_rate, rate)
-        self.model.dof_damping[self.dof.ravel()] = np.repeat(
-            2.0 * mass[self.free] * self.slow_rate, 3
-        )
+        49,020 retuned, the same states to 1e-4°. ``percent`` None: back to the flat
+        state's rate (a fold starts from flat)."""
+        rate = self.flat_rate
+        if percent is not None and self.phys.retune:
+            H = bh.hessian(self.bh, self.positions(data), self.bh.rest(percent))
+            mass = self.model.body_mass[self.node_body]
+            rate = max(rate, _slowest_rate(H, mass, self.bh.held, 0.0))
+        self.damp(rate)
+
+    def damp(self, rate: float) -> None:
+        """Damp every node in proportion to its mass for the slowest rate ``rate`` [rad/s]
+        (c = 2·m·ω_s on each of its slide joints), the settle's time scale."""
+        self.slow_rate = rate
+        mass = self.model.body_mass[self.node_body[self.free]]
+        self.model.dof_damping[self.dof.ravel()] = np.repeat(2.0 * mass * rate, 3)
 
     def colour_by(self, values: Array, top: float) -> None:
         """Draw the sheet coloured by (V,) per-node ``values`` on viridis, 0 .. ``top``
@@ -373,11 +377,11 @@ def _finish(
     qadr = m.jnt_qposadr[jnt].astype(np.intp)
     fast, slow = rates(model, mass)
     m.opt.timestep = phys.step_safety / fast
-    m.dof_damping[dof.ravel()] = np.repeat(2.0 * mass[free] * slow, 3)
     # Contacts as stiff as the step allows (a 20 ms default would let thin layers sink).
     m.flex_solref[:] = [4 * m.opt.timestep, 1.0]
     c = _hinge_damping(model, mass, phys.hinge_damping, m.opt.timestep)
     nm = NodeModel(model, m, node_body, free, dof, qadr, slow, phys, c, xml, flat_rate=slow)
+    nm.damp(slow)
     nm.set_percent(0.0)
     return nm
 
