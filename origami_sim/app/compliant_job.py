@@ -290,7 +290,7 @@ def _unsettled_note(run: Any, err: Array) -> str:
     so (a sheet near a limit point barely stops: the slowest mode there loses its stiffness;
     measured on Origami Simulator's box pleat "cross" at 37.5 %, 1.6° while still moving,
     before it snaps at 40 %), and the error where it had; else ''."""
-    worst_at = np.nanmax(np.where(np.isfinite(err), err, -1.0), axis=1)
+    worst_at = np.where(np.isfinite(err), err, -1.0).max(axis=1)  # -1: nothing compared
     k = int(np.argmax(worst_at))
     if bool(run.settled[k]):
         return ""

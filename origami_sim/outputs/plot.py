@@ -273,11 +273,11 @@ def sheet_fold_figure(
     extra = f" ({len(shown)} of {distinct} distinct motions)" if distinct > len(shown) else ""
     ax.set_title((title or "crease pattern") + extra, fontsize=10)
     ax.grid(alpha=0.3)
+    if unchecked is not None and unchecked.any():
+        _shade(fold_param, unchecked, (ax, ax2), unchecked_label)
     # Beside the axes: every curve starts at 0 on the left, where a legend inside would sit.
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     _error_panel(ax2, fold_param, angle_dist(measured, reference), x_label, unchecked)
-    if unchecked is not None and unchecked.any():
-        _shade(fold_param, unchecked, (ax, ax2), unchecked_label)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -314,21 +314,18 @@ def _error_panel(
 
 def _shade(x: Array, mask: NDArray[np.bool_], axes: tuple[Any, ...], label: str) -> None:
     """Shade every run of samples where ``mask`` holds on each of ``axes``, from half way to
-    the sample before to half way to the one after; one legend entry (on the first axes)."""
+    the sample before to half way to the one after; ``label`` on the first axes' first."""
     edges = np.concatenate(([x[0]], 0.5 * (x[1:] + x[:-1]), [x[-1]]))
-    k = len(mask)
-    starts = [i for i in range(k) if mask[i] and (i == 0 or not mask[i - 1])]
-    for s in starts:
-        e = s
-        while e + 1 < k and mask[e + 1]:
-            e += 1
-        lo, hi = edges[s], edges[e + 1]
+    step = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
+    for n, (s, e) in enumerate(
+        zip(np.flatnonzero(step == 1), np.flatnonzero(step == -1), strict=True)
+    ):
+        lo, hi = edges[s], edges[e]
         if hi == lo:  # a single sample at the end: give it a visible width
             lo = lo - 0.01 * float(np.ptp(x) or 1.0)
         for j, a in enumerate(axes):
             a.axvspan(lo, hi, color="0.6", alpha=0.25, lw=0,
-                      label=label if (j == 0 and s == starts[0]) else None)  # fmt: skip
-    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+                      label=label if j == 0 and n == 0 else None)  # fmt: skip
 
 
 def strain_figure(
