@@ -58,10 +58,6 @@ def test_the_quasi_static_answer_takes_the_stiffness_simulate_takes(
     """analyze and angles take --stiffness as simulate does: Origami Simulator's settings give
     its model (the same stiffness as the bar-and-hinge model built with them), not the
     sheet's; with rigid panels it is refused."""
-    import numpy as np
-
-    from origami_sim.patterns.generators import miura
-
     base = ["analyze", "--miura", "3x3", "--panels", "compliant", "--fold-steps", "2", "--json"]
     got = {}
     for name in ("sheet", "origami-simulator"):
