@@ -62,7 +62,7 @@ def test_flat_start_is_no_success_and_is_on_every_branch() -> None:
     obs, info = env.reset(seed=0)
     assert info["depth"] == 0.0 and not info["is_success"]
     assert np.allclose(info["drive_angles"], THETA_FLAT)
-    C = env.desc.pattern.n_creases
+    C = env.crease_pattern.n_creases
     assert np.abs(obs[:C]).max() < 1e-9  # flat
     assert info["analytic_error"] < 1e-9  # every branch passes through flat
     assert set(obs[-3:].tolist()) <= {-1.0, 1.0}

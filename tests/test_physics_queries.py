@@ -136,12 +136,15 @@ def test_constrained_inertia_predicts_the_drive_acceleration() -> None:
 
 
 def test_env_reports_divergence_and_ends_the_episode() -> None:
-    env = OrigamiFoldEnv(physical=Physical(timestep=0.01), frame_skip=4, target=math.radians(40))
+    """A blown-up state (joint velocities of 1e9) ends the episode with its failure named
+    and a finite, in-bounds observation."""
+    env = OrigamiFoldEnv(frame_skip=4, target=math.radians(40))
     obs, _ = env.reset(seed=0)
+    env.data.qvel[:] = 1e9
     ended = False
     info: dict[str, object] = {}
     for _ in range(200):
-        obs, _r, term, _trunc, info = env.step(np.array([-1.0]))
+        obs, _r, term, _trunc, info = env.step(np.array([0.0]))
         if term:
             ended = True
             break

@@ -82,10 +82,10 @@ def test_randomised_episodes_are_bit_identical_under_a_seed() -> None:
 def test_action_delay_holds_the_drive_for_that_many_steps() -> None:
     env = OrigamiFoldEnv(randomize={"action_delay": (3, 3)}, reset_noise_scale=0.0)
     env.reset(seed=0)
-    ctrl = [float(env.data.ctrl[0])]
+    ctrl = [float(env.drive_targets()[0])]
     for _ in range(5):
         env.step(np.array([-1.0], np.float32))
-        ctrl.append(float(env.data.ctrl[0]))
+        ctrl.append(float(env.drive_targets()[0]))
     step = env.max_rate * env.dt
     assert np.allclose(np.diff(ctrl), [0, 0, 0, -step, -step])
 
@@ -93,7 +93,7 @@ def test_action_delay_holds_the_drive_for_that_many_steps() -> None:
 def test_observation_noise_leaves_info_true_and_obs_in_bounds() -> None:
     env = OrigamiFoldEnv(randomize={"observation_noise": 0.05})
     obs, info = env.reset(seed=1)
-    C = env.desc.pattern.n_creases
+    C = env.crease_pattern.n_creases
     noise = obs[:C] - info["fold_angles"]
     assert 0.01 < noise.std() < 0.1
     for _ in range(5):

@@ -33,14 +33,14 @@ def test_targets_are_reachable_interference_free_states() -> None:
         assert np.all((lo <= g) & (g <= hi))
         st = forward(4, 0, g[None], "free")
         assert st.exists[0]
-        C = env.desc.pattern.n_creases
+        C = env.crease_pattern.n_creases
         assert np.allclose(obs[-C:], st.fold[0])
         assert np.abs(st.fold[0]).max() < env.phys.fold_limit
 
 
 def test_home_target_is_reached_at_once() -> None:
     env = OrigamiShapeEnv(plates=9, reset_noise_scale=0.0)
-    _, info = env.reset(seed=0, options={"target": env.desc.home_gaps})
+    _, info = env.reset(seed=0, options={"target": env.home_gaps})
     assert info["shape_rms"] < 1e-5 and info["is_success"]
 
 

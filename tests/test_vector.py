@@ -157,18 +157,20 @@ def test_gymnasium_vector_wrappers_see_every_episode() -> None:
 
 
 def test_one_env_diverging_ends_only_its_episode(same_infos: Callable[..., None]) -> None:
-    """A 10 ms step makes the folding env blow up while the holding one stays: the batched
-    step ends that env's episode with its failure and a finite, in-bounds observation, the
-    other goes on, and both match the sync vector env bit for bit through it."""
-    from origami_sim.model.mjcf import Physical
-
-    kw = {"physical": Physical(timestep=0.01), "frame_skip": 4, "target": math.radians(40)}
+    """One env's state blown up (joint velocities of 1e9, as a bad step leaves them) while the
+    other holds: the batched step ends that env's episode with its failure and a finite,
+    in-bounds observation, the other goes on, and both match the sync vector env bit for bit
+    through it. (A 10 ms step blew up the lattice's own model folding at full rate; the one
+    model's servo gains follow the step, and it folds to the range end and holds.)"""
+    kw = {"frame_skip": 4, "target": math.radians(40)}
     native = gym.make_vec(
         "OrigamiFold-v0", num_envs=2, vectorization_mode="vector_entry_point", **kw
     )
     sync = gym.make_vec("OrigamiFold-v0", num_envs=2, vectorization_mode="sync", **kw)
     native.reset(seed=0)
     sync.reset(seed=0)
+    for v in (native, sync):
+        v.unwrapped.envs[0].unwrapped.data.qvel[:] = 1e9
     act = np.array([[-1.0], [0.0]], dtype=np.float32)
     failed = None
     for _ in range(200):
@@ -179,7 +181,7 @@ def test_one_env_diverging_ends_only_its_episode(same_infos: Callable[..., None]
         if a[2][0]:
             failed = a
             break
-    assert failed is not None, "the 10 ms step did not blow up the folding env"
+    assert failed is not None, "the blown-up env did not end its episode"
     obs, _, term, _, info = failed
     assert info["failure"][0] is not None and info["failure"][1] is None and not term[1]
     assert np.isfinite(obs).all() and native.observation_space.contains(obs)

@@ -22,8 +22,9 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import vertex_pair_hits
 from origami_sim.kinematics.lattice.compare import error_at_gaps
 from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model import health
-from origami_sim.model.description import ModelDescription, from_lattice
+from origami_sim.model.description import from_sheet
 from origami_sim.model.mjcf import Physical, compile_model
 from origami_sim.patterns import names
 from origami_sim.patterns.trilattice import (
@@ -31,9 +32,12 @@ from origami_sim.patterns.trilattice import (
     Drive,
     check_drive,
     check_pattern,
+    lattice,
+    lattice_sheet,
     n_from_plates,
 )
-from origami_sim.sim.lattice import CREASE_LIMIT_TOL, LOOP_DIVERGED, Probe
+from origami_sim.sim.plates import PlateProbe
+from origami_sim.sim.stepping import CREASE_LIMIT_TOL, LOOP_DIVERGED
 
 Array = NDArray[np.float64]
 
@@ -641,7 +645,14 @@ class OrigamiEnv(
 
 class OrigamiBaseEnv(OrigamiEnv):
     """The n² lattice's env base, under :class:`OrigamiFoldEnv`, :class:`OrigamiCompactEnv`
-    and the Branch and Shape tasks (not registered)."""
+    and the Branch and Shape tasks (not registered).
+
+    The model is the one pipeline's (the lattice's sheet through
+    :func:`~origami_sim.kinematics.mechanism.mechanism_of` and
+    :func:`~origami_sim.model.description.from_sheet`, as ``origami-sim simulate --plates``
+    folds it); the tasks speak the lattice's terms on it: its crease order, its pivots' gaps θ
+    (the servos' coordinates are the gaps' closings, flat - θ: an action moves θ's target, as
+    it did on the lattice's own model) and its plates' corners (:class:`PlateProbe`)."""
 
     def __init__(
         self,
@@ -658,13 +669,38 @@ class OrigamiBaseEnv(OrigamiEnv):
         self.drive = check_drive(drive)
         self._setup_options(opt)
         phys = self._physical(opt["physical"], self.n * self.n)
-        self.desc: ModelDescription = from_lattice(
-            self.n, self.pattern, self.drive, fold_limit=phys.fold_limit
+        self.lattice = lattice(self.n)
+        self.mech = mechanism_of(
+            lattice_sheet(self.n, self.pattern), phys.fold_limit, coupled=self.drive == "symmetric"
         )
+        self.desc = from_sheet(self.mech)
         self._setup_model(self.desc, phys, opt["randomize"])
-        self.probe = Probe(self.model, self.desc, self.layout, phys.side)
+        self.crease_pattern = self.lattice.crease_pattern
+        self.crease_names = self.crease_pattern.crease_names
+        self.n_pivots = self.n - 1
+        self.probe = PlateProbe(
+            self.model, self.layout, self.crease_pattern, self.lattice.pivot_table, phys.side,
+            self.desc.unit,
+        )  # fmt: skip
         self.range = folding_range(self.n, self.pattern, fold_limit=phys.fold_limit)
+        # The servos move the gaps' closings (flat - θ), within the folding range.
+        piv = self.mech.drive.pivots
+        assert piv is not None  # the lattice's drive is its pivots
+        self._flat_gap = float(piv.flat.mean())
+        self.ctrl_lo[:] = self._flat_gap - THETA_FLAT
+        self.ctrl_hi[:] = self._flat_gap - self.range.end
+        self.home_gaps = self._home_gaps()
         self.obs_box = None  # the task's observation Box, set by each task
+
+    def _home_gaps(self) -> Array:
+        """(P,) the pivot gaps at the home keyframe, measured [rad]."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
+        mujoco.mj_forward(self.model, self.data)
+        return self.measure()[1]
+
+    def _apply_action(self, action: NDArray[np.float64]) -> None:
+        """Move θ's servo targets by at most max_rate·dt: their closings the other way."""
+        super()._apply_action(-action)
 
     # -- physics queries ------------------------------------------------------------------------
 
@@ -693,8 +729,13 @@ class OrigamiBaseEnv(OrigamiEnv):
         return self.contact_kind(fold) is not None
 
     def drive_angles(self) -> Array:
-        """Actuated drive angles [rad] (joint coordinates of the driven pivots)."""
-        return np.array(self.data.qpos[self._act_qadr], dtype=np.float64)
+        """Actuated drive angles θ [rad] (the driven pivots' gaps, from their joints'
+        closings)."""
+        return self._flat_gap - np.array(self.data.qpos[self._act_qadr], dtype=np.float64)
+
+    def drive_targets(self) -> Array:
+        """The servos' targets as drive angles θ [rad] (their controls are the closings)."""
+        return self._flat_gap - np.array(self.data.ctrl, dtype=np.float64)
 
     @staticmethod
     def measure_batch(envs: list[OrigamiBaseEnv]) -> BatchMeasure:

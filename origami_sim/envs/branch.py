@@ -159,7 +159,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self._bias_setup()
         U = self.model.nu
         self.action_space = gym.spaces.Box(-1.0, 1.0, (U + self.n - 1,), dtype=np.float32)
-        C, P = self.desc.pattern.n_creases, len(self.desc.pivots)
+        C, P = self.crease_pattern.n_creases, self.n_pivots
         rows = self.n - 1
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), -np.ones(rows)])
         hi = np.concatenate(
@@ -253,7 +253,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             self.target = int(self.np_random.integers(self.n_branches))
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)  # qpos0: the flat sheet
-        self.data.ctrl[:] = self.ctrl_hi
+        self.data.ctrl[:] = self.ctrl_lo  # the gaps closed by nothing: flat
         self.data.qvel[:] = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
         mujoco.mj_forward(self.model, self.data)
         self._diverged = None

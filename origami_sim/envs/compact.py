@@ -41,7 +41,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
 
     | Num | Action | Min | Max | Name (MJCF) | Joint | Unit |
     |-----|--------|-----|-----|-------------|-------|------|
-    | k | change of pivot k's gap target | -1 | 1 | `drive_<pivot>` | `pivot_<pivot>` | rad per max_rate·dt |
+    | k | change of pivot k's gap target | -1 | 1 | `drive_pivot_v<k>` | `pivot_v<k>` (its closing, flat - θ) | rad per max_rate·dt |
 
     ## Observation Space
     `Box(float64)` of size 2C + P + 2:
@@ -98,10 +98,10 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         self.height_weight = float(height_weight)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
-        self.flat_area = hull_area(self.desc.pattern.vertices[:, :2])
+        self.flat_area = hull_area(self.crease_pattern.vertices[:, :2])
         self.sheet_height = self.n * math.sqrt(3) / 2
-        C = self.desc.pattern.n_creases
-        P = len(self.desc.pivots)
+        C = self.crease_pattern.n_creases
+        P = self.n_pivots
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), [0.0, 0.0]])
         hi = np.concatenate(
             [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), [np.inf, np.inf]]

@@ -49,7 +49,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
 
     | Num | Action | Min | Max | Name (MJCF) | Joint | Unit |
     |-----|--------|-----|-----|-------------|-------|------|
-    | 0 | change of the drive target θ | -1 | 1 | `drive` (free: `drive_<pivot>`) | `pivot_<pivot>` | rad per max_rate·dt |
+    | 0 | change of the drive target θ | -1 | 1 | `drive_pivots` (free: `drive_pivot_v<k>`) | `pivot_v<k>` (its closing, flat - θ) | rad per max_rate·dt |
 
     ## Observation Space
     `Box(float64)` of size 2C + P + 1 (C creases, P = n - 1 pivots; nine plates: 9 + 9 + 2 + 1):
@@ -61,7 +61,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     | 2C .. 2C+P-1 | pivot gap (drive angle) measured from body poses | 0 | π/3 | `pivot_<vertex>` | rad |
     | 2C+P | target drive angle | 0 | π/3 | - | rad |
 
-    Crease order is `env.unwrapped.desc.pattern.crease_names`.
+    Crease order is `env.unwrapped.crease_names` (the lattice's, `crease_pattern.crease_names`).
 
     ## Rewards
     `reward = (1 - |θ - θ*| / (π/3)) · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty ·
@@ -106,7 +106,13 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     ## Version History
     * v0: initial version (MuJoCo >= 4.0.1, Gymnasium >= 1.4); rewards made non-negative per
       step (ending early never pays), `is_success`, `reset(options={"target": ...})`,
-      `target_motion`, `randomize`.
+      `target_motion`, `randomize`. The model became the one pipeline's (the lattice's
+      sheet through `from_sheet`, as `origami-sim simulate --plates` folds it): the servos
+      move the gaps' closings (an action still moves θ's target, `drive_targets()`), the
+      bases hang on pivot hinges on carriers, and `desc` is its `SheetDescription` (the
+      lattice's crease pattern is `crease_pattern`, its home gaps `home_gaps`; `desc.pattern`
+      and `desc.home_gaps` are gone). Returns of the scripted controller moved by < 1.5 %
+      (docs/baselines.md).
     """
 
     def __init__(
@@ -129,8 +135,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         self._t = 0.0
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
-        C = self.desc.pattern.n_creases
-        P = len(self.desc.pivots)
+        C = self.crease_pattern.n_creases
+        P = self.n_pivots
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), [0.0]])
         hi = np.concatenate(
             [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), [THETA_FLAT]]

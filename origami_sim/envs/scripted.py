@@ -26,6 +26,7 @@ from origami_sim.envs.sheet_compact import OrigamiSheetCompactEnv
 from origami_sim.envs.sheet_shape import OrigamiSheetShapeEnv
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.lattice.compare import fit_gaps
+from origami_sim.kinematics.lattice.reference import ClosedFormReference
 from origami_sim.patterns.trilattice import THETA_FLAT
 
 Array = NDArray[np.float64]
@@ -76,7 +77,7 @@ class _FoldController:
 
     def __call__(self, obs: Array) -> NDArray[np.float32]:
         env = self.env
-        C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+        C, P = env.crease_pattern.n_creases, env.n_pivots
         gaps, target = obs[2 * C : 2 * C + P], float(obs[-1])
         moved = 0.0 if self._last is None else target - self._last
         if abs(moved) > 10 * _step(env):  # a new episode's target, not motion
@@ -89,7 +90,7 @@ class _FoldController:
 def _compact_lattice(env: OrigamiCompactEnv, obs: Array) -> NDArray[np.float32]:
     """OrigamiCompact-v0: every pivot to 1° short of the pattern's folding-range end (where
     plates would meet), the most compact interference-free state on the branch."""
-    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    C, P = env.crease_pattern.n_creases, env.n_pivots
     gaps = obs[2 * C : 2 * C + P]
     goal = env.range.end + math.radians(1.0)
     now = gaps if env.model.nu == P else np.full(env.model.nu, gaps.mean())
@@ -101,28 +102,37 @@ class _ShapeController:
     form from the target fold angles in the observation, once per target), then each pivot
     to its gap."""
 
+    #: A quarter of the deadbeat gain: each pivot's servo drives its base plate alone (the
+    #: one model's free drive), and the deadbeat gain held n = 4 in a limit cycle ±0.9° about
+    #: its target (6 of 12 episodes short of the shape; a quarter: 12 of 12, rms < 0.005).
+    GAIN = 0.25
+
     def __init__(self, env: OrigamiShapeEnv) -> None:
         self.env = env
         self._key: bytes = b""
         self._goal = np.zeros(env.model.nu)
+        self._placed = ClosedFormReference(env.mech.rigid)
 
     def __call__(self, obs: Array) -> NDArray[np.float32]:
         env = self.env
-        C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+        C, P = env.crease_pattern.n_creases, env.n_pivots
         gaps, target = obs[2 * C : 2 * C + P], obs[2 * C + P :]
         if target.tobytes() != self._key:
             self._goal = self._inverse(target)
             self._key = target.tobytes()
-        return _servo_step(self._goal, gaps, _step(env)).astype(np.float32)
+        return _servo_step(self._goal, gaps, _step(env), self.GAIN).astype(np.float32)
 
     def _inverse(self, target: Array) -> Array:
-        """Gauss-Newton from the middle of the target range, then from the corners of a
-        3^P grid over it, until a fit within 1e-9 rad (the best fit otherwise)."""
+        """Gauss-Newton from the gaps the target's fold angles place (the plates laid out
+        crease by crease from the held one: exact where the target is a state of the
+        branch), then from the middle of the target range and the corners of a 3^P grid over
+        it, until a fit within 1e-9 rad (the best fit otherwise). (From the middle alone it
+        found a neighbouring minimum 2.2° from one n = 4 target's gaps.)"""
         env = self.env
-        P = len(env.desc.pivots)
+        P = env.n_pivots
         lo, hi = env.gap_bounds()
         grid = np.linspace(lo, hi, 3)
-        starts = [np.full(P, 0.5 * (lo + hi))]
+        starts = [self._placed.gaps(target), np.full(P, 0.5 * (lo + hi))]
         starts += [np.array(c) for c in itertools.islice(itertools.product(grid, repeat=P), 81)]
         best, best_err = starts[0], np.inf
         for s in starts:
@@ -166,7 +176,7 @@ def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.floa
     against its row's tent (gravity tents a flat sheet within one control step: 0.6° in 10 ms
     for nine plates, so a delayed first action finds it on gravity's branch)."""
     U = env.model.nu
-    C, P = env.desc.pattern.n_creases, len(env.desc.pivots)
+    C, P = env.crease_pattern.n_creases, env.n_pivots
     gaps = obs[2 * C : 2 * C + P]
     signs = obs[2 * C + P :]
     tent = np.zeros(env.n - 1)

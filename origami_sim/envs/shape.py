@@ -132,7 +132,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         self.time_limit = checked_time_limit(time_limit)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_penalty = float(contact_penalty)
-        C, P = self.desc.pattern.n_creases, len(self.desc.pivots)
+        C, P = self.crease_pattern.n_creases, self.n_pivots
         lo = np.concatenate(
             [np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), np.full(C, -np.pi)]
         )
@@ -141,7 +141,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         )
         self.obs_box = gym.spaces.Box(lo, hi, dtype=np.float64)
         self.observation_space = self.obs_box
-        self._set_target(self.desc.home_gaps.copy())
+        self._set_target(self.home_gaps.copy())
 
     # -- the target -----------------------------------------------------------------------------
 
@@ -177,7 +177,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
 
     def _draw_target(self) -> Array:
         lo, hi = self.gap_bounds()
-        P = len(self.desc.pivots)
+        P = self.n_pivots
         for _ in range(200):
             g = self.np_random.uniform(lo, hi, P)
             if self._target_state(g) is not None:
@@ -187,7 +187,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         )
 
     def _checked_gaps(self, value: Any) -> Array:
-        P = len(self.desc.pivots)
+        P = self.n_pivots
         try:
             g = np.asarray(value, dtype=float).reshape(-1)
         except (TypeError, ValueError):

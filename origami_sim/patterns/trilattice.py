@@ -188,6 +188,16 @@ class Lattice:
         return int(self.rhombi.shape[0])
 
     @cached_property
+    def pivot_table(self) -> NDArray[np.intp]:
+        """(n-1, 5) per pivot k+1: its vertex, the bottom plates k (left) and k+1 (right),
+        and the vertices (1, k) and (1, k+1) whose edges from it span its gap θ."""
+        nid = self.node
+        return np.array(
+            [[self.pivots[k - 1], k - 1, k, nid(1, k - 1), nid(1, k)] for k in range(1, self.n)],
+            dtype=np.intp,
+        ).reshape(-1, 5)
+
+    @cached_property
     def crease_pattern(self) -> CreasePattern:
         vn = self.vertex_names
         return CreasePattern(
