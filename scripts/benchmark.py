@@ -96,6 +96,23 @@ def _steps(model: Any, data: Any, k: int) -> None:
     mujoco.mj_step(model, data, nstep=k)
 
 
+def _lattice_figures(n: int, p: int, r: Any) -> dict[str, float]:
+    """θ at the end [rad], the largest distance to the closed form's branch [rad] (at up to 50
+    samples spread over the run, as the job reports it) and the loop gap [plate sides] of a
+    lattice run ``r`` (a SheetSimResult)."""
+    from origami_sim.kinematics.lattice.reference import ClosedFormReference
+    from origami_sim.kinematics.rigid import rigid_sheet
+    from origami_sim.patterns.trilattice import lattice_sheet
+
+    ref = ClosedFormReference(rigid_sheet(lattice_sheet(n, p)))
+    picks = np.unique(np.linspace(0, len(r.time) - 1, min(len(r.time), 50)).astype(int))
+    return {
+        "theta_end": float(r.gap[-1]),
+        "branch": max(ref.distance(r.fold[i]) for i in picks.tolist()),
+        "loop_gap": float(r.loop_gap.max()),
+    }
+
+
 def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, Any]:
     """Build+compile time, raw mj_step rate and the cross-check error of a default fold."""
     import mujoco
@@ -118,6 +135,7 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
         k = max(200, int(20000 / n**2))
         t_step = best_of(functools.partial(_steps, model, data, k), 3) / k
         r = simulate(n, p)
+        fig = _lattice_figures(n, p, r)
         rows.append(
             {
                 "n": n,
@@ -126,10 +144,10 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
                 "build_compile_s": t_build,
                 "steps_per_s": 1 / t_step,
                 "stop_reason": r.stop_reason,
-                "theta_end_deg": math.degrees(r.theta_end),
+                "theta_end_deg": math.degrees(fig["theta_end"]),
                 "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
-                "max_branch_distance_deg": math.degrees(r.max_branch_distance),
-                "max_loop_gap": r.max_loop_gap,
+                "max_branch_distance_deg": math.degrees(fig["branch"]),
+                "max_loop_gap": fig["loop_gap"],
                 "fold_wall_s": r.wall_s,
             }
         )
@@ -144,7 +162,7 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
                     "timestep": dt,
                     "stop_reason": r.stop_reason,
                     "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
-                    "max_loop_gap": r.max_loop_gap,
+                    "max_loop_gap": float(r.loop_gap.max()),
                     "steps_per_s": r.steps / r.wall_s,
                 }
             )
@@ -169,7 +187,7 @@ def bench_mujoco(sizes: tuple[int, ...] = (2, 3, 5, 10, 15, 20)) -> dict[str, An
                 "thickness_m": t,
                 "fold_limit_deg": math.degrees(phys.fold_limit),
                 "stop_reason": r.stop_reason,
-                "stop_theta_deg": math.degrees(r.theta_end),
+                "stop_theta_deg": math.degrees(float(r.gap[-1])),
                 "contact_theta_deg": None
                 if r.contact_theta is None
                 else math.degrees(r.contact_theta),
@@ -508,12 +526,13 @@ def bench_large(n: int = 20, pattern: int = 441991, end_deg: float = 58.55) -> d
     pattern's fold from home (59.04°) to ``end_deg``.
 
     The solver options are set on the model simulate compiles (this script swaps
-    origami_sim.sim.lattice.compile_model for the run; nothing else changes)."""
+    origami_sim.sim.sheet.compile_model for the run; nothing else changes)."""
     import mujoco
 
-    import origami_sim.sim.lattice as sim_mod
+    import origami_sim.sim.sheet as sim_mod
     from origami_sim.model.description import from_lattice
     from origami_sim.model.mjcf import Physical, compile_model
+    from origami_sim.sim.lattice import simulate
 
     rows = []
     desc = from_lattice(n, pattern)
@@ -532,9 +551,10 @@ def bench_large(n: int = 20, pattern: int = 441991, end_deg: float = 58.55) -> d
         raw = 150 / best_of(functools.partial(_steps, model, data, 150), 3)
         sim_mod.compile_model = compiled
         try:
-            r = sim_mod.simulate(n, pattern, theta_end=math.radians(end_deg), phys=phys)
+            r = simulate(n, pattern, theta_end=math.radians(end_deg), phys=phys)
         finally:
             sim_mod.compile_model = compile_model
+        fig = _lattice_figures(n, pattern, r)
         rows.append(
             {
                 "option": label,
@@ -542,9 +562,11 @@ def bench_large(n: int = 20, pattern: int = 441991, end_deg: float = 58.55) -> d
                 "loop_steps_per_s": r.steps / r.wall_s,
                 "stop_reason": r.stop_reason,
                 "max_fold_angle_error_deg": math.degrees(r.max_fold_angle_error),
-                "error_at_measured_gaps_deg": math.degrees(r.max_error_at_measured_gaps),
-                "max_branch_distance_deg": math.degrees(r.max_branch_distance),
-                "max_loop_gap": r.max_loop_gap,
+                "error_at_measured_gaps_deg": (
+                    r.summary()["max_fold_angle_error_at_measured_gaps_deg"] or math.nan
+                ),
+                "max_branch_distance_deg": math.degrees(fig["branch"]),
+                "max_loop_gap": fig["loop_gap"],
             }
         )
     return {"n": n, "pattern": pattern, "end_deg": end_deg, "rows": rows}
@@ -1173,27 +1195,22 @@ def print_compliant(res: dict[str, Any]) -> None:
 
 def bench_loop(repeat: int = 3) -> dict[str, Any]:
     """The fold loop against raw ``mj_step`` on the same model, interleaved, best of
-    ``repeat``: nine plates (the closed-form branch check at each sample), the nine-plate
-    lattice's sheet through the generic simulation (its coupled pivots, the closed form as
-    reference) and a 3x3 Miura-ori (the path follower's reference at each sample). The
-    loop's rate is steps / wall time of the simulation's loop (the lattice's cross-check
-    runs after it, the crease pattern's reference inside it, at every sample)."""
+    ``repeat``: nine plates (the lattice's sheet, its coupled pivots, the closed form as
+    reference, batched after the run and asked in the loop only where the branch check needs
+    it) and a 3x3 Miura-ori (the path follower's reference at each sample). The loop's rate is
+    steps / wall time of the simulation's loop."""
     import mujoco
 
     from origami_sim.kinematics.folding import SheetMechanism
-    from origami_sim.kinematics.mechanism import mechanism_of
     from origami_sim.model.description import from_lattice, from_sheet
     from origami_sim.model.mjcf import compile_model
     from origami_sim.patterns.generators import miura
-    from origami_sim.patterns.trilattice import lattice_sheet
     from origami_sim.sim.lattice import simulate
     from origami_sim.sim.sheet import simulate_sheet
 
     mech = SheetMechanism.build(miura(3, 3))
-    nine = mechanism_of(lattice_sheet(3, 0))  # the one pipeline, on the lattice's drive
     runs: dict[str, tuple[Callable[[], Any], Any]] = {
         "nine plates": (lambda: simulate(3, 0), compile_model(from_lattice(3, 0))[1]),
-        "nine (generic)": (lambda: simulate_sheet(nine), compile_model(from_sheet(nine))[1]),
         "Miura-ori 3x3": (lambda: simulate_sheet(mech), compile_model(from_sheet(mech, 0.05))[1]),
     }
     rows = []

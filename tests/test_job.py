@@ -552,9 +552,9 @@ def test_bad_out_targets_are_refused_before_any_work(
 def test_failed_cross_check_keeps_marked_evidence(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import origami_sim.sim.lattice as sim
+    import origami_sim.sim.stepping as stepping
 
-    monkeypatch.setattr(sim, "CROSS_CHECK_TOL", 0.0)
+    monkeypatch.setattr(stepping, "CROSS_CHECK_TOL", 0.0)
     out = tmp_path / "run"
     code = main([*QUICK_LATTICE, "--out", str(out)])
     err = capsys.readouterr().err

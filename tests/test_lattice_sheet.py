@@ -179,8 +179,8 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
     cross-check's 0.1° of the closed form at the pivot gaps it reached (measured 1.3e-6°
     without gravity, from the lattice's own home)."""
     from origami_sim.model.mjcf import Physical
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet
+    from origami_sim.sim.stepping import CROSS_CHECK_TOL
 
     phys = Physical(gravity=False)
     mech = mechanism_of(lattice_sheet(3, 0), fold_limit=phys.resolve(9).fold_limit)
@@ -192,17 +192,14 @@ def test_the_generic_simulation_of_the_lattice_sheet_checks_against_the_closed_f
     assert theta == pytest.approx(26.0, abs=0.05)
 
 
-def test_the_generic_model_of_the_lattice_is_as_close_to_the_closed_form_as_its_own() -> None:
-    """The generic model of the nine-plate lattice, from its producer's sheet and on its
-    drive (the coupled pivots), folds the lattice's own run (θ = 58° -> 26.0°, to the crease
-    limit) closer to the closed form than the lattice's own model: measured 2.0e-6° against
-    6.9e-6° under gravity (driven by two creases instead, 8.1e-7°). Its home is the
-    lattice's (θ = 58°, the largest crease 39.85° folded; from a crease pattern's home 2°
-    folded, near flat where the closed form is ill conditioned, the ramp's start gave
-    8.6e-5°). Its bottom plates hang on pivot hinges (on carriers, whose welds give most at
-    the fold's end: 4.2e-5°)."""
+def test_the_lattice_under_gravity_folds_its_run_within_1e_4_degrees() -> None:
+    """The one model of the nine-plate lattice, from its producer's sheet and on its drive
+    (the coupled pivots), folds the lattice's run (θ = 58° -> 26.0°, to the crease limit)
+    under gravity within 1e-4° of the closed form (2.0e-6° measured; the lattice's own model,
+    retired in 0.2, gave 6.9e-6°). Its home is the lattice's (θ = 58°, the largest crease
+    39.85° folded; from a crease pattern's home 2° folded, near flat where the closed form is
+    ill conditioned, the ramp's start gave 8.6e-5°)."""
     from origami_sim.model.mjcf import Physical
-    from origami_sim.sim.lattice import simulate
     from origami_sim.sim.sheet import simulate_sheet
 
     phys = Physical()
@@ -212,8 +209,7 @@ def test_the_generic_model_of_the_lattice_is_as_close_to_the_closed_form_as_its_
     thetas = [math.degrees(float(ref.gaps(res.fold[k]).mean())) for k in (0, -1)]
     assert thetas == pytest.approx([58.0, 26.0], abs=0.05)
     assert res.stop_reason == "crease_limit"
-    own = simulate(3, 0, phys=phys)
-    assert res.max_fold_angle_error <= own.max_fold_angle_error < math.radians(1e-4)
+    assert res.max_fold_angle_error < math.radians(1e-4)
 
 
 def test_a_lattice_file_reads_back_as_the_lattice(tmp_path: Path) -> None:
@@ -299,24 +295,3 @@ def test_the_closed_form_refits_only_within_the_measurements_uncertainty() -> No
     path = PathReference(mechanism_of(lattice_sheet(2, 0)))
     got, moved = path.refit(np.zeros((3, len(path.rs.names))), np.ones(3))
     assert np.isnan(got).all() and not moved.any()
-
-
-@pytest.mark.parametrize("n", [3, 6])
-def test_the_generic_model_hangs_each_plate_from_its_nearest_pivot(n: int) -> None:
-    """The generic builder walks pivots with creases from the held plate, as the lattice's
-    own does: the drive's servo joint carries the same plates, so it sees the same inertia and
-    gets the same (step-capped) stiffness. Walking creases alone, it carried one base plate:
-    3.8x less inertia at n = 10, and gravity beat the servo (8.4x its stiffness, against
-    2.2x in the lattice's own model)."""
-    from origami_sim.model.description import from_lattice, from_sheet
-    from origami_sim.model.mjcf import Physical, compile_model
-
-    phys = Physical().resolve(n * n)
-    own = compile_model(from_lattice(n, 0, "symmetric", fold_limit=phys.fold_limit), phys)
-    gen = compile_model(from_sheet(mechanism_of(lattice_sheet(n, 0), phys.fold_limit)), phys)
-    (_, m_own, l_own), (_, m_gen, l_gen) = own, gen
-    a_own, a_gen = m_own.actuator(l_own.actuators[0]), m_gen.actuator(l_gen.actuators[0])
-    assert a_gen.acc0[0] == pytest.approx(a_own.acc0[0], rel=1e-3)
-    assert m_gen.actuator_gainprm[a_gen.id, 0] == pytest.approx(
-        m_own.actuator_gainprm[a_own.id, 0], rel=1e-3
-    )

@@ -1,4 +1,5 @@
-"""The MjSpec builder: structure, joint conventions, home keyframe, validation."""
+"""The MjSpec builder on the n² lattice's sheet (the one builder, ``from_lattice`` is its
+description): structure, joint conventions, home keyframe, validation."""
 
 import math
 
@@ -9,24 +10,31 @@ import pytest
 from origami_sim import OrigamiError, lattice
 from origami_sim.angles import max_angle_dist
 from origami_sim.kinematics.lattice.forward import forward
+from origami_sim.kinematics.lattice.reference import ClosedFormReference
 from origami_sim.model.description import from_lattice
-from origami_sim.model.mjcf import Physical, compile_model, holding_torque
+from origami_sim.model.mjcf import (
+    Physical,
+    compile_model,
+    holding_torque,
+    sheet_basis,
+    sheet_qpos,
+)
 from origami_sim.patterns import names
-from origami_sim.sim.lattice import Probe
+from origami_sim.sim.plates import PlateProbe
 
 
-def _pose(model, layout, n, pattern, gaps):  # type: ignore[no-untyped-def]
-    """qpos for the closed-form state at ``gaps``: creases = fold angles, pivots = gaps."""
+def _probe(model, layout, desc, n):  # type: ignore[no-untyped-def]
+    """The lattice's plate probe on the model (plate side 0.1 m, the default)."""
+    return PlateProbe(
+        model, layout, lattice(n).crease_pattern, lattice(n).pivot_table, 0.1, desc.unit
+    )
+
+
+def _pose(model, layout, desc, n, pattern, gaps):  # type: ignore[no-untyped-def]
+    """qpos for the closed-form state at ``gaps``: creases = fold angles, pivots = the gaps'
+    closings (placed by the kinematics)."""
     st = forward(n, pattern, gaps, "free")
-    q = model.qpos0.copy()
-    for c, jn in layout.tree_creases.items():
-        q[model.joint(jn).qposadr[0]] = st.fold[0, c]
-    for k, jn in enumerate(layout.pivot_joints):
-        q[model.joint(jn).qposadr[0]] = gaps[k]
-    if layout.gauge_joint:
-        k = n // 2 - 1
-        q[model.joint(layout.gauge_joint).qposadr[0]] = gaps[k] / 2
-    return q
+    return sheet_qpos(model, layout, st.fold[0], desc.mechanism.rigid)
 
 
 @pytest.mark.parametrize("n", [2, 3, 4, 5, 6])
@@ -38,10 +46,10 @@ def test_structure(n: int, drive: str) -> None:
     assert model.nbody == cp.n_faces + 1
     loops = cp.n_creases + (n - 1) - (cp.n_faces - 1)
     assert len(layout.loop_creases) == loops
-    n_gauge = 0 if n % 2 else 1
-    assert model.njnt == cp.n_faces - 1 + n_gauge
+    assert not layout.carriers  # the bases hang on their pivots' hinges
+    assert model.njnt == cp.n_faces - 1
     couplings = (n - 2) if drive == "symmetric" else 0
-    assert model.neq == 2 * loops + couplings + n_gauge
+    assert model.neq == 2 * loops + couplings
     assert model.nu == (1 if drive == "symmetric" else n - 1)
     assert model.nsensor == model.njnt
     for cam in ("overview", "top"):
@@ -52,16 +60,16 @@ def test_structure(n: int, drive: str) -> None:
 
 @pytest.mark.parametrize("n,pattern", [(2, 1), (3, 0), (3, 2), (4, 5), (5, 9), (6, 20)])
 def test_joint_conventions_close_every_loop(n: int, pattern: int) -> None:
-    """Crease joints are FOLD fold angles and pivots are gaps: the closed-form state then closes
-    every loop of the model exactly (any sign or axis slip would open them)."""
+    """Crease joints are FOLD fold angles and pivots are the gaps' closings: the closed-form
+    state then closes every loop of the model exactly (any sign or axis slip would open them)."""
     desc = from_lattice(n, pattern)
     _, model, layout = compile_model(desc)
-    probe = Probe(model, desc, layout, 0.1)
+    probe = _probe(model, layout, desc, n)
     data = mujoco.MjData(model)
     rng = np.random.default_rng(n)
     for _ in range(3):
         gaps = np.full(n - 1, math.radians(59.5)) - rng.uniform(0, 0.01, n - 1)
-        data.qpos[:] = _pose(model, layout, n, pattern, gaps)
+        data.qpos[:] = _pose(model, layout, desc, n, pattern, gaps)
         mujoco.mj_forward(model, data)
         fold, g, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
         assert loop < 1e-12
@@ -77,25 +85,29 @@ def test_home_keyframe_is_on_the_branch() -> None:
         data = mujoco.MjData(model)
         mujoco.mj_resetDataKeyframe(model, data, 0)
         mujoco.mj_forward(model, data)
-        probe = Probe(model, desc, layout, 0.1)
-        fold, _, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
+        probe = _probe(model, layout, desc, n)
+        fold, gaps, loop = probe.measure(data.xpos[probe.body_ids], data.xmat[probe.body_ids])
         assert loop < 1e-12 and data.ncon == 0
         assert np.array_equal(np.sign(fold), lattice(n).mv_assignment(p))
+        home_gaps = ClosedFormReference(desc.mechanism.rigid).gaps(desc.home_fold)
+        assert np.allclose(gaps, home_gaps, atol=1e-12)
+        closing = math.pi / 3 - home_gaps[: model.nu]  # the servos' coordinates
         qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-        assert np.allclose(data.qpos[qadr], desc.home_gaps[: model.nu])
-        # The control holds the pose against gravity: holding torque / kp on top of the gap.
+        assert np.allclose(data.qpos[qadr], closing)
+        # The control holds the pose against gravity: holding torque / kp on top of it.
         kp = model.actuator_gainprm[:, 0]
         joints = [model.joint(j).name for j in model.actuator_trnid[:, 0]]
-        torque = holding_torque(model, data.qpos.copy(), joints)
-        assert np.allclose(data.ctrl, desc.home_gaps[: model.nu] + torque / kp, atol=1e-12)
+        basis = sheet_basis(model, layout, desc, desc.home_fold)
+        torque = holding_torque(model, data.qpos.copy(), joints, basis)
+        assert np.allclose(data.ctrl, closing + torque / kp, atol=1e-12)
 
 
 def test_vertex_sharing_plates_never_collide() -> None:
     desc = from_lattice(3, 0)
-    spec, model, _ = compile_model(desc)
+    spec, model, layout = compile_model(desc)
     excluded = {(model.body(e.bodyname1).id, model.body(e.bodyname2).id) for e in spec.excludes}
     faces = lattice(3).plates
-    body = [model.body(names.body(p)).id for p in lattice(3).crease_pattern.face_names]
+    body = [model.body(b).id for b in layout.bodies]
     for i in range(9):
         for j in range(i + 1, 9):
             shares = bool(set(faces[i]) & set(faces[j]))
@@ -136,8 +148,8 @@ def test_mass_from_density_of_the_bevelled_plates() -> None:
     side, t, w, rho = 0.2, 0.004, 0.02, 500.0
     phys = Physical(side=side, thickness=t, density=rho, bevel=w)
     desc = from_lattice(2, 0, fold_limit=phys.fold_limit)
-    _, model, _ = compile_model(desc, phys)
-    cp = desc.pattern
+    _, model, layout = compile_model(desc, phys)
+    cp = lattice(2).crease_pattern
     creases = {frozenset(c) for c in cp.creases.tolist()}
     for f, tri in enumerate(cp.faces.tolist()):
         P = [cp.vertices[v, :2] * side for v in tri]
@@ -150,7 +162,7 @@ def test_mass_from_density_of_the_bevelled_plates() -> None:
             return _area(poly)
 
         half = (t / 2) / 6 * (inset(0) + 4 * inset(w / 2) + inset(w))
-        body = model.body(names.body(cp.face_names[f])).id
+        body = model.body(layout.bodies[f]).id
         # MuJoCo stores mesh vertices in float32: ~1e-7 relative.
         assert model.body_mass[body] == pytest.approx(2 * half * rho, rel=1e-6)
     plate = math.sqrt(3) / 4 * side**2 * t * rho
@@ -177,8 +189,7 @@ def test_cameras_frame_the_whole_motion(n: int, pattern: int) -> None:
     _, model, _ = compile_model(desc)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    assert desc.motion is not None
-    pts = np.vstack([desc.motion.reshape(-1, 3), desc.pattern.vertices]) * 0.1
+    pts = np.vstack([desc.motion.reshape(-1, 3), desc.vertices]) * 0.1
     for cam in names.CAMERAS:
         c = model.camera(cam).id
         R = data.cam_xmat[c].reshape(3, 3)  # columns: camera x, y, -view

@@ -111,8 +111,8 @@ def test_a_free_pivot_drive_in_mujoco_keeps_its_ratios_and_the_closed_form() -> 
     from origami_sim.kinematics.folding import SheetMechanism
     from origami_sim.kinematics.lattice.reference import near_flat_fold
     from origami_sim.model.mjcf import Physical
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
     from origami_sim.sim.sheet import simulate_sheet
+    from origami_sim.sim.stepping import CROSS_CHECK_TOL
 
     sheet = lattice_sheet(4, 2)
     targets = np.radians([60.0, 48.0, 54.0])

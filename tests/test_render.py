@@ -7,7 +7,6 @@ import mujoco
 import numpy as np
 import pytest
 
-from origami_sim import lattice
 from origami_sim.model.description import from_lattice
 from origami_sim.model.mjcf import BACK_RGBA, FRONT_RGBA, MOUNTAIN_RGBA, VALLEY_RGBA, compile_model
 from origami_sim.outputs.render import CreaseLines, FrameRecorder, VideoSettings, caption
@@ -24,23 +23,20 @@ def _frame_and_sheet(
     n: int, state: str, lines: bool = True
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     desc = from_lattice(n, 0)
-    _, model, _ = compile_model(desc)
+    _, model, layout = compile_model(desc)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)
     if state == "end":  # the last state of the motion: joints from the kinematics
         from origami_sim.kinematics.lattice.forward import forward
-        from origami_sim.model.mjcf import state_qpos
+        from origami_sim.kinematics.lattice.interference import folding_range
+        from origami_sim.model.mjcf import sheet_qpos
 
-        st = forward(n, 0, desc.gap_range[0] + 1e-6)
-        _, _, layout = compile_model(desc)
-        data.qpos[:] = state_qpos(model, layout, desc, st.positions[0], st.gaps[0])
+        st = forward(n, 0, folding_range(n, 0, fold_limit=desc.fold_limit).end + 1e-6)
+        data.qpos[:] = sheet_qpos(model, layout, st.fold[0], desc.mechanism.rigid)
     mujoco.mj_forward(model, data)
-    lat = lattice(n)
     rec = FrameRecorder(
         VideoSettings(W, H, 30, "overview"),
-        creases=CreaseLines.of(lat.crease_pattern, lat.mv_assignment(0), 0.1, 0.002)
-        if lines
-        else None,
+        creases=CreaseLines.of_sheet(desc, 0.1, 0.002) if lines else None,
     )
     rec(model, data)
     rec.close()

@@ -1,4 +1,6 @@
-"""MuJoCo folding cross-checked against the closed-form kinematics (the CI floors)."""
+"""MuJoCo folding of the n² lattice, cross-checked against the closed-form kinematics (the CI
+floors): the lattice's sheet through the one simulation (:func:`origami_sim.sim.lattice.simulate`
+is ``simulate_sheet`` of ``mechanism_of(lattice_sheet(n, p))``), at the edges of its motion."""
 
 import json
 import math
@@ -12,9 +14,13 @@ from origami_sim.angles import max_angle_dist
 from origami_sim.app.cli import main
 from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import folding_range
-from origami_sim.model.description import from_lattice
+from origami_sim.kinematics.lattice.reference import ClosedFormReference
+from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model.mjcf import Physical
-from origami_sim.sim.lattice import STOP_REASONS, Probe, _off_branch, simulate
+from origami_sim.patterns.trilattice import THETA_FLAT, lattice_sheet
+from origami_sim.sim.lattice import STOP_REASONS, simulate
+from origami_sim.sim.sheet import SheetProbe, _SheetWatch
+from origami_sim.sim.stepping import SKIP_MAX, Sample
 
 FLOOR = math.radians(0.1)  # the cross-check's tolerance (sim.CROSS_CHECK_TOL)
 TARGET = math.radians(0.01)  # what every pattern of n = 2..5 reaches (README says so)
@@ -28,19 +34,18 @@ def test_every_pattern_folds_on_its_branch(n: int, pattern: int) -> None:
     r = simulate(n, pattern)
     assert r.stop_reason in ("crease_limit", "target", "contact"), r.stop_detail
     assert r.max_fold_angle_error <= TARGET
-    assert r.max_loop_gap <= LOOP_FLOOR
+    assert r.loop_gap.max() <= LOOP_FLOOR
     # It folded to the end of its physical range (plates meeting: here the crease limit).
     rng = folding_range(n, pattern)
-    assert abs(r.theta_end - rng.end) < math.radians(0.5), (r.theta_end, rng.end)
-    assert r.range_end == pytest.approx(rng.end, abs=1e-12)
+    assert abs(r.gap[-1] - rng.end) < math.radians(0.5), (r.gap[-1], rng.end)
     # No crease passed the plates' fold limit (beyond the sampling's last step).
-    assert np.abs(r.measured.fold).max() <= r.fold_limit + math.radians(0.05)
+    assert np.abs(r.fold).max() <= r.fold_limit + math.radians(0.05)
     # It starts with the pattern's M/V signs and stays on its branch: every crease has the
     # sign of the closed form at the measured gaps (a crease may cross flat along a branch:
     # n = 5, pattern 7, creases 3.1-4.0 and 4.1-3.1 at θ ≈ 52°).
-    assert (np.sign(r.measured.fold[0]) == lattice(n).mv_assignment(pattern)).all()
-    clear = np.abs(r.analytic) > math.radians(0.5)
-    assert (np.sign(r.measured.fold)[clear] == np.sign(r.analytic)[clear]).all()
+    assert (np.sign(r.fold[0]) == lattice(n).mv_assignment(pattern)).all()
+    clear = np.abs(r.reference) > math.radians(0.5)
+    assert (np.sign(r.fold)[clear] == np.sign(r.reference)[clear]).all()
 
 
 def test_contact_is_found_where_the_plates_meet() -> None:
@@ -63,10 +68,10 @@ def test_crease_limit_stops_the_fold_at_the_range_end() -> None:
     rng = folding_range(3, 0)
     assert rng.end_reason == "crease limit" and rng.crease_limit_detail == "J-G"
     assert r.stop_reason == "crease_limit" and "J-G" in r.stop_detail
-    assert abs(r.theta_end - rng.crease_limit) < math.radians(0.3)
-    assert np.abs(r.measured.fold).max() <= r.fold_limit + math.radians(0.05)
+    assert abs(r.gap[-1] - rng.crease_limit) < math.radians(0.3)
+    assert np.abs(r.fold).max() <= r.fold_limit + math.radians(0.05)
     thick = simulate(3, 0, phys=Physical(thickness=0.006))
-    assert thick.stop_reason == "crease_limit" and thick.theta_end > r.theta_end
+    assert thick.stop_reason == "crease_limit" and thick.gap[-1] > r.gap[-1]
 
 
 def test_target_near_flat_is_reached_or_refused() -> None:
@@ -75,8 +80,8 @@ def test_target_near_flat_is_reached_or_refused() -> None:
     for deg in (58.0, 57.5, 50.0):
         r = simulate(3, 0, theta_end=math.radians(deg))
         assert r.stop_reason == "target", r.stop_detail
-        assert abs(r.theta_end - math.radians(deg)) < math.radians(0.05)
-        assert (np.sign(r.measured.fold) == lattice(3).mv_assignment(0)).all()  # no crossing
+        assert abs(r.gap[-1] - math.radians(deg)) < math.radians(0.05)
+        assert (np.sign(r.fold) == lattice(3).mv_assignment(0)).all()  # no crossing
     for deg in (59.0, 59.9, 60.0):
         with pytest.raises(OrigamiError, match=r"theta_end must be in \[0, 58.00\] degrees"):
             simulate(3, 0, theta_end=math.radians(deg))
@@ -89,9 +94,21 @@ def test_default_target_stops_above_a_lock() -> None:
     assert rng.end_reason == "lock" and rng.lock is not None
     r = simulate(6, 0)
     assert r.stop_reason == "target", r.stop_detail
-    assert rng.lock < r.theta_end < rng.lock + math.radians(0.3)
-    assert (np.sign(r.measured.fold) == lattice(6).mv_assignment(0)).all()
+    assert rng.lock < r.gap[-1] < rng.lock + math.radians(0.3)
+    assert (np.sign(r.fold) == lattice(6).mv_assignment(0)).all()
     assert r.max_fold_angle_error <= FLOOR
+
+
+def _watch(n: int, pattern: int) -> _SheetWatch:
+    """The one simulation's watch of the lattice's sheet (its closed form as the reference);
+    samples given by hand, so no probe."""
+    mech = mechanism_of(lattice_sheet(n, pattern), Physical().resolve(n * n).fold_limit)
+    return _SheetWatch(mech, None, mech.at(0.05))  # type: ignore[arg-type]
+
+
+def _sample(fold: np.ndarray, gaps: np.ndarray) -> Sample:
+    """A sample of a pivot drive: its drive is the gaps' closings."""
+    return Sample(fold, THETA_FLAT - gaps, 0.0)
 
 
 def test_leaving_the_branch_is_its_own_stop_reason() -> None:
@@ -99,12 +116,15 @@ def test_leaving_the_branch_is_its_own_stop_reason() -> None:
     "lock"; a state of the branch itself is neither."""
     gaps = np.full(2, math.radians(40.0))
     on = forward(3, 0, gaps, "free").fold[0]
-    assert _off_branch(3, 0, on, gaps, 0.0) is None
+    assert _watch(3, 0)._check(_sample(on, gaps))[0] is None
     mirror = forward(3, 3, gaps, "free").fold[0]
-    off = _off_branch(3, 0, mirror, gaps, 0.0)
+    off = _watch(3, 0)._check(_sample(mirror, gaps))[0]
     assert off is not None and off[0] == "left_branch"
+    # A state whose gaps lie past pattern 0's lock (44.2°): another pattern's at 40°.
     past = np.full(5, math.radians(40.0))
-    locked = _off_branch(6, 0, forward(6, 0, np.full(5, 0.8), "free").fold[0], past, 0.0)
+    st = forward(6, 1, past, "free")
+    assert st.exists[0]
+    locked = _watch(6, 0)._check(_sample(st.fold[0], past))[0]
     assert locked is not None and locked[0] == "lock"
     assert set(STOP_REASONS) >= {"left_branch", "crease_limit", "self_intersection"}
 
@@ -112,27 +132,26 @@ def test_leaving_the_branch_is_its_own_stop_reason() -> None:
 def test_self_intersection_stops_the_run(monkeypatch: pytest.MonkeyPatch) -> None:
     """When plates that share a vertex are found intersecting (here: made to be, after 0.2 s)
     the run stops with that reason and names them."""
-    real = Probe.intersecting
+    real = SheetProbe.intersecting
     calls = {"n": 0}
 
-    def late(
-        self: Probe, xpos: np.ndarray, xmat: np.ndarray, plates: np.ndarray | None = None
-    ) -> list[tuple[int, int]]:
+    def late(self: SheetProbe, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
         calls["n"] += 1
-        return [(0, 1)] if calls["n"] > 40 else real(self, xpos, xmat, plates)
+        return np.array([[0, 1]]) if calls["n"] > 40 else real(self, xpos, xmat)
 
-    monkeypatch.setattr(Probe, "intersecting", late)
+    monkeypatch.setattr(SheetProbe, "intersecting", late)
     r = simulate(3, 0)
     assert r.stop_reason == "self_intersection" and "share a vertex" in r.stop_detail
 
 
-def test_free_drive_with_unequal_gaps() -> None:
-    target = np.radians([45.0, 50.0, 40.0])
-    r = simulate(4, 1, "free", gaps_end=target)
+def test_free_drive_servo_per_pivot() -> None:
+    """The free drive: a servo on each pivot, equal targets, every gap there (the free closed
+    form as reference); unequal gaps are the Shape task's (tests/test_shape_env.py)."""
+    r = simulate(4, 1, "free", theta_end=math.radians(45.0))
     assert r.stop_reason == "target", r.stop_detail
-    assert max_angle_dist(r.measured.gaps[-1], target) < math.radians(1)
-    assert np.ptp(r.measured.gaps[-1]) > math.radians(5)
-    assert r.max_fold_angle_error <= FLOOR and r.max_loop_gap <= LOOP_FLOOR
+    gaps = ClosedFormReference(mechanism_of(lattice_sheet(4, 1)).rigid).gaps(r.fold[-1])
+    assert max_angle_dist(gaps, np.full(3, math.radians(45.0))) < math.radians(0.1)
+    assert r.max_fold_angle_error <= FLOOR and r.loop_gap.max() <= LOOP_FLOOR
 
 
 def test_a_slow_servo_is_unsettled_not_a_lock() -> None:
@@ -143,7 +162,7 @@ def test_a_slow_servo_is_unsettled_not_a_lock() -> None:
     r = simulate(3, 0, theta_end=math.radians(50), duration=0.2, phys=Physical(servo_damping=12))
     assert r.stop_reason == "unsettled", r.stop_detail
     assert "closing in" in r.stop_detail and "--servo-damping" in r.stop_detail
-    assert r.theta_end > math.radians(50) and r.max_fold_angle_error < math.radians(0.1)
+    assert r.gap[-1] > math.radians(50) and r.max_fold_angle_error < math.radians(0.1)
     ok = simulate(3, 0, theta_end=math.radians(50), duration=0.2)
     assert ok.stop_reason == "target", ok.stop_detail
 
@@ -153,18 +172,21 @@ def test_lock_is_detected_not_pushed_through() -> None:
     assert lock is not None
     r = simulate(6, 0, theta_end=math.radians(30))
     assert r.stop_reason == "lock", r.stop_detail
-    assert abs(r.theta_end - lock) < math.radians(0.5)
+    assert abs(r.gap[-1] - lock) < math.radians(0.5)
     # At the lock itself fold angles go as √(θ - lock): the error at the measured drive is ill
     # conditioned there (0.5° within 0.01° of it); 0.2° above the lock the floor holds.
-    theta = r.measured.gaps.mean(axis=1)
+    theta = r.gap
     away = theta > lock + math.radians(0.2)
     assert away.sum() > 20
     assert np.nanmax(np.abs(r.error[away])) <= FLOOR
 
 
 def test_divergence_is_reported() -> None:
-    r = simulate(3, 0, phys=Physical(timestep=0.01))
-    assert r.stop_reason == "diverged"
+    """A state blown up at the start (joint velocities of 1e9 rad/s) is "diverged". (The 10 ms
+    step that blew up the lattice's own model folds the one model to its crease limit.)"""
+    r = simulate(3, 0, qvel_noise=1e9)
+    assert r.stop_reason == "diverged", r.stop_detail
+    assert simulate(3, 0, phys=Physical(timestep=0.01)).stop_reason == "crease_limit"
 
 
 @pytest.mark.parametrize(
@@ -249,13 +271,13 @@ def test_simulate_bad_input(
 
 def test_n20_near_flat_says_why_it_cannot_be_cross_checked() -> None:
     """n = 20, pattern 0 moves only 0.14° (home 59.95°, lock 59.81°): the default target lies
-    inside that motion, and the free closed form at the servos' slightly spread gaps has no
-    state although their mean does. That is reported as such (not as a lock) and fails."""
+    inside that motion, but under gravity the hold there is unstable (the weight out-stiffs
+    the step-capped servo ~250x) and the sheet leaves its branch; the stop says both."""
     r = simulate(20, 0)
     lock = folding_range(20, 0, fold_limit=Physical().fold_limit).lock
-    assert lock is not None and lock < r.theta_target < r.theta_start
-    assert r.stop_reason == "left_branch" and "ill conditioned" in r.stop_detail
-    assert "unstable" in r.stop_detail  # and gravity out-stiffs the servo there (~250x)
+    assert lock is not None and lock < r.gap_target < r.gap[0]
+    assert r.stop_reason == "left_branch" and "left its branch" in r.stop_detail
+    assert "unstable" in r.stop_detail and r.gravity_stiffness > 100
 
 
 def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
@@ -286,13 +308,15 @@ def test_cross_check_fits_the_gaps_within_their_own_uncertainty() -> None:
 
 
 def test_n9_default_fold_passes_the_cross_check_within_the_drive_uncertainty() -> None:
-    """The 81-plate default fold: off by ~0.3° at the measured gaps (the drive's conditioning
-    near flat), within 0.1° at gaps no farther than twice the loop gap from them."""
+    """The 81-plate default fold stops at its target (0.2° above the lock) within 0.1° of the
+    closed form (0.010° measured; 0.029° at the measured gaps themselves, where the lattice's
+    own model was 0.3° off), refitted only within twice the loop gap of the measured gaps."""
     r = simulate(9)
-    assert r.stop_reason == "target"
+    assert r.stop_reason == "target", r.stop_detail
     assert r.max_fold_angle_error < math.radians(0.1)
-    assert r.max_error_at_measured_gaps > math.radians(0.1)
-    assert 0 < r.max_gap_shift <= 2 * r.max_loop_gap
+    at_measured = r.summary()["max_fold_angle_error_at_measured_gaps_deg"]
+    assert at_measured >= math.degrees(r.max_fold_angle_error) - 1e-12
+    assert r.drive_shift.max() <= 2 * r.loop_gap.max()
 
 
 def test_gravity_out_stiffing_the_servo_is_named() -> None:
@@ -314,31 +338,28 @@ def test_gravity_out_stiffing_the_servo_is_named() -> None:
 def test_the_branch_check_waits_only_where_the_sample_cannot_have_left(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """The lattice watch skips the closed-form branch check while the distance it last found
-    plus every fold change since stays below half the tolerance (a distance to a set moves
-    no faster than the state), never more than SKIP_MAX samples in a row; a jump onto the
-    mirror branch is checked, and caught, at the very sample it happens."""
-    import origami_sim.sim.lattice as lat
-    from origami_sim.sim.stepping import Sample
-
+    """The watch of the lattice (a batched reference) skips the closed-form branch check while
+    the distance it last found plus every fold change since stays below half the tolerance (a
+    distance to a set moves no faster than the state), never more than SKIP_MAX samples in a
+    row; a jump onto the mirror branch is checked, and caught, at the very sample it happens."""
     calls: list[float] = []
-    real = lat._branch_check
+    real = _SheetWatch._check
 
-    def counted(*args: object) -> object:
+    def counted(self: _SheetWatch, s: Sample) -> object:
         calls.append(1.0)
-        return real(*args)  # type: ignore[arg-type]
+        return real(self, s)
 
-    monkeypatch.setattr(lat, "_branch_check", counted)
-    desc = from_lattice(3, 0)
-    watch = lat._LatticeWatch(3, 0, None, desc)  # type: ignore[arg-type]
+    monkeypatch.setattr(_SheetWatch, "_check", counted)
+    watch = _watch(3, 0)
+    assert watch.batched
     gaps = np.radians(np.linspace(50.0, 49.0, 40))  # slow: 0.025° of drive a sample
     for g in gaps:
         st = forward(3, 0, np.full(2, g), "free")
-        assert watch.off_branch(Sample(st.fold[0], st.gaps[0], 0.0)) is None
+        assert watch.off_branch(_sample(st.fold[0], st.gaps[0])) is None
     assert len(calls) < len(gaps) / 2  # most samples waited
-    assert len(calls) >= len(gaps) / (lat.SKIP_MAX + 1)  # never more than SKIP_MAX in a row
+    assert len(calls) >= len(gaps) / (SKIP_MAX + 1)  # never more than SKIP_MAX in a row
     n_before = len(calls)
     g = np.full(2, gaps[-1])
     mirror = forward(3, 3, g, "free").fold[0]
-    off = watch.off_branch(Sample(mirror, g, 0.0))
+    off = watch.off_branch(_sample(mirror, g))
     assert len(calls) == n_before + 1 and off is not None and off[0] == "left_branch"

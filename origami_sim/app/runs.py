@@ -286,7 +286,7 @@ def run_with_progress(
 def simulation_failures(stop: str, detail: str, err: float, reference: str) -> list[str]:
     """Why a run failed: it diverged, or its largest fold-angle error ``err`` [rad] against
     the ``reference`` ("closed-form", "branch") exceeds CROSS_CHECK_TOL or has no state."""
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.sim.stepping import CROSS_CHECK_TOL
 
     failures = []
     if stop == "diverged":

@@ -152,7 +152,7 @@ def run_keys(
     """The summary keys every rigid run's job adds to its simulation's: the verdict, the
     drive, the video, timings and files (``notes``: the writer's ``encode`` [s], ``video``
     and ``off``, the frames off the branch)."""
-    from origami_sim.sim.lattice import CROSS_CHECK_TOL
+    from origami_sim.sim.stepping import CROSS_CHECK_TOL
 
     render = recorder.render_s if recorder else 0.0
     return {
@@ -179,29 +179,14 @@ def run_keys(
 def recorder_of(opt: Any, mech: Any, phys: Any) -> Any:
     """A FrameRecorder with the crease lines and the first driving crease in the caption,
     or None without video."""
-    from origami_sim.model.mjcf import MOUNTAIN_RGBA, VALLEY_RGBA, plate_name
     from origami_sim.outputs.render import CreaseLines, FrameRecorder
 
     rs = mech.rigid
     recorder = None
     if opt.video:
         from origami_sim.model.description import from_sheet
-        from origami_sim.patterns import names
 
-        desc = from_sheet(mech)
-        s = phys.side
-        X = desc.vertices * s
-        centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(rs.n_plates)])
-        left = rs.crease_plates[:, 0]
-        local = X[rs.crease_ends] - centres[left][:, None, :]
-        sign = np.sign(mech.path.fold[-1])
-        rgba = np.array([MOUNTAIN_RGBA if m < 0 else VALLEY_RGBA for m in sign], dtype=np.float32)
-        lines = CreaseLines(
-            tuple(names.body(plate_name(int(p))) for p in left),
-            local,
-            rgba.reshape(-1, 4),
-            0.6 * opt.thickness,
-        )
+        lines = CreaseLines.of_sheet(from_sheet(mech), phys.side, opt.thickness)
 
         def label(model: Any, data: Any) -> str:
             # The first servo's joint: the first drive coordinate (a coupled drive's one).

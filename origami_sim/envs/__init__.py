@@ -34,10 +34,10 @@ SHAPE_ID = "OrigamiShape-v0"
 #: evaluation episodes of the default task (nine plates; docs/baselines.md, kept equal by
 #: tests/test_baselines.py).
 SPECS: dict[str, tuple[str, int, float | None]] = {
-    FOLD_ID: ("fold", 300, 276.6),
-    COMPACT_ID: ("compact", 500, 175.6),
-    BRANCH_ID: ("branch", 200, 178.2),
-    SHAPE_ID: ("shape", 300, 254.4),
+    FOLD_ID: ("fold", 300, 277.2),
+    COMPACT_ID: ("compact", 500, 176.0),
+    BRANCH_ID: ("branch", 200, 179.8),
+    SHAPE_ID: ("shape", 300, 257.9),
 }
 
 

@@ -1,11 +1,10 @@
-"""What the MJCF builder needs to know about a mechanism, independent of the n² lattice.
+"""What the MJCF builder needs to know about a mechanism: :class:`SheetDescription`, from any
+crease pattern's :class:`~origami_sim.kinematics.folding.SheetMechanism` (:func:`from_sheet`).
 
-A :class:`ModelDescription` is plain data (pure NumPy, no mujoco): the crease pattern, which
-plate is welded to the world, the in-plane pivots (hinges about the plane normal at a vertex
-between two plates), which pivot hangs from the world when no plate is held, the driven pivots
-and their coupling, the M/V assignment, and a folded "home" state that closes every loop. The
-n²-plate mechanism is one producer (:func:`from_lattice`); crease patterns read from FOLD files
-can be another.
+The n² lattice is one producer among others: :func:`from_lattice` is its sheet through
+:func:`~origami_sim.kinematics.mechanism.mechanism_of` (its pivots as the drive, its own home)
+and :func:`from_sheet`, the description every lattice run and env builds. (The lattice's own
+``ModelDescription`` and builder, a second route to the same mechanism, are gone in 0.2.)
 """
 
 from __future__ import annotations
@@ -15,126 +14,31 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.folding import HOME_FOLD, SheetMechanism
-from origami_sim.kinematics.lattice.forward import forward
-from origami_sim.kinematics.lattice.interference import folding_range, home_theta
-from origami_sim.patterns.triangulated import CreasePattern
-from origami_sim.patterns.trilattice import THETA_FLAT, Drive, check_drive, lattice
+from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.patterns.trilattice import (
+    Drive,
+    check_drive,
+    check_n,
+    check_pattern,
+    lattice_sheet,
+)
 
 Array = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class Pivot:
-    """An in-plane hinge about +z at ``vertex`` between plates ``left`` and ``right``.
-
-    Its coordinate is the gap angle ∠(a, vertex, b) between the left plate's edge to ``a`` and
-    the right plate's edge to ``b`` (``flat_gap`` in the flat sheet); closing the gap turns the
-    right plate counter-clockwise relative to the left one by flat_gap - gap.
-    """
-
-    vertex: int
-    left: int
-    right: int
-    a: int
-    b: int
-    flat_gap: float
-    name: str
-
-
-@dataclass(frozen=True, eq=False)
-class ModelDescription:
-    """Everything the MJCF builder needs.
-
-    Attributes:
-        pattern: vertices, plates and creases (flat, plate sides).
-        fixed_plate: plate welded to the world, or None (then ``root_pivot`` hangs from it).
-        pivots: in-plane hinges.
-        root_pivot: index into ``pivots`` of the pivot held in the world when no plate is.
-        driven: indices into ``pivots`` of the actuated pivots.
-        coupled: True: one actuator on ``driven[0]``, every other pivot equal to it
-            (symmetric drive); False: one actuator per driven pivot.
-        mv: (C,) mountain (-1) / valley (+1) assignment.
-        home_positions: (V, 3) a folded state on the branch that closes every loop.
-        home_gaps: (P,) pivot gaps at home [rad].
-        gap_range: (lo, hi) range of the driving angle [rad].
-        lock: drive angle at which the branch locks [rad], if it does (symmetric drive).
-        label: human name of the mechanism.
-        fold_limit: largest |fold angle| the plates allow [rad], which ``gap_range`` respects.
-        motion: (k, V, 3) states along the branch from home to the range end [plate sides]
-            (the cameras and the floor are fitted to them).
-    """
-
-    pattern: CreasePattern
-    fixed_plate: int | None
-    pivots: tuple[Pivot, ...]
-    root_pivot: int | None
-    driven: tuple[int, ...]
-    coupled: bool
-    mv: NDArray[np.int8]
-    home_positions: Array
-    home_gaps: Array
-    gap_range: tuple[float, float]
-    lock: float | None
-    label: str
-    fold_limit: float = DEFAULT_FOLD_LIMIT
-    motion: Array | None = None
-
-
 def from_lattice(
-    n: int,
-    pattern: int = 0,
-    drive: Drive = "symmetric",
-    home_fold: float = HOME_FOLD,
-    fold_limit: float = DEFAULT_FOLD_LIMIT,
-) -> ModelDescription:
-    """The n²-plate mechanism on the branch of ``pattern``, ready for the MJCF builder.
-
-    ``fold_limit`` [rad] is the plates' crease limit (``Physical.fold_limit``): the folding
-    range, and so the drive's range, ends where a crease reaches it.
-    """
-    lat = lattice(n)
-    drive = check_drive(drive)
-    cp = lat.crease_pattern
-    pivots = tuple(
-        Pivot(
-            vertex=int(lat.pivots[k - 1]),
-            left=k - 1,
-            right=k,
-            a=lat.node(1, k - 1),
-            b=lat.node(1, k),
-            flat_gap=THETA_FLAT,
-            name=lat.vertex_names[int(lat.pivots[k - 1])],
-        )
-        for k in range(1, n)
-    )
-    rng = folding_range(n, pattern, fold_limit=fold_limit) if n > 1 else None
-    end = rng.end if rng is not None else 0.0
-    theta = home_theta(end, home_fold) if n > 1 else THETA_FLAT
-    state = forward(n, pattern, theta)
-    if not state.exists[0]:  # pragma: no cover - the range check above prevents it
-        raise OrigamiError(f"no home state for n = {n}, pattern {pattern}")
-    motion = forward(n, pattern, np.linspace(theta, end, 13)).positions if n > 1 else None
-    if motion is not None:
-        motion = motion[np.isfinite(motion).all(axis=(1, 2))]
-    return ModelDescription(
-        pattern=cp,
-        fixed_plate=lat.fixed_plate,
-        pivots=pivots,
-        root_pivot=None if n % 2 else n // 2 - 1,
-        driven=(0,) if drive == "symmetric" else tuple(range(n - 1)),
-        coupled=drive == "symmetric",
-        mv=lat.mv_assignment(pattern),
-        home_positions=state.positions[0],
-        home_gaps=state.gaps[0],
-        gap_range=(end, THETA_FLAT),
-        lock=None if rng is None else rng.lock,
-        label=f"{n * n}-plate mechanism, pattern {pattern}, {drive} drive",
-        fold_limit=fold_limit,
-        motion=motion,
-    )
+    n: int, pattern: int = 0, drive: Drive = "symmetric", fold_limit: float = DEFAULT_FOLD_LIMIT
+) -> SheetDescription:
+    """The n²-plate mechanism on the branch of ``pattern``, as the one model builder takes it:
+    the lattice's sheet driven by its pivots (``drive`` "symmetric": coupled, one servo;
+    "free": one servo per pivot), the plates' crease limit ``fold_limit`` [rad], at the
+    lattice's home (θ = 58°)."""
+    n = check_n(n)
+    sheet = lattice_sheet(n, check_pattern(n, pattern))
+    mech = mechanism_of(sheet, fold_limit, coupled=check_drive(drive) == "symmetric")
+    return from_sheet(mech)
 
 
 @dataclass(frozen=True, eq=False)

@@ -100,22 +100,25 @@ class CreaseLines:
     lift: float = 0.0
 
     @staticmethod
-    def of(pattern: Any, mv: NDArray[np.int8], side: float, thickness: float = 0.0) -> CreaseLines:
-        """From a crease pattern (flat, plate sides), its M/V assignment, the plate side and
-        thickness [m].
+    def of_sheet(desc: Any, side: float, thickness: float = 0.0) -> CreaseLines:
+        """From a model's description (a ``SheetDescription``: its plates, flat, in plate
+        sides, and the branch's signs at its end), the plate side and thickness [m].
 
         Body frames sit at the plate centroids, parallel to the world in the flat sheet
         (origami_sim.model.mjcf), so a crease's ends in its left plate's frame are fixed.
         """
-        from origami_sim.model.mjcf import MOUNTAIN_RGBA, VALLEY_RGBA
+        from origami_sim.model.mjcf import MOUNTAIN_RGBA, VALLEY_RGBA, plate_name
         from origami_sim.patterns import names
 
-        V = pattern.vertices * side
-        left = pattern.crease_faces[:, 0]
-        cen = V[pattern.faces[left]].mean(axis=1)  # (C, 3)
-        local = V[pattern.creases] - cen[:, None, :]
-        rgba = np.array([MOUNTAIN_RGBA if m < 0 else VALLEY_RGBA for m in mv], dtype=np.float32)
-        bodies = tuple(names.body(pattern.face_names[f]) for f in left.tolist())
+        mech = desc.mechanism
+        rs = mech.rigid
+        X = desc.vertices * side
+        centres = np.array([X[rs.plate_vertices(p)].mean(axis=0) for p in range(rs.n_plates)])
+        left = rs.crease_plates[:, 0]
+        local = X[rs.crease_ends] - centres[left][:, None, :]
+        sign = np.sign(mech.path.fold[-1])
+        rgba = np.array([MOUNTAIN_RGBA if m < 0 else VALLEY_RGBA for m in sign], dtype=np.float32)
+        bodies = tuple(names.body(plate_name(int(p))) for p in left)
         return CreaseLines(bodies, local, rgba.reshape(-1, 4), 0.6 * thickness)
 
     def add_to(self, model: Any, data: Any, scene: Any, width: float = 3.0) -> None:

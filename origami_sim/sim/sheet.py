@@ -13,7 +13,7 @@ measurement reached (:meth:`SheetMechanism.make_reference`, a
 creases at their *measured* angles, or a producer's own, the n² lattice's closed form at the
 measured pivot gaps), so the error is the physics' own, not the servo's lag.
 
-Stop reasons are the lattice's (:data:`origami_sim.sim.lattice.STOP_REASONS`): "target", "contact",
+Stop reasons (:data:`origami_sim.sim.stepping.STOP_REASONS`): "target", "contact",
 "lock" (the drive stalls, or the branch has no state at the measured drive), "unsettled" (the
 servo still closing in a second after the ramp), "left_branch"
 (the measured angles are more than BRANCH_TOL from the branch's), "crease_limit",
@@ -47,14 +47,11 @@ from origami_sim.model.mjcf import (
     sheet_qpos,
 )
 from origami_sim.patterns import names
-from origami_sim.sim.lattice import (
+from origami_sim.sim.stepping import (
     BRANCH_TOL,
     CROSS_CHECK_TOL,
     GRAVITY_PROBE_STEP,
     SKIP_MAX,
-    unstable_hold,
-)
-from origami_sim.sim.stepping import (
     CheckSkip,
     LoopEnd,
     Ramp,
@@ -62,6 +59,7 @@ from origami_sim.sim.stepping import (
     StopReason,
     Timing,
     fold_loop,
+    unstable_hold,
 )
 
 Array = NDArray[np.float64]
@@ -70,6 +68,11 @@ Array = NDArray[np.float64]
 #: range end where plates meet, as the lattice's does.
 LOCK_STOP_MARGIN = math.radians(0.2)
 DEFAULT_OVERSHOOT = math.radians(0.5)
+#: The default ramp lasts at least this long [s]: a servo capped by the step cannot follow a
+#: shorter one near a lock (the 81-plate lattice's default, 2.0° from home in 0.12 s at the
+#: quasi-static rate, ran on past its target and 0.3° past the lock; over 1 s it stops at the
+#: target, 0.010° from the closed form).
+MIN_RAMP = 1.0
 
 
 def quasi_static_rate(plates: int) -> float:
@@ -410,6 +413,8 @@ def _fold_end(mech: SheetMechanism, home_t: float, t_end: float | None) -> float
         else:
             t_end = path.end_t + DEFAULT_OVERSHOOT / speed_per_t
     t_end = float(t_end)
+    if home_t - 1e-9 <= t_end < home_t:  # home itself, through a conversion's rounding
+        t_end = home_t
     # Up to the drive's targets (t = 1) or just past the end of the motion, whichever is
     # farther: a drive commanded past a lock or where plates meet stalls there, and the run
     # says so (the lattice's lock test).
@@ -498,7 +503,7 @@ def _sheet_ramp(
         def via(frac: float) -> Array:
             return drive.controls(drive.at(t_home + t_span * frac)) + offset * (1.0 - frac)
 
-    ramp = duration if duration is not None else max(span / rate, 10 * phys.dt)
+    ramp = duration if duration is not None else max(span / rate, MIN_RAMP)
     return Ramp(start, goal, hold, hold_goal, ramp, settle, via, span / ramp if ramp > 0 else 0.0)
 
 

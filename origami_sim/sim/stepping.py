@@ -4,9 +4,9 @@ first stop reason.
 :func:`fold_loop` knows a model, its actuated joints, a :class:`Ramp` of servo targets and a
 :class:`Watch` of the mechanism (how to read a sample from body poses, which plates intersect,
 whether a sample is still on the branch of the kinematic reference). It knows nothing of the
-lattice or of crease patterns: :mod:`origami_sim.sim.lattice` (the n² lattice, closed-form
-reference) and :mod:`origami_sim.sim.sheet` (any crease pattern, path-follower reference) each give
-it their Watch.
+lattice or of crease patterns: :mod:`origami_sim.sim.sheet` gives it the Watch of any crease
+pattern (the n² lattice's sheet among them, checked against its closed form; others against the
+path follower).
 
 Stop policy, in the order it is checked at each step (reasons of :data:`STOP_REASONS`):
 
@@ -50,7 +50,7 @@ StopReason = Literal[
     "self_intersection",
     "diverged",
 ]
-#: Every stop reason, in the order of the module docstring of origami_sim.sim.lattice.
+#: Every stop reason, in the order of the module docstring of origami_sim.sim.sheet.
 STOP_REASONS: tuple[StopReason, ...] = get_args(StopReason)
 
 #: The drive "stalls" (lock) when it lags its target by more than this [rad] while moving
@@ -72,6 +72,33 @@ SETTLE_MAX = 1.0
 LOOP_DIVERGED = 0.05
 #: A crease this close to the fold limit [rad] has reached it (the joint limit is soft).
 CREASE_LIMIT_TOL = math.radians(0.05)
+#: The cross-check passes if every crease stays within this of the reference [rad] (the CI
+#: floor; the defaults reach ~0.01° for the lattice at n <= 5, see scripts/benchmark.py).
+CROSS_CHECK_TOL = math.radians(0.1)
+#: A sample farther than this from the reference at its own drive is off the branch [rad].
+BRANCH_TOL = math.radians(2.0)
+#: At most this many samples in a row skip the branch check (:class:`CheckSkip`).
+SKIP_MAX = 3
+#: The step along the drive over which the gravity hold is differentiated [rad].
+GRAVITY_PROBE_STEP = math.radians(0.01)
+
+
+def unstable_hold(
+    detail: str,
+    stiff: float,
+    fell_back: str | None,
+    remedies: str = "--no-gravity, lighter plates or a pattern that starts farther from flat",
+) -> str:
+    """The stop's sentence where gravity out-stiffs the servos at home (a gravity stiffness
+    >= 1): why, and what to change; ``fell_back``: how the drive went back towards flat, if it
+    did ("pivot_v1 2.00° -> 0.10°")."""
+    if fell_back is not None:
+        detail = f"the sheet fell back towards flat ({fell_back})"
+    return (
+        f"{detail}; under gravity the hold near home is unstable: the sheet's weight loads "
+        f"the drive {stiff:.1f}x faster per radian than the servo's stiffness resists (the "
+        f"servo is capped by the timestep): try {remedies}"
+    )
 
 
 @dataclass(frozen=True)

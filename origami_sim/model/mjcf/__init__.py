@@ -30,7 +30,6 @@ constrained inertia and damping of a compiled model) and :mod:`.compile`
 from __future__ import annotations
 
 from origami_sim.model.mjcf.compile import compile_model
-from origami_sim.model.mjcf.lattice import build_spec, state_qpos, tree_depth
 from origami_sim.model.mjcf.layout import Layout, SheetLayout
 from origami_sim.model.mjcf.physical import (
     CARRIER_MASS_FRACTION,
@@ -63,6 +62,7 @@ from origami_sim.model.mjcf.scene import (
     add_scene,
     fit_camera,
     sheet_scene,
+    tree_depth,
 )
 from origami_sim.model.mjcf.sheet import build_sheet_spec, plate_name, sheet_qpos
 
@@ -87,7 +87,6 @@ __all__ = [
     "add_assets",
     "add_scene",
     "build_sheet_spec",
-    "build_spec",
     "compile_model",
     "constrained_damping",
     "constrained_inertia",
@@ -100,6 +99,5 @@ __all__ = [
     "sheet_basis",
     "sheet_qpos",
     "sheet_scene",
-    "state_qpos",
     "tree_depth",
 ]

@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
 
 import mujoco
 import numpy as np
 
 from origami_sim.errors import OrigamiError
-from origami_sim.model.description import ModelDescription, SheetDescription
-from origami_sim.model.mjcf.lattice import build_spec
+from origami_sim.model.description import SheetDescription
 from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.physical import SERVO_STEP_CAP, Physical
 from origami_sim.model.mjcf.queries import (
@@ -27,23 +25,23 @@ from origami_sim.patterns import names
 
 
 def compile_model(
-    desc: ModelDescription | SheetDescription,
+    desc: SheetDescription,
     phys: Physical | None = None,
     ctrl_min: float | None = None,
-) -> tuple[mujoco.MjSpec, mujoco.MjModel, Any]:
+) -> tuple[mujoco.MjSpec, mujoco.MjModel, Layout]:
     """Build, compile, and add the ``home`` keyframe (qpos and ctrl at the home state).
 
     The home control holds the home pose against gravity (:func:`holding_ctrl`), so a model
     left at its home control stays there. ``ctrl_min`` [rad] lowers the actuators' range below
     the mechanism's (to command a drive past a lock and see it stall).
     """
-    layout: Layout
-    if isinstance(desc, SheetDescription):
-        phys = (phys or Physical()).resolve(desc.n_plates)
-        spec, layout = build_sheet_spec(desc, phys)
-    else:
-        phys = (phys or Physical()).resolve(desc.pattern.n_faces)
-        spec, layout = build_spec(desc, phys)
+    if not isinstance(desc, SheetDescription):
+        raise OrigamiError(
+            f"compile_model takes a SheetDescription (from_sheet of a mechanism), got "
+            f"{type(desc).__name__}"
+        )
+    phys = (phys or Physical()).resolve(desc.n_plates)
+    spec, layout = build_sheet_spec(desc, phys)
     if ctrl_min is not None:
         for a in layout.actuators:
             act = spec.actuator(a)
@@ -57,23 +55,11 @@ def compile_model(
     except ValueError as e:  # pragma: no cover - Physical's ranges keep MuJoCo content
         raise OrigamiError(f"MuJoCo refused the model: {e}") from None
     # Servo gains from the drive joint's inertia through the loops: kp = ω²·I, kv = 2ζω·I.
-    if isinstance(desc, SheetDescription):
-        qpos = sheet_qpos(model, layout, desc.home_fold, desc.mechanism.rigid)  # carriers too
-    else:
-        qpos = model.qpos0.copy()
-        for jn, v in layout.home_qpos.items():
-            qpos[model.joint(jn).qposadr[0]] = v
+    qpos = sheet_qpos(model, layout, desc.home_fold, desc.mechanism.rigid)  # carriers too
     joints = [actuated_joint(model, a) for a in layout.actuators]
-    basis = (
-        sheet_basis(model, layout, desc, desc.home_fold)
-        if isinstance(desc, SheetDescription)
-        else None
-    )
+    basis = sheet_basis(model, layout, desc, desc.home_fold)
     inertias = constrained_inertia(model, qpos, joints, basis)
-    sheet = isinstance(desc, SheetDescription)
-    # Crease patterns only: the lattice's servo is overdamped by its hinges too (nine plates:
-    # 1.27x critical), but its stop angles and tolerances are calibrated on these gains.
-    dampings = constrained_damping(model, qpos, joints, basis) if sheet else [0.0] * len(joints)
+    dampings = constrained_damping(model, qpos, joints, basis)
     kps = _set_servo_gains(spec, model, layout.actuators, inertias, dampings, phys)
     # The home control holds against gravity: holding torque / kp (holding_ctrl; the torque
     # does not depend on the gains, so the first compile serves).

@@ -172,3 +172,39 @@ def sheet_scene(spec: mujoco.MjSpec, X: Array, thickness: float) -> None:
     lift = np.array([0.0, 0.0, 0.6 * size])
     reach = np.stack([X + lift, X - lift])
     add_scene(spec, X, reach, Physical(side=1.0, thickness=min(max(thickness, 1e-4), 0.2)))
+
+
+def tree_depth(parent: list[int], f: int) -> int:
+    """Depth of node ``f`` in the tree ``parent`` (-1 at the root): 0 for the root."""
+    d = 0
+    while parent[f] != -1:
+        f = parent[f]
+        d += 1
+    return d
+
+
+def add_plate_geoms(
+    b: mujoco.MjsBody, mesh: str, plate: str, held: bool, density: float, suffix: str = ""
+) -> None:
+    """A plate's (or plate piece's) geoms: the whole bevelled solid for collision and mass
+    (hidden, group 3) and its front and back halves, visual only, in the sides' colours (the
+    held plate grey)."""
+    b.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname=mesh,
+        density=density,
+        group=3,
+        rgba=[0.5, 0.5, 0.5, 0.0],
+        name=f"{names.geom(plate)}{suffix}",
+    )
+    for side_name in ("front", "back"):
+        b.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_MESH,
+            meshname=f"{mesh}_{side_name}",
+            material="held" if held else side_name,
+            contype=0,
+            conaffinity=0,
+            density=0.0,
+            group=1,
+            name=f"{names.visual_geom(plate, side_name)}{suffix}",
+        )

@@ -23,11 +23,16 @@ from origami_sim.kinematics.solids import (
     polygon_solid,
 )
 from origami_sim.model.description import SheetDescription
-from origami_sim.model.mjcf.lattice import _add_plate_geoms, tree_depth
 from origami_sim.model.mjcf.layout import Layout
 from origami_sim.model.mjcf.loops import add_loop_equalities
 from origami_sim.model.mjcf.physical import CARRIER_MASS_FRACTION, Array, Physical
-from origami_sim.model.mjcf.scene import _add_sensors, add_assets, add_scene
+from origami_sim.model.mjcf.scene import (
+    _add_sensors,
+    add_assets,
+    add_plate_geoms,
+    add_scene,
+    tree_depth,
+)
 from origami_sim.patterns import names
 
 
@@ -186,7 +191,7 @@ def _sheet_plate_geoms(
                         uservert=hv.ravel().tolist(),
                         userface=hf.ravel().tolist(),
                     )
-            _add_plate_geoms(b, mesh, plate_name(p), held, phys.density, suffix=f"_{k}")
+            add_plate_geoms(b, mesh, plate_name(p), held, phys.density, suffix=f"_{k}")
             k += 1
 
 
