@@ -1,30 +1,29 @@
-"""MJCF models of a mechanism, built with ``mujoco.MjSpec`` (no XML templates).
+"""MJCF models of a mechanism, built with ``mujoco.MjSpec`` (no XML templates): the one builder.
 
-From a :class:`~origami_sim.model.description.ModelDescription`:
+From a :class:`~origami_sim.model.description.SheetDescription` (any crease pattern's mechanism,
+the n² lattice's sheet among them):
 
-* one body per plate, a thin triangular prism mesh whose mass and inertia MuJoCo computes from
-  the density; every body frame is parallel to the world in the flat sheet, at the plate's
-  centroid, so the reference configuration (qpos0) is the flat sheet;
-* a spanning tree of the plate graph, rooted at the held plate (or, with none held, at the
-  plate left of the held pivot, hung from the world by a gauge hinge that turns it by half that
-  pivot's fold), built breadth first with the in-plane pivots taken before creases: pivots are
-  hinges about +z whose coordinate is the gap angle (``ref`` = the flat gap), creases are
-  hinges along the crease whose coordinate is the FOLD fold angle (valley > 0);
+* one body per plate, a thin prism mesh (convex pieces for a non-convex plate) whose mass and
+  inertia MuJoCo computes from the density; every body frame is parallel to the world in the
+  flat sheet, at the plate's centroid, so the reference configuration (qpos0) is the flat sheet;
+* a spanning tree of the plate graph from the held plate, driving creases first, then (where
+  the producer declares pivots, as the lattice does) the pivots: hinges about ±z whose
+  coordinate is the gap's closing; creases are hinges along the crease whose coordinate is the
+  FOLD fold angle (valley > 0); base plates without a pivot ride on carriers in the plane;
 * every crease off the tree closes its loop with two connect equalities, one at each end;
-* symmetric drive: one position actuator on the driving pivot and joint equalities holding
-  every other gap equal to it; free drive: one position actuator per pivot;
+* a position servo per driving crease, or on the pivots (coupled: one servo and joint
+  equalities holding every other closing equal to it);
 * a jointpos sensor per hinge, cameras (overview, top, side), a light, and a ``home``
-  keyframe at a slightly folded state of the chosen pattern that closes every loop;
+  keyframe at a slightly folded state that closes every loop;
 * plates that share an edge or a vertex are excluded from colliding; every other pair collides.
 
 Units are SI: plate side, thickness [m], density [kg/m³], timestep [s].
 
 The builder, one module per concern (each imports only those before it): :mod:`.physical`
-(the :class:`Physical` settings), :mod:`.scene` (floor, light, cameras, colours, sensors),
-:mod:`.lattice` (:func:`build_spec` of a ModelDescription, pivots as hinges), :mod:`.sheet`
-(:func:`build_sheet_spec` of any crease pattern), :mod:`.queries` (null space, holding torque,
-constrained inertia and damping of a compiled model) and :mod:`.compile`
-(:func:`compile_model`). Every name is importable from here.
+(the :class:`Physical` settings), :mod:`.scene` (floor, light, cameras, colours, sensors, plate
+geoms), :mod:`.sheet` (:func:`build_sheet_spec`), :mod:`.queries` (null space, holding torque,
+constrained inertia and damping of a compiled model) and :mod:`.compile` (:func:`compile_model`).
+Every name is importable from here.
 """
 
 from __future__ import annotations
