@@ -155,13 +155,15 @@ def _theta(mech: Any, closing: Any) -> float:
 
 def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
     from origami_sim.app.sheet_job import recorder_of, run_keys
+    from origami_sim.model.description import from_sheet
     from origami_sim.sim.sheet import simulate_sheet
 
     t_all = time.perf_counter()
     phys = opt.physical()
     rng = _analysis(opt, phys)
     mech = lattice_mechanism(opt, phys)
-    recorder = recorder_of(opt, mech, phys)
+    desc = from_sheet(mech)  # the model's, once: the recorder's crease lines and the run
+    recorder = recorder_of(opt, desc, phys)
     stream = None if (opt.quiet or opt.json) else sys.stderr
     target = rng.end if opt.theta_end is None else opt.theta_end
     progress = Progress(stream, HOME_THETA, target)
@@ -178,7 +180,7 @@ def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
     res = run_with_progress(
         lambda: simulate_sheet(
             mech, t_end=t_end, duration=opt.duration, phys=phys, on_sample=on_sample,
-            qvel_noise=1e-3, rng=np.random.default_rng(opt.seed),
+            qvel_noise=1e-3, rng=np.random.default_rng(opt.seed), desc=desc,
         ),
         progress,
         recorder,

@@ -86,6 +86,7 @@ def _say(opt: SheetJobOptions, text: str) -> None:
 def _run(
     opt: SheetJobOptions, mech: Any, phys: Any, folder: OutputFolder
 ) -> tuple[int, dict[str, Any], Any]:
+    from origami_sim.model.description import from_sheet
     from origami_sim.sim.sheet import simulate_sheet
 
     t_all = time.perf_counter()
@@ -107,7 +108,8 @@ def _run(
     )
     if mech.drive.note:
         _say(opt, f"  ({mech.drive.note})")
-    recorder = recorder_of(opt, mech, phys)
+    desc = from_sheet(mech)  # the model's, once: the recorder's crease lines and the run
+    recorder = recorder_of(opt, desc, phys)
     stream = None if (opt.quiet or opt.json) else sys.stderr
     progress = Progress(stream, 0.0, mech.path.end_t, what="fold", degrees=False)
 
@@ -121,7 +123,12 @@ def _run(
 
     res = run_with_progress(
         lambda: simulate_sheet(
-            mech, t_end=opt.fold_end, duration=opt.duration, phys=phys, on_sample=on_sample
+            mech,
+            t_end=opt.fold_end,
+            duration=opt.duration,
+            phys=phys,
+            on_sample=on_sample,
+            desc=desc,
         ),
         progress,
         recorder,
@@ -176,17 +183,16 @@ def run_keys(
     }
 
 
-def recorder_of(opt: Any, mech: Any, phys: Any) -> Any:
+def recorder_of(opt: Any, desc: Any, phys: Any) -> Any:
     """A FrameRecorder with the crease lines and the first driving crease in the caption,
-    or None without video."""
+    or None without video (``desc``: the model's SheetDescription)."""
     from origami_sim.outputs.render import CreaseLines, FrameRecorder
 
+    mech = desc.mechanism
     rs = mech.rigid
     recorder = None
     if opt.video:
-        from origami_sim.model.description import from_sheet
-
-        lines = CreaseLines.of_sheet(from_sheet(mech), phys.side, opt.thickness)
+        lines = CreaseLines.of_sheet(desc, phys.side, opt.thickness)
 
         def label(model: Any, data: Any) -> str:
             # The first servo's joint: the first drive coordinate (a coupled drive's one).

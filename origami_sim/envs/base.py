@@ -22,6 +22,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.contact import vertex_pair_hits
 from origami_sim.kinematics.lattice.compare import error_at_gaps
 from origami_sim.kinematics.lattice.interference import folding_range
+from origami_sim.kinematics.lattice.reference import ClosedFormReference
 from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model import health
 from origami_sim.model.description import from_sheet
@@ -689,14 +690,9 @@ class OrigamiBaseEnv(OrigamiEnv):
         self._flat_gap = float(piv.flat.mean())
         self.ctrl_lo[:] = self._flat_gap - THETA_FLAT
         self.ctrl_hi[:] = self._flat_gap - self.range.end
-        self.home_gaps = self._home_gaps()
+        #: (P,) the pivot gaps at home [rad] (the gaps the home state's fold angles place).
+        self.home_gaps = ClosedFormReference(self.mech.rigid).gaps(self.desc.home_fold)
         self.obs_box = None  # the task's observation Box, set by each task
-
-    def _home_gaps(self) -> Array:
-        """(P,) the pivot gaps at the home keyframe, measured [rad]."""
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self._home)
-        mujoco.mj_forward(self.model, self.data)
-        return self.measure()[1]
 
     def _apply_action(self, action: NDArray[np.float64]) -> None:
         """Move θ's servo targets by at most max_rate·dt: their closings the other way."""

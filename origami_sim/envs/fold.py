@@ -108,8 +108,8 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
       step (ending early never pays), `is_success`, `reset(options={"target": ...})`,
       `target_motion`, `randomize`. The model became the one pipeline's (the lattice's
       sheet through `from_sheet`, as `origami-sim simulate --plates` folds it): the servos
-      move the gaps' closings (an action still moves θ's target, `drive_targets()`), the
-      bases hang on pivot hinges on carriers, and `desc` is its `SheetDescription` (the
+      move the gaps' closings (an action still moves θ's target, `drive_targets()`), each
+      base plate hangs on its pivot's hinge, and `desc` is its `SheetDescription` (the
       lattice's crease pattern is `crease_pattern`, its home gaps `home_gaps`; `desc.pattern`
       and `desc.home_gaps` are gone). Returns of the scripted controller moved by < 1.5 %
       (docs/baselines.md).

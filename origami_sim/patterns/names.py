@@ -86,14 +86,9 @@ def crease_joint(crease: str) -> str:
 
 
 def pivot_joint(vertex: str) -> str:
-    """In-plane hinge of a pivot: its coordinate is the gap angle [rad] in the lattice's
-    model, the gap's closing from flat in a crease pattern's (``mjcf.sheet.sheet_pivots``)."""
+    """In-plane hinge of a pivot: its coordinate is the gap's closing from flat [rad]
+    (``mjcf.sheet.sheet_pivots``)."""
     return f"pivot_{vertex}"
-
-
-def gauge_joint(vertex: str) -> str:
-    """Hinge that hangs the plate left of a held pivot from the world (even n)."""
-    return f"gauge_{vertex}"
 
 
 def loop_equality(crease: str, vertex: str) -> str:
@@ -102,12 +97,8 @@ def loop_equality(crease: str, vertex: str) -> str:
 
 
 def coupling_equality(vertex: str) -> str:
-    """Joint equality holding a pivot's gap equal to the driving one (symmetric drive)."""
+    """Joint equality holding a pivot's closing equal to the driving one (coupled pivots)."""
     return f"couple_{vertex}"
-
-
-def gauge_equality(vertex: str) -> str:
-    return f"gauge_{vertex}"
 
 
 def base_carrier(plate: str) -> str:

@@ -74,9 +74,10 @@ def simulate(
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     phys = (phys or Physical()).resolve(n * n)
     mech = mechanism_of(lattice_sheet(n, pattern), phys.fold_limit, coupled=drive == "symmetric")
+    desc = from_sheet(mech)
     t_end = None
     if theta_end is not None:
-        home = THETA_FLAT * (1.0 - from_sheet(mech).home_t)  # θ = flat - t · flat
+        home = THETA_FLAT * (1.0 - desc.home_t)  # θ = flat - t · flat
         if not (math.isfinite(theta_end) and 0.0 <= theta_end <= home + 1e-9):
             raise OrigamiError(
                 f"theta_end must be in [0, {math.degrees(home):.2f}] degrees (the run starts "
@@ -84,4 +85,4 @@ def simulate(
                 f"bifurcation point), got {math.degrees(theta_end):g}"
             )
         t_end = 1.0 - theta_end / THETA_FLAT
-    return simulate_sheet(mech, t_end=t_end, phys=phys, **kw)
+    return simulate_sheet(mech, t_end=t_end, phys=phys, desc=desc, **kw)

@@ -65,10 +65,8 @@ class PlateProbe:
         ).reshape(-1, 2)
         # Unit crease directions a -> b in their left plate's body frame (fold_rates).
         c = np.arange(self.cf.shape[0])
-        d = (
-            self.local[self.cf[:, 0]][c, self.corner[:, 1]]
-            - self.local[self.cf[:, 0]][c, self.corner[:, 0]]
-        )
+        left = self.local[self.cf[:, 0]]  # (C, 3, 3)
+        d = left[c, self.corner[:, 1]] - left[c, self.corner[:, 0]]
         self._crease_dir = d / np.linalg.norm(d, axis=1, keepdims=True)
         self.copy_a, self.copy_b = _copy_pairs(faces, pattern.n_vertices)
         self.vertex_pairs = VertexPairs.of(pattern)

@@ -537,6 +537,7 @@ def simulate_sheet(
     on_sample: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None,
     qvel_noise: float = 0.0,
     rng: np.random.Generator | None = None,
+    desc: SheetDescription | None = None,
 ) -> SheetSimResult:
     """Fold ``mech`` from home to fold parameter ``t_end`` and cross-check every crease.
 
@@ -554,6 +555,8 @@ def simulate_sheet(
         on_sample: called with (model, data) at each sample.
         qvel_noise: std of a Gaussian perturbation of the initial joint velocities [rad/s,
             m/s] (reset noise) >= 0, drawn from ``rng`` (default: seed 0); 0 starts at rest.
+        desc: ``mech``'s model description, where the caller has built it already
+            (default: :func:`from_sheet` of ``mech``).
     """
     if phys is not None and not isinstance(phys, Physical):
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
@@ -562,7 +565,10 @@ def simulate_sheet(
     timing = Timing.checked(rate, duration, settle, sample_dt)
     if not (math.isfinite(qvel_noise) and qvel_noise >= 0):
         raise OrigamiError(f"qvel_noise must be a number >= 0 [rad/s], got {qvel_noise}")
-    desc = from_sheet(mech)
+    if desc is None:
+        desc = from_sheet(mech)
+    elif desc.mechanism is not mech:
+        raise OrigamiError("desc must be the description of mech (from_sheet(mech))")
     t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
     data = mujoco.MjData(model)

@@ -1,6 +1,6 @@
 """How a model description maps onto the compiled model: one :class:`Layout` for every
-producer (the lattice's pivots and gauge, a crease pattern's base carriers are its optional
-parts), read by the queries and the simulation to measure the model."""
+producer (pivots and base carriers are its optional parts), read by the queries and the
+simulation to measure the model."""
 
 from __future__ import annotations
 
@@ -23,11 +23,8 @@ class Layout:
         actuators: actuator names, in ctrl order.
         home_qpos: {joint name: value} at home (the tree's hinges; a crease pattern's
             carriers follow from them, :func:`origami_sim.model.mjcf.sheet.sheet_qpos`).
-        driving: crease indices of the actuated creases, in ctrl order (crease patterns; the
-            lattice drives its pivots).
-        pivot_joints: joint name per pivot (coordinate = gap angle [rad]; the lattice).
-        gauge_joint: name of the gauge hinge, if any (the lattice at even n).
-        local_vertices: (F, 3, 3) each plate's vertices in its body frame [m] (the lattice).
+        driving: crease indices of the actuated creases, in ctrl order (none where pivots
+            are driven: the lattice).
         centres: (P, 3) each body's origin in the flat sheet [plate sides] (crease patterns:
             body frames are world-parallel when flat, so a plate's pose is
             x = xmat·(x_flat - centre) + xpos).
@@ -48,9 +45,6 @@ class Layout:
     actuators: tuple[str, ...]
     home_qpos: dict[str, float] = field(default_factory=dict)
     driving: tuple[int, ...] = ()
-    pivot_joints: tuple[str, ...] = ()
-    gauge_joint: str | None = None
-    local_vertices: Array = field(default_factory=lambda: np.zeros((0, 3, 3)))
     centres: Array = field(default_factory=lambda: np.zeros((0, 3)))
     carriers: dict[int, tuple[str, str, str]] = field(default_factory=dict)
     pivots: dict[int, str] = field(default_factory=dict)

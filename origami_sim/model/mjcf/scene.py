@@ -97,9 +97,9 @@ def add_assets(spec: mujoco.MjSpec) -> None:
         spec.add_material(name=name, rgba=list(rgba), specular=0.1, shininess=0.3)
 
 
-def _add_sensors(spec: mujoco.MjSpec, joints: list[str], gauge: str | None) -> None:
+def _add_sensors(spec: mujoco.MjSpec, joints: list[str]) -> None:
     """A jointpos sensor on every hinge."""
-    for j in [*joints, *([gauge] if gauge else [])]:
+    for j in joints:
         spec.add_sensor(
             name=names.sensor(j),
             type=mujoco.mjtSensor.mjSENS_JOINTPOS,

@@ -392,7 +392,7 @@ def build_sheet_spec(
     carriers = _sheet_bases(spec, desc, phys, centres, mass, float(plate_inertia), set(pivots))
     driving, acts = _sheet_drive(spec, desc, phys, tree_creases, pivots)
     _sheet_excludes(spec, desc)
-    _add_sensors(spec, [*tree_creases.values(), *pivots.values()], None)
+    _add_sensors(spec, [*tree_creases.values(), *pivots.values()])
     add_scene(spec, desc.vertices, desc.motion, phys)
     home = {jn: float(desc.home_fold[c]) for c, jn in tree_creases.items()}
     layout = Layout(
