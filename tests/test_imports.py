@@ -9,6 +9,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent / "origami_sim"
 
 #: The stages, bottom to top: a module may import its own stage and any lower one. envs and
@@ -196,3 +198,18 @@ def test_old_module_paths_still_work_for_a_release() -> None:
     for new in MOVED.values():
         path = ROOT / new.replace(".", "/")
         assert path.with_suffix(".py").exists() or (path / "__init__.py").exists(), new
+
+
+def test_the_jobs_old_shared_names_still_answer() -> None:
+    """The names every job shares moved to app.runs; app.job still answers each (the same
+    object) for a release, and an unknown name is still an AttributeError."""
+    from origami_sim.app import job, runs
+
+    for name in job._FROM_RUNS:
+        assert getattr(job, name) is getattr(runs, name), name
+        assert name in job.__all__
+    from origami_sim.app.job import in_output_folder  # the import form a user wrote
+
+    assert in_output_folder is runs.in_output_folder
+    with pytest.raises(AttributeError, match="no attribute 'nothing_here'"):
+        _ = job.nothing_here  # type: ignore[attr-defined]

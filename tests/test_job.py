@@ -181,7 +181,7 @@ def test_plot_is_an_image(nine_plate_run: Path) -> None:
         (["--plates", "441"], "limit of 400"),
         (["--pattern", "4"], "0..3"),
         (["--theta-end", "61"], "[0, 60]"),
-        (["--theta-end", "59"], "[0, 58] degrees"),
+        (["--theta-end", "59"], "[0, 58.00] degrees"),
         (["--theta-end", "-1"], "[0, 60]"),
         (["--seed=-1"], "--seed must be an integer >= 0"),
         (["--width", "641", "--height", "481"], "even number of pixels"),

@@ -16,9 +16,10 @@ from origami_sim.kinematics.lattice.forward import forward
 from origami_sim.kinematics.lattice.interference import folding_range
 from origami_sim.kinematics.lattice.reference import ClosedFormReference
 from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.model.description import from_sheet
 from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import THETA_FLAT, lattice_sheet
-from origami_sim.sim.lattice import STOP_REASONS, simulate
+from origami_sim.sim.lattice import STOP_REASONS, fold_target, simulate
 from origami_sim.sim.sheet import SheetProbe, _SheetWatch
 from origami_sim.sim.stepping import SKIP_MAX, Sample
 
@@ -85,6 +86,20 @@ def test_target_near_flat_is_reached_or_refused() -> None:
     for deg in (59.0, 59.9, 60.0):
         with pytest.raises(OrigamiError, match=r"theta_end must be in \[0, 58.00\] degrees"):
             simulate(3, 0, theta_end=math.radians(deg))
+
+
+def test_a_target_is_checked_against_the_lattices_own_home() -> None:
+    """n = 20 pattern 0 starts at 59.95° (a quarter of its 0.14° range from flat), not 58°: a
+    target between 58° and that home is a fold (the job took 58° as every lattice's home and
+    refused it), one nearer flat than the home is refused naming the home."""
+    desc = from_sheet(mechanism_of(lattice_sheet(20, 0), Physical().fold_limit))
+    home = THETA_FLAT * (1.0 - desc.home_t)
+    assert math.radians(59.9) < home < THETA_FLAT
+    t = fold_target(desc, math.radians(59.9))
+    assert t is not None and desc.home_t < t < 1.0
+    assert THETA_FLAT * (1.0 - t) == pytest.approx(math.radians(59.9), abs=1e-12)
+    with pytest.raises(OrigamiError, match=r"--theta-end must be in \[0, 59.95\] degrees"):
+        fold_target(desc, math.radians(59.97), "--theta-end")
 
 
 def test_default_target_stops_above_a_lock() -> None:

@@ -3,8 +3,9 @@
 ``python scripts/simulate.py --plates 9`` and ``origami-sim simulate --plates N`` both run
 :func:`run_job`. The fold is the one pipeline's (:mod:`origami_sim.sim.sheet`): the lattice's
 sheet (:func:`origami_sim.patterns.trilattice.lattice_sheet`) through ``mechanism_of``, its
-pivots as the drive and its closed form as the reference, as a crease pattern from a file is
-folded (:mod:`.sheet_job`). What this job adds is the lattice's own: its analysis (DOF, the
+pivots as the drive and its closed form as the reference, in the one job
+(:func:`origami_sim.app.sheet_job.run_plan`) that folds a crease pattern from a file. What
+this module adds is the lattice's own (:func:`lattice_plan`): its analysis (DOF, the
 folding patterns, the folding range), its summary keys (θ, lock, interference, crease limit)
 and its output formats (θ along ``angles.csv`` and the figure, the lattice's FOLD document).
 The output folder's contract is every job's (:mod:`.runs`): complete or absent, a failed run
@@ -13,47 +14,48 @@ kept and marked (``summary.json`` status, ``FAILED.txt``, exit status 1).
 
 from __future__ import annotations
 
-import json
+import functools
 import math
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from origami_sim.app.runs import (  # re-exported: the names every job shares lived here
-    OutputOptions,
-    PhysicalOptions,
-    Progress,
-    Terminated,
-    _num,
-    encode_video,
-    in_output_folder,
-    print_result,
-    run_with_progress,
-    simulation_failures,
-    terminate_as_interrupt,
-    write_summary,
-)
+from origami_sim.app import runs
+from origami_sim.app.runs import OutputOptions, PhysicalOptions, Progress, _num, encode_video
 from origami_sim.errors import OrigamiError
-from origami_sim.outputs.outdir import OutputFolder, default_name
+from origami_sim.outputs.outdir import default_name
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive, check_drive, check_pattern
 
-__all__ = [
-    "HOME_THETA", "JobOptions", "OutputOptions", "PhysicalOptions", "Progress", "Terminated",
-    "encode_video", "in_output_folder", "print_result", "run_job", "run_with_progress",
+#: The names every job shares, which lived here before :mod:`.runs`: still answered here.
+_FROM_RUNS = (
+    "Terminated", "in_output_folder", "print_result", "run_with_progress",
     "simulation_failures", "terminate_as_interrupt", "write_summary",
+)  # fmt: skip
+
+__all__ = [
+    "HOME_THETA", "JobOptions", "OutputOptions", "PhysicalOptions", "Progress",
+    "encode_video", "run_job", *_FROM_RUNS,
 ]  # fmt: skip
 
-#: The run starts this folded (description.HOME_FOLD): targets must lie at or below it.
+
+def __getattr__(name: str) -> Any:
+    if name in _FROM_RUNS:
+        return getattr(runs, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+#: The lattice's home for n <= 14 (description.HOME_FOLD from flat); larger n lock soon after
+#: flat and start nearer it (:func:`origami_sim.sim.lattice.fold_target` checks a target).
 HOME_THETA = THETA_FLAT - math.radians(2.0)
 
 
 @dataclass
 class JobOptions(PhysicalOptions, OutputOptions):
-    """What a run does (validated by :meth:`check` before anything is built or written)."""
+    """What a run does (validated by :meth:`check` before anything is built or written; the
+    target ``theta_end`` against the lattice's home once its mechanism is built, before the
+    output folder is claimed)."""
 
     n: int
     pattern: int = 0
@@ -69,14 +71,6 @@ class JobOptions(PhysicalOptions, OutputOptions):
             )
         check_pattern(self.n, self.pattern)
         check_drive(self.drive)
-        if self.theta_end is not None and not (
-            math.isfinite(self.theta_end) and 0 <= self.theta_end <= HOME_THETA + 1e-12
-        ):
-            raise OrigamiError(
-                f"--theta-end must be in [0, {math.degrees(HOME_THETA):g}] degrees (the run "
-                f"starts folded at {math.degrees(HOME_THETA):g}°; nearer flat the sheet is at a "
-                f"bifurcation point), got {math.degrees(self.theta_end):g}"
-            )
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise OrigamiError(
                 f"--duration must be a positive number of seconds, got {self.duration}"
@@ -93,49 +87,70 @@ class JobOptions(PhysicalOptions, OutputOptions):
 
 def run_job(opt: JobOptions) -> tuple[int, dict[str, Any]]:
     """Run the job; returns (exit status, summary). Raises OrigamiError on bad input."""
+    from origami_sim.app.sheet_job import run_plan
+
     opt.check()
-    code, summary = in_output_folder(
-        opt.out_dir(), lambda folder: _run(opt, folder), opt.quiet, opt.json
+    return run_plan(opt, lattice_plan(opt))
+
+
+def lattice_plan(opt: JobOptions) -> Any:
+    """The lattice's run for the one job (:class:`~origami_sim.app.sheet_job.JobPlan`): its
+    folding range as the default end, θ along the progress line and the files, its closed form
+    as the reference, its analysis as the header and its keys in the summary. ``--theta-end``
+    is checked here against the lattice's own home (nearer flat than 58° for n ≥ 15)."""
+    from origami_sim.app.sheet_job import JobPlan, progress_stream
+    from origami_sim.kinematics.lattice.interference import folding_range
+    from origami_sim.model.description import from_sheet
+    from origami_sim.sim.lattice import fold_target
+
+    phys = opt.physical()
+    rng = folding_range(opt.n, opt.pattern, fold_limit=phys.fold_limit)
+    mech = lattice_mechanism(opt, phys)
+    desc = from_sheet(mech)
+    t_end = fold_target(desc, opt.theta_end, "--theta-end")
+    home = THETA_FLAT * (1.0 - desc.home_t)  # θ = 60° - t · 60°
+    target = rng.end if opt.theta_end is None else opt.theta_end
+    return JobPlan(
+        mech=mech,
+        desc=desc,
+        label=f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}",
+        header=lambda: _analysis(opt, phys, rng),
+        progress=Progress(progress_stream(opt), home, target),
+        progress_of=lambda q: _theta(mech, q),
+        simulate=dict(
+            t_end=t_end, duration=opt.duration, qvel_noise=1e-3, rng=np.random.default_rng(opt.seed)
+        ),
+        reference="closed-form",
+        write_files=lambda res, stage, rec: _write_files(opt, mech, res, rng, stage, rec),
+        keys=lambda res: {**_lattice_keys(mech, res, rng), "seed": opt.seed},
+        report=lambda s, res: _report(res, s),
     )
-    _finish(opt, summary, code)
-    return code, summary
 
 
-def _say(opt: JobOptions, text: str = "") -> None:
-    if not opt.quiet and not opt.json:
-        print(text, flush=True)
-
-
-def _analysis(opt: JobOptions, phys: Any) -> Any:
-    """Print what the kinematics says of the mechanism; return its folding range."""
+def _analysis(opt: JobOptions, phys: Any, rng: Any) -> None:
+    """Print what the kinematics says of the mechanism (``rng``: its folding range)."""
     from origami_sim.kinematics.lattice.analysis import dof_table
     from origami_sim.kinematics.lattice.branches import patterns_line, prove_branches
-    from origami_sim.kinematics.lattice.interference import folding_range
 
     n, p = opt.n, opt.pattern
-    rng = folding_range(n, p, fold_limit=phys.fold_limit)
-    if opt.quiet or opt.json:
-        return rng
     dof = {(d.drive, d.state): d.null_dim for d in dof_table(n, rng.end, p)}
     deg = math.degrees
-    _say(opt, f"{n * n}-plate rigid origami mechanism, pattern {p}, {opt.drive} drive")
-    _say(
-        opt,
+    say = functools.partial(print, flush=True)
+    say(f"{n * n}-plate rigid origami mechanism, pattern {p}, {opt.drive} drive")
+    say(
         f"  DOF (null space of the constraint Jacobian): symmetric drive "
         f"{dof[('symmetric', 'folded')]} folded / {dof[('symmetric', 'flat')]} flat; free "
         f"drive {dof[('free', 'folded')]} folded / {dof[('free', 'flat')]} flat",
     )
-    _say(opt, "  folding patterns: " + patterns_line(prove_branches(n)))
+    say("  folding patterns: " + patterns_line(prove_branches(n)))
     lock = "none" if rng.lock is None else f"{deg(rng.lock):.2f}°"
     inter = "none" if rng.interference is None else f"{deg(rng.interference):.2f}° ({rng.detail})"
-    _say(opt, f"  folding range of pattern {p}: 60° -> lock {lock}, first interference {inter}")
-    _say(
-        opt,
+    say(f"  folding range of pattern {p}: 60° -> lock {lock}, first interference {inter}")
+    say(
         f"  plates {opt.thickness * 1e3:g} mm thick, bevelled {phys.bevel_width * 1e3:g} mm: "
         f"creases fold to ±{deg(phys.fold_limit):.2f}°; the range ends at "
         f"{deg(rng.end):.2f}° ({rng.end_detail})",
     )
-    return rng
 
 
 def lattice_mechanism(opt: JobOptions, phys: Any) -> Any:
@@ -151,56 +166,6 @@ def lattice_mechanism(opt: JobOptions, phys: Any) -> Any:
 def _theta(mech: Any, closing: Any) -> float:
     """The driving angle θ [rad]: the pivots' mean gap at their mean closing ``closing``."""
     return float(mech.drive.pivots.flat.mean() - np.mean(closing))
-
-
-def _run(opt: JobOptions, folder: OutputFolder) -> tuple[int, dict[str, Any]]:
-    from origami_sim.app.sheet_job import recorder_of, run_keys
-    from origami_sim.model.description import from_sheet
-    from origami_sim.sim.sheet import simulate_sheet
-
-    t_all = time.perf_counter()
-    phys = opt.physical()
-    rng = _analysis(opt, phys)
-    mech = lattice_mechanism(opt, phys)
-    desc = from_sheet(mech)  # the model's, once: the recorder's crease lines and the run
-    recorder = recorder_of(opt, desc, phys)
-    stream = None if (opt.quiet or opt.json) else sys.stderr
-    target = rng.end if opt.theta_end is None else opt.theta_end
-    progress = Progress(stream, HOME_THETA, target)
-    flat = float(mech.drive.pivots.flat.mean())
-
-    def on_sample(model: Any, data: Any) -> None:
-        if recorder is not None:
-            recorder(model, data)
-        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-        progress(_theta(mech, data.qpos[qadr]), float(data.time))
-
-    # θ = flat - t · flat: the fold parameter at the requested driving angle.
-    t_end = None if opt.theta_end is None else 1.0 - opt.theta_end / flat
-    res = run_with_progress(
-        lambda: simulate_sheet(
-            mech, t_end=t_end, duration=opt.duration, phys=phys, on_sample=on_sample,
-            qvel_noise=1e-3, rng=np.random.default_rng(opt.seed), desc=desc,
-        ),
-        progress,
-        recorder,
-    )  # fmt: skip
-    failures = simulation_failures(
-        res.stop_reason, res.stop_detail, res.max_fold_angle_error, "closed-form"
-    )
-    t0 = time.perf_counter()
-    files, notes = _write_files(opt, mech, res, rng, folder.stage, recorder)
-    export_s = time.perf_counter() - t0 - notes["encode"]
-    summary = res.summary()
-    summary.update(run_keys(mech, res, failures, recorder, folder, files, notes, export_s))
-    summary.update(_lattice_keys(mech, res, rng))
-    summary["seed"] = opt.seed
-    summary["timing_s"]["total"] = time.perf_counter() - t_all
-    summary = write_summary(
-        folder, summary, f"{opt.n * opt.n}-plate lattice, pattern {opt.pattern}"
-    )
-    summary["_res"] = res
-    return (1 if failures else 0), summary
 
 
 def _lattice_keys(mech: Any, res: Any, rng: Any) -> dict[str, Any]:
@@ -280,24 +245,11 @@ def _write_files(
     return files, {"video": video_note, "encode": encode, "off": violations}
 
 
-def _finish(opt: JobOptions, summary: dict[str, Any], code: int) -> None:
-    """Print the result (after the folder is in place)."""
-    res = summary.pop("_res")
-    if opt.json:
-        print(json.dumps(summary))
-    else:
-        _report(opt, res, summary)
-    for f in summary["failures"]:
-        print(f"origami-sim: {f} (evidence kept in {summary['out']}/)", file=sys.stderr)
-
-
 #: The crease-error table lists at most this many creases (the largest errors first).
 TABLE_ROWS = 12
 
 
-def _report(opt: JobOptions, res: Any, s: dict[str, Any]) -> None:
-    if opt.quiet:
-        return
+def _report(res: Any, s: dict[str, Any]) -> None:
     ok = s["status"] == "passed"
     print(f"\nResult: {res.stop_reason} — {res.stop_detail}")
     print(

@@ -1,10 +1,13 @@
-"""The main job for any crease pattern: ``origami-sim simulate --fold FILE`` (or a
-generator).
+"""The one job: ``origami-sim simulate`` of any crease pattern (``--fold FILE``, a generator
+or the lattice, ``--plates``), through :func:`run_plan`.
 
-The lattice job's contract (:mod:`origami_sim.app.job`): outputs are staged and renamed into place
-only when complete, bad input leaves nothing, a run that diverges or fails its cross-check keeps
-its folder marked failed (``summary.json`` status, ``FAILED.txt``, exit status 1). Outputs:
-``summary.json``, ``model.xml``, ``angles.csv`` (``<crease>_fold_measured_deg`` and
+A producer hands the job a :class:`JobPlan` (its mechanism, its header, its progress measure,
+its reference's name, its files and summary keys): a crease pattern's is :func:`sheet_plan`,
+the lattice's :func:`origami_sim.app.job.lattice_plan`. The job does the rest the same way for
+all: outputs are staged and renamed into place only when complete, bad input leaves nothing,
+a run that diverges or fails its cross-check keeps its folder marked failed (``summary.json``
+status, ``FAILED.txt``, exit status 1). A crease pattern's outputs: ``summary.json``,
+``model.xml``, ``angles.csv`` (``<crease>_fold_measured_deg`` and
 ``<crease>_fold_reference_deg`` for every crease, the reference being the path follower's state
 at the measured driving creases), ``fold_angles.png``, ``fold.fold`` (the pattern as read plus
 folded frames), ``final.stl`` / ``final.glb`` and the video.
@@ -15,11 +18,13 @@ from __future__ import annotations
 import math
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_sim.app.runs import (
     OutputOptions,
@@ -37,6 +42,7 @@ from origami_sim.errors import OrigamiError
 from origami_sim.outputs.outdir import OutputFolder
 from origami_sim.patterns.sheet import Sheet
 
+Array = NDArray[np.float64]
 
 @dataclass
 class SheetJobOptions(PhysicalOptions, OutputOptions):
@@ -57,6 +63,88 @@ def job_mechanism(opt: SheetJobOptions) -> Any:
     return mechanism_of(opt.sheet, opt.physical().fold_limit, opt.drive_creases)
 
 
+@dataclass
+class JobPlan:
+    """What a producer of crease patterns hands the one job (:func:`run_plan`): its
+    mechanism and what is its own about the run (the lattice's, :mod:`.job`; a crease
+    pattern's, :func:`sheet_plan`). The job does the rest the same way for every pattern: the
+    model, the video, the fold under its progress line, the verdict, the files every run
+    writes, the summary's common keys and the output folder's contract."""
+
+    mech: Any  #: the SheetMechanism folded
+    label: str  #: what the summary and FAILED.txt call the run
+    header: Callable[[], None]  #: says what the kinematics says, before the fold
+    progress: Progress
+    #: the progress line's value from the servos' joint coordinates (nu,)
+    progress_of: Callable[[Array], float]
+    simulate: dict[str, Any]  #: simulate_sheet's keywords (t_end, duration, qvel_noise, rng)
+    reference: str  #: how a failed cross-check names the reference ("closed-form", "branch")
+    #: (res, stage, recorder) -> ({key: file name}, notes: "encode" [s], "video", "off")
+    write_files: Callable[[Any, Path, Any], tuple[dict[str, str], dict[str, Any]]]
+    keys: Callable[[Any], dict[str, Any]]  #: the producer's own summary keys from the result
+    report: Callable[[dict[str, Any], Any], None]  #: the result for a person (summary, res)
+    desc: Any = None  #: the model's SheetDescription where the producer built it already
+
+
+def progress_stream(opt: OutputOptions) -> TextIO | None:
+    """Where a job's progress line goes: stderr, or nowhere under --quiet / --json."""
+    return None if (opt.quiet or opt.json) else sys.stderr
+
+
+def run_plan(opt: Any, plan: JobPlan) -> tuple[int, dict[str, Any]]:
+    """The one job: fold ``plan`` into ``opt``'s output folder; returns (exit status,
+    summary). ``opt``: the producer's options (PhysicalOptions and OutputOptions)."""
+    out: list[Any] = []
+
+    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
+        code, summary, res = _run(opt, plan, folder)
+        out.append(res)
+        return code, summary
+
+    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
+    print_result(summary, opt.json, None if opt.quiet else lambda: plan.report(summary, out[0]))
+    return code, summary
+
+
+def _run(opt: Any, plan: JobPlan, folder: OutputFolder) -> tuple[int, dict[str, Any], Any]:
+    from origami_sim.model.description import from_sheet
+    from origami_sim.sim.sheet import simulate_sheet
+
+    t_all = time.perf_counter()
+    phys = opt.physical()
+    if not opt.quiet and not opt.json:
+        plan.header()
+    # The model's description, once: the recorder's crease lines and the run.
+    desc = plan.desc if plan.desc is not None else from_sheet(plan.mech)
+    recorder = recorder_of(opt, desc, phys)
+
+    def on_sample(model: Any, data: Any) -> None:
+        if recorder is not None:
+            recorder(model, data)
+        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
+        plan.progress(plan.progress_of(data.qpos[qadr]), float(data.time))
+
+    res = run_with_progress(
+        lambda: simulate_sheet(
+            plan.mech, phys=phys, on_sample=on_sample, desc=desc, **plan.simulate
+        ),
+        plan.progress,
+        recorder,
+    )
+    failures = simulation_failures(
+        res.stop_reason, res.stop_detail, res.max_fold_angle_error, plan.reference
+    )
+    t0 = time.perf_counter()
+    files, notes = plan.write_files(res, folder.stage, recorder)
+    export_s = time.perf_counter() - t0 - notes["encode"]
+    summary = res.summary()
+    summary.update(run_keys(plan.mech, res, failures, recorder, folder, files, notes, export_s))
+    summary.update(plan.keys(res))
+    summary["timing_s"]["total"] = time.perf_counter() - t_all
+    summary = write_summary(folder, summary, plan.label)
+    return (1 if failures else 0), summary, res
+
+
 def run_sheet_job(opt: SheetJobOptions, mech: Any = None) -> tuple[int, dict[str, Any]]:
     """Run it; returns (exit status, summary). Raises OrigamiError on bad input (including
     a pattern that is not rigidly foldable with its assignment) before writing anything.
@@ -66,84 +154,45 @@ def run_sheet_job(opt: SheetJobOptions, mech: Any = None) -> tuple[int, dict[str
         raise OrigamiError(f"--duration must be a positive number of seconds, got {opt.duration}")
     if mech is None:
         mech = job_mechanism(opt)
-    out: list[Any] = []
-
-    def body(folder: OutputFolder) -> tuple[int, dict[str, Any]]:
-        code, summary, res = _run(opt, mech, phys, folder)
-        out.append(res)
-        return code, summary
-
-    code, summary = in_output_folder(opt.out_dir(), body, opt.quiet, opt.json)
-    print_result(summary, opt.json, None if opt.quiet else lambda: _report(summary, out[0]))
-    return code, summary
+    return run_plan(opt, sheet_plan(opt, mech, phys))
 
 
-def _say(opt: SheetJobOptions, text: str) -> None:
-    if not opt.quiet and not opt.json:
-        print(text, flush=True)
+def sheet_plan(opt: SheetJobOptions, mech: Any, phys: Any) -> JobPlan:
+    """A crease pattern's run: along the fold parameter, checked against the path follower's
+    branch, the pattern's own FOLD document and figure."""
+    goal = np.abs(mech.drive.controls(mech.drive.targets))
+    return JobPlan(
+        mech=mech,
+        label=opt.sheet.title or opt.name,
+        header=lambda: _header(opt, mech),
+        progress=Progress(progress_stream(opt), 0.0, mech.path.end_t, what="fold", degrees=False),
+        progress_of=lambda q: float(np.max(np.abs(q) / goal)),
+        simulate={"t_end": opt.fold_end, "duration": opt.duration},
+        reference="branch",
+        write_files=lambda res, stage, rec: _write_outputs(opt, mech, phys, res, rec, stage),
+        keys=lambda res: {"rigidly_foldable": True},
+        report=_report,
+    )
 
 
-def _run(
-    opt: SheetJobOptions, mech: Any, phys: Any, folder: OutputFolder
-) -> tuple[int, dict[str, Any], Any]:
-    from origami_sim.model.description import from_sheet
-    from origami_sim.sim.sheet import simulate_sheet
-
-    t_all = time.perf_counter()
+def _header(opt: SheetJobOptions, mech: Any) -> None:
     rs = mech.rigid
     d = mech.dof()
-    _say(
-        opt,
+    print(
         f"{opt.sheet.title or 'crease pattern'}: {rs.n_plates} plates, {rs.n_creases} creases; "
-        f"DOF {d['folded']} folded / {d['flat']} flat; rigidly foldable with its assignment",
+        f"DOF {d['folded']} folded / {d['flat']} flat; rigidly foldable with its assignment"
     )
-    _say(
-        opt,
+    print(
         f"  drive ({mech.drive.source}): "
         + ", ".join(
             f"{n} -> {math.degrees(float(v)):.1f}°"
             for n, v in zip(mech.driving_names, mech.drive.targets, strict=True)
         )
         + f"; the motion ends at fold {mech.path.end_t:.4f} ({mech.path.end_detail})",
+        flush=True,
     )
     if mech.drive.note:
-        _say(opt, f"  ({mech.drive.note})")
-    desc = from_sheet(mech)  # the model's, once: the recorder's crease lines and the run
-    recorder = recorder_of(opt, desc, phys)
-    stream = None if (opt.quiet or opt.json) else sys.stderr
-    progress = Progress(stream, 0.0, mech.path.end_t, what="fold", degrees=False)
-
-    def on_sample(model: Any, data: Any) -> None:
-        if recorder is not None:
-            recorder(model, data)
-        qadr = model.jnt_qposadr[model.actuator_trnid[:, 0]]
-        goal = mech.drive.controls(mech.drive.targets)
-        frac = float(np.max(np.abs(data.qpos[qadr]) / np.abs(goal)))
-        progress(frac, float(data.time))
-
-    res = run_with_progress(
-        lambda: simulate_sheet(
-            mech,
-            t_end=opt.fold_end,
-            duration=opt.duration,
-            phys=phys,
-            on_sample=on_sample,
-            desc=desc,
-        ),
-        progress,
-        recorder,
-    )
-    failures = simulation_failures(
-        res.stop_reason, res.stop_detail, res.max_fold_angle_error, "branch"
-    )
-    files, notes = _write_outputs(opt, mech, phys, res, recorder, folder.stage)
-    export_s = time.perf_counter() - notes["t0"] - notes["encode"]
-    summary = res.summary()
-    summary.update(run_keys(mech, res, failures, recorder, folder, files, notes, export_s))
-    summary["rigidly_foldable"] = True
-    summary["timing_s"]["total"] = time.perf_counter() - t_all
-    summary = write_summary(folder, summary, opt.sheet.title or opt.name)
-    return (1 if failures else 0), summary, res
+        print(f"  ({mech.drive.note})", flush=True)
 
 
 def run_keys(
@@ -213,7 +262,6 @@ def _write_outputs(
 
     rs = mech.rigid
     files: dict[str, str] = {}
-    t0 = time.perf_counter()
     (stage / "model.xml").write_text(res.xml)
     files["model"] = "model.xml"
     export.write_angles_csv(
@@ -276,7 +324,7 @@ def _write_outputs(
     solids.write_glb(stage / "final.glb")
     files["stl"], files["glb"] = "final.stl", "final.glb"
     video_note, encode = encode_video(recorder, stage, opt.video_settings.fps, files)
-    return files, {"encode": encode, "video": video_note, "off": off, "t0": t0}
+    return files, {"encode": encode, "video": video_note, "off": off}
 
 
 def _report(s: dict[str, Any], res: Any) -> None:

@@ -49,7 +49,8 @@ from origami_sim.sim.stepping import (
 __all__ = [
     "BRANCH_TOL", "CREASE_LIMIT_TOL", "CROSS_CHECK_TOL", "GRAVITY_PROBE_STEP",
     "LOCK_LAG", "LOCK_SPEED", "LOCK_TIME", "LOOP_DIVERGED", "SETTLE_MAX", "SETTLE_SPEED",
-    "SETTLE_TOL", "SKIP_MAX", "STOP_REASONS", "StopReason", "simulate", "unstable_hold",
+    "SETTLE_TOL", "SKIP_MAX", "STOP_REASONS", "StopReason", "fold_target", "simulate",
+    "unstable_hold",
 ]  # fmt: skip
 
 
@@ -75,14 +76,22 @@ def simulate(
     phys = (phys or Physical()).resolve(n * n)
     mech = mechanism_of(lattice_sheet(n, pattern), phys.fold_limit, coupled=drive == "symmetric")
     desc = from_sheet(mech)
-    t_end = None
-    if theta_end is not None:
-        home = THETA_FLAT * (1.0 - desc.home_t)  # θ = flat - t · flat
-        if not (math.isfinite(theta_end) and 0.0 <= theta_end <= home + 1e-9):
-            raise OrigamiError(
-                f"theta_end must be in [0, {math.degrees(home):.2f}] degrees (the run starts "
-                f"folded at {math.degrees(home):.2f}°; nearer flat the sheet is at a "
-                f"bifurcation point), got {math.degrees(theta_end):g}"
-            )
-        t_end = 1.0 - theta_end / THETA_FLAT
+    t_end = fold_target(desc, theta_end)
     return simulate_sheet(mech, t_end=t_end, phys=phys, desc=desc, **kw)
+
+
+def fold_target(desc: Any, theta_end: float | None, what: str = "theta_end") -> float | None:
+    """The fold parameter t at the driving angle ``theta_end`` [rad] (θ = 60° − t · 60°, the
+    pivots' mean gap), checked against the lattice's own home (``desc``: its model's
+    SheetDescription; the home lies nearer flat than 58° where the range is short, n ≥ 15);
+    None stays None (the run's default end). ``what`` names the value in the error."""
+    if theta_end is None:
+        return None
+    home = THETA_FLAT * (1.0 - desc.home_t)
+    if not (math.isfinite(theta_end) and 0.0 <= theta_end <= home + 1e-9):
+        raise OrigamiError(
+            f"{what} must be in [0, {math.degrees(home):.2f}] degrees (the run starts folded at "
+            f"{math.degrees(home):.2f}°; nearer flat the sheet is at a bifurcation point), got "
+            f"{math.degrees(theta_end):g}"
+        )
+    return 1.0 - theta_end / THETA_FLAT
