@@ -1161,15 +1161,24 @@ def _bench_nodes(n: int, steps: int) -> dict[str, Any]:
     return row
 
 
+def _print_rows(title: str, rows: list[dict[str, Any]], line: Callable[[Any], str]) -> None:
+    """A table's title line, then ``line(row)`` for each row."""
+    print(title)
+    for r in rows:
+        print(line(r))
+
+
 def print_compliant(res: dict[str, Any]) -> None:
-    print("\nPanels that bend (bar-and-hinge), Miura-ori n x n:")
-    for r in res["rows"]:
-        print(
+    _print_rows(
+        "\nPanels that bend (bar-and-hinge), Miura-ori n x n:",
+        res["rows"],
+        lambda r: (
             f"  {r['cells']:>5} ({r['triangles']:>4} triangles, {r['loop_hinges']:>3} loop "
             f"hinges, dt {r['timestep_s']:.1e} s): MuJoCo loop {r['loop_steps_per_s']:.0f} "
             f"steps/s vs its mj_step alone {r['raw_steps_per_s']:.0f} ({r['ratio']:.2f}x); "
             f"reference {r['reference_s_per_fold_step'] * 1e3:.0f} ms per fold-percent step"
-        )
+        ),
+    )
     for r in res.get("reference_rows", []):
         print(
             f"  {r['cells']:>5} ({r['triangles']:>5} triangles): reference "
@@ -1230,12 +1239,14 @@ def bench_loop(repeat: int = 3) -> dict[str, Any]:
 
 
 def print_loop(res: dict[str, Any]) -> None:
-    print("\nFold loop against raw mj_step (same model, best of 3, interleaved)")
-    for r in res["rows"]:
-        print(
+    _print_rows(
+        "\nFold loop against raw mj_step (same model, best of 3, interleaved)",
+        res["rows"],
+        lambda r: (
             f"  {r['mechanism']:>14}: loop {r['loop_steps_per_s']:.0f} steps/s, raw "
             f"{r['raw_steps_per_s']:.0f} steps/s: {r['ratio']:.2f} of raw ({r['steps']} steps)"
-        )
+        ),
+    )
 
 
 def bench_verdict(

@@ -344,7 +344,7 @@ def test_every_env_family_gives_the_common_info_keys(env_id: str, kwargs: dict) 
     measured drive, MuJoCo's contact count, the failure and divergence (None here); with
     analytic_info the reference error, and the goal tasks' steps is_success. The lattice
     keeps its older names (drive_angles, analytic_error) as aliases."""
-    from origami_sim.envs.base import COMMON_INFO
+    from origami_sim.envs.batch import COMMON_INFO
     from origami_sim.patterns.generators import miura, single_vertex
 
     sheets = {"miura": miura(2, 2), "vertex": single_vertex([70, 60, 80, 50, 100], "MVMVV")}

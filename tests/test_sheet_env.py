@@ -335,6 +335,42 @@ def test_every_env_takes_its_common_options_through_one_base(
         make(**kwargs)
 
 
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"ctrl_cost_weight": -0.01}, "ctrl_cost_weight must be a finite number >= 0, got -0.01"),
+        ({"ctrl_cost_weight": "0.01"}, "ctrl_cost_weight must be a finite number >= 0"),
+        ({"contact_penalty": float("nan")}, "contact_penalty must be a finite number >= 0"),
+        ({"time_limit": 0}, "time_limit must be a positive number of steps or None"),
+    ],
+)
+@pytest.mark.parametrize(
+    "env_id,base",
+    [
+        ("OrigamiFold-v0", {"plates": 4}),
+        ("OrigamiShape-v0", {"plates": 9}),
+        ("OrigamiFold-v0", {"sheet": "miura"}),
+        ("OrigamiFold-v0", {"sheet": "miura", "panels": "compliant"}),
+        ("OrigamiCompact-v0", {"plates": 4}),
+        ("OrigamiBranch-v0", {"plates": 4}),
+    ],
+)
+def test_every_task_checks_its_reward_weights_in_one_place(
+    env_id: str, base: dict, kwargs: dict, match: str
+) -> None:
+    """The reward's weights and the episode length targets are drawn for, checked by the one
+    base (OrigamiEnv._setup_task) for every task that takes them: a negative control cost or
+    a NaN penalty was taken before and paid for thrashing or poisoned every reward."""
+    if "sheet" in base:
+        base = {**base, "sheet": miura(2, 2)}
+    if "contact_penalty" in kwargs and base.get("panels") == "compliant":
+        pytest.skip("the compliant env has no contact penalty (contact is physics there)")
+    if "time_limit" in kwargs and env_id in ("OrigamiCompact-v0", "OrigamiBranch-v0"):
+        pytest.skip("Compact and Branch draw no targets: they take no time_limit")
+    with pytest.raises(OrigamiError, match=match):
+        gym.make(env_id, **base, **kwargs)
+
+
 def test_the_lattice_sheet_in_the_crease_pattern_env_reports_the_closed_form() -> None:
     """`sheet=lattice_sheet(n, p)`: the lattice as one crease pattern among others in the
     crease-pattern env, on its own drive (one action: the coupled pivots, the paper's θ,

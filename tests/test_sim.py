@@ -259,7 +259,7 @@ def test_simulate_cli_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -
         (["--plates", "441"], "400"),
         (["--plates", "1"], "n in 2..20: 4, 9, 16, ..., 400; 1 has no drive"),
         (["--plates", "9", "--theta-end", "70"], "[0, 60]"),
-        (["--plates", "9", "--theta-end", "59"], "[0, 58] degrees"),
+        (["--plates", "9", "--theta-end", "59"], "[0, 58.00] degrees"),
         (["--plates", "1_6"], "perfect square"),
         (["--plates", "٩"], "perfect square"),
         (["--plates", "9", "--seed=-1"], "--seed must be an integer >= 0"),

@@ -44,6 +44,7 @@ from origami_sim.patterns.sheet import Sheet
 
 Array = NDArray[np.float64]
 
+
 @dataclass
 class SheetJobOptions(PhysicalOptions, OutputOptions):
     """What a crease-pattern run does (validated before anything is built or written)."""

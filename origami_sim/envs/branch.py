@@ -11,15 +11,13 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import (
+from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, lattice_observation
+from origami_sim.envs.batch import (
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiBaseEnv,
     common_info,
     finish_batch,
     info_row,
-    lattice_observation,
     object_column,
     reset_options,
     shaped_reward,
@@ -153,8 +151,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self.n_branches = pattern_count(self.n)
         self.fixed_target = None if target is None else self._checked_branch(target, "target")
         self.target = 0 if self.fixed_target is None else self.fixed_target
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
-        self.contact_penalty = float(contact_penalty)
+        self._setup_task(ctrl_cost_weight, contact_penalty)
         self.bias_torque = self._checked_bias(bias_torque)
         self._bias_setup()
         U = self.model.nu

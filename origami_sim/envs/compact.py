@@ -9,14 +9,12 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import (
+from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, hull_area, lattice_observation
+from origami_sim.envs.batch import (
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiBaseEnv,
+    checked_weight,
     finish_batch,
-    hull_area,
-    lattice_observation,
     object_column,
     shaped_reward,
 )
@@ -95,9 +93,8 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(plates=plates, pattern=pattern, drive=drive, **options)
-        self.height_weight = float(height_weight)
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
-        self.contact_penalty = float(contact_penalty)
+        self.height_weight = checked_weight("height_weight", height_weight)
+        self._setup_task(ctrl_cost_weight, contact_penalty)
         self.flat_area = hull_area(self.crease_pattern.vertices[:, :2])
         self.sheet_height = self.n * math.sqrt(3) / 2
         C = self.crease_pattern.n_creases

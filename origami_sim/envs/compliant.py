@@ -23,14 +23,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
-from origami_sim.envs.base import (
+from origami_sim.envs.base import RENDER_MODES, EnvOptions, OrigamiEnv
+from origami_sim.envs.batch import (
     DEFAULT_TIME_LIMIT,
-    RENDER_MODES,
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiEnv,
-    checked_time_limit,
     common_info,
     object_column,
     observed,
@@ -185,9 +182,8 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         C = len(cm.bh.creases)
         self.home_qpos = home_qpos
         self._setup_randomization(opt["randomize"])
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
+        self._setup_task(ctrl_cost_weight, 0.0, time_limit)
         self.fixed_target = None if target is None else _checked_percent(target, "target")
-        self.time_limit = checked_time_limit(time_limit)
         self.target = self.fixed_target if self.fixed_target is not None else 0.5
         self.percent = HOME_PERCENT
         self.metadata = {"render_modes": RENDER_MODES, "render_fps": round(1.0 / self.dt)}

@@ -10,16 +10,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
-from origami_sim.envs.base import (
+from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, lattice_observation
+from origami_sim.envs.batch import (
     DEFAULT_TIME_LIMIT,
     SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiBaseEnv,
-    checked_time_limit,
     finish_batch,
-    lattice_observation,
     object_column,
     reach_limit,
     shaped_reward,
@@ -129,12 +126,10 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
     ) -> None:
         super().__init__(plates=plates, pattern=pattern, drive=drive, **options)
         self.fixed_target = None if target is None else self._checked_target(target, "target")
-        self.time_limit = checked_time_limit(time_limit)
         self.target_motion = _checked_motion(target_motion)
         self._wave = (0.0, 0.0, 1.0, 0.0)  # centre, amplitude [rad], period [s], phase
         self._t = 0.0
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
-        self.contact_penalty = float(contact_penalty)
+        self._setup_task(ctrl_cost_weight, contact_penalty, time_limit)
         C = self.crease_pattern.n_creases
         P = self.n_pivots
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), [0.0]])

@@ -9,16 +9,12 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import (
+from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, contact_kinds, lattice_observation
+from origami_sim.envs.batch import (
     DEFAULT_TIME_LIMIT,
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiBaseEnv,
-    checked_time_limit,
-    contact_kinds,
     finish_batch,
-    lattice_observation,
     object_column,
     reach_limit,
     shaped_reward,
@@ -129,9 +125,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
                 "OrigamiShape-v0 needs plates >= 9 (n - 1 >= 2 pivots to coordinate); "
                 "n = 2 has one: use OrigamiFold-v0"
             )
-        self.time_limit = checked_time_limit(time_limit)
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
-        self.contact_penalty = float(contact_penalty)
+        self._setup_task(ctrl_cost_weight, contact_penalty, time_limit)
         C, P = self.crease_pattern.n_creases, self.n_pivots
         lo = np.concatenate(
             [np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), np.full(C, -np.pi)]

@@ -12,15 +12,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
-from origami_sim.envs.base import (
+from origami_sim.envs.base import RENDER_MODES, EnvOptions, OrigamiEnv
+from origami_sim.envs.batch import (
     DEFAULT_TIME_LIMIT,
-    RENDER_MODES,
     SUCCESS_TOL,
     BatchMeasure,
     BatchStep,
-    EnvOptions,
-    OrigamiEnv,
-    checked_time_limit,
     common_info,
     object_column,
     observed,
@@ -135,8 +132,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         self.desc = from_sheet(self.mech)
         self._setup_model(self.desc, phys, opt["randomize"])
         self.probe = SheetProbe(self.model, self.desc, self.layout, phys.side)
-        self.ctrl_cost_weight = float(ctrl_cost_weight)
-        self.contact_penalty = float(contact_penalty)
+        self._setup_task(ctrl_cost_weight, contact_penalty, time_limit)
         self.crease_names = self.mech.names
         self.D = self.mech.drive.creases  # the driving creases (none for a pivot drive)
         # The servos' joints: the drive's controls are their coordinates (a driving crease's
@@ -146,7 +142,6 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         d, C = len(self._act_qadr), self.mech.rigid.n_creases
         t_hi = self.mech.path.end_t
         self.fixed_target = None if target is None else self._checked_target(target, "target")
-        self.time_limit = checked_time_limit(time_limit)
         self.target = self.fixed_target if self.fixed_target is not None else 0.5 * t_hi
         # The drive's values along its range, to find what an episode can reach.
         self._t_grid = np.linspace(self.desc.home_t, 0.98 * t_hi, 200)

@@ -8,10 +8,11 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import (
+from origami_sim.envs.base import hull_area
+from origami_sim.envs.batch import (
     BatchMeasure,
     BatchStep,
-    hull_area,
+    checked_weight,
     object_column,
     observed,
     shaped_reward,
@@ -55,7 +56,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
 
     def __init__(self, height_weight: float = 0.5, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        self.height_weight = float(height_weight)
+        self.height_weight = checked_weight("height_weight", height_weight)
         C, d = self.mech.rigid.n_creases, len(self._act_qadr)
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(d, -np.pi), [0, 0]])
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), np.full(d, np.pi), [2, 2]])

@@ -12,12 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
-from origami_sim.envs.base import (
-    BatchMeasure,
-    BatchStep,
-    OrigamiEnv,
-    observed,
-)
+from origami_sim.envs.base import OrigamiEnv
+from origami_sim.envs.batch import BatchMeasure, BatchStep, observed
 from origami_sim.envs.shape import shape_reward
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.errors import OrigamiError

@@ -37,7 +37,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from origami_sim.envs.base import OrigamiBaseEnv, checked_actions
+from origami_sim.envs.base import OrigamiBaseEnv
+from origami_sim.envs.batch import checked_actions
 from origami_sim.errors import OrigamiError
 
 if TYPE_CHECKING:

@@ -53,12 +53,12 @@ from origami_sim.sim.stepping import (
     GRAVITY_PROBE_STEP,
     SKIP_MAX,
     CheckSkip,
+    FoldLoop,
     LoopEnd,
     Ramp,
     Sample,
     StopReason,
     Timing,
-    fold_loop,
     unstable_hold,
 )
 
@@ -601,10 +601,10 @@ def simulate_sheet(
         if on_sample is not None:
             on_sample(model, data)
 
-    end = fold_loop(
-        model, data, probe.body_ids, watch, ramp, fold_limit=phys.fold_limit,
-        sample_dt=timing.sample_dt, record=record, stop_on_contact=stop_on_contact,
-    )  # fmt: skip
+    loop = FoldLoop(
+        model, data, probe.body_ids, watch, ramp, fold_limit=phys.fold_limit, record=record
+    )
+    end = loop.run(timing.sample_dt, stop_on_contact)
     return _sheet_result(mech, desc, phys, rec, end, span, stiff, spec, watch, float(data.time))
 
 

@@ -1,7 +1,7 @@
 """The fold loop every simulation shares: ramp the servo targets, step MuJoCo, and stop on the
 first stop reason.
 
-:func:`fold_loop` knows a model, its actuated joints, a :class:`Ramp` of servo targets and a
+:class:`FoldLoop` knows a model, its actuated joints, a :class:`Ramp` of servo targets and a
 :class:`Watch` of the mechanism (how to read a sample from body poses, which plates intersect,
 whether a sample is still on the branch of the kinematic reference). It knows nothing of the
 lattice or of crease patterns: :mod:`origami_sim.sim.sheet` gives it the Watch of any crease
@@ -184,7 +184,7 @@ class CheckSkip:
 
 
 class Watch(Protocol):
-    """What :func:`fold_loop` needs to know of a mechanism."""
+    """What :class:`FoldLoop` needs to know of a mechanism."""
 
     crease_names: tuple[str, ...]
     plate_names: tuple[str, ...]
@@ -265,82 +265,8 @@ class LoopEnd:
         return plate_names[self.contact_plates[0]], plate_names[self.contact_plates[1]]
 
 
-def fold_loop(
-    model: mujoco.MjModel,
-    data: mujoco.MjData,
-    body_ids: NDArray[np.intp],
-    watch: Watch,
-    ramp: Ramp,
-    *,
-    fold_limit: float,
-    sample_dt: float,
-    record: Callable[[], None],
-    stop_on_contact: bool = True,
-) -> LoopEnd:
-    """Step ``data`` along ``ramp`` until a stop reason (module docstring), sampling every
-    ``sample_dt`` [s] of simulated time.
-
-    ``record()`` is called at the start, at every sample and at the stop (the caller stores
-    what it needs: poses, controls, frames); the loop reads samples itself through ``watch``.
-    The end carries the loop's wall time.
-
-    What runs at every step is kept to what must: the servo targets, ``mj_step`` and the
-    contact count. The health check (MuJoCo's warnings, a non-finite state) and the drive's lag
-    (the lock test: a lock must last LOCK_TIME, many samples) are read at each sample during
-    the ramp, before a contact, and at every step after the ramp (the settle test ends the
-    hold on the step it is met)."""
-    t0 = time.perf_counter()
-    record()
-    sample_every = max(1, round(sample_dt / float(model.opt.timestep)))
-    loop = _FoldLoop(model, data, body_ids, watch, ramp, fold_limit, record)
-    end = _run(loop, sample_every, stop_on_contact)
-    end.wall_s = time.perf_counter() - t0
-    return end
-
-
-def _run(loop: _FoldLoop, sample_every: int, stop_on_contact: bool) -> LoopEnd:
-    """The loop itself: step, and stop on the first stop reason."""
-    model, data, ramp, record = loop.model, loop.data, loop.ramp, loop.record
-    nsteps = math.ceil((ramp.ramp + ramp.settle) / loop.dt)
-    max_steps = nsteps + math.ceil(SETTLE_MAX / loop.dt)
-    step = 0
-    while step < max_steps:
-        step += 1
-        frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
-        target = loop.control(frac)
-        mujoco.mj_step(model, data)
-        sampled = step % sample_every == 0
-        settling = step >= nsteps
-        # MuJoCo resets a blown-up state itself and keeps the warning counted: asking at each
-        # sample, before a contact and at the end finds it (a reset sheet lies flat and still).
-        if sampled or settling or (data.ncon and stop_on_contact):
-            bad = health.diverged(data)
-            if bad is not None:
-                return LoopEnd("diverged", bad, step)
-        if data.ncon and stop_on_contact:
-            return loop.contact(step)
-        if sampled or settling:
-            end = loop.lagging(target, step)
-            if end is not None:
-                return end
-        if not sampled and loop.near_limit:
-            end = loop.limit_check(step)
-            if end is not None:
-                return end
-        if sampled:
-            end = loop.at_sample(step)
-            if end is not None:
-                return end
-        if settling and loop.settled():
-            if step % sample_every:
-                record()
-            return LoopEnd("target", loop.settled_detail(), step)
-    record()
-    return loop.not_settled(step)
-
-
-class _FoldLoop:
-    """The state and the tests of :func:`fold_loop` (one run)."""
+class FoldLoop:
+    """One fold's stepping loop and its stop tests: build it, then :meth:`run` it."""
 
     def __init__(
         self,
@@ -349,6 +275,7 @@ class _FoldLoop:
         body_ids: NDArray[np.intp],
         watch: Watch,
         ramp: Ramp,
+        *,
         fold_limit: float,
         record: Callable[[], None],
     ) -> None:
@@ -375,6 +302,67 @@ class _FoldLoop:
         self.speed = 0.0
         self.near_limit = False
         self.last_peak = 0.0
+
+    def run(self, sample_dt: float, stop_on_contact: bool = True) -> LoopEnd:
+        """Step the data along the ramp until a stop reason (module docstring), sampling every
+        ``sample_dt`` [s] of simulated time.
+
+        ``record()`` is called at the start, at every sample and at the stop (the caller stores
+        what it needs: poses, controls, frames); the loop reads samples itself through the
+        watch.
+        The end carries the loop's wall time.
+
+        What runs at every step is kept to what must: the servo targets, ``mj_step`` and the
+        contact count. The health check (MuJoCo's warnings, a non-finite state) and the drive's lag
+        (the lock test: a lock must last LOCK_TIME, many samples) are read at each sample during
+        the ramp, before a contact, and at every step after the ramp (the settle test ends the
+        hold on the step it is met)."""
+        t0 = time.perf_counter()
+        self.record()
+        sample_every = max(1, round(sample_dt / self.dt))
+        end = self._steps(sample_every, stop_on_contact)
+        end.wall_s = time.perf_counter() - t0
+        return end
+
+    def _steps(self, sample_every: int, stop_on_contact: bool) -> LoopEnd:
+        """The loop itself: step, and stop on the first stop reason."""
+        model, data, ramp, record = self.model, self.data, self.ramp, self.record
+        nsteps = math.ceil((ramp.ramp + ramp.settle) / self.dt)
+        max_steps = nsteps + math.ceil(SETTLE_MAX / self.dt)
+        step = 0
+        while step < max_steps:
+            step += 1
+            frac = min(data.time / ramp.ramp, 1.0) if ramp.ramp > 0 else 1.0
+            target = self.control(frac)
+            mujoco.mj_step(model, data)
+            sampled = step % sample_every == 0
+            settling = step >= nsteps
+            # MuJoCo resets a blown-up state itself and keeps the warning counted: asking at each
+            # sample, before a contact and at the end finds it (a reset sheet lies flat and still).
+            if sampled or settling or (data.ncon and stop_on_contact):
+                bad = health.diverged(data)
+                if bad is not None:
+                    return LoopEnd("diverged", bad, step)
+            if data.ncon and stop_on_contact:
+                return self.contact(step)
+            if sampled or settling:
+                end = self.lagging(target, step)
+                if end is not None:
+                    return end
+            if not sampled and self.near_limit:
+                end = self.limit_check(step)
+                if end is not None:
+                    return end
+            if sampled:
+                end = self.at_sample(step)
+                if end is not None:
+                    return end
+            if settling and self.settled():
+                if step % sample_every:
+                    record()
+                return LoopEnd("target", self.settled_detail(), step)
+        record()
+        return self.not_settled(step)
 
     def control(self, frac: float) -> Array | None:
         """Set the servos for ``frac`` of the ramp; the targets (None: read them lazily)."""
