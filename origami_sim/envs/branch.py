@@ -11,17 +11,8 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.envs import batch
 from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, lattice_observation
-from origami_sim.envs.batch import (
-    BatchMeasure,
-    BatchStep,
-    common_info,
-    finish_batch,
-    info_row,
-    object_column,
-    reset_options,
-    shaped_reward,
-)
 from origami_sim.errors import OrigamiError, finite_float
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.lattice.compare import branch_distances
@@ -243,7 +234,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Array, dict[str, Any]]:
         gym.Env.reset(self, seed=seed)
-        opts = reset_options(options, ("target",))
+        opts = batch.reset_options(options, ("target",))
         if "target" in opts:
             self.target = self._checked_branch(opts["target"], "options['target']")
         elif self.fixed_target is None:
@@ -257,12 +248,12 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         meas = self.measure_batch([self])
         idle = np.zeros((1, self.model.nu + self.n - 1))
         out = self.complete_batch([self], idle, meas)
-        return out.obs[0], info_row(out.info, 0)
+        return out.obs[0], batch.info_row(out.info, 0)
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiBranchEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiBranchEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         target = np.array([e.target for e in envs])
         dist = branch_distances(first.n, meas.gaps, meas.fold)  # (m, K)
@@ -271,10 +262,12 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         on_target = (nearest == target) & np.isfinite(to_target)
         depth = np.clip((THETA_FLAT - meas.gaps.mean(axis=1)) / first.depth_target, 0.0, 1.0)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(depth * on_target, actions, first.ctrl_cost_weight, penalty)
+        reward, ctrl = batch.shaped_reward(
+            depth * on_target, actions, first.ctrl_cost_weight, penalty
+        )
         ok = ~meas.touching & ~meas.failed
         info = {
-            **common_info(envs, meas, meas.gaps),
+            **batch.common_info(envs, meas, meas.gaps),
             "reference_error": dist.min(axis=1),  # to the nearest branch
             "drive_angles": meas.gaps,  # the older name of "driving"
             "loop_gap": meas.loop,
@@ -288,11 +281,11 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             "reward_ctrl": ctrl,
             "reward_contact": -penalty,
             "is_success": (depth >= 1.0) & on_target & (to_target < BRANCH_TOL) & ok,
-            "failure": object_column(meas.failure),
+            "failure": batch.object_column(meas.failure),
         }
         signs = np.stack([e.target_signs() for e in envs])
         obs = lattice_observation(meas, signs)
-        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+        return batch.finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 
 @functools.lru_cache(maxsize=32)

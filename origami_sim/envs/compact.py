@@ -9,15 +9,8 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.envs import batch
 from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, hull_area, lattice_observation
-from origami_sim.envs.batch import (
-    BatchMeasure,
-    BatchStep,
-    checked_weight,
-    finish_batch,
-    object_column,
-    shaped_reward,
-)
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
 
 Array = NDArray[np.float64]
@@ -93,7 +86,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(plates=plates, pattern=pattern, drive=drive, **options)
-        self.height_weight = checked_weight("height_weight", height_weight)
+        self.height_weight = batch.checked_weight("height_weight", height_weight)
         self._setup_task(ctrl_cost_weight, contact_penalty)
         self.flat_area = hull_area(self.crease_pattern.vertices[:, :2])
         self.sheet_height = self.n * math.sqrt(3) / 2
@@ -107,7 +100,9 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         self.observation_space = self.obs_box
 
     @staticmethod
-    def _shape_batch(envs: list[OrigamiCompactEnv], meas: BatchMeasure) -> tuple[Array, Array]:
+    def _shape_batch(
+        envs: list[OrigamiCompactEnv], meas: batch.BatchMeasure
+    ) -> tuple[Array, Array]:
         """(m,) footprints and heights, each relative to the flat sheet's (1, 0 where the
         simulation diverged: a blown-up state has no shape to reward)."""
         first = envs[0]
@@ -120,19 +115,19 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         return area, height
 
     @staticmethod
-    def _obs_batch(meas: BatchMeasure, area: Array, height: Array) -> Array:
+    def _obs_batch(meas: batch.BatchMeasure, area: Array, height: Array) -> Array:
         """(m, 2C + P + 2) observations (see the manual)."""
         return lattice_observation(meas, area[:, None], height[:, None])
 
-    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+    def _reset_return(self, meas: batch.BatchMeasure) -> tuple[Array, dict[str, Any]]:
         area, height = self._shape_batch([self], meas)
         info = {**self._info_batch([self], meas), "footprint": area, "height": height}
         return self._first(self._obs_batch(meas, area, height), info, meas)
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiCompactEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiCompactEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         area, height = OrigamiCompactEnv._shape_batch(envs, meas)
         # The footprint and height terms mapped affinely onto [0, 1] (flat: hw / (1 + hw)),
@@ -140,7 +135,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
         hw = first.height_weight
         compact = np.clip(((1.0 - area) + hw * (1.0 - height)) / (1.0 + hw), 0.0, 1.0)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(compact, actions, first.ctrl_cost_weight, penalty)
+        reward, ctrl = batch.shaped_reward(compact, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)
         info.update(
             footprint=area,
@@ -148,7 +143,7 @@ class OrigamiCompactEnv(OrigamiBaseEnv):
             reward_compact=compact,
             reward_ctrl=ctrl,
             reward_contact=-penalty,
-            failure=object_column(meas.failure),
+            failure=batch.object_column(meas.failure),
         )
         obs = OrigamiCompactEnv._obs_batch(meas, area, height)
-        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+        return batch.finish_batch(obs, reward, meas, info, first.obs_box, envs)

@@ -23,17 +23,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
+from origami_sim.envs import batch
 from origami_sim.envs.base import RENDER_MODES, EnvOptions, OrigamiEnv
-from origami_sim.envs.batch import (
-    DEFAULT_TIME_LIMIT,
-    BatchMeasure,
-    BatchStep,
-    common_info,
-    object_column,
-    observed,
-    reach_limit,
-    shaped_reward,
-)
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
 from origami_sim.kinematics.compliant_analysis import reached as fold_reached
@@ -145,7 +136,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         crease_targets: dict[str, float] | None = None,
         target: float | None = None,
         ctrl_cost_weight: float = 0.01,
-        time_limit: int | None = DEFAULT_TIME_LIMIT,
+        time_limit: int | None = batch.DEFAULT_TIME_LIMIT,
         **options: Unpack[EnvOptions],
     ) -> None:
         opt = self._options(dict(options))
@@ -249,7 +240,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         return fold_reached(self.cm.bh, fold)
 
     @staticmethod
-    def measure_batch(envs: list[OrigamiCompliantFoldEnv]) -> BatchMeasure:
+    def measure_batch(envs: list[OrigamiCompliantFoldEnv]) -> batch.BatchMeasure:
         """Fold angles and rates of every crease, the vertex strain (the loops' opening: the
         triangles are rigid; its largest is the loop gap's column), divergence and contacts,
         for m envs."""
@@ -260,17 +251,19 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         failure = [e._diverged for e in envs]
         contact = ["contact" if e.data.ncon > 0 else None for e in envs]
         gaps = np.zeros((len(envs), 0))
-        return BatchMeasure(fold, rates, strain.max(axis=1), failure, contact, gaps, strain=strain)
+        return batch.BatchMeasure(
+            fold, rates, strain.max(axis=1), failure, contact, gaps, strain=strain
+        )
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiCompliantFoldEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiCompliantFoldEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         targets = np.array([e.target for e in envs])
         reached = first.reached(meas.fold)
         miss = np.minimum(np.abs(reached - targets), 1.0)
-        reward, ctrl = shaped_reward(
+        reward, ctrl = batch.shaped_reward(
             1.0 - miss, actions, first.ctrl_cost_weight, np.zeros(len(envs))
         )
         percent = np.array([e.percent for e in envs])
@@ -279,9 +272,11 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
              meas.loop[:, None]], axis=1,
         )  # fmt: skip
         obs = np.where(np.isfinite(obs), obs, 0.0)
-        obs = observed(envs, np.clip(obs, first.obs_box.low, first.obs_box.high), first.obs_box)
+        obs = batch.observed(
+            envs, np.clip(obs, first.obs_box.low, first.obs_box.high), first.obs_box
+        )
         info: dict[str, Any] = {
-            **common_info(envs, meas, percent[:, None]),
+            **batch.common_info(envs, meas, percent[:, None]),
             "fold_reached": reached,
             "fold_percent": percent,
             "target": targets,
@@ -290,13 +285,13 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
             "reward_tracking": 1.0 - miss,
             "reward_ctrl": ctrl,
             "is_success": (miss < PERCENT_TOL) & ~meas.failed,
-            "failure": object_column(meas.failure),
+            "failure": batch.object_column(meas.failure),
         }
         if first.analytic_info:
             info["reference_error"] = np.array(
                 [e._reference_error(f) for e, f in zip(envs, meas.fold, strict=True)]
             )
-        return BatchStep(obs, reward, meas.failed, info)
+        return batch.BatchStep(obs, reward, meas.failed, info)
 
     def _reference_error(self, fold: Array) -> float:
         """Every crease against the quasi-static reference at the commanded percent [rad]
@@ -318,7 +313,7 @@ class OrigamiCompliantFoldEnv(OrigamiEnv):
         if "target" in opts:
             self.target = _checked_percent(opts["target"], "options['target']")
         elif self.fixed_target is None:
-            reach = reach_limit(self.max_rate, self.dt, self.time_limit)
+            reach = batch.reach_limit(self.max_rate, self.dt, self.time_limit)
             hi = max(0.05, min(0.9, HOME_PERCENT + reach))
             self.target = float(self.np_random.uniform(0.05, hi))
 

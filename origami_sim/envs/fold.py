@@ -10,17 +10,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
+from origami_sim.envs import batch
 from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, lattice_observation
-from origami_sim.envs.batch import (
-    DEFAULT_TIME_LIMIT,
-    SUCCESS_TOL,
-    BatchMeasure,
-    BatchStep,
-    finish_batch,
-    object_column,
-    reach_limit,
-    shaped_reward,
-)
 from origami_sim.errors import OrigamiError
 from origami_sim.model.description import HOME_FOLD
 from origami_sim.patterns.trilattice import THETA_FLAT, Drive
@@ -120,7 +111,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
         target: float | None = None,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        time_limit: int | None = DEFAULT_TIME_LIMIT,
+        time_limit: int | None = batch.DEFAULT_TIME_LIMIT,
         target_motion: float = 0.0,
         **options: Unpack[EnvOptions],
     ) -> None:
@@ -176,7 +167,7 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             self.target = self._target_at(self._t)
 
     @staticmethod
-    def _obs_batch(envs: list[OrigamiFoldEnv], meas: BatchMeasure) -> Array:
+    def _obs_batch(envs: list[OrigamiFoldEnv], meas: batch.BatchMeasure) -> Array:
         """(m, 2C + P + 1) observations (see the manual)."""
         target = np.array([e.target for e in envs])[:, None]
         return lattice_observation(meas, target)
@@ -193,7 +184,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
                 lo,
                 min(
                     hi,
-                    THETA_FLAT - HOME_FOLD - reach_limit(self.max_rate, self.dt, self.time_limit),
+                    THETA_FLAT
+                    - HOME_FOLD
+                    - batch.reach_limit(self.max_rate, self.dt, self.time_limit),
                 ),
             )
             self.target = float(self.np_random.uniform(lo, hi))
@@ -201,19 +194,19 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             self.target = self.fixed_target
         self._start_motion()
 
-    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+    def _reset_return(self, meas: batch.BatchMeasure) -> tuple[Array, dict[str, Any]]:
         info = {**self._info_batch([self], meas), "target": np.array([self.target])}
         return self._first(self._obs_batch([self], meas), info, meas)
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiFoldEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiFoldEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         target = np.array([e.target for e in envs])
         err = angle_dist(meas.gaps.mean(axis=1), target)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(
+        reward, ctrl = batch.shaped_reward(
             1.0 - err / THETA_FLAT, actions, first.ctrl_cost_weight, penalty
         )
         info = first._info_batch(envs, meas)
@@ -222,11 +215,11 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
             reward_tracking=np.clip(1.0 - err / THETA_FLAT, 0.0, 1.0),
             reward_ctrl=ctrl,
             reward_contact=-penalty,
-            is_success=(err < SUCCESS_TOL) & ~meas.touching & ~meas.failed,
-            failure=object_column(meas.failure),
+            is_success=(err < batch.SUCCESS_TOL) & ~meas.touching & ~meas.failed,
+            failure=batch.object_column(meas.failure),
         )
         obs = OrigamiFoldEnv._obs_batch(envs, meas)
-        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+        return batch.finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 
 def _checked_motion(v: Any) -> float:

@@ -9,16 +9,8 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.envs import batch
 from origami_sim.envs.base import EnvOptions, OrigamiBaseEnv, contact_kinds, lattice_observation
-from origami_sim.envs.batch import (
-    DEFAULT_TIME_LIMIT,
-    BatchMeasure,
-    BatchStep,
-    finish_batch,
-    object_column,
-    reach_limit,
-    shaped_reward,
-)
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics.geometry import aligned_rms
 from origami_sim.kinematics.lattice.forward import forward
@@ -36,21 +28,21 @@ TARGET_MARGIN = math.radians(2.0)
 
 
 def shape_reward(
-    first: Any, rms: Array, actions: NDArray[np.float64], meas: BatchMeasure, info: dict
+    first: Any, rms: Array, actions: NDArray[np.float64], meas: batch.BatchMeasure, info: dict
 ) -> Array:
     """The shape tasks' reward (m,) from the vertex RMS (m,) (in units of SHAPE_SCALE's), its
     terms and ``is_success`` added to ``info`` (both tasks, lattice and crease pattern)."""
     rms = np.where(np.isfinite(rms), rms, np.inf)
     task = 1.0 - np.minimum(rms / SHAPE_SCALE, 1.0)
     penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-    reward, ctrl = shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
+    reward, ctrl = batch.shaped_reward(task, actions, first.ctrl_cost_weight, penalty)
     info.update(
         shape_rms=rms,
         reward_shape=task,
         reward_ctrl=ctrl,
         reward_contact=-penalty,
         is_success=(rms < SHAPE_TOL) & ~meas.touching & ~meas.failed,
-        failure=object_column(meas.failure),
+        failure=batch.object_column(meas.failure),
     )
     return reward
 
@@ -116,7 +108,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         pattern: int = 0,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        time_limit: int | None = DEFAULT_TIME_LIMIT,
+        time_limit: int | None = batch.DEFAULT_TIME_LIMIT,
         **options: Unpack[EnvOptions],
     ) -> None:
         super().__init__(plates=plates, pattern=pattern, drive="free", **options)
@@ -144,7 +136,7 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         the time limit reaches from home."""
         lo = self.range.end + TARGET_MARGIN
         hi = THETA_FLAT - TARGET_MARGIN
-        reach = reach_limit(self.max_rate, self.dt, self.time_limit)
+        reach = batch.reach_limit(self.max_rate, self.dt, self.time_limit)
         return max(lo, min(hi, THETA_FLAT - HOME_FOLD - reach)), hi
 
     def _target_state(self, gaps: Array) -> tuple[Array, Array] | None:
@@ -202,8 +194,8 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiShapeEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiShapeEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         assert meas.plates is not None
         X = first.probe.vertex_mean(meas.plates)  # (m, V, 3) [plate sides]
@@ -213,4 +205,4 @@ class OrigamiShapeEnv(OrigamiBaseEnv):
         reward = shape_reward(first, rms, actions, meas, info)
         target = np.stack([e.target_fold for e in envs])
         obs = lattice_observation(meas, target)
-        return finish_batch(obs, reward, meas, info, first.obs_box, envs)
+        return batch.finish_batch(obs, reward, meas, info, first.obs_box, envs)

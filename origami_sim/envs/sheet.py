@@ -12,19 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
+from origami_sim.envs import batch
 from origami_sim.envs.base import RENDER_MODES, EnvOptions, OrigamiEnv
-from origami_sim.envs.batch import (
-    DEFAULT_TIME_LIMIT,
-    SUCCESS_TOL,
-    BatchMeasure,
-    BatchStep,
-    common_info,
-    object_column,
-    observed,
-    reach_limit,
-    shaped_reward,
-    touch_kinds,
-)
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.mechanism import mechanism_of
@@ -114,7 +103,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         target: float | None = None,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
-        time_limit: int | None = DEFAULT_TIME_LIMIT,
+        time_limit: int | None = batch.DEFAULT_TIME_LIMIT,
         **options: Unpack[EnvOptions],
     ) -> None:
         opt = self._options(dict(options))
@@ -202,8 +191,8 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
 
     def _reachable_t(self) -> float:
         """The largest fold parameter (up to 98 % of the range) whose driving-crease targets
-        lie within :func:`reach_limit` of home's, each crease's servo moving at max_rate."""
-        reach = reach_limit(self.max_rate, self.dt, self.time_limit)
+        lie within :func:`batch.reach_limit` of home's, each crease's servo moving at max_rate."""
+        reach = batch.reach_limit(self.max_rate, self.dt, self.time_limit)
         far = np.abs(self._drive_grid - self._drive_grid[0]).max(axis=1)
         within = np.nonzero(far <= reach)[0]
         return float(self._t_grid[within[-1]])
@@ -220,7 +209,7 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         return np.stack([e.data.qpos[qadr] for e in envs])
 
     @staticmethod
-    def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> Array:
+    def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: batch.BatchMeasure) -> Array:
         """(m, 2C + 2d) observations (see the manual), finite and in bounds."""
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
@@ -232,15 +221,15 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
         return np.asarray(np.clip(obs, first.obs_box.low, first.obs_box.high), np.float64)
 
     @staticmethod
-    def _info_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> dict[str, Any]:
+    def _info_batch(envs: list[OrigamiSheetFoldEnv], meas: batch.BatchMeasure) -> dict[str, Any]:
         """The info columns (see the manual); the reference env by env (a path follower's
         Newton solve each, warm-started from its last, or the closed form)."""
         first = envs[0]
         info: dict[str, Any] = {
-            **common_info(envs, meas, first.driving_batch(envs)),
+            **batch.common_info(envs, meas, first.driving_batch(envs)),
             "fold_param_target": np.array([e.target for e in envs]),
             "loop_gap": meas.loop,
-            "contact": object_column(meas.contact),
+            "contact": batch.object_column(meas.contact),
         }
         if first.analytic_info:
             ref = np.full_like(meas.fold, np.nan)  # NaN where the branch has no state there
@@ -263,13 +252,13 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
             self.target = float(self.np_random.uniform(lo, max(lo, hi)))
         self._ref = self.mech.make_reference(self.desc.home_fold)
 
-    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+    def _reset_return(self, meas: batch.BatchMeasure) -> tuple[Array, dict[str, Any]]:
         return self._first(self._obs_batch([self], meas), self._info_batch([self], meas), meas)
 
     # -- stepping (the base's protocol: check, set, physics, then these two batched) --------
 
     @staticmethod
-    def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> BatchMeasure:
+    def measure_batch(envs: list[OrigamiSheetFoldEnv]) -> batch.BatchMeasure:
         """What a step measures in envs of one model, batched (a single env's step is the
         batch of one; the native vector env measures all its envs): fold angles, their rates,
         loop gaps, divergence, and how plates touch (a MuJoCo contact, a crease at the fold
@@ -290,30 +279,30 @@ class OrigamiSheetFoldEnv(OrigamiEnv):
             R, t = probe.poses(xpos[ok], xmat[ok])
             crossed[ok] = rigid.corner_pair_hits(first.mech.rigid, R, t).any(axis=-1)
         ncon = np.array([e.data.ncon for e in envs])
-        kinds = touch_kinds(ncon, at_limit, crossed)
+        kinds = batch.touch_kinds(ncon, at_limit, crossed)
         contact = [k if bad is None else None for k, bad in zip(kinds, failure, strict=True)]
         rates = probe.fold_rates(xpos, xmat, cvel)
-        return BatchMeasure(fold, rates, loop, failure, contact, np.zeros((len(envs), 0)))
+        return batch.BatchMeasure(fold, rates, loop, failure, contact, np.zeros((len(envs), 0)))
 
     @staticmethod
     def complete_batch(
-        envs: list[OrigamiSheetFoldEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiSheetFoldEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         """The task's part of a step, batched: rewards, observations, info."""
         first = envs[0]
         targets = np.stack([e._targets() for e in envs])
         err = angle_dist(first.driving_batch(envs), targets)
         track = err.mean(axis=1) / np.pi
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(1.0 - track, actions, first.ctrl_cost_weight, penalty)
+        reward, ctrl = batch.shaped_reward(1.0 - track, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)
         info.update(
             reward_tracking=1.0 - track,
             reward_ctrl=ctrl,
             reward_contact=-penalty,
-            is_success=(err.max(axis=1) < SUCCESS_TOL) & ~meas.touching & ~meas.failed,
-            failure=object_column(meas.failure),
+            is_success=(err.max(axis=1) < batch.SUCCESS_TOL) & ~meas.touching & ~meas.failed,
+            failure=batch.object_column(meas.failure),
         )
         obs = first._obs_batch(envs, meas)  # always finite and in bounds
-        obs = observed(envs, obs, first.obs_box)
-        return BatchStep(obs, reward, meas.touching | meas.failed, info)
+        obs = batch.observed(envs, obs, first.obs_box)
+        return batch.BatchStep(obs, reward, meas.touching | meas.failed, info)

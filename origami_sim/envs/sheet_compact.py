@@ -8,15 +8,8 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_sim.envs import batch
 from origami_sim.envs.base import hull_area
-from origami_sim.envs.batch import (
-    BatchMeasure,
-    BatchStep,
-    checked_weight,
-    object_column,
-    observed,
-    shaped_reward,
-)
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 
 Array = NDArray[np.float64]
@@ -42,7 +35,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
     ## Rewards
     `reward = c · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty · contact`,
     `c = clip(((1 - A) + height_weight · (1 - H)) / (1 + height_weight), 0, 1)` with A, H the
-    observed footprint and height ratios (`height_weight = 0.5`): [0, 1] a step until plates
+    batch.observed footprint and height ratios (`height_weight = 0.5`): [0, 1] a step until plates
     touch, which ends the episode (ending early never pays). `info`: every term, `footprint`,
     `height`.
 
@@ -56,7 +49,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
 
     def __init__(self, height_weight: float = 0.5, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        self.height_weight = checked_weight("height_weight", height_weight)
+        self.height_weight = batch.checked_weight("height_weight", height_weight)
         C, d = self.mech.rigid.n_creases, len(self._act_qadr)
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.full(d, -np.pi), [0, 0]])
         hi = np.concatenate([np.full(C, np.pi), np.full(C, np.inf), np.full(d, np.pi), [2, 2]])
@@ -80,7 +73,7 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
         return area, height
 
     @staticmethod
-    def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: BatchMeasure) -> Array:
+    def _obs_batch(envs: list[OrigamiSheetFoldEnv], meas: batch.BatchMeasure) -> Array:
         first: Any = envs[0]
         area, height = OrigamiSheetCompactEnv._shape_batch(envs)  # type: ignore[arg-type]
         obs = np.concatenate(
@@ -93,20 +86,20 @@ class OrigamiSheetCompactEnv(OrigamiSheetFoldEnv):
 
     @staticmethod
     def complete_batch(  # type: ignore[override]
-        envs: list[OrigamiSheetCompactEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiSheetCompactEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         obs = OrigamiSheetCompactEnv._obs_batch(envs, meas)  # type: ignore[arg-type]
         area, height = obs[:, -2], obs[:, -1]
         hw = first.height_weight
         compact = np.clip(((1.0 - area) + hw * (1.0 - height)) / (1.0 + hw), 0.0, 1.0)
         penalty = np.where(meas.touching, first.contact_penalty, 0.0)
-        reward, ctrl = shaped_reward(compact, actions, first.ctrl_cost_weight, penalty)
+        reward, ctrl = batch.shaped_reward(compact, actions, first.ctrl_cost_weight, penalty)
         info = first._info_batch(envs, meas)  # type: ignore[arg-type]
         info.pop("fold_param_target", None)  # no target in this task
         info.update(
             footprint=area, height=height, reward_compact=compact, reward_ctrl=ctrl,
-            reward_contact=-penalty, failure=object_column(meas.failure),
+            reward_contact=-penalty, failure=batch.object_column(meas.failure),
         )  # fmt: skip
-        obs = observed(envs, obs, first.obs_box)
-        return BatchStep(obs, reward, meas.touching | meas.failed, info)
+        obs = batch.observed(envs, obs, first.obs_box)
+        return batch.BatchStep(obs, reward, meas.touching | meas.failed, info)

@@ -12,8 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.angles import angle_dist
+from origami_sim.envs import batch
 from origami_sim.envs.base import OrigamiEnv
-from origami_sim.envs.batch import BatchMeasure, BatchStep, observed
 from origami_sim.envs.shape import shape_reward
 from origami_sim.envs.sheet import OrigamiSheetFoldEnv
 from origami_sim.errors import OrigamiError
@@ -122,7 +122,7 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
             self._set_target(self._draw_target())
         self._ref = self.mech.make_reference(self.desc.home_fold)
 
-    def _reset_return(self, meas: BatchMeasure) -> tuple[Array, dict[str, Any]]:
+    def _reset_return(self, meas: batch.BatchMeasure) -> tuple[Array, dict[str, Any]]:
         return OrigamiEnv._reset_return(self, meas)  # the task's step code, idle
 
     def _target_from_fold(self, path: Path) -> Array:
@@ -174,8 +174,8 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
 
     @staticmethod
     def complete_batch(  # type: ignore[override]
-        envs: list[OrigamiSheetShapeEnv], actions: NDArray[np.float64], meas: BatchMeasure
-    ) -> BatchStep:
+        envs: list[OrigamiSheetShapeEnv], actions: NDArray[np.float64], meas: batch.BatchMeasure
+    ) -> batch.BatchStep:
         first = envs[0]
         X = first.vertex_copies(envs)  # type: ignore[arg-type]
         vs = first._copy_vertex
@@ -194,6 +194,6 @@ class OrigamiSheetShapeEnv(OrigamiSheetFoldEnv):
         )  # fmt: skip
         obs = np.where(np.isfinite(obs), obs, 0.0)
         obs = np.asarray(np.clip(obs, first.obs_box.low, first.obs_box.high), np.float64)
-        return BatchStep(
-            observed(envs, obs, first.obs_box), reward, meas.touching | meas.failed, info
+        return batch.BatchStep(
+            batch.observed(envs, obs, first.obs_box), reward, meas.touching | meas.failed, info
         )

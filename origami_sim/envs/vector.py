@@ -37,8 +37,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
+from origami_sim.envs import batch
 from origami_sim.envs.base import OrigamiBaseEnv
-from origami_sim.envs.batch import checked_actions
 from origami_sim.errors import OrigamiError
 
 if TYPE_CHECKING:
@@ -143,7 +143,7 @@ class OrigamiVectorEnv(VectorEnv[Array, Array, NDArray[Any]]):
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {acts.shape}")
         stepping = ~self._autoreset
         idx: list[int] = np.nonzero(stepping)[0].tolist()
-        checked = checked_actions(acts, idx)  # ValueError: nothing changed
+        checked = batch.checked_actions(acts, idx)  # ValueError: nothing changed
         for k, i in enumerate(idx):
             self.envs[i]._set_ctrl(checked[k])
         t0 = time.perf_counter()
