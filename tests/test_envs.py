@@ -372,3 +372,21 @@ def test_every_env_family_gives_the_common_info_keys(env_id: str, kwargs: dict) 
             if "reference_error" in info:
                 assert np.array_equal(info["analytic_error"], info["reference_error"])
     env.close()
+
+
+def test_the_lattice_envs_desc_keeps_its_old_names_for_a_release() -> None:
+    """env.desc became the model's SheetDescription (0.2); the lattice's own description's
+    ``pattern`` and ``home_gaps`` still answer, each with a DeprecationWarning naming the new
+    name, and the description still builds the env's model."""
+    from origami_sim.model.description import SheetDescription
+    from origami_sim.model.mjcf import compile_model
+
+    env = gym.make("OrigamiFold-v0", plates=9).unwrapped
+    assert isinstance(env.desc, SheetDescription)
+    with pytest.warns(DeprecationWarning, match=r"env\.desc\.pattern is env\.crease_pattern"):
+        assert env.desc.pattern is env.crease_pattern
+    with pytest.warns(DeprecationWarning, match=r"env\.desc\.home_gaps is env\.home_gaps"):
+        assert np.array_equal(env.desc.home_gaps, env.home_gaps)
+    _, model, _ = compile_model(env.desc, env.phys)
+    assert model.nbody == env.model.nbody and model.nu == env.model.nu
+    env.close()

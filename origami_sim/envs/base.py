@@ -9,6 +9,8 @@ same mechanism.
 from __future__ import annotations
 
 import math
+import warnings
+from dataclasses import dataclass, fields
 from typing import Any, ClassVar, TypedDict, Unpack
 
 import gymnasium as gym
@@ -38,7 +40,7 @@ from origami_sim.kinematics.lattice.interference import folding_range
 from origami_sim.kinematics.lattice.reference import ClosedFormReference
 from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model import health
-from origami_sim.model.description import from_sheet
+from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import Physical, compile_model
 from origami_sim.patterns import names
 from origami_sim.patterns.trilattice import (
@@ -442,6 +444,41 @@ class OrigamiEnv(
     sanitize = staticmethod(sanitize)
 
 
+@dataclass(frozen=True, eq=False)
+class LatticeEnvDescription(SheetDescription):
+    """``env.desc`` of the lattice's envs: the model's SheetDescription, which still answers
+    the names of the lattice's own model description (gone in 0.2) for a release, each with a
+    DeprecationWarning: ``pattern`` (now ``env.crease_pattern``) and ``home_gaps`` (now
+    ``env.home_gaps``)."""
+
+    old_pattern: Any = None
+    old_home_gaps: Any = None
+
+    @classmethod
+    def of(cls, desc: SheetDescription, pattern: Any, home_gaps: Array) -> LatticeEnvDescription:
+        own = {f.name: getattr(desc, f.name) for f in fields(SheetDescription)}
+        return cls(**own, old_pattern=pattern, old_home_gaps=home_gaps)
+
+    @property
+    def pattern(self) -> Any:
+        _renamed("desc.pattern", "crease_pattern")
+        return self.old_pattern
+
+    @property
+    def home_gaps(self) -> Array:
+        _renamed("desc.home_gaps", "home_gaps")
+        return np.asarray(self.old_home_gaps)
+
+
+def _renamed(old: str, new: str) -> None:
+    warnings.warn(
+        f"env.{old} is env.{new} since 0.2 (env.desc is the model's SheetDescription); the "
+        "old name goes in 0.3",
+        DeprecationWarning,
+        stacklevel=3,
+    )
+
+
 class OrigamiBaseEnv(OrigamiEnv):
     """The n² lattice's env base, under :class:`OrigamiFoldEnv`, :class:`OrigamiCompactEnv`
     and the Branch and Shape tasks (not registered).
@@ -472,14 +509,14 @@ class OrigamiBaseEnv(OrigamiEnv):
         self.mech = mechanism_of(
             lattice_sheet(self.n, self.pattern), phys.fold_limit, coupled=self.drive == "symmetric"
         )
-        self.desc = from_sheet(self.mech)
-        self._setup_model(self.desc, phys, opt["randomize"])
+        desc = from_sheet(self.mech)
+        self._setup_model(desc, phys, opt["randomize"])
         self.crease_pattern = self.lattice.crease_pattern
         self.crease_names = self.crease_pattern.crease_names
         self.n_pivots = self.n - 1
         self.probe = PlateProbe(
             self.model, self.layout, self.crease_pattern, self.lattice.pivot_table, phys.side,
-            self.desc.unit,
+            desc.unit,
         )  # fmt: skip
         self.range = folding_range(self.n, self.pattern, fold_limit=phys.fold_limit)
         # The servos move the gaps' closings (flat - θ), within the folding range.
@@ -489,7 +526,8 @@ class OrigamiBaseEnv(OrigamiEnv):
         self.ctrl_lo[:] = self._flat_gap - THETA_FLAT
         self.ctrl_hi[:] = self._flat_gap - self.range.end
         #: (P,) the pivot gaps at home [rad] (the gaps the home state's fold angles place).
-        self.home_gaps = ClosedFormReference(self.mech.rigid).gaps(self.desc.home_fold)
+        self.home_gaps = ClosedFormReference(self.mech.rigid).gaps(desc.home_fold)
+        self.desc = LatticeEnvDescription.of(desc, self.crease_pattern, self.home_gaps)
         self.obs_box = None  # the task's observation Box, set by each task
 
     def _apply_action(self, action: NDArray[np.float64]) -> None:

@@ -98,8 +98,9 @@ class OrigamiFoldEnv(OrigamiBaseEnv):
       sheet through `from_sheet`, as `origami-sim simulate --plates` folds it): the servos
       move the gaps' closings (an action still moves θ's target, `drive_targets()`), each
       base plate hangs on its pivot's hinge, and `desc` is its `SheetDescription` (the
-      lattice's crease pattern is `crease_pattern`, its home gaps `home_gaps`; `desc.pattern`
-      and `desc.home_gaps` are gone). Returns of the scripted controller moved by < 1.5 %
+      lattice's crease pattern is `crease_pattern`, its home gaps `home_gaps`;
+      `desc.pattern` and `desc.home_gaps` still answer until 0.3, with a
+      DeprecationWarning). Returns of the scripted controller moved by < 1.5 %
       (docs/baselines.md).
     """
 
