@@ -191,6 +191,31 @@ def test_render(mode: str, shape: tuple[int, ...]) -> None:
     env.close()
 
 
+@pytest.mark.parametrize("kwargs", [{"plates": 9}, {"sheet": "miura"}])
+def test_env_frames_draw_the_creases_as_the_video_does(kwargs: dict) -> None:
+    """An env's rgb_array frame carries the creases coloured by assignment (mountain red,
+    valley blue), as the job's video does; without the lines no pixel has those colours (the
+    plates are orange, the floor grey)."""
+    from origami_sim.patterns.generators import miura
+
+    if "sheet" in kwargs:
+        kwargs = {"sheet": miura(3, 3)}
+    env = gym.make("OrigamiFold-v0", render_mode="rgb_array", width=240, height=240, **kwargs)
+    env.reset(seed=0)
+    u = env.unwrapped
+    assert u.crease_lines is not None and len(u.crease_lines.bodies) == len(u.crease_names)
+
+    def coloured(img: np.ndarray) -> tuple[int, int]:
+        r, g, b = (img[..., k].astype(int) for k in range(3))
+        return int(((r > 150) & (g < 80) & (b < 80)).sum()), int(((b > 150) & (r < 80)).sum())
+
+    red, blue = coloured(env.render())
+    assert red > 50 and blue > 50, (red, blue)
+    u.crease_lines = None
+    assert coloured(env.render()) == (0, 0)
+    env.close()
+
+
 @pytest.mark.parametrize("make", ["fold", "compact", "sheet"])
 def test_a_step_earns_between_0_and_1_until_contact(make: str) -> None:
     """Ending early never pays: every step before plates touch earns a reward in [0, 1], the

@@ -42,6 +42,7 @@ from origami_sim.kinematics.mechanism import mechanism_of
 from origami_sim.model import health
 from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import Physical, compile_model
+from origami_sim.outputs.render import CreaseLines
 from origami_sim.patterns import names
 from origami_sim.patterns.trilattice import (
     THETA_FLAT,
@@ -135,6 +136,9 @@ class MujocoRendering:
     _renderer: mujoco.Renderer | None = None
     _render_error: str | None = None
     _human: Any = None
+    #: The creases drawn on the plates in "rgb_array" frames, coloured by assignment, as the
+    #: job's video draws them (None: none; the compliant panels colour by strain instead).
+    crease_lines: CreaseLines | None = None
 
     def render(self) -> NDArray[Any] | None:
         if self.render_mode is None:
@@ -160,6 +164,8 @@ class MujocoRendering:
         if self.render_mode == "depth_array":
             r.enable_depth_rendering()
         r.update_scene(self.data, camera=self.camera)
+        if self.crease_lines is not None and self.render_mode == "rgb_array":
+            self.crease_lines.add_to(self.model, self.data, r.scene)
         out = r.render().copy()
         if self.render_mode == "depth_array":
             r.disable_depth_rendering()
@@ -303,6 +309,7 @@ class OrigamiEnv(
         self.data = mujoco.MjData(self.model)
         self._setup_randomization(randomize)
         self._home = self.model.key(names.HOME_KEY).id
+        self.crease_lines = CreaseLines.of_sheet(desc, phys.side, phys.thickness)
         self._act_qadr = self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
         self.ctrl_lo = self.model.actuator_ctrlrange[:, 0].copy()
         self.ctrl_hi = self.model.actuator_ctrlrange[:, 1].copy()
