@@ -213,3 +213,20 @@ def test_the_jobs_old_shared_names_still_answer() -> None:
     assert in_output_folder is runs.in_output_folder
     with pytest.raises(AttributeError, match="no attribute 'nothing_here'"):
         _ = job.nothing_here  # type: ignore[attr-defined]
+
+
+#: The house rule's longest function [lines, signature and docstring included].
+MAX_FUNCTION_LINES = 80
+
+
+def test_no_function_runs_past_80_lines() -> None:
+    """One concern a function: none in the package runs past MAX_FUNCTION_LINES (the issue's
+    rule; 15 did before the split by stage)."""
+    long = []
+    for path in sorted(ROOT.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                size = (node.end_lineno or node.lineno) - node.lineno + 1
+                if size > MAX_FUNCTION_LINES:
+                    long.append(f"{path.relative_to(ROOT)}:{node.lineno} {node.name} ({size})")
+    assert not long, long

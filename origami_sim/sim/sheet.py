@@ -571,12 +571,7 @@ def simulate_sheet(
         raise OrigamiError("desc must be the description of mech (from_sheet(mech))")
     t_end = _fold_end(mech, desc.home_t, t_end)
     spec, model, layout = compile_model(desc, phys)
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
-    if qvel_noise > 0:
-        gen = rng if rng is not None else np.random.default_rng(0)
-        data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
-    mujoco.mj_forward(model, data)
+    data = _home_data(model, qvel_noise, rng)
     probe = SheetProbe(model, desc, layout, phys.side)
     speed = quasi_static_rate(rs.n_plates) if timing.rate is None else timing.rate
     ramp = _sheet_ramp(
@@ -606,6 +601,20 @@ def simulate_sheet(
     )
     end = loop.run(timing.sample_dt, stop_on_contact)
     return _sheet_result(mech, desc, phys, rec, end, span, stiff, spec, watch, float(data.time))
+
+
+def _home_data(
+    model: mujoco.MjModel, qvel_noise: float, rng: np.random.Generator | None
+) -> mujoco.MjData:
+    """The model's data at its home keyframe, its joint velocities drawn with std
+    ``qvel_noise`` from ``rng`` (default: seed 0; none at 0), forwarded."""
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(names.HOME_KEY).id)
+    if qvel_noise > 0:
+        gen = rng if rng is not None else np.random.default_rng(0)
+        data.qvel[:] = gen.normal(0.0, qvel_noise, model.nv)
+    mujoco.mj_forward(model, data)
+    return data
 
 
 def _sheet_result(
