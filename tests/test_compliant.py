@@ -261,6 +261,8 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
         return real(model, rest, X, tol, max_iter)
 
     monkeypatch.setattr(bh, "solve", solve)
+    # (the branch search's kicks after the first state are its own test's)
+    monkeypatch.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
     _, it, _ = bh._first_state(os_units, bh.FIRST_PERCENT, 1e-7)
     assert [k for k, _ in calls] == [float(os_units.k_bar.max())]  # one solve, its own bars
     assert it < 20
@@ -270,3 +272,70 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
     soft = bh.BarHinge(**{**os_units.__dict__, "k_bar": 1e-3 * os_units.k_bar})
     with pytest.raises(OrigamiError, match=r"did not converge|stalled"):
         real(soft, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)
+
+
+def _unsearched_first_state(model: bh.BarHinge, monkeypatch: pytest.MonkeyPatch) -> np.ndarray:
+    """The first state as Newton finds it from the nudged flat sheet, without the search."""
+    with monkeypatch.context() as mp:
+        mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
+        X, _, _ = bh._first_state(model, bh.FIRST_PERCENT, 1e-7)
+    return X
+
+
+def test_the_first_state_is_the_lower_of_the_minima_side_by_side(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """At the flat state's bifurcation Newton from the nudge may stop in a higher well: the
+    2-ring hypar (its sheet's stiffness) at 2.5 % has a minimum 2.4° from Newton's along
+    its softest mode, 5.7 % lower in energy. The first state is now that one (a minimum too);
+    Origami Simulator's hypar had MuJoCo settle on such a neighbour, 8.3° from the path."""
+    m = bh.bar_and_hinge(hypar(2))
+    rest = m.rest(bh.FIRST_PERCENT)
+    newton = _unsearched_first_state(m, monkeypatch)
+    first, _, _ = bh._first_state(m, bh.FIRST_PERCENT, 1e-7)
+    assert bh.softest_mode(m, newton, rest)[0] > 0 and bh.softest_mode(m, first, rest)[0] > 0
+    e_newton, e_first = bh.energy(m, newton, rest), bh.energy(m, first, rest)
+    assert e_first < 0.97 * e_newton
+    moved = np.abs(bh.hinge_angles(first, m.hinges) - bh.hinge_angles(newton, m.hinges))
+    assert math.radians(1.0) < moved[m.creases].max() < math.radians(5.0)
+
+
+def test_the_path_rests_on_no_saddle(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Newton converges to saddles too: followed without the check, the 2x2 waterbomb (its
+    sheet's stiffness) reached one (eigenvalue -0.15 N/m) that no sheet rests in. Every
+    state of the path is now a minimum of the energy."""
+    m = bh.bar_and_hinge(waterbomb(2, 2))
+    ps = np.linspace(0.05, 1.0, 20)
+    with monkeypatch.context() as mp:
+        mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
+        old = bh.fold_static(m, ps)
+    lows = [bh.softest_mode(m, X, m.rest(p))[0] for p, X in zip(old.percent, old.X, strict=True)]
+    assert min(lows) < 0  # the test can fail: the unchecked path has a saddle
+    path = bh.fold_static(m, ps)
+    lows = [bh.softest_mode(m, X, m.rest(p))[0] for p, X in zip(path.percent, path.X, strict=True)]
+    assert min(lows) >= 0, min(lows)
+    assert path.percent[-1] == pytest.approx(1.0)
+
+
+def test_a_twin_is_an_equilibrium_as_low_as_the_paths(monkeypatch: pytest.MonkeyPatch) -> None:
+    """twin_equilibrium, the check of another route's sheet off the path: a minimum as low as
+    the path's state (or lower) is one, a higher minimum or a saddle is not."""
+    m = bh.bar_and_hinge(hypar(2))
+    rest = m.rest(bh.FIRST_PERCENT)
+    high = _unsearched_first_state(m, monkeypatch)
+    low, _, _ = bh._first_state(m, bh.FIRST_PERCENT, 1e-7)
+    twin = bh.twin_equilibrium(m, low, high, rest)
+    assert twin is not None and np.abs(twin - low).max() < 1e-6
+    assert bh.twin_equilibrium(m, high, low, rest) is None  # 5.7 % higher: another state
+    wb = bh.bar_and_hinge(waterbomb(2, 2))
+    with monkeypatch.context() as mp:
+        mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
+        old = bh.fold_static(wb, np.linspace(0.05, 1.0, 20))
+    k = int(
+        np.argmin(
+            [bh.softest_mode(wb, X, wb.rest(p))[0] for p, X in zip(old.percent, old.X, strict=True)]
+        )
+    )
+    saddle, rest_k = old.X[k], wb.rest(float(old.percent[k]))
+    assert bh.softest_mode(wb, saddle, rest_k)[0] < 0
+    assert bh.twin_equilibrium(wb, saddle, saddle, rest_k) is None

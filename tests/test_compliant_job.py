@@ -328,3 +328,39 @@ def test_an_error_at_a_percent_that_never_settled_is_named_so() -> None:
         assert fail.startswith("cross-check failed: 1.6")
         assert ("at fold percent 0.375, where MuJoCo's sheet had not settled" in fail) == named
         assert ("where it settled, 1.00e-04°" in fail) == named, fail
+
+
+def test_a_run_on_the_paths_twin_is_checked_against_the_twin(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Off the path but on an equilibrium as low as the path's (the other side of a fork of
+    equal energy: Origami Simulator's hypar at 20 %, where MuJoCo's sheet was 18.9° from the
+    path and 0.0001° from its mirror twin), a run is compared with that twin and the percent
+    is listed; on a higher equilibrium it is compared with the path and fails."""
+    from types import SimpleNamespace
+
+    from origami_sim.app import compliant_job as cj
+    from origami_sim.kinematics import compliant as bh
+    from origami_sim.patterns.generators import hypar
+
+    m = bh.bar_and_hinge(hypar(2))
+    p = bh.FIRST_PERCENT
+    with monkeypatch.context() as mp:
+        mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
+        high, _, _ = bh._first_state(m, p, 1e-7)
+    low, _, _ = bh._first_state(m, p, 1e-7)
+
+    def fold(X: np.ndarray) -> np.ndarray:
+        return bh.hinge_angles(X, m.hinges)[m.creases][None]
+
+    for run_X, path_X, twin in ((low, high, True), (high, low, False)):
+        run = SimpleNamespace(
+            percent=np.array([p]), fold=fold(run_X), nodes=run_X[None], contact=np.array([0]),
+            settled=np.array([True]), stop_reason="target", stop_detail="",
+        )  # fmt: skip
+        ref = SimpleNamespace(percent=np.array([p]), fold=fold(path_X), X=path_X[None])
+        ref_fold, err, worst, failures = cj._cross_check(run, ref)
+        assert worst > math.radians(1.0) and failures  # off the path
+        twins = cj._twin_percents(m, run, ref, ref_fold, err)
+        assert twins == ([p] if twin else [])
+        assert (np.nanmax(err) < math.radians(1e-4)) == twin

@@ -183,6 +183,11 @@ def _outputs(
     """Every output file, and the summary."""
     crease_names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
     ref_fold, err, worst, failures = _cross_check(run, ref)
+    twins = _twin_percents(reference.model, run, ref, ref_fold, err)
+    worst_path = worst
+    if twins:
+        worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
+        failures = _check_failures(run, ref, err, ref_fold, worst)
     files, off = _write_files(opt, cm, run, ref_fold, crease_names, folder.stage)
     from origami_sim.app.runs import encode_video
 
@@ -207,6 +212,10 @@ def _outputs(
         "contact_plates": None,
         "reference": REFERENCE_LABEL,
         "max_fold_angle_error_deg": math.degrees(worst),
+        # Against the path as followed; differs where the run took the other side of a fork
+        # of equal energy (the percents in reference_twins, checked against that side).
+        "max_fold_angle_error_vs_path_deg": math.degrees(worst_path),
+        "reference_twins": twins,
         "max_fold_angle_error_per_crease_deg": dict(
             zip(
                 crease_names,
@@ -251,12 +260,41 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
     largest [rad] and the failures it makes."""
     from origami_sim.angles import angle_dist
 
-    k = len(run.percent)
     ref_fold = np.full_like(run.fold, np.nan)
     ref_fold[: len(ref.percent)] = ref.fold
     err = angle_dist(run.fold, ref_fold)
     err[run.contact > 0] = np.nan
     worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
+    return ref_fold, err, worst, _check_failures(run, ref, err, ref_fold, worst)
+
+
+def _twin_percents(model: Any, run: Any, ref: Any, ref_fold: Array, err: Array) -> list[float]:
+    """The percents where the run is off the path but on its twin: an equilibrium of the
+    same energy as good as the path's (:func:`~origami_sim.kinematics.compliant.
+    twin_equilibrium`, Newton from the run's sheet). There ``ref_fold`` and ``err`` (k, C)
+    are set to that twin's, in place; the others stay the path's."""
+    from origami_sim.angles import angle_dist
+    from origami_sim.kinematics import compliant as bh
+
+    twins = []
+    for k in range(min(len(ref.percent), len(run.percent))):
+        row = err[k]
+        if not np.isfinite(row).any() or np.nanmax(row) <= COMPLIANT_CHECK_TOL:
+            continue
+        rest = model.rest(float(run.percent[k]))
+        Y = bh.twin_equilibrium(model, run.nodes[k], ref.X[k], rest)
+        if Y is None:
+            continue
+        ref_fold[k] = bh.hinge_angles(Y, model.hinges)[model.creases]
+        err[k] = angle_dist(run.fold[k], ref_fold[k])
+        twins.append(float(run.percent[k]))
+    return twins
+
+
+def _check_failures(run: Any, ref: Any, err: Array, ref_fold: Array, worst: float) -> list[str]:
+    """What the comparison (``err``, ``ref_fold`` (k, C), its largest ``worst`` [rad]) and
+    the run's end make failures."""
+    k = len(run.percent)
     failures = []
     # Where panels touch there is nothing to compare (the reference has no contact), so a
     # reference that stops short only leaves the check incomplete at a percent without it.
@@ -282,7 +320,7 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
             + _unsettled_note(run, err)
             + _snap_note(run.percent, run.fold, ref_fold, err)
         )
-    return ref_fold, err, worst, failures
+    return failures
 
 
 def _unsettled_note(run: Any, err: Array) -> str:

@@ -48,6 +48,13 @@ from the last solution, through every multiple of :data:`MAX_PERCENT_STEP` and t
 asked for (those are recorded). A sheet may have several equilibria at one fold
 percent (the Huffman waterbomb has two at 25 %), and a large step can land on another than the
 slow fold reaches; followed this way the path does not depend on the percents asked for.
+Newton converges to saddles as well as minima, so the path is kept on minima
+(:func:`lowest_branch`): the first state is the lowest of the equilibria its softest mode
+leads to (the nudge can leave the sheet in the higher of two wells side by side: Origami
+Simulator's hypar's two twists at 2.5 %), and a state with a negative eigenvalue is kicked
+off its saddle along that mode to the lower side. Where both sides are equally low (a
+symmetric fork), another route's sheet on the other side is the path's twin
+(:func:`twin_equilibrium`).
 
 Pure NumPy/SciPy (no mujoco): an independent reference for the MuJoCo simulation of the same
 energy.
@@ -61,6 +68,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
@@ -549,8 +557,7 @@ def solve(
     would crawl there, so a step that raises the energy is kept on watch (Chamberlain's
     watchdog): it stands if the step after it ends below where it started, else the solver
     goes back and backtracks."""
-    free = np.ones(model.n_dof, dtype=bool)
-    free[(3 * model.held[:, None] + np.arange(3)).ravel()] = False
+    free = _free(model)
     Lh = np.linalg.norm(model.X0[model.hinges[:, 1]] - model.X0[model.hinges[:, 0]], axis=1)
     scale = float(np.max(model.k_hinge / Lh, initial=0.0)) or float(model.k_bar.max())
     x = X.reshape(-1).copy()
@@ -590,6 +597,138 @@ def solve(
             f"(|gradient| {gmax:.3g} N, tolerance {tol * scale:.3g} N)"
         )
     return x.reshape(-1, 3), it, gmax
+
+
+def _free(model: BarHinge) -> NDArray[np.bool_]:
+    """(3V,) the coordinates the solver moves: all but the held triangle's corners'."""
+    free = np.ones(model.n_dof, dtype=bool)
+    free[(3 * model.held[:, None] + np.arange(3)).ravel()] = False
+    return free
+
+
+#: Up to this many free coordinates the softest mode comes from a dense eigensolver (exact:
+#: Origami Simulator's Huffman waterbomb has 1,311); above, from ARPACK's shift-invert about
+#: 0 (the eigenvalues nearest it: a saddle just past a loss of stability is among them).
+DENSE_MODES = 3000
+#: How far the branch search kicks a state along its softest mode (:func:`lowest_branch`):
+#: its largest node displacement, as fractions of the sheet's size. At the flat state's
+#: bifurcation, MODE_KICKS, measured on Origami Simulator's hypar at 2.5 %: both reach the
+#: other twist (8.3° away, the one MuJoCo settles on, 4.6e-4 of the energy lower), 0.01 does
+#: not, 0.02 only one way. Off a saddle, SADDLE_KICKS: the hypar's at 20 % (eigenvalue
+#: -3.3 N/m, a mode that stretches bars) falls off it from 0.001 and 0.01, and from 0.05 the
+#: kicked sheet is too far stretched for Newton (energy 1,000x).
+MODE_KICKS = (0.05, 0.1)
+SADDLE_KICKS = (1e-3, 1e-2)
+#: A kicked state replaces the one it came from only below this fraction of its energy less:
+#: rounding does not switch branches (the hypar's twists differ by 4.6e-4 of it).
+BRANCH_GAIN = 1e-7
+
+
+def _free_hessian(model: BarHinge, X: Array, rest: Array) -> sp.csc_matrix:
+    """The energy's Hessian on the free coordinates at ``X``, symmetrised (its hinge part is
+    central differences: asymmetric to rounding)."""
+    free = _free(model)
+    H = hessian(model, X, rest)[free][:, free]
+    return sp.csc_matrix(0.5 * (H + H.T))
+
+
+def negative_eigenvalues(model: BarHinge, X: Array, rest: Array) -> int:
+    """How many negative eigenvalues the free Hessian at ``X`` has (0: a minimum), from the
+    pivots of its LDLᵀ factors (Sylvester's law of inertia: SuperLU in symmetric mode, the
+    diagonal as pivots): milliseconds where an eigensolver takes a second (Origami
+    Simulator's Huffman waterbomb, 1,311 coordinates: 9 ms), the same count as a dense one on
+    the hypar's and the waterbomb's saddles. A singular Hessian (an exactly zero pivot) is
+    asked of the eigensolver instead."""
+    H = _free_hessian(model, X, rest)
+    try:
+        lu = spla.splu(
+            H, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+    except RuntimeError:
+        return int(_lowest(H, 6)[0] < 0)
+    return int((lu.U.diagonal() < 0).sum())
+
+
+def _lowest(H: sp.csc_matrix, k: int) -> tuple[float, Array]:
+    """The lowest eigenpair of ``H``: dense up to DENSE_MODES, else the lowest of the ``k``
+    nearest 0 (ARPACK's shift-invert, just below 0 so that a singular H factors)."""
+    if H.shape[0] <= DENSE_MODES:
+        w, V = sla.eigh(H.toarray(), subset_by_index=[0, 0])
+        return float(w[0]), V[:, 0]
+    w, V = spla.eigsh(H, k=min(k, H.shape[0] - 1), sigma=-1e-9, which="LM")
+    i = int(np.argmin(w))
+    return float(w[i]), V[:, i]
+
+
+def softest_mode(model: BarHinge, X: Array, rest: Array) -> tuple[float, Array]:
+    """The lowest eigenvalue of the energy's Hessian on the free coordinates at ``X`` (V, 3)
+    [N/m] and its mode (V, 3), scaled to a largest node displacement of 1 (the held
+    triangle's corners 0). A negative eigenvalue: ``X`` is a saddle, not a minimum. Above
+    :data:`DENSE_MODES` coordinates, the lowest of the eigenvalues nearest 0 (as many as
+    :func:`negative_eigenvalues` counts below 0, and six more)."""
+    free = _free(model)
+    H = _free_hessian(model, X, rest)
+    big = H.shape[0] > DENSE_MODES
+    lam, vec = _lowest(H, negative_eigenvalues(model, X, rest) + 6 if big else 1)
+    flat = np.zeros(model.n_dof)
+    flat[free] = vec
+    mode = flat.reshape(-1, 3)
+    return lam, mode / float(np.linalg.norm(mode, axis=1).max())
+
+
+def lowest_branch(
+    model: BarHinge, X: Array, rest: Array, tol: float = 1e-7, saddles_only: bool = False
+) -> tuple[Array, int, float, float | None]:
+    """``X`` (an equilibrium) or the lowest in energy of the equilibria its softest mode
+    leads to: X kicked both ways along it by each of :data:`MODE_KICKS` and solved again
+    (positions, Newton iterations of the kicks, the mode's eigenvalue at X [N/m]; 0 for a
+    minimum left alone with ``saddles_only``). Where a
+    sheet has equilibria of the same assignment side by side (the hypar's two twists, the two
+    wells of its softest mode), this picks the lower; at a saddle (a negative eigenvalue) the
+    kick leaves it, as a real sheet falls off it. A kick whose solve fails is dropped. With
+    ``saddles_only`` a minimum (no negative eigenvalue) is kept as it is, unkicked. A saddle
+    is kicked by :data:`SADDLE_KICKS`, a minimum by :data:`MODE_KICKS`. The last
+    item: the residual of the kicked solve kept [N], None where X stands."""
+    if saddles_only and negative_eigenvalues(model, X, rest) == 0:
+        return X, 0, 0.0, None  # a minimum: no eigensolver needed
+    lam, mode = softest_mode(model, X, rest)
+    if saddles_only and lam >= 0:
+        return X, 0, lam, None
+    size = float(np.ptp(model.X0, axis=0).max())
+    best, e_best, its, res_best = X, energy(model, X, rest), 0, None
+    for kick in SADDLE_KICKS if lam < 0 else MODE_KICKS:
+        for sign in (1.0, -1.0):
+            try:
+                Y, it, res = solve(model, rest, X + sign * kick * size * mode, tol)
+            except OrigamiError:
+                continue
+            its += it
+            e = energy(model, Y, rest)
+            if e < e_best - BRANCH_GAIN * abs(e_best):
+                best, e_best, res_best = Y, e, res
+    return best, its, lam, res_best
+
+
+def twin_equilibrium(
+    model: BarHinge, X: Array, X_path: Array, rest: Array, tol: float = 1e-7
+) -> Array | None:
+    """The equilibrium of the energy at ``X`` (V, 3; another route's settled sheet, MuJoCo's)
+    where it is as good a state as the path's own ``X_path`` at the same rest angles: Newton
+    from X converges, to a minimum (no negative eigenvalue), no higher in energy than
+    X_path's by more than :data:`BRANCH_GAIN`. None where it is not (no convergence, a
+    saddle, a higher state). Where the path forks into states of equal energy (a symmetric
+    pitchfork: Origami Simulator's hypar at 20 %, the two sides 2e-9 of the energy apart),
+    which side a sheet takes is decided by what no model holds (rounding, imperfections):
+    either side is the reference's state there, and a route on the other is checked against
+    that one."""
+    try:
+        Y, _, _ = solve(model, rest, X, tol)
+    except OrigamiError:
+        return None
+    if negative_eigenvalues(model, Y, rest) > 0:
+        return None
+    e_path = energy(model, X_path, rest)
+    return Y if energy(model, Y, rest) <= e_path + BRANCH_GAIN * abs(e_path) else None
 
 
 class _Newton:
@@ -715,7 +854,10 @@ def follow(
         q = (math.floor(p / MAX_PERCENT_STEP + 1e-6) + 1) * MAX_PERCENT_STEP
         q = p1 if q > p1 - 1e-9 else q
         X, it, res = _reach(model, X, p, q, tol, SUBSTEP_DEPTH)
-        its, p = its + it, q
+        # A saddle is no state a sheet rests in: where the path lost its stability, leave it.
+        X, kick_its, _, kicked = lowest_branch(model, X, model.rest(q), tol, saddles_only=True)
+        its, p = its + it + kick_its, q
+        res = res if kicked is None else kicked
     return X, its, res
 
 
@@ -746,10 +888,12 @@ def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, flo
             if attempt == SUBSTEP_DEPTH:
                 raise
             q /= 4
-    if q == p:
-        return X, it0 + it1, res
-    X, it2, res = _reach(model, X, q, p, tol, SUBSTEP_DEPTH)
-    return X, it0 + it1 + it2, res
+    it2 = 0
+    if q != p:
+        X, it2, res = _reach(model, X, q, p, tol, SUBSTEP_DEPTH)
+    # The flat state's bifurcation: of the equilibria side by side there, the lowest.
+    X, it3, _, kicked = lowest_branch(model, X, model.rest(p), tol)
+    return X, it0 + it1 + it2 + it3, res if kicked is None else kicked
 
 
 def bar_hinge_ratio(model: BarHinge) -> float:

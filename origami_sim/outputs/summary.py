@@ -23,6 +23,7 @@ KEYS: tuple[str, ...] = (
     "crease_limit_deg", "range_end_deg", "range_end_fold", "range_end_reason",
     "fold_limit_deg", "max_fold_angle_deg", "reference",
     "max_fold_angle_error_deg", "max_fold_angle_error_per_crease_deg",
+    "max_fold_angle_error_vs_path_deg", "reference_twins",
     "max_fold_angle_error_at_measured_gaps_deg", "max_branch_distance_deg", "max_gap_shift_rad",
     "cross_check_tol_deg", "cross_check_passed",
     "max_loop_gap", "max_strain", "mean_strain", "gravity_to_servo_stiffness",
