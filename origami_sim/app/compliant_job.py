@@ -271,8 +271,10 @@ def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
 def _twin_percents(model: Any, run: Any, ref: Any, ref_fold: Array, err: Array) -> list[float]:
     """The percents where the run is off the path but on its twin: an equilibrium of the
     same energy as good as the path's (:func:`~origami_sim.kinematics.compliant.
-    twin_equilibrium`, Newton from the run's sheet). There ``ref_fold`` and ``err`` (k, C)
-    are set to that twin's, in place; the others stay the path's."""
+    twin_equilibrium`, Newton from the run's sheet), within the check's limit of the run's
+    sheet (where Newton from it goes elsewhere, the run is on no equilibrium of the
+    reference's: it stays compared with the path). There ``ref_fold`` and ``err`` (k, C) are
+    set to that twin's, in place; the others stay the path's."""
     from origami_sim.angles import angle_dist
     from origami_sim.kinematics import compliant as bh
 
@@ -285,8 +287,11 @@ def _twin_percents(model: Any, run: Any, ref: Any, ref_fold: Array, err: Array) 
         Y = bh.twin_equilibrium(model, run.nodes[k], ref.X[k], rest)
         if Y is None:
             continue
-        ref_fold[k] = bh.hinge_angles(Y, model.hinges)[model.creases]
-        err[k] = angle_dist(run.fold[k], ref_fold[k])
+        twin = bh.hinge_angles(Y, model.hinges)[model.creases]
+        off = angle_dist(run.fold[k], twin)
+        if not np.nanmax(off) <= COMPLIANT_CHECK_TOL:
+            continue  # Newton went elsewhere from the run's sheet: not the run's state
+        ref_fold[k], err[k] = twin, off
         twins.append(float(run.percent[k]))
     return twins
 
