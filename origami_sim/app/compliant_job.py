@@ -182,12 +182,7 @@ def _outputs(
 ) -> tuple[int, dict[str, Any]]:
     """Every output file, and the summary."""
     crease_names = tuple(opt.sheet.edge_names[int(e)] for e in opt.sheet.creases)
-    ref_fold, err, worst, failures = _cross_check(run, ref)
-    twins = _twin_percents(reference.model, run, ref, ref_fold, err)
-    worst_path = worst
-    if twins:
-        worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
-        failures = _check_failures(run, ref, err, ref_fold, worst)
+    ref_fold, err, worst, failures, worst_path, twins = _compare(reference.model, run, ref)
     files, off = _write_files(opt, cm, run, ref_fold, crease_names, folder.stage)
     from origami_sim.app.runs import encode_video
 
@@ -251,6 +246,21 @@ def _outputs(
     }
     summary = write_summary(folder, summary, opt.sheet.title or opt.name, panels="compliant")
     return (1 if failures else 0), summary
+
+
+def _compare(
+    model: Any, run: Any, ref: Any
+) -> tuple[Array, Array, float, list[str], float, list[float]]:
+    """:func:`_cross_check` against the path, then against its twins where the run is on one
+    (:func:`_twin_percents`): the reference's fold angles, the error (k, C), its largest
+    [rad], the failures; the largest against the path alone [rad] and the twins' percents."""
+    ref_fold, err, worst, failures = _cross_check(run, ref)
+    twins = _twin_percents(model, run, ref, ref_fold, err)
+    worst_path = worst
+    if twins:
+        worst = float(np.nanmax(err)) if np.isfinite(err).any() else math.nan
+        failures = _check_failures(run, ref, err, ref_fold, worst)
+    return ref_fold, err, worst, failures, worst_path, twins
 
 
 def _cross_check(run: Any, ref: Any) -> tuple[Array, Array, float, list[str]]:
