@@ -751,6 +751,15 @@ def bench_job() -> dict[str, Any]:
     }
 
 
+def print_job(j: dict[str, Any]) -> None:
+    t = j["timing_s"]
+    print(
+        f"\nDefault job (python scripts/simulate.py --plates 9): {j['wall_s']:.2f} s end to end "
+        f"(target <= 15 s): simulate {t['simulate']:.2f} + render {t['render']:.2f} + encode "
+        f"{t['encode']:.2f} + export {t['export']:.2f} s; {j['video']}"
+    )
+
+
 def _triangulated_miura(cols: int, rows: int) -> Any:
     """A Miura-ori whose quads are split along a diagonal into two triangular plates, the
     diagonal an unassigned crease (2·cols·rows plates)."""
@@ -1316,6 +1325,7 @@ def main() -> None:
             "compliant",
             "loop",
             "verdict",
+            "job",
         ),
         default=None,
         help="run one section only (patterns: any crease pattern; foldsweep: every lattice "
@@ -1334,6 +1344,7 @@ def main() -> None:
             "compliant": (bench_compliant, print_compliant),
             "loop": (bench_loop, print_loop),
             "verdict": (bench_verdict, print_verdict),
+            "job": (bench_job, print_job),
         }
         run, show = sections[args.only]
         out = run()
@@ -1418,13 +1429,7 @@ def main() -> None:
             f"({r['range_end_reason']}); zero thickness {r['zero_thickness_end_deg']:.2f}°"
         )
 
-    j = res["job"]
-    t = j["timing_s"]
-    print(
-        f"\nDefault job (python scripts/simulate.py --plates 9): {j['wall_s']:.2f} s end to end "
-        f"(target <= 15 s): simulate {t['simulate']:.2f} + render {t['render']:.2f} + encode "
-        f"{t['encode']:.2f} + export {t['export']:.2f} s; {j['video']}"
-    )
+    print_job(res["job"])
 
     ev = res["envs"]
     print("\nGymnasium (OrigamiFold-v0, frame_skip 40 = 10 ms control period)")
