@@ -232,6 +232,41 @@ def test_the_cone_screen_never_changes_the_answer() -> None:
     assert 50 < int(cleared.sum()) < len(P) - 50 and int(exact.sum()) > 50
 
 
+def test_the_rotation_screen_is_the_world_screen() -> None:
+    """RigidConeScreen (the corner pairs' screen from the plates' rotations alone, the fold
+    loop's per-sample test) clears exactly the pairs the world screen clears, away from its
+    margin, over random rotations of random triangles sharing a vertex; and the rigid
+    sheet's intersection test gives the same answer with it on every state of the nine-plate
+    lattice's fold and of random plate poses."""
+    from origami_sim.kinematics.contact import RigidConeScreen
+    from origami_sim.kinematics.mechanism import mechanism_of
+    from origami_sim.kinematics.rigid import poses
+    from origami_sim.patterns.trilattice import lattice_sheet
+
+    rng = np.random.default_rng(5)
+    vp = VertexPairs(np.array([[0, 1]]), np.array([[0, 0]]))
+    tri = np.stack([np.vstack([np.zeros(3), rng.standard_normal((2, 3))]) for _ in range(2)])
+    screen = RigidConeScreen.of(tri, vp, np.array([0, 1]))
+    R = np.linalg.qr(rng.standard_normal((3000, 2, 3, 3)))[0]  # (m, 2 bodies, 3, 3)
+    world = np.einsum("mbij,bkj->mbki", R, tri)
+    S = world[:, :, 1:, :] - world[:, :, :1, :]
+    by_world = _cones_apart(S[:, None], (S * S).sum(-1)[:, None])[:, 0]
+    by_rotation = screen.apart(R)[:, 0]
+    assert 100 < int(by_world.sum()) < 2900  # both answers occur
+    assert np.array_equal(by_world, by_rotation), (by_world != by_rotation).sum()
+    rs = mechanism_of(lattice_sheet(3, 0), math.radians(168.0)).rigid
+    folds = (
+        np.linspace(0.0, 1.0, 40)[:, None]
+        * mechanism_of(lattice_sheet(3, 0), math.radians(168.0)).path.fold[-1]
+    )
+    for fold in folds:
+        Rp, tp = poses.plate_poses(rs, fold)
+        fast = poses.corner_pair_hits(rs, Rp, tp)
+        Xc = np.einsum("kij,kmj->kmi", Rp[poses._corner_plate(rs)], rs.vertices3[rs.corner_tris])
+        Xc += tp[poses._corner_plate(rs)][:, None, :]
+        assert np.array_equal(fast, vertex_pair_hits(Xc, rs.corner_pairs, screen=False))
+
+
 def test_cross_and_dot_are_numpys_arithmetic() -> None:
     """The per-step helpers give np.cross's and the component sum's bits, broadcasting."""
     rng = np.random.default_rng(3)

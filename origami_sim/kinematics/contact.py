@@ -124,6 +124,58 @@ def _cones_apart(S: Array, len2: Array) -> NDArray[np.bool_]:
     return np.asarray(gap > SCREEN_MARGIN)
 
 
+@dataclass(frozen=True, eq=False)
+class RigidConeScreen:
+    """:func:`_cones_apart` for triangles that ride rigidly on bodies (plates), from the
+    bodies' rotations alone: a sector's angle is its body's, and its bisector turns with it,
+    so the screen is one rotation of K x 2 unit vectors and one dot product (the world
+    screen: the triangles' corners placed, then eleven NumPy calls on them). The same test:
+    apart where the bisectors' angle exceeds the half-angles' sum plus SCREEN_MARGIN.
+
+    Attributes:
+        body: (K, 2) the body carrying each side's triangle.
+        bisector: (K, 2, 3) each sector's unit bisector in its body's frame.
+        cos_limit: (K,) apart where the world bisectors' cosine is below it (-inf: never,
+            for degenerate or too wide sectors).
+    """
+
+    body: NDArray[np.intp]
+    bisector: Array
+    cos_limit: Array
+
+    @staticmethod
+    def of(P0: Array, vp: VertexPairs, body_of: NDArray[np.intp]) -> RigidConeScreen:
+        """From the triangles' corners (F, 3, 3) in their bodies' frames, the pairs, and
+        each triangle's body (F,)."""
+        plate, corner = vp.gather
+        Q = P0[plate, corner, :]  # (K, 2, 3, 3)
+        S = Q[..., 1:, :] - Q[..., :1, :]  # (K, 2, 2, 3)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = S / np.sqrt(dot(S, S))[..., None]
+            b = u[..., 0, :] + u[..., 1, :]  # (K, 2, 3), |b| = 2 cos(φ/2)
+            bb = dot(b, b)
+            half = np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
+            limit = half + SCREEN_MARGIN
+            cos_limit = np.where(np.isfinite(limit) & (limit < np.pi), np.cos(limit), -np.inf)
+            unit = b / np.sqrt(bb)[..., None]
+        bad = ~np.isfinite(unit).all(axis=(-2, -1))
+        cos_limit[bad] = -np.inf
+        unit[bad] = 0.0
+        return RigidConeScreen(body_of[plate[..., 0]], unit, cos_limit)
+
+    def apart(self, R: Array) -> NDArray[np.bool_]:
+        """(..., K) whether each pair's sectors certainly share no direction, for the
+        bodies' rotations R (..., B, 3, 3)."""
+        Rk = R[..., self.body, :, :]  # (..., K, 2, 3, 3)
+        b = self.bisector
+        w = (
+            Rk[..., 0] * b[..., 0, None]
+            + Rk[..., 1] * b[..., 1, None]
+            + Rk[..., 2] * b[..., 2, None]
+        )
+        return np.asarray(dot(w[..., 0, :], w[..., 1, :]) < self.cos_limit)
+
+
 def vertex_pair_hits(
     P: Array, vp: VertexPairs, tol: float = 1e-9, screen: bool = True
 ) -> NDArray[np.bool_]:

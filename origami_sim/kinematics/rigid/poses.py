@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.kinematics.contact import (
+    RigidConeScreen,
     triangles_intersect,
     vertex_pair_hits,
 )
@@ -158,6 +159,8 @@ def corner_pair_hits(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.bool_]:
     from plate poses R (..., P, 3, 3), t (..., P, 3) [file units]."""
     if rs.corner_pairs.pairs.size == 0:
         return np.zeros((*R.shape[:-3], 0), dtype=bool)
+    if _corner_screen(rs).apart(R).all():  # the rotations alone clear every pair
+        return np.zeros((*R.shape[:-3], len(rs.corner_pairs.pairs)), dtype=bool)
     plate = _corner_plate(rs)
     Rk, V = R[..., plate, None, :, :], rs.vertices3[rs.corner_tris]  # (..., K, 1, 3, 3), (K, 3, 3)
     # R @ each corner, as elementwise products (tested on every sample and env step).
@@ -167,7 +170,17 @@ def corner_pair_hits(rs: RigidSheet, R: Array, t: Array) -> NDArray[np.bool_]:
         + Rk[..., 2] * V[..., 2, None]
         + t[..., plate, None, :]
     )
-    return vertex_pair_hits(Xc, rs.corner_pairs)
+    return vertex_pair_hits(Xc, rs.corner_pairs, screen=False)  # screened above
+
+
+def _corner_screen(rs: RigidSheet) -> RigidConeScreen:
+    """The corner pairs' cone screen on the plates' rotations (built once per sheet)."""
+    got = rs._cache.get("corner_screen")
+    if not isinstance(got, RigidConeScreen):
+        V = rs.vertices3[rs.corner_tris]
+        got = RigidConeScreen.of(V, rs.corner_pairs, _corner_plate(rs))
+        rs._cache["corner_screen"] = got
+    return got
 
 
 #: Sheets of at most this many plates also test plates that share no vertex along the path
