@@ -612,12 +612,15 @@ def _free(model: BarHinge) -> NDArray[np.bool_]:
 DENSE_MODES = 3000
 #: How far the branch search kicks a state along its softest mode (:func:`lowest_branch`):
 #: its largest node displacement, as fractions of the sheet's size. At the flat state's
-#: bifurcation, MODE_KICKS, measured on Origami Simulator's hypar at 2.5 %: both reach the
-#: other twist (8.3° away, the one MuJoCo settles on, 4.6e-4 of the energy lower), 0.01 does
-#: not, 0.02 only one way. Off a saddle, SADDLE_KICKS: the hypar's at 20 % (eigenvalue
+#: bifurcation, MODE_KICKS, measured on Origami Simulator's hypar at 2.5 %: 0.05 and 0.1 both
+#: reach the other twist (8.3° away, the one MuJoCo settles on, 4.6e-4 of the energy lower),
+#: 0.01 does not, 0.02 only one way; one kick each way, as each is a Newton solve from far (a
+#: 20x20 Miura-ori's first two 5 % steps, 800 triangles: 0.50 s without the search, 0.93 s
+#: with one kick each way, 1.20 s with two).
+#: Off a saddle, SADDLE_KICKS: the hypar's at 20 % (eigenvalue
 #: -3.3 N/m, a mode that stretches bars) falls off it from 0.001 and 0.01, and from 0.05 the
 #: kicked sheet is too far stretched for Newton (energy 1,000x).
-MODE_KICKS = (0.05, 0.1)
+MODE_KICKS = (0.05,)
 SADDLE_KICKS = (1e-3, 1e-2)
 #: A kicked state replaces the one it came from only below this fraction of its energy less:
 #: rounding does not switch branches (the hypar's twists differ by 4.6e-4 of it).
