@@ -100,12 +100,13 @@ def lattice_plan(opt: JobOptions) -> Any:
     is checked here against the lattice's own home (nearer flat than 58° for n ≥ 15)."""
     from origami_sim.app.sheet_job import JobPlan, progress_stream
     from origami_sim.kinematics.lattice.interference import folding_range
+    from origami_sim.kinematics.mechanism import lattice_mechanism_of
     from origami_sim.model.description import from_sheet
     from origami_sim.sim.lattice import fold_target
 
     phys = opt.physical()
     rng = folding_range(opt.n, opt.pattern, fold_limit=phys.fold_limit)
-    mech = lattice_mechanism(opt, phys)
+    mech = lattice_mechanism_of(opt.n, opt.pattern, phys.fold_limit, opt.drive)
     desc = from_sheet(mech)
     t_end = fold_target(desc, opt.theta_end, "--theta-end")
     home = THETA_FLAT * (1.0 - desc.home_t)  # θ = 60° - t · 60°
@@ -151,16 +152,6 @@ def _analysis(opt: JobOptions, phys: Any, rng: Any) -> None:
         f"creases fold to ±{deg(phys.fold_limit):.2f}°; the range ends at "
         f"{deg(rng.end):.2f}° ({rng.end_detail})",
     )
-
-
-def lattice_mechanism(opt: JobOptions, phys: Any) -> Any:
-    """The lattice's sheet as the one pipeline folds it (:func:`mechanism_of`): its pivots
-    as the drive, coupled for the symmetric drive, one servo each for the free one."""
-    from origami_sim.kinematics.mechanism import mechanism_of
-    from origami_sim.patterns.trilattice import lattice_sheet
-
-    sheet = lattice_sheet(opt.n, opt.pattern)
-    return mechanism_of(sheet, phys.fold_limit, coupled=opt.drive == "symmetric")
 
 
 def _theta(mech: Any, closing: Any) -> float:

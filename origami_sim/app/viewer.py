@@ -509,15 +509,14 @@ class Viewer(_PlaybackControls):
 
     def simulate(self) -> Playback:
         """Run MuJoCo on the current pattern (no video) and switch to playing it."""
-        from origami_sim.kinematics.mechanism import mechanism_of
+        from origami_sim.kinematics.mechanism import lattice_mechanism_of
         from origami_sim.model.mjcf import Physical
-        from origami_sim.patterns.trilattice import lattice_sheet
         from origami_sim.sim.sheet import sample_vertices, simulate_sheet
 
         # The one pipeline, as `simulate --plates N` runs it (its pivots coupled).
         n = self.state.n
         phys = Physical().resolve(n * n)
-        mech = mechanism_of(lattice_sheet(n, self.state.pattern), phys.fold_limit)
+        mech = lattice_mechanism_of(n, self.state.pattern, phys.fold_limit)
         r = simulate_sheet(mech, phys=phys)
         err = np.degrees(np.nanmax(np.abs(r.error), axis=1))
         X = np.array([sample_vertices(mech.rigid, r, k) for k in range(len(r.time))])

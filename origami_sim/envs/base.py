@@ -38,7 +38,7 @@ from origami_sim.kinematics.contact import vertex_pair_hits
 from origami_sim.kinematics.lattice.compare import error_at_gaps
 from origami_sim.kinematics.lattice.interference import folding_range
 from origami_sim.kinematics.lattice.reference import ClosedFormReference
-from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.kinematics.mechanism import lattice_mechanism_of
 from origami_sim.model import health
 from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import Physical, compile_model
@@ -50,7 +50,6 @@ from origami_sim.patterns.trilattice import (
     check_drive,
     check_pattern,
     lattice,
-    lattice_sheet,
     n_from_plates,
 )
 from origami_sim.sim.plates import PlateProbe
@@ -513,9 +512,7 @@ class OrigamiBaseEnv(OrigamiEnv):
         self._setup_options(opt)
         phys = self._physical(opt["physical"], self.n * self.n)
         self.lattice = lattice(self.n)
-        self.mech = mechanism_of(
-            lattice_sheet(self.n, self.pattern), phys.fold_limit, coupled=self.drive == "symmetric"
-        )
+        self.mech = lattice_mechanism_of(self.n, self.pattern, phys.fold_limit, self.drive)
         desc = from_sheet(self.mech)
         self._setup_model(desc, phys, opt["randomize"])
         self.crease_pattern = self.lattice.crease_pattern

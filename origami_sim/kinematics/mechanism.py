@@ -26,6 +26,13 @@ from origami_sim.kinematics.lattice.reference import (
 )
 from origami_sim.kinematics.rigid import RigidSheet, SheetDrive, pivot_drive, sheet_pivots
 from origami_sim.patterns.sheet import Sheet
+from origami_sim.patterns.trilattice import (
+    Drive,
+    check_drive,
+    check_n,
+    check_pattern,
+    lattice_sheet,
+)
 
 
 def mechanism_of(
@@ -68,6 +75,18 @@ def mechanism_of(
         mech.home_peak = home_peak(mech.rigid, mech.path.fold[-1], HOME_FOLD)
         return mech
     return SheetMechanism.build(sheet, fold_limit, drive_creases)
+
+
+def lattice_mechanism_of(
+    n: int, pattern: int = 0, fold_limit: float = DEFAULT_FOLD_LIMIT, drive: Drive = "symmetric"
+) -> SheetMechanism:
+    """The n² lattice's sheet as the one pipeline folds it (``simulate --plates``, the envs'
+    ``plates=``, ``from_lattice``): its pivots as the drive, coupled for the "symmetric" drive
+    (one servo, the paper's θ), one servo each for the "free" one; n, pattern and drive
+    checked (one-line errors)."""
+    n = check_n(n)
+    sheet = lattice_sheet(n, check_pattern(n, pattern))
+    return mechanism_of(sheet, fold_limit, coupled=check_drive(drive) == "symmetric")
 
 
 def _free_pivots(rs: RigidSheet) -> SheetDrive:

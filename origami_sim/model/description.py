@@ -16,13 +16,9 @@ from numpy.typing import NDArray
 
 from origami_sim.kinematics.contact import DEFAULT_FOLD_LIMIT
 from origami_sim.kinematics.folding import HOME_FOLD, SheetMechanism
-from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.kinematics.mechanism import lattice_mechanism_of
 from origami_sim.patterns.trilattice import (
     Drive,
-    check_drive,
-    check_n,
-    check_pattern,
-    lattice_sheet,
 )
 
 Array = NDArray[np.float64]
@@ -35,10 +31,7 @@ def from_lattice(
     the lattice's sheet driven by its pivots (``drive`` "symmetric": coupled, one servo;
     "free": one servo per pivot), the plates' crease limit ``fold_limit`` [rad], at the
     lattice's home (θ = 58°)."""
-    n = check_n(n)
-    sheet = lattice_sheet(n, check_pattern(n, pattern))
-    mech = mechanism_of(sheet, fold_limit, coupled=check_drive(drive) == "symmetric")
-    return from_sheet(mech)
+    return from_sheet(lattice_mechanism_of(n, pattern, fold_limit, drive))
 
 
 @dataclass(frozen=True, eq=False)

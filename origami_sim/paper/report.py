@@ -296,9 +296,8 @@ def physical_path() -> tuple[FoldPath, NDArray[np.bool_]]:
 def fig6_data() -> Fig6Data:
     """Closed form, path following and MuJoCo on the nine-plate fold (pattern 0)."""
     from origami_sim.kinematics.geometry import dihedral_angles
-    from origami_sim.kinematics.mechanism import mechanism_of
+    from origami_sim.kinematics.mechanism import lattice_mechanism_of
     from origami_sim.model.mjcf import Physical
-    from origami_sim.patterns.trilattice import lattice_sheet
     from origami_sim.sim.sheet import simulate_sheet
 
     path, keep = physical_path()
@@ -306,7 +305,7 @@ def fig6_data() -> Fig6Data:
     err_num = max_angle_dist(st.fold, path.fold[keep])
     # MuJoCo as `simulate --plates 9` runs it: the lattice's sheet in the one pipeline.
     phys = Physical()
-    r = simulate_sheet(mechanism_of(lattice_sheet(3, 0), phys.resolve(9).fold_limit), phys=phys)
+    r = simulate_sheet(lattice_mechanism_of(3, 0, phys.resolve(9).fold_limit), phys=phys)
     return Fig6Data(
         theta_mj=r.gap,
         dihedral_mj=dihedral_angles(r.fold),

@@ -16,7 +16,7 @@ import math
 from typing import Any
 
 from origami_sim.errors import OrigamiError
-from origami_sim.kinematics.mechanism import mechanism_of
+from origami_sim.kinematics.mechanism import lattice_mechanism_of
 from origami_sim.model.description import from_sheet
 from origami_sim.model.mjcf import Physical
 from origami_sim.patterns.trilattice import (
@@ -25,7 +25,6 @@ from origami_sim.patterns.trilattice import (
     check_drive,
     check_n,
     check_pattern,
-    lattice_sheet,
 )
 from origami_sim.sim.sheet import SheetSimResult, simulate_sheet
 from origami_sim.sim.stepping import (
@@ -74,7 +73,7 @@ def simulate(
     if phys is not None and not isinstance(phys, Physical):
         raise OrigamiError(f"phys must be a Physical, got {type(phys).__name__}")
     phys = (phys or Physical()).resolve(n * n)
-    mech = mechanism_of(lattice_sheet(n, pattern), phys.fold_limit, coupled=drive == "symmetric")
+    mech = lattice_mechanism_of(n, pattern, phys.fold_limit, drive)
     desc = from_sheet(mech)
     t_end = fold_target(desc, theta_end)
     return simulate_sheet(mech, t_end=t_end, phys=phys, desc=desc, **kw)
