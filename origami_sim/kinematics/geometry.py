@@ -93,3 +93,17 @@ def aligned_rms(X: Array, Y: Array) -> float:
     rot, _ = Rotation.align_vectors(b, a)
     d = rot.apply(a) - b
     return float(np.sqrt((d * d).sum(axis=1).mean()))
+
+
+def crease_rates(
+    xmat: Array, cvel: Array, left: NDArray[np.intp], right: NDArray[np.intp], direction: Array
+) -> Array:
+    """(..., C) fold-angle velocities [rad/s] of rigid plates: a crease folds at its plates'
+    relative angular velocity about its axis, (ω_left - ω_right)·ê, from the plates'
+    orientations xmat (..., P, 9), their spatial velocities cvel (..., P, 6; angular first,
+    MuJoCo's layout), each crease's plates ``left``, ``right`` (C,) and its unit direction in
+    its left plate's frame ``direction`` (C, 3)."""
+    R = xmat[..., left, :].reshape(*xmat.shape[:-2], len(left), 3, 3)
+    e = (R @ direction[:, :, None])[..., 0]  # unit crease directions, world axes
+    w = cvel[..., :3]
+    return np.asarray(dot(w[..., left, :] - w[..., right, :], e))

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_sim.kinematics.contact import VertexPairs, vertex_pair_hits
-from origami_sim.kinematics.geometry import cross, dot
+from origami_sim.kinematics.geometry import crease_rates, cross, dot
 from origami_sim.model.mjcf import Layout
 from origami_sim.patterns.triangulated import CreasePattern
 
@@ -107,13 +107,8 @@ class PlateProbe:
 
     def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
         """(..., C) fold-angle velocities [rad/s] from body poses (..., F, 3|9) and MuJoCo's
-        cvel (..., F, 6): a crease folds at its plates' relative angular velocity about its
-        axis, (ω_left - ω_right)·ê, ê the crease direction a -> b."""
-        w = cvel[..., :3]  # angular velocity, world axes
-        left = xmat[..., self.cf[:, 0], :]
-        R = left.reshape(*left.shape[:-1], 3, 3)  # the left plates' orientations
-        e = (R @ self._crease_dir[:, :, None])[..., 0]  # unit crease directions, world axes
-        return dot(w[..., self.cf[:, 0], :] - w[..., self.cf[:, 1], :], e)
+        cvel (..., F, 6) (:func:`~origami_sim.kinematics.geometry.crease_rates`)."""
+        return crease_rates(xmat, cvel, self.cf[:, 0], self.cf[:, 1], self._crease_dir)
 
     def intersecting(
         self, xpos: Array, xmat: Array, plates: Array | None = None

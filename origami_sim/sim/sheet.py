@@ -36,6 +36,7 @@ from origami_sim.angles import angle_diff, max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import rigid
 from origami_sim.kinematics.folding import SheetMechanism
+from origami_sim.kinematics.geometry import crease_rates
 from origami_sim.kinematics.reference import FoldReference
 from origami_sim.model.description import SheetDescription, from_sheet
 from origami_sim.model.mjcf import (
@@ -114,12 +115,9 @@ class SheetProbe:
 
     def fold_rates(self, xpos: Array, xmat: Array, cvel: Array) -> Array:
         """(..., C) fold-angle velocities [rad/s] from body poses and MuJoCo's cvel
-        (..., P, 6): (ω_left - ω_right)·ê, ê the unit crease direction in the world."""
-        R = xmat.reshape(*xmat.shape[:-1], 3, 3)
+        (..., P, 6) (:func:`~origami_sim.kinematics.geometry.crease_rates`)."""
         left, right = self.rs.crease_plates[:, 0], self.rs.crease_plates[:, 1]
-        ew = np.einsum("...cij,cj->...ci", R[..., left, :, :], self._crease_dir)
-        w = cvel[..., :3]
-        return np.asarray(np.einsum("...ci,...ci->...c", w[..., left, :] - w[..., right, :], ew))
+        return crease_rates(xmat, cvel, left, right, self._crease_dir)
 
     @cached_property
     def _crease_dir(self) -> Array:
