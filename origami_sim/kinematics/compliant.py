@@ -557,7 +557,7 @@ def solve(
     would crawl there, so a step that raises the energy is kept on watch (Chamberlain's
     watchdog): it stands if the step after it ends below where it started, else the solver
     goes back and backtracks."""
-    free = _free(model)
+    free = free_coordinates(model)
     Lh = np.linalg.norm(model.X0[model.hinges[:, 1]] - model.X0[model.hinges[:, 0]], axis=1)
     scale = float(np.max(model.k_hinge / Lh, initial=0.0)) or float(model.k_bar.max())
     x = X.reshape(-1).copy()
@@ -599,8 +599,9 @@ def solve(
     return x.reshape(-1, 3), it, gmax
 
 
-def _free(model: BarHinge) -> NDArray[np.bool_]:
-    """(3V,) the coordinates the solver moves: all but the held triangle's corners'."""
+def free_coordinates(model: BarHinge) -> NDArray[np.bool_]:
+    """(3V,) the coordinates the solver moves: all but the held triangle's corners' (the
+    node model's free DOF too)."""
     free = np.ones(model.n_dof, dtype=bool)
     free[(3 * model.held[:, None] + np.arange(3)).ravel()] = False
     return free
@@ -630,7 +631,7 @@ BRANCH_GAIN = 1e-7
 def _free_hessian(model: BarHinge, X: Array, rest: Array) -> sp.csc_matrix:
     """The energy's Hessian on the free coordinates at ``X``, symmetrised (its hinge part is
     central differences: asymmetric to rounding)."""
-    free = _free(model)
+    free = free_coordinates(model)
     H = hessian(model, X, rest)[free][:, free]
     return sp.csc_matrix(0.5 * (H + H.T))
 
@@ -642,7 +643,11 @@ def negative_eigenvalues(model: BarHinge, X: Array, rest: Array) -> int:
     Simulator's Huffman waterbomb, 1,311 coordinates: 9 ms), the same count as a dense one on
     the hypar's and the waterbomb's saddles. A singular Hessian (an exactly zero pivot) is
     asked of the eigensolver instead."""
-    H = _free_hessian(model, X, rest)
+    return _negative_count(_free_hessian(model, X, rest))
+
+
+def _negative_count(H: sp.csc_matrix) -> int:
+    """:func:`negative_eigenvalues` of a free Hessian H already built."""
     try:
         lu = spla.splu(
             H, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
@@ -669,12 +674,18 @@ def softest_mode(model: BarHinge, X: Array, rest: Array) -> tuple[float, Array]:
     triangle's corners 0). A negative eigenvalue: ``X`` is a saddle, not a minimum. Above
     :data:`DENSE_MODES` coordinates, the lowest of the eigenvalues nearest 0 (as many as
     :func:`negative_eigenvalues` counts below 0, and six more)."""
-    free = _free(model)
-    H = _free_hessian(model, X, rest)
-    big = H.shape[0] > DENSE_MODES
-    lam, vec = _lowest(H, negative_eigenvalues(model, X, rest) + 6 if big else 1)
+    return _softest(model, _free_hessian(model, X, rest))
+
+
+def _softest(model: BarHinge, H: sp.csc_matrix, negative: int | None = None) -> tuple[float, Array]:
+    """:func:`softest_mode` of a free Hessian H already built (``negative``: its count of
+    negative eigenvalues, where known)."""
+    if H.shape[0] > DENSE_MODES:
+        lam, vec = _lowest(H, (_negative_count(H) if negative is None else negative) + 6)
+    else:
+        lam, vec = _lowest(H, 1)
     flat = np.zeros(model.n_dof)
-    flat[free] = vec
+    flat[free_coordinates(model)] = vec
     mode = flat.reshape(-1, 3)
     return lam, mode / float(np.linalg.norm(mode, axis=1).max())
 
@@ -692,9 +703,11 @@ def lowest_branch(
     ``saddles_only`` a minimum (no negative eigenvalue) is kept as it is, unkicked. A saddle
     is kicked by :data:`SADDLE_KICKS`, a minimum by :data:`MODE_KICKS`. The last
     item: the residual of the kicked solve kept [N], None where X stands."""
-    if saddles_only and negative_eigenvalues(model, X, rest) == 0:
+    H = _free_hessian(model, X, rest)  # once: the count, the mode
+    negative = _negative_count(H) if saddles_only else None
+    if negative == 0:
         return X, 0, 0.0, None  # a minimum: no eigensolver needed
-    lam, mode = softest_mode(model, X, rest)
+    lam, mode = _softest(model, H, negative)
     if saddles_only and lam >= 0:
         return X, 0, lam, None
     size = float(np.ptp(model.X0, axis=0).max())

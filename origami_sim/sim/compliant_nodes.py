@@ -157,7 +157,7 @@ class NodeModel:
         if percent is not None and self.phys.retune:
             H = bh.hessian(self.bh, self.positions(data), self.bh.rest(percent))
             mass = self.model.body_mass[self.node_body]
-            rate = max(rate, _slowest_rate(H, mass, self.bh.held, 0.0))
+            rate = max(rate, _slowest_rate(H, mass, self.bh, 0.0))
         self.damp(rate)
 
     def damp(self, rate: float) -> None:
@@ -416,18 +416,17 @@ def rates(model: bh.BarHinge, mass: Array) -> tuple[float, float]:
         Lh = np.linalg.norm(model.X0[model.hinges[:, 1]] - model.X0[model.hinges[:, 0]], axis=1)
         h = bh._mean_heights(model.X0, model.hinges, Lh)[model.creases]
         floor = 0.01 * math.sqrt(float((kc[kc > 0] / h[kc > 0] ** 2).min() / mass.max()))
-    slow = max(_slowest_rate(K, mass, model.held, floor), floor)
+    slow = max(_slowest_rate(K, mass, model, floor), floor)
     if not slow > 0:
         raise OrigamiError("the node model's sheet has no stiffness to fold it (every crease U?)")
     return fast, slow
 
 
-def _slowest_rate(K: sp.spmatrix, mass: Array, held: IntArray, floor: float) -> float:
+def _slowest_rate(K: sp.spmatrix, mass: Array, model: bh.BarHinge, floor: float) -> float:
     """√(the smallest eigenvalue of M⁻¹K) over the free nodes' DOF [rad/s] (K (3V, 3V), mass
     (V,) [kg]); 0 where it is not positive or the solver fails. ``floor`` [rad/s] sets the
     shift the eigensolver looks near."""
-    free = np.ones(3 * len(mass), dtype=bool)
-    free[(3 * held[:, None] + np.arange(3)).ravel()] = False
+    free = bh.free_coordinates(model)
     Kf = K[free][:, free].tocsc()
     Mf = sp.diags(np.repeat(mass, 3)[free]).tocsc()
     try:
