@@ -115,13 +115,20 @@ def _cones_apart(S: Array, len2: Array) -> NDArray[np.bool_]:
             lengths.
     """
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = S / np.sqrt(len2)[..., None]
-        b = u[..., 0, :] + u[..., 1, :]  # (..., K, 2, 3): bisectors, |b| = 2 cos(φ/2)
-        bb = dot(b, b)
-        half = np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
+        b, bb, half = _sector_cones(S, len2)
         cos_g = dot(b[..., 0, :], b[..., 1, :]) / np.sqrt(bb[..., 0] * bb[..., 1])
         gap = np.arccos(np.clip(cos_g, -1.0, 1.0)) - half
     return np.asarray(gap > SCREEN_MARGIN)
+
+
+def _sector_cones(S: Array, len2: Array) -> tuple[Array, Array, Array]:
+    """Each pair's sectors' bisectors b (..., K, 2, 3) (|b| = 2 cos(φ/2)), their squared
+    lengths (..., K, 2) and the sum of the two half-angles (..., K) [rad], from the sides S
+    (..., K, 2, 2, 3) and their squared lengths (NaN for degenerate sides)."""
+    u = S / np.sqrt(len2)[..., None]
+    b = u[..., 0, :] + u[..., 1, :]
+    bb = dot(b, b)
+    return b, bb, np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,10 +158,7 @@ class RigidConeScreen:
         Q = P0[plate, corner, :]  # (K, 2, 3, 3)
         S = Q[..., 1:, :] - Q[..., :1, :]  # (K, 2, 2, 3)
         with np.errstate(divide="ignore", invalid="ignore"):
-            u = S / np.sqrt(dot(S, S))[..., None]
-            b = u[..., 0, :] + u[..., 1, :]  # (K, 2, 3), |b| = 2 cos(φ/2)
-            bb = dot(b, b)
-            half = np.arccos(np.clip(0.5 * np.sqrt(bb), -1.0, 1.0)).sum(axis=-1)
+            b, bb, half = _sector_cones(S, dot(S, S))
             limit = half + SCREEN_MARGIN
             cos_limit = np.where(np.isfinite(limit) & (limit < np.pi), np.cos(limit), -np.inf)
             unit = b / np.sqrt(bb)[..., None]
