@@ -246,8 +246,9 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
 ) -> None:
     """The first state's soft-bar solve is for a sheet's own membrane (bars 1e5 times the
     creases); Origami Simulator's bars (about 30 times) softened a thousandfold are softer
-    than the creases and the sheet crumples: on a 2x2 waterbomb that solve does not
-    converge at 2.5 %, while the model's own bars give the state in a few iterations."""
+    than the creases and, with nothing else holding the triangles (its corner springs off),
+    the sheet crumples: on a 2x2 waterbomb that solve does not converge at 2.5 %, while the
+    model's own bars give the state in a few iterations."""
     sheet = waterbomb(2, 2)
     own = bh.bar_and_hinge(sheet)
     os_units = bh.bar_and_hinge(sheet, bh.Compliance.origami_simulator())
@@ -269,7 +270,7 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
     calls.clear()
     bh._first_state(own, bh.FIRST_PERCENT, 1e-7)
     assert calls[0][0] == pytest.approx(1e-3 * float(own.k_bar.max()))  # softened first
-    soft = bh.BarHinge(**{**os_units.__dict__, "k_bar": 1e-3 * os_units.k_bar})
+    soft = bh.BarHinge(**{**os_units.__dict__, "k_bar": 1e-3 * os_units.k_bar, "k_face": 0.0})
     with pytest.raises(OrigamiError, match=r"did not converge|stalled"):
         real(soft, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)
 

@@ -13,6 +13,7 @@ import pytest
 
 from origami_sim.angles import angle_dist
 from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics import compliant_faces as faces
 from origami_sim.patterns.generators import miura, single_vertex
 from origami_sim.sim import compliant as cs
 from origami_sim.sim import compliant_nodes as cn
@@ -29,8 +30,9 @@ def _state(nm: cn.NodeModel, scale: float, seed: int) -> mujoco.MjData:
 
 
 def test_hinge_forces_are_minus_the_gradient_of_the_hinge_energy() -> None:
-    """At rest (no damping force), the applied forces are -∂U_hinges/∂q by central
-    differences on the free nodes' slide joints, at a random state."""
+    """At rest (no damping force), the applied forces are -∂U/∂q of the hinges' and the
+    corner springs' energy by central differences on the free nodes' slide joints, at a
+    random state."""
     m = bh.bar_and_hinge(miura(2, 2), OS)
     nm = cs.build_compliant(m, cs.NodePhysics(contact=False))
     nm.set_percent(0.4)
@@ -80,6 +82,12 @@ def test_the_compiled_hinge_kernel_is_the_references_geometry() -> None:
     tau = m.k_hinge * dth + nm.hinge_c * want_rate
     F = np.zeros_like(X)
     np.add.at(F, m.hinges.ravel(), (-tau[:, None, None] * G).reshape(-1, 3))
+    # With Origami Simulator's settings the triangles' corner springs push too.
+    assert m.k_face > 0
+    corners = np.zeros_like(X)
+    faces.face_gradient(X, m.tris, m.alpha0, m.k_face, corners)
+    assert np.abs(corners).max() > 1e-3 * np.abs(F).max()
+    F -= corners
     want = F[nm.free]
     got = d.qfrc_applied[nm.dof]
     assert np.abs(got - want).max() < 1e-12 * np.abs(want).max()

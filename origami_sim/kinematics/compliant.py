@@ -3,14 +3,18 @@
 Most patterns people fold are not rigidly foldable (bases, birds, tessellations): paper folds
 them because its facets bend a little and stretch a very little. The bar-and-hinge model
 (Schenk & Guest 2011; Filipov et al. 2017, SWOMPS; Liu & Paulino 2017, MERLIN2; Origami
-Simulator) captures that with three elements on the triangulated sheet:
+Simulator) captures that with three elements on the triangulated sheet (four in Origami
+Simulator's):
 
 * **bars** on every edge of the triangulation: in-plane stretching, energy ½·k_b·(ℓ − ℓ0)²;
 * **crease hinges** on the M, V and U creases: energy ½·k_c·(θ − θ_rest)², θ the fold angle
   between the two triangles (FOLD sign: valley > 0), θ_rest = fold percent × target;
   U creases have no stiffness (they turn freely, as in Origami Simulator);
 * **facet hinges** on the facet edges (F) and on the diagonals the triangulation adds: the
-  panels' bending, energy ½·k_f·θ² (rest 0), much stiffer than a crease.
+  panels' bending, energy ½·k_f·θ² (rest 0), much stiffer than a crease;
+* with Origami Simulator's settings, **corner springs** on every triangle's three angles,
+  energy ½·k_face·(α − α0)² (its face stiffness; :mod:`~origami_sim.kinematics.compliant_faces`):
+  its bars are soft, and without them sliver triangles collapse.
 
 Faces are triangulated as Origami Simulator does: a quad along its shorter diagonal, larger
 polygons by ear clipping (mapbox-earcut). Cuts (C) are refused: splitting their vertices is
@@ -22,10 +26,12 @@ a facet hinge of length L between triangles of mean height h̄ over it: k_f = D�
 of width W (the band over which it bends), weakened by folding to a fraction f_c of the panel's
 rigidity: k_c = f_c·D·L / W; a bar of rest length ℓ0 carrying the membrane stiffness E·t of its
 tributary area A (a third of each triangle on it): k_b = E·t·A / ℓ0². The sheet is scaled so
-that its larger side is ``side`` metres. Origami Simulator's settings (axial 20, crease 0.7,
-panel 0.7; per unit length, on a sheet scaled to a bounding radius of 1) map to
-``Compliance.origami_simulator()``, which uses them as they are (k_b = 20/ℓ0, k_c = 0.7·L,
-k_f = 0.7·L in its normalised units).
+that its larger side is ``side`` metres; no corner springs (the bars carry the membrane).
+Origami Simulator's settings (axial 20, crease 0.7, panel 0.7 per unit length, face 0.2; on
+a sheet scaled to a bounding radius of 1) map to ``Compliance.origami_simulator()``, which
+uses them as they are (k_b = 20/ℓ0, k_c = 0.7·L, k_f = 0.7·L, and every triangle's corners
+on springs ½·0.2·(α − α0)², :mod:`~origami_sim.kinematics.compliant_faces`, in its
+normalised units).
 
 **Strain** (:func:`vertex_strain`) is Origami Simulator's measure: the mean over a vertex's
 bars of |ℓ/ℓ0 − 1|; the model reports its largest and mean over the vertices. Face-angle
@@ -75,6 +81,7 @@ from numpy.typing import NDArray
 
 from origami_sim.angles import angle_diff
 from origami_sim.errors import OrigamiError
+from origami_sim.kinematics import compliant_faces as faces
 from origami_sim.patterns import names
 from origami_sim.patterns.sheet import Sheet
 
@@ -93,8 +100,9 @@ class Compliance:
         crease_width: W, the width a crease bends over [m].
         crease_factor: f_c, a crease's bending rigidity as a fraction of the panel's.
         side: the sheet's larger side [m].
-        normalized: Origami Simulator's axial, crease and panel stiffness used as they are
-            (per unit length on a sheet of bounding radius 1), or None for the physical ones.
+        normalized: Origami Simulator's axial, crease, panel and face stiffness used as they
+            are (the first three per unit length on a sheet of bounding radius 1; face per
+            corner), or None for the physical ones.
     """
 
     thickness: float = 5e-4
@@ -103,14 +111,15 @@ class Compliance:
     crease_width: float = 1e-3
     crease_factor: float = 1e-3
     side: float = 0.1
-    normalized: tuple[float, float, float] | None = None
+    normalized: tuple[float, float, float, float] | None = None
 
     @classmethod
     def origami_simulator(
-        cls, axial: float = 20.0, crease: float = 0.7, panel: float = 0.7
+        cls, axial: float = 20.0, crease: float = 0.7, panel: float = 0.7, face: float = 0.2
     ) -> Compliance:
-        """Origami Simulator's stiffness settings (its defaults), in its normalised units."""
-        return cls(normalized=(float(axial), float(crease), float(panel)))
+        """Origami Simulator's stiffness settings (its defaults), in its normalised units
+        (``face`` 0 leaves the triangles' corners free, as the bars alone hold them)."""
+        return cls(normalized=(float(axial), float(crease), float(panel), float(face)))
 
     def __post_init__(self) -> None:
         checks = {
@@ -124,10 +133,13 @@ class Compliance:
         for name, (v, lo, hi, unit) in checks.items():
             if not (isinstance(v, int | float) and math.isfinite(v) and lo <= v <= hi):
                 raise OrigamiError(f"{name} must be in {lo:g}..{hi:g} {unit}, got {v!r}")
-        if self.normalized is not None and not all(
-            math.isfinite(k) and k > 0 for k in self.normalized
-        ):
-            raise OrigamiError(f"stiffness settings must be positive, got {self.normalized}")
+        if self.normalized is not None and not (
+            all(math.isfinite(k) and k > 0 for k in self.normalized[:3])
+            and math.isfinite(self.normalized[3]) and self.normalized[3] >= 0
+        ):  # fmt: skip
+            raise OrigamiError(
+                f"stiffness settings must be positive (face: positive or 0), got {self.normalized}"
+            )
 
     @property
     def bending_rigidity(self) -> float:
@@ -171,6 +183,9 @@ class BarHinge:
             Simulator's normalised units).
         normalized: whether the stiffness is Origami Simulator's normalised settings
             (``Compliance.origami_simulator``), not the sheet's physical one.
+        k_face: the triangles' corner-angle stiffness [J/rad²]
+            (:mod:`~origami_sim.kinematics.compliant_faces`; 0: none); alpha0: (T, 3) their
+            flat corner angles [rad].
     """
 
     sheet: Sheet
@@ -190,6 +205,8 @@ class BarHinge:
     thickness: float = 5e-4
     _adjacent: list[IntArray] = field(default_factory=list, repr=False)
     normalized: bool = False
+    k_face: float = 0.0
+    alpha0: Array = field(default_factory=lambda: np.zeros((0, 3)), repr=False)
 
     @property
     def n_dof(self) -> int:
@@ -294,8 +311,9 @@ def bar_and_hinge(sheet: Sheet, compliance: Compliance | None = None) -> BarHing
         hbar = _mean_heights(X0, H, L)
         k_hinge = np.where(facet_arr, D * L / hbar, comp.crease_factor * D * L / comp.crease_width)
         k_bar = comp.modulus * comp.thickness * tributary / L0**2
+        k_face = 0.0
     else:
-        axial, crease, panel = comp.normalized
+        axial, crease, panel, k_face = comp.normalized
         k_hinge = np.where(facet_arr, panel * L, crease * L)
         k_bar = axial / L0
     k_hinge = np.where(kinds == "U", 0.0, k_hinge)
@@ -313,6 +331,8 @@ def bar_and_hinge(sheet: Sheet, compliance: Compliance | None = None) -> BarHing
         sheet, X0, tris, bars, L0, k_bar, H, k_hinge, target, edge_arr, facet_arr, creases,
         held, owner, comp.thickness if comp.normalized is None else 1e-3, adjacent,
         normalized=comp.normalized is not None,
+        k_face=k_face,
+        alpha0=faces.corner_angles(X0, tris),
     )  # fmt: skip
 
 
@@ -417,7 +437,10 @@ def energy(model: BarHinge, X: Array, rest: Array) -> float:
     """Total elastic energy [J] at node positions X (V, 3) with hinge rest angles (H,)."""
     L = np.linalg.norm(X[model.bars[:, 1]] - X[model.bars[:, 0]], axis=1)
     dth = angle_diff(hinge_angles(X, model.hinges), rest)
-    return float(0.5 * (model.k_bar @ (L - model.L0) ** 2) + 0.5 * (model.k_hinge @ dth**2))
+    return float(
+        0.5 * (model.k_bar @ (L - model.L0) ** 2) + 0.5 * (model.k_hinge @ dth**2)
+        + faces.face_energy(X, model.tris, model.alpha0, model.k_face)
+    )  # fmt: skip
 
 
 def gradient(model: BarHinge, X: Array, rest: Array) -> Array:
@@ -431,17 +454,25 @@ def gradient(model: BarHinge, X: Array, rest: Array) -> Array:
     dth = angle_diff(hinge_angles(X, model.hinges), rest)
     gh = (model.k_hinge * dth)[:, None, None] * hinge_gradients(X, model.hinges)
     np.add.at(g, model.hinges.reshape(-1), gh.reshape(-1, 3))
+    faces.face_gradient(X, model.tris, model.alpha0, model.k_face, g)
     return g
 
 
 def hessian(model: BarHinge, X: Array, rest: Array, h: float | None = None) -> sp.csr_matrix:
     """(3V, 3V) ∂²energy/∂X² (sparse): bars analytic, hinges k·∇θ∇θᵀ + k·(θ − θ_rest)·∇²θ
     with ∇²θ by central differences of the analytic gradient (step ``h`` [m], default 1e-6
-    of the sheet's size)."""
+    of the sheet's size), the corner springs the same way
+    (:func:`~origami_sim.kinematics.compliant_faces.face_hessian`)."""
     step = h if h is not None else 1e-6 * float(np.ptp(model.X0, axis=0).max())
     rows: list[IntArray] = []
     cols: list[IntArray] = []
     vals: list[Array] = []
+    if model.k_face:
+        Kf = faces.face_hessian(X, model.tris, model.alpha0, model.k_face, step)
+        for i in range(3):
+            for j in range(3):
+                _block(rows, cols, vals, model.tris[:, i], model.tris[:, j],
+                       Kf[:, 3 * i : 3 * i + 3, 3 * j : 3 * j + 3])  # fmt: skip
     # Bars: k (u uᵀ + (1 - L0/L)(I - u uᵀ)) on (b, b), -that on (a, b).
     d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
     L = np.linalg.norm(d, axis=1)

@@ -17,6 +17,8 @@ DOF, so beyond about a hundred triangles a step costs milliseconds (the Huffman 
   applied each step as the generalized forces −k·(θ − θ_rest)·∇θ on its four nodes by a
   compiled pass (MuJoCo has no dihedral spring; :meth:`NodeModel.apply_springs`,
   :mod:`~origami_sim.sim.hinge_kernel`);
+* with Origami Simulator's settings every triangle's corners are springs on their angles
+  (its face stiffness, :mod:`~origami_sim.kinematics.compliant_faces`), applied the same way;
 * the triangles are one 2D flex of the sheet's thickness (radius t/2) over the node bodies:
   it draws the sheet, and where contact is on, its triangles that share no vertex collide
   (MuJoCo's flex self-collision).
@@ -60,9 +62,10 @@ from numpy.typing import NDArray
 
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant as bh
+from origami_sim.kinematics import compliant_faces as faces
 from origami_sim.model.mjcf import sheet_scene
 from origami_sim.patterns import names
-from origami_sim.sim.hinge_kernel import hinge_forces
+from origami_sim.sim.hinge_kernel import face_forces, hinge_forces
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -205,15 +208,18 @@ class NodeModel:
         return self.positions(data), V
 
     def apply_springs(self, data: mujoco.MjData) -> Array:
-        """The hinges' springs as generalized forces on the free nodes' slide joints, into
-        ``data.qfrc_applied`` (before each step); returns (H,) the fold-angle rates θ̇
-        [rad/s] at this state, for the settle test. Compiled
-        (:func:`~origami_sim.sim.hinge_kernel.hinge_forces`): a pass over the hinges."""
+        """The hinges' springs (and the triangles' corner springs, where the model has them)
+        as generalized forces on the free nodes' slide joints, into ``data.qfrc_applied``
+        (before each step); returns (H,) the fold-angle rates θ̇ [rad/s] at this state, for
+        the settle test. Compiled (:mod:`~origami_sim.sim.hinge_kernel`): a pass over the
+        hinges, one over the triangles."""
         assert self.rest_angle is not None and self.hinge_c is not None
         X, V = self._state(data)
         F = np.zeros_like(X)
         rate = np.empty(len(self.bh.hinges))
         hinge_forces(X, V, self._h, self.bh.k_hinge, self.hinge_c, self.rest_angle, F, rate)
+        if self.bh.k_face:
+            face_forces(X, self._tris, self.bh.alpha0, self.bh.k_face, F)
         data.qfrc_applied[self.dof] = F[self.free]
         return rate
 
@@ -247,6 +253,11 @@ class NodeModel:
     def _h(self) -> IntArray:
         """(H, 4) the hinges' nodes, contiguous, as the compiled kernel takes them."""
         return np.ascontiguousarray(self.bh.hinges, dtype=np.intp)
+
+    @cached_property
+    def _tris(self) -> IntArray:
+        """(T, 3) the triangles' nodes, contiguous, for the corner springs' kernel."""
+        return np.ascontiguousarray(self.bh.tris, dtype=np.intp)
 
 
 def node_masses(model: bh.BarHinge, density: float) -> Array:
@@ -396,7 +407,7 @@ def _hinge_damping(model: bh.BarHinge, mass: Array, ratio: float, dt: float) -> 
     G = bh.hinge_gradients(X, model.hinges)  # (H, 4, 3)
     m_theta = 1.0 / np.einsum("hkj,hkj,hk->h", G, G, 1.0 / mass[model.hinges])
     c = 2.0 * ratio * np.sqrt(model.k_hinge * m_theta)
-    C = stiffness(dataclasses.replace(model, k_bar=0.0 * model.k_bar, k_hinge=c), X)
+    C = stiffness(dataclasses.replace(model, k_bar=0.0 * model.k_bar, k_hinge=c, k_face=0.0), X)
     bound = float((np.asarray(abs(C).sum(axis=1)).ravel() * np.repeat(1.0 / mass, 3)).max())
     return c * min(1.0, 1.0 / (bound * dt)) if bound > 0 else c
 
@@ -441,7 +452,8 @@ def _slowest_rate(K: sp.spmatrix, mass: Array, model: bh.BarHinge, floor: float)
 
 
 def stiffness(model: bh.BarHinge, X: Array) -> sp.csr_matrix:
-    """(3V, 3V) the bars' stiffness and the hinges' Gauss-Newton stiffness k·∇θ∇θᵀ at X."""
+    """(3V, 3V) the bars' stiffness and the hinges' and corner springs' Gauss-Newton
+    stiffness (k·∇θ∇θᵀ, k_face·∇α∇αᵀ) at X."""
     d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
     u = d / np.linalg.norm(d, axis=1, keepdims=True)
     Kb = model.k_bar[:, None, None] * u[:, :, None] * u[:, None, :]
@@ -456,6 +468,12 @@ def stiffness(model: bh.BarHinge, X: Array) -> sp.csr_matrix:
         for j in range(4):
             blk = model.k_hinge[:, None, None] * G[:, i, :, None] * G[:, j, None, :]
             bh._block(rows, cols, vals, model.hinges[:, i], model.hinges[:, j], blk)
+    if model.k_face:  # the corner springs' k·Σ∇α∇αᵀ on each triangle's nodes
+        A = faces.corner_gradients(X, model.tris)  # (T, corner, node, 3)
+        for i in range(3):
+            for j in range(3):
+                blk = model.k_face * np.einsum("tca,tcb->tab", A[:, :, i], A[:, :, j])
+                bh._block(rows, cols, vals, model.tris[:, i], model.tris[:, j], blk)
     n = 3 * len(X)
     return sp.csr_matrix(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)

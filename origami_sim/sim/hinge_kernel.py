@@ -96,3 +96,46 @@ def hinge_forces(
         for i in range(4):
             for j in range(3):
                 F[nodes[i], j] -= tau * G[i, j]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def face_forces(
+    X: Array, tris: IntArray, alpha0: Array, k: float, F: Array
+) -> None:  # pragma: no cover - compiled (its Python body runs under NUMBA_DISABLE_JIT)
+    """The triangles' corner springs on node positions X (N, 3) [m]: adds each corner's
+    −k·(α − α0)·∇α [N] to its triangle's nodes' rows of F (N, 3). tris (T, 3); alpha0 (T, 3)
+    the flat corner angles [rad]; k [J/rad²]. The reference's formulas
+    (:mod:`origami_sim.kinematics.compliant_faces`): an edge's far end moves the angle along
+    the in-plane normal to the edge by 1 / its length, the corner takes minus their sum."""
+    e1, e2, n, m = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    for t in range(tris.shape[0]):
+        p0, p1, p2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        for j in range(3):
+            e1[j], e2[j] = X[p1, j] - X[p0, j], X[p2, j] - X[p0, j]
+        _cross(e1, e2, n)
+        ln = math.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+        if ln == 0.0:
+            continue  # a collapsed triangle has no plane to turn its corners in
+        for j in range(3):
+            n[j] /= ln
+        for c in range(3):
+            pk, pj, pl = tris[t, c], tris[t, (c + 1) % 3], tris[t, (c + 2) % 3]
+            uu = vv = uv = 0.0
+            for j in range(3):
+                e1[j], e2[j] = X[pj, j] - X[pk, j], X[pl, j] - X[pk, j]
+                uu += e1[j] * e1[j]
+                vv += e2[j] * e2[j]
+                uv += e1[j] * e2[j]
+            _cross(e1, e2, m)
+            alpha = math.atan2(math.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]), uv)
+            tau = k * (alpha - alpha0[t, c])
+            _cross(n, e1, m)  # ∂α/∂p_j = −(n × u)/|u|²
+            for j in range(3):
+                gj = -m[j] / uu
+                F[pj, j] -= tau * gj
+                F[pk, j] += tau * gj
+            _cross(n, e2, m)  # ∂α/∂p_l = (n × v)/|v|²
+            for j in range(3):
+                gl = m[j] / vv
+                F[pl, j] -= tau * gl
+                F[pk, j] += tau * gl
