@@ -301,21 +301,33 @@ def test_the_first_state_is_the_lower_of_the_minima_side_by_side(
     assert math.radians(1.0) < moved[m.creases].max() < math.radians(5.0)
 
 
+def _unpredicted(mp: pytest.MonkeyPatch) -> None:
+    """Fold-percent steps solved from the last state as it is (no tangent predictor)."""
+    mp.setattr(bh, "tangent", lambda model, X, p: None)
+
+
 def test_the_path_rests_on_no_saddle(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Newton converges to saddles too: followed without the check, the 2x2 waterbomb (its
-    sheet's stiffness) reached one (eigenvalue -0.15 N/m) that no sheet rests in. Every
-    state of the path is now a minimum of the energy."""
+    """Newton converges to saddles too: followed from each state as it is (no predictor) and
+    without the check, the 2x2 waterbomb (its sheet's stiffness) reached one (eigenvalue
+    -0.15 N/m) that no sheet rests in. With the check every state is a minimum, followed
+    that way or from the tangent's predictions (the default)."""
     m = bh.bar_and_hinge(waterbomb(2, 2))
     ps = np.linspace(0.05, 1.0, 20)
+
+    def lowest(path: bh.StaticPath) -> float:
+        return min(bh.softest_mode(m, X, m.rest(p))[0] for p, X in zip(path.percent, path.X,
+                                                                        strict=True))  # fmt: skip
+
     with monkeypatch.context() as mp:
+        _unpredicted(mp)
         mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
-        old = bh.fold_static(m, ps)
-    lows = [bh.softest_mode(m, X, m.rest(p))[0] for p, X in zip(old.percent, old.X, strict=True)]
-    assert min(lows) < 0  # the test can fail: the unchecked path has a saddle
+        assert lowest(bh.fold_static(m, ps)) < 0  # the test can fail: the unchecked one's saddle
+    with monkeypatch.context() as mp:
+        _unpredicted(mp)
+        checked = bh.fold_static(m, ps)
+    assert lowest(checked) >= 0 and checked.percent[-1] == pytest.approx(1.0)
     path = bh.fold_static(m, ps)
-    lows = [bh.softest_mode(m, X, m.rest(p))[0] for p, X in zip(path.percent, path.X, strict=True)]
-    assert min(lows) >= 0, min(lows)
-    assert path.percent[-1] == pytest.approx(1.0)
+    assert lowest(path) >= 0 and path.percent[-1] == pytest.approx(1.0)
 
 
 def test_a_twin_is_an_equilibrium_as_low_as_the_paths(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -330,6 +342,7 @@ def test_a_twin_is_an_equilibrium_as_low_as_the_paths(monkeypatch: pytest.Monkey
     assert bh.twin_equilibrium(m, high, low, rest) is None  # 5.7 % higher: another state
     wb = bh.bar_and_hinge(waterbomb(2, 2))
     with monkeypatch.context() as mp:
+        _unpredicted(mp)
         mp.setattr(bh, "lowest_branch", lambda m, X, rest, tol=1e-7, **k: (X, 0, 0.0, None))
         old = bh.fold_static(wb, np.linspace(0.05, 1.0, 20))
     k = int(
@@ -340,3 +353,41 @@ def test_a_twin_is_an_equilibrium_as_low_as_the_paths(monkeypatch: pytest.Monkey
     saddle, rest_k = old.X[k], wb.rest(float(old.percent[k]))
     assert bh.softest_mode(wb, saddle, rest_k)[0] < 0
     assert bh.twin_equilibrium(wb, saddle, saddle, rest_k) is None
+
+
+def test_the_tangent_is_the_equilibriums_derivative() -> None:
+    """tangent(): dX/dp from the Hessian, against central differences of equilibria solved at
+    p ± 1e-4 from the state at p (fold angles' rates, Origami Simulator's triangulated hypar
+    in its units, at 20 %)."""
+    m = bh.bar_and_hinge(hypar(4, triangulated=True), bh.Compliance.origami_simulator())
+    p = 0.2
+    X = bh.fold_static(m, [p]).X[-1]
+    T = bh.tangent(m, X, p)
+    assert T is not None
+    G = bh.hinge_gradients(X, m.hinges)[m.creases]  # (C, 4, 3)
+    rate = np.einsum("ckj,ckj->c", G, T[m.hinges[m.creases]])
+    dp = 1e-4
+    Xp, _, _ = bh.solve(m, m.rest(p + dp), X, 1e-10)
+    Xm, _, _ = bh.solve(m, m.rest(p - dp), X, 1e-10)
+    fd = (bh.hinge_angles(Xp, m.hinges) - bh.hinge_angles(Xm, m.hinges))[m.creases] / (2 * dp)
+    assert np.abs(fd).max() > 1.0  # the creases do fold with p
+    assert np.abs(rate - fd).max() < 1e-4 * np.abs(fd).max()
+
+
+def test_the_path_follows_the_slow_fold_across_a_fork(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each fold-percent step starts Newton from the tangent's prediction. Solved from the
+    last state as it is, the triangulated hypar's 5 % steps (Origami Simulator's units) jump
+    onto another branch from 20 % (67-179° from the slow fold, its path in 1 % steps); from
+    the prediction they stay with the slow fold (as MuJoCo's slowly folded sheet of Origami
+    Simulator's hypar does)."""
+    m = bh.bar_and_hinge(hypar(4, triangulated=True), bh.Compliance.origami_simulator())
+    ps = [0.1, 0.2, 0.4, 0.6]
+    with monkeypatch.context() as mp:
+        _unpredicted(mp)
+        mp.setattr(bh, "MAX_PERCENT_STEP", 0.01)
+        slow = bh.fold_static(m, ps)
+        mp.setattr(bh, "MAX_PERCENT_STEP", 0.05)
+        jumped = bh.fold_static(m, ps)
+    assert max_angle_dist(jumped.fold[1:], slow.fold[1:]) > math.radians(30)  # it can fail
+    path = bh.fold_static(m, ps)
+    assert max_angle_dist(path.fold, slow.fold) < math.radians(1e-3)

@@ -12,7 +12,7 @@ from conftest import fold_library_counts
 
 from origami_sim import OrigamiError
 from origami_sim.app.cli import main
-from origami_sim.patterns.generators import miura, single_vertex, square_twist
+from origami_sim.patterns.generators import hypar, miura, single_vertex, square_twist
 from origami_sim.patterns.sheet import Sheet, read_fold
 
 
@@ -215,8 +215,9 @@ def test_pattern_cli_writes_and_checks(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["pattern", "miura", "--cols", "3", "--rows", "2", "-o", str(out), "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["faces"] == 6 and s["plates"] == 6 and s["face_sides"] == [4] and out.is_file()
-    for kind, faces in (("square-twist", 9), ("hypar", 16), ("map", 16)):
-        assert main(["pattern", kind, "--json"]) == 0
+    for kind, faces in (("square-twist", 9), ("hypar", 16), ("map", 16),
+                        ("hypar --triangulated", 28)):  # fmt: skip
+        assert main(["pattern", *kind.split(), "--json"]) == 0
         got = json.loads(capsys.readouterr().out)
         assert got["faces"] == faces and got["title"], (kind, got)
     for args, needle in (
@@ -301,3 +302,23 @@ def test_the_square_twist_is_a_generator_flag_everywhere(
     assert main(["simulate", "--square-twist", "30", "--miura", "2x2"]) == 2
     err = capsys.readouterr().err
     assert "give one crease pattern: --miura or --square-twist" in err
+
+
+def test_the_triangulated_hypar_is_origami_simulators() -> None:
+    """hypar(triangulated=True): each ring's trapezoids split by U diagonals from two
+    opposite outer corners, the pair alternating ring to ring (as Origami Simulator's
+    hypar.svg); the creases and their targets are the plain hypar's."""
+    plain, tri = hypar(4), hypar(4, triangulated=True)
+    assert tri.assignment.count("U") == 2 * 2 * 3 and "U" not in plain.assignment
+    assert len(tri.faces) == 28 and all(len(f) == 3 for f in tri.faces)
+    for a in "MVB":
+        assert tri.assignment.count(a) == plain.assignment.count(a)
+    P = tri.vertices
+    corners = []
+    for e in np.nonzero(np.array(tri.assignment) == "U")[0]:
+        a, b = tri.edges[e]
+        outer = a if np.abs(P[a]).max() > np.abs(P[b]).max() else b
+        corners.append((round(float(np.abs(P[outer]).max()), 6), tuple(np.sign(P[outer]))))
+    outermost = {c for r, c in corners if r == 1.0}
+    assert outermost == {(-1.0, 1.0), (1.0, -1.0)}
+    assert {c for r, c in corners if r == 0.75} == {(1.0, 1.0), (-1.0, -1.0)}

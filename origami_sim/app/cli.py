@@ -1000,7 +1000,7 @@ def cmd_pattern(args: argparse.Namespace) -> int:
     elif args.kind == "square-twist":
         sheet = square_twist(args.twist, args.size)
     elif args.kind == "hypar":
-        sheet = hypar(args.rings)
+        sheet = hypar(args.rings, args.triangulated)
     elif args.kind == "map":
         sheet = map_fold(args.cols, args.rows)
     elif args.kind == "lattice":
@@ -1170,6 +1170,10 @@ def _add_pattern_parser(sub: Any) -> None:
     st.add_argument("--size", type=float, default=3.0, help="sheet half-side (central square 1)")
     hy = kind("hypar", "the pleated hyperbolic paraboloid: concentric squares and diagonals")
     hy.add_argument("--rings", type=int, default=4, help="concentric squares, the boundary's too")
+    hy.add_argument(
+        "--triangulated", action="store_true",
+        help="split every ring's trapezoids by unassigned diagonals, as Origami Simulator draws it",
+    )  # fmt: skip
     mp = kind("map", "a map fold: a grid of square panels, not rigidly foldable")
     mp.add_argument("--cols", type=int, default=4, help="panels across")
     mp.add_argument("--rows", type=int, default=4, help="panels up")

@@ -958,10 +958,16 @@ def bar_hinge_ratio(model: BarHinge) -> float:
 def _reach(
     model: BarHinge, X: Array, p0: float, p1: float, tol: float, depth: int
 ) -> tuple[Array, int, float]:
-    """The equilibrium at fold percent ``p1`` from the one ``X`` at ``p0``: one Newton solve,
-    or where it does not converge two half steps (``depth`` more halvings at most)."""
+    """The equilibrium at fold percent ``p1`` from the one ``X`` at ``p0``: one Newton solve
+    from the tangent's prediction (:func:`tangent`), or two half steps where it does not
+    converge or lands more than :data:`PREDICTOR_TURN` from the prediction on some crease
+    (``depth`` more halvings at most; at the last, a converged solve is taken as it is)."""
+    T = tangent(model, X, p0)
+    guess = X if T is None else X + (p1 - p0) * T
     try:
-        return solve(model, model.rest(p1), X, tol)
+        X1, it, res = solve(model, model.rest(p1), guess, tol)
+        if T is None or depth == 0 or _turn(model, X1, guess) <= PREDICTOR_TURN:
+            return X1, it, res
     except OrigamiError:
         if depth == 0:
             raise
@@ -969,6 +975,45 @@ def _reach(
     Xm, it_a, _ = _reach(model, X, p0, mid, tol, depth - 1)
     X1, it_b, res = _reach(model, Xm, mid, p1, tol, depth - 1)
     return X1, it_a + it_b, res
+
+
+#: A fold-percent step is halved where its equilibrium lies further than this [rad] from the
+#: tangent's prediction on some crease: the path turned faster than its tangent said (it
+#: left for another branch, or folds steeply). Measured on Origami Simulator's library with
+#: its settings: from the previous state without a prediction, its hypar's 5 % steps jumped
+#: across a fork at 3.5 % onto states up to 31 % higher in energy (MuJoCo's sheet, folded
+#: slowly, stays on the lower: 35-175° from that path at 10-80 %); from the prediction, in
+#: 5 % steps, every percent is MuJoCo's to 0.0003° and Newton takes 6-14 iterations a step,
+#: not 40-60. The Huffman waterbomb: the same states, 12.5 s to 100 % (16.3 s before); with
+#: 5° it halves 4 steps (13.4 s), with 2° 18 (26.6 s).
+PREDICTOR_TURN = math.radians(5.0)
+
+
+def tangent(model: BarHinge, X: Array, p: float) -> Array | None:
+    """(V, 3) dX/dp [m per unit fold percent]: how the equilibrium ``X`` at fold percent
+    ``p`` moves as the rest angles do, from H·dX/dp = Σ k·θ_target·∇θ (the energy's Hessian H
+    on the free coordinates; the rest angles are p × the targets). None where H is singular
+    (the flat state's bifurcation) or the solve is not finite."""
+    free = free_coordinates(model)
+    b = np.zeros_like(X)
+    w = model.k_hinge * model.rest(1.0)
+    np.add.at(b, model.hinges.reshape(-1),
+              (w[:, None, None] * hinge_gradients(X, model.hinges)).reshape(-1, 3))  # fmt: skip
+    try:
+        dx = spla.splu(_free_hessian(model, X, model.rest(p))).solve(b.reshape(-1)[free])
+    except RuntimeError:  # SuperLU: the factor is exactly singular
+        return None
+    if not np.isfinite(dx).all():
+        return None
+    out = np.zeros(model.n_dof)
+    out[free] = dx
+    return out.reshape(-1, 3)
+
+
+def _turn(model: BarHinge, X: Array, Y: Array) -> float:
+    """The largest fold-angle difference of a crease between states X and Y [rad]."""
+    h = model.hinges[model.creases]
+    return float(np.abs(angle_diff(hinge_angles(X, h), hinge_angles(Y, h))).max(initial=0.0))
 
 
 def _record_static(

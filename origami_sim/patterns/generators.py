@@ -203,11 +203,16 @@ def waterbomb(cols: int, rows: int, angle: float = 45.0, width: float = 2.0) -> 
     )
 
 
-def hypar(rings: int = 4) -> Sheet:
+def hypar(rings: int = 4, triangulated: bool = False) -> Sheet:
     """The pleated hypar: ``rings`` concentric squares (half-sizes k / rings, the outermost the
     boundary) alternating valley and mountain from the outside in, and the two diagonals in
     segments alternating along their length so that every vertex keeps Maekawa's rule
-    (M − V = ±2). Targets ±180°. It has no rigid folding motion with this assignment."""
+    (M − V = ±2). Targets ±180°. It has no rigid folding motion with this assignment.
+
+    ``triangulated``: every trapezoid of a ring also split by an unassigned (U) diagonal,
+    as Origami Simulator draws its hypar: free hinges along which the rings' panels bend,
+    from two opposite outer corners of each ring to the inner corners beside them, the pair
+    of corners alternating from ring to ring."""
     rings = _positive_int("rings", rings, 50)
     if rings < 2:
         raise OrigamiError(f"rings must be at least 2 (one crease ring), got {rings}")
@@ -227,11 +232,15 @@ def hypar(rings: int = 4) -> Sheet:
         for i in range(4):
             edges += [(ring[i], ring[(i + 1) % 4]), (ring[i], inner[i])]
             asg += [kind, "M" if (rings - k) % 2 == 0 else "V"]
+        if triangulated and k > 1:
+            for c in (1, 3) if (rings - k) % 2 == 0 else (0, 2):
+                edges += [(ring[c], inner[(c - 1) % 4]), (ring[c], inner[(c + 1) % 4])]
+                asg += ["U", "U"]
     P = np.zeros((len(pts), 2))
     for (x, y), i in pts.items():
         P[i] = (x, y)
-    fold = np.array([math.nan if a == "B" else (-180.0 if a == "M" else 180.0) for a in asg])
-    title = f"hypar, {rings} rings"
+    fold = np.array([{"M": -180.0, "V": 180.0}.get(a, math.nan) for a in asg])
+    title = f"hypar, {rings} rings" + (", triangulated" if triangulated else "")
     return sheet_from_graph(title, P, np.array(edges), asg, fold, title=title)
 
 
