@@ -99,3 +99,21 @@ def test_the_physical_sheet_has_no_corner_springs_and_face_is_checked() -> None:
         bh.Compliance.origami_simulator(face=-1.0)
     with pytest.raises(OrigamiError, match="face: positive or 0"):
         bh.Compliance.origami_simulator(face=float("nan"))
+
+
+def test_face_strain_is_origami_simulators_relative_corner_change() -> None:
+    """vertex_face_strain: a right isosceles triangle sheared so its right angle closes to
+    80° (the two others open to 50°): each corner's |α − α0| / α0 at its own vertex; a vertex
+    on two triangles takes the mean of its corners; a vertex on none 0."""
+    X0 = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 0]])
+    tris = np.array([[0, 1, 2]])
+    alpha0 = faces.corner_angles(X0, tris)
+    a = np.radians(80.0)
+    X = X0.copy()
+    X[2] = [np.cos(a), np.sin(a), 0.0]  # |02| = 1: the isosceles corners 50° each
+    s = faces.vertex_face_strain(X, tris, alpha0, 4)
+    assert s[0] == pytest.approx(10 / 90) and s[1] == pytest.approx(5 / 45)
+    assert s[2] == pytest.approx(5 / 45) and s[3] == 0.0
+    both = np.array([[0, 1, 2], [0, 2, 1]])
+    s2 = faces.vertex_face_strain(X, both, faces.corner_angles(X0, both), 4)
+    assert s2[0] == pytest.approx(10 / 90)  # the same corner twice: its mean

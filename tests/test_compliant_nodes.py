@@ -185,6 +185,9 @@ def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> No
     assert s["max_fold_angle_error_deg"] < 0.01
     assert s["stop_reason"] == "contact" and s["fold_reached"] > 0.95
     assert (Path(s["files"]["stl"])).stat().st_size > 0
+    # Origami Simulator's face strain beside its bar strain: a Miura-ori bends its panels a
+    # little to fold, so its corners change a little.
+    assert 0 < s["mean_face_strain"] <= s["max_face_strain"] < 0.1
 
 
 def test_the_sheet_is_drawn_in_strain_colours() -> None:

@@ -220,6 +220,7 @@ def _outputs(
         ),
         "max_strain": float(run.strain_max.max()),
         "mean_strain": float(run.strain_mean[-1]),
+        **_face_strain(cm.bh, run),
         "max_fold_angle_deg": math.degrees(float(np.abs(run.fold[-1]).max())),
         "steps": steps,
         "sim_time_s": float(run.time[-1]),
@@ -246,6 +247,19 @@ def _outputs(
     }
     summary = write_summary(folder, summary, opt.sheet.title or opt.name, panels="compliant")
     return (1 if failures else 0), summary
+
+
+def _face_strain(model: Any, run: Any) -> dict[str, float]:
+    """Origami Simulator's face strain of the settled sheets: its largest over the steps and
+    vertices, and its mean over the vertices at the last step."""
+    from origami_sim.kinematics.compliant_faces import vertex_face_strain
+
+    V = len(model.X0)
+    s = [vertex_face_strain(X, model.tris, model.alpha0, V) for X in run.nodes]
+    return {
+        "max_face_strain": float(max(x.max() for x in s)),
+        "mean_face_strain": float(s[-1].mean()),
+    }
 
 
 def _compare(

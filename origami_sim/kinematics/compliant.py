@@ -35,8 +35,11 @@ normalised units).
 
 **Strain** (:func:`vertex_strain`) is Origami Simulator's measure: the mean over a vertex's
 bars of |ℓ/ℓ0 − 1|; the model reports its largest and mean over the vertices. Face-angle
-strain (the change of the triangles' corner angles) is implied by the bars of a triangle and
-is not reported separately.
+strain is Origami Simulator's other measure (its ``calcFaceStrain``): the mean over a
+vertex's corners of |α − α0| / α0 (:func:`~origami_sim.kinematics.compliant_faces.
+vertex_face_strain`), reported beside it as ``max_face_strain`` / ``mean_face_strain``
+(a triangle's bars fix its angles, so it is no independent strain, but it is the one that
+shows shear and sliver collapse).
 
 **The quasi-static solver** (:func:`fold_static`) steps the fold percent and finds, at each
 step, a minimum of the total energy by Newton's method with a sparse Hessian (analytic for the

@@ -99,3 +99,13 @@ def face_hessian(X: Array, tris: IntArray, alpha0: Array, k_face: float, step: f
         dG = corner_gradients(Yp.reshape(-1, 3), local) - corner_gradients(Ym.reshape(-1, 3), local)
         K[:, :, col] += k_face * np.einsum("tc,tci->ti", d, dG.reshape(T, 3, 9)) / (2 * step)
     return 0.5 * (K + K.transpose(0, 2, 1))
+
+
+def vertex_face_strain(X: Array, tris: IntArray, alpha0: Array, n_vertices: int) -> Array:
+    """(V,) Origami Simulator's face strain at each vertex (its ``calcFaceStrain``): the
+    mean over the vertex's corners of |α − α0| / α0, the relative change of the triangles'
+    angles there (0 at a vertex on no triangle)."""
+    rel = np.abs(corner_angles(X, tris) - alpha0) / alpha0
+    total = np.bincount(tris.ravel(), weights=rel.ravel(), minlength=n_vertices)
+    count = np.bincount(tris.ravel(), minlength=n_vertices)
+    return np.divide(total, count, out=np.zeros(n_vertices), where=count > 0)

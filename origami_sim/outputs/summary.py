@@ -26,7 +26,8 @@ KEYS: tuple[str, ...] = (
     "max_fold_angle_error_vs_path_deg", "reference_twins",
     "max_fold_angle_error_at_measured_gaps_deg", "max_branch_distance_deg", "max_gap_shift_rad",
     "cross_check_tol_deg", "cross_check_passed",
-    "max_loop_gap", "max_strain", "mean_strain", "gravity_to_servo_stiffness",
+    "max_loop_gap", "max_strain", "mean_strain", "max_face_strain", "mean_face_strain",
+    "gravity_to_servo_stiffness",
     "steps", "sim_time_s", "wall_s", "steps_per_s", "real_time_factor", "timing_s",
     "frames_off_branch", "video", "out", "files",
 )  # fmt: skip
