@@ -105,37 +105,32 @@ def face_forces(
     """The triangles' corner springs on node positions X (N, 3) [m]: adds each corner's
     −k·(α − α0)·∇α [N] to its triangle's nodes' rows of F (N, 3). tris (T, 3); alpha0 (T, 3)
     the flat corner angles [rad]; k [J/rad²]. The reference's formulas
-    (:mod:`origami_sim.kinematics.compliant_faces`): an edge's far end moves the angle along
-    the in-plane normal to the edge by 1 / its length, the corner takes minus their sum."""
-    e1, e2, n, m = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    (:mod:`origami_sim.kinematics.compliant_faces`), gathered by edge: with w_e = (n × e)/|e|²
+    for the edge e from a triangle's node i to node j (n its unit normal), ∂α_i/∂p_j =
+    −w_e, ∂α_j/∂p_i = −w_e (the edge's far end closes each corner at its ends), and each
+    corner's own node takes minus the rest; so the edge pushes its ends by ∓(τ_i − τ_j)·w_e,
+    τ = k·(α − α0). Every corner's sine is the triangle's doubled area over its two sides."""
+    e, nxe, N = np.empty((3, 3)), np.empty(3), np.empty(3)
+    ll, tau = np.empty(3), np.empty(3)
     for t in range(tris.shape[0]):
-        p0, p1, p2 = tris[t, 0], tris[t, 1], tris[t, 2]
-        for j in range(3):
-            e1[j], e2[j] = X[p1, j] - X[p0, j], X[p2, j] - X[p0, j]
-        _cross(e1, e2, n)
-        ln = math.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
-        if ln == 0.0:
+        for i in range(3):  # edge i runs from node i to node i + 1
+            a, b = tris[t, i], tris[t, (i + 1) % 3]
+            for j in range(3):
+                e[i, j] = X[b, j] - X[a, j]
+            ll[i] = e[i, 0] * e[i, 0] + e[i, 1] * e[i, 1] + e[i, 2] * e[i, 2]
+        _cross(e[0], e[2], N)  # (p1 − p0) × (p0 − p2) = −(doubled area)·n
+        area2 = math.sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2])
+        if area2 == 0.0:
             continue  # a collapsed triangle has no plane to turn its corners in
         for j in range(3):
-            n[j] /= ln
-        for c in range(3):
-            pk, pj, pl = tris[t, c], tris[t, (c + 1) % 3], tris[t, (c + 2) % 3]
-            uu = vv = uv = 0.0
+            N[j] /= -area2
+        for c in range(3):  # corner c between edge c (out) and edge c − 1 (in, reversed)
+            cos = -(e[c, 0] * e[c - 1, 0] + e[c, 1] * e[c - 1, 1] + e[c, 2] * e[c - 1, 2])
+            tau[c] = k * (math.atan2(area2, cos) - alpha0[t, c])
+        for i in range(3):
+            a, b = tris[t, i], tris[t, (i + 1) % 3]
+            _cross(N, e[i], nxe)
+            f = (tau[i] - tau[(i + 1) % 3]) / ll[i]
             for j in range(3):
-                e1[j], e2[j] = X[pj, j] - X[pk, j], X[pl, j] - X[pk, j]
-                uu += e1[j] * e1[j]
-                vv += e2[j] * e2[j]
-                uv += e1[j] * e2[j]
-            _cross(e1, e2, m)
-            alpha = math.atan2(math.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]), uv)
-            tau = k * (alpha - alpha0[t, c])
-            _cross(n, e1, m)  # ∂α/∂p_j = −(n × u)/|u|²
-            for j in range(3):
-                gj = -m[j] / uu
-                F[pj, j] -= tau * gj
-                F[pk, j] += tau * gj
-            _cross(n, e2, m)  # ∂α/∂p_l = (n × v)/|v|²
-            for j in range(3):
-                gl = m[j] / vv
-                F[pl, j] -= tau * gl
-                F[pk, j] += tau * gl
+                F[a, j] -= f * nxe[j]
+                F[b, j] += f * nxe[j]
