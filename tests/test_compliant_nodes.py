@@ -188,6 +188,16 @@ def test_a_flat_folded_miura_stops_at_contact_in_the_job(tmp_path: object) -> No
     # Origami Simulator's face strain beside its bar strain: a Miura-ori bends its panels a
     # little to fold, so its corners change a little.
     assert 0 < s["mean_face_strain"] <= s["max_face_strain"] < 0.1
+    import json
+
+    from origami_sim.kinematics.compliant_faces import vertex_face_strain
+
+    frames = json.loads(Path(s["files"]["fold"]).read_text())["file_frames"]
+    last = np.array(frames[-1]["origami_sim:vertices_faceStrain"])
+    assert last.mean() == pytest.approx(s["mean_face_strain"], rel=1e-6)
+    m = bh.bar_and_hinge(miura(3, 3), OS)
+    flat = vertex_face_strain(m.X0, m.tris, m.alpha0, len(m.X0))
+    assert len(last) == len(flat) and not flat.any()
 
 
 def test_the_sheet_is_drawn_in_strain_colours() -> None:

@@ -12,7 +12,8 @@ Outputs: ``summary.json`` (the crease-pattern summary's keys, plus ``panels``, `
 ``mean_strain``, ``fold_reached``, ``contacts``), ``model.xml``, ``angles.csv`` (column
 ``fold_percent``), ``fold_angles.png``, ``final.png`` (the settled sheet, panels coloured by
 strain) and ``fold.fold`` (a frame per fold percent with the
-simulated fold angles and ``origami_sim:vertices_strain``, on the model's own triangles:
+simulated fold angles, ``origami_sim:vertices_strain`` and ``origami_sim:vertices_faceStrain``
+(Origami Simulator's two strains per vertex), on the model's own triangles:
 :func:`origami_sim.outputs.export.triangulate_frames`), ``fold.mp4`` / ``fold.gif`` (the
 panel model's panels coloured by how far their facets bend, the node model's nodes by
 strain), ``final.stl`` / ``final.glb`` (every triangle at the settled state as a prism of the
@@ -443,8 +444,13 @@ def _write_files(
         doc, cm.bh.tris, cm.bh.hinges, cm.bh.edge,
         np.array([hinge_angles(x, cm.bh.hinges) for x in run.nodes]),
     )  # fmt: skip
-    for frame, s in zip(doc.get("file_frames", []), run.vertex_strain, strict=True):
+    from origami_sim.kinematics.compliant_faces import vertex_face_strain
+
+    V = len(cm.bh.X0)
+    for frame, s, X in zip(doc.get("file_frames", []), run.vertex_strain, run.nodes, strict=True):
         frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
+        face = vertex_face_strain(X, cm.bh.tris, cm.bh.alpha0, V)
+        frame["origami_sim:vertices_faceStrain"] = [round(float(v), 9) for v in face]
     export.write_fold(stage / "fold.fold", doc)
     files = {
         "model": "model.xml", "angles": "angles.csv", "plot": "fold_angles.png",
