@@ -267,3 +267,31 @@ def test_origami_simulators_settings_give_its_equal_node_masses() -> None:
     assert fast_e / slow_e < fast_l / slow_l
     si = bh.bar_and_hinge(sheet, bh.Compliance())
     assert np.array_equal(cn.node_masses(si, 800.0), cn.lumped_mass(si, 800.0))
+
+
+def test_folded_slowly_the_sheet_keeps_to_the_quasi_static_path() -> None:
+    """Origami Simulator's triangulated hypar (4 rings, its units, its face stiffness) has
+    wells side by side at 10 %: folded in 5 % steps with the rest angles ramped over 3
+    slow time constants (the default), MuJoCo's sheet overshoots at 10 % into a lower well
+    (23° from the quasi-static path; a minimum of the same energy no higher than the path's,
+    which the job accepts as its twin), and ramped over 10 it stays on the path (measured:
+    0.0005°)."""
+    import dataclasses
+
+    from origami_sim.patterns.generators import hypar
+
+    m = bh.bar_and_hinge(hypar(4, triangulated=True), OS)
+    ps = np.array([0.05, 0.1, 0.15])
+    ref = bh.fold_static(m, ps)
+    runs = {}
+    for ramp in (3.0, 10.0):
+        phys = dataclasses.replace(cs.NodePhysics(contact=False), ramp_constants=ramp)
+        runs[ramp] = cs.fold_compliant(cs.build_compliant(m, phys), ps)
+        assert runs[ramp].settled.all()
+    slow = math.degrees(float(angle_dist(runs[10.0].fold, ref.fold).max()))
+    assert slow < 0.01, slow
+    fast = runs[3.0]
+    assert math.degrees(float(angle_dist(fast.fold[1], ref.fold[1]).max())) > 10.0
+    rest = m.rest(0.1)
+    twin = bh.twin_equilibrium(m, fast.nodes[1], ref.X[1], rest)
+    assert twin is not None and bh.energy(m, twin, rest) < bh.energy(m, ref.X[1], rest)
