@@ -142,3 +142,26 @@ def assert_same_rollout(
             infos(a[4], b[4])
         truncated += int(a[3].sum())
     return truncated
+
+
+def assert_energy_derivatives(
+    model: object, X: np.ndarray, rest: np.ndarray, coords: list[tuple[int, int]], h: float,
+    g_rel: float, g_abs: float,
+) -> np.ndarray:  # fmt: skip
+    """The bar-and-hinge energy's gradient and (symmetric) Hessian at X against central
+    differences of the energy and of the gradient, moving node i's coordinate c by ±h for
+    each (i, c) in ``coords``; returns the dense Hessian."""
+    from origami_sim.kinematics import compliant as bh
+
+    g = bh.gradient(model, X, rest)  # type: ignore[arg-type]
+    Hs = bh.hessian(model, X, rest).toarray()  # type: ignore[arg-type]
+    assert np.abs(Hs - Hs.T).max() <= 1e-9 * np.abs(Hs).max()
+    for i, comp in coords:
+        Xp, Xm = X.copy(), X.copy()
+        Xp[i, comp] += h
+        Xm[i, comp] -= h
+        fd_e = (bh.energy(model, Xp, rest) - bh.energy(model, Xm, rest)) / (2 * h)  # type: ignore[arg-type]
+        assert g[i, comp] == pytest.approx(fd_e, rel=g_rel, abs=g_abs)
+        fd_g = (bh.gradient(model, Xp, rest) - bh.gradient(model, Xm, rest)).reshape(-1) / (2 * h)  # type: ignore[arg-type]
+        assert np.abs(Hs[3 * i + comp] - fd_g).max() <= 1e-5 * np.abs(fd_g).max()
+    return Hs

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import assert_energy_derivatives
 
 from origami_sim import OrigamiError
 from origami_sim.angles import max_angle_dist
@@ -55,17 +56,7 @@ def test_gradients_and_hessian_match_finite_differences() -> None:
                 ) / (2 * h)
                 assert G[k, node, comp] == pytest.approx(float(fd[0]), rel=1e-5, abs=1e-4)
     # Energy gradient and Hessian.
-    g = bh.gradient(m, X, rest)
-    Hs = bh.hessian(m, X, rest).toarray()
-    assert np.abs(Hs - Hs.T).max() <= 1e-9 * np.abs(Hs).max()
-    for i, comp in [(1, 2), (4, 0), (6, 1)]:
-        Xp, Xm = X.copy(), X.copy()
-        Xp[i, comp] += 1e-8
-        Xm[i, comp] -= 1e-8
-        fd_e = (bh.energy(m, Xp, rest) - bh.energy(m, Xm, rest)) / 2e-8
-        assert g[i, comp] == pytest.approx(fd_e, rel=1e-5, abs=1e-6)
-        fd_g = (bh.gradient(m, Xp, rest) - bh.gradient(m, Xm, rest)).reshape(-1) / 2e-8
-        assert np.abs(Hs[3 * i + comp] - fd_g).max() <= 1e-5 * np.abs(fd_g).max()
+    assert_energy_derivatives(m, X, rest, [(1, 2), (4, 0), (6, 1)], 1e-8, 1e-5, 1e-6)
 
 
 def test_triangulation_follows_origami_simulator() -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import assert_energy_derivatives
 
 from origami_sim import OrigamiError
 from origami_sim.kinematics import compliant as bh
@@ -46,17 +47,7 @@ def test_the_energy_with_corner_springs_has_its_gradient_and_hessian() -> None:
     e_faces = bh.energy(m, X, rest) - bh.energy(off, X, rest)
     d = faces.corner_angles(X, m.tris) - m.alpha0
     assert e_faces == pytest.approx(0.5 * 0.2 * float((d**2).sum()), rel=1e-12)
-    g = bh.gradient(m, X, rest)
-    Hs = bh.hessian(m, X, rest).toarray()
-    assert np.abs(Hs - Hs.T).max() <= 1e-9 * np.abs(Hs).max()
-    for i, comp in [(1, 2), (4, 0), (6, 1), (5, 2)]:
-        Xp, Xm = X.copy(), X.copy()
-        Xp[i, comp] += 1e-7
-        Xm[i, comp] -= 1e-7
-        fd_e = (bh.energy(m, Xp, rest) - bh.energy(m, Xm, rest)) / 2e-7
-        assert g[i, comp] == pytest.approx(fd_e, rel=1e-6, abs=1e-8)
-        fd_g = (bh.gradient(m, Xp, rest) - bh.gradient(m, Xm, rest)).reshape(-1) / 2e-7
-        assert np.abs(Hs[3 * i + comp] - fd_g).max() <= 1e-5 * np.abs(fd_g).max()
+    Hs = assert_energy_derivatives(m, X, rest, [(1, 2), (4, 0), (6, 1), (5, 2)], 1e-7, 1e-6, 1e-8)
     # The corner springs' own part is there: without it the Hessian differs.
     assert np.abs(Hs - bh.hessian(off, X, rest).toarray()).max() > 1e-3 * np.abs(Hs).max()
 
