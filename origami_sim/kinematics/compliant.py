@@ -52,11 +52,14 @@ in the direction the assignment folds (each crease's wings lifted by the sign of
 which selects the assignment's branch, at a small fold percent (:data:`FIRST_PERCENT`);
 where the bars are far stiffer than the creases (a sheet's own membrane) it is solved first
 with bars a thousand times softer (the nudge stretches bars to second order, which stiff
-bars would answer by snapping flat). From there the solver follows the fold, each step
-from the last solution, through every multiple of :data:`MAX_PERCENT_STEP` and the percents
-asked for (those are recorded). A sheet may have several equilibria at one fold
+bars would answer by snapping flat). From there the solver follows the fold through every
+multiple of :data:`MAX_PERCENT_STEP` and the percents asked for (those are recorded), each
+step's Newton started from the last solution moved along the path's tangent dX/dp
+(:func:`tangent`, a predictor-corrector continuation) and halved where it lands more than
+:data:`PREDICTOR_TURN` from the prediction. A sheet may have several equilibria at one fold
 percent (the Huffman waterbomb has two at 25 %), and a large step can land on another than the
-slow fold reaches; followed this way the path does not depend on the percents asked for.
+slow fold reaches (from the last solution as it was, Origami Simulator's hypar's 5 % steps
+did); followed this way the path does not depend on the percents asked for.
 Newton converges to saddles as well as minima, so the path is kept on minima
 (:func:`lowest_branch`): the first state is the lowest of the equilibria its softest mode
 leads to (the nudge can leave the sheet in the higher of two wells side by side: Origami
