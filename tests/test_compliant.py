@@ -238,8 +238,9 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
     """The first state's soft-bar solve is for a sheet's own membrane (bars 1e5 times the
     creases); Origami Simulator's bars (about 30 times) softened a thousandfold are softer
     than the creases and, with nothing else holding the triangles (its corner springs off),
-    the sheet crumples: on a 2x2 waterbomb that solve does not converge at 2.5 %, while the
-    model's own bars give the state in a few iterations."""
+    the sheet crumples: on a 2x2 waterbomb that solve ends with its bars 20 % stretched at
+    2.5 % (or does not converge: SuperLU's ordering decides), while the model's own bars give
+    the state in a few iterations, stretched 0.1 %."""
     sheet = waterbomb(2, 2)
     own = bh.bar_and_hinge(sheet)
     os_units = bh.bar_and_hinge(sheet, bh.Compliance.origami_simulator())
@@ -262,8 +263,18 @@ def test_only_bars_far_stiffer_than_the_creases_are_softened_for_the_first_state
     bh._first_state(own, bh.FIRST_PERCENT, 1e-7)
     assert calls[0][0] == pytest.approx(1e-3 * float(own.k_bar.max()))  # softened first
     soft = bh.BarHinge(**{**os_units.__dict__, "k_bar": 1e-3 * os_units.k_bar, "k_face": 0.0})
-    with pytest.raises(OrigamiError, match=r"did not converge|stalled"):
-        real(soft, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)
+    own_X, _, _ = real(os_units, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)
+
+    def strain(X: np.ndarray) -> float:
+        L = np.linalg.norm(X[soft.bars[:, 1]] - X[soft.bars[:, 0]], axis=1)
+        return float(np.abs(L / soft.L0 - 1.0).max())
+
+    try:  # crumpled: no convergence (200 iterations), or bars 20 % stretched (73)
+        crumpled, _, _ = real(soft, os_units.rest(bh.FIRST_PERCENT), bh.flat_seed(os_units), 1e-7)
+    except OrigamiError as e:
+        assert "did not converge" in str(e) or "stalled" in str(e)
+    else:
+        assert strain(crumpled) > 0.1 > 50 * strain(own_X), (strain(crumpled), strain(own_X))
 
 
 def _unsearched_first_state(model: bh.BarHinge, monkeypatch: pytest.MonkeyPatch) -> np.ndarray:
