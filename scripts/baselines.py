@@ -1,7 +1,7 @@
 """Baselines for every control task: scripted, random, zero and learned (PPO, SAC) policies.
 
     python3 scripts/baselines.py                 # the table in docs/baselines.md (+ curves)
-    python3 scripts/baselines.py --task OrigamiBranch-v0 --policy scripted --episodes 20 --json
+    python3 scripts/baselines.py --task OrigamiBranch-v1 --policy scripted --episodes 20 --json
 
 Every policy is evaluated on the same seeded episodes (seeds 1000, 1001, ...): the return
 (undiscounted, mean ± std over episodes), the task's measure (Fold, Branch, Shape: the success rate,
@@ -12,9 +12,11 @@ physics in threads) for ``--timesteps`` steps per seed, ``--seeds`` seeds, and a
 deterministically; their learning curves (after each rollout, the mean return of the last 100
 training episodes, SB3's ``ep_rew_mean``, against env steps and wall-clock time) go to a PNG.
 
-Without ``--json`` it runs every task and policy and writes ``<out>/baselines.md`` (the table,
-the command, the budget and the throughput), ``<out>/baselines.json`` and
-``<out>/img/baselines_curves.png`` (each written whole, or not at all). With ``--json`` it
+Without ``--json`` it runs every task and policy (or those given by ``--task`` / ``--policy``)
+and writes ``<out>/baselines.md`` (the table, the commands, the budget and the throughput),
+``<out>/baselines.json`` and ``<out>/img/baselines_curves.png`` (each written whole, or not at
+all). Results already in ``<out>/baselines.json`` that this run did not redo are kept, each
+with the command that made it. With ``--json`` it
 evaluates one task and policy and prints one JSON object (``return_mean``, ``return_std``,
 ``success_rate``, ``episodes``, ...), writing nothing.
 """
@@ -45,6 +47,7 @@ from origami_sim.errors import OrigamiError
 TASKS: dict[str, dict[str, Any]] = {
     "OrigamiFold-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiCompact-v0": {"kwargs": {"analytic_info": False}, "measure": "compactness"},
+    "OrigamiBranch-v1": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiBranch-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
     "OrigamiShape-v0": {"kwargs": {"analytic_info": False}, "measure": "success"},
 }
@@ -207,15 +210,38 @@ def _cell(r: dict[str, Any]) -> str:
     )
 
 
+def _merged(
+    results: dict[str, dict[str, Any]], out: Path, cmd: str
+) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
+    """This run's results over those already in ``out/baselines.json`` (kept where not
+    redone), in the tasks' order, and the command that made each."""
+    old: dict[str, Any] = {}
+    if (out / "baselines.json").is_file():
+        old = json.loads((out / "baselines.json").read_text())
+    prior = old.get("results", {})
+    commands = {k: old.get("commands", {}).get(k, old.get("command", "?")) for k in prior}
+    commands.update(dict.fromkeys(results, cmd))
+    merged = {**prior, **results}
+    order = [f"{t}/{p}" for t in TASKS for p in POLICIES]
+    keys = sorted(merged, key=lambda k: order.index(k) if k in order else len(order))
+    return {k: merged[k] for k in keys}, {k: commands[k] for k in keys}
+
+
 def write_outputs(results: dict[str, dict[str, Any]], args: argparse.Namespace, cmd: str) -> None:
     """docs: the table (markdown), the raw results (JSON), the learning curves (PNG), each
-    written to a temporary name first and renamed into place."""
+    written to a temporary name first and renamed into place; results already there that
+    this run did not redo are kept (:func:`_merged`)."""
     out = Path(args.out)
     (out / "img").mkdir(parents=True, exist_ok=True)
+    results, commands = _merged(results, out, cmd)
+    made = "; ".join(
+        f"`{c}` ({', '.join(sorted({k.split('/')[0] for k, v in commands.items() if v == c}))})"
+        for c in dict.fromkeys(commands.values())
+    )
     lines = [
         "# Baselines",
         "",
-        f"Made by `{cmd}` on {os.cpu_count()} CPU cores. Every policy is evaluated on the same "
+        f"Made by {made}, on {os.cpu_count()} CPU cores. Every policy is evaluated on the same "
         f"{args.episodes} seeded episodes (seeds {EVAL_SEED}..{EVAL_SEED + args.episodes - 1}); "
         f"learned policies: {args.seeds} training seeds × {args.timesteps} env steps on "
         f"{args.envs} native vector envs, evaluated deterministically, episodes pooled over "
@@ -242,7 +268,10 @@ def write_outputs(results: dict[str, dict[str, Any]], args: argparse.Namespace, 
             )
         lines += ["", "![learning curves](img/baselines_curves.png)"]
     _atomic(out / "baselines.md", "\n".join(lines) + "\n")
-    _atomic(out / "baselines.json", json.dumps({"command": cmd, "results": results}, indent=1))
+    _atomic(
+        out / "baselines.json",
+        json.dumps({"command": cmd, "commands": commands, "results": results}, indent=1),
+    )
     if learned:
         _curves(learned, out / "img" / "baselines_curves.png")
 

@@ -90,6 +90,7 @@ def test_reward_thresholds_are_95_percent_of_the_scripted_baseline() -> None:
 
     docs = SCRIPT.parent.parent / "docs" / "baselines.json"
     results = json.loads(docs.read_text())["results"]
-    for task in ("OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"):
+    for task in ("OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v1", "OrigamiBranch-v0",
+                 "OrigamiShape-v0"):  # fmt: skip
         scripted = results[f"{task}/scripted"]["return_mean"]
         assert gym.spec(task).reward_threshold == round(0.95 * scripted, 1)

@@ -1,4 +1,4 @@
-"""OrigamiBranch-v0: the scripted controller chooses every branch from flat; zero, random and
+"""OrigamiBranch-v1: the scripted controller chooses every branch from flat; zero, random and
 unbiased policies do not; the branch is judged by the kinematics; bad input is refused."""
 
 import math
@@ -65,8 +65,9 @@ def test_flat_start_is_no_success_and_is_on_every_branch() -> None:
     C = env.crease_pattern.n_creases
     assert np.abs(obs[:C]).max() < 1e-9  # flat
     assert info["analytic_error"] < 1e-9  # every branch passes through flat
-    assert set(obs[-3:].tolist()) <= {-1.0, 1.0}
-    assert np.array_equal(obs[-3:], env.target_signs())
+    signs = obs[2 * C + env.n_pivots : 2 * C + env.n_pivots + 3]  # then the applied bias
+    assert set(signs.tolist()) <= {-1.0, 1.0}
+    assert np.array_equal(signs, env.target_signs())
 
 
 def test_bias_toward_valley_folds_its_row_valley() -> None:
@@ -101,6 +102,8 @@ def test_shallowest_end_table() -> None:
         ({"target": True}, "target must be a folding pattern"),
         ({"bias_torque": -1.0}, "bias_torque must be >= 0"),
         ({"bias_torque": math.inf}, "bias_torque must be finite"),
+        ({"bias_ramp": -0.1}, "bias_ramp must be >= 0"),
+        ({"bias_ramp": math.nan}, "bias_ramp must be finite"),
     ],
 )
 def test_bad_arguments(kw: dict[str, object], needle: str) -> None:
@@ -122,8 +125,8 @@ def test_no_crease_pattern_version_is_refused_by_name() -> None:
     from origami_sim.patterns.generators import miura
 
     for make in (gym.make, lambda i, **kw: gym.make_vec(i, 2, "vector_entry_point", **kw)):
-        with pytest.raises(OrigamiError, match="OrigamiBranch-v0 is the n² lattice's task"):
-            make("OrigamiBranch-v0", sheet=miura(3, 3))
+        with pytest.raises(OrigamiError, match="OrigamiBranch-v1 is the n² lattice's task"):
+            make("OrigamiBranch-v1", sheet=miura(3, 3))
 
 
 def test_thick_plates_shorten_the_depth_and_still_succeed() -> None:
@@ -140,3 +143,62 @@ def test_thick_plates_shorten_the_depth_and_still_succeed() -> None:
     assert all(r["is_success"] and not r["contact"] for r in results)
     with pytest.raises(OrigamiError, match="depth must be in"):
         OrigamiBranchEnv(plates=9, physical=Physical(thickness=0.02), depth=math.radians(10))
+
+
+def test_the_bias_ramps_and_is_observed() -> None:
+    """v1: the applied bias is set at the first step, then follows the commanded one at most
+    2·dt/bias_ramp a step (a swing from +1 to -1 takes bias_ramp = 0.1 s, 10 steps), and ends
+    the observation; v0 (its spec's bias_ramp=0) sets it at once and observes only the
+    targets."""
+    import gymnasium as gym
+
+    env = OrigamiBranchEnv(plates=9)
+    obs, _ = env.reset(seed=0)
+    rows = env.n - 1
+    assert env.observation_space.shape == (obs.size,) and np.all(obs[-rows:] == 0.0)
+    a = np.zeros(env.action_space.shape, np.float32)
+    a[env.model.nu :] = 1.0
+    obs, *_ = env.step(a)
+    np.testing.assert_allclose(obs[-rows:], 1.0)  # from rest: at once
+    a[env.model.nu :] = -1.0
+    seen = []
+    for _ in range(12):
+        obs, *_ = env.step(a)
+        seen.append(obs[-rows:].copy())
+    step = 2 * env.dt / 0.1
+    np.testing.assert_allclose(seen[0], 1.0 - step)
+    np.testing.assert_allclose(seen[3], 1.0 - 4 * step)
+    np.testing.assert_allclose(seen[-1], -1.0)  # saturated at the command
+    v0 = gym.make("OrigamiBranch-v0").unwrapped
+    o0, _ = v0.reset(seed=0)
+    assert v0.bias_ramp == 0.0 and o0.size == obs.size - rows
+    v0.step(-a)
+    v0.step(a)
+    np.testing.assert_allclose(v0.bias_now, -1.0)
+
+
+def test_bang_bang_biases_no_longer_diverge() -> None:
+    """Random ±1 actions on every entry (seed s: reset(seed=s), actions from
+    default_rng(s)): v0, the bias set at once, diverged in 7 of seeds 0..199 (measured), 90,
+    143 and 157 within 20 steps; v1 runs the same seeds' actions to the end without failure
+    (0 of 200 episodes of another random sequence diverged, against 2 of 60 with v0)."""
+    import gymnasium as gym
+
+    def run(env_id: str, seed: int) -> tuple[int, object]:
+        env = gym.make(env_id)
+        env.reset(seed=seed)
+        rng = np.random.default_rng(seed)
+        info: dict = {}
+        steps = 0
+        while steps < 200:
+            _, _, term, trunc, info = env.step(rng.choice([-1.0, 1.0], env.action_space.shape))
+            steps += 1
+            if term or trunc:
+                break
+        return steps, info.get("failure")
+
+    for seed in (90, 143, 157):
+        steps, failure = run("OrigamiBranch-v0", seed)
+        assert failure and steps <= 25, (seed, steps, failure)  # the test can fail
+        steps, failure = run("OrigamiBranch-v1", seed)
+        assert steps == 200 and not failure, (seed, steps, failure)

@@ -192,8 +192,8 @@ def test_tasks_without_compliant_panels_say_so() -> None:
         OrigamiError, match=r"stiffness: options of compliant panels only .*folds rigidly"
     ):
         gym.make("OrigamiFold-v0", sheet=miura(2, 2), panels="auto", stiffness="sheet")
-    with pytest.raises(OrigamiError, match="OrigamiBranch-v0 has rigid panels only"):
-        gym.make("OrigamiBranch-v0", plates=9, panels="compliant")
+    with pytest.raises(OrigamiError, match="OrigamiBranch-v1 has rigid panels only"):
+        gym.make("OrigamiBranch-v1", plates=9, panels="compliant")
     env = OrigamiCompliantFoldEnv(sheet=miura(2, 2))
     env.reset(seed=0)
     with pytest.raises(ValueError, match=r"unknown reset option.*'goal'; valid: target"):

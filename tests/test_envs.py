@@ -13,7 +13,7 @@ from origami_sim.envs.compact import OrigamiCompactEnv, hull_area
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.patterns.generators import miura
 
-IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"]
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v1", "OrigamiShape-v0"]
 # Fold-angle velocities are honestly unbounded; the checker warns about that.
 unbounded = pytest.mark.filterwarnings("ignore:.*infinity.*:UserWarning")
 
@@ -345,7 +345,7 @@ def test_the_mujoco_spec_leaves_gymnasiums_spec_alone() -> None:
     [
         ("OrigamiFold-v0", {"plates": 4}),
         ("OrigamiCompact-v0", {"plates": 4}),
-        ("OrigamiBranch-v0", {"plates": 4}),
+        ("OrigamiBranch-v1", {"plates": 4}),
         ("OrigamiShape-v0", {"plates": 9}),
         ("OrigamiFold-v0", {"sheet": "miura"}),
         ("OrigamiCompact-v0", {"sheet": "miura"}),

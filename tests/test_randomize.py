@@ -67,7 +67,7 @@ def test_drawn_within_range_from_nominal_and_seeded() -> None:
 
 def test_randomised_episodes_are_bit_identical_under_a_seed() -> None:
     def run() -> list[np.ndarray]:
-        env = gym.make("OrigamiBranch-v0", randomize=True)
+        env = gym.make("OrigamiBranch-v1", randomize=True)
         obs, _ = env.reset(seed=5)
         out, rng = [obs], np.random.default_rng(0)
         for _ in range(20):
@@ -133,7 +133,7 @@ def test_every_task_accepts_it(make) -> None:  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize(
     ("env_id", "kw"),
     [
-        ("OrigamiBranch-v0", {}),
+        ("OrigamiBranch-v1", {}),
         ("OrigamiShape-v0", {}),
         ("OrigamiFold-v0", {"target_motion": 0.5}),
         ("OrigamiCompact-v0", {}),

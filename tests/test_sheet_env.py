@@ -352,7 +352,7 @@ def test_every_env_takes_its_common_options_through_one_base(
         ("OrigamiFold-v0", {"sheet": "miura"}),
         ("OrigamiFold-v0", {"sheet": "miura", "panels": "compliant"}),
         ("OrigamiCompact-v0", {"plates": 4}),
-        ("OrigamiBranch-v0", {"plates": 4}),
+        ("OrigamiBranch-v1", {"plates": 4}),
     ],
 )
 def test_every_task_checks_its_reward_weights_in_one_place(
@@ -365,7 +365,7 @@ def test_every_task_checks_its_reward_weights_in_one_place(
         base = {**base, "sheet": miura(2, 2)}
     if "contact_penalty" in kwargs and base.get("panels") == "compliant":
         pytest.skip("the compliant env has no contact penalty (contact is physics there)")
-    if "time_limit" in kwargs and env_id in ("OrigamiCompact-v0", "OrigamiBranch-v0"):
+    if "time_limit" in kwargs and env_id in ("OrigamiCompact-v0", "OrigamiBranch-v1"):
         pytest.skip("Compact and Branch draw no targets: they take no time_limit")
     with pytest.raises(OrigamiError, match=match):
         gym.make(env_id, **base, **kwargs)

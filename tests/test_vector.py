@@ -15,7 +15,7 @@ from origami_sim import OrigamiError
 from origami_sim.envs.fold import OrigamiFoldEnv
 from origami_sim.envs.vector import OrigamiVectorEnv
 
-IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v0", "OrigamiShape-v0"]
+IDS = ["OrigamiFold-v0", "OrigamiCompact-v0", "OrigamiBranch-v1", "OrigamiShape-v0"]
 
 
 @pytest.mark.parametrize("env_id", IDS)

@@ -9,8 +9,9 @@ Registered when ``origami_sim`` is imported, and through ``gym.make("origami_sim
   drive, fold as compactly as possible without plates touching; with ``fold=`` or ``sheet=``
   any rigid crease pattern (:class:`~origami_sim.envs.sheet_compact.OrigamiSheetCompactEnv`).
 
-* ``OrigamiBranch-v0`` (:class:`~origami_sim.envs.branch.OrigamiBranchEnv`): from the flat
-  n² lattice, fold onto the target branch (one of 2^(n-1)) past a depth, with bias torques;
+* ``OrigamiBranch-v1`` (:class:`~origami_sim.envs.branch.OrigamiBranchEnv`): from the flat
+  n² lattice, fold onto the target branch (one of 2^(n-1)) past a depth, with bias torques
+  (ramped; ``OrigamiBranch-v0``: set at once, kept for its published baselines);
 * ``OrigamiShape-v0`` (:class:`~origami_sim.envs.shape.OrigamiShapeEnv`): coordinate the
   lattice's n - 1 pivots to reach a target folded shape (vertex RMS after alignment).
 
@@ -24,7 +25,8 @@ import gymnasium as gym
 
 FOLD_ID = "OrigamiFold-v0"
 COMPACT_ID = "OrigamiCompact-v0"
-BRANCH_ID = "OrigamiBranch-v0"
+BRANCH_ID = "OrigamiBranch-v1"
+BRANCH_V0_ID = "OrigamiBranch-v0"
 SHAPE_ID = "OrigamiShape-v0"
 
 
@@ -37,8 +39,11 @@ SPECS: dict[str, tuple[str, int, float | None]] = {
     FOLD_ID: ("fold", 300, 277.2),
     COMPACT_ID: ("compact", 500, 176.0),
     BRANCH_ID: ("branch", 200, 179.8),
+    BRANCH_V0_ID: ("branch_v0", 200, 179.8),
     SHAPE_ID: ("shape", 300, 257.9),
 }
+#: id: the spec's own keyword arguments (an earlier version's defaults).
+SPEC_KWARGS: dict[str, dict[str, object]] = {BRANCH_V0_ID: {"bias_ramp": 0.0}}
 
 
 def register() -> None:
@@ -51,6 +56,7 @@ def register() -> None:
                 vector_entry_point=f"origami_sim.envs.tasks:{entry}_vector",
                 max_episode_steps=steps,
                 reward_threshold=threshold,
+                kwargs=SPEC_KWARGS.get(env_id, {}),
             )
 
 

@@ -1,4 +1,4 @@
-"""OrigamiBranch-v0: choose the folding branch at the flat state (the n² lattice)."""
+"""OrigamiBranch-v1 (and v0): choose the folding branch at the flat state (the n² lattice)."""
 
 from __future__ import annotations
 
@@ -38,6 +38,14 @@ DEFAULT_DEPTH = math.radians(10.0)
 BRANCH_TOL = math.radians(1.0)
 #: The bias torque's default, in units of a plate's weight times its side (m̄·g·s).
 BIAS_WEIGHTS = 10.0
+#: v1's default bias ramp [s]: after the first step the applied bias swings from -1 to +1
+#: in this time at most. Set at once each step (v0), bang-bang biases thrashed the sheet
+#: (joint speeds up to 212 rad/s) and 7 of 200 episodes of random ±1 actions diverged;
+#: ramped over 0.1 s, 0 of 200 (at most 96 rad/s). The first step's bias is set at once, from
+#: rest: ramped from 0 too, gravity tented the 16-plate sheet's first row the wrong way
+#: before the bias arrived, and the scripted controller missed target 0 (14 of 16 episodes);
+#: set at once, 16 of 16, and its return on the evaluation episodes 189.3 as v0's.
+BIAS_RAMP = 0.1
 
 
 class OrigamiBranchEnv(OrigamiBaseEnv):
@@ -65,13 +73,15 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     | U + r | bias torque on every long diagonal of rhombus row r (> 0 toward valley) | -1 | 1 | `crease_<a>-<b>` / `loop_<a>-<b>_*` | bias_torque |
 
     The drive moves its servo target by `action · max_rate · dt` (0.3° per step by default).
-    A bias of `b` applies the couple `b · bias_torque` about each diagonal of its row (equal
+    The bias part commands each row's bias; the applied bias `b` is set at the first step
+    and then follows it at most `2 · dt / bias_ramp` a step (from -1 to +1 in `bias_ramp`,
+    0.1 s by default; v0 sets it at once every step), and applies the couple `b · bias_torque` about each diagonal of its row (equal
     and opposite on the diagonal's two plates, held over the control period), by default 10
     plate weights times a plate side (0.049 N·m for 0.1 m plates). Out-of-range actions are
     clipped; NaN or inf raise `ValueError`.
 
     ## Observation Space
-    `Box(float64)` of size 2C + P + n - 1:
+    `Box(float64)` of size 2C + P + 2(n - 1) (v0: 2C + P + n - 1, without the applied bias):
 
     | Num | Observation | Min | Max | Unit |
     |-----|-------------|-----|-----|------|
@@ -79,6 +89,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     | C .. 2C-1 | fold-angle velocity of every crease | -inf | inf | rad/s |
     | 2C .. 2C+P-1 | pivot gaps | 0 | π/3 | rad |
     | 2C+P+r | target branch's long diagonals in row r: -1 mountain, +1 valley | -1 | 1 | 1 |
+    | 2C+P+n-1+r | the bias applied to row r now (with a ramp) | -1 | 1 | bias_torque |
 
     ## Rewards
     `reward = depth · on_target · (1 - ctrl_cost_weight · mean(a²)) - contact_penalty ·
@@ -99,8 +110,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     `max_episode_steps` (200 steps = 2 s).
 
     ## Arguments
-    `gym.make("OrigamiBranch-v0", plates=9, drive="symmetric", target=None, depth=10°,
-    bias_torque=None, frame_skip=40, max_rate=0.5236, reset_noise_scale=1e-3,
+    `gym.make("OrigamiBranch-v1", plates=9, drive="symmetric", target=None, depth=10°,
+    bias_torque=None, bias_ramp=0.1, frame_skip=40, max_rate=0.5236, reset_noise_scale=1e-3,
     ctrl_cost_weight=0.01, contact_penalty=1.0, render_mode=None, ...)`. `plates`: n² with
     n = 2..5. (For n = 6 the scripted controller reached 17 of 32 targets: some runs end in
     states no branch's closed form matches, or go unstable; n = 7's shallowest branch ends
@@ -108,14 +119,18 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     shallowest branch's range less 3°], 10° by default, or less where that range is shorter:
     thick plates (`physical=Physical(thickness=...)`) meet sooner (at a 90° fold limit the
     range of n = 3 ends at 49.8°, so the default depth is 7.2°). `bias_torque` [N·m]: the full bias (default 10 m̄·g·s); smaller is
-    harder (gravity then picks the branch for some targets). `analytic_info` is accepted and
+    harder (gravity then picks the branch for some targets). `bias_ramp` [s]: how long the
+    applied bias takes to swing from -1 to +1 (0: set at once, as v0). `analytic_info` is accepted and
     ignored (the branch distances are the reward's). `randomize`: physics
     randomisation (`origami_sim.envs.randomize`); an actuation delay is the hard part: gravity
     tents the flat sheet before the first bias arrives, and the sheet must be unfolded through
     flat to change branch.
 
     ## Version History
-    * v0: initial version.
+    * v1: the applied bias ramps (`bias_ramp`, 0.1 s from -1 to +1) and is observed. Set at
+      once, bang-bang biases made the sheet diverge in 2 of 60 random-action episodes.
+    * v0: initial version (`bias_ramp=0`: the bias set at once each step); kept for its
+      published baselines.
     """
 
     def __init__(
@@ -125,6 +140,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         target: int | None = None,
         depth: float | None = None,
         bias_torque: float | None = None,
+        bias_ramp: float = BIAS_RAMP,
         ctrl_cost_weight: float = 0.01,
         contact_penalty: float = 1.0,
         **options: Unpack[EnvOptions],
@@ -135,7 +151,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         n = n_from_plates(plates)
         if n not in SHALLOWEST_END:
             raise OrigamiError(
-                f"OrigamiBranch-v0 takes plates = n² with n in 2..5 (4, 9, 16, 25), got {plates!r}"
+                f"OrigamiBranch takes plates = n² with n in 2..5 (4, 9, 16, 25), got {plates!r}"
             )
         super().__init__(plates=plates, pattern=0, drive=drive, **options)
         self.depth_target = self._checked_depth(depth)
@@ -144,11 +160,14 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self.target = 0 if self.fixed_target is None else self.fixed_target
         self._setup_task(ctrl_cost_weight, contact_penalty)
         self.bias_torque = self._checked_bias(bias_torque)
+        self.bias_ramp = finite_float(bias_ramp, "bias_ramp")
+        if not self.bias_ramp >= 0.0:
+            raise OrigamiError(f"bias_ramp must be >= 0 [s] (0: set at once), got {bias_ramp!r}")
         self._bias_setup()
         U = self.model.nu
         self.action_space = gym.spaces.Box(-1.0, 1.0, (U + self.n - 1,), dtype=np.float32)
         C, P = self.crease_pattern.n_creases, self.n_pivots
-        rows = self.n - 1
+        rows = (self.n - 1) * (2 if self.bias_ramp > 0 else 1)  # the targets, the bias applied
         lo = np.concatenate([np.full(C, -np.pi), np.full(C, -np.inf), np.zeros(P), -np.ones(rows)])
         hi = np.concatenate(
             [np.full(C, np.pi), np.full(C, np.inf), np.full(P, THETA_FLAT), np.ones(rows)]
@@ -203,6 +222,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         rh, diag = lat.crease_rhombus
         self.bias_creases = np.nonzero(diag)[0]
         self.bias_rows = lat.rhombus_row[rh[self.bias_creases]]
+        self.bias_now = np.zeros(self.n - 1)  # the bias applied to each row now
+        self._bias_started = False
 
     def target_signs(self, pattern: int | None = None) -> Array:
         """(n-1,) the long diagonals' assignment per rhombus row: -1 mountain, +1 valley."""
@@ -212,10 +233,18 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     # -- stepping -------------------------------------------------------------------------------
 
     def _apply_action(self, action: NDArray[np.float64]) -> None:
-        """The drive part moves the servo targets; the bias part sets the diagonals' couples
-        about their current axes (in world coordinates, on their two plates' bodies)."""
+        """The drive part moves the servo targets; the bias part moves the applied bias
+        towards it (at most 2·dt/bias_ramp) and sets the diagonals' couples about their
+        current axes (in world coordinates, on their two plates' bodies)."""
         U = self.model.nu
         super()._apply_action(action[:U])
+        want = np.asarray(action[U:], dtype=float)
+        if self.bias_ramp > 0 and self._bias_started:
+            step = 2.0 * self.dt / self.bias_ramp
+            self.bias_now = self.bias_now + np.clip(want - self.bias_now, -step, step)
+        else:  # v0; and v1's first step, the bias set from rest before gravity tents the sheet
+            self.bias_now = want.copy()
+        self._bias_started = True
         ids = self.probe.body_ids
         P = self.probe.vertices(self.data.xpos[ids], self.data.xmat[ids])  # (F, 3, 3)
         c = self.bias_creases
@@ -224,7 +253,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         e /= np.linalg.norm(e, axis=1, keepdims=True)
         # The fold angle grows when the left plate turns about e relative to the right one
         # (origami_sim.sim.lattice.Probe.measure): +t·e on the left and -t·e on the right is valley.
-        t = (self.bias_torque * action[U:][self.bias_rows])[:, None] * e
+        t = (self.bias_torque * self.bias_now[self.bias_rows])[:, None] * e
         torque = np.zeros((self.model.nbody, 3))
         np.add.at(torque, ids[f1], t)
         np.add.at(torque, ids[f2], -t)
@@ -242,6 +271,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self._randomize_physics()
         mujoco.mj_resetData(self.model, self.data)  # qpos0: the flat sheet
         self.data.ctrl[:] = self.ctrl_lo  # the gaps closed by nothing: flat
+        self.bias_now = np.zeros(self.n - 1)  # no bias yet
+        self._bias_started = False
         self.data.qvel[:] = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
         mujoco.mj_forward(self.model, self.data)
         self._diverged = None
@@ -284,7 +315,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
             "failure": batch.object_column(meas.failure),
         }
         signs = np.stack([e.target_signs() for e in envs])
-        obs = lattice_observation(meas, signs)
+        applied = [np.stack([e.bias_now for e in envs])] if first.bias_ramp > 0 else []
+        obs = lattice_observation(meas, signs, *applied)
         return batch.finish_batch(obs, reward, meas, info, first.obs_box, envs)
 
 

@@ -165,7 +165,7 @@ def _step(env: Any) -> float:
 
 
 def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.float32]:
-    """The scripted controller of OrigamiBranch-v0 (what the kinematics says to do).
+    """The scripted controller of OrigamiBranch-v1 and v0 (what the kinematics says to do).
 
     The full bias toward the target's diagonals. The drive reads each row's tent from
     the mean fold of its diagonals: while every row is decided (past 1°) the target's way it
@@ -178,7 +178,7 @@ def scripted_branch_action(env: OrigamiBranchEnv, obs: Array) -> NDArray[np.floa
     U = env.model.nu
     C, P = env.crease_pattern.n_creases, env.n_pivots
     gaps = obs[2 * C : 2 * C + P]
-    signs = obs[2 * C + P :]
+    signs = obs[2 * C + P : 2 * C + P + env.n - 1]  # (v1 then observes the applied bias)
     tent = np.zeros(env.n - 1)
     np.add.at(tent, env.bias_rows, obs[env.bias_creases])
     tent /= np.bincount(env.bias_rows, minlength=env.n - 1)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from origami_sim.envs import BRANCH_ID, COMPACT_ID, FOLD_ID, SHAPE_ID
+from origami_sim.envs import BRANCH_ID, BRANCH_V0_ID, COMPACT_ID, FOLD_ID, SHAPE_ID
 from origami_sim.envs.base import RENDER_MODES
 from origami_sim.errors import OrigamiError
 
@@ -21,6 +21,7 @@ CLASSES: dict[str, tuple[str, str | None]] = {
     FOLD_ID: ("fold:OrigamiFoldEnv", "sheet:OrigamiSheetFoldEnv"),
     COMPACT_ID: ("compact:OrigamiCompactEnv", "sheet_compact:OrigamiSheetCompactEnv"),
     BRANCH_ID: ("branch:OrigamiBranchEnv", None),
+    BRANCH_V0_ID: ("branch:OrigamiBranchEnv", None),
     SHAPE_ID: ("shape:OrigamiShapeEnv", "sheet_shape:OrigamiSheetShapeEnv"),
 }
 
@@ -124,4 +125,5 @@ class VectorEntry:
 fold, fold_vector = Entry(FOLD_ID), VectorEntry(FOLD_ID)
 compact, compact_vector = Entry(COMPACT_ID), VectorEntry(COMPACT_ID)
 branch, branch_vector = Entry(BRANCH_ID), VectorEntry(BRANCH_ID)
+branch_v0, branch_v0_vector = Entry(BRANCH_V0_ID), VectorEntry(BRANCH_V0_ID)
 shape, shape_vector = Entry(SHAPE_ID), VectorEntry(SHAPE_ID)
