@@ -43,6 +43,21 @@ def test_tiny_budget_writes_the_table_and_curves(tmp_path: Path) -> None:
     assert not list(tmp_path.rglob(".*.tmp"))
 
 
+def test_a_run_of_one_task_keeps_the_others_results(tmp_path: Path) -> None:
+    """A second run for another task merges into the table: the first task's rows stay,
+    each result with the command that made it."""
+    for task in ("OrigamiFold-v0", "OrigamiBranch-v1"):
+        p = _run("--task", task, "--policy", "zero", "--episodes", "1", "--out", str(tmp_path))
+        assert p.returncode == 0, p.stderr
+    table = (tmp_path / "baselines.md").read_text()
+    assert "| OrigamiFold-v0 | zero |" in table and "| OrigamiBranch-v1 | zero |" in table
+    doc = json.loads((tmp_path / "baselines.json").read_text())
+    assert list(doc["results"]) == ["OrigamiFold-v0/zero", "OrigamiBranch-v1/zero"]
+    assert "--task OrigamiFold-v0" in doc["commands"]["OrigamiFold-v0/zero"]
+    assert "--task OrigamiBranch-v1" in doc["commands"]["OrigamiBranch-v1/zero"]
+    assert table.count("`python3 scripts/baselines.py") == 2
+
+
 def test_json_prints_one_object() -> None:
     p = _run("--task", "OrigamiFold-v0", "--policy", "scripted", "--episodes", "2", "--json")
     assert p.returncode == 0, p.stderr
