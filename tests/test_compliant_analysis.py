@@ -49,7 +49,11 @@ def test_analyze_a_rigidly_foldable_pattern_with_compliant_panels(
     for s in steps:
         assert s["fold_reached"] == pytest.approx(s["fold_percent"], abs=0.03)
         assert s["max_strain"] < 1e-4
+        # Its corners hardly change either (a rigid Miura-ori's triangles keep their angles).
+        assert 0 <= s["mean_face_strain"] <= s["max_face_strain"] < 1e-3
     assert res["solved_to"] == pytest.approx(1.0)
+    assert main(args[:-1]) == 0
+    assert "face strain" in capsys.readouterr().out
 
 
 def test_the_quasi_static_answer_takes_the_stiffness_simulate_takes(

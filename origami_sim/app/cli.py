@@ -308,11 +308,12 @@ def _print_compliant(res: dict[str, Any], command: str) -> None:
         )
         energy = "energy [J]" if res.get("units", "SI") == "SI" else "energy [OS]"
         print(f"  {'percent':>8} {'reached':>8} {'max strain':>11} {'mean strain':>12} "
-              f"{'facet bend [deg]':>17} {energy:>11}")  # fmt: skip
+              f"{'face strain':>12} {'facet bend [deg]':>17} {energy:>11}")  # fmt: skip
         for st in res["steps"]:
             print(
                 f"  {st['fold_percent']:>8.3f} {st['fold_reached']:>8.3f} "
                 f"{st['max_strain']:>11.2e} {st['mean_strain']:>12.2e} "
+                f"{st['max_face_strain']:>12.2e} "
                 f"{st['max_facet_fold_deg']:>17.3f} {st['energy_J']:>11.3e}"
             )
         if res["solved_to"] < res["fold_target"]:

@@ -549,6 +549,8 @@ class StaticPath:
         fold: (k, C) fold angles of the sheet's creases [rad] (``sheet.creases`` order).
         facet_fold: (k,) the largest |fold angle| of a facet hinge [rad] (how far panels bend).
         strain_max, strain_mean: (k,) largest and mean vertex strain (:func:`vertex_strain`).
+        face_strain_max, face_strain_mean: (k,) largest and mean vertex face strain
+            (:func:`~origami_sim.kinematics.compliant_faces.vertex_face_strain`).
         energy: (k,) total energy [J]; iterations: (k,) Newton iterations;
         residual: (k,) largest |∂energy/∂x| over the free nodes [N] at the solution.
     """
@@ -559,6 +561,8 @@ class StaticPath:
     facet_fold: Array
     strain_max: Array
     strain_mean: Array
+    face_strain_max: Array
+    face_strain_mean: Array
     energy: Array
     iterations: NDArray[np.int_]
     residual: Array
@@ -1048,6 +1052,9 @@ def _record_static(
     out["facet_fold"].append(float(np.abs(th[model.facet]).max(initial=0.0)))
     out["strain_max"].append(float(s.max()))
     out["strain_mean"].append(float(s.mean()))
+    f = faces.vertex_face_strain(X, model.tris, model.alpha0, len(X))
+    out["face_strain_max"].append(float(f.max()))
+    out["face_strain_mean"].append(float(f.mean()))
     out["energy"].append(energy(model, X, rest))
     out["iterations"].append(it)
     out["residual"].append(res)

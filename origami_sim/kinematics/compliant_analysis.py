@@ -4,7 +4,7 @@ the fold percent, without MuJoCo.
 
 Per step: the fold percent, the fold the sheet reached (its creases' fold angles projected on
 their targets, 0..1, the ``fold_reached`` of ``simulate --panels compliant``), the vertex
-strain (Origami Simulator's measure), how far the panels bend (the largest facet-hinge fold
+strain and face strain (Origami Simulator's measures), how far the panels bend (the largest facet-hinge fold
 angle), the energy and Newton's iterations. A rigidly foldable pattern reaches its percent
 with strain towards 0 as its panels stiffen; one that is not strains. Contact between panels
 is not in this model (the MuJoCo simulation has it).
@@ -92,15 +92,19 @@ def compliant_summary(
                 "fold_reached": float(r),
                 "max_strain": float(smax),
                 "mean_strain": float(smean),
+                "max_face_strain": float(fmax),
+                "mean_face_strain": float(fmean),
                 "max_facet_fold_deg": math.degrees(float(ff)),
                 "energy_J": float(e),
                 "iterations": int(it),
             }
-            for p, r, smax, smean, ff, e, it in zip(
+            for p, r, smax, smean, fmax, fmean, ff, e, it in zip(
                 path.percent,
                 got,
                 path.strain_max,
                 path.strain_mean,
+                path.face_strain_max,
+                path.face_strain_mean,
                 path.facet_fold,
                 path.energy,
                 path.iterations,
@@ -138,6 +142,7 @@ def compliant_states(
                 "solved": True,
                 "fold_reached": float(reached(model, path.fold[i])),
                 "max_strain": float(path.strain_max[i]),
+                "max_face_strain": float(path.face_strain_max[i]),
                 "creases": {
                     n: {"fold_angle_deg": math.degrees(float(a))}
                     for n, a in zip(names, path.fold[i], strict=True)
