@@ -6,8 +6,8 @@ Per step: the fold percent, the fold the sheet reached (its creases' fold angles
 their targets, 0..1, the ``fold_reached`` of ``simulate --panels compliant``), the vertex
 strain and face strain (Origami Simulator's measures), how far the panels bend (the largest
 facet-hinge fold angle), the energy and Newton's iterations. A rigidly foldable pattern
-reaches its percent with strain towards 0 as its panels stiffen; one that is not strains. Contact between panels
-is not in this model (the MuJoCo simulation has it).
+reaches its percent with strain towards 0 as its panels stiffen; one that is not strains.
+Contact between panels is not in this model (the MuJoCo simulation has it).
 
 Pure NumPy/SciPy (no mujoco).
 """
