@@ -470,24 +470,12 @@ def hessian(model: BarHinge, X: Array, rest: Array, h: float | None = None) -> s
     of the sheet's size), the corner springs the same way
     (:func:`~origami_sim.kinematics.compliant_faces.face_hessian`)."""
     step = h if h is not None else 1e-6 * float(np.ptp(model.X0, axis=0).max())
-    rows: list[IntArray] = []
-    cols: list[IntArray] = []
-    vals: list[Array] = []
-    if model.k_face:
-        Kf = faces.face_hessian(X, model.tris, model.alpha0, model.k_face, step)
-        for i in range(3):
-            for j in range(3):
-                _block(rows, cols, vals, model.tris[:, i], model.tris[:, j],
-                       Kf[:, 3 * i : 3 * i + 3, 3 * j : 3 * j + 3])  # fmt: skip
     # Bars: k (u uᵀ + (1 - L0/L)(I - u uᵀ)) on (b, b), -that on (a, b).
     d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
     L = np.linalg.norm(d, axis=1)
     u = d / L[:, None]
     uu = u[:, :, None] * u[:, None, :]
     K = model.k_bar[:, None, None] * (uu + (1.0 - model.L0 / L)[:, None, None] * (np.eye(3) - uu))
-    for i, si in ((0, -1.0), (1, 1.0)):
-        for j, sj in ((0, -1.0), (1, 1.0)):
-            _block(rows, cols, vals, model.bars[:, i], model.bars[:, j], si * sj * K)
     # Hinges.
     G = hinge_gradients(X, model.hinges).reshape(-1, 12)
     dth = angle_diff(hinge_angles(X, model.hinges), rest)
@@ -501,14 +489,12 @@ def hessian(model: BarHinge, X: Array, rest: Array, h: float | None = None) -> s
         D2[:, :, k] = (plus - minus) / (2 * step)
     D2 = 0.5 * (D2 + D2.transpose(0, 2, 1))
     Hh += (model.k_hinge * dth)[:, None, None] * D2
-    for i in range(4):
-        for j in range(4):
-            _block(rows, cols, vals, model.hinges[:, i], model.hinges[:, j],
-                   Hh[:, 3 * i : 3 * i + 3, 3 * j : 3 * j + 3])  # fmt: skip
-    n = model.n_dof
-    return sp.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-    )
+    parts = [(model.bars, bar_blocks(K)), (model.hinges, Hh)]
+    if model.k_face:
+        parts.append(
+            (model.tris, faces.face_hessian(X, model.tris, model.alpha0, model.k_face, step))
+        )
+    return assemble(model.n_dof, parts)
 
 
 def _local_grad(X: Array, hinges: IntArray, node: int, comp: int, step: float) -> Array:
@@ -520,20 +506,26 @@ def _local_grad(X: Array, hinges: IntArray, node: int, comp: int, step: float) -
     return hinge_gradients(Y.reshape(-1, 3), local).reshape(-1, 12)
 
 
-def _block(
-    rows: list[IntArray],
-    cols: list[IntArray],
-    vals: list[Array],
-    i: IntArray,
-    j: IntArray,
-    K: Array,
-) -> None:
-    """Scatter (m, 3, 3) blocks K at node pairs (i, j) into COO lists."""
-    r = (3 * i[:, None, None] + np.arange(3)[None, :, None]).repeat(3, axis=2)
-    c = (3 * j[:, None, None] + np.arange(3)[None, None, :]).repeat(3, axis=1)
-    rows.append(r.ravel())
-    cols.append(c.ravel())
-    vals.append(K.ravel())
+def assemble(n_dof: int, parts: list[tuple[IntArray, Array]]) -> sp.csr_matrix:
+    """(n_dof, n_dof) the sparse sum of element matrices: each part is (nodes (m, k), K (m,
+    3k, 3k)), element e's matrix on its k nodes' coordinates (node-major, x y z)."""
+    rows, cols, vals = [], [], []
+    for nodes, K in parts:
+        m, k = nodes.shape
+        idx = (3 * nodes[:, :, None] + np.arange(3)).reshape(m, 3 * k)
+        rows.append(np.broadcast_to(idx[:, :, None], K.shape).ravel())
+        cols.append(np.broadcast_to(idx[:, None, :], K.shape).ravel())
+        vals.append(K.ravel())
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n_dof, n_dof)
+    )
+
+
+def bar_blocks(K: Array) -> Array:
+    """(B, 6, 6) a bar's element matrix on its two nodes from its (B, 3, 3) block K:
+    [[K, -K], [-K, K]]."""
+    s = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    return (s[None, :, None, :, None] * K[:, None, :, None, :]).reshape(-1, 6, 6)
 
 
 # -- the quasi-static solution ---------------------------------------------------------------

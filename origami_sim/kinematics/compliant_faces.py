@@ -81,14 +81,20 @@ def face_gradient(X: Array, tris: IntArray, alpha0: Array, k_face: float, g: Arr
     np.add.at(g, tris.reshape(-1), per_node.reshape(-1, 3))
 
 
+def gauss_newton(X: Array, tris: IntArray, k_face: float) -> Array:
+    """(T, 9, 9) each triangle's k·Σ ∇α∇αᵀ on its three nodes [N/m]: the term's Hessian
+    at its rest angles (where α = α0), its Gauss-Newton part elsewhere."""
+    G = corner_gradients(X, tris).reshape(len(tris), 3, 9)
+    return k_face * np.einsum("tci,tcj->tij", G, G)
+
+
 def face_hessian(X: Array, tris: IntArray, alpha0: Array, k_face: float, step: float) -> Array:
     """(T, 9, 9) each triangle's block of the term's Hessian [N/m] on its three nodes:
     k·Σ ∇α∇αᵀ + k·Σ (α − α0)·∇²α, the second by central differences of the analytic
     gradient with each triangle's node moved on its own by ``step`` [m]; symmetrised."""
     T = len(tris)
-    G = corner_gradients(X, tris).reshape(T, 3, 9)
     d = corner_angles(X, tris) - alpha0
-    K = k_face * np.einsum("tci,tcj->tij", G, G)
+    K = gauss_newton(X, tris, k_face)
     Y = X[tris]  # (T, 3, 3): private copies of each triangle's nodes
     local = np.arange(3 * T).reshape(T, 3)
     for col in range(9):

@@ -457,27 +457,12 @@ def stiffness(model: bh.BarHinge, X: Array) -> sp.csr_matrix:
     d = X[model.bars[:, 1]] - X[model.bars[:, 0]]
     u = d / np.linalg.norm(d, axis=1, keepdims=True)
     Kb = model.k_bar[:, None, None] * u[:, :, None] * u[:, None, :]
-    rows: list[IntArray] = []
-    cols: list[IntArray] = []
-    vals: list[Array] = []
-    for i, si in ((0, -1.0), (1, 1.0)):
-        for j, sj in ((0, -1.0), (1, 1.0)):
-            bh._block(rows, cols, vals, model.bars[:, i], model.bars[:, j], si * sj * Kb)
-    G = bh.hinge_gradients(X, model.hinges)  # (H, 4, 3)
-    for i in range(4):
-        for j in range(4):
-            blk = model.k_hinge[:, None, None] * G[:, i, :, None] * G[:, j, None, :]
-            bh._block(rows, cols, vals, model.hinges[:, i], model.hinges[:, j], blk)
-    if model.k_face:  # the corner springs' k·Σ∇α∇αᵀ on each triangle's nodes
-        A = faces.corner_gradients(X, model.tris)  # (T, corner, node, 3)
-        for i in range(3):
-            for j in range(3):
-                blk = model.k_face * np.einsum("tca,tcb->tab", A[:, :, i], A[:, :, j])
-                bh._block(rows, cols, vals, model.tris[:, i], model.tris[:, j], blk)
-    n = 3 * len(X)
-    return sp.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-    )
+    G = bh.hinge_gradients(X, model.hinges).reshape(-1, 12)
+    Kh = model.k_hinge[:, None, None] * G[:, :, None] * G[:, None, :]
+    parts = [(model.bars, bh.bar_blocks(Kb)), (model.hinges, Kh)]
+    if model.k_face:
+        parts.append((model.tris, faces.gauss_newton(X, model.tris, model.k_face)))
+    return bh.assemble(3 * len(X), parts)
 
 
 def seed_qpos(nm: NodeModel) -> Array:
