@@ -305,7 +305,7 @@ def test_the_first_state_is_the_lower_of_the_minima_side_by_side(
 
 def _unpredicted(mp: pytest.MonkeyPatch) -> None:
     """Fold-percent steps solved from the last state as it is (no tangent predictor)."""
-    mp.setattr(bh, "tangent", lambda model, X, p: None)
+    mp.setattr(bh, "tangent", lambda model, X, p, H=None: None)
 
 
 def test_the_path_rests_on_no_saddle(monkeypatch: pytest.MonkeyPatch) -> None:

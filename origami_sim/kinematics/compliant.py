@@ -85,7 +85,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from origami_sim.angles import angle_diff
+from origami_sim.angles import angle_diff, max_angle_dist
 from origami_sim.errors import OrigamiError
 from origami_sim.kinematics import compliant_faces as faces
 from origami_sim.patterns import names
@@ -734,7 +734,12 @@ def _softest(model: BarHinge, H: sp.csc_matrix, negative: int | None = None) -> 
 
 
 def lowest_branch(
-    model: BarHinge, X: Array, rest: Array, tol: float = 1e-7, saddles_only: bool = False
+    model: BarHinge,
+    X: Array,
+    rest: Array,
+    tol: float = 1e-7,
+    saddles_only: bool = False,
+    H: sp.csc_matrix | None = None,
 ) -> tuple[Array, int, float, float | None]:
     """``X`` (an equilibrium) or the lowest in energy of the equilibria its softest mode
     leads to: X kicked both ways along it by each of :data:`MODE_KICKS` and solved again
@@ -745,8 +750,9 @@ def lowest_branch(
     kick leaves it, as a real sheet falls off it. A kick whose solve fails is dropped. With
     ``saddles_only`` a minimum (no negative eigenvalue) is kept as it is, unkicked. A saddle
     is kicked by :data:`SADDLE_KICKS`, a minimum by :data:`MODE_KICKS`. The last
-    item: the residual of the kicked solve kept [N], None where X stands."""
-    H = _free_hessian(model, X, rest)  # once: the count, the mode
+    item: the residual of the kicked solve kept [N], None where X stands. ``H``: the free
+    Hessian at X (:func:`_free_hessian`), where the caller has it."""
+    H = _free_hessian(model, X, rest) if H is None else H  # once: the count, the mode
     negative = _negative_count(H) if saddles_only else None
     if negative == 0:
         return X, 0, 0.0, None  # a minimum: no eigensolver needed
@@ -879,10 +885,10 @@ def static_states(
         raise OrigamiError(f"fold percents must increase within (0, 1], got {ps.tolist()}")
     p0 = min(float(ps[0]), FIRST_PERCENT)
     X, it, res = _first_state(model, p0, tol)
-    last = p0
+    last, H = p0, None
     for k, p in enumerate(ps.tolist()):
         try:
-            X, more, res = follow(model, X, last, p, tol)
+            X, more, res, H = _follow(model, X, last, p, tol, H)
         except OrigamiError:
             if strict:
                 raise
@@ -911,16 +917,27 @@ def follow(
     last (:func:`_reach`, halving where Newton does not converge); (positions, Newton
     iterations, residual). On that fixed grid a fold visits the same states whatever
     percents are asked for. ``p1 == p0`` returns X as it is."""
+    X, its, res, _ = _follow(model, X, p0, p1, tol, None)
+    return X, its, res
+
+
+def _follow(
+    model: BarHinge, X: Array, p0: float, p1: float, tol: float, H: sp.csc_matrix | None
+) -> tuple[Array, int, float, sp.csc_matrix | None]:
+    """:func:`follow`, given the free Hessian ``H`` at X where known (None: not), and
+    returning the one at the state it ends on (for the next step's tangent)."""
     its, res, p = 0, 0.0, p0
     while p < p1:
         q = (math.floor(p / MAX_PERCENT_STEP + 1e-6) + 1) * MAX_PERCENT_STEP
         q = p1 if q > p1 - 1e-9 else q
-        X, it, res = _reach(model, X, p, q, tol, SUBSTEP_DEPTH)
+        X, it, res = _reach(model, X, p, q, tol, SUBSTEP_DEPTH, H)
         # A saddle is no state a sheet rests in: where the path lost its stability, leave it.
-        X, kick_its, _, kicked = lowest_branch(model, X, model.rest(q), tol, saddles_only=True)
+        # (Its Hessian, built once here, is the next step's tangent's too.)
+        H = _free_hessian(model, X, model.rest(q))
+        X, kick_its, _, kicked = lowest_branch(model, X, model.rest(q), tol, saddles_only=True, H=H)
         its, p = its + it + kick_its, q
-        res = res if kicked is None else kicked
-    return X, its, res
+        res, H = (res, H) if kicked is None else (kicked, None)
+    return X, its, res, H
 
 
 def _first_state(model: BarHinge, p: float, tol: float) -> tuple[Array, int, float]:
@@ -971,23 +988,33 @@ def bar_hinge_ratio(model: BarHinge) -> float:
 
 
 def _reach(
-    model: BarHinge, X: Array, p0: float, p1: float, tol: float, depth: int
+    model: BarHinge,
+    X: Array,
+    p0: float,
+    p1: float,
+    tol: float,
+    depth: int,
+    H: sp.csc_matrix | None = None,
 ) -> tuple[Array, int, float]:
     """The equilibrium at fold percent ``p1`` from the one ``X`` at ``p0``: one Newton solve
-    from the tangent's prediction (:func:`tangent`), or two half steps where it does not
-    converge or lands more than :data:`PREDICTOR_TURN` from the prediction on some crease
-    (``depth`` more halvings at most; at the last, a converged solve is taken as it is)."""
-    T = tangent(model, X, p0)
+    from the tangent's prediction (:func:`tangent`; ``H``: the free Hessian at X where
+    known), or two half steps where it does not converge or lands more than
+    :data:`PREDICTOR_TURN` from the prediction on some crease (``depth`` more halvings at
+    most; at the last, a converged solve is taken as it is)."""
+    H = _free_hessian(model, X, model.rest(p0)) if H is None else H
+    T = tangent(model, X, p0, H)
     guess = X if T is None else X + (p1 - p0) * T
     try:
         X1, it, res = solve(model, model.rest(p1), guess, tol)
-        if T is None or depth == 0 or _turn(model, X1, guess) <= PREDICTOR_TURN:
+        h = model.hinges[model.creases]
+        turn = max_angle_dist(hinge_angles(X1, h), hinge_angles(guess, h))
+        if T is None or depth == 0 or turn <= PREDICTOR_TURN:
             return X1, it, res
     except OrigamiError:
         if depth == 0:
             raise
     mid = 0.5 * (p0 + p1)
-    Xm, it_a, _ = _reach(model, X, p0, mid, tol, depth - 1)
+    Xm, it_a, _ = _reach(model, X, p0, mid, tol, depth - 1, H)
     X1, it_b, res = _reach(model, Xm, mid, p1, tol, depth - 1)
     return X1, it_a + it_b, res
 
@@ -1004,18 +1031,19 @@ def _reach(
 PREDICTOR_TURN = math.radians(5.0)
 
 
-def tangent(model: BarHinge, X: Array, p: float) -> Array | None:
+def tangent(model: BarHinge, X: Array, p: float, H: sp.csc_matrix | None = None) -> Array | None:
     """(V, 3) dX/dp [m per unit fold percent]: how the equilibrium ``X`` at fold percent
     ``p`` moves as the rest angles do, from H·dX/dp = Σ k·θ_target·∇θ (the energy's Hessian H
-    on the free coordinates; the rest angles are p × the targets). None where H is singular
-    (the flat state's bifurcation) or the solve is not finite."""
+    on the free coordinates, built here unless given; the rest angles are p × the targets).
+    None where H is singular (the flat state's bifurcation) or the solve is not finite."""
     free = free_coordinates(model)
     b = np.zeros_like(X)
     w = model.k_hinge * model.rest(1.0)
     np.add.at(b, model.hinges.reshape(-1),
               (w[:, None, None] * hinge_gradients(X, model.hinges)).reshape(-1, 3))  # fmt: skip
     try:
-        dx = symmetric_lu(_free_hessian(model, X, model.rest(p))).solve(b.reshape(-1)[free])
+        H = _free_hessian(model, X, model.rest(p)) if H is None else H
+        dx = symmetric_lu(H).solve(b.reshape(-1)[free])
     except RuntimeError:  # SuperLU: the factor is exactly singular
         return None
     if not np.isfinite(dx).all():
@@ -1023,12 +1051,6 @@ def tangent(model: BarHinge, X: Array, p: float) -> Array | None:
     out = np.zeros(model.n_dof)
     out[free] = dx
     return out.reshape(-1, 3)
-
-
-def _turn(model: BarHinge, X: Array, Y: Array) -> float:
-    """The largest fold-angle difference of a crease between states X and Y [rad]."""
-    h = model.hinges[model.creases]
-    return float(np.abs(angle_diff(hinge_angles(X, h), hinge_angles(Y, h))).max(initial=0.0))
 
 
 def _record_static(
