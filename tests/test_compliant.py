@@ -217,9 +217,9 @@ def test_the_path_does_not_depend_on_the_percents_asked_for(
     real = bh._reach
 
     def reach(model: bh.BarHinge, X: np.ndarray, p0: float, p1: float, tol: float,
-              depth: int) -> tuple[np.ndarray, int, float]:  # fmt: skip
+              depth: int, H: object = None) -> tuple[np.ndarray, int, float]:  # fmt: skip
         steps.append((p0, p1))
-        return real(model, X, p0, p1, tol, depth)
+        return real(model, X, p0, p1, tol, depth, H)
 
     monkeypatch.setattr(bh, "_reach", reach)
     quarters = bh.fold_static(m, [0.25, 0.5, 0.75, 1.0])
