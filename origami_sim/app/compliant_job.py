@@ -221,7 +221,7 @@ def _outputs(
         ),
         "max_strain": float(run.strain_max.max()),
         "mean_strain": float(run.strain_mean[-1]),
-        **_face_strain(cm.bh, run),
+        **_face_strain(run),
         "max_fold_angle_deg": math.degrees(float(np.abs(run.fold[-1]).max())),
         "steps": steps,
         "sim_time_s": float(run.time[-1]),
@@ -250,17 +250,11 @@ def _outputs(
     return (1 if failures else 0), summary
 
 
-def _face_strain(model: Any, run: Any) -> dict[str, float]:
+def _face_strain(run: Any) -> dict[str, float]:
     """Origami Simulator's face strain of the settled sheets: its largest over the steps and
     vertices, and its mean over the vertices at the last step."""
-    from origami_sim.kinematics.compliant_faces import vertex_face_strain
-
-    V = len(model.X0)
-    s = [vertex_face_strain(X, model.tris, model.alpha0, V) for X in run.nodes]
-    return {
-        "max_face_strain": float(max(x.max() for x in s)),
-        "mean_face_strain": float(s[-1].mean()),
-    }
+    s = run.vertex_face_strain
+    return {"max_face_strain": float(s.max()), "mean_face_strain": float(s[-1].mean())}
 
 
 def _compare(
@@ -444,12 +438,10 @@ def _write_files(
         doc, cm.bh.tris, cm.bh.hinges, cm.bh.edge,
         np.array([hinge_angles(x, cm.bh.hinges) for x in run.nodes]),
     )  # fmt: skip
-    from origami_sim.kinematics.compliant_faces import vertex_face_strain
-
-    V = len(cm.bh.X0)
-    for frame, s, X in zip(doc.get("file_frames", []), run.vertex_strain, run.nodes, strict=True):
+    strains = zip(doc.get("file_frames", []), run.vertex_strain, run.vertex_face_strain,
+                  strict=True)  # fmt: skip
+    for frame, s, face in strains:
         frame["origami_sim:vertices_strain"] = [round(float(v), 9) for v in s]
-        face = vertex_face_strain(X, cm.bh.tris, cm.bh.alpha0, V)
         frame["origami_sim:vertices_faceStrain"] = [round(float(v), 9) for v in face]
     export.write_fold(stage / "fold.fold", doc)
     files = {

@@ -429,6 +429,12 @@ def hinge_gradients(X: Array, hinges: IntArray) -> Array:
     return np.stack([ga, gb, gc, gd], axis=1)
 
 
+def vertex_face_strain(model: BarHinge, X: Array) -> Array:
+    """(V,) Origami Simulator's face strain at each vertex: the mean |α − α0| / α0 of its
+    corners (:func:`~origami_sim.kinematics.compliant_faces.vertex_face_strain`)."""
+    return faces.vertex_face_strain(X, model.tris, model.alpha0, len(X))
+
+
 def vertex_strain(model: BarHinge, X: Array) -> Array:
     """(V,) Origami Simulator's strain at each vertex: the mean |ℓ/ℓ0 − 1| of its bars."""
     L = np.linalg.norm(X[model.bars[:, 1]] - X[model.bars[:, 0]], axis=1)
@@ -1066,7 +1072,7 @@ def _record_static(
     out["facet_fold"].append(float(np.abs(th[model.facet]).max(initial=0.0)))
     out["strain_max"].append(float(s.max()))
     out["strain_mean"].append(float(s.mean()))
-    f = faces.vertex_face_strain(X, model.tris, model.alpha0, len(X))
+    f = vertex_face_strain(model, X)
     out["face_strain_max"].append(float(f.max()))
     out["face_strain_mean"].append(float(f.mean()))
     out["energy"].append(energy(model, X, rest))

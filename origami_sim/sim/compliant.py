@@ -478,7 +478,8 @@ class CompliantRun:
         rigid); settled: (k,) whether the sheet came to rest; steps: (k,); time: (k,) [s];
         contact: (k,) MuJoCo contacts at the end of each percent; qpos: (k, nq);
         time: (k,) simulated time at each [s]; nodes: (k, V, 3) node positions [m];
-        vertex_strain: (k, V); stop_reason: "target", "contact" (triangles that share no
+        vertex_strain, vertex_face_strain: (k, V) Origami Simulator's bar and face strain
+        per vertex; stop_reason: "target", "contact" (triangles that share no
         vertex touch: the fold stops there), "unsettled" or "diverged", with its detail.
     """
 
@@ -494,6 +495,7 @@ class CompliantRun:
     time: Array
     nodes: Array
     vertex_strain: Array
+    vertex_face_strain: Array
     stop_reason: str = "target"
     stop_detail: str = ""
 
@@ -629,6 +631,7 @@ def _record(
         ("strain_max", float(s.max())), ("strain_mean", float(s.mean())), ("settled", ok),
         ("steps", steps), ("contact", int(data.ncon)), ("qpos", data.qpos.copy()),
         ("time", float(data.time)), ("nodes", nodes), ("vertex_strain", s),
+        ("vertex_face_strain", bh.vertex_face_strain(cm.bh, nodes)),
     ):  # fmt: skip
         out[key].append(value)
 
