@@ -75,7 +75,8 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
     The drive moves its servo target by `action · max_rate · dt` (0.3° per step by default).
     The bias part commands each row's bias; the applied bias `b` is set at the first step
     and then follows it at most `2 · dt / bias_ramp` a step (from -1 to +1 in `bias_ramp`,
-    0.1 s by default; v0 sets it at once every step), and applies the couple `b · bias_torque` about each diagonal of its row (equal
+    0.1 s by default; v0 sets it at once every step), and applies the couple
+    `b · bias_torque` about each diagonal of its row (equal
     and opposite on the diagonal's two plates, held over the control period), by default 10
     plate weights times a plate side (0.049 N·m for 0.1 m plates). Out-of-range actions are
     clipped; NaN or inf raise `ValueError`.
@@ -128,7 +129,7 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
 
     ## Version History
     * v1: the applied bias ramps (`bias_ramp`, 0.1 s from -1 to +1) and is observed. Set at
-      once, bang-bang biases made the sheet diverge in 2 of 60 random-action episodes.
+      once, bang-bang biases made the sheet diverge in 7 of 200 random-action episodes.
     * v0: initial version (`bias_ramp=0`: the bias set at once each step); kept for its
       published baselines.
     """
@@ -223,7 +224,6 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         self.bias_creases = np.nonzero(diag)[0]
         self.bias_rows = lat.rhombus_row[rh[self.bias_creases]]
         self.bias_now = np.zeros(self.n - 1)  # the bias applied to each row now
-        self._bias_started = False
 
     def target_signs(self, pattern: int | None = None) -> Array:
         """(n-1,) the long diagonals' assignment per rhombus row: -1 mountain, +1 valley."""
@@ -239,12 +239,13 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         U = self.model.nu
         super()._apply_action(action[:U])
         want = np.asarray(action[U:], dtype=float)
-        if self.bias_ramp > 0 and self._bias_started:
+        # v0 sets it at once; v1 too at an episode's first step (no time has passed since the
+        # reset), from rest before gravity tents the sheet, and ramps it from there.
+        if self.bias_ramp > 0 and self.data.time > 0:
             step = 2.0 * self.dt / self.bias_ramp
             self.bias_now = self.bias_now + np.clip(want - self.bias_now, -step, step)
-        else:  # v0; and v1's first step, the bias set from rest before gravity tents the sheet
+        else:
             self.bias_now = want.copy()
-        self._bias_started = True
         ids = self.probe.body_ids
         P = self.probe.vertices(self.data.xpos[ids], self.data.xmat[ids])  # (F, 3, 3)
         c = self.bias_creases
@@ -272,7 +273,6 @@ class OrigamiBranchEnv(OrigamiBaseEnv):
         mujoco.mj_resetData(self.model, self.data)  # qpos0: the flat sheet
         self.data.ctrl[:] = self.ctrl_lo  # the gaps closed by nothing: flat
         self.bias_now = np.zeros(self.n - 1)  # no bias yet
-        self._bias_started = False
         self.data.qvel[:] = self.reset_noise_scale * self.np_random.standard_normal(self.model.nv)
         mujoco.mj_forward(self.model, self.data)
         self._diverged = None
